@@ -1,0 +1,7 @@
+# granrt_calibration: one library target; sources are found by glob so that new
+# concept files (one concept per file) need no CMake edit.
+file(GLOB_RECURSE GRANRT_CALIBRATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(granrt_calibration STATIC ${GRANRT_CALIBRATION_SOURCES})
+target_include_directories(granrt_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(granrt_calibration PUBLIC granrt_common PRIVATE granrt_warnings)
+target_link_libraries(granrt_calibration PUBLIC granrt_dem granrt_continuum Eigen3::Eigen)

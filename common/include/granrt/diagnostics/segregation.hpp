@@ -1,0 +1,27 @@
+#pragma once
+// Segregation index and concentration statistics (model.md §3).
+//   SI = 2 (z_cm,large - z_cm,small) / H : +1 large fully above, 0 mixed, -1 reversed.
+#include <vector>
+
+#include "granrt/diagnostics/field.hpp"
+
+namespace granrt::diag {
+
+/// SI of a concentration field c (large-particle fraction of solids). `phi`
+/// (solid fraction, same grid) weights the solid volume per cell; nullptr = uniform.
+double segregation_index(const Field& c, const Field* phi = nullptr);
+
+/// SI from particles: heights z (m, from the bed), solid volumes, species flags.
+double segregation_index(const std::vector<double>& z, const std::vector<double>& volume,
+                         const std::vector<bool>& is_large, double H);
+
+/// Depth-averaged concentration c_bar(x) (solid-volume weighted if phi given).
+std::vector<double> depth_average(const Field& c, const Field* phi = nullptr);
+
+/// Horizontal (x) average of a field: a profile f(z), nz values.
+std::vector<double> horizontal_average(const Field& f);
+
+/// Lateral rms A = rms_x(c_bar - <c_bar>): zero for any purely vertical structure.
+double lateral_rms(const std::vector<double>& c_bar);
+
+}  // namespace granrt::diag

@@ -1,0 +1,25 @@
+// [dem]: the soft-sphere DEM (model.md §2).
+#include "granrt/case_schema.hpp"
+
+namespace granrt {
+void add_dem_keys(Schema& s) {
+  auto& tc = s.real("dem.contact_time", 1e-4, "s", "Binary contact duration t_c at nominal size (all pairs)", 0.0, 1.0);
+  tc.min_inclusive = false;
+  auto& dt = s.real("dem.dt_over_contact_time", 0.02, "-", "Time step as a fraction of t_c (0.02 = t_c/50)", 0.0, 1.0);
+  dt.min_inclusive = false;
+  s.choice("dem.stiffness", "from_contact_time", {"from_contact_time", "explicit"},
+           "Pair coefficients from t_c and e with each pair's effective mass, or k_n and gamma_n given directly");
+  auto& kn = s.real("dem.k_n", 7.32e4, "N/m", "Normal stiffness for stiffness = \"explicit\" (every pair)", 0.0, 1e12);
+  kn.min_inclusive = false;
+  s.real("dem.gamma_n", 0.206, "kg/s", "Normal damping for stiffness = \"explicit\" (every pair)", 0.0, 1e9);
+  s.real("dem.kt_over_kn", 2.0 / 7.0, "-", "Tangential over normal stiffness", 0.0, 10.0);
+  s.real("dem.tangential_damping", 0.0, "-", "Tangential damping as a fraction of gamma_n (0 = none)", 0.0, 10.0);
+  s.real("dem.base_compacity", 0.57, "-", "Areal compacity of the rough base monolayer", 0.0, 0.9);
+  s.real("dem.settle_ke_threshold", 1e-9, "J", "Settling ends when the kinetic energy per particle falls below this", 0.0, 1.0);
+  s.integer("dem.threads", 0, "-", "OpenMP threads (0 = all cores)", 0, 1024);
+  s.boolean("dem.deterministic", true, "Results independent of the thread count (fixed-order force sums)");
+  s.real("dem.snapshot_interval", 0.0, "s", "Interval between particle snapshots (0 = at output_interval)", 0.0, 1e7);
+  auto& cg = s.real("dem.coarse_grain_width", 1.0, "d_small", "Width of the Gaussian coarse-graining kernel", 0.0, 100.0);
+  cg.min_inclusive = false;
+}
+}  // namespace granrt

@@ -1,0 +1,25 @@
+// [initial]: the initial large-particle concentration field.
+#include "granrt/case.hpp"
+
+namespace granrt {
+void add_initial_keys(Schema& s) {
+  s.choice("initial.kind", "homogeneous", {"homogeneous", "two_layer"},
+           "Initial state: uniform mixture, or pure large (c = 1) above pure small (c = 0)");
+  auto& f = s.real("initial.large_fraction", 0.5, "-",
+                   "Solid-volume fraction of large particles in the whole column", 0.0, 1.0);
+  f.min_inclusive = false;
+  f.max_inclusive = false;
+  auto& ih = s.optional_real("initial.interface_height", "H",
+                             "two_layer: height of the interface as a fraction of H", 0.0, 1.0);
+  ih.derived_default = [](const Case& c) -> Value { return 1.0 - c.real("initial.large_fraction"); };
+  ih.derived_doc = "1 - large_fraction";
+  s.real("initial.perturbation_amplitude", 0.0, "H",
+         "Interface displacement amplitude x cos(2 pi x / perturbation_wavelength), fraction of H", 0.0, 0.5);
+  s.real("initial.perturbation_wavelength", 0.0, "length_unit",
+         "Wavelength of the sinusoidal interface perturbation (0 = no sinusoid)", 0.0, 1e6);
+  s.real("initial.smoothing_width", 0.0, "length_unit", "Width of the tanh interface (0 = sharp)", 0.0, 1e6);
+  s.real("initial.noise", 1e-3, "-", "Amplitude of the seeded random perturbation of c", 0.0, 0.5);
+  s.integer("initial.seed", 1, "-", "Seed of every random number used by the case (logged)", 0,
+            9007199254740991LL);
+}
+}  // namespace granrt

@@ -1,0 +1,7 @@
+# granrt_continuum: one library target; sources are found by glob so that new
+# concept files (one concept per file) need no CMake edit.
+file(GLOB_RECURSE GRANRT_CONTINUUM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(granrt_continuum STATIC ${GRANRT_CONTINUUM_SOURCES})
+target_include_directories(granrt_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(granrt_continuum PUBLIC granrt_common PRIVATE granrt_warnings)
+target_link_libraries(granrt_continuum PUBLIC PkgConfig::PETSC granrt_sundials Eigen3::Eigen)

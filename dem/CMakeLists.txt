@@ -1,0 +1,7 @@
+# granrt_dem: one library target; sources are found by glob so that new
+# concept files (one concept per file) need no CMake edit.
+file(GLOB_RECURSE GRANRT_DEM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(granrt_dem STATIC ${GRANRT_DEM_SOURCES})
+target_include_directories(granrt_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(granrt_dem PUBLIC granrt_common PRIVATE granrt_warnings)
+target_link_libraries(granrt_dem PUBLIC OpenMP::OpenMP_CXX)

@@ -1,0 +1,21 @@
+# Every tests/<area>/test_*.cpp becomes one GoogleTest executable; CTest
+# discovers its cases. Tests check physics, never timing.
+include(GoogleTest)
+file(GLOB GRANRT_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(area ${GRANRT_TEST_AREAS})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area})
+    file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/test_*.cpp)
+    foreach(src ${tests})
+      get_filename_component(name ${src} NAME_WE)
+      set(target ${area}_${name})
+      add_executable(${target} ${src})
+      target_link_libraries(${target} PRIVATE granrt_calibration granrt_continuum granrt_dem granrt_common
+                            GTest::gtest GTest::gtest_main granrt_warnings)
+      target_compile_definitions(${target} PRIVATE
+        GRANRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANRT_BINARY="$<TARGET_FILE:granrt>")
+      add_dependencies(${target} granrt)
+      gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
+                           PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+    endforeach()
+  endif()
+endforeach()
