@@ -1,0 +1,68 @@
+#pragma once
+// Writes the run-directory contract for every solver, the same way:
+//
+//   data.h5        /case (attrs: resolved_toml, hash, solver, granrt_version)
+//                  /grid/x, /grid/z            cell centres (m)
+//                  /timeseries/<column>        every timeseries.csv column
+//                  /spacetime/t, /spacetime/c_bar  (n_t x nx) depth-averaged c
+//                  /snapshots/t                times of the field snapshots
+//   fields/NNNNNN.h5   one snapshot: /c, /u, /w, /v, /phi, /rho_star, ... (nz x nx), attr time
+//   particles/NNNNNN.h5 (DEM) /position (n x 3), /radius, /species, /velocity (n x 3)
+//   data.xdmf      temporal collection over the snapshots (ParaView opens it)
+//   timeseries.csv first row: column names
+//
+// data.h5, timeseries.csv and data.xdmf are rewritten atomically at every
+// update(), snapshots are written once each: a killed run leaves only complete files.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "granrt/diagnostics/field.hpp"
+#include "granrt/diagnostics/spacetime.hpp"
+#include "granrt/json.hpp"
+#include "granrt/timeseries.hpp"
+
+namespace granrt {
+
+class Case;
+class RunDirectory;
+
+struct ParticleSnapshot {
+  std::vector<double> position;  ///< n x 3 (x, y, z), m
+  std::vector<double> velocity;  ///< n x 3, m/s
+  std::vector<double> radius;    ///< n, m
+  std::vector<int32_t> species;  ///< n: 0 small, 1 large, 2 base
+};
+
+class RunOutput {
+ public:
+  RunOutput(RunDirectory& dir, const Case& c, const diag::Grid& grid, std::string solver);
+
+  /// Write one field snapshot (all fields on `grid`, nz x nx) at time t.
+  void write_fields(double t, const std::map<std::string, const diag::Field*>& fields);
+  /// Write one particle snapshot at time t (DEM).
+  void write_particles(double t, const ParticleSnapshot& p);
+  /// Rewrite data.h5, timeseries.csv and data.xdmf from the current series.
+  void update(const TimeSeries& series, const diag::SpaceTime& st);
+  /// Write summary.json (checked finite), then run the plotting script (scripts/plot_run.py).
+  void finish(const Json& summary, bool make_figures = true);
+
+  const std::vector<double>& snapshot_times() const { return field_times_; }
+
+ private:
+  void write_xdmf();
+  RunDirectory& dir_;
+  const Case& case_;
+  diag::Grid grid_;
+  std::string solver_;
+  std::vector<double> field_times_;
+  std::vector<std::vector<std::string>> field_names_;
+  std::vector<double> particle_times_;
+  std::vector<size_t> particle_counts_;
+};
+
+/// Run scripts/plot_run.py on a run directory (if python3 with matplotlib and h5py is available).
+/// Returns false (and says why on stderr) when plotting was not possible.
+bool make_figures(const std::string& run_dir);
+
+}  // namespace granrt
