@@ -2,13 +2,14 @@
 // Onset of the instability over a time series of the lateral rms A(t):
 // the first time A exceeds the threshold (linear interpolation between samples).
 #include <optional>
+#include <cstddef>
 #include <vector>
 
 namespace granrt::diag {
 
 struct Onset {
   double time = 0;   ///< interpolated crossing time
-  size_t index = 0;  ///< first sample at or above the threshold
+  std::size_t index = 0;  ///< first sample at or above the threshold
 };
 
 std::optional<Onset> detect_onset(const std::vector<double>& t, const std::vector<double>& A, double threshold);

@@ -1,6 +1,7 @@
 #pragma once
 // The space-time diagram c_bar(x, t): one row of the depth-averaged
 // concentration per output time, with the running onset and wavelength.
+#include <cstddef>
 #include <vector>
 
 namespace granrt::diag {
@@ -13,7 +14,7 @@ class SpaceTime {
   const std::vector<std::vector<double>>& rows() const { return rows_; }
   /// Flattened rows (n_times x nx), row-major, for HDF5.
   std::vector<double> flat() const;
-  size_t nx() const { return rows_.empty() ? 0 : rows_.front().size(); }
+  std::size_t nx() const { return rows_.empty() ? 0 : rows_.front().size(); }
   double W() const { return W_; }
 
  private:
