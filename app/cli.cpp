@@ -1,0 +1,226 @@
+// Command-line parsing (see cli.hpp).
+#include "cli.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "granrt/case_schema.hpp"
+#include "granrt/errors.hpp"
+
+namespace granrt::cli {
+
+const std::vector<CommandSpec>& commands() {
+  static const std::vector<CommandSpec> cmds = {
+      {"continuum", "granrt continuum CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--quiet] [-- PETSC_OPTIONS]",
+       "Run the 2D x-z continuum model (segregation-diffusion-advection + variable-viscosity Stokes).",
+       {"--set", "--out", "--force", "--restart", "--quiet", "--"}, 1, 1},
+      {"dem", "granrt dem CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--export-lammps DIR] [--quiet]",
+       "Run the soft-sphere DEM chute flow (or export it as a LAMMPS deck).",
+       {"--set", "--out", "--force", "--restart", "--export-lammps", "--quiet"}, 1, 1},
+      {"stability", "granrt stability CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
+       "Linear stability of the segregating base state: sigma(k, t), fastest wavelength, onset estimate.",
+       {"--set", "--out", "--force", "--quiet"}, 1, 1},
+      {"map", "granrt map CASE.toml --vary KEY=START:STOP:N [--vary ...] [--method linear|nonlinear] [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
+       "Parametric instability map over one or two case keys.",
+       {"--vary", "--method", "--set", "--out", "--force", "--quiet"}, 1, 1},
+      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml | granrt calibrate --suite CASE.toml --out FILE.toml",
+       "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
+       {"--out", "--suite", "--force", "--quiet"}, 0, -1},
+      {"compare", "granrt compare RUN_DIR RUN_DIR... [--out DIR] [--force]",
+       "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table and overlay figures.",
+       {"--out", "--force"}, 2, -1},
+      {"analyze", "granrt analyze RUN_DIR",
+       "Recompute summary.json and figures of a run directory from its stored data.",
+       {"--quiet"}, 1, 1},
+      {"keys", "granrt keys [--markdown]",
+       "List every case-file key with its default, unit and allowed range.",
+       {"--markdown"}, 0, 0},
+  };
+  return cmds;
+}
+
+const CommandSpec* find_command(const std::string& name) {
+  for (const auto& c : commands())
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+std::string main_help() {
+  std::ostringstream os;
+  os << "granrt — segregation-driven Rayleigh-Taylor instability in granular chute flows\n\n"
+        "usage: granrt SUBCOMMAND [ARGS]   |   granrt --help   |   granrt --version\n\nsubcommands:\n";
+  for (const auto& c : commands()) {
+    os << "  " << c.name;
+    os << std::string(c.name.size() < 11 ? 11 - c.name.size() : 1, ' ') << c.summary << "\n";
+  }
+  os << "\n`granrt SUBCOMMAND --help` shows its options. Exit status: 0 success, 1 run failed, 2 bad input.\n";
+  return os.str();
+}
+
+std::string command_help(const CommandSpec& c) {
+  std::ostringstream os;
+  os << "usage: " << c.usage << "\n\n" << c.summary << "\n\noptions:\n";
+  auto has = [&](const char* o) { return std::find(c.options.begin(), c.options.end(), o) != c.options.end(); };
+  if (has("--set")) os << "  --set KEY=VALUE      override a case key (e.g. --set geometry.theta_deg=24); see `granrt keys`\n";
+  if (has("--out")) os << "  --out DIR|FILE       output run directory (default runs/<case>-<solver>)\n";
+  if (has("--force")) os << "  --force              allow writing into a non-empty run directory\n";
+  if (has("--restart")) os << "  --restart CHECKPOINT continue a run from a checkpoint file\n";
+  if (has("--export-lammps")) os << "  --export-lammps DIR  write DIR/in.granrt + data file at t = 0 (after settling) and stop\n";
+  if (has("--vary")) os << "  --vary KEY=A:B:N     vary a numeric case key over N values from A to B (repeat for 2D maps)\n";
+  if (has("--method")) os << "  --method M           linear (stability analysis per point) or nonlinear (continuum per point)\n";
+  if (has("--suite")) os << "  --suite CASE.toml    run the DEM calibration suite for the materials of CASE, then fit\n";
+  if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
+  if (has("--quiet")) os << "  --quiet              no progress lines\n";
+  if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";
+  os << "  --help               this text\n";
+  return os.str();
+}
+
+static double parse_number(const std::string& what, const std::string& s) {
+  char* end = nullptr;
+  double d = std::strtod(s.c_str(), &end);
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(d))
+    throw InputError(what + ": '" + s + "' is not a finite number");
+  return d;
+}
+
+Vary parse_vary(const std::string& text) {
+  auto eq = text.find('=');
+  if (eq == std::string::npos) throw InputError("--vary '" + text + "': expected KEY=START:STOP:N");
+  Vary v;
+  v.key = text.substr(0, eq);
+  const KeySpec* k = Schema::granrt().find(v.key);
+  if (!k)
+    throw InputError("--vary: unknown key '" + v.key + "' (nearest valid key: '" + Schema::granrt().nearest(v.key) + "')");
+  if (k->type != KeyType::Real && k->type != KeyType::Integer)
+    throw InputError("--vary: key '" + v.key + "' is not numeric (it is a " + type_name(k->type) + ")");
+  std::vector<std::string> parts;
+  std::istringstream is(text.substr(eq + 1));
+  std::string p;
+  while (std::getline(is, p, ':')) parts.push_back(p);
+  if (parts.size() != 3) throw InputError("--vary '" + text + "': expected KEY=START:STOP:N");
+  v.start = parse_number("--vary " + v.key + " START", parts[0]);
+  v.stop = parse_number("--vary " + v.key + " STOP", parts[1]);
+  char* end = nullptr;
+  v.n = std::strtoll(parts[2].c_str(), &end, 10);
+  if (parts[2].empty() || end != parts[2].c_str() + parts[2].size() || v.n < 1)
+    throw InputError("--vary " + v.key + ": N = '" + parts[2] + "' must be an integer >= 1");
+  if (v.n > 100000) throw InputError("--vary " + v.key + ": N = " + parts[2] + " is too large (at most 100000)");
+  if (v.n == 1 && v.start != v.stop)
+    throw InputError("--vary " + v.key + ": N = 1 needs START = STOP");
+  for (double x : {v.start, v.stop}) {
+    Value val = k->type == KeyType::Integer ? Value(static_cast<long long>(std::llround(x))) : Value(x);
+    if (k->type == KeyType::Integer && std::floor(x) != x)
+      throw InputError("--vary " + v.key + ": " + parts[0] + ":" + parts[1] + " must be integers for an integer key");
+    try {
+      Schema::granrt().validate(*k, val);
+    } catch (const InputError& e) {
+      throw InputError("--vary: " + std::string(e.what()));
+    }
+  }
+  return v;
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  if (argc < 2) throw InputError("no subcommand given\n" + main_help());
+  a.command = argv[1];
+  const CommandSpec* spec = find_command(a.command);
+  if (!spec) {
+    std::string best;
+    size_t bd = 1000;
+    for (const auto& c : commands()) {
+      size_t d = 0;
+      for (size_t i = 0; i < std::max(c.name.size(), a.command.size()); ++i)
+        d += (i >= c.name.size() || i >= a.command.size() || c.name[i] != a.command[i]);
+      if (d < bd) { bd = d; best = c.name; }
+    }
+    throw InputError("unknown subcommand '" + a.command + "' (nearest: '" + best + "'); see granrt --help");
+  }
+  auto allowed = [&](const std::string& o) {
+    return std::find(spec->options.begin(), spec->options.end(), o) != spec->options.end();
+  };
+  bool markdown = false;
+  for (int i = 2; i < argc; ++i) {
+    std::string s = argv[i];
+    std::string val;
+    bool has_inline = false;
+    if (s.rfind("--", 0) == 0 && s.size() > 2) {
+      auto eq = s.find('=');
+      if (eq != std::string::npos) {
+        val = s.substr(eq + 1);
+        s = s.substr(0, eq);
+        has_inline = true;
+      }
+    }
+    auto need_value = [&](const std::string& opt) -> std::string {
+      if (has_inline) return val;
+      if (i + 1 >= argc) throw InputError(opt + " needs a value; see granrt " + a.command + " --help");
+      return argv[++i];
+    };
+    if (s == "--help" || s == "-h") {
+      a.help = true;
+      return a;
+    }
+    if (s == "--") {
+      if (!allowed("--")) throw InputError("granrt " + a.command + " takes no PETSc options after --");
+      for (int j = i + 1; j < argc; ++j) a.run.petsc_args.push_back(argv[j]);
+      break;
+    }
+    if (s.rfind("-", 0) == 0 && s.size() > 1) {
+      if (!allowed(s)) {
+        std::string opts;
+        for (const auto& o : spec->options) opts += " " + o;
+        throw InputError("granrt " + a.command + ": unknown option '" + s + "' (allowed:" + opts + " --help)");
+      }
+      if (s == "--set") a.sets.push_back(need_value(s));
+      else if (s == "--out") a.run.out_dir = need_value(s);
+      else if (s == "--force") a.run.force = true;
+      else if (s == "--quiet") a.run.quiet = true;
+      else if (s == "--restart") a.run.restart = need_value(s);
+      else if (s == "--export-lammps") a.run.export_lammps = need_value(s);
+      else if (s == "--vary") a.vary.push_back(parse_vary(need_value(s)));
+      else if (s == "--suite") a.suite = need_value(s);
+      else if (s == "--markdown") markdown = true;
+      else if (s == "--method") {
+        a.method = need_value(s);
+        if (a.method != "linear" && a.method != "nonlinear")
+          throw InputError("--method '" + a.method + "': allowed values are linear | nonlinear");
+      }
+      if (s == "--out" && a.run.out_dir.empty()) throw InputError("--out needs a non-empty value");
+      if (s == "--restart" && a.run.restart.empty()) throw InputError("--restart needs a checkpoint path");
+      continue;
+    }
+    a.positional.push_back(argv[i]);
+  }
+  if (markdown) a.method = "markdown";
+  const int np = static_cast<int>(a.positional.size());
+  if (a.command == "calibrate") {
+    if (a.suite.empty() && np == 0) throw InputError("granrt calibrate: give DEM run directories or --suite CASE.toml");
+    if (!a.suite.empty() && np > 0) throw InputError("granrt calibrate: --suite and run directories are exclusive");
+    if (a.run.out_dir.empty()) throw InputError("granrt calibrate: --out FILE.toml is required");
+  } else {
+    if (np < spec->min_positional)
+      throw InputError("granrt " + a.command + ": missing argument; usage: " + spec->usage);
+    if (spec->max_positional >= 0 && np > spec->max_positional)
+      throw InputError("granrt " + a.command + ": unexpected argument '" + a.positional[static_cast<size_t>(spec->max_positional)] +
+                       "'; usage: " + spec->usage);
+  }
+  if (a.command == "map") {
+    if (a.vary.empty()) throw InputError("granrt map: at least one --vary KEY=START:STOP:N is required");
+    if (a.vary.size() > 2) throw InputError("granrt map: at most two --vary options (1D or 2D maps)");
+    if (a.vary.size() == 2 && a.vary[0].key == a.vary[1].key)
+      throw InputError("granrt map: --vary " + a.vary[0].key + " given twice");
+    for (const auto& v : a.vary)
+      for (const auto& s : a.sets)
+        if (s.rfind(v.key + "=", 0) == 0)
+          throw InputError("granrt map: key '" + v.key + "' is both varied (--vary) and set (--set)");
+  }
+  if (!a.run.restart.empty() && !a.run.export_lammps.empty())
+    throw InputError("granrt dem: --restart and --export-lammps are exclusive");
+  return a;
+}
+
+}  // namespace granrt::cli

@@ -1,0 +1,50 @@
+#pragma once
+// Command-line parsing for every granrt subcommand (one spec per subcommand).
+// Bad command lines throw granrt::InputError -> exit 2 with a message naming
+// the argument, the value and what is allowed.
+#include <string>
+#include <vector>
+
+#include "granrt/run_options.hpp"
+
+namespace granrt::cli {
+
+struct Vary {
+  std::string key;
+  double start = 0, stop = 0;
+  long long n = 1;
+};
+
+struct Args {
+  std::string command;
+  std::vector<std::string> positional;  ///< CASE.toml or RUN_DIRs
+  std::vector<std::string> sets;        ///< --set KEY=VALUE, in order
+  std::vector<Vary> vary;               ///< map: --vary KEY=START:STOP:N
+  std::string method = "linear";        ///< map: linear | nonlinear
+  std::string suite;                    ///< calibrate --suite CASE.toml
+  bool help = false;
+  RunOptions run;
+};
+
+/// Options each subcommand accepts (for parsing and --help).
+struct CommandSpec {
+  std::string name;
+  std::string usage;
+  std::string summary;
+  std::vector<std::string> options;  ///< e.g. "--set", "--out", "--force"
+  int min_positional, max_positional;  ///< -1 = unbounded
+};
+
+const std::vector<CommandSpec>& commands();
+const CommandSpec* find_command(const std::string& name);
+
+/// Parse argv[1..]: argv[1] is the subcommand.
+Args parse(int argc, char** argv);
+
+std::string main_help();
+std::string command_help(const CommandSpec& c);
+
+/// Parse "KEY=START:STOP:N" with validation against the case schema.
+Vary parse_vary(const std::string& text);
+
+}  // namespace granrt::cli

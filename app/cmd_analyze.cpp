@@ -1,0 +1,31 @@
+// granrt analyze RUN_DIR: recompute summary.json and figures from stored data.
+#include <iostream>
+
+#include "commands.hpp"
+#include "granrt/atomic_file.hpp"
+#include "granrt/diagnostics/summary.hpp"
+#include "granrt/run_output.hpp"
+#include "granrt/run_record.hpp"
+
+namespace granrt::cmd {
+
+int analyze(const cli::Args& a) {
+  const RunRecord r = load_run(a.positional.at(0));
+  diag::SummaryInputs in;
+  in.solver = r.solver;
+  in.the_case = &r.the_case;
+  in.series = &r.series;
+  in.spacetime = &r.spacetime;
+  in.wall_time_s = r.wall_time_s;
+  Json s = diag::build_summary(in);
+  s["analyzed"] = true;
+  s.check_finite();
+  write_file_atomic(r.dir + "/summary.json", s.dump());
+  const bool figs = make_figures(r.dir);
+  if (!a.run.quiet)
+    std::cout << "granrt analyze: " << r.dir << "/summary.json rewritten" << (figs ? ", figures in " + r.dir + "/figures" : "")
+              << "\n";
+  return 0;
+}
+
+}  // namespace granrt::cmd

@@ -1,0 +1,44 @@
+// Reading a run directory back (analyze, compare, calibration).
+#include "granrt/run_record.hpp"
+
+#include <filesystem>
+
+#include "granrt/atomic_file.hpp"
+#include "granrt/errors.hpp"
+#include "granrt/h5_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace granrt {
+
+RunRecord load_run(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError("run directory '" + dir + "' does not exist or is not a directory");
+  for (const char* f : {"case.resolved.toml", "timeseries.csv", "data.h5"})
+    if (!fs::exists(fs::path(dir) / f))
+      throw InputError("run directory '" + dir + "' is missing " + f + " (not a granrt run directory, or unfinished)");
+  RunRecord r;
+  r.dir = dir;
+  const std::string toml_path = (fs::path(dir) / "case.resolved.toml").string();
+  r.the_case = parse_case_text(read_file(toml_path), toml_path);
+  H5File h5((fs::path(dir) / "data.h5").string(), H5File::Mode::Read);
+  r.solver = h5.read_string_attribute("/", "solver");
+  r.the_case.name = h5.read_string_attribute("/", "case_name");
+  r.series = TimeSeries::from_csv(read_file((fs::path(dir) / "timeseries.csv").string()));
+  for (const char* col : {"t", "si", "lateral_rms"})
+    if (!r.series.has(col)) throw InputError("run directory '" + dir + "': timeseries.csv has no column '" + col + "'");
+  r.spacetime = diag::SpaceTime(h5.read_double_attribute("/grid", "W"));
+  if (h5.exists("/spacetime/c_bar")) {
+    std::vector<size_t> dims;
+    auto flat = h5.read("/spacetime/c_bar", &dims);
+    auto t = h5.read("/spacetime/t");
+    if (dims.size() != 2 || dims[0] != t.size()) throw InputError("run directory '" + dir + "': damaged /spacetime in data.h5");
+    for (size_t j = 0; j < dims[0]; ++j)
+      r.spacetime.add(t[j], std::vector<double>(flat.begin() + static_cast<long>(j * dims[1]),
+                                                flat.begin() + static_cast<long>((j + 1) * dims[1])));
+  }
+  if (r.series.has("wall_s") && r.series.rows() > 0) r.wall_time_s = r.series.column("wall_s").back();
+  return r;
+}
+
+}  // namespace granrt
