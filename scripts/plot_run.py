@@ -1,0 +1,162 @@
+#!/usr/bin/env python3
+"""Figures of one granrt run directory (DEM, continuum or LAMMPS import alike).
+
+usage: plot_run.py RUN_DIR
+
+Reads RUN_DIR/data.h5 (time series, space-time diagram, grid), fields/NNNNNN.h5
+snapshots and summary.json, and writes RUN_DIR/figures/:
+  si.png           SI(t) and lateral rms A(t) with the onset threshold
+  spacetime.png    depth-averaged concentration c_bar(x, t)
+  c_onset.png, c_final.png   c(x, z) with transverse velocity arrows (u, w)
+  rho_profiles.png reduced density rho*(z) at several times (if stored)
+  velocity.png     transverse speed statistics over time (if stored)
+Needs Debian's python3-matplotlib and python3-h5py.
+"""
+import json
+import os
+import sys
+
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def read_summary(run):
+    p = os.path.join(run, "summary.json")
+    if os.path.exists(p):
+        with open(p) as f:
+            return json.load(f)
+    return {}
+
+
+def save(fig, path):
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    os.replace(tmp, path)  # never a half-written PNG under the final name
+
+
+def main(run):
+    figs = os.path.join(run, "figures")
+    os.makedirs(figs, exist_ok=True)
+    summary = read_summary(run)
+    with h5py.File(os.path.join(run, "data.h5"), "r") as h:
+        name = h.attrs.get("case_name", "?")
+        if isinstance(name, bytes):
+            name = name.decode()
+        solver = h.attrs.get("solver", "?")
+        if isinstance(solver, bytes):
+            solver = solver.decode()
+        W = float(h["grid"].attrs["W"])
+        H = float(h["grid"].attrs["H"])
+        ts = {k: h["timeseries"][k][()] for k in h["timeseries"]} if "timeseries" in h else {}
+        st_t = h["spacetime/t"][()] if "spacetime/t" in h else None
+        st_c = h["spacetime/c_bar"][()] if "spacetime/c_bar" in h else None
+        snap_t = h["snapshots/t"][()] if "snapshots/t" in h else np.array([])
+        xg = h["grid/x"][()]
+        zg = h["grid/z"][()]
+    title = f"{name} ({solver})"
+    thr = summary.get("onset_threshold", 0.1)
+    onset = summary.get("onset_time_s")
+
+    if "t" in ts and "si" in ts:
+        fig, ax = plt.subplots(figsize=(7, 4))
+        ax.plot(ts["t"], ts["si"], label="SI")
+        if "lateral_rms" in ts:
+            ax.plot(ts["t"], ts["lateral_rms"], label="lateral rms A of $\\bar c$")
+            ax.axhline(thr, color="grey", ls=":", lw=1, label=f"onset threshold {thr:g}")
+        if onset is not None:
+            ax.axvline(onset, color="k", ls="--", lw=1, label=f"onset t = {onset:.3g} s")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("SI, A (-)")
+        ax.set_title(f"Segregation index — {title}")
+        ax.legend(loc="best", fontsize=8)
+        ax.grid(alpha=0.3)
+        save(fig, os.path.join(figs, "si.png"))
+
+    if st_c is not None and len(st_t) > 0:
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        nx = st_c.shape[1]
+        xe = np.linspace(0, W / H, nx + 1)
+        te = np.concatenate([[st_t[0]], 0.5 * (st_t[1:] + st_t[:-1]), [st_t[-1]]]) if len(st_t) > 1 else np.array([st_t[0], st_t[0] + 1])
+        m = ax.pcolormesh(xe, te, st_c, cmap="viridis", vmin=0, vmax=1, shading="flat")
+        fig.colorbar(m, ax=ax, label="depth-averaged concentration $\\bar c$ (-)")
+        ax.set_xlabel("x / H (-)")
+        ax.set_ylabel("t (s)")
+        ax.set_title(f"Space-time diagram — {title}")
+        save(fig, os.path.join(figs, "spacetime.png"))
+
+    def snapshot(idx, label, fname):
+        p = os.path.join(run, "fields", f"{idx:06d}.h5")
+        if not os.path.exists(p):
+            return
+        with h5py.File(p, "r") as f:
+            t = float(f.attrs["time"])
+            c = f["c"][()] if "c" in f else None
+            u = f["u"][()] if "u" in f else None
+            w = f["w"][()] if "w" in f else None
+        if c is None:
+            return
+        fig, ax = plt.subplots(figsize=(9, 9 * H / W + 1.2))
+        m = ax.imshow(c, origin="lower", extent=[0, W / H, 0, 1], cmap="viridis", vmin=0, vmax=1,
+                      aspect="equal", interpolation="nearest")
+        fig.colorbar(m, ax=ax, label="large-particle concentration c (-)", shrink=0.8)
+        if u is not None and w is not None:
+            sx = max(1, c.shape[1] // 48)
+            sz = max(1, c.shape[0] // 12)
+            X, Z = np.meshgrid(xg / H, zg / H)
+            sp = np.hypot(u, w).max()
+            if sp > 0:
+                ax.quiver(X[::sz, ::sx], Z[::sz, ::sx], u[::sz, ::sx], w[::sz, ::sx], color="w",
+                          scale=sp * 30, width=0.002)
+                ax.text(0.01, 1.02, f"max transverse speed {sp:.3g} m/s", transform=ax.transAxes, fontsize=8)
+        ax.set_xlabel("x / H (-)")
+        ax.set_ylabel("z / H (-)")
+        ax.set_title(f"c(x, z) {label}, t = {t:.3g} s — {title}")
+        save(fig, os.path.join(figs, fname))
+
+    if len(snap_t) > 0:
+        if onset is not None:
+            snapshot(int(np.argmin(np.abs(snap_t - onset))), "at onset", "c_onset.png")
+        snapshot(len(snap_t) - 1, "final", "c_final.png")
+
+        # Reduced-density profiles at up to 5 times.
+        picks = sorted(set(np.linspace(0, len(snap_t) - 1, min(5, len(snap_t))).astype(int)))
+        profiles = []
+        for i in picks:
+            p = os.path.join(run, "fields", f"{i:06d}.h5")
+            with h5py.File(p, "r") as f:
+                if "rho_star" in f:
+                    profiles.append((float(f.attrs["time"]), f["rho_star"][()].mean(axis=1)))
+        if profiles:
+            fig, ax = plt.subplots(figsize=(4.5, 5))
+            for t, r in profiles:
+                ax.plot(r, zg / H, label=f"t = {t:.3g} s")
+            ax.set_xlabel("reduced density $\\rho^* = \\rho/\\rho_s$ (-)")
+            ax.set_ylabel("z / H (-)")
+            ax.set_title(f"$\\rho^*(z)$ — {name}", fontsize=9)
+            ax.legend(fontsize=7)
+            ax.grid(alpha=0.3)
+            save(fig, os.path.join(figs, "rho_profiles.png"))
+
+    if "t" in ts and "vrms" in ts:
+        fig, ax = plt.subplots(figsize=(7, 3.5))
+        ax.semilogy(ts["t"], np.maximum(ts["vrms"], 1e-12), label="rms transverse speed")
+        if "max_transverse_speed" in ts:
+            ax.semilogy(ts["t"], np.maximum(ts["max_transverse_speed"], 1e-12), label="max transverse speed")
+        if "mean_downslope_speed" in ts:
+            ax.semilogy(ts["t"], np.maximum(ts["mean_downslope_speed"], 1e-12), label="mean downslope speed")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("speed (m/s)")
+        ax.set_title(f"Velocities — {title}")
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+        save(fig, os.path.join(figs, "velocity.png"))
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
