@@ -81,6 +81,16 @@ void H5File::write(const std::string& name, const std::vector<int32_t>& data, co
   write_dataset(hid(id_), name, data, dims, H5T_NATIVE_INT32, path_);
 }
 
+void H5File::write(const std::string& name, const std::vector<int64_t>& data, const std::vector<size_t>& dims) {
+  ensure_groups(name);
+  write_dataset(hid(id_), name, data, dims, H5T_NATIVE_INT64, path_);
+}
+
+void H5File::write(const std::string& name, const std::vector<uint64_t>& data, const std::vector<size_t>& dims) {
+  ensure_groups(name);
+  write_dataset(hid(id_), name, data, dims, H5T_NATIVE_UINT64, path_);
+}
+
 static hid_t open_object(hid_t file, const std::string& object) {
   if (object.empty() || object == "/") return H5Oopen(file, "/", H5P_DEFAULT);
   return H5Oopen(file, object.c_str(), H5P_DEFAULT);
@@ -146,6 +156,14 @@ std::vector<double> H5File::read(const std::string& name, std::vector<size_t>* d
 
 std::vector<int32_t> H5File::read_int(const std::string& name, std::vector<size_t>* dims) const {
   return read_dataset<int32_t>(hid(id_), name, dims, H5T_NATIVE_INT32, path_);
+}
+
+std::vector<int64_t> H5File::read_int64(const std::string& name, std::vector<size_t>* dims) const {
+  return read_dataset<int64_t>(hid(id_), name, dims, H5T_NATIVE_INT64, path_);
+}
+
+std::vector<uint64_t> H5File::read_uint64(const std::string& name, std::vector<size_t>* dims) const {
+  return read_dataset<uint64_t>(hid(id_), name, dims, H5T_NATIVE_UINT64, path_);
 }
 
 std::string H5File::read_string_attribute(const std::string& object, const std::string& name) const {

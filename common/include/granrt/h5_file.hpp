@@ -15,15 +15,20 @@ class H5File {
   ~H5File();  ///< Create mode without close(): the temp file is removed (nothing half-written remains)
   H5File(const H5File&) = delete;
   H5File& operator=(const H5File&) = delete;
+  H5File(H5File&& o) noexcept : id_(o.id_), path_(std::move(o.path_)), tmp_(std::move(o.tmp_)), mode_(o.mode_) { o.id_ = -1; }
 
   /// Write a dataset (row-major, dims outermost first). Groups in `name` are created.
   void write(const std::string& name, const std::vector<double>& data, const std::vector<size_t>& dims);
   void write(const std::string& name, const std::vector<int32_t>& data, const std::vector<size_t>& dims);
+  void write(const std::string& name, const std::vector<int64_t>& data, const std::vector<size_t>& dims);
+  void write(const std::string& name, const std::vector<uint64_t>& data, const std::vector<size_t>& dims);
   void write_attribute(const std::string& object, const std::string& name, const std::string& value);
   void write_attribute(const std::string& object, const std::string& name, double value);
 
   std::vector<double> read(const std::string& name, std::vector<size_t>* dims = nullptr) const;
   std::vector<int32_t> read_int(const std::string& name, std::vector<size_t>* dims = nullptr) const;
+  std::vector<int64_t> read_int64(const std::string& name, std::vector<size_t>* dims = nullptr) const;
+  std::vector<uint64_t> read_uint64(const std::string& name, std::vector<size_t>* dims = nullptr) const;
   std::string read_string_attribute(const std::string& object, const std::string& name) const;
   double read_double_attribute(const std::string& object, const std::string& name) const;
   bool exists(const std::string& name) const;

@@ -1,0 +1,50 @@
+#pragma once
+// Checkpoints: HDF5 files checkpoints/ckpt_<step>.h5 written atomically, with
+// the resolved case, its hash, the solver, step and time as attributes; the
+// solver adds its state datasets. Cadence by simulated time and by wall time;
+// the newest `run.keep_checkpoints` are kept.
+//
+// Restart (`--restart FILE`): the checkpoint's case and the current case may
+// differ only in run.t_end and the output/checkpoint/progress settings; any
+// other difference is refused, listing the differing keys.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "granrt/case.hpp"
+#include "granrt/h5_file.hpp"
+
+namespace granrt {
+
+class RunDirectory;
+
+class Checkpointer {
+ public:
+  Checkpointer(RunDirectory& dir, const Case& c, std::string solver);
+  /// Due by simulated time (run.checkpoint_interval > 0) or wall time (run.checkpoint_wall_s > 0)?
+  bool due(double t) const;
+  /// Write a checkpoint at (t, step); `fill` adds the solver state. Returns its path.
+  std::string write(double t, long long step, const std::function<void(H5File&)>& fill);
+  const std::string& last_path() const { return last_; }
+
+ private:
+  RunDirectory& dir_;
+  const Case& case_;
+  std::string solver_;
+  double next_t_;
+  double last_wall_;
+  std::string last_;
+  std::vector<std::string> written_;
+};
+
+/// Keys a restart may change.
+bool restart_may_change(const std::string& key);
+
+/// Open a checkpoint for restart and check it against the current case and solver.
+/// Throws InputError (missing/damaged file, other solver, differing keys).
+H5File open_checkpoint(const std::string& path, const Case& current, const std::string& solver);
+
+/// The resolved case stored in a checkpoint.
+Case checkpoint_case(const std::string& path);
+
+}  // namespace granrt
