@@ -1,0 +1,19 @@
+#pragma once
+// Initial large-particle concentration c(x, z, 0) from the case's [initial] section.
+//
+//   homogeneous: c = large_fraction + noise
+//   two_layer:   c = 1 above the interface z_i(x), 0 below, with
+//                z_i(x) = H (interface_height + perturbation_amplitude cos(2 pi x / perturbation_wavelength))
+//                and a tanh profile of width smoothing_width when > 0:
+//                c = (1 + tanh((z - z_i(x)) / smoothing_width)) / 2, averaged over each cell.
+// Noise: seeded uniform perturbation of amplitude `noise`, made mean-free and
+// bounded so that 0 <= c <= 1 and the total amount of large particles is the
+// one of the noise-free field (mass is set by the case, not by the seed).
+#include "granrt/case.hpp"
+#include "granrt/diagnostics/field.hpp"
+
+namespace granrt::continuum {
+
+diag::Field initial_concentration(const Case& c, const diag::Grid& g);
+
+}  // namespace granrt::continuum
