@@ -1,0 +1,344 @@
+#pragma once
+// Test helpers shared by tests/common and tests/cli (header only; not a test executable):
+//   - MiniJson: a tiny JSON reader, to check summary.json / Json::dump() output by value;
+//   - TempDir: a fresh directory under /tmp, removed at the end of the test;
+//   - write_synthetic_run: a complete run directory (RunOutput) with known answers.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "granrt/case.hpp"
+#include "granrt/diagnostics/field.hpp"
+#include "granrt/diagnostics/segregation.hpp"
+#include "granrt/diagnostics/spacetime.hpp"
+#include "granrt/diagnostics/summary.hpp"
+#include "granrt/run_directory.hpp"
+#include "granrt/run_output.hpp"
+#include "granrt/timeseries.hpp"
+
+namespace testsupport {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------
+// MiniJson: parses the JSON subset written by granrt::Json (objects, arrays,
+// numbers, strings, true/false/null). Throws std::runtime_error on bad input.
+struct MiniJson {
+  enum Kind { Null, Bool, Number, String, Object, Array } kind = Null;
+  bool b = false;
+  double num = 0;
+  std::string str;
+  std::vector<std::pair<std::string, MiniJson>> obj;
+  std::vector<MiniJson> arr;
+
+  bool has(const std::string& key) const {
+    for (const auto& [k, v] : obj)
+      if (k == key) return true;
+    return false;
+  }
+  /// Member lookup; dotted names descend ("si.max").
+  const MiniJson& at(const std::string& key) const {
+    auto dot = key.find('.');
+    if (dot != std::string::npos) return at(key.substr(0, dot)).at(key.substr(dot + 1));
+    if (kind != Object) throw std::runtime_error("MiniJson: not an object looking up '" + key + "'");
+    for (const auto& [k, v] : obj)
+      if (k == key) return v;
+    throw std::runtime_error("MiniJson: no member '" + key + "'");
+  }
+  bool has_path(const std::string& key) const {
+    try {
+      at(key);
+      return true;
+    } catch (const std::runtime_error&) {
+      return false;
+    }
+  }
+  bool is_null() const { return kind == Null; }
+
+  static MiniJson parse(const std::string& text) {
+    size_t pos = 0;
+    MiniJson v = parse_value(text, pos);
+    skip_ws(text, pos);
+    if (pos != text.size()) throw std::runtime_error("MiniJson: trailing characters at " + std::to_string(pos));
+    return v;
+  }
+
+ private:
+  static void skip_ws(const std::string& s, size_t& p) {
+    while (p < s.size() && (s[p] == ' ' || s[p] == '\n' || s[p] == '\t' || s[p] == '\r')) ++p;
+  }
+  static void expect(const std::string& s, size_t& p, char c) {
+    skip_ws(s, p);
+    if (p >= s.size() || s[p] != c)
+      throw std::runtime_error(std::string("MiniJson: expected '") + c + "' at " + std::to_string(p));
+    ++p;
+  }
+  static std::string parse_string(const std::string& s, size_t& p) {
+    expect(s, p, '"');
+    std::string out;
+    while (p < s.size() && s[p] != '"') {
+      if (s[p] == '\\') {
+        ++p;
+        if (p >= s.size()) break;
+        switch (s[p]) {
+          case 'n': out += '\n'; break;
+          case 't': out += '\t'; break;
+          case 'r': out += '\r'; break;
+          case 'u': {
+            out += static_cast<char>(std::stoi(s.substr(p + 1, 4), nullptr, 16));
+            p += 4;
+            break;
+          }
+          default: out += s[p];
+        }
+        ++p;
+      } else {
+        if (static_cast<unsigned char>(s[p]) < 0x20) throw std::runtime_error("MiniJson: raw control character in string");
+        out += s[p++];
+      }
+    }
+    if (p >= s.size()) throw std::runtime_error("MiniJson: unterminated string");
+    ++p;
+    return out;
+  }
+  static MiniJson parse_value(const std::string& s, size_t& p) {
+    skip_ws(s, p);
+    if (p >= s.size()) throw std::runtime_error("MiniJson: unexpected end");
+    MiniJson v;
+    const char c = s[p];
+    if (c == '{') {
+      v.kind = Object;
+      ++p;
+      skip_ws(s, p);
+      if (p < s.size() && s[p] == '}') {
+        ++p;
+        return v;
+      }
+      while (true) {
+        std::string k = parse_string(s, p);
+        expect(s, p, ':');
+        v.obj.emplace_back(k, parse_value(s, p));
+        skip_ws(s, p);
+        if (p < s.size() && s[p] == ',') {
+          ++p;
+          continue;
+        }
+        expect(s, p, '}');
+        return v;
+      }
+    }
+    if (c == '[') {
+      v.kind = Array;
+      ++p;
+      skip_ws(s, p);
+      if (p < s.size() && s[p] == ']') {
+        ++p;
+        return v;
+      }
+      while (true) {
+        v.arr.push_back(parse_value(s, p));
+        skip_ws(s, p);
+        if (p < s.size() && s[p] == ',') {
+          ++p;
+          continue;
+        }
+        expect(s, p, ']');
+        return v;
+      }
+    }
+    if (c == '"') {
+      v.kind = String;
+      v.str = parse_string(s, p);
+      return v;
+    }
+    if (s.compare(p, 4, "true") == 0) {
+      v.kind = Bool;
+      v.b = true;
+      p += 4;
+      return v;
+    }
+    if (s.compare(p, 5, "false") == 0) {
+      v.kind = Bool;
+      p += 5;
+      return v;
+    }
+    if (s.compare(p, 4, "null") == 0) {
+      p += 4;
+      return v;
+    }
+    const char* begin = s.c_str() + p;
+    char* end = nullptr;
+    v.num = std::strtod(begin, &end);
+    if (end == begin) throw std::runtime_error("MiniJson: bad token at " + std::to_string(p));
+    v.kind = Number;
+    p += static_cast<size_t>(end - begin);
+    return v;
+  }
+};
+
+// ---------------------------------------------------------------------------
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (fs::temp_directory_path() / "granrt-test-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return (fs::path(path_) / name).string(); }
+
+ private:
+  std::string path_;
+};
+
+inline std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+inline void spit(const std::string& path, const std::string& content) {
+  std::ofstream out(path, std::ios::binary);
+  out << content;
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+/// Names of the entries of a directory (non-recursive).
+inline std::vector<std::string> entries(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  return out;
+}
+
+/// Names (recursive, relative) of files that look like granrt temporaries (".NAME.tmp-...").
+inline std::vector<std::string> temp_files(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.find(".tmp-") != std::string::npos) out.push_back(fs::relative(e.path(), dir).string());
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+// A synthetic run with known answers (used by test_io and test_cli).
+//
+// Time: t_j = 0.25 j, j = 0..40 (t_end = 10 s). With the default case,
+// H = 20 d = 0.12 m and W = 80 d = 0.48 m.
+//   lateral rms A(t) = 0 (t < 4), 0.03 (t - 4) (4 <= t < 8), 0.3/sqrt(2) (t >= 8)
+//     -> onset (threshold 0.1) by linear interpolation at t = 4 + 0.1/0.03 = 22/3 s,
+//        first sample above it at t = 7.5 s.
+//   c_bar(x, t) = 0.5 + sqrt(2) A cos(2 pi 4 x / W) for t < 8 (lateral rms = A),
+//                 0.5 + 0.3 cos(2 pi 2 x / W)          for t >= 8
+//     -> wavelength at onset W/4 = 1.0 H, final wavelength W/2 = 2.0 H.
+//   si(t) = 0.9 t / 5 (t <= 5), 0.9 - 0.02 (t - 5) after -> si.max 0.9 at 5 s,
+//     si.final = mean over t in [9, 10] = 0.81.
+//   mean_downslope_speed = 0.4 + 0.01 t -> final 0.495 m/s;
+//   max_transverse_speed = 0.05 + 0.001 t -> final 0.0595 m/s, ratio 0.0595 / 0.495.
+//   wall_s = 0.5 t -> wall time 5 s.
+struct SyntheticRun {
+  static constexpr int kRows = 41;
+  static constexpr double kDt = 0.25;
+  static constexpr double kOnset = 22.0 / 3.0;
+  static constexpr double kSiMax = 0.9, kSiTMax = 5.0, kSiFinal = 0.81;
+  static constexpr double kWavelengthOnset = 1.0, kWavelengthFinal = 2.0;
+  static constexpr double kVFinal = 0.495, kRatioFinal = 0.0595 / 0.495;
+  static constexpr double kWall = 5.0;
+  static double A(double t) {
+    if (t < 4) return 0.0;
+    if (t < 8) return 0.03 * (t - 4);
+    return 0.3 / std::sqrt(2.0);
+  }
+  static double si(double t) { return t <= 5 ? 0.9 * t / 5 : 0.9 - 0.02 * (t - 5); }
+  static std::vector<double> c_bar(double t, const granrt::diag::Grid& g) {
+    std::vector<double> row(static_cast<size_t>(g.nx));
+    for (int i = 0; i < g.nx; ++i) {
+      const double x = g.x(i);
+      row[static_cast<size_t>(i)] =
+          t < 8 ? 0.5 + std::sqrt(2.0) * A(t) * std::cos(2 * std::numbers::pi * 4 * x / g.W)
+                : 0.5 + 0.3 * std::cos(2 * std::numbers::pi * 2 * x / g.W);
+    }
+    return row;
+  }
+  static std::vector<std::string> columns() {
+    return {"t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "wall_s"};
+  }
+  static granrt::TimeSeries series() {
+    granrt::TimeSeries ts(columns());
+    for (int j = 0; j < kRows; ++j) {
+      const double t = kDt * j;
+      ts.add_row({t, si(t), A(t), 0.01, 0.05 + 0.001 * t, 0.4 + 0.01 * t, 0.5 * t});
+    }
+    return ts;
+  }
+  static granrt::diag::Grid grid(const granrt::Case& c, int nx = 32, int nz = 8) {
+    granrt::diag::Grid g;
+    g.nx = nx;
+    g.nz = nz;
+    g.W = c.length_m("geometry.W");
+    g.H = c.length_m("geometry.H");
+    return g;
+  }
+  static granrt::diag::SpaceTime spacetime(const granrt::diag::Grid& g) {
+    granrt::diag::SpaceTime st(g.W);
+    for (int j = 0; j < kRows; ++j) st.add(kDt * j, c_bar(kDt * j, g));
+    return st;
+  }
+};
+
+/// Write a complete synthetic run directory at `dir` (must not exist or be empty):
+/// case.resolved.toml, 3 field snapshots, timeseries.csv, data.h5, data.xdmf, summary.json.
+/// `overrides` are --set assignments applied to the default case.
+inline granrt::Case write_synthetic_run(const std::string& dir, const std::string& name = "synthetic",
+                                        const std::vector<std::string>& overrides = {}) {
+  granrt::Case c;
+  for (const auto& o : overrides) c.set_from_string(o);
+  c.resolve();
+  c.name = name;
+  granrt::RunDirectory rd(dir, false);
+  rd.write_case(c);
+  const auto g = SyntheticRun::grid(c);
+  granrt::RunOutput out(rd, c, g, "continuum");
+  const auto series = SyntheticRun::series();
+  const auto st = SyntheticRun::spacetime(g);
+  for (int s = 0; s < 3; ++s) {
+    granrt::diag::Field cf(g), u(g), w(g);
+    for (int k = 0; k < g.nz; ++k)
+      for (int i = 0; i < g.nx; ++i) {
+        cf(i, k) = (k >= g.nz / 2) ? 1.0 : 0.0;
+        u(i, k) = 0.01 * s * std::sin(2 * std::numbers::pi * g.x(i) / g.W);
+        w(i, k) = -0.01 * s * std::cos(2 * std::numbers::pi * g.x(i) / g.W);
+      }
+    out.write_fields(5.0 * s, {{"c", &cf}, {"u", &u}, {"w", &w}});
+  }
+  out.update(series, st);
+  granrt::diag::SummaryInputs in;
+  in.solver = "continuum";
+  in.the_case = &c;
+  in.series = &series;
+  in.spacetime = &st;
+  in.wall_time_s = SyntheticRun::kWall;
+  out.finish(granrt::diag::build_summary(in), false);
+  return c;
+}
+
+}  // namespace testsupport
