@@ -1,8 +1,10 @@
 // granrt analyze RUN_DIR: recompute summary.json and figures from stored data.
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
 #include "granrt/atomic_file.hpp"
+#include "granrt/dem/lammps_import.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/run_output.hpp"
 #include "granrt/run_record.hpp"
@@ -10,6 +12,11 @@
 namespace granrt::cmd {
 
 int analyze(const cli::Args& a) {
+  // A LAMMPS deck directory exported by `granrt dem --export-lammps` becomes a run directory.
+  if (dem::is_lammps_dir(a.positional.at(0)) && !std::filesystem::exists(a.positional.at(0) + "/data.h5")) {
+    dem::import_lammps_run(a.positional.at(0), a.run.quiet);
+    return 0;
+  }
   const RunRecord r = load_run(a.positional.at(0));
   diag::SummaryInputs in;
   in.solver = r.solver;

@@ -1,0 +1,30 @@
+#pragma once
+// Import of a LAMMPS run of an exported granrt case into the run-directory
+// contract, through the same diagnostics as granrt's own DEM.
+//
+// Contract with the exporter (`granrt dem CASE --export-lammps DIR`):
+//   DIR/case.resolved.toml   the case (with its seed) the deck was made from
+//   DIR/in.granrt            the LAMMPS input; coordinates are granrt's (z = 0 at the bed
+//                            reference plane, y downslope), `reset_timestep 0` at t = 0
+//   DIR/dump.granrt.<step>   `dump ... custom N dump.granrt.* id type radius x y z vx vy vz`
+//                            with type 1 = small, 2 = large, 3 = base (frozen)
+// `granrt analyze DIR` then writes summary.json, timeseries.csv, data.h5, data.xdmf,
+// fields/ and figures/ into DIR, with solver = "lammps".
+#include <string>
+#include <vector>
+
+#include "granrt/diagnostics/particle_frame.hpp"
+
+namespace granrt::dem {
+
+/// True when DIR looks like an exported LAMMPS case (in.granrt + case.resolved.toml).
+bool is_lammps_dir(const std::string& dir);
+
+/// Parse one LAMMPS text dump file (one or more snapshots). Times = step * dt.
+/// Throws InputError naming the file and line on malformed input.
+std::vector<diag::ParticleFrame> read_lammps_dump(const std::string& path, double dt);
+
+/// Convert DIR (see contract above) into a granrt run directory in place.
+void import_lammps_run(const std::string& dir, bool quiet);
+
+}  // namespace granrt::dem

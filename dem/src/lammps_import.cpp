@@ -1,0 +1,152 @@
+// LAMMPS dump import (see lammps_import.hpp).
+#include "granrt/dem/lammps_import.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "granrt/atomic_file.hpp"
+#include "granrt/case.hpp"
+#include "granrt/diagnostics/spacetime.hpp"
+#include "granrt/diagnostics/summary.hpp"
+#include "granrt/errors.hpp"
+#include "granrt/run_directory.hpp"
+#include "granrt/run_output.hpp"
+
+namespace fs = std::filesystem;
+
+namespace granrt::dem {
+
+bool is_lammps_dir(const std::string& dir) {
+  return fs::exists(fs::path(dir) / "in.granrt") && fs::exists(fs::path(dir) / "case.resolved.toml");
+}
+
+std::vector<diag::ParticleFrame> read_lammps_dump(const std::string& path, double dt) {
+  std::ifstream in(path);
+  if (!in) throw InputError("cannot read LAMMPS dump '" + path + "'");
+  std::vector<diag::ParticleFrame> frames;
+  std::string line;
+  size_t lineno = 0;
+  auto fail = [&](const std::string& why) {
+    throw InputError("LAMMPS dump '" + path + "' line " + std::to_string(lineno) + ": " + why);
+  };
+  auto next = [&]() -> std::string& {
+    if (!std::getline(in, line)) fail("unexpected end of file");
+    ++lineno;
+    return line;
+  };
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.rfind("ITEM: TIMESTEP", 0) != 0) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      fail("expected 'ITEM: TIMESTEP'");
+    }
+    diag::ParticleFrame f;
+    const long long step = std::stoll(next());
+    f.t = static_cast<double>(step) * dt;
+    if (next().rfind("ITEM: NUMBER OF ATOMS", 0) != 0) fail("expected 'ITEM: NUMBER OF ATOMS'");
+    const long long n = std::stoll(next());
+    if (n < 0 || n > 100000000) fail("bad atom count");
+    if (next().rfind("ITEM: BOX BOUNDS", 0) != 0) fail("expected 'ITEM: BOX BOUNDS'");
+    double lo[3], hi[3];
+    for (int d = 0; d < 3; ++d) {
+      std::istringstream is(next());
+      if (!(is >> lo[d] >> hi[d])) fail("bad box bounds");
+    }
+    f.L = hi[1] - lo[1];
+    std::string& hdr = next();
+    if (hdr.rfind("ITEM: ATOMS", 0) != 0) fail("expected 'ITEM: ATOMS'");
+    std::istringstream hs(hdr.substr(11));
+    std::vector<std::string> cols;
+    for (std::string c; hs >> c;) cols.push_back(c);
+    std::map<std::string, size_t> col;
+    for (size_t j = 0; j < cols.size(); ++j) col[cols[j]] = j;
+    for (const char* need : {"id", "type", "radius", "x", "y", "z", "vx", "vy", "vz"})
+      if (!col.count(need)) fail(std::string("dump has no column '") + need + "'");
+    std::vector<std::pair<long long, size_t>> order;
+    std::vector<std::vector<double>> rows(static_cast<size_t>(n));
+    for (long long a = 0; a < n; ++a) {
+      std::istringstream is(next());
+      auto& r = rows[static_cast<size_t>(a)];
+      r.resize(cols.size());
+      for (size_t j = 0; j < cols.size(); ++j)
+        if (!(is >> r[j])) fail("bad atom line");
+      order.push_back({static_cast<long long>(r[col["id"]]), static_cast<size_t>(a)});
+    }
+    // Sort by id so that frames are comparable with granrt's own particle order.
+    std::sort(order.begin(), order.end());
+    for (const auto& [id, a] : order) {
+      const auto& r = rows[a];
+      f.x.push_back(r[col["x"]] - lo[0]);
+      f.y.push_back(r[col["y"]] - lo[1]);
+      f.z.push_back(r[col["z"]]);
+      f.vx.push_back(r[col["vx"]]);
+      f.vy.push_back(r[col["vy"]]);
+      f.vz.push_back(r[col["vz"]]);
+      f.radius.push_back(r[col["radius"]]);
+      const int type = static_cast<int>(r[col["type"]]);
+      f.species.push_back(type == 1 ? 0 : type == 2 ? 1 : 2);
+    }
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+void import_lammps_run(const std::string& dir, bool quiet) {
+  const std::string toml_path = (fs::path(dir) / "case.resolved.toml").string();
+  Case c = parse_case_text(read_file(toml_path), toml_path);
+  c.name = c.str("title").empty() ? fs::path(dir).filename().string() : c.str("title");
+  const double dt = c.real("dem.contact_time") * c.real("dem.dt_over_contact_time");
+  std::vector<std::pair<long long, std::string>> dumps;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("dump.granrt.", 0) == 0) {
+      try {
+        dumps.push_back({std::stoll(name.substr(12)), e.path().string()});
+      } catch (const std::exception&) {
+        throw InputError("LAMMPS directory '" + dir + "': unexpected dump file name " + name);
+      }
+    }
+  }
+  if (dumps.empty()) throw InputError("LAMMPS directory '" + dir + "' has no dump.granrt.* files (did `lmp -in in.granrt` run?)");
+  std::sort(dumps.begin(), dumps.end());
+  RunDirectory rd(dir, true);  // in place: the deck and dumps stay
+  const double H = c.length_m("geometry.H"), W = c.length_m("geometry.W");
+  const double d = c.real("material.d_small");
+  diag::Grid g;
+  g.W = W;
+  g.H = 1.25 * H;  // room for the dilated flow above the nominal depth
+  g.nx = c.integer("diagnostics.field_nx") > 0 ? static_cast<int>(c.integer("diagnostics.field_nx"))
+                                               : std::max(4, static_cast<int>(std::lround(W / d)));
+  g.nz = c.integer("diagnostics.field_nz") > 0 ? static_cast<int>(c.integer("diagnostics.field_nz"))
+                                               : std::max(4, static_cast<int>(std::lround(g.H / d)));
+  const double sigma = c.real("dem.coarse_grain_width") * d;
+  RunOutput out(rd, c, g, "lammps");
+  TimeSeries ts({"t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "kinetic_energy"});
+  diag::SpaceTime st(W);
+  for (const auto& [step, path] : dumps) {
+    for (auto& f : read_lammps_dump(path, dt)) {
+      f.density_small = c.real("material.rho_small");
+      f.density_large = f.density_small * c.real("material.density_ratio");
+      const auto fd = diag::analyze_frame(f, g, H, sigma);
+      ts.add_row({f.t, fd.si, fd.lateral_rms, fd.vrms, fd.max_transverse_speed, fd.mean_downslope_speed, fd.kinetic_energy});
+      st.add(f.t, fd.c_bar);
+      out.write_fields(f.t, {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v}, {"w", &fd.w}});
+    }
+  }
+  rd.write_case(c);
+  out.update(ts, st);
+  diag::SummaryInputs si;
+  si.solver = "lammps";
+  si.the_case = &c;
+  si.series = &ts;
+  si.spacetime = &st;
+  out.finish(diag::build_summary(si));
+  if (!quiet) std::cout << "granrt analyze: imported " << ts.rows() << " LAMMPS frames from " << dir << "\n";
+}
+
+}  // namespace granrt::dem

@@ -1,0 +1,352 @@
+// The granrt command line, run as a real process: help/version, the exit-status
+// contract for bad input (exit 2, one "granrt: error:" line naming the problem,
+// never a crash), `keys --markdown` against docs/case-format.md, and
+// `analyze` / `compare` on synthetic run directories.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../common/test_support.hpp"
+#include "granrt/version.hpp"
+
+namespace fs = std::filesystem;
+using testsupport::entries;
+using testsupport::MiniJson;
+using testsupport::slurp;
+using testsupport::spit;
+using testsupport::SyntheticRun;
+using testsupport::TempDir;
+
+namespace {
+
+struct Result {
+  int status = -1;        ///< exit status (-1 if killed by a signal)
+  int signal = 0;         ///< terminating signal, if any
+  std::string out, err;
+  std::vector<std::string> err_lines() const {
+    std::vector<std::string> lines;
+    std::istringstream is(err);
+    std::string l;
+    while (std::getline(is, l)) lines.push_back(l);
+    return lines;
+  }
+  std::string first_err_line() const {
+    const auto l = err_lines();
+    return l.empty() ? "" : l.front();
+  }
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+// Run `granrt ARGS...` in directory `cwd`; stdout/stderr captured to files there.
+Result run(const std::string& cwd, const std::vector<std::string>& args) {
+  const std::string out = (fs::path(cwd) / ".stdout").string(), err = (fs::path(cwd) / ".stderr").string();
+  std::string cmd = "cd " + quote(cwd) + " && GRANRT_PLOT_SCRIPT=/nonexistent/plot_run.py " + quote(GRANRT_BINARY);
+  for (const auto& a : args) cmd += " " + quote(a);
+  cmd += " > " + quote(out) + " 2> " + quote(err) + " < /dev/null";
+  const int st = std::system(cmd.c_str());
+  Result r;
+  if (WIFEXITED(st)) r.status = WEXITSTATUS(st);
+  if (WIFSIGNALED(st)) r.signal = WTERMSIG(st);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+bool contains(const std::string& hay, const std::string& needle) { return hay.find(needle) != std::string::npos; }
+
+// The bad-input contract: exit 2, one line "granrt: error: ..." containing every `needle`.
+void expect_bad_input(const Result& r, const std::vector<std::string>& needles, bool one_line = true) {
+  EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << "\n" << r.err;
+  EXPECT_EQ(r.status, 2) << "stderr:\n" << r.err;
+  EXPECT_EQ(r.first_err_line().rfind("granrt: error: ", 0), 0u) << "stderr:\n" << r.err;
+  if (one_line) EXPECT_EQ(r.err_lines().size(), 1u) << "stderr is not one line:\n" << r.err;
+  for (const auto& n : needles) EXPECT_TRUE(contains(r.first_err_line(), n)) << "missing '" << n << "' in: " << r.err;
+  for (const char* crash : {"terminate called", "Aborted", "Segmentation", "core dumped", "internal error"})
+    EXPECT_FALSE(contains(r.err, crash)) << r.err;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(fs::exists(GRANRT_BINARY)) << GRANRT_BINARY;
+    spit(tmp / "ok.toml", "title = \"ok\"\n[geometry]\nH = 20\ntheta_deg = 23\n[run]\nt_end = 1\noutput_interval = 0.5\n");
+  }
+  Result granrt(const std::vector<std::string>& args) { return run(tmp.path(), args); }
+  TempDir tmp;
+};
+
+const std::vector<std::string> kSubcommands = {"continuum", "dem", "stability", "map", "calibrate",
+                                               "compare",   "analyze", "keys"};
+
+}  // namespace
+
+// ---- help and version --------------------------------------------------------------
+
+TEST_F(Cli, HelpListsEverySubcommand) {
+  for (const char* h : {"--help", "-h"}) {
+    const Result r = granrt({h});
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(contains(r.out, "usage: granrt")) << r.out;
+    for (const auto& s : kSubcommands) EXPECT_TRUE(contains(r.out, "  " + s + " ")) << s;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+  }
+}
+
+TEST_F(Cli, Version) {
+  const Result r = granrt({"--version"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_EQ(r.out, "granrt " + std::string(granrt::kVersionString) + "\n");
+  EXPECT_TRUE(contains(r.out, granrt::kVersion));
+}
+
+TEST_F(Cli, SubcommandHelp) {
+  for (const auto& s : kSubcommands) {
+    const Result r = granrt({s, "--help"});
+    EXPECT_EQ(r.status, 0) << s << ": " << r.err;
+    EXPECT_EQ(r.out.rfind("usage: granrt " + s, 0), 0u) << s << ":\n" << r.out;
+    EXPECT_TRUE(contains(r.out, "--help")) << s;
+    // --help wins over otherwise bad arguments
+    const Result r2 = granrt({s, "--set", "no.such=key", "--help"});
+    EXPECT_EQ(r2.status, 0) << s << ": " << r2.err;
+  }
+  EXPECT_TRUE(contains(granrt({"continuum", "--help"}).out, "--set KEY=VALUE"));
+  EXPECT_TRUE(contains(granrt({"map", "--help"}).out, "--vary"));
+  EXPECT_TRUE(contains(granrt({"dem", "--help"}).out, "--restart"));
+}
+
+// ---- bad command lines -----------------------------------------------------------------
+
+TEST_F(Cli, NoSubcommand) {
+  const Result r = granrt({});
+  expect_bad_input(r, {"no subcommand"}, /*one_line=*/false);  // followed by the main help
+}
+
+TEST_F(Cli, UnknownSubcommand) { expect_bad_input(granrt({"continuun", "ok.toml"}), {"'continuun'", "continuum"}); }
+
+TEST_F(Cli, UnknownOption) {
+  expect_bad_input(granrt({"continuum", "ok.toml", "--frobnicate"}), {"'--frobnicate'"});
+  expect_bad_input(granrt({"analyze", "somewhere", "--force"}), {"'--force'"});
+  expect_bad_input(granrt({"continuum", "ok.toml", "-x"}), {"'-x'"});
+}
+
+TEST_F(Cli, MissingOptionValueAndExtraArguments) {
+  expect_bad_input(granrt({"continuum", "ok.toml", "--out"}), {"--out"});
+  expect_bad_input(granrt({"continuum", "ok.toml", "--set"}), {"--set"});
+  expect_bad_input(granrt({"continuum", "ok.toml", "ok.toml"}), {"unexpected argument"});
+  expect_bad_input(granrt({"continuum"}), {"missing argument"});
+  expect_bad_input(granrt({"keys", "extra"}), {"unexpected argument"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "geometry.theta_deg=20:25:3", "--method", "cubic"}), {"cubic"});
+}
+
+TEST_F(Cli, BadKeyViaSetNamesNearestKey) {
+  for (const char* sub : {"continuum", "dem", "stability"})
+    expect_bad_input(granrt({sub, "ok.toml", "--set", "geometry.thetadeg=24"}),
+                     {"'geometry.thetadeg'", "'geometry.theta_deg'"});
+  expect_bad_input(granrt({"continuum", "ok.toml", "--set=geometry.HH=3"}), {"'geometry.HH'", "'geometry.H'"});
+  expect_bad_input(granrt({"continuum", "ok.toml", "--set", "theta_deg"}), {"KEY=VALUE"});
+}
+
+TEST_F(Cli, BadValueViaSet) {
+  expect_bad_input(granrt({"continuum", "ok.toml", "--set", "geometry.theta_deg=steep"}),
+                   {"geometry.theta_deg", "steep", "not a number"});
+  expect_bad_input(granrt({"dem", "ok.toml", "--set", "continuum.model.segregation=perhaps"}),
+                   {"continuum.model.segregation", "true or false"});
+  expect_bad_input(granrt({"continuum", "ok.toml", "--set", "initial.kind=three_layer"}),
+                   {"initial.kind", "two_layer"});
+  expect_bad_input(granrt({"continuum", "ok.toml", "--set", "geometry.H=nan"}), {"geometry.H", "finite"});
+}
+
+TEST_F(Cli, OutOfRangeValueNamesKeyAndRange) {
+  expect_bad_input(granrt({"continuum", "ok.toml", "--set", "geometry.theta_deg=95"}),
+                   {"geometry.theta_deg", "95", "[0, 90)"});
+  expect_bad_input(granrt({"stability", "ok.toml", "--set", "material.restitution=0"}),
+                   {"material.restitution", "(0, 1]"});
+}
+
+TEST_F(Cli, UnknownKeyInCaseFile) {
+  spit(tmp / "unk.toml", "[geometry]\nthetadeg = 24\n");
+  expect_bad_input(granrt({"continuum", "unk.toml"}), {"'geometry.thetadeg'", "'geometry.theta_deg'"});
+  spit(tmp / "sec.toml", "[geometri]\nH = 20\n");
+  expect_bad_input(granrt({"dem", "sec.toml"}), {"geometri"});
+  spit(tmp / "range.toml", "[geometry]\ntheta_deg = 91\n");
+  expect_bad_input(granrt({"continuum", "range.toml"}), {"geometry.theta_deg", "91", "[0, 90)"});
+}
+
+TEST_F(Cli, InvalidTomlIsExitTwoNamingTheFile) {
+  spit(tmp / "bad.toml", "[geometry\nH = 20\n");
+  expect_bad_input(granrt({"continuum", "bad.toml"}), {"invalid TOML", "bad.toml"}, /*one_line=*/false);
+}
+
+TEST_F(Cli, InvalidTomlMessageIsOneLine) {
+  // The brief asks for a one-line message for every bad input; toml11's excerpt makes it multi-line.
+  spit(tmp / "bad.toml", "[geometry\nH = 20\n");
+  expect_bad_input(granrt({"continuum", "bad.toml"}), {"invalid TOML", "bad.toml"}, /*one_line=*/true);
+}
+
+TEST_F(Cli, CaseFileProblems) {
+  expect_bad_input(granrt({"continuum", "missing.toml"}), {"missing.toml", "does not exist"});
+  fs::create_directory(tmp / "adir.toml");
+  expect_bad_input(granrt({"continuum", "adir.toml"}), {"adir.toml", "directory"});
+  spit(tmp / "empty.toml", "");
+  expect_bad_input(granrt({"dem", "empty.toml"}), {"empty.toml", "empty"});
+}
+
+TEST_F(Cli, MapNeedsValidVary) {
+  expect_bad_input(granrt({"map", "ok.toml"}), {"--vary"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "initial.kind=0:1:3"}), {"initial.kind", "not numeric"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "geometry.theta_deg=20:25:0"}), {"geometry.theta_deg", "N"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "geometry.theta_deg=20:25:-3"}), {"geometry.theta_deg"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "geometry.theta_deg=-5:25:3"}),
+                   {"geometry.theta_deg", "-5", "allowed"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "geometry.theta_deg=20:95:3"}), {"geometry.theta_deg", "95"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "geometry.thetadeg=20:25:3"}), {"'geometry.theta_deg'"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "geometry.theta_deg=20:25"}), {"KEY=START:STOP:N"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "geometry.theta_deg=a:25:3"}), {"'a'"});
+  expect_bad_input(granrt({"map", "ok.toml", "--vary", "geometry.theta_deg=20:25:3", "--vary",
+                           "geometry.theta_deg=20:25:3"}),
+                   {"twice"});
+}
+
+TEST_F(Cli, CalibrateNeedsOut) {
+  fs::create_directory(tmp / "demrun");
+  expect_bad_input(granrt({"calibrate", "demrun"}), {"--out"});
+  expect_bad_input(granrt({"calibrate"}), {"calibrate"});
+}
+
+TEST_F(Cli, CompareNeedsTwoRuns) {
+  fs::create_directory(tmp / "one");
+  expect_bad_input(granrt({"compare", "one"}), {"missing argument"});
+}
+
+TEST_F(Cli, AnalyzeRejectsNonRunDirectory) {
+  fs::create_directory(tmp / "notarun");
+  expect_bad_input(granrt({"analyze", "notarun"}), {"notarun", "case.resolved.toml"});
+  expect_bad_input(granrt({"analyze", "nowhere"}), {"nowhere"});
+  spit(tmp / "afile", "x");
+  expect_bad_input(granrt({"analyze", "afile"}), {"afile"});
+}
+
+TEST_F(Cli, CompareRefusesNonEmptyOutWithoutForce) {
+  testsupport::write_synthetic_run(tmp / "runA", "caseA");
+  testsupport::write_synthetic_run(tmp / "runB", "caseB");
+  fs::create_directory(tmp / "out");
+  spit(tmp / "out/keep.txt", "do not touch\n");
+  expect_bad_input(granrt({"compare", "runA", "runB", "--out", "out"}), {"out", "--force"});
+  EXPECT_EQ(slurp(tmp / "out/keep.txt"), "do not touch\n");
+  EXPECT_EQ(entries(tmp / "out"), std::vector<std::string>{"keep.txt"});
+}
+
+// ---- docs ------------------------------------------------------------------------------------
+
+TEST_F(Cli, KeysMarkdownMatchesDocs) {
+  const std::string doc = std::string(GRANRT_SOURCE_DIR) + "/docs/case-format.md";
+  if (!fs::exists(doc)) GTEST_SKIP() << doc << " does not exist yet";
+  const Result r = granrt({"keys", "--markdown"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string text = slurp(doc);
+  const std::string begin = "<!-- BEGIN KEYS -->", end = "<!-- END KEYS -->";
+  const size_t b = text.find(begin), e = text.find(end);
+  ASSERT_NE(b, std::string::npos) << "no " << begin << " marker in " << doc;
+  ASSERT_NE(e, std::string::npos) << "no " << end << " marker in " << doc;
+  ASSERT_LT(b, e);
+  auto trim = [](std::string s) {
+    const auto f = s.find_first_not_of(" \n\r\t");
+    if (f == std::string::npos) return std::string();
+    return s.substr(f, s.find_last_not_of(" \n\r\t") - f + 1);
+  };
+  EXPECT_EQ(trim(text.substr(b + begin.size(), e - b - begin.size())), trim(r.out))
+      << "docs/case-format.md is out of date: run scripts/update-case-docs.sh";
+}
+
+TEST_F(Cli, KeysListsEveryKey) {
+  const Result r = granrt({"keys"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* k : {"geometry.theta_deg", "initial.interface_height", "continuum.model.segregation", "dem.k_n",
+                        "diagnostics.onset_threshold", "run.t_end"})
+    EXPECT_TRUE(contains(r.out, std::string(k) + " (")) << k;
+}
+
+// ---- analyze and compare on synthetic runs ------------------------------------------------------
+
+TEST_F(Cli, AnalyzeRewritesSummary) {
+  const std::string d = tmp / "run";
+  testsupport::write_synthetic_run(d, "analyzed_case");
+  spit(d + "/summary.json", "{\"stale\": true}\n");
+  const std::string csv_before = slurp(d + "/timeseries.csv");
+  const Result r = granrt({"analyze", "run"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "summary.json rewritten")) << r.out;
+  const MiniJson s = MiniJson::parse(slurp(d + "/summary.json"));
+  ASSERT_TRUE(s.has("analyzed"));
+  EXPECT_TRUE(s.at("analyzed").b);
+  EXPECT_FALSE(s.has("stale"));
+  EXPECT_EQ(s.at("solver").str, "continuum");
+  EXPECT_EQ(s.at("case").str, "analyzed_case");
+  EXPECT_TRUE(s.at("unstable").b);
+  EXPECT_NEAR(s.at("onset_time_s").num, SyntheticRun::kOnset, 1e-8);
+  EXPECT_NEAR(s.at("si.max").num, SyntheticRun::kSiMax, 1e-9);
+  EXPECT_NEAR(s.at("si.final").num, SyntheticRun::kSiFinal, 1e-9);
+  EXPECT_NEAR(s.at("wavelength_over_H").num, SyntheticRun::kWavelengthOnset, 1e-9);
+  EXPECT_NEAR(s.at("final_wavelength_over_H").num, SyntheticRun::kWavelengthFinal, 1e-9);
+  EXPECT_NEAR(s.at("mean_downslope_speed_m_s").num, SyntheticRun::kVFinal, 1e-9);
+  EXPECT_NEAR(s.at("max_transverse_speed_over_mean_downslope").num, SyntheticRun::kRatioFinal, 1e-9);
+  EXPECT_NEAR(s.at("wall_time_s").num, SyntheticRun::kWall, 1e-12);
+  EXPECT_EQ(slurp(d + "/timeseries.csv"), csv_before);
+  EXPECT_TRUE(testsupport::temp_files(d).empty());
+  EXPECT_TRUE(contains(r.err, "figures skipped")) << r.err;  // GRANRT_PLOT_SCRIPT points nowhere
+}
+
+TEST_F(Cli, CompareWritesTable) {
+  testsupport::write_synthetic_run(tmp / "runA", "same");
+  testsupport::write_synthetic_run(tmp / "runB", "same");
+  const Result r = granrt({"compare", "runA", "runB", "--out", "cmp"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = slurp(tmp / "cmp/compare.csv");
+  std::vector<std::string> lines;
+  {
+    std::istringstream is(csv);
+    std::string l;
+    while (std::getline(is, l)) lines.push_back(l);
+  }
+  ASSERT_EQ(lines.size(), 3u) << csv;
+  EXPECT_EQ(lines[0].rfind("run,solver,case,t_end_s,si_initial,si_max,si_final,unstable,onset_time_s", 0), 0u);
+  EXPECT_EQ(lines[1].rfind("runA,continuum,same,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[2].rfind("runB,continuum,same,", 0), 0u) << lines[2];
+  EXPECT_TRUE(contains(lines[1], ",true,")) << lines[1];  // unstable
+  // same number of fields in every line
+  auto fields = [](const std::string& l) { return std::count(l.begin(), l.end(), ',') + 1; };
+  EXPECT_EQ(fields(lines[1]), fields(lines[0]));
+  EXPECT_EQ(fields(lines[2]), fields(lines[0]));
+  const MiniJson j = MiniJson::parse(slurp(tmp / "cmp/compare.json"));
+  ASSERT_EQ(j.at("runs").arr.size(), 2u);
+  EXPECT_NEAR(j.at("runs").arr[0].at("onset_time_s").num, SyntheticRun::kOnset, 1e-8);
+  EXPECT_FALSE(contains(r.err, "not the same physical case")) << r.err;
+  // --force lets it write into the now non-empty directory
+  const Result again = granrt({"compare", "runA", "runB", "--out", "cmp", "--force"});
+  EXPECT_EQ(again.status, 0) << again.err;
+}
+
+TEST_F(Cli, CompareWarnsWhenCasesDiffer) {
+  testsupport::write_synthetic_run(tmp / "runA", "a");
+  testsupport::write_synthetic_run(tmp / "runB", "b", {"geometry.theta_deg=25"});
+  const Result r = granrt({"compare", "runA", "runB", "--out", "cmp"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "not the same physical case")) << r.err;
+  EXPECT_TRUE(contains(r.err, "geometry.theta_deg")) << r.err;
+}
