@@ -148,9 +148,31 @@ Case parse_case_text(const std::string& text, const std::string& origin, const s
     std::istringstream is(text);
     root = toml::parse(is, origin);
   } catch (const std::exception& e) {
-    std::string msg = e.what();
-    // toml11 messages are multi-line with source excerpts; keep them but make the first line ours.
-    throw InputError("invalid TOML in " + origin + ": " + msg);
+    // toml11 messages are multi-line with a source excerpt; keep one line: the
+    // reason and the location ("--> file:line").
+    std::string msg = e.what(), first, where;
+    std::istringstream ls(msg);
+    for (std::string l; std::getline(ls, l);) {
+      if (first.empty() && !l.empty()) first = l;
+      auto arrow = l.find("--> ");
+      if (where.empty() && arrow != std::string::npos) where = l.substr(arrow + 4);
+    }
+    if (first.rfind("[error] ", 0) == 0) first = first.substr(8);
+    // Also name the source line number from the excerpt (" N | text").
+    std::string lineno;
+    std::istringstream ls2(msg);
+    for (std::string l; std::getline(ls2, l);) {
+      auto bar = l.find(" | ");
+      if (bar != std::string::npos && bar > 0) {
+        std::string num = l.substr(0, bar);
+        num.erase(0, num.find_first_not_of(' '));
+        if (!num.empty() && num.find_first_not_of("0123456789") == std::string::npos) {
+          lineno = num;
+          break;
+        }
+      }
+    }
+    throw InputError("invalid TOML in " + origin + (lineno.empty() ? "" : " line " + lineno) + ": " + first);
   }
   Case c;
   c.source_path = origin;
@@ -182,10 +204,15 @@ Case load_case(const std::string& path, const std::vector<std::string>& override
 
 std::string Case::to_toml() const {
   std::ostringstream os;
-  os << "# granrt resolved case '" << name << "'";
-  if (!source_path.empty()) os << " (from " << source_path << ")";
+  auto one_line = [](std::string s) {
+    for (auto& ch : s)
+      if (ch == '\n' || ch == '\r') ch = ' ';
+    return s;
+  };
+  os << "# granrt resolved case '" << one_line(name) << "'";
+  if (!source_path.empty()) os << " (from " << one_line(source_path) << ")";
   os << "\n# every key with its value; defaults filled in\n";
-  for (const auto& o : overrides) os << "# --set " << o << "\n";
+  for (const auto& o : overrides) os << "# --set " << one_line(o) << "\n";
   std::string section = "\x01";
   for (const auto& k : Schema::granrt().keys()) {
     auto dot = k.name.rfind('.');

@@ -63,7 +63,7 @@ void Json::dump_to(std::string& out, int indent, int depth) const {
       out += std::to_string(static_cast<long long>(*d));
     } else {
       char buf[32];
-      std::snprintf(buf, sizeof buf, "%.10g", *d);
+      std::snprintf(buf, sizeof buf, "%.15g", *d);
       out += buf;
     }
   } else if (auto s = std::get_if<std::string>(&v_)) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -133,6 +134,8 @@ std::string Schema::nearest(const std::string& name) const {
     size_t d = edit_distance(name, k.name);
     const auto kl = k.name.substr(k.name.rfind('.') == std::string::npos ? 0 : k.name.rfind('.') + 1);
     d = std::min(d, edit_distance(leaf, kl) + 1);
+    // A key that extends what was typed ("geometry.theta" -> "geometry.theta_deg") is the best guess.
+    if (k.name.rfind(name, 0) == 0) d = std::min<size_t>(d, 1);
     if (d < best_d) {
       best_d = d;
       best = k.name;
@@ -170,10 +173,27 @@ std::string format_value(const Value& v) {
   } else if (auto b = std::get_if<bool>(&v)) {
     os << (*b ? "true" : "false");
   } else {
+    // TOML basic string: escape quotes, backslashes and every control character,
+    // so that any string (multi-line descriptions too) round-trips.
     os << '"';
-    for (char c : std::get<std::string>(v)) {
-      if (c == '"' || c == '\\') os << '\\';
-      os << c;
+    for (unsigned char c : std::get<std::string>(v)) {
+      switch (c) {
+        case '"': os << "\\\""; break;
+        case '\\': os << "\\\\"; break;
+        case '\n': os << "\\n"; break;
+        case '\t': os << "\\t"; break;
+        case '\r': os << "\\r"; break;
+        case '\b': os << "\\b"; break;
+        case '\f': os << "\\f"; break;
+        default:
+          if (c < 0x20 || c == 0x7f) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", c);
+            os << buf;
+          } else {
+            os << static_cast<char>(c);
+          }
+      }
     }
     os << '"';
   }

@@ -75,7 +75,8 @@ TimeSeries TimeSeries::from_csv(const std::string& text) {
     while (std::getline(ls, c, ',')) {
       char* end = nullptr;
       double v = std::strtod(c.c_str(), &end);
-      if (end == c.c_str()) throw InputError("timeseries.csv line " + std::to_string(lineno) + ": not a number: " + c);
+      if (c.empty() || end != c.c_str() + c.size() || !std::isfinite(v))
+        throw InputError("timeseries.csv line " + std::to_string(lineno) + ": not a finite number: '" + c + "'");
       row.push_back(v);
     }
     if (row.size() != cols.size())

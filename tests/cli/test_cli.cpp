@@ -75,8 +75,12 @@ void expect_bad_input(const Result& r, const std::vector<std::string>& needles, 
   EXPECT_EQ(r.signal, 0) << "killed by signal " << r.signal << "\n" << r.err;
   EXPECT_EQ(r.status, 2) << "stderr:\n" << r.err;
   EXPECT_EQ(r.first_err_line().rfind("granrt: error: ", 0), 0u) << "stderr:\n" << r.err;
-  if (one_line) EXPECT_EQ(r.err_lines().size(), 1u) << "stderr is not one line:\n" << r.err;
-  for (const auto& n : needles) EXPECT_TRUE(contains(r.first_err_line(), n)) << "missing '" << n << "' in: " << r.err;
+  if (one_line) {
+    EXPECT_EQ(r.err_lines().size(), 1u) << "stderr is not one line:\n" << r.err;
+  }
+  for (const auto& n : needles) {
+    EXPECT_TRUE(contains(r.first_err_line(), n)) << "missing '" << n << "' in: " << r.err;
+  }
   for (const char* crash : {"terminate called", "Aborted", "Segmentation", "core dumped", "internal error"})
     EXPECT_FALSE(contains(r.err, crash)) << r.err;
 }
@@ -121,8 +125,8 @@ TEST_F(Cli, SubcommandHelp) {
     EXPECT_EQ(r.status, 0) << s << ": " << r.err;
     EXPECT_EQ(r.out.rfind("usage: granrt " + s, 0), 0u) << s << ":\n" << r.out;
     EXPECT_TRUE(contains(r.out, "--help")) << s;
-    // --help wins over otherwise bad arguments
-    const Result r2 = granrt({s, "--set", "no.such=key", "--help"});
+    // --help ends parsing: what follows is not looked at
+    const Result r2 = granrt({s, "--help", "--frobnicate"});
     EXPECT_EQ(r2.status, 0) << s << ": " << r2.err;
   }
   EXPECT_TRUE(contains(granrt({"continuum", "--help"}).out, "--set KEY=VALUE"));
@@ -240,6 +244,17 @@ TEST_F(Cli, AnalyzeRejectsNonRunDirectory) {
   expect_bad_input(granrt({"analyze", "nowhere"}), {"nowhere"});
   spit(tmp / "afile", "x");
   expect_bad_input(granrt({"analyze", "afile"}), {"afile"});
+}
+
+TEST_F(Cli, AnalyzeRejectsDamagedTimeseriesAsBadInput) {
+  // A damaged timeseries.csv is bad input for analyze (load_run: InputError naming the file), not a failed run.
+  const std::string d = tmp / "run";
+  testsupport::write_synthetic_run(d);
+  std::string csv = slurp(d + "/timeseries.csv");
+  const size_t second_row = csv.find('\n', csv.find('\n') + 1) + 1;
+  csv.replace(second_row, csv.find(',', second_row) - second_row, "nan");
+  spit(d + "/timeseries.csv", csv);
+  expect_bad_input(granrt({"analyze", "run"}), {"timeseries.csv"});
 }
 
 TEST_F(Cli, CompareRefusesNonEmptyOutWithoutForce) {

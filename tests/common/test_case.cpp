@@ -223,14 +223,25 @@ TEST(CaseReject, UnknownKeyNamesNearestValidKey) {
   auto m = parse_error("[geometry]\nHh = 20\n");
   EXPECT_TRUE(contains(m, "geometry.Hh")) << m;
   EXPECT_TRUE(contains(m, "'geometry.H'")) << m;
-  m = parse_error("[geometry]\ntheta = 20\n");
+  m = parse_error("[geometry]\nthetadeg = 20\n");
   EXPECT_TRUE(contains(m, "'geometry.theta_deg'")) << m;
+  m = parse_error("[run]\ntend = 20\n");
+  EXPECT_TRUE(contains(m, "'run.t_end'")) << m;
   m = parse_error("[geometry]\nseed = 3\n");  // right key, wrong section
   EXPECT_TRUE(contains(m, "'initial.seed'")) << m;
   m = parse_error("titel = \"x\"\n");
   EXPECT_TRUE(contains(m, "'title'")) << m;
   m = parse_error("[material]\nrestitusion = 0.8\n");
   EXPECT_TRUE(contains(m, "'material.restitution'")) << m;
+}
+
+TEST(CaseReject, NearestKeyPrefersAKeyThatExtendsTheTypedName) {
+  // "theta" is a truncation of "theta_deg"; plain edit distance ties it with "H"
+  // (case-insensitive 'h' in "theta") and the first key in schema order wins.
+  auto m = parse_error("[geometry]\ntheta = 20\n");
+  EXPECT_TRUE(contains(m, "'geometry.theta_deg'")) << m;
+  m = parse_error("[material]\nd = 0.005\n");
+  EXPECT_TRUE(contains(m, "'material.d_small'")) << m;
 }
 
 TEST(CaseReject, UnknownSection) {

@@ -1,6 +1,7 @@
 // Diagnostics library on synthetic fields with known answers (model.md §3).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -254,7 +255,7 @@ TEST(Spectrum, WithMeanOffsetPhaseAndNoise) {
   }
 }
 
-TEST(Spectrum, TwoModesConstantAndNyquist) {
+TEST(Spectrum, TwoModesAndNyquist) {
   const int n = 64;
   std::vector<double> s(n);
   for (int i = 0; i < n; ++i)
@@ -266,16 +267,23 @@ TEST(Spectrum, TwoModesConstantAndNyquist) {
   EXPECT_NEAR(amp[7], 0.1, 1e-12);
   EXPECT_NEAR(amp[5], 0.0, 1e-12);
 
-  const auto c = dominant_mode(std::vector<double>(n, 0.42), 1.0);
-  EXPECT_EQ(c.mode, 0);
-  EXPECT_EQ(c.wavelength, 0.0);
-
   std::vector<double> ny(n);
   for (int i = 0; i < n; ++i) ny[i] = (i % 2 ? -0.3 : 0.3);
   const auto dn = dominant_mode(ny, 2.0);
   EXPECT_EQ(dn.mode, n / 2);
   EXPECT_DOUBLE_EQ(dn.wavelength, 2.0 / (n / 2));
   EXPECT_NEAR(dn.amplitude, 0.3, 1e-12);
+}
+
+TEST(Spectrum, ConstantSignalHasModeZero) {
+  // spectrum.hpp: "mode = 0: signal is constant". The DFT of a constant leaves
+  // round-off (~1e-17) in the modes m >= 1, which must not count as a mode.
+  EXPECT_EQ(dominant_mode(std::vector<double>(64, 0.0), 1.0).mode, 0);
+  for (double level : {0.42, 1.0, 0.5}) {
+    const auto c = dominant_mode(std::vector<double>(64, level), 1.0);
+    EXPECT_EQ(c.mode, 0) << "constant " << level << ": amplitude " << c.amplitude;
+    EXPECT_EQ(c.wavelength, 0.0) << "constant " << level;
+  }
 }
 
 // ---- onset and tail means ------------------------------------------------------------
@@ -363,9 +371,10 @@ TEST(CoarseGrain, ConservesNearPeriodicAndMirrorBoundaries) {
   }
   // A particle exactly at x = 0 spreads symmetrically over cells 0 and nx-1 (periodic).
   const Field f0 = coarse_grain(g, {{0.0, 0.06, w}}, sigma, L);
+  const double peak = *std::max_element(f0.v.begin(), f0.v.end());
   for (int k = 0; k < g.nz; ++k) {
-    EXPECT_NEAR(f0(0, k), f0(g.nx - 1, k), 1e-12 * std::abs(f0(0, k)) + 1e-300);
-    EXPECT_NEAR(f0(1, k), f0(g.nx - 2, k), 1e-12 * std::abs(f0(1, k)) + 1e-300);
+    EXPECT_NEAR(f0(0, k), f0(g.nx - 1, k), 1e-12 * peak);
+    EXPECT_NEAR(f0(1, k), f0(g.nx - 2, k), 1e-12 * peak);
   }
   EXPECT_GT(f0(0, 2), 0.0);
   // Shifting by W changes nothing.

@@ -359,6 +359,20 @@ TEST(TimeSeries, RejectsNonFiniteAndMalformedRows) {
   EXPECT_THROW(granrt::TimeSeries::from_csv("t,si\n1,abc\n"), InputError);
 }
 
+TEST(TimeSeries, FromCsvRejectsDamagedNumbersAsInputError) {
+  // load_run() promises an InputError naming a damaged file; from_csv is where numbers are read.
+  for (const char* text : {"t,si\n1,2abc\n", "t,si\n1,nan\n", "t,si\n1,inf\n", "t,si\n1,\n"}) {
+    try {
+      const auto ts = granrt::TimeSeries::from_csv(text);
+      ADD_FAILURE() << "accepted damaged csv: " << text << " (read si = " << ts.row(0)[1] << ")";
+    } catch (const InputError& e) {
+      EXPECT_TRUE(contains(e.what(), "timeseries.csv")) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "damaged csv " << text << " gave a non-InputError: " << e.what();
+    }
+  }
+}
+
 // ---- JSON ------------------------------------------------------------------------------------
 
 TEST(Json, DumpOfNestedDottedKeysAndNull) {

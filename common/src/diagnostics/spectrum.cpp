@@ -2,6 +2,7 @@
 // called once per output, so O(n^2) is cheaper than an FFT dependency).
 #include "granrt/diagnostics/spectrum.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -28,8 +29,12 @@ std::vector<double> mode_amplitudes(const std::vector<double>& s) {
 DominantMode dominant_mode(const std::vector<double>& signal, double W) {
   DominantMode d;
   const auto amp = mode_amplitudes(signal);
+  // Round-off leaves ~1e-17 amplitudes in a constant signal: those are not modes.
+  double scale = 0;
+  for (double v : signal) scale = std::max(scale, std::fabs(v));
+  const double floor = 1e-12 * scale;
   for (size_t m = 1; m < amp.size(); ++m)
-    if (amp[m] > d.amplitude * (1 + 1e-12) + 1e-300) {
+    if (amp[m] > floor && amp[m] > d.amplitude * (1 + 1e-12)) {
       d.amplitude = amp[m];
       d.mode = static_cast<int>(m);
     }
