@@ -99,10 +99,13 @@ def main(run):
             w = f["w"][()] if "w" in f else None
         if c is None:
             return
-        fig, ax = plt.subplots(figsize=(9, 9 * H / W + 1.2))
+        # Wide boxes (W/H ~ 10) get a wide, short figure; z is stretched at most 3x for legibility.
+        aspect = max(1.0, min(3.0, 0.3 * (W / H)))
+        fig, ax = plt.subplots(figsize=(11, min(8.0, 11 * aspect * H / W + 1.6)))
         m = ax.imshow(c, origin="lower", extent=[0, W / H, 0, 1], cmap="viridis", vmin=0, vmax=1,
-                      aspect="equal", interpolation="nearest")
-        fig.colorbar(m, ax=ax, label="large-particle concentration c (-)", shrink=0.8)
+                      aspect=aspect, interpolation="nearest")
+        cb = fig.colorbar(m, ax=ax, shrink=0.9, pad=0.02)
+        cb.set_label("large fraction c (-)", fontsize=9)
         if u is not None and w is not None:
             sx = max(1, c.shape[1] // 48)
             sz = max(1, c.shape[0] // 12)
@@ -111,10 +114,11 @@ def main(run):
             if sp > 0:
                 ax.quiver(X[::sz, ::sx], Z[::sz, ::sx], u[::sz, ::sx], w[::sz, ::sx], color="w",
                           scale=sp * 30, width=0.002)
-                ax.text(0.01, 1.02, f"max transverse speed {sp:.3g} m/s", transform=ax.transAxes, fontsize=8)
-        ax.set_xlabel("x / H (-)")
+                ax.set_xlabel(f"x / H (-)      [arrows: transverse velocity (u, w), max {sp:.3g} m/s]")
+        if u is None or w is None:
+            ax.set_xlabel("x / H (-)")
         ax.set_ylabel("z / H (-)")
-        ax.set_title(f"c(x, z) {label}, t = {t:.3g} s — {title}")
+        ax.set_title(f"c(x, z) {label}, t = {t:.3g} s — {title}", fontsize=10)
         save(fig, os.path.join(figs, fname))
 
     if len(snap_t) > 0:
