@@ -27,6 +27,12 @@ Checkpointer::Checkpointer(RunDirectory& dir, const Case& c, std::string solver)
   fs::create_directories(dir_.checkpoints_dir(), ec);
 }
 
+void Checkpointer::start_at(double t0) {
+  const double dt = case_.real("run.checkpoint_interval");
+  if (dt > 0)
+    while (next_t_ <= t0 * (1 + 1e-12)) next_t_ += dt;
+}
+
 bool Checkpointer::due(double t) const {
   if (t >= next_t_ * (1 - 1e-12)) return true;
   const double w = case_.real("run.checkpoint_wall_s");

@@ -23,6 +23,9 @@ class Checkpointer {
   Checkpointer(RunDirectory& dir, const Case& c, std::string solver);
   /// Due by simulated time (run.checkpoint_interval > 0) or wall time (run.checkpoint_wall_s > 0)?
   bool due(double t) const;
+  /// A restarted run starts at t0: the next simulated-time checkpoint is the first multiple
+  /// of run.checkpoint_interval after t0 (as in the run that was never stopped).
+  void start_at(double t0);
   /// Write a checkpoint at (t, step); `fill` adds the solver state. Returns its path.
   std::string write(double t, long long step, const std::function<void(H5File&)>& fill);
   const std::string& last_path() const { return last_; }
