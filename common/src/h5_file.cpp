@@ -91,6 +91,12 @@ void H5File::write(const std::string& name, const std::vector<uint64_t>& data, c
   write_dataset(hid(id_), name, data, dims, H5T_NATIVE_UINT64, path_);
 }
 
+void H5File::write_text(const std::string& name, const std::string& text) {
+  ensure_groups(name);
+  std::vector<uint8_t> bytes(text.begin(), text.end());
+  write_dataset(hid(id_), name, bytes, {bytes.size()}, H5T_NATIVE_UINT8, path_);
+}
+
 static hid_t open_object(hid_t file, const std::string& object) {
   if (object.empty() || object == "/") return H5Oopen(file, "/", H5P_DEFAULT);
   return H5Oopen(file, object.c_str(), H5P_DEFAULT);
@@ -156,6 +162,11 @@ std::vector<double> H5File::read(const std::string& name, std::vector<size_t>* d
 
 std::vector<int32_t> H5File::read_int(const std::string& name, std::vector<size_t>* dims) const {
   return read_dataset<int32_t>(hid(id_), name, dims, H5T_NATIVE_INT32, path_);
+}
+
+std::string H5File::read_text(const std::string& name) const {
+  const auto bytes = read_dataset<uint8_t>(hid(id_), name, nullptr, H5T_NATIVE_UINT8, path_);
+  return std::string(bytes.begin(), bytes.end());
 }
 
 std::vector<int64_t> H5File::read_int64(const std::string& name, std::vector<size_t>* dims) const {

@@ -247,6 +247,7 @@ void Schema::validate(const KeySpec& k, const Value& v) const {
     case KeyType::String: {
       const std::string* s = std::get_if<std::string>(&v);
       if (!s) fail("expected a string");
+      if (s->size() > 10000) fail("longer than 10000 characters");
       if (!k.choices.empty() && std::find(k.choices.begin(), k.choices.end(), *s) == k.choices.end())
         fail("not one of the allowed values");
       break;

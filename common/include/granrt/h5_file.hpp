@@ -22,6 +22,9 @@ class H5File {
   void write(const std::string& name, const std::vector<int32_t>& data, const std::vector<size_t>& dims);
   void write(const std::string& name, const std::vector<int64_t>& data, const std::vector<size_t>& dims);
   void write(const std::string& name, const std::vector<uint64_t>& data, const std::vector<size_t>& dims);
+  /// A text of any length as a 1D byte dataset (attributes are limited to 64 KiB).
+  void write_text(const std::string& name, const std::string& text);
+  std::string read_text(const std::string& name) const;
   void write_attribute(const std::string& object, const std::string& name, const std::string& value);
   void write_attribute(const std::string& object, const std::string& name, double value);
 
