@@ -21,5 +21,25 @@ void add_dem_keys(Schema& s) {
   s.real("dem.snapshot_interval", 0.0, "s", "Interval between particle snapshots (0 = at output_interval)", 0.0, 1e7);
   auto& cg = s.real("dem.coarse_grain_width", 1.0, "d_small", "Width of the Gaussian coarse-graining kernel", 0.0, 100.0);
   cg.min_inclusive = false;
+  // Engine internals (neighbour search, guards, preparation).
+  auto& sk = s.real("dem.skin", 0.25, "d_small", "Verlet-list skin: pairs closer than r_i + r_j + skin are listed", 0.0, 10.0);
+  sk.min_inclusive = false;
+  s.integer("dem.sort_interval", 2000, "steps",
+            "Spatial re-sort of the particles in memory at the first list rebuild after this many steps (0 = never)", 0,
+            1000000000LL);
+  auto& mo = s.real("dem.max_overlap", 0.05, "d_small", "Abort the run when any overlap exceeds this", 0.0, 1.0);
+  mo.min_inclusive = false;
+  auto& eh = s.real("dem.escape_height", 3.0, "H", "Particles higher than this above the base are flagged as escaped", 0.0, 1e6);
+  eh.min_inclusive = false;
+  auto& pf = s.real("dem.placement_fraction", 0.3, "-", "Solid fraction of the random non-overlapping placement", 0.0, 0.45);
+  pf.min_inclusive = false;
+  auto& sf = s.real("dem.solid_fraction", 0.58, "-",
+                    "Expected solid fraction of the settled bed: number of particles = solid_fraction W L H / volume", 0.0,
+                    0.74);
+  sf.min_inclusive = false;
+  auto& sm = s.real("dem.settle_max_time", 20.0, "s", "Settling that has not reached settle_ke_threshold by then fails", 0.0,
+                    1e6);
+  sm.min_inclusive = false;
+  s.boolean("dem.allow_unstable_dt", false, "Accept a time step above the Verlet stability limit of the stiffest pair");
 }
 }  // namespace granrt

@@ -1,0 +1,63 @@
+#pragma once
+// Contact force pass: every listed pair, the flat floor and gravity.
+//
+// For a pair (i, j) with separation r = r_i - r_j + shift, n = r / |r| (from j to i),
+// overlap delta = R_i + R_j - |r| > 0:
+//   v_rel = v_i - v_j,  v_n = v_rel . n,  v_t = v_rel - v_n n - (R_i w_i + R_j w_j) x n
+//   F_i = F_n n + F_t  (normal_contact_law.hpp, tangential_contact_law.hpp), F_j = -F_i
+//   T_i = -(R_i - delta/2) n x F_t,  T_j = -(R_j - delta/2) n x F_t   (N m)
+// (lever arm to the middle of the overlap, as LAMMPS pair granular). The floor at z = 0
+// acts on a moving particle with z < R as a pair with an immovable partner of zero
+// radius, n = +z and the base-species coefficients; its spring lives in Particles::hw*.
+//
+// Summation order (deterministic, independent of the thread count): each particle's
+// force is the sum over its pairs as first particle in list order, then the sum over
+// its pairs as second particle in list order (transposed index), then the floor, then
+// gravity m g. No atomics; pair contributions to the second particle are stored per
+// pair and reduced afterwards.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "granrt/dem/contact_history.hpp"
+#include "granrt/dem/neighbor_list.hpp"
+#include "granrt/dem/pair_coefficients.hpp"
+#include "granrt/dem/particles.hpp"
+#include "granrt/dem/periodic_box.hpp"
+
+namespace granrt::dem {
+
+struct ForceStats {
+  double max_overlap = 0;        ///< m (pairs and floor)
+  std::int64_t max_pair = -1;    ///< pair index of the largest overlap (-1: none / floor)
+  std::int64_t max_floor = -1;   ///< particle index when the largest overlap is with the floor
+  std::int64_t contacts = 0;     ///< pairs with delta > 0
+  std::int64_t floor_contacts = 0;
+};
+
+class ContactForces {
+ public:
+  /// Compute forces and torques into p.f*, p.t* (gravity g included). With
+  /// update_history the springs advance by one step dt (a time step); without, they are
+  /// only read (forces of the current state, e.g. at setup).
+  ForceStats compute(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
+                     const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor,
+                     bool update_history, int threads);
+
+  /// Force on the first particle of each pair (N), from the last compute().
+  const std::vector<double>& pair_fx() const { return pfx_; }
+  const std::vector<double>& pair_fy() const { return pfy_; }
+  const std::vector<double>& pair_fz() const { return pfz_; }
+  /// Floor force on each moving particle (N), zero without floor contact.
+  const std::vector<double>& floor_fx() const { return flx_; }
+  const std::vector<double>& floor_fy() const { return fly_; }
+  const std::vector<double>& floor_fz() const { return flz_; }
+
+ private:
+  template <bool update>
+  ForceStats run(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
+                 const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor, int threads);
+  std::vector<double> pfx_, pfy_, pfz_, ptx_, pty_, ptz_, flx_, fly_, flz_;
+};
+
+}  // namespace granrt::dem

@@ -1,0 +1,127 @@
+#pragma once
+// The granrt soft-sphere DEM engine (model.md §2, issue 4).
+//
+//   granrt::dem::Engine e(the_case);   // parameters from the case (SI units inside)
+//   e.prepare();                       // rough base, random placement, settle, tilt: t = 0
+//   while (e.time() < t_end) e.step(1000);
+//   e.particles().x, ...; e.kinetic_energy(); e.counters();
+//
+// One step (velocity Verlet, integrator.hpp): half kick + drift; list rebuild when a
+// particle has moved more than skin / 2 since the last build (positions wrapped, history
+// carried by identity, periodic spatial re-sort); forces (contact_forces.hpp) with the
+// springs advanced; half kick; guards (overlap limit, NaN, below base). Results are a
+// deterministic function of the state and do not depend on the thread count.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "granrt/dem/contact_forces.hpp"
+#include "granrt/dem/contact_history.hpp"
+#include "granrt/dem/engine_state.hpp"
+#include "granrt/dem/neighbor_list.hpp"
+#include "granrt/dem/parameters.hpp"
+#include "granrt/dem/particles.hpp"
+#include "granrt/dem/periodic_box.hpp"
+#include "granrt/dem/rng.hpp"
+#include "granrt/dem/rough_base.hpp"
+
+namespace granrt {
+class Case;
+}
+
+namespace granrt::dem {
+
+/// Per-run counters and wall-time profile.
+struct StepCounters {
+  long long steps = 0;           ///< since t = 0
+  long long prep_steps = 0;      ///< settling steps
+  std::int64_t list_builds = 0;
+  std::int64_t sorts = 0;
+  std::size_t listed_pairs = 0;
+  std::int64_t contacts = 0;        ///< pairs in contact at the last step
+  std::int64_t floor_contacts = 0;  ///< moving particles touching the floor
+  double max_overlap = 0;           ///< m, last step
+  double wall_force_s = 0, wall_neighbor_s = 0, wall_integrate_s = 0;  ///< wall-clock profile (s)
+};
+
+class Engine {
+ public:
+  explicit Engine(const Case& c);
+  explicit Engine(const DemParameters& p);
+
+  const DemParameters& parameters() const { return par_; }
+
+  // --- Setup (before or instead of prepare()) -----------------------------------------
+  /// Build the frozen rough base from the parameters (seeded). Replaces any base.
+  const RoughBase& build_rough_base();
+  /// Add a moving particle (species kSmall or kLarge, density from the species) or a
+  /// base particle (kBase). Returns its permanent id.
+  std::int64_t add_particle(Species s, double radius, const std::array<double, 3>& x,
+                            const std::array<double, 3>& v = {0, 0, 0}, const std::array<double, 3>& w = {0, 0, 0});
+  /// Gravity vector (m/s^2). prepare() sets (0, 0, -g) while settling, then the slope.
+  void set_gravity(const std::array<double, 3>& g);
+  const std::array<double, 3>& gravity() const { return gravity_; }
+
+  /// Rough base (if enabled and not built yet), random placement, settling under
+  /// untilted gravity until the kinetic energy per particle is below the threshold,
+  /// then gravity tilted by theta: time() = 0 from here. Throws RunError if settling
+  /// takes longer than settle_max_time.
+  void prepare();
+
+  // --- Time stepping ------------------------------------------------------------------
+  void step(long long n = 1);
+  double time() const { return static_cast<double>(step_) * par_.dt; }
+  long long steps() const { return step_; }
+  double dt() const { return par_.dt; }
+
+  // --- State and measurements ---------------------------------------------------------
+  const Particles& particles() const { return p_; }
+  std::size_t n_moving() const { return p_.n_moving; }
+  std::size_t n_base() const { return p_.size() - p_.n_moving; }
+  const NeighborList& neighbor_list() const { return list_; }
+  const ContactHistory& contact_history() const { return hist_; }
+  const ContactForces& contact_forces() const { return forces_; }
+  const PeriodicBox& box() const { return box_; }
+  StepCounters counters() const;
+
+  double kinetic_energy() const;   ///< translational + rotational, moving particles (J)
+  double elastic_energy() const;   ///< springs of all contacts (J)
+  std::array<double, 3> momentum() const;
+  std::array<double, 3> mean_velocity() const;  ///< mass-weighted (m/s)
+  double mean_downslope_velocity() const { return mean_velocity()[1]; }
+  /// Per-particle contact moments 1/2 sum l (x) F (N m), 9 per particle (measurements.hpp).
+  std::vector<double> contact_moments() const;
+  /// Ids of moving particles above escape_height.
+  std::vector<std::int64_t> escaped() const;
+  /// Unwrapped position of particle index i (m).
+  std::array<double, 3> unwrapped_position(std::size_t i) const;
+
+  // --- Checkpoint support -------------------------------------------------------------
+  EngineState state() const;
+  void restore(const EngineState& s);
+
+ private:
+  void ensure_ready();
+  void rebuild(bool allow_sort);
+  ForceStats compute_forces(bool update_history);
+
+  DemParameters par_;
+  PeriodicBox box_;
+  Particles p_;
+  NeighborList list_;
+  ContactHistory hist_;
+  ContactForces forces_;
+  Rng rng_;
+  RoughBase base_;
+  std::array<double, 3> gravity_{0, 0, 0};
+  ForceStats last_;
+  StepCounters cnt_;
+  long long step_ = 0, prep_steps_ = 0, last_sort_step_ = 0;
+  std::int64_t sorts_ = 0, next_id_ = 0;
+  bool dirty_ = true;            ///< particles added: list and forces must be rebuilt
+  bool forces_stale_ = false;    ///< gravity changed: forces recomputed before the next step
+  bool prepared_ = false;
+  std::vector<ContactHistory::Entry> pending_;  ///< springs saved before particles were added
+};
+
+}  // namespace granrt::dem

@@ -1,0 +1,229 @@
+// The DEM engine: setup, preparation (base, placement, settling, tilt), velocity-Verlet
+// stepping with list rebuilds on the skin/2 displacement criterion, guards and
+// measurements (see engine.hpp). SI units throughout.
+#include "granrt/dem/engine.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "granrt/case.hpp"
+#include "granrt/dem/guards.hpp"
+#include "granrt/dem/integrator.hpp"
+#include "granrt/dem/measurements.hpp"
+#include "granrt/dem/particle_sort.hpp"
+#include "granrt/dem/preparation.hpp"
+#include "granrt/errors.hpp"
+
+namespace granrt::dem {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
+
+Engine::Engine(const Case& c) : Engine(DemParameters::from_case(c)) {}
+
+Engine::Engine(const DemParameters& p) : par_(p), rng_(p.seed) {
+  box_.W = par_.W;
+  box_.L = par_.L;
+}
+
+const RoughBase& Engine::build_rough_base() {
+  if (!dirty_) pending_ = hist_.collect(list_, p_);
+  p_.remove_base();
+  base_ = dem::build_rough_base(par_, rng_);
+  for (const BaseGrain& g : base_.grains) p_.add(kBase, g.r, par_.species[kBase].density, g.x, g.y, 0.0, next_id_++);
+  dirty_ = true;
+  return base_;
+}
+
+std::int64_t Engine::add_particle(Species s, double radius, const std::array<double, 3>& x,
+                                  const std::array<double, 3>& v, const std::array<double, 3>& w) {
+  if (!(radius > 0)) throw InputError("dem: particle radius must be positive");
+  if (!dirty_) pending_ = hist_.collect(list_, p_);
+  const std::int64_t id = next_id_++;
+  const std::size_t k = p_.add(s, radius, par_.species[s].density, x[0], x[1], x[2], id);
+  if (s != kBase) {
+    p_.vx[k] = v[0];
+    p_.vy[k] = v[1];
+    p_.vz[k] = v[2];
+    p_.wx[k] = w[0];
+    p_.wy[k] = w[1];
+    p_.wz[k] = w[2];
+  }
+  dirty_ = true;
+  return id;
+}
+
+void Engine::set_gravity(const std::array<double, 3>& g) {
+  gravity_ = g;
+  forces_stale_ = true;
+}
+
+void Engine::rebuild(bool allow_sort) {
+  const auto t0 = Clock::now();
+  std::vector<ContactHistory::Entry> entries = dirty_ ? std::move(pending_) : hist_.collect(list_, p_);
+  pending_.clear();
+  wrap_positions(p_, box_);
+  const long long total = prep_steps_ + step_;
+  if (allow_sort && par_.sort_interval > 0 && (sorts_ == 0 || total - last_sort_step_ >= par_.sort_interval)) {
+    CellGrid g;
+    NeighborList::bin(p_, box_, par_.max_cutoff(), g);
+    p_.permute_moving(spatial_order(p_, g));
+    ++sorts_;
+    last_sort_step_ = total;
+  }
+  list_.build(p_, box_, par_.skin, par_.max_cutoff(), par_.threads);
+  hist_.assign(list_, p_, std::move(entries));
+  std::copy(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_moving), p_.x0.begin());
+  std::copy(p_.y.begin(), p_.y.begin() + static_cast<std::ptrdiff_t>(p_.n_moving), p_.y0.begin());
+  std::copy(p_.z.begin(), p_.z.begin() + static_cast<std::ptrdiff_t>(p_.n_moving), p_.z0.begin());
+  cnt_.wall_neighbor_s += seconds_since(t0);
+}
+
+ForceStats Engine::compute_forces(bool update_history) {
+  const auto t0 = Clock::now();
+  ForceStats s = forces_.compute(p_, list_, hist_, box_, par_.coefficients, gravity_, par_.dt, par_.floor,
+                                 update_history, par_.threads);
+  cnt_.wall_force_s += seconds_since(t0);
+  return s;
+}
+
+void Engine::ensure_ready() {
+  if (dirty_) {
+    rebuild(true);
+    dirty_ = false;
+    forces_stale_ = true;
+  }
+  if (forces_stale_) {
+    last_ = compute_forces(false);
+    forces_stale_ = false;
+  }
+}
+
+void Engine::step(long long n) {
+  ensure_ready();
+  const double half_skin2 = 0.25 * par_.skin * par_.skin;
+  for (long long k = 0; k < n; ++k) {
+    auto t0 = Clock::now();
+    const DriftResult dr = VelocityVerlet::kick_drift(p_, par_.dt, par_.threads);
+    cnt_.wall_integrate_s += seconds_since(t0);
+    if (!dr.finite) report_non_finite(p_, time(), step_);
+    if (par_.floor && dr.min_z < 0.0) check_above_base(p_, time(), step_);
+    if (dr.max_displacement2 > half_skin2) rebuild(true);
+    last_ = compute_forces(true);
+    t0 = Clock::now();
+    VelocityVerlet::kick(p_, par_.dt, par_.threads);
+    cnt_.wall_integrate_s += seconds_since(t0);
+    ++step_;
+    check_overlap(last_, p_, list_, par_.max_overlap, par_.species[kSmall].diameter, time(), step_);
+  }
+}
+
+void Engine::prepare() {
+  if (prepared_) throw RunError("dem: prepare() called twice");
+  if (par_.rough_base && n_base() == 0) build_rough_base();
+  double r_base = 0;
+  for (std::size_t i = p_.n_moving; i < p_.size(); ++i) r_base = std::max(r_base, p_.radius[i]);
+  const double gap = 0.01 * par_.species[kSmall].diameter;
+  const double z_bottom = (n_base() > 0 ? r_base : 0.0) + gap;
+  for (const PlacedGrain& g : random_placement(par_, rng_, z_bottom))
+    add_particle(static_cast<Species>(g.species), g.r, {g.x, g.y, g.z});
+  set_gravity({0.0, 0.0, -par_.gravity});
+  const long long check = 200;
+  const long long max_steps = static_cast<long long>(std::ceil(par_.settle_max_time / par_.dt));
+  const double n = static_cast<double>(std::max<std::size_t>(1, p_.n_moving));
+  while (true) {
+    step(check);
+    if (kinetic_energy() / n < par_.settle_ke_threshold) break;
+    if (step_ >= max_steps) {
+      std::ostringstream m;
+      m << "dem: settling did not reach " << par_.settle_ke_threshold << " J per particle within settle_max_time = "
+        << par_.settle_max_time << " s (now " << kinetic_energy() / n << " J per particle)";
+      throw RunError(m.str());
+    }
+  }
+  prep_steps_ += step_;
+  step_ = 0;
+  set_gravity(slope_gravity(par_.gravity, par_.theta));
+  prepared_ = true;
+}
+
+StepCounters Engine::counters() const {
+  StepCounters c = cnt_;
+  c.steps = step_;
+  c.prep_steps = prep_steps_;
+  c.list_builds = list_.builds();
+  c.sorts = sorts_;
+  c.listed_pairs = list_.pairs();
+  c.contacts = last_.contacts;
+  c.floor_contacts = last_.floor_contacts;
+  c.max_overlap = last_.max_overlap;
+  return c;
+}
+
+double Engine::kinetic_energy() const { return dem::kinetic_energy(p_); }
+double Engine::elastic_energy() const {
+  return dem::elastic_energy(p_, list_, hist_, box_, par_.coefficients, par_.floor);
+}
+std::array<double, 3> Engine::momentum() const { return dem::momentum(p_); }
+std::array<double, 3> Engine::mean_velocity() const { return dem::mean_velocity(p_); }
+std::vector<double> Engine::contact_moments() const {
+  return dem::contact_moments(p_, list_, forces_, box_, par_.floor);
+}
+std::vector<std::int64_t> Engine::escaped() const { return particles_above(p_, par_.escape_height); }
+
+std::array<double, 3> Engine::unwrapped_position(std::size_t i) const {
+  return {p_.x[i] + p_.image_x[i] * box_.W, p_.y[i] + p_.image_y[i] * box_.L, p_.z[i]};
+}
+
+EngineState Engine::state() const {
+  if (dirty_ || forces_stale_)
+    throw RunError("dem: state() needs a stepped engine (call step() after adding particles or changing gravity)");
+  EngineState s;
+  s.particles = p_;
+  s.pair_first = list_.first();
+  s.pair_second = list_.second();
+  s.pair_code = list_.shift_code();
+  s.xi_x = hist_.xi_x;
+  s.xi_y = hist_.xi_y;
+  s.xi_z = hist_.xi_z;
+  s.list_builds = list_.builds();
+  s.sorts = sorts_;
+  s.last_sort_step = last_sort_step_;
+  s.step = step_;
+  s.prep_steps = prep_steps_;
+  s.prepared = prepared_;
+  s.gravity = gravity_;
+  s.rng_state = rng_.state();
+  s.next_id = next_id_;
+  return s;
+}
+
+void Engine::restore(const EngineState& s) {
+  if (s.xi_x.size() != s.pair_first.size() || s.xi_y.size() != s.pair_first.size() ||
+      s.xi_z.size() != s.pair_first.size())
+    throw RunError("dem: checkpoint contact history does not match its pair list");
+  p_ = s.particles;
+  list_.restore(p_, s.pair_first, s.pair_second, s.pair_code, s.list_builds);
+  hist_.xi_x = s.xi_x;
+  hist_.xi_y = s.xi_y;
+  hist_.xi_z = s.xi_z;
+  sorts_ = s.sorts;
+  last_sort_step_ = s.last_sort_step;
+  step_ = s.step;
+  prep_steps_ = s.prep_steps;
+  prepared_ = s.prepared;
+  gravity_ = s.gravity;
+  rng_.set_state(s.rng_state);
+  next_id_ = s.next_id;
+  pending_.clear();
+  dirty_ = false;
+  forces_stale_ = false;
+  // The per-pair force arrays (for contact moments) are refreshed by the next step.
+  last_ = ForceStats{};
+}
+
+}  // namespace granrt::dem

@@ -1,0 +1,169 @@
+// Cell list + Verlet list (half list with skin). Listing criterion for a pair
+// (i < j, i moving): |r_i - r_j + shift| < r_i + r_j + skin (m), with the periodic
+// image found from the neighbour cell's wrap in x and y.
+#include "granrt/dem/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "granrt/errors.hpp"
+
+namespace granrt::dem {
+
+void NeighborList::bin(const Particles& p, const PeriodicBox& box, double min_cell, CellGrid& g) {
+  const std::size_t n = p.size();
+  g.nx = static_cast<int>(std::floor(box.W / min_cell));
+  g.ny = static_cast<int>(std::floor(box.L / min_cell));
+  if (g.nx < 3 || g.ny < 3) {
+    std::ostringstream m;
+    m << "neighbour list: the box (W = " << box.W << " m, L = " << box.L
+      << " m) holds fewer than 3 cells of the cutoff width " << min_cell << " m";
+    throw RunError(m.str());
+  }
+  g.wx = box.W / g.nx;
+  g.wy = box.L / g.ny;
+  double zlo = 0, zhi = 0;
+  if (n > 0) {
+    zlo = *std::min_element(p.z.begin(), p.z.end());
+    zhi = *std::max_element(p.z.begin(), p.z.end());
+  }
+  g.wz = min_cell;
+  g.z_min = zlo;
+  const double nzd = std::floor((zhi - zlo) / g.wz) + 1.0;
+  if (!(nzd < 1e7) || !(nzd * g.nx * g.ny < 2e8))
+    throw RunError("neighbour list: particles span too tall a column to bin (z from " + std::to_string(zlo) + " to " +
+                   std::to_string(zhi) + " m)");
+  g.nz = static_cast<int>(nzd);
+  const std::size_t nc = g.cells();
+  g.start.assign(nc + 1, 0);
+  g.cell_of.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    int cx = std::clamp(static_cast<int>(std::floor(p.x[i] / g.wx)), 0, g.nx - 1);
+    int cy = std::clamp(static_cast<int>(std::floor(p.y[i] / g.wy)), 0, g.ny - 1);
+    int cz = std::clamp(static_cast<int>(std::floor((p.z[i] - g.z_min) / g.wz)), 0, g.nz - 1);
+    const std::int32_t c = cx + g.nx * (cy + g.ny * cz);
+    g.cell_of[i] = c;
+    ++g.start[c + 1];
+  }
+  for (std::size_t c = 0; c < nc; ++c) g.start[c + 1] += g.start[c];
+  g.items.resize(n);
+  std::vector<std::int32_t> fill(g.start.begin(), g.start.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) g.items[fill[g.cell_of[i]]++] = static_cast<std::int32_t>(i);
+}
+
+void NeighborList::build(const Particles& p, const PeriodicBox& box, double skin, double min_cell, int threads) {
+  bin(p, box, min_cell, grid_);
+  const CellGrid& g = grid_;
+  const std::size_t nm = p.n_moving, n = p.size();
+  const auto sx = box.shift_x(), sy = box.shift_y();
+  const double* X = p.x.data();
+  const double* Y = p.y.data();
+  const double* Z = p.z.data();
+  const double* R = p.radius.data();
+
+  int nt = 1;
+#ifdef _OPENMP
+  nt = threads > 0 ? threads : omp_get_max_threads();
+#endif
+  (void)threads;
+  std::vector<std::vector<std::int32_t>> loc_first(nt), loc_second(nt);
+  std::vector<std::vector<std::uint8_t>> loc_code(nt);
+  std::vector<std::size_t> chunk_begin(nt + 1, 0);
+  for (int t = 0; t <= nt; ++t) chunk_begin[t] = nm * static_cast<std::size_t>(t) / nt;
+
+#pragma omp parallel num_threads(nt)
+  {
+    int t = 0;
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+#endif
+    auto& lf = loc_first[t];
+    auto& ls = loc_second[t];
+    auto& lc = loc_code[t];
+    lf.clear();
+    ls.clear();
+    lc.clear();
+    for (std::size_t ii = chunk_begin[t]; ii < chunk_begin[t + 1]; ++ii) {
+      const std::int32_t i = static_cast<std::int32_t>(ii);
+      const int c = g.cell_of[ii];
+      const int cx = c % g.nx, cy = (c / g.nx) % g.ny, cz = c / (g.nx * g.ny);
+      for (int oz = -1; oz <= 1; ++oz) {
+        const int kz = cz + oz;
+        if (kz < 0 || kz >= g.nz) continue;
+        for (int oy = -1; oy <= 1; ++oy) {
+          int ky = cy + oy, wy = 0;
+          if (ky < 0) { ky += g.ny; wy = -1; }
+          else if (ky >= g.ny) { ky -= g.ny; wy = 1; }
+          for (int ox = -1; ox <= 1; ++ox) {
+            int kx = cx + ox, wx = 0;
+            if (kx < 0) { kx += g.nx; wx = -1; }
+            else if (kx >= g.nx) { kx -= g.nx; wx = 1; }
+            const std::uint8_t code = PeriodicBox::code(wx, wy);
+            const int k = kx + g.nx * (ky + g.ny * kz);
+            const double shx = sx[code], shy = sy[code];
+            for (std::int32_t q = g.start[k]; q < g.start[k + 1]; ++q) {
+              const std::int32_t j = g.items[q];
+              if (j <= i) continue;
+              const double dx = X[i] - X[j] + shx, dy = Y[i] - Y[j] + shy, dz = Z[i] - Z[j];
+              const double cut = R[i] + R[j] + skin;
+              if (dx * dx + dy * dy + dz * dz < cut * cut) {
+                lf.push_back(i);
+                ls.push_back(j);
+                lc.push_back(code);
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  std::size_t total = 0;
+  for (int t = 0; t < nt; ++t) total += loc_second[t].size();
+  first_.resize(total);
+  second_.resize(total);
+  code_.resize(total);
+  std::size_t o = 0;
+  for (int t = 0; t < nt; ++t) {
+    std::copy(loc_first[t].begin(), loc_first[t].end(), first_.begin() + static_cast<std::ptrdiff_t>(o));
+    std::copy(loc_second[t].begin(), loc_second[t].end(), second_.begin() + static_cast<std::ptrdiff_t>(o));
+    std::copy(loc_code[t].begin(), loc_code[t].end(), code_.begin() + static_cast<std::ptrdiff_t>(o));
+    o += loc_second[t].size();
+  }
+  index(nm, n);
+  ++builds_;
+}
+
+void NeighborList::restore(const Particles& p, std::vector<std::int32_t> first, std::vector<std::int32_t> second,
+                           std::vector<std::uint8_t> code, std::int64_t builds) {
+  if (first.size() != second.size() || first.size() != code.size())
+    throw RunError("neighbour list restore: inconsistent pair arrays");
+  for (std::size_t k = 0; k < first.size(); ++k)
+    if (first[k] < 0 || static_cast<std::size_t>(first[k]) >= p.n_moving || second[k] <= first[k] ||
+        static_cast<std::size_t>(second[k]) >= p.size() || code[k] > 8 || (k > 0 && first[k] < first[k - 1]))
+      throw RunError("neighbour list restore: invalid pair " + std::to_string(k));
+  first_ = std::move(first);
+  second_ = std::move(second);
+  code_ = std::move(code);
+  builds_ = builds;
+  index(p.n_moving, p.size());
+}
+
+void NeighborList::index(std::size_t nm, std::size_t n) {
+  const std::size_t np = second_.size();
+  offset_.assign(nm + 1, 0);
+  for (std::size_t k = 0; k < np; ++k) ++offset_[first_[k] + 1];
+  for (std::size_t i = 0; i < nm; ++i) offset_[i + 1] += offset_[i];
+  t_offset_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < np; ++k) ++t_offset_[second_[k] + 1];
+  for (std::size_t j = 0; j < n; ++j) t_offset_[j + 1] += t_offset_[j];
+  t_pairs_.resize(np);
+  std::vector<std::int64_t> fill(t_offset_.begin(), t_offset_.end() - 1);
+  for (std::size_t k = 0; k < np; ++k) t_pairs_[fill[second_[k]]++] = static_cast<std::int64_t>(k);
+}
+
+}  // namespace granrt::dem
