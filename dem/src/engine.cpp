@@ -8,6 +8,10 @@
 #include <cmath>
 #include <sstream>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "granrt/case.hpp"
 #include "granrt/dem/guards.hpp"
 #include "granrt/dem/integrator.hpp"
@@ -75,7 +79,7 @@ void Engine::rebuild(bool allow_sort) {
     ++sorts_;
     last_sort_step_ = total;
   }
-  list_.build(p_, box_, par_.skin, par_.max_cutoff(), par_.threads);
+  list_.build(p_, box_, par_.skin, par_.max_cutoff(), active_threads());
   hist_.assign(list_, p_, std::move(entries));
   std::copy(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_moving), p_.x0.begin());
   std::copy(p_.y.begin(), p_.y.begin() + static_cast<std::ptrdiff_t>(p_.n_moving), p_.y0.begin());
@@ -86,9 +90,21 @@ void Engine::rebuild(bool allow_sort) {
 ForceStats Engine::compute_forces(bool update_history) {
   const auto t0 = Clock::now();
   ForceStats s = forces_.compute(p_, list_, hist_, box_, par_.coefficients, gravity_, par_.dt, par_.floor,
-                                 update_history, par_.threads);
+                                 update_history, active_threads());
   cnt_.wall_force_s += seconds_since(t0);
   return s;
+}
+
+int Engine::active_threads() const {
+  int nt = par_.threads;
+#ifdef _OPENMP
+  if (nt <= 0) nt = omp_get_max_threads();
+#else
+  nt = 1;
+#endif
+  const std::size_t per = std::max<std::size_t>(1, par_.min_particles_per_thread);
+  const int fit = static_cast<int>(std::max<std::size_t>(1, p_.n_moving / per));
+  return std::max(1, std::min(nt, fit));
 }
 
 void Engine::ensure_ready() {
@@ -106,16 +122,17 @@ void Engine::ensure_ready() {
 void Engine::step(long long n) {
   ensure_ready();
   const double half_skin2 = 0.25 * par_.skin * par_.skin;
+  const int threads = active_threads();
   for (long long k = 0; k < n; ++k) {
     auto t0 = Clock::now();
-    const DriftResult dr = VelocityVerlet::kick_drift(p_, par_.dt, par_.threads);
+    const DriftResult dr = VelocityVerlet::kick_drift(p_, par_.dt, threads);
     cnt_.wall_integrate_s += seconds_since(t0);
     if (!dr.finite) report_non_finite(p_, time(), step_);
     if (par_.floor && dr.min_z < 0.0) check_above_base(p_, time(), step_);
     if (dr.max_displacement2 > half_skin2) rebuild(true);
     last_ = compute_forces(true);
     t0 = Clock::now();
-    VelocityVerlet::kick(p_, par_.dt, par_.threads);
+    VelocityVerlet::kick(p_, par_.dt, threads);
     cnt_.wall_integrate_s += seconds_since(t0);
     ++step_;
     check_overlap(last_, p_, list_, par_.max_overlap, par_.species[kSmall].diameter, time(), step_);
@@ -132,12 +149,17 @@ void Engine::prepare() {
   for (const PlacedGrain& g : random_placement(par_, rng_, z_bottom))
     add_particle(static_cast<Species>(g.species), g.r, {g.x, g.y, g.z});
   set_gravity({0.0, 0.0, -par_.gravity});
+  // Particles start at rest: the kinetic energy is below any threshold at first. Settling
+  // can only be complete after the highest grain has had time to fall to the base.
+  double z_top = 0;
+  for (std::size_t i = 0; i < p_.n_moving; ++i) z_top = std::max(z_top, p_.z[i]);
+  const long long min_steps = static_cast<long long>(std::ceil(std::sqrt(2.0 * z_top / par_.gravity) / par_.dt));
   const long long check = 200;
   const long long max_steps = static_cast<long long>(std::ceil(par_.settle_max_time / par_.dt));
   const double n = static_cast<double>(std::max<std::size_t>(1, p_.n_moving));
   while (true) {
     step(check);
-    if (kinetic_energy() / n < par_.settle_ke_threshold) break;
+    if (step_ >= min_steps && kinetic_energy() / n < par_.settle_ke_threshold) break;
     if (step_ >= max_steps) {
       std::ostringstream m;
       m << "dem: settling did not reach " << par_.settle_ke_threshold << " J per particle within settle_max_time = "

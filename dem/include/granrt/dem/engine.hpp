@@ -63,7 +63,8 @@ class Engine {
   const std::array<double, 3>& gravity() const { return gravity_; }
 
   /// Rough base (if enabled and not built yet), random placement, settling under
-  /// untilted gravity until the kinetic energy per particle is below the threshold,
+  /// untilted gravity until the kinetic energy per particle is below the threshold (and
+  /// at least the free-fall time of the highest grain, sqrt(2 z_max / g), has passed),
   /// then gravity tilted by theta: time() = 0 from here. Throws RunError if settling
   /// takes longer than settle_max_time.
   void prepare();
@@ -102,6 +103,7 @@ class Engine {
 
  private:
   void ensure_ready();
+  int active_threads() const;
   void rebuild(bool allow_sort);
   ForceStats compute_forces(bool update_history);
 

@@ -38,6 +38,9 @@ struct DemParameters {
   double skin = 0;               ///< m
   long long sort_interval = 0;   ///< steps (0 = never)
   int threads = 0;               ///< 0 = all available
+  /// Below this many moving particles per thread the engine runs on one thread (fork/join
+  /// and barrier costs exceed the work; results do not depend on the thread count anyway).
+  std::size_t min_particles_per_thread = 1000;
   bool deterministic = true;
 
   // Base, floor and guards

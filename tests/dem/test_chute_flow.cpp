@@ -1,0 +1,117 @@
+// A small steady chute flow (issue 4 verification 6).
+//
+// 316 small grains (polydisperse 0.95–1.05 d) in a periodic 6 d x 6 d cell, depth 8 d on
+// the rough base, slope 25 deg, from the full preparation (base, random placement, settle,
+// tilt). Test-only softening, documented: t_c = 1e-3 s (10x the paper's; dt = t_c/50) so
+// that 3 s of flow fit in a few seconds of CPU; the overlaps stay below 5% of d (guard).
+// Model.md §2 warns that stiffness changes the flow speed: this test checks flow physics,
+// not the paper's numbers.
+//
+// Checks:
+//  1. steady: the mean downslope velocity averaged over [2, 2.5] s and [2.5, 3] s differ by
+//     less than 5% (window means of a flow still accelerating as in the first second would
+//     differ by > 20%), and it did grow from the first second;
+//  2. profile: the time-averaged v(z) (0.5 d bins, last second) increases from the base to
+//     the surface, with the lowest bin below 15% of the surface speed (rough base, no plug);
+//  3. shape: the deficit v_s - v(z) = A (h - z)^alpha fitted over depths 1 d .. h - 1.5 d. For
+//     thick piles (H >~ 20 d) mu(I) gives Bagnold, alpha = 3/2; thin piles near H_stop give a
+//     linear profile, alpha = 1 (Silbert et al. 2003, Phys. Fluids 15, 1). This pile is thin:
+//     we require 1 - 0.25 <= alpha <= 3/2 + 0.25 (the 0.25 covers the fit on ~14 bins).
+//     Finding: measured alpha ~ 1.0 at H = 8 d, i.e. the thin-pile linear profile, not 3/2; a
+//     real Bagnold check needs H >~ 20 d (>= 10^3 grains, ~10 s of flow): a benchmark-scale
+//     run, not a ctest.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "dem_test_support.hpp"
+
+using namespace granrt::dem;
+
+TEST(ChuteFlow, ReachesSteadyStateWithMonotoneDepthProfile) {
+  granrt::Case c;
+  c.set("geometry.W", 6.0);
+  c.set("geometry.L", 6.0);
+  c.set("geometry.H", 8.0);
+  c.set("geometry.theta_deg", 25.0);
+  c.set("material.size_ratio", 1.0);     // one species: the cell size follows the small grains
+  c.set("material.density_ratio", 1.0);
+  c.set("dem.contact_time", 1e-3);       // test-only softening (see above)
+  c.set("dem.placement_fraction", 0.45);
+  c.set("dem.settle_ke_threshold", 1e-6);
+  c.set("dem.threads", 1LL);
+  DemParameters par = DemParameters::from_case(c);
+  par.large_fraction = 0.0;
+  Engine e(par);
+  e.prepare();
+  const double d = test::kD;
+  const long long per_sample = static_cast<long long>(std::lround(0.02 / e.dt()));
+  std::vector<double> t, v;
+  const int nbins = 40;
+  std::vector<double> sv(nbins, 0.0), sn(nbins, 0.0);
+  while (e.time() < 3.0 - 1e-9) {
+    e.step(per_sample);
+    t.push_back(e.time());
+    v.push_back(e.mean_downslope_velocity());
+    if (e.time() > 2.0 + 1e-9) {
+      const Particles& p = e.particles();
+      for (std::size_t i = 0; i < p.n_moving; ++i) {
+        const int b = static_cast<int>(std::floor(p.z[i] / (0.5 * d)));
+        if (b >= 0 && b < nbins) {
+          sv[b] += p.vy[i];
+          sn[b] += 1;
+        }
+      }
+    }
+  }
+  auto window = [&](double a, double b) {
+    double s = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] > a && t[k] <= b) {
+        s += v[k];
+        ++n;
+      }
+    return s / n;
+  };
+  const double v1 = window(0.0, 1.0), va = window(2.0, 2.5), vb = window(2.5, 3.0);
+  std::printf("[chute] %zu grains: mean v_y over (0,1] s = %.4f, (2,2.5] = %.4f, (2.5,3] = %.4f m/s (change %.1f%%), "
+              "max overlap %.2f%% d\n",
+              e.n_moving(), v1, va, vb, 100 * (vb / va - 1), 100 * e.counters().max_overlap / d);
+  EXPECT_LT(std::fabs(vb / va - 1), 0.05);
+  EXPECT_GT(va, 1.2 * v1);
+
+  // Time-averaged profile; the surface is the highest bin holding at least half the bulk count.
+  double bulk = 0;
+  for (int b = 2; b < 10; ++b) bulk = std::max(bulk, sn[b]);
+  int top = 0;
+  for (int b = 0; b < nbins; ++b)
+    if (sn[b] >= 0.5 * bulk) top = b;
+  std::vector<double> z, vz;
+  for (int b = 0; b <= top; ++b) {
+    z.push_back((b + 0.5) * 0.5 * d);
+    vz.push_back(sn[b] > 0 ? sv[b] / sn[b] : 0.0);
+  }
+  const double h = z.back(), vs = vz.back();
+  for (std::size_t k = 1; k < vz.size(); ++k) EXPECT_GT(vz[k], vz[k - 1]) << "bin " << k;
+  EXPECT_LT(vz.front(), 0.15 * vs);
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (std::size_t k = 0; k < z.size(); ++k) {
+    const double depth = h - z[k];
+    if (depth < 1.0 * d || z[k] < 1.5 * d) continue;
+    const double x = std::log(depth), y = std::log(vs - vz[k]);
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    ++n;
+  }
+  const double alpha = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  std::printf("[chute] surface h = %.2f d, v_s = %.4f m/s, base bin v = %.4f m/s, deficit exponent alpha = %.3f (%d bins)\n",
+              h / d, vs, vz.front(), alpha, n);
+  EXPECT_GE(alpha, 0.75);
+  EXPECT_LE(alpha, 1.75);
+}
