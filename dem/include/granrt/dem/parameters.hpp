@@ -41,6 +41,9 @@ struct DemParameters {
   /// Below this many moving particles per thread the engine runs on one thread (fork/join
   /// and barrier costs exceed the work; results do not depend on the thread count anyway).
   std::size_t min_particles_per_thread = 1000;
+  /// The engine has one force path, the fixed-order (thread-count independent) one, so
+  /// results are deterministic either way; the flag is kept for a future non-fixed-order
+  /// fast path and for the checkpoint/restart contract (issue 7).
   bool deterministic = true;
 
   // Base, floor and guards
