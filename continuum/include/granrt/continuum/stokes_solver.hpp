@@ -1,0 +1,99 @@
+#pragma once
+// Solver for the transverse-flow Stokes problem of the continuum model
+//   -grad p + div( eta (grad u + grad u^T) ) + f = 0,   div u = 0     in [0,W] x [0,H], periodic in x,
+// w = 0 on both walls, no_slip or free_slip tangential condition on each (discretisation:
+// stokes_operator.hpp). Built once per grid and wall conditions; the time integrator calls solve()
+// every stage with the current viscosity and buoyancy:
+//
+//   StokesSolver stokes(grid, {.bottom = WallBc::no_slip, .top = WallBc::free_slip});
+//   StokesFlow flow = stokes.solve(eta_centre, buoyancy_centre);   // u, w, p on the MAC grid
+//   stokes.last_report().iterations, .seconds
+//
+// buoyancy_centre is the body-force density (rho(c) - rho_ref) g_z at cell centres (g_z = -g cos(theta)),
+// averaged to the z-faces. The result is normalised: mean p = 0 over the cells and, with free_slip on
+// both walls, mean u = 0 over the x-faces (the constant pressure and the uniform translation are the
+// null space; see stokes_operator.hpp for how each solver handles them).
+//
+// Solvers:
+//   direct    — KSPPREONLY + PCLU with MUMPS (fallback UMFPACK, then PETSc's LU with
+//               -pc_factor_nonzeros_along_diagonal); pressure (and translation) pinned, then normalised.
+//   iterative — FGMRES(100) on the full system, PCFIELDSPLIT Schur (upper factorisation): velocity block
+//               one BoomerAMG V-cycle (hypre; GAMG if hypre is missing), Schur complement replaced by the
+//               lumped viscosity-scaled pressure mass matrix -1/(2 eta) (exact for constant eta); constant
+//               pressure attached as MatNullSpace, translation (free_slip/free_slip) pinned.
+//   automatic — direct up to auto_direct_max_cells cells, iterative above.
+// PETSc options in StokesSolverOptions::petsc_args (argv style, e.g. {"-stokes_ksp_monitor",
+// "-stokes_fieldsplit_v_pc_type", "gamg"}) use the prefix "stokes_" and override every default. They
+// live in a private options database, so two solvers in one process never see each other's options.
+#include <mpi.h>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "granrt/continuum/staggered_grid.hpp"
+#include "granrt/continuum/stokes_flow.hpp"
+#include "granrt/continuum/stokes_operator.hpp"
+
+namespace granrt::continuum {
+
+enum class StokesSolverType { direct, iterative, automatic };
+
+/// "direct" | "iterative" | "auto" (throws granrt::InputError naming `key` otherwise).
+StokesSolverType parse_stokes_solver_type(const std::string& text, const std::string& key = "stokes_solver");
+
+struct StokesSolverOptions {
+  WallBc bottom = WallBc::no_slip;
+  WallBc top = WallBc::free_slip;
+  StokesSolverType type = StokesSolverType::automatic;
+  VertexViscosityMean vertex_viscosity = VertexViscosityMean::harmonic;
+  std::vector<std::string> petsc_args;  ///< argv-style PETSc options, prefix "stokes_"
+  double rtol = 1e-9;                   ///< iterative: relative residual reduction (unpreconditioned)
+  int max_iterations = 1000;            ///< iterative: a solve that needs more is a RunError
+  /// automatic: largest grid (cells) solved directly. 2D sparse LU costs ~N^1.5; at 256 x 128 the
+  /// direct and iterative solves cost about the same on this machine (docs/verification-stokes.md).
+  std::size_t auto_direct_max_cells = 256 * 128;
+  MPI_Comm comm = MPI_COMM_SELF;  ///< communicator of the solve (fields are replicated on every rank)
+};
+
+struct StokesSolveReport {
+  std::string method;            ///< e.g. "direct:mumps" or "iterative:fgmres+fieldsplit(hypre)"
+  int iterations = 0;            ///< KSP iterations (1 for a direct solve)
+  double seconds = 0.0;          ///< wall time of assembly + setup + solve
+  double relative_residual = 0;  ///< ||b - A x|| / ||b|| of the scaled system after the solve
+  std::string converged_reason;  ///< PETSc KSPConvergedReason name
+  double removed_mean_force_x = 0.0;  ///< mean f_x removed (free_slip/free_slip only)
+};
+
+class StokesSolver {
+ public:
+  StokesSolver(const StaggeredGrid& grid, const StokesSolverOptions& options);
+  ~StokesSolver();
+  StokesSolver(StokesSolver&&) noexcept;
+  StokesSolver& operator=(StokesSolver&&) noexcept;
+
+  /// Buoyancy-driven flow: eta and buoyancy (force density along z) at cell centres.
+  StokesFlow solve(const std::vector<double>& eta_centre, const std::vector<double>& buoyancy_centre);
+  void solve(const std::vector<double>& eta_centre, const std::vector<double>& buoyancy_centre, StokesFlow& out);
+
+  /// General forcing: f_x on x-faces (grid.x_faces()), f_z on z-faces (grid.z_faces(); wall values ignored).
+  StokesFlow solve_with_face_forces(const std::vector<double>& eta_centre, const std::vector<double>& fx_xface,
+                                    const std::vector<double>& fz_zface);
+  void solve_with_face_forces(const std::vector<double>& eta_centre, const std::vector<double>& fx_xface,
+                              const std::vector<double>& fz_zface, StokesFlow& out);
+
+  const StokesSolveReport& last_report() const;
+  bool direct() const;  ///< true if this instance solves directly (after resolving `automatic`)
+  const StaggeredGrid& grid() const;
+  const StokesSolverOptions& options() const;
+
+  /// z-face force from a cell-centre force density: mean of the two cells sharing the face, 0 on walls.
+  static std::vector<double> centre_to_z_faces(const StaggeredGrid& grid, const std::vector<double>& f_centre);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace granrt::continuum
