@@ -46,7 +46,7 @@ struct Row {
 }  // namespace
 
 StokesOperator::StokesOperator(const StaggeredGrid& grid, WallBc bottom, WallBc top, StokesPins pins,
-                               MPI_Comm comm)
+                               MPI_Comm comm, bool with_preconditioning_matrix)
     : grid_(grid), bottom_(bottom), top_(top), pins_(pins), comm_(comm) {
   grid_.validate();
   if (pins_.translation && !has_translation_null_space())
@@ -63,6 +63,7 @@ StokesOperator::StokesOperator(const StaggeredGrid& grid, WallBc bottom, WallBc 
         "DMStagSetUniformCoordinatesProduct");
   check(DMCreateMatrix(dm_, A_.out()), "DMCreateMatrix(stokes)");
   check(MatSetOption(A_, MAT_NEW_NONZERO_ALLOCATION_ERR, PETSC_TRUE), "MatSetOption");
+  if (with_preconditioning_matrix) check(DMCreateMatrix(dm_, P_.out()), "DMCreateMatrix(stokes preconditioner)");
 
   // Index sets of the velocity and pressure unknowns, in global (PETSc) numbering: mark the
   // element dofs in a vector and read the marks back over the owned range.
@@ -165,80 +166,91 @@ void StokesOperator::assemble(const std::vector<double>& eta_centre, VertexVisco
     add(r, W(i, j), -c);
   };
   // factor * tau_xz(vertex i, j), tau_xz = eta_v (du/dz + dw/dx); walls by their condition.
-  auto add_tau_xz = [&](Row& r, int i, int j, double f) {
+  // `keep_u`/`keep_w` select the du/dz and dw/dx parts (both for the operator; only the row's own
+  // component for the decoupled preconditioning matrix).
+  auto add_tau_xz = [&](Row& r, int i, int j, double f, bool keep_u, bool keep_w) {
     const double e = ev(i, j) * f;
     if (j == 0) {
-      if (bottom_ == WallBc::no_slip) add(r, U(i, 0), 2.0 * e / dz);  // u_ghost = -u(i,0), w = 0 on wall
+      if (bottom_ == WallBc::no_slip && keep_u) add(r, U(i, 0), 2.0 * e / dz);  // u_ghost = -u(i,0), w = 0 on wall
       return;
     }
     if (j == g.nz) {
-      if (top_ == WallBc::no_slip) add(r, U(i, g.nz - 1), -2.0 * e / dz);
+      if (top_ == WallBc::no_slip && keep_u) add(r, U(i, g.nz - 1), -2.0 * e / dz);
       return;
     }
-    add(r, U(i, j), e / dz);
-    add(r, U(i, j - 1), -e / dz);
-    add(r, W(i, j), e / dx);
-    add(r, W(i - 1, j), -e / dx);
+    if (keep_u) {
+      add(r, U(i, j), e / dz);
+      add(r, U(i, j - 1), -e / dz);
+    }
+    if (keep_w) {
+      add(r, W(i, j), e / dx);
+      add(r, W(i - 1, j), -e / dx);
+    }
   };
 
-  check(MatZeroEntries(A_), "MatZeroEntries");
   PetscInt x0, z0, mx, mz;
   check(DMStagGetCorners(dm_, &x0, &z0, nullptr, &mx, &mz, nullptr, nullptr, nullptr, nullptr), "DMStagGetCorners");
-  auto set_row = [&](const DMStagStencil& row, const Row& r) {
-    check(DMStagMatSetValuesStencil(dm_, A_, 1, &row, static_cast<PetscInt>(r.cols.size()), r.cols.data(),
-                                    r.vals.data(), INSERT_VALUES),
-          "DMStagMatSetValuesStencil");
-  };
-  auto set_dirichlet = [&](const DMStagStencil& row) {
-    Row r;
-    r.add(row, K_bound_);
-    set_row(row, r);
-  };
-  for (int j = z0; j < z0 + mz; ++j)
-    for (int i = x0; i < x0 + mx; ++i) {
-      // x-momentum on x-face (i, j): -(d tau_xx/dx + d tau_xz/dz) + dp/dx = f_x
-      if (eliminated(U(i, j))) {
-        set_dirichlet(U(i, j));
-      } else {
-        Row r;
-        add_tau_xx(r, i, j, -1.0 / dx);
-        add_tau_xx(r, i - 1, j, 1.0 / dx);
-        add_tau_xz(r, i, j + 1, -1.0 / dz);
-        add_tau_xz(r, i, j, 1.0 / dz);
-        add(r, P(i, j), K_cont_ / dx);
-        add(r, P(i - 1, j), -K_cont_ / dx);
-        set_row(U(i, j), r);
+  // The operator (coupled) and, if kept, the decoupled preconditioning matrix share one stencil code.
+  for (const bool coupled : {true, false}) {
+    Mat M = coupled ? A_.get() : P_.get();
+    if (!M) continue;
+    check(MatZeroEntries(M), "MatZeroEntries");
+    auto set_row = [&](const DMStagStencil& row, const Row& r) {
+      check(DMStagMatSetValuesStencil(dm_, M, 1, &row, static_cast<PetscInt>(r.cols.size()), r.cols.data(),
+                                      r.vals.data(), INSERT_VALUES),
+            "DMStagMatSetValuesStencil");
+    };
+    auto set_dirichlet = [&](const DMStagStencil& row) {
+      Row r;
+      r.add(row, K_bound_);
+      set_row(row, r);
+    };
+    for (int j = z0; j < z0 + mz; ++j)
+      for (int i = x0; i < x0 + mx; ++i) {
+        // x-momentum on x-face (i, j): -(d tau_xx/dx + d tau_xz/dz) + dp/dx = f_x
+        if (eliminated(U(i, j))) {
+          set_dirichlet(U(i, j));
+        } else {
+          Row r;
+          add_tau_xx(r, i, j, -1.0 / dx);
+          add_tau_xx(r, i - 1, j, 1.0 / dx);
+          add_tau_xz(r, i, j + 1, -1.0 / dz, true, coupled);
+          add_tau_xz(r, i, j, 1.0 / dz, true, coupled);
+          add(r, P(i, j), K_cont_ / dx);
+          add(r, P(i - 1, j), -K_cont_ / dx);
+          set_row(U(i, j), r);
+        }
+        // z-momentum on z-face (i, j): -(d tau_xz/dx + d tau_zz/dz) + dp/dz = f_z
+        if (j == 0) {
+          set_dirichlet(W(i, 0));
+        } else {
+          Row r;
+          add_tau_xz(r, i + 1, j, -1.0 / dx, coupled, true);
+          add_tau_xz(r, i, j, 1.0 / dx, coupled, true);
+          add_tau_zz(r, i, j, -1.0 / dz);
+          add_tau_zz(r, i, j - 1, 1.0 / dz);
+          add(r, P(i, j), K_cont_ / dz);
+          add(r, P(i, j - 1), -K_cont_ / dz);
+          set_row(W(i, j), r);
+        }
+        if (j == g.nz - 1) set_dirichlet(W(i, g.nz));
+        // continuity in cell (i, j), times K: -K div u = 0. The explicit zero diagonal keeps the
+        // pressure diagonal in the sparsity pattern (direct solvers need the slot).
+        if (eliminated(P(i, j))) {
+          set_dirichlet(P(i, j));
+        } else {
+          Row r;
+          add(r, U(i + 1, j), -K_cont_ / dx);
+          add(r, U(i, j), K_cont_ / dx);
+          add(r, W(i, j + 1), -K_cont_ / dz);
+          add(r, W(i, j), K_cont_ / dz);
+          r.add(P(i, j), 0.0);
+          set_row(P(i, j), r);
+        }
       }
-      // z-momentum on z-face (i, j): -(d tau_xz/dx + d tau_zz/dz) + dp/dz = f_z
-      if (j == 0) {
-        set_dirichlet(W(i, 0));
-      } else {
-        Row r;
-        add_tau_xz(r, i + 1, j, -1.0 / dx);
-        add_tau_xz(r, i, j, 1.0 / dx);
-        add_tau_zz(r, i, j, -1.0 / dz);
-        add_tau_zz(r, i, j - 1, 1.0 / dz);
-        add(r, P(i, j), K_cont_ / dz);
-        add(r, P(i, j - 1), -K_cont_ / dz);
-        set_row(W(i, j), r);
-      }
-      if (j == g.nz - 1) set_dirichlet(W(i, g.nz));
-      // continuity in cell (i, j), times K: -K div u = 0. The explicit zero diagonal keeps the
-      // pressure diagonal in the sparsity pattern (direct solvers need the slot).
-      if (eliminated(P(i, j))) {
-        set_dirichlet(P(i, j));
-      } else {
-        Row r;
-        add(r, U(i + 1, j), -K_cont_ / dx);
-        add(r, U(i, j), K_cont_ / dx);
-        add(r, W(i, j + 1), -K_cont_ / dz);
-        add(r, W(i, j), K_cont_ / dz);
-        r.add(P(i, j), 0.0);
-        set_row(P(i, j), r);
-      }
-    }
-  check(MatAssemblyBegin(A_, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
-  check(MatAssemblyEnd(A_, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+    check(MatAssemblyBegin(M, MAT_FINAL_ASSEMBLY), "MatAssemblyBegin");
+    check(MatAssemblyEnd(M, MAT_FINAL_ASSEMBLY), "MatAssemblyEnd");
+  }
 }
 
 double StokesOperator::build_rhs(const std::vector<double>& fx, const std::vector<double>& fz, Vec rhs) const {

@@ -67,7 +67,7 @@ struct StokesSolver::Impl {
     // The translation is pinned in both paths: it is also a null vector of the velocity block, which
     // an AMG coarse-grid LU could not factor.
     pins.translation = opt.bottom == WallBc::free_slip && opt.top == WallBc::free_slip;
-    op = std::make_unique<StokesOperator>(grid, opt.bottom, opt.top, pins, opt.comm);
+    op = std::make_unique<StokesOperator>(grid, opt.bottom, opt.top, pins, opt.comm, !direct);
 
     check(PetscOptionsCreate(options.out()), "PetscOptionsCreate");
     std::string defaults;
@@ -91,14 +91,17 @@ struct StokesSolver::Impl {
 
     check(KSPCreate(opt.comm, ksp.out()), "KSPCreate");
     check(KSPSetOptionsPrefix(ksp, "stokes_"), "KSPSetOptionsPrefix");
-    check(KSPSetOperators(ksp, op->matrix(), op->matrix()), "KSPSetOperators");
+    check(KSPSetOperators(ksp, op->matrix(), direct ? op->matrix() : op->preconditioning_matrix()),
+          "KSPSetOperators");
     PC pc;
     check(KSPGetPC(ksp, &pc), "KSPGetPC");
     if (direct) {
       check(KSPSetType(ksp, KSPPREONLY), "KSPSetType(preonly)");
       check(PCSetType(pc, PCLU), "PCSetType(lu)");
       const char* package = MATSOLVERPETSC;
-      for (const char* candidate : {MATSOLVERMUMPS, MATSOLVERUMFPACK}) {
+      // UMFPACK is deliberately not a fallback: on this saddle-point matrix (PETSc 3.18 interface) it
+      // returned a wrong solution (relative residual 0.7) without reporting an error.
+      for (const char* candidate : {MATSOLVERMUMPS, MATSOLVERSUPERLU}) {
         PetscBool ok = PETSC_FALSE;
         check(MatGetFactorAvailable(op->matrix(), candidate, MAT_FACTOR_LU, &ok), "MatGetFactorAvailable");
         if (ok) {
@@ -162,7 +165,8 @@ struct StokesSolver::Impl {
     }
     {
       OptionsScope scope(options);
-      check(KSPSetOperators(ksp, op->matrix(), op->matrix()), "KSPSetOperators");
+      check(KSPSetOperators(ksp, op->matrix(), direct ? op->matrix() : op->preconditioning_matrix()),
+            "KSPSetOperators");
       check(KSPSolve(ksp, b, x), "KSPSolve(stokes)");
     }
     KSPConvergedReason reason;
@@ -181,6 +185,23 @@ struct StokesSolver::Impl {
     check(VecNorm(r, NORM_2, &nr), "VecNorm");
     check(VecNorm(b, NORM_2, &nb), "VecNorm");
     report.relative_residual = nb > 0 ? nr / nb : nr;
+    if (direct) {
+      // The factorisation package actually used (options may have changed it).
+      PC pc;
+      check(KSPGetPC(ksp, &pc), "KSPGetPC");
+      PetscBool is_lu = PETSC_FALSE;
+      check(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCLU, &is_lu), "PetscObjectTypeCompare");
+      if (is_lu) {
+        MatSolverType package = nullptr;
+        check(PCFactorGetMatSolverType(pc, &package), "PCFactorGetMatSolverType");
+        if (package) report.method = std::string("direct:") + package;
+      }
+      // A backward-stable LU leaves a residual near round-off; anything large means a factorisation
+      // that went wrong silently (seen with UMFPACK), which must not pass as a solution.
+      if (!(report.relative_residual < 1e-6))
+        throw RunError("Stokes solve (" + report.method + "): relative residual " +
+                       std::to_string(report.relative_residual) + " after a direct solve");
+    }
 
     out.grid = grid;
     op->extract(x, out.u, out.w, out.p);

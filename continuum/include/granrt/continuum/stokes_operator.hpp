@@ -53,9 +53,12 @@ struct StokesPins {
 
 class StokesOperator {
  public:
-  StokesOperator(const StaggeredGrid& grid, WallBc bottom, WallBc top, StokesPins pins, MPI_Comm comm);
+  /// with_preconditioning_matrix: also keep the decoupled matrix (see preconditioning_matrix()).
+  StokesOperator(const StaggeredGrid& grid, WallBc bottom, WallBc top, StokesPins pins, MPI_Comm comm,
+                 bool with_preconditioning_matrix = false);
 
-  /// Assemble the matrix for cell-centre viscosity eta (grid.cells(), every rank holds all of it).
+  /// Assemble the matrix (and the preconditioning matrix, if kept) for cell-centre viscosity eta
+  /// (grid.cells(), every rank holds all of it).
   /// Throws RunError if eta has the wrong size or a value that is not finite and positive.
   void assemble(const std::vector<double>& eta_centre, VertexViscosityMean mean);
 
@@ -74,6 +77,13 @@ class StokesOperator {
 
   DM dm() const { return dm_; }
   Mat matrix() const { return A_; }
+  /// Same as matrix() except that the velocity block drops the cross terms of tau_xz (dw/dx in the
+  /// x-rows, du/dz in the z-rows): x-row -d/dx(2 eta du/dx) - d/dz(eta du/dz), z-row likewise. This
+  /// block is two decoupled scalar diffusion operators (symmetric M-matrices) on which algebraic
+  /// multigrid is optimal; the full block (symmetric gradient) is spectrally equivalent to it (Korn's
+  /// inequality), but its u-w couplings defeat scalar AMG (measured: iterations x15 from 32^2 to 128^2).
+  /// Null if not requested.
+  Mat preconditioning_matrix() const { return P_; }
   IS velocity_is() const { return is_v_; }
   IS pressure_is() const { return is_p_; }
   const StaggeredGrid& grid() const { return grid_; }
@@ -90,7 +100,7 @@ class StokesOperator {
   StokesPins pins_;
   MPI_Comm comm_;
   petsc::Handle<DM, DMDestroy> dm_;
-  petsc::Handle<Mat, MatDestroy> A_;
+  petsc::Handle<Mat, MatDestroy> A_, P_;
   petsc::Handle<IS, ISDestroy> is_v_, is_p_;
   std::vector<double> eta_c_;  // last assembled viscosity (for the Schur preconditioner)
   double K_cont_ = 1.0, K_bound_ = 1.0;

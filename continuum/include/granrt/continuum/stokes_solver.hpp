@@ -15,12 +15,15 @@
 // null space; see stokes_operator.hpp for how each solver handles them).
 //
 // Solvers:
-//   direct    — KSPPREONLY + PCLU with MUMPS (fallback UMFPACK, then PETSc's LU with
-//               -pc_factor_nonzeros_along_diagonal); pressure (and translation) pinned, then normalised.
+//   direct    — KSPPREONLY + PCLU with MUMPS (fallback SuperLU, then PETSc's LU reordered for a non-zero
+//               diagonal); pressure (and translation) pinned, then normalised. A direct solve whose true
+//               residual exceeds 1e-6 is a RunError.
 //   iterative — FGMRES(100) on the full system, PCFIELDSPLIT Schur (upper factorisation): velocity block
-//               one BoomerAMG V-cycle (hypre; GAMG if hypre is missing), Schur complement replaced by the
+//               one BoomerAMG V-cycle (hypre; GAMG if hypre is missing) built on the decoupled velocity
+//               operator (StokesOperator::preconditioning_matrix()), Schur complement replaced by the
 //               lumped viscosity-scaled pressure mass matrix -1/(2 eta) (exact for constant eta); constant
-//               pressure attached as MatNullSpace, translation (free_slip/free_slip) pinned.
+//               pressure attached as MatNullSpace, translation (free_slip/free_slip) pinned. Measured:
+//               22-31 iterations from 32^2 to 256^2 for viscosity contrasts 1-1e4 (docs/verification-stokes.md).
 //   automatic — direct up to auto_direct_max_cells cells, iterative above.
 // PETSc options in StokesSolverOptions::petsc_args (argv style, e.g. {"-stokes_ksp_monitor",
 // "-stokes_fieldsplit_v_pc_type", "gamg"}) use the prefix "stokes_" and override every default. They
@@ -51,9 +54,10 @@ struct StokesSolverOptions {
   std::vector<std::string> petsc_args;  ///< argv-style PETSc options, prefix "stokes_"
   double rtol = 1e-9;                   ///< iterative: relative residual reduction (unpreconditioned)
   int max_iterations = 1000;            ///< iterative: a solve that needs more is a RunError
-  /// automatic: largest grid (cells) solved directly. 2D sparse LU costs ~N^1.5; at 256 x 128 the
-  /// direct and iterative solves cost about the same on this machine (docs/verification-stokes.md).
-  std::size_t auto_direct_max_cells = 256 * 128;
+  /// automatic: largest grid (cells) solved directly. 2D sparse LU costs ~N^1.5, the iterative solve
+  /// ~N; measured on the 2-core development machine they cost the same near 64 x 64 cells and the
+  /// iterative one is 2-4x cheaper at 128^2-256^2 (docs/verification-stokes.md).
+  std::size_t auto_direct_max_cells = 64 * 64;
   MPI_Comm comm = MPI_COMM_SELF;  ///< communicator of the solve (fields are replicated on every rank)
 };
 
