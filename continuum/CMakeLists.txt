@@ -5,3 +5,6 @@ add_library(granrt_continuum STATIC ${GRANRT_CONTINUUM_SOURCES})
 target_include_directories(granrt_continuum PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(granrt_continuum PUBLIC granrt_common PRIVATE granrt_warnings)
 target_link_libraries(granrt_continuum PUBLIC PkgConfig::PETSC granrt_sundials Eigen3::Eigen)
+# calibration/default.toml is found through this definition in the source tree
+# (and relative to the executable otherwise; see calibration_file.hpp).
+target_compile_definitions(granrt_continuum PRIVATE GRANRT_CALIBRATION_SOURCE_DIR="${CMAKE_SOURCE_DIR}/calibration")

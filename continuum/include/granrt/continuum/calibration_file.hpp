@@ -1,0 +1,83 @@
+#pragma once
+// The calibration file: every closure coefficient of the continuum model, with
+// value, standard error, units and provenance (issue 5 contract).
+//
+//   format  = "granrt-calibration"
+//   version = 1
+//   name    = "default"
+//   [rheology.mu_s]                 # one table per coefficient
+//   value = 0.383
+//   stderr = 0.0                    # 0 for literature values
+//   units = "-"
+//   source = "Jop, Forterre & Pouliquen 2006, Nature 441, 727"
+//   provenance = "literature"       # or DEM cases, seeds, granrt version, date
+//   fit_range = "..."               # optional
+//   [segregation]
+//   law = "fan"                     # plain keys: choices and switches
+//
+// load_calibration() refuses a missing entry, a missing field of an entry, a
+// wrong unit or an out-of-range value with granrt::InputError naming the entry and
+// the file. "default" resolves to calibration/default.toml of the source tree
+// (compile definition) or next to the executable (see default_calibration_path()).
+#include <map>
+#include <string>
+#include <vector>
+
+#include "granrt/continuum/closures/diffusivity.hpp"
+#include "granrt/continuum/closures/mu_of_i.hpp"
+#include "granrt/continuum/closures/packing.hpp"
+#include "granrt/continuum/closures/segregation_velocity.hpp"
+#include "granrt/continuum/closures/transverse_viscosity.hpp"
+
+namespace granrt::continuum {
+
+struct CalibrationEntry {
+  double value = 0.0;
+  double std_error = 0.0;  ///< standard error ("stderr" in the file); 0 for literature values
+  std::string units;
+  std::string source;
+  std::string provenance;
+  std::string fit_range;   ///< optional
+};
+
+struct CalibrationFile {
+  std::string path;         ///< file it was read from ("<string>" for text)
+  std::string name;
+  std::string description;
+  std::string content_hash; ///< FNV-1a hex of the file text (recorded in run summaries)
+  std::map<std::string, CalibrationEntry> entries;  ///< numeric entries by dotted name
+  std::map<std::string, std::string> settings;      ///< string/bool settings by dotted name
+
+  MuOfI mu_of_i;
+  Packing packing;
+  SegregationVelocity segregation;
+  Diffusivity diffusivity;
+  TransverseViscosity viscosity;
+
+  /// One line for logs and summaries: name, path and hash.
+  std::string describe() const;
+};
+
+/// Load and validate a calibration file; "default" -> default_calibration_path().
+CalibrationFile load_calibration(const std::string& path_or_default);
+/// Parse calibration text (tests); `origin` names it in error messages.
+CalibrationFile parse_calibration_text(const std::string& text, const std::string& origin);
+/// Where "default" resolves: $GRANRT_CALIBRATION_DIR/default.toml, then the
+/// source-tree calibration/default.toml (compile definition), then
+/// <exe>/../../calibration/default.toml (build/app/granrt) and
+/// <exe>/../share/granrt/calibration/default.toml (installed). InputError listing
+/// the places searched if none exists.
+std::string default_calibration_path();
+
+/// Specification of every numeric entry (name, units, range): used by the
+/// validator and by the calibration writer (issue 5).
+struct CalibrationEntrySpec {
+  std::string name;
+  std::string units;
+  double min, max;
+  bool min_inclusive, max_inclusive;
+  std::string doc;
+};
+const std::vector<CalibrationEntrySpec>& calibration_entry_specs();
+
+}  // namespace granrt::continuum

@@ -1,0 +1,61 @@
+#pragma once
+// Segregation velocity of the large species relative to the mixture.
+//
+// Convention (used everywhere in granrt, do not double count the (1 - c)):
+//
+//   F_seg = w_s c (1 - c)            segregation flux of large grains along +z (m/s)
+//   w_l   = w_s (1 - c)              velocity of the large grains relative to the bulk
+//   w_sm  = -w_s c                   velocity of the small grains (c w_l + (1-c) w_sm = 0)
+//
+// so the "(1 - c)" of the Fan/Schlick large-grain velocity w_l = S gammadot (1 - c)
+// sits in the flux, and w_s itself is the prefactor S gammadot. w_s > 0 lifts the
+// large grains. Laws (l = length scale, d by default):
+//
+//   fan :  w_s = gammadot l (C_size ln R_d - C_dens ln R_rho)             [Fan et al. 2014;
+//          C_size = 0.26 (Schlick et al. 2015, JFM 765), C_dens = 0.081 (Xiao et al. 2016, JFM 809)]
+//   duan:  w_s = gammadot l [(C_size ln R_d - C_dens ln R_rho)
+//                            + c (C_size_c ln R_d - C_dens_c ln R_rho)]
+//          -> w_l = w_s (1 - c) is quadratic in c and changes sign at c* where w_s = 0
+//          (the form of Duan, Umbanhowar, Ottino & Lueptow 2021, JFM 918: linear in
+//          gammadot, quadratic in c, combined size and density).
+//   optional pressure-aware weakening (form of Trewhela, Ancey & Gray 2021, JFM 916;
+//          overburden weakening, Fry et al. 2019):
+//          w_s -> w_s / (1 + p / (C_p rho_p g d_bar))
+//
+// The length scale l is d (small diameter, as in Schlick 2015 / Xiao 2016) or
+// d_bar (as model.md §4 writes it); selectable because the DEM decides.
+#include <string>
+
+namespace granrt::continuum {
+
+struct Material;
+
+enum class SegregationLaw { fan, duan };
+enum class SegregationLength { d_small, d_bar };
+
+struct SegregationVelocity {
+  SegregationLaw law = SegregationLaw::fan;
+  SegregationLength length = SegregationLength::d_small;
+  double C_size = 0.26;    ///< size coefficient, S_size = C_size l ln R_d, -
+  double C_dens = 0.081;   ///< density coefficient, S_dens = C_dens l ln R_rho, -
+  double C_size_c = 0.0;   ///< duan: c-slope of the size coefficient, -
+  double C_dens_c = 0.0;   ///< duan: c-slope of the density coefficient, -
+  bool pressure_weakening = false;
+  double C_p = 1.0;        ///< pressure scale p_ref = C_p rho_p g d_bar, -
+
+  /// w_s (m/s) at concentration c, shear rate gammadot (1/s), pressure p (Pa). F_seg = w_s c (1 - c).
+  double w_s(double c, double gammadot, double p, const Material& m) const;
+  /// Segregation flux F_seg = w_s c (1 - c) (m/s) at a single state (for diagnostics/linearisation).
+  double flux(double c, double gammadot, double p, const Material& m) const {
+    return w_s(c, gammadot, p, m) * c * (1.0 - c);
+  }
+  /// d w_s / d c at fixed gammadot and p (m/s), for the linear stability analysis.
+  double dws_dc(double c, double gammadot, double p, const Material& m) const;
+  /// The dimensionless S(c) = w_s / (gammadot l) without pressure weakening.
+  double S(double c, const Material& m) const;
+};
+
+const char* to_string(SegregationLaw law);
+const char* to_string(SegregationLength len);
+
+}  // namespace granrt::continuum

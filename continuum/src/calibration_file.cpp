@@ -1,0 +1,243 @@
+// Calibration file parser and validator (see calibration_file.hpp).
+#include "granrt/continuum/calibration_file.hpp"
+
+#include <climits>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <toml.hpp>
+#include <unistd.h>
+
+#include "granrt/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace granrt::continuum {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string fnv1a_hex(const std::string& s) {
+  unsigned long long h = 1469598103934665603ULL;
+  for (unsigned char ch : s) {
+    h ^= ch;
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", h);
+  return buf;
+}
+
+std::string range_text(const CalibrationEntrySpec& s) {
+  std::ostringstream os;
+  os << (s.min_inclusive ? "[" : "(") << s.min << ", " << s.max << (s.max_inclusive ? "]" : ")");
+  return os.str();
+}
+
+/// Walk a dotted path ("segregation.C_size") through nested tables; nullptr if absent.
+const toml::value* find_path(const toml::value& root, const std::string& dotted) {
+  const toml::value* v = &root;
+  std::stringstream ss(dotted);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    if (!v->is_table() || !v->contains(part)) return nullptr;
+    v = &v->as_table().at(part);
+  }
+  return v;
+}
+
+bool is_number(const toml::value& v) { return v.is_floating() || v.is_integer(); }
+double as_number(const toml::value& v) {
+  return v.is_floating() ? v.as_floating() : static_cast<double>(v.as_integer());
+}
+}  // namespace
+
+const std::vector<CalibrationEntrySpec>& calibration_entry_specs() {
+  static const std::vector<CalibrationEntrySpec> specs = {
+      {"rheology.mu_s", "-", 0.0, 2.0, false, false, "static friction coefficient of mu(I)"},
+      {"rheology.mu_2", "-", 0.0, 3.0, false, false, "limiting friction coefficient of mu(I) (> mu_s)"},
+      {"rheology.I_0", "-", 0.0, 10.0, false, false, "inertial-number scale of mu(I)"},
+      {"packing.phi_small", "-", 0.3, 0.74, false, false, "solid fraction of the flowing pure small phase"},
+      {"packing.phi_large", "-", 0.3, 0.74, false, false, "solid fraction of the flowing pure large phase"},
+      {"packing.mix_excess", "-", -0.2, 0.2, true, true, "phi(1/2) - (phi_small + phi_large)/2"},
+      {"segregation.C_size", "-", 0.0, 5.0, true, true, "size-segregation coefficient: S_size = C_size l ln R_d"},
+      {"segregation.C_dens", "-", 0.0, 5.0, true, true, "density-segregation coefficient: S_dens = C_dens l ln R_rho"},
+      {"segregation.C_size_c", "-", -10.0, 10.0, true, true, "duan law: c-slope of the size coefficient"},
+      {"segregation.C_dens_c", "-", -10.0, 10.0, true, true, "duan law: c-slope of the density coefficient"},
+      {"segregation.C_p", "-", 0.0, 1e6, false, true, "pressure-weakening scale p_ref = C_p rho_p g d_bar"},
+      {"diffusion.kappa_x", "-", 0.0, 10.0, true, true, "diffusivity coefficient across the flow: D_x = kappa_x gammadot d_bar^2"},
+      {"diffusion.kappa_z", "-", 0.0, 10.0, true, true, "diffusivity coefficient normal to the bed: D_z = kappa_z gammadot d_bar^2"},
+      {"viscosity.factor", "-", 0.0, 1e6, false, true, "transverse viscosity over the secant mu(I) viscosity"},
+      {"viscosity.surface_layer", "d_bar", 0.0, 10.0, false, true, "free-surface regularisation depth of the viscosity"},
+  };
+  return specs;
+}
+
+std::string CalibrationFile::describe() const {
+  return "calibration '" + name + "' (" + path + ", fnv1a " + content_hash + ")";
+}
+
+CalibrationFile parse_calibration_text(const std::string& text, const std::string& origin) {
+  toml::value root;
+  try {
+    std::istringstream is(text);
+    root = toml::parse(is, origin);
+  } catch (const std::exception& e) {
+    throw InputError("calibration file '" + origin + "': invalid TOML: " + e.what());
+  }
+  auto fail = [&](const std::string& entry, const std::string& why) -> void {
+    throw InputError("calibration file '" + origin + "', entry '" + entry + "': " + why);
+  };
+  auto get_string = [&](const std::string& key, const std::vector<std::string>& allowed) -> std::string {
+    const toml::value* v = find_path(root, key);
+    if (!v) fail(key, "missing");
+    if (!v->is_string()) fail(key, "must be a string");
+    std::string s = v->as_string().str;
+    if (!allowed.empty()) {
+      bool ok = false;
+      std::string list;
+      for (const auto& a : allowed) {
+        ok = ok || a == s;
+        list += (list.empty() ? "" : ", ") + ("\"" + a + "\"");
+      }
+      if (!ok) fail(key, "\"" + s + "\" is not one of " + list);
+    }
+    return s;
+  };
+  auto get_bool = [&](const std::string& key) -> bool {
+    const toml::value* v = find_path(root, key);
+    if (!v) fail(key, "missing");
+    if (!v->is_boolean()) fail(key, "must be true or false");
+    return v->as_boolean();
+  };
+
+  CalibrationFile cal;
+  cal.path = origin;
+  cal.content_hash = fnv1a_hex(text);
+  if (get_string("format", {"granrt-calibration"}).empty()) fail("format", "empty");
+  {
+    const toml::value* v = find_path(root, "version");
+    if (!v) fail("version", "missing");
+    if (!v->is_integer() || v->as_integer() != 1) fail("version", "only version = 1 is understood");
+  }
+  cal.name = get_string("name", {});
+  if (const toml::value* d = find_path(root, "description"); d && d->is_string()) cal.description = d->as_string().str;
+
+  // Switches first: they decide which numeric entries are required.
+  const std::string law = get_string("segregation.law", {"fan", "duan"});
+  const std::string len = get_string("segregation.length_scale", {"d_small", "d_bar"});
+  const bool weak = get_bool("segregation.pressure_weakening");
+  const std::string visc = get_string("viscosity.law", {"secant"});
+  cal.settings["segregation.law"] = law;
+  cal.settings["segregation.length_scale"] = len;
+  cal.settings["segregation.pressure_weakening"] = weak ? "true" : "false";
+  cal.settings["viscosity.law"] = visc;
+
+  for (const auto& spec : calibration_entry_specs()) {
+    const bool needed = !((spec.name == "segregation.C_size_c" || spec.name == "segregation.C_dens_c") && law != "duan") &&
+                        !(spec.name == "segregation.C_p" && !weak);
+    const toml::value* t = find_path(root, spec.name);
+    if (!t) {
+      if (needed) fail(spec.name, "missing (" + spec.doc + ")");
+      continue;
+    }
+    if (!t->is_table()) fail(spec.name, "must be a table with value, stderr, units, source, provenance");
+    CalibrationEntry e;
+    auto field = [&](const char* f) -> const toml::value* {
+      return t->contains(f) ? &t->as_table().at(f) : nullptr;
+    };
+    const toml::value* val = field("value");
+    if (!val) fail(spec.name, "field 'value' missing");
+    if (!is_number(*val)) fail(spec.name, "field 'value' must be a number");
+    e.value = as_number(*val);
+    const toml::value* se = field("stderr");
+    if (!se) fail(spec.name, "field 'stderr' missing (0 for literature values)");
+    if (!is_number(*se)) fail(spec.name, "field 'stderr' must be a number");
+    e.std_error = as_number(*se);
+    for (const char* f : {"units", "source", "provenance"}) {
+      const toml::value* s = field(f);
+      if (!s) fail(spec.name, std::string("field '") + f + "' missing");
+      if (!s->is_string() || s->as_string().str.empty()) fail(spec.name, std::string("field '") + f + "' must be a non-empty string");
+    }
+    e.units = field("units")->as_string().str;
+    e.source = field("source")->as_string().str;
+    e.provenance = field("provenance")->as_string().str;
+    if (const toml::value* fr = field("fit_range"); fr && fr->is_string()) e.fit_range = fr->as_string().str;
+
+    if (!std::isfinite(e.value)) fail(spec.name, "value is not finite");
+    const bool lo_ok = spec.min_inclusive ? e.value >= spec.min : e.value > spec.min;
+    const bool hi_ok = spec.max_inclusive ? e.value <= spec.max : e.value < spec.max;
+    if (!lo_ok || !hi_ok) {
+      std::ostringstream os;
+      os << "value " << e.value << " out of range " << range_text(spec) << " (" << spec.doc << ")";
+      fail(spec.name, os.str());
+    }
+    if (!(e.std_error >= 0.0) || !std::isfinite(e.std_error)) fail(spec.name, "stderr must be finite and >= 0");
+    if (e.units != spec.units) fail(spec.name, "units \"" + e.units + "\", expected \"" + spec.units + "\"");
+    cal.entries[spec.name] = e;
+  }
+
+  auto val = [&](const std::string& n, double def) {
+    auto it = cal.entries.find(n);
+    return it == cal.entries.end() ? def : it->second.value;
+  };
+  cal.mu_of_i = {val("rheology.mu_s", 0), val("rheology.mu_2", 0), val("rheology.I_0", 0)};
+  if (!(cal.mu_of_i.mu_2 > cal.mu_of_i.mu_s))
+    fail("rheology.mu_2", "must exceed rheology.mu_s (" + std::to_string(cal.mu_of_i.mu_2) + " <= " +
+                              std::to_string(cal.mu_of_i.mu_s) + ")");
+  cal.packing = {val("packing.phi_small", 0), val("packing.phi_large", 0), val("packing.mix_excess", 0)};
+  cal.packing.validate("calibration file '" + origin + "', entry 'packing.mix_excess'");
+  SegregationVelocity& s = cal.segregation;
+  s.law = law == "fan" ? SegregationLaw::fan : SegregationLaw::duan;
+  s.length = len == "d_small" ? SegregationLength::d_small : SegregationLength::d_bar;
+  s.C_size = val("segregation.C_size", 0);
+  s.C_dens = val("segregation.C_dens", 0);
+  s.C_size_c = val("segregation.C_size_c", 0);
+  s.C_dens_c = val("segregation.C_dens_c", 0);
+  s.pressure_weakening = weak;
+  s.C_p = val("segregation.C_p", 1.0);
+  cal.diffusivity = {val("diffusion.kappa_x", 0), val("diffusion.kappa_z", 0)};
+  cal.viscosity = {val("viscosity.factor", 1.0), val("viscosity.surface_layer", 0.5)};
+  return cal;
+}
+
+static std::string exe_dir() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return "";
+  buf[n] = '\0';
+  return fs::path(buf).parent_path().string();
+}
+
+std::string default_calibration_path() {
+  std::vector<std::string> candidates;
+  if (const char* env = std::getenv("GRANRT_CALIBRATION_DIR"); env && *env)
+    candidates.push_back((fs::path(env) / "default.toml").string());
+#ifdef GRANRT_CALIBRATION_SOURCE_DIR
+  candidates.push_back((fs::path(GRANRT_CALIBRATION_SOURCE_DIR) / "default.toml").string());
+#endif
+  if (const std::string e = exe_dir(); !e.empty()) {
+    candidates.push_back((fs::path(e) / ".." / ".." / "calibration" / "default.toml").lexically_normal().string());
+    candidates.push_back((fs::path(e) / ".." / "share" / "granrt" / "calibration" / "default.toml").lexically_normal().string());
+  }
+  for (const auto& c : candidates)
+    if (fs::is_regular_file(c)) return c;
+  std::string list;
+  for (const auto& c : candidates) list += "\n  " + c;
+  throw InputError("continuum.calibration = \"default\": calibration/default.toml not found; searched:" + list);
+}
+
+CalibrationFile load_calibration(const std::string& path_or_default) {
+  const std::string path = path_or_default == "default" ? default_calibration_path() : path_or_default;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("calibration file '" + path + "': cannot be read (continuum.calibration)");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_calibration_text(ss.str(), path);
+}
+
+}  // namespace granrt::continuum
