@@ -1,0 +1,104 @@
+// The calibration file: default.toml loads with the literature values; missing and
+// out-of-range entries are refused with an InputError naming the entry and the file.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/errors.hpp"
+
+using namespace granrt::continuum;
+
+static std::string default_text() {
+  std::ifstream in(std::string(GRANRT_SOURCE_DIR) + "/calibration/default.toml");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+static std::string error_of(const std::string& text) {
+  try {
+    parse_calibration_text(text, "edited.toml");
+  } catch (const granrt::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CalibrationFile, DefaultLoadsWithLiteratureValuesAndSources) {
+  const CalibrationFile cal = load_calibration("default");
+  EXPECT_EQ(cal.name, "default");
+  EXPECT_NE(cal.path.find("calibration/default.toml"), std::string::npos);
+  EXPECT_DOUBLE_EQ(cal.mu_of_i.mu_s, 0.383);
+  EXPECT_DOUBLE_EQ(cal.mu_of_i.mu_2, 0.643);
+  EXPECT_DOUBLE_EQ(cal.mu_of_i.I_0, 0.279);
+  EXPECT_DOUBLE_EQ(cal.segregation.C_size, 0.26);
+  EXPECT_DOUBLE_EQ(cal.segregation.C_dens, 0.081);
+  EXPECT_EQ(cal.segregation.law, SegregationLaw::fan);
+  EXPECT_DOUBLE_EQ(cal.diffusivity.kappa_x, 0.04);
+  EXPECT_DOUBLE_EQ(cal.diffusivity.kappa_z, 0.04);
+  EXPECT_DOUBLE_EQ(cal.packing.phi_small, 0.60);
+  for (const auto& [name, e] : cal.entries) {
+    EXPECT_FALSE(e.source.empty()) << name;
+    EXPECT_FALSE(e.provenance.empty()) << name;
+    EXPECT_EQ(e.std_error, 0.0) << name;  // literature values carry no fitted error
+  }
+  EXPECT_EQ(cal.content_hash.size(), 16u);
+  EXPECT_EQ(cal.entries.count("rheology.mu_s"), 1u);
+}
+
+TEST(CalibrationFile, MissingEntryIsNamed) {
+  // Drop the whole [diffusion.kappa_z] table.
+  std::string t = std::regex_replace(default_text(), std::regex(R"(\[diffusion\.kappa_z\][^\[]*)"), "");
+  const std::string err = error_of(t);
+  EXPECT_NE(err.find("diffusion.kappa_z"), std::string::npos) << err;
+  EXPECT_NE(err.find("missing"), std::string::npos) << err;
+  EXPECT_NE(err.find("edited.toml"), std::string::npos) << err;
+}
+
+TEST(CalibrationFile, MissingFieldOfAnEntryIsNamed) {
+  std::string t = default_text();
+  const auto pos = t.find("[rheology.I_0]");
+  ASSERT_NE(pos, std::string::npos);
+  const auto s = t.find("stderr = 0.0\n", pos);
+  t.erase(s, std::string("stderr = 0.0\n").size());
+  const std::string err = error_of(t);
+  EXPECT_NE(err.find("rheology.I_0"), std::string::npos) << err;
+  EXPECT_NE(err.find("stderr"), std::string::npos) << err;
+}
+
+TEST(CalibrationFile, OutOfRangeEntriesAreNamed) {
+  struct Edit {
+    std::string table, from, to, entry;
+  };
+  for (const Edit& e : std::vector<Edit>{{"[diffusion.kappa_x]", "value = 0.04", "value = -0.04", "diffusion.kappa_x"},
+                                          {"[packing.phi_large]", "value = 0.60", "value = 0.80", "packing.phi_large"},
+                                          {"[rheology.mu_2]", "value = 0.643", "value = 0.30", "rheology.mu_2"},
+                                          {"[segregation.C_size]", "units = \"-\"", "units = \"m\"", "segregation.C_size"}}) {
+    std::string t = default_text();
+    const auto pos = t.find(e.table);
+    ASSERT_NE(pos, std::string::npos) << e.table;
+    const auto s = t.find(e.from, pos);
+    ASSERT_NE(s, std::string::npos) << e.from;
+    t.replace(s, e.from.size(), e.to);
+    const std::string err = error_of(t);
+    EXPECT_NE(err.find(e.entry), std::string::npos) << e.entry << ": " << err;
+  }
+}
+
+TEST(CalibrationFile, LawSwitchesDecideTheRequiredEntries) {
+  std::string t = default_text();
+  t.replace(t.find("law = \"fan\""), 11, "law = \"duan\"");
+  t = std::regex_replace(t, std::regex(R"(\[segregation\.C_dens_c\][^\[]*)"), "");
+  EXPECT_NE(error_of(t).find("segregation.C_dens_c"), std::string::npos);
+  std::string u = default_text();
+  u.replace(u.find("law = \"fan\""), 11, "law = \"gray\"");
+  EXPECT_NE(error_of(u).find("segregation.law"), std::string::npos);
+}
+
+TEST(CalibrationFile, UnreadableAndInvalidFilesAreInputErrors) {
+  EXPECT_THROW(load_calibration("/nonexistent/cal.toml"), granrt::InputError);
+  EXPECT_THROW(parse_calibration_text("format = \"granrt-calibration\"\nversion = [", "bad.toml"), granrt::InputError);
+}

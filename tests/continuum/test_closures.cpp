@@ -1,0 +1,119 @@
+// Closures: mu(I) and its inverse, packing/density, segregation-velocity conventions, diffusivity.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "granrt/continuum/closures/diffusivity.hpp"
+#include "granrt/continuum/closures/mu_of_i.hpp"
+#include "granrt/continuum/closures/packing.hpp"
+#include "granrt/continuum/closures/segregation_velocity.hpp"
+#include "granrt/continuum/material.hpp"
+#include "granrt/errors.hpp"
+
+using namespace granrt::continuum;
+
+TEST(MuOfI, LimitsAndInverseRoundTrip) {
+  MuOfI r;  // Jop 2006
+  EXPECT_DOUBLE_EQ(r.mu(0.0), r.mu_s);
+  EXPECT_NEAR(r.mu(1e12), r.mu_2, 1e-10);
+  EXPECT_DOUBLE_EQ(r.mu(r.I_0), 0.5 * (r.mu_s + r.mu_2));  // half-way at I = I_0
+  for (double I : {1e-4, 0.01, 0.1, 0.279, 1.0, 10.0}) {
+    // round-off amplified by the conditioning of (mu - mu_s)/(mu_2 - mu): <= ~1e-12 relative here
+    EXPECT_NEAR(r.inverse(r.mu(I)), I, 1e-11 * I) << "I = " << I;
+    // derivative against a central difference (truncation ~ h^2 mu''' ~ 1e-10)
+    const double h = 1e-5 * I;
+    EXPECT_NEAR(r.dmu_dI(I), (r.mu(I + h) - r.mu(I - h)) / (2 * h), 1e-6 * r.dmu_dI(I));
+  }
+  EXPECT_THROW(r.inverse(r.mu_s), granrt::InputError);
+  EXPECT_THROW(r.inverse(r.mu_2), granrt::InputError);
+  EXPECT_THROW(r.inverse(0.1), granrt::InputError);
+}
+
+TEST(MuOfI, SlopeRangeIsRefusedWithTheAdmissibleAngles) {
+  MuOfI r;
+  const double deg = std::numbers::pi / 180.0;
+  const double I = r.I_of_slope(23.0 * deg);
+  EXPECT_NEAR(I, r.I_0 * (std::tan(23 * deg) - r.mu_s) / (r.mu_2 - std::tan(23 * deg)), 1e-15);
+  try {
+    r.I_of_slope(20.0 * deg);  // tan 20 = 0.364 < mu_s
+    FAIL() << "expected InputError";
+  } catch (const granrt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("geometry.theta_deg"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("20.9"), std::string::npos) << e.what();  // atan(0.383) = 20.96 deg
+  }
+  EXPECT_THROW(r.I_of_slope(33.0 * deg), granrt::InputError);  // tan 33 = 0.649 > mu_2
+}
+
+TEST(Packing, QuadraticExcessAndBulkDensity) {
+  Packing p{0.60, 0.58, 0.02};
+  EXPECT_DOUBLE_EQ(p.phi(0.0), 0.60);
+  EXPECT_DOUBLE_EQ(p.phi(1.0), 0.58);
+  EXPECT_DOUBLE_EQ(p.phi(0.5), 0.59 + 0.02);
+  Material m;  // rho_s 1308, R_rho 1.5
+  EXPECT_DOUBLE_EQ(p.bulk_density(0.0, m), 0.60 * 1308.0);
+  EXPECT_DOUBLE_EQ(p.bulk_density(1.0, m), 0.58 * 1.5 * 1308.0);
+  EXPECT_DOUBLE_EQ(p.bulk_density(0.25, m), p.phi(0.25) * (0.75 * 1308.0 + 0.25 * 1962.0));
+  EXPECT_NO_THROW(p.validate("test"));
+  Packing bad{0.60, 0.60, 0.2};  // phi(1/2) = 0.8 > 0.74
+  EXPECT_THROW(bad.validate("test"), granrt::InputError);
+}
+
+TEST(SegregationVelocity, FanLawValuesSignAndFluxConvention) {
+  Material m;
+  m.size_ratio = 2.0;
+  m.density_ratio = 1.5;
+  SegregationVelocity s;  // fan, C_size 0.26, C_dens 0.081, length d_small
+  const double gd = 10.0;
+  const double expected = gd * m.d_small * (0.26 * std::log(2.0) - 0.081 * std::log(1.5));
+  EXPECT_DOUBLE_EQ(s.w_s(0.3, gd, 100.0, m), expected);
+  EXPECT_GT(expected, 0.0);  // size wins at R_d = 2, R_rho = 1.5 (model.md §1)
+  // The (1 - c) lives in the flux: F = w_s c (1 - c), no extra factor inside w_s.
+  EXPECT_DOUBLE_EQ(s.w_s(0.0, gd, 0.0, m), s.w_s(0.9, gd, 0.0, m));
+  EXPECT_DOUBLE_EQ(s.flux(0.3, gd, 0.0, m), expected * 0.3 * 0.7);
+  // Density alone moves large (dense) grains down; size and density cancel at
+  // ln R_rho / ln R_d = 0.26 / 0.081.
+  m.size_ratio = 1.0;
+  EXPECT_LT(s.w_s(0.5, gd, 0.0, m), 0.0);
+  m.size_ratio = 2.0;
+  m.density_ratio = std::exp(0.26 / 0.081 * std::log(2.0));
+  EXPECT_NEAR(s.w_s(0.5, gd, 0.0, m), 0.0, 1e-15);
+}
+
+TEST(SegregationVelocity, DuanLawChangesSignWithConcentration) {
+  Material m;
+  SegregationVelocity s;
+  s.law = SegregationLaw::duan;
+  s.C_size_c = -0.5;  // size effect weakens with c
+  const double A = 0.26 * std::log(2.0) - 0.081 * std::log(1.5), B = -0.5 * std::log(2.0);
+  const double cstar = -A / B;
+  ASSERT_GT(cstar, 0.0);
+  ASSERT_LT(cstar, 1.0);
+  EXPECT_GT(s.w_s(cstar - 0.05, 1.0, 0.0, m), 0.0);
+  EXPECT_LT(s.w_s(cstar + 0.05, 1.0, 0.0, m), 0.0);
+  EXPECT_NEAR(s.w_s(cstar, 1.0, 0.0, m), 0.0, 1e-16);
+  // dws/dc against a central difference (w_s is linear in c: exact up to round-off)
+  EXPECT_NEAR(s.dws_dc(0.4, 3.0, 0.0, m), (s.w_s(0.41, 3.0, 0.0, m) - s.w_s(0.39, 3.0, 0.0, m)) / 0.02, 1e-12);
+}
+
+TEST(SegregationVelocity, PressureWeakeningHalvesAtTheReferencePressure) {
+  Material m;
+  SegregationVelocity s;
+  s.pressure_weakening = true;
+  s.C_p = 2.0;
+  const double c = 0.4, p_ref = 2.0 * m.rho_p(c) * m.gravity * m.d_bar(c);
+  SegregationVelocity plain;
+  EXPECT_NEAR(s.w_s(c, 5.0, p_ref, m), 0.5 * plain.w_s(c, 5.0, p_ref, m), 1e-15);
+  s.length = SegregationLength::d_bar;
+  const double h = 1e-6;
+  EXPECT_NEAR(s.dws_dc(c, 5.0, 300.0, m), (s.w_s(c + h, 5.0, 300.0, m) - s.w_s(c - h, 5.0, 300.0, m)) / (2 * h),
+              1e-8 * std::fabs(s.dws_dc(c, 5.0, 300.0, m)));
+}
+
+TEST(Diffusivity, ShearRateTimesMixtureDiameterSquared) {
+  Material m;  // d = 6 mm, R_d = 2
+  Diffusivity D{0.04, 0.02};
+  const double dbar = 0.25 * 12e-3 + 0.75 * 6e-3;
+  EXPECT_DOUBLE_EQ(D.D_x(0.25, 8.0, m), 0.04 * 8.0 * dbar * dbar);
+  EXPECT_DOUBLE_EQ(D.D_z(0.25, 8.0, m), 0.02 * 8.0 * dbar * dbar);
+}
