@@ -188,9 +188,17 @@ void ImexIntegrator::initialize(double t0, const std::vector<double>& c0) {
     check_flag(ARKStepSetPreconditioner(im.mem, Impl::psetup, Impl::psolve), "ARKStepSetPreconditioner");
     if (!pb_.coefficients_depend_on_c) check_flag(ARKStepSetLinear(im.mem, 1), "ARKStepSetLinear");
   } else {
-    check_flag(ARKStepSetTableNum(im.mem, ARKODE_DIRK_NONE,
-                                  a436 ? ARKODE_ARK436L2SA_ERK_6_3_4 : ARKODE_ARK324L2SA_ERK_4_2_3),
-               "ARKStepSetTableNum");
+    // Explicit only: SSPRK(3,3) of Shu & Osher (SSP coefficient 1: bounded under the same
+    // CFL as forward Euler), embedded Heun/SSPRK(2,2) (first two stages) for error control.
+    realtype cE[3] = {0.0, 1.0, 0.5};
+    realtype AE[9] = {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.25, 0.25, 0.0};
+    realtype bE[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
+    realtype dE[3] = {0.5, 0.5, 0.0};
+    ARKodeButcherTable Be = ARKodeButcherTable_Create(3, 3, 2, cE, AE, bE, dE);
+    if (!Be) throw std::runtime_error("ARKodeButcherTable_Create failed");
+    const int flag = ARKStepSetTables(im.mem, 3, 2, nullptr, Be);
+    ARKodeButcherTable_Free(Be);
+    check_flag(flag, "ARKStepSetTables");
   }
   check_flag(ARKStepSetMaxNumSteps(im.mem, opt_.max_steps), "ARKStepSetMaxNumSteps");
   if (opt_.fixed_dt > 0.0) {

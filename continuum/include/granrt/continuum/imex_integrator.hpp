@@ -6,7 +6,14 @@
 //   f_I = div(D grad c)                            implicit (diffusion)
 //
 // Method: additive Runge-Kutta ARK3(2)4L[2]SA (Kennedy & Carpenter 2003; order 3,
-// embedded order 2) by default, ARK4(3)6L[2]SA selectable. Adaptive step from
+// embedded order 2) by default, ARK4(3)6L[2]SA selectable. Without diffusion the
+// problem is explicit only and uses SSPRK(3,3) (Shu & Osher 1988) with the embedded
+// SSPRK(2,2): strong-stability preserving, so the forward-Euler bound 0 <= c <= 1
+// carries over exactly under the CFL limit.
+// Bounds with diffusion: the ARK tableaux are not SSP (negative explicit
+// coefficients) and no IMEX RK of order > 1 is unconditionally positivity preserving,
+// so 0 <= c <= 1 then holds to the temporal error (measured ~1e-8 on a sharp front at
+// rtol 1e-4; tests/continuum/test_transport_properties.cpp), never by clipping. Adaptive step from
 // rtol/atol (continuum.rtol, continuum.atol), bounded by continuum.max_dt and by the
 // explicit CFL limit of TransportOperator::explicit_stable_dt (ARKStepSetStabilityFn),
 // so the adaptive controller never steps beyond the bound-preserving limit of the

@@ -1,0 +1,157 @@
+// Transport invariants: divergence-free faces, mass conservation to round-off over many
+// adaptive IMEX steps with the calibrated closures, and bounds 0 <= c <= 1 on a sharp
+// front with strong segregation and advection (no clipping anywhere in the code).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/imex_integrator.hpp"
+
+using namespace granrt::continuum;
+using granrt::diag::Grid;
+
+namespace {
+constexpr double pi = std::numbers::pi;
+constexpr double eps = 2.220446049250313e-16;
+
+FaceVelocity rolls(const Grid& g, double A, int nwaves) {
+  return FaceVelocity::from_streamfunction(g, [&](double x, double z) {
+    return A * std::sin(2 * pi * nwaves * x / g.W) * std::sin(pi * z / g.H);
+  });
+}
+
+std::vector<double> sharp_two_layer(const Grid& g, double amp) {
+  std::vector<double> c(g.size());
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i)
+      c[g.index(i, k)] = g.z(k) > 0.5 * g.H + amp * g.H * std::sin(2 * pi * g.x(i) / g.W) ? 1.0 : 0.0;
+  return c;
+}
+}  // namespace
+
+TEST(FaceVelocity, StreamfunctionFieldIsDivergenceFreeWithImpermeableWalls) {
+  Grid g{24, 12, 2.0, 1.0};
+  const FaceVelocity uw = rolls(g, 0.3, 2);
+  EXPECT_GT(uw.max_speed(), 0.5);
+  EXPECT_LT(uw.max_divergence(), 1e-13 * uw.max_speed() / g.dz());
+  for (int i = 0; i < g.nx; ++i) {
+    EXPECT_EQ(uw.Wz(i, 0), 0.0);
+    EXPECT_EQ(uw.Wz(i, g.nz), 0.0);
+  }
+}
+
+TEST(Transport, MassConservedToRoundOffWithCalibratedClosures) {
+  const CalibrationFile cal = load_calibration("default");
+  Material m;
+  m.theta = 23.0 * pi / 180.0;
+  const double d = m.d_small;
+  Grid g{40, 16, 80 * d, 20 * d};
+  auto bf = std::make_shared<ColumnBaseFlow>(g, m, cal.mu_of_i, cal.packing, cal.viscosity.surface_layer);
+  ClosureCoefficients coef(g, m, cal, bf, {});
+  TransportProblem pb;
+  pb.grid = g;
+  pb.coefficients = coef;
+  pb.coefficients_depend_on_c = coef.depends_on_c();
+  const FaceVelocity base = rolls(g, 2e-4, 2);  // |w| ~ 5e-3 m/s ~ w_s
+  pb.velocity = [base](const std::vector<double>&, double t, FaceVelocity& uw) {
+    uw = base;
+    const double s = std::cos(0.3 * t);
+    for (double& x : uw.u) x *= s;
+    for (double& x : uw.w) x *= s;
+  };
+  ImexIntegrator integ(pb, ImexOptions{});  // case defaults: rtol 1e-4, atol 1e-7, max_dt 0.5 s
+  std::vector<double> c0(g.size());
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i)
+      c0[g.index(i, k)] = 0.5 + 0.45 * std::tanh((g.z(k) - 0.5 * g.H - 2 * d * std::cos(2 * pi * g.x(i) / g.W)) / (2 * d));
+  integ.initialize(0.0, c0);
+  const TransportOperator& op = integ.transport();
+  const double V0 = op.large_volume(c0), Vs0 = g.W * g.H - V0;
+  double worst = 0.0, worst_small = 0.0;
+  for (int n = 1; n <= 20; ++n) {
+    integ.advance(3.0 * n);
+    const double V = op.large_volume(integ.state());
+    worst = std::max(worst, std::fabs(V - V0) / V0);
+    double Vs = 0.0;
+    for (double c : integ.state()) Vs += (1.0 - c) * g.dx() * g.dz();
+    worst_small = std::max(worst_small, std::fabs(Vs - Vs0) / Vs0);
+  }
+  const IntegratorStats st = integ.stats();
+  std::printf("steps %ld, newton %ld, gmres %ld; relative mass error large %.2e small %.2e\n", st.steps, st.newton_iters,
+              st.linear_iters, worst, worst_small);
+  EXPECT_GE(st.steps, 100);  // "many steps"
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_LT(worst_small, 1e-12);
+  // The flow did something: segregation moved the interface.
+  double change = 0.0;
+  for (size_t j = 0; j < c0.size(); ++j) change = std::max(change, std::fabs(integ.state()[j] - c0[j]));
+  EXPECT_GT(change, 0.1);
+}
+
+TEST(Transport, ForwardEulerAtTheCflLimitKeepsBoundsExactly) {
+  // Sharp front, large grains pushed down through the small ones (w_s < 0) while rolls
+  // fold the interface: the semi-discrete operator with forward Euler at
+  // dt = (1/2) / rate must keep 0 <= c <= 1 up to round-off of the divergence.
+  Grid g{64, 32, 2.0, 1.0};
+  TransportOperator op(g, Limiter::koren);
+  const FaceVelocity uw = rolls(g, 0.25, 1);
+  std::vector<double> ws(g.size() + g.nx, -0.8);
+  std::vector<double> c = sharp_two_layer(g, 0.1), r;
+  const double dt = op.explicit_stable_dt(uw, ws, 0.5);
+  double lo = 0.0, hi = 1.0;
+  int steps = 0;
+  for (double t = 0; t < 2.0; t += dt, ++steps) {
+    op.explicit_rhs(c, uw, ws, r);
+    for (size_t j = 0; j < c.size(); ++j) c[j] += dt * r[j];
+    lo = std::min(lo, *std::min_element(c.begin(), c.end()));
+    hi = std::max(hi, *std::max_element(c.begin(), c.end()));
+  }
+  std::printf("forward Euler, %d steps at the CFL limit: min c = %.3e, max c - 1 = %.3e\n", steps, lo, hi - 1.0);
+  EXPECT_GE(lo, -8 * eps);
+  EXPECT_LE(hi, 1.0 + 8 * eps);
+  double mixed = 0;
+  for (double x : c) mixed += x > 0.05 && x < 0.95;
+  EXPECT_GT(mixed, 50);  // the front did move and fold
+}
+
+// Adaptive ARKODE runs on the same sharp front. Explicit only (no diffusion): SSPRK(3,3)
+// is a convex combination of forward-Euler steps, so the bound is exact (round-off).
+// IMEX with diffusion: ARK3(2)4L is not SSP; the bound holds to the temporal error, which
+// the error control keeps below atol here (a finding, not a guarantee: see imex_integrator.hpp).
+TEST(Transport, AdaptiveIntegrationKeepsBoundsOnASharpFront) {
+  for (bool diffusion : {false, true}) {
+    Grid g{64, 32, 2.0, 1.0};
+    TransportProblem pb;
+    pb.grid = g;
+    pb.coefficients = constant_coefficients(g, -0.8, diffusion ? 1e-4 : 0.0, diffusion ? 1e-4 : 0.0);
+    pb.coefficients_depend_on_c = false;
+    pb.diffusion = diffusion;
+    const FaceVelocity uw = rolls(g, 0.25, 1);
+    pb.velocity = [uw](const std::vector<double>&, double, FaceVelocity& out) { out = uw; };
+    ImexOptions opt;
+    opt.rtol = 1e-4;
+    opt.atol = 1e-7;
+    ImexIntegrator integ(pb, opt);
+    integ.initialize(0.0, sharp_two_layer(g, 0.1));
+    double lo = 0.0, hi = 1.0;
+    for (int n = 1; n <= 40; ++n) {
+      integ.advance(0.05 * n);
+      lo = std::min(lo, *std::min_element(integ.state().begin(), integ.state().end()));
+      hi = std::max(hi, *std::max_element(integ.state().begin(), integ.state().end()));
+    }
+    std::printf("%s, %ld steps: min c = %.3e, max c - 1 = %.3e\n", diffusion ? "IMEX ARK3(2)4L" : "SSPRK(3,3)",
+                integ.stats().steps, lo, hi - 1.0);
+    if (!diffusion) {
+      EXPECT_GE(lo, -8 * eps);
+      EXPECT_LE(hi, 1.0 + 8 * eps);
+    } else {
+      EXPECT_GE(lo, -opt.atol);
+      EXPECT_LE(hi, 1.0 + opt.atol);
+    }
+  }
+}
