@@ -38,6 +38,7 @@ struct ImexIntegrator::Impl {
   std::vector<double> ce, ci, cp, out, src;  // scratch copies of the state and RHS
   std::exception_ptr error;
   std::string reason;     // last recoverable problem seen by a callback
+  bool cfl_collapse = false;  // the explicit CFL limit fell below min_dt
   long velocity_evals = 0;
   bool velocity_valid = false;
 
@@ -83,6 +84,15 @@ struct ImexIntegrator::Impl {
         s.pb_.source(t, im->src);
         for (size_t j = 0; j < im->out.size(); ++j) im->out[j] += im->src[j];
       }
+      for (size_t j = 0; j < im->out.size(); ++j)
+        if (!std::isfinite(im->out[j])) {
+          // A finite c with a non-finite rate: the velocity or the coefficients are broken;
+          // smaller steps cannot cure that, so the failure is unrecoverable.
+          std::ostringstream os;
+          os << "non-finite explicit rate (velocity or segregation coefficient) in cell " << j << " at t = " << t << " s";
+          im->reason = os.str();
+          return -1;
+        }
       std::copy(im->out.begin(), im->out.end(), N_VGetArrayPointer(ydot));
       return 0;
     } catch (...) {
@@ -116,6 +126,13 @@ struct ImexIntegrator::Impl {
     }
     const double h = s.op_.explicit_stable_dt(s.uw_, im->coef_e.ws, 1.0);
     *hstab = std::isfinite(h) ? h : std::numeric_limits<double>::max();
+    if (s.opt_.cfl * h < s.opt_.min_dt) {
+      std::ostringstream os;
+      os << "explicit CFL limit " << s.opt_.cfl * h << " s (max transverse speed " << s.uw_.max_speed()
+         << " m/s) is below continuum.min_dt = " << s.opt_.min_dt << " s";
+      im->reason = os.str();
+      im->cfl_collapse = true;
+    }
     return 0;
   }
 
@@ -258,6 +275,11 @@ void ImexIntegrator::advance(double t_out) {
       if (flag == ARK_ERR_FAILURE || flag == ARK_CONV_FAILURE)
         os << " (the step collapsed: error test or nonlinear solve failing at the smallest allowed step)";
       if (!im.reason.empty()) os << "; " << im.reason;
+      throw RunError(os.str());
+    }
+    if (im.cfl_collapse) {
+      std::ostringstream os;
+      os << "continuum time step collapsed at t = " << tret << " s: " << im.reason;
       throw RunError(os.str());
     }
     t_ = tret;

@@ -14,6 +14,7 @@ const char* to_string(Limiter lim) {
     case Limiter::minmod: return "minmod";
     case Limiter::van_leer: return "van_leer";
     case Limiter::koren: return "koren";
+    case Limiter::none: return "none";
   }
   return "?";
 }
