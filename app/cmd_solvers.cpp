@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "granrt/case.hpp"
+#include "granrt/continuum/continuum_run.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
 
@@ -18,7 +19,7 @@ static int not_built(const std::string& what) {
 
 int continuum(const cli::Args& a) {
   const Case c = load(a);
-  return not_built("the continuum solver");
+  return continuum::run_continuum(c, a.run);
 }
 
 int dem(const cli::Args& a) {

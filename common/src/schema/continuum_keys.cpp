@@ -13,6 +13,8 @@ void add_continuum_keys(Schema& s) {
            "Downslope flow: column-wise 1D mu(I) (Bagnold) or full 2D y-momentum balance (PETSc SNES)");
   s.choice("continuum.stokes_solver", "auto", {"auto", "direct", "iterative"},
            "Stokes solve: direct (MUMPS LU), iterative (fieldsplit Schur + multigrid), auto by grid size");
+  s.choice("continuum.coupling", "every_rhs", {"every_rhs", "per_step"},
+           "Stokes velocity recomputed at every explicit stage (keeps the IMEX order) or once per step (lagged, first order)");
   auto& r = s.real("continuum.rtol", 1e-4, "-", "ARKODE relative tolerance", 0.0, 1.0);
   r.min_inclusive = false;
   auto& a = s.real("continuum.atol", 1e-7, "-", "ARKODE absolute tolerance on c", 0.0, 1.0);

@@ -1,0 +1,26 @@
+#pragma once
+// `granrt continuum CASE.toml`: the 2D x–z continuum model, end to end.
+//
+// Equations (model.md §4), periodic in x (width W), 0 <= z <= H:
+//   dc/dt + div(c u) + d/dz(w_s c (1 - c)) = div(D grad c)          (transport.hpp)
+//   -grad p' + div(eta_t (grad u + grad u^T)) + (rho(c) - <rho>) g_z = 0,  div u = 0
+//   base flow: lithostatic p, mu(I) = tan(theta) column by column -> gammadot, v, eta
+// Steps of the driver:
+//   1. resolve the case, load the calibration, build the grid
+//   2. initial concentration (or the checkpoint's state on --restart)
+//   3. base flow + closures -> face coefficients w_s, D_x, D_z
+//   4. Stokes solver for the transverse flow, called by the integrator for each explicit stage
+//   5. ARKODE IMEX integration (diffusion implicit, advection + segregation explicit)
+//   6. every output_interval: diagnostics (shared library), fields, time series, checkpoints
+//   7. summary.json and figures
+// Cost: per explicit stage one Stokes solve of 3 nx nz unknowns (direct LU up to 64^2
+// cells, fieldsplit-AMG above), O(nx nz) transport.
+#include "granrt/case.hpp"
+#include "granrt/run_options.hpp"
+
+namespace granrt::continuum {
+
+/// Run the continuum model; returns the exit status (0). Throws InputError / RunError.
+int run_continuum(const Case& c, const RunOptions& opt);
+
+}  // namespace granrt::continuum

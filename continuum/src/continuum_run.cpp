@@ -1,0 +1,310 @@
+// The continuum driver (see continuum_run.hpp for the numbered steps).
+#include "granrt/continuum/continuum_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numeric>
+#include <sstream>
+
+#include "granrt/checkpoint.hpp"
+#include "granrt/continuum/base_flow.hpp"
+#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/dynamic_topography.hpp"
+#include "granrt/continuum/imex_integrator.hpp"
+#include "granrt/continuum/initial_condition.hpp"
+#include "granrt/continuum/petsc_session.hpp"
+#include "granrt/continuum/transport_coefficients.hpp"
+#include "granrt/continuum/transverse_flow.hpp"
+#include "granrt/diagnostics/profiles.hpp"
+#include "granrt/diagnostics/segregation.hpp"
+#include "granrt/diagnostics/summary.hpp"
+#include "granrt/errors.hpp"
+#include "granrt/progress.hpp"
+#include "granrt/run_directory.hpp"
+#include "granrt/run_output.hpp"
+#include "granrt/signals.hpp"
+
+namespace granrt::continuum {
+
+namespace {
+
+const std::vector<std::string> kColumns = {
+    "t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "c_min", "c_max",
+    "large_volume_rel_error", "surface_deflection_rms", "dt", "steps", "stokes_solves", "stokes_iterations", "wall_s"};
+
+// Memory guard: the direct Stokes solve of N = 3 nx nz unknowns needs O(N^1.5) fill;
+// refuse grids whose fields alone would not fit (clear error instead of an OOM kill).
+void check_grid_size(long long nx, long long nz) {
+  const double cells = static_cast<double>(nx) * static_cast<double>(nz);
+  const double bytes = cells * 8.0 * 200.0;  // ~200 doubles per cell over all solver structures
+  if (bytes > 16e9)
+    throw InputError("continuum.nx x continuum.nz = " + std::to_string(nx) + " x " + std::to_string(nz) +
+                     " needs ~" + std::to_string(static_cast<long long>(bytes / 1e9)) +
+                     " GB; this machine allows grids up to ~1e7 cells");
+}
+
+}  // namespace
+
+int run_continuum(const Case& c, const RunOptions& opt) {
+  using clock = std::chrono::steady_clock;
+  const auto wall0 = clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(clock::now() - wall0).count(); };
+
+  // 1. Case, calibration, grid -------------------------------------------------
+  check_grid_size(c.integer("continuum.nx"), c.integer("continuum.nz"));
+  const CalibrationFile cal = load_calibration(c.str("continuum.calibration"));
+  diag::Grid g;
+  g.nx = static_cast<int>(c.integer("continuum.nx"));
+  g.nz = static_cast<int>(c.integer("continuum.nz"));
+  g.W = c.length_m("geometry.W");
+  g.H = c.length_m("geometry.H");
+  const Material mat = Material::from_case(c);
+  const bool segregation = c.flag("continuum.model.segregation");
+  const bool diffusion = c.flag("continuum.model.diffusion");
+  const bool constant_D = c.has("continuum.model.diffusivity_value");
+  const bool mu_I = c.str("continuum.model.viscosity") == "mu_I";
+  // The base flow is needed for the mu(I) viscosity and for shear-rate-driven closures.
+  const bool need_base = mu_I || segregation || (diffusion && !constant_D);
+  std::shared_ptr<const BaseFlow> base;
+  if (need_base) base = std::shared_ptr<const BaseFlow>(make_base_flow(c, cal, g));
+  const ImexOptions imex_opt = [&] {
+    ImexOptions o = ImexOptions::from_case(c);
+    o.coupling = c.str("continuum.coupling") == "per_step" ? VelocityCoupling::per_step : VelocityCoupling::every_rhs;
+    return o;
+  }();
+
+  Case restart_case;
+  if (!opt.restart.empty()) (void)open_checkpoint(opt.restart, c, "continuum");  // validates before any output
+  RunDirectory dir(opt.out_dir.empty() ? RunDirectory::default_path(c, "continuum") : opt.out_dir, opt.force);
+  dir.write_case(c);
+  dir.log("granrt continuum: case " + c.name + " (hash " + c.hash({"run.", "title", "description"}) + "), seed " +
+          std::to_string(c.integer("initial.seed")));
+  dir.log("calibration: " + cal.describe());
+  if (!opt.quiet) std::cout << "[continuum] case " << c.name << ", grid " << g.nx << " x " << g.nz << ", calibration "
+                            << cal.describe() << "\n";
+  PetscSession::ensure_initialized();
+
+  // 2. Initial state ------------------------------------------------------------
+  double t = 0.0, dt_hint = 0.0;
+  std::vector<double> c0 = initial_concentration(c, g).v;
+  TimeSeries series(kColumns);
+  diag::SpaceTime spacetime(g.W);
+  long steps_before = 0, solves_before = 0, iters_before = 0;
+  if (!opt.restart.empty()) {
+    H5File ck = open_checkpoint(opt.restart, c, "continuum");
+    c0 = ck.read("/state/c");
+    if (c0.size() != g.size()) throw InputError("--restart: checkpoint grid does not match the case grid");
+    t = ck.read_double_attribute("/", "time");
+    dt_hint = ck.read_double_attribute("/state", "dt");
+    steps_before = static_cast<long>(ck.read_double_attribute("/state", "steps"));
+    solves_before = static_cast<long>(ck.read_double_attribute("/state", "stokes_solves"));
+    iters_before = static_cast<long>(ck.read_double_attribute("/state", "stokes_iterations"));
+    series = TimeSeries::from_csv(ck.read_string_attribute("/series", "csv"));
+    if (ck.exists("/spacetime/c_bar")) {
+      std::vector<size_t> dims;
+      auto flat = ck.read("/spacetime/c_bar", &dims);
+      auto st = ck.read("/spacetime/t");
+      for (size_t r = 0; r < dims[0]; ++r)
+        spacetime.add(st[r], std::vector<double>(flat.begin() + static_cast<long>(r * dims[1]),
+                                                 flat.begin() + static_cast<long>((r + 1) * dims[1])));
+    }
+    dir.log("restarted from " + opt.restart + " at t = " + std::to_string(t) + " s");
+    if (!opt.quiet) std::cout << "[continuum] restart from " << opt.restart << " at t = " << t << " s\n";
+  }
+
+  // 3.–4. Closures and transverse flow --------------------------------------------
+  ClosureCoefficients::Switches sw;
+  sw.segregation = segregation;
+  sw.diffusion = diffusion;
+  if (constant_D) sw.diffusivity_value = c.real("continuum.model.diffusivity_value");
+  auto closures = std::make_shared<ClosureCoefficients>(g, mat, cal, base, sw);
+  TransverseFlow flow(c, cal, g, base, opt.petsc_args);
+  TransportProblem pb;
+  pb.grid = g;
+  pb.coefficients = [closures](const std::vector<double>& cc, double tt, TransportCoefficients& out) {
+    (*closures)(cc, tt, out);
+  };
+  pb.coefficients_depend_on_c = closures->depends_on_c();
+  pb.diffusion = diffusion;
+  pb.velocity = [&flow](const std::vector<double>& cc, double, FaceVelocity& uw) { flow.solve(cc, uw); };
+
+  // 5. Integrator (re-created at each checkpoint so that a restart replays it exactly) ----
+  auto make_integrator = [&](double t0, const std::vector<double>& cstart, double dt0) {
+    ImexOptions o = imex_opt;
+    o.initial_dt = dt0;
+    auto integ = std::make_unique<ImexIntegrator>(pb, o);
+    integ->initialize(t0, cstart);
+    return integ;
+  };
+  auto integ = make_integrator(t, c0, dt_hint);
+  const double volume0 = integ->transport().large_volume(initial_concentration(c, g).v);
+
+  // 6. Output loop ----------------------------------------------------------------
+  RunOutput out(dir, c, g, "continuum");
+  Checkpointer ckpt(dir, c, "continuum");
+  install_interrupt_handlers();
+  const double t_end = c.real("run.t_end"), dt_out = c.real("run.output_interval");
+  Progress progress("continuum", t, t_end, c.real("run.progress_interval_s"), opt.quiet, "steps/s");
+  long steps_done = steps_before, integ_steps_base = 0;
+  std::vector<double> last_good = c0;
+  double last_good_t = t;
+  const double fraction = c.real("diagnostics.final_window");
+  double surf_corr_sum = 0, surf_amp_sum = 0;
+  int surf_n = 0;
+
+  auto write_checkpoint = [&](double tc, const std::vector<double>& cc, double dt_last) {
+    const std::string path = ckpt.write(tc, steps_done, [&](H5File& f) {
+      f.write("/state/c", cc, {cc.size()});
+      f.write_attribute("/state", "dt", dt_last);
+      f.write_attribute("/state", "steps", static_cast<double>(steps_done));
+      f.write_attribute("/state", "stokes_solves", static_cast<double>(solves_before + flow.stats().solves));
+      f.write_attribute("/state", "stokes_iterations", static_cast<double>(iters_before + flow.stats().iterations));
+      f.write_attribute("/series", "csv", series.csv());
+      if (!spacetime.rows().empty()) {
+        f.write("/spacetime/t", spacetime.times(), {spacetime.times().size()});
+        f.write("/spacetime/c_bar", spacetime.flat(), {spacetime.rows().size(), spacetime.nx()});
+      }
+    });
+    dir.log("checkpoint " + path + " at t = " + std::to_string(tc) + " s");
+  };
+
+  auto record = [&](double tr, const std::vector<double>& cc, bool snapshot) {
+    diag::Field cf(g), phi(g), rho_star(g), uc(g), wc(g), vf(g), eta(g);
+    cf.v = cc;
+    FaceVelocity uw(g);
+    flow.solve(cc, uw);  // the flow of the recorded state (consistent fields and statistics)
+    std::vector<double> rho;
+    flow.density(cc, rho);
+    for (size_t j = 0; j < g.size(); ++j) {
+      phi.v[j] = cal.packing.phi(cc[j]);
+      rho_star.v[j] = rho[j] / mat.rho_small;
+      eta.v[j] = flow.viscosity()[j];
+    }
+    flow.last_flow().centre_velocity(uc.v, wc.v);
+    double mean_v = 0;
+    if (flow.has_base_flow()) {
+      vf.v = flow.base_state().v;
+      double m = 0, mv = 0;
+      for (size_t j = 0; j < g.size(); ++j) {
+        m += rho[j];
+        mv += rho[j] * vf.v[j];
+      }
+      mean_v = mv / m;  // mass-weighted, as for the DEM
+    }
+    const double si = diag::segregation_index(cf, &phi);
+    const auto c_bar = diag::depth_average(cf, &phi);
+    const double A = diag::lateral_rms(c_bar);
+    const auto ts = diag::transverse_stats(uc, wc);
+    // Surface deflection: from the lid's normal stress; its correlation with c_bar tells
+    // whether the surface dips over large-particle bands (negative correlation).
+    double rho_top = 0;
+    for (int i = 0; i < g.nx; ++i) rho_top += rho[g.index(i, g.nz - 1)] / g.nx;
+    const auto h = dynamic_topography(flow.last_flow(), flow.viscosity(), rho_top, mat.g_normal());
+    double h_rms = 0;
+    for (double x : h) h_rms += x * x;
+    h_rms = std::sqrt(h_rms / g.nx);
+    if (A > 0 && h_rms > 0 && tr >= t_end - fraction * t_end - 1e-12) {
+      const double cm = std::accumulate(c_bar.begin(), c_bar.end(), 0.0) / g.nx;
+      double cov = 0;
+      for (int i = 0; i < g.nx; ++i) cov += (c_bar[static_cast<size_t>(i)] - cm) * h[static_cast<size_t>(i)];
+      surf_corr_sum += cov / g.nx / (A * h_rms);
+      surf_amp_sum += h_rms;
+      ++surf_n;
+    }
+    const double vol = integ->transport().large_volume(cc);
+    const auto [cmin, cmax] = std::minmax_element(cc.begin(), cc.end());
+    const auto st = integ->stats();
+    series.add_row({tr, si, A, ts.vrms, ts.max_speed, mean_v, *cmin, *cmax, (vol - volume0) / volume0, h_rms,
+                    st.last_dt, static_cast<double>(steps_done), static_cast<double>(solves_before + flow.stats().solves),
+                    static_cast<double>(iters_before + flow.stats().iterations), wall()});
+    spacetime.add(tr, c_bar);
+    if (snapshot)
+      out.write_fields(tr, {{"c", &cf}, {"phi", &phi}, {"rho_star", &rho_star}, {"u", &uc}, {"w", &wc}, {"v", &vf},
+                            {"eta", &eta}});
+    out.update(series, spacetime);
+  };
+
+  if (opt.restart.empty()) record(t, c0, true);
+  bool interrupted = false;
+  try {
+    while (t < t_end * (1 - 1e-12)) {
+      const double t_next = std::min(t_end, t + dt_out);
+      integ->advance(t_next);
+      t = integ->time();
+      const auto st = integ->stats();
+      steps_done += st.steps - integ_steps_base;
+      integ_steps_base = st.steps;
+      record(t, integ->state(), true);
+      last_good = integ->state();
+      last_good_t = t;
+      progress.update(t, static_cast<double>(steps_done),
+                      "SI " + std::to_string(series.column("si").back()).substr(0, 6) + "  A " +
+                          std::to_string(series.column("lateral_rms").back()).substr(0, 6));
+      if (interrupt_requested()) {
+        interrupted = true;
+        break;
+      }
+      if (ckpt.due(t) && t < t_end * (1 - 1e-12)) {
+        const double dt_last = integ->stats().last_dt;
+        write_checkpoint(t, integ->state(), dt_last);
+        // Restart point: the continuous run re-initialises the integrator exactly as a
+        // restarted run does (same state, time and first step), so both are identical.
+        integ = make_integrator(t, integ->state(), dt_last);
+        integ_steps_base = 0;
+      }
+    }
+  } catch (const RunError& e) {
+    // Keep the last good state: checkpoint, time series and a summary marked failed.
+    write_checkpoint(last_good_t, last_good, 0.0);
+    diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), false};
+    Json s = diag::build_summary(si);
+    s["failed"] = std::string(e.what());
+    out.finish(s, false);
+    throw RunError(std::string(e.what()) + " (last good state at t = " + std::to_string(last_good_t) + " s written to " +
+                   ckpt.last_path() + ")");
+  }
+  write_checkpoint(t, integ->state(), integ->stats().last_dt);
+
+  // 7. Summary and figures -----------------------------------------------------------
+  diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), interrupted};
+  Json s = diag::build_summary(si);
+  s["calibration"] = cal.describe();
+  s["grid.nx"] = g.nx;
+  s["grid.nz"] = g.nz;
+  s["coupling"] = c.str("continuum.coupling");
+  s["base_flow"] = need_base ? base->name() : std::string("none");
+  if (need_base) s["I_theta"] = flow.base_state().I;
+  s["integrator.steps"] = static_cast<double>(steps_done);
+  s["stokes.solver"] = flow.solver().last_report().method;
+  s["stokes.solves"] = static_cast<double>(solves_before + flow.stats().solves);
+  const double ns = static_cast<double>(std::max<long>(1, flow.stats().solves));
+  s["stokes.mean_iterations"] = static_cast<double>(flow.stats().iterations) / ns;
+  s["stokes.mean_solve_s"] = flow.stats().seconds / ns;
+  s["mass.large_volume_rel_error_final"] = series.column("large_volume_rel_error").back();
+  s["bounds.c_min"] = *std::min_element(series.column("c_min").begin(), series.column("c_min").end());
+  {
+    auto cmax = series.column("c_max");
+    s["bounds.c_max"] = *std::max_element(cmax.begin(), cmax.end());
+    auto cmin = series.column("c_min");
+    s["bounds.c_min"] = *std::min_element(cmin.begin(), cmin.end());
+  }
+  s["surface_deflection.rms_final_m"] = surf_n ? Json(surf_amp_sum / surf_n) : Json(nullptr);
+  s["surface_deflection.corr_with_c_bar"] = surf_n ? Json(surf_corr_sum / surf_n) : Json(nullptr);
+  out.finish(s);
+  dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");
+  if (!opt.quiet) {
+    std::cout << "[continuum] done: " << dir.path() << "/summary.json  (wall " << Progress::format_duration(wall())
+              << ", " << steps_done << " steps, " << flow.stats().solves << " Stokes solves)\n";
+  }
+  if (interrupted) {
+    std::cerr << "granrt: interrupted by signal " << interrupt_signal() << " at t = " << t << " s; checkpoint "
+              << ckpt.last_path() << "\n";
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace granrt::continuum
