@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "granrt/case.hpp"
+
 namespace granrt::continuum {
 
 void TransportCoefficients::resize(const diag::Grid& g) {
@@ -33,6 +35,14 @@ CoefficientFn prescribed_coefficients(const diag::Grid& g, std::function<double(
   for (int k = 0; k < g.nz; ++k)
     for (int i = 0; i < g.nx; ++i) tab->Dx[g.index(i, k)] = Dx(i * g.dx(), g.z(k));
   return [tab](const std::vector<double>&, double, TransportCoefficients& out) { out = *tab; };
+}
+
+ClosureCoefficients::Switches ClosureCoefficients::Switches::from_case(const Case& c) {
+  Switches s;
+  s.segregation = c.flag("continuum.model.segregation");
+  s.diffusion = c.flag("continuum.model.diffusion");
+  if (c.has("continuum.model.diffusivity_value")) s.diffusivity_value = c.real("continuum.model.diffusivity_value");
+  return s;
 }
 
 ClosureCoefficients::ClosureCoefficients(const diag::Grid& g, const Material& m, const CalibrationFile& cal,

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "granrt/case.hpp"
 #include "granrt/continuum/base_flow.hpp"
+#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/transport_coefficients.hpp"
 #include "granrt/errors.hpp"
 
 using namespace granrt::continuum;
@@ -107,4 +110,23 @@ TEST(BaseFlow, SlopeOutsideTheSteadyRangeIsAnInputError) {
   EXPECT_THROW(ColumnBaseFlow(g, study_material(20.0), MuOfI{}, Packing{}), granrt::InputError);
   EXPECT_THROW(ColumnBaseFlow(g, study_material(33.0), MuOfI{}, Packing{}), granrt::InputError);
   EXPECT_NO_THROW(ColumnBaseFlow(g, study_material(22.0), MuOfI{}, Packing{}));
+}
+
+TEST(BaseFlow, CaseSelectsTheColumnSolutionAndRefusesTheUnimplementedFullOne) {
+  granrt::Case c;  // defaults: theta 23 deg, base_flow = "column"
+  const CalibrationFile cal = load_calibration("default");
+  Grid g{8, 10, c.length_m("geometry.W"), c.length_m("geometry.H")};
+  auto bf = make_base_flow(c, cal, g);
+  EXPECT_EQ(bf->name(), "column");
+  c.set("continuum.base_flow", std::string("full"));
+  try {
+    make_base_flow(c, cal, g);
+    FAIL() << "expected InputError";
+  } catch (const granrt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("continuum.base_flow"), std::string::npos) << e.what();
+  }
+  const auto sw = ClosureCoefficients::Switches::from_case(c);
+  EXPECT_TRUE(sw.segregation);
+  EXPECT_TRUE(sw.diffusion);
+  EXPECT_FALSE(sw.diffusivity_value.has_value());
 }

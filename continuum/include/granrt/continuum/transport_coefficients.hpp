@@ -53,6 +53,8 @@ class ClosureCoefficients {
     bool segregation = true;                 ///< continuum.model.segregation
     bool diffusion = true;                   ///< continuum.model.diffusion
     std::optional<double> diffusivity_value; ///< continuum.model.diffusivity_value (m^2/s): constant D
+    /// From [continuum.model] of a resolved case.
+    static Switches from_case(const Case& c);
   };
   ClosureCoefficients(const diag::Grid& g, const Material& m, const CalibrationFile& cal,
                       std::shared_ptr<const BaseFlow> base_flow, Switches sw);
