@@ -284,7 +284,6 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   s["stokes.mean_iterations"] = static_cast<double>(flow.stats().iterations) / ns;
   s["stokes.mean_solve_s"] = flow.stats().seconds / ns;
   s["mass.large_volume_rel_error_final"] = series.column("large_volume_rel_error").back();
-  s["bounds.c_min"] = *std::min_element(series.column("c_min").begin(), series.column("c_min").end());
   {
     auto cmax = series.column("c_max");
     s["bounds.c_max"] = *std::max_element(cmax.begin(), cmax.end());
