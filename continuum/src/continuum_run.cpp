@@ -145,6 +145,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   // 6. Output loop ----------------------------------------------------------------
   RunOutput out(dir, c, g, "continuum");
   Checkpointer ckpt(dir, c, "continuum");
+  ckpt.start_at(t);
   install_interrupt_handlers();
   const double t_end = c.real("run.t_end"), dt_out = c.real("run.output_interval");
   Progress progress("continuum", t, t_end, c.real("run.progress_interval_s"), opt.quiet, "steps/s");
