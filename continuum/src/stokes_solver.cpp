@@ -152,6 +152,38 @@ struct StokesSolver::Impl {
     fx_zero.assign(grid.x_faces(), 0.0);
   }
 
+  /// What actually ran (PETSc options may have replaced the defaults): "direct:<package>" or
+  /// "iterative:<ksp>+<pc>[(<velocity-block pc>)]".
+  std::string describe_method() const {
+    PC pc;
+    check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    KSPType kt;
+    PCType pt;
+    check(KSPGetType(ksp, &kt), "KSPGetType");
+    check(PCGetType(pc, &pt), "PCGetType");
+    const std::string k = kt ? kt : "?", p = pt ? pt : "?";
+    if (direct && k == KSPPREONLY && (p == PCLU || p == PCCHOLESKY)) {
+      MatSolverType package = nullptr;
+      check(PCFactorGetMatSolverType(pc, &package), "PCFactorGetMatSolverType");
+      return std::string("direct:") + (package ? package : "?");
+    }
+    std::string m = std::string(direct ? "direct-path:" : "iterative:") + k + "+" + p;
+    if (p == PCFIELDSPLIT) {
+      KSP* sub = nullptr;
+      PetscInt n = 0;
+      check(PCFieldSplitGetSubKSP(pc, &n, &sub), "PCFieldSplitGetSubKSP");
+      if (n > 0) {
+        PC sub_pc;
+        PCType sub_type;
+        check(KSPGetPC(sub[0], &sub_pc), "KSPGetPC(sub)");
+        check(PCGetType(sub_pc, &sub_type), "PCGetType(sub)");
+        m += std::string("(v:") + (sub_type ? sub_type : "?") + ")";
+      }
+      check(PetscFree(sub), "PetscFree");
+    }
+    return m;
+  }
+
   void solve(const std::vector<double>& eta, const std::vector<double>& fx, const std::vector<double>& fz,
              StokesFlow& out) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -185,17 +217,8 @@ struct StokesSolver::Impl {
     check(VecNorm(r, NORM_2, &nr), "VecNorm");
     check(VecNorm(b, NORM_2, &nb), "VecNorm");
     report.relative_residual = nb > 0 ? nr / nb : nr;
+    report.method = describe_method();
     if (direct) {
-      // The factorisation package actually used (options may have changed it).
-      PC pc;
-      check(KSPGetPC(ksp, &pc), "KSPGetPC");
-      PetscBool is_lu = PETSC_FALSE;
-      check(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(pc), PCLU, &is_lu), "PetscObjectTypeCompare");
-      if (is_lu) {
-        MatSolverType package = nullptr;
-        check(PCFactorGetMatSolverType(pc, &package), "PCFactorGetMatSolverType");
-        if (package) report.method = std::string("direct:") + package;
-      }
       // A backward-stable LU leaves a residual near round-off; anything large means a factorisation
       // that went wrong silently (seen with UMFPACK), which must not pass as a solution.
       if (!(report.relative_residual < 1e-6))

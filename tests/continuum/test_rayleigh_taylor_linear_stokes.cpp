@@ -17,6 +17,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
+#include <utility>
 
 #include "granrt/continuum/dynamic_topography.hpp"
 #include "granrt/continuum/rt_analytic.hpp"
@@ -106,9 +108,13 @@ void check_growth(WallBc bottom, WallBc top) {
   }
 }
 
-TEST(RayleighTaylorLinearStokes, GrowthRateNoSlipNoSlip) { check_growth(WallBc::no_slip, WallBc::no_slip); }
-TEST(RayleighTaylorLinearStokes, GrowthRateFreeSlipFreeSlip) { check_growth(WallBc::free_slip, WallBc::free_slip); }
-TEST(RayleighTaylorLinearStokes, GrowthRateNoSlipFreeSlip) { check_growth(WallBc::no_slip, WallBc::free_slip); }
+TEST(RayleighTaylorLinearStokes, GrowthRateMatchesAnalyticForEachWallPair) {
+  for (auto [bottom, top] : {std::pair{WallBc::no_slip, WallBc::no_slip}, std::pair{WallBc::free_slip, WallBc::free_slip},
+                             std::pair{WallBc::no_slip, WallBc::free_slip}}) {
+    SCOPED_TRACE(std::string(to_string(bottom)) + "/" + to_string(top));
+    check_growth(bottom, top);
+  }
+}
 
 // Dispersion relation: equal layers between no-slip walls grow fastest at lambda = 2.567 b
 // (k b = 2.4474). Scan k b in [0.5, 6] with 111 samples (step 0.05); the best sample must lie within
@@ -156,7 +162,11 @@ void check_surface(WallBc bottom, WallBc top) {
   EXPECT_GT(r.h_at_crest, 0.0);
 }
 
-TEST(RayleighTaylorLinearStokes, SurfaceNormalStressFreeSlipTop) { check_surface(WallBc::no_slip, WallBc::free_slip); }
-TEST(RayleighTaylorLinearStokes, SurfaceNormalStressNoSlipTop) { check_surface(WallBc::no_slip, WallBc::no_slip); }
+TEST(RayleighTaylorLinearStokes, SurfaceNormalStressAndTopographySign) {
+  for (WallBc top : {WallBc::free_slip, WallBc::no_slip}) {
+    SCOPED_TRACE(to_string(top));
+    check_surface(WallBc::no_slip, top);
+  }
+}
 
 }  // namespace

@@ -17,6 +17,7 @@
 
 #include <cstdio>
 #include <numbers>
+#include <string>
 
 #include "granrt/continuum/stokes_solver.hpp"
 #include "stokes_verification.hpp"
@@ -133,9 +134,13 @@ void convergence(WallBc bottom, WallBc top) {
   EXPECT_GE(observed_order(r[1].pres.l2, r[2].pres.l2), 1.8);
 }
 
-TEST(StokesManufactured, SecondOrderNoSlipBottomFreeSlipTop) { convergence(WallBc::no_slip, WallBc::free_slip); }
-TEST(StokesManufactured, SecondOrderNoSlipBothWalls) { convergence(WallBc::no_slip, WallBc::no_slip); }
-TEST(StokesManufactured, SecondOrderFreeSlipBothWalls) { convergence(WallBc::free_slip, WallBc::free_slip); }
-TEST(StokesManufactured, SecondOrderFreeSlipBottomNoSlipTop) { convergence(WallBc::free_slip, WallBc::no_slip); }
+// One test case for the four wall combinations (each ctest case pays the MPI start-up).
+TEST(StokesManufactured, SecondOrderForEveryWallCombination) {
+  for (WallBc bottom : {WallBc::no_slip, WallBc::free_slip})
+    for (WallBc top : {WallBc::free_slip, WallBc::no_slip}) {
+      SCOPED_TRACE(std::string(to_string(bottom)) + "/" + to_string(top));
+      convergence(bottom, top);
+    }
+}
 
 }  // namespace

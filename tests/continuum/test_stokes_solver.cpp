@@ -84,9 +84,11 @@ void compare_iterative_direct(WallBc bottom, WallBc top) {
   EXPECT_LT(direct.last_report().relative_residual, 1e-9);
 }
 
-TEST(StokesSolver, IterativeMatchesDirectNoSlipFreeSlip) { compare_iterative_direct(WallBc::no_slip, WallBc::free_slip); }
-TEST(StokesSolver, IterativeMatchesDirectFreeSlipBoth) { compare_iterative_direct(WallBc::free_slip, WallBc::free_slip); }
-TEST(StokesSolver, IterativeMatchesDirectNoSlipBoth) { compare_iterative_direct(WallBc::no_slip, WallBc::no_slip); }
+TEST(StokesSolver, IterativeMatchesDirect) {
+  compare_iterative_direct(WallBc::no_slip, WallBc::free_slip);
+  compare_iterative_direct(WallBc::free_slip, WallBc::free_slip);
+  compare_iterative_direct(WallBc::no_slip, WallBc::no_slip);
+}
 
 // Mesh independence. With an inf-sup stable discretisation (MAC) the viscosity-scaled pressure mass
 // matrix is spectrally equivalent to the Schur complement independently of h, and an AMG V-cycle on the
@@ -116,8 +118,10 @@ void iterations_flat(WallBc bottom, WallBc top, double contrast) {
   EXPECT_LE(its[1], 1.5 * its[0]);
 }
 
-TEST(StokesSolver, IterationsFlatUnderRefinementNoSlipFreeSlip) { iterations_flat(WallBc::no_slip, WallBc::free_slip, 100.0); }
-TEST(StokesSolver, IterationsFlatUnderRefinementFreeSlipBoth) { iterations_flat(WallBc::free_slip, WallBc::free_slip, 100.0); }
+TEST(StokesSolver, IterationsFlatUnderRefinement) {
+  iterations_flat(WallBc::no_slip, WallBc::free_slip, 100.0);
+  iterations_flat(WallBc::free_slip, WallBc::free_slip, 100.0);
+}
 
 double mean(const std::vector<double>& v) {
   double m = 0;
@@ -209,6 +213,38 @@ TEST(StokesSolver, UniformBuoyancyIsHydrostatic) {
             err = std::max(err, std::abs(f.p[g.cell(i, j)] - b0 * (g.z_centre(j) - 0.5)));
         EXPECT_LT(err, 1e-9 * std::abs(b0)) << to_string(bottom) << "/" << to_string(top);
       }
+}
+
+// PETSc options (prefix stokes_) override the defaults, stay private to the solver that got them, and
+// a bad option is a RunError, not a crash.
+TEST(StokesSolver, PetscOptionsOverrideDefaultsPerSolver) {
+  const StaggeredGrid g{32, 16, 2.0, 1.0};
+  const auto eta = viscosity(g, 10.0);
+  const auto b = blobs(g);
+  StokesSolverOptions o = options(WallBc::no_slip, WallBc::free_slip, StokesSolverType::direct);
+  StokesSolver plain(g, o);
+  o.petsc_args = {"-stokes_pc_factor_mat_solver_type", "superlu"};
+  StokesSolver superlu(g, o);
+  StokesSolverOptions oi = options(WallBc::no_slip, WallBc::free_slip, StokesSolverType::iterative);
+  oi.petsc_args = {"-stokes_fieldsplit_v_pc_type", "gamg", "-stokes_fieldsplit_v_ksp_type", "cg",
+                   "-stokes_fieldsplit_v_ksp_rtol", "1e-3"};
+  StokesSolver gamg(g, oi);
+  const StokesFlow a = plain.solve(eta, b), c = superlu.solve(eta, b), d = gamg.solve(eta, b);
+  EXPECT_EQ(plain.last_report().method, "direct:mumps");
+  EXPECT_EQ(superlu.last_report().method, "direct:superlu");
+  EXPECT_EQ(gamg.last_report().method, "iterative:fgmres+fieldsplit(v:gamg)");
+  EXPECT_LT(rel_diff(c.u, a.u), 1e-9);
+  EXPECT_LT(rel_diff(d.u, a.u), 1e-6);
+  StokesSolver again(g, options(WallBc::no_slip, WallBc::free_slip, StokesSolverType::direct));
+  again.solve(eta, b);
+  EXPECT_EQ(again.last_report().method, "direct:mumps");  // the superlu option did not leak
+  o.petsc_args = {"-stokes_ksp_type", "no_such_krylov_method"};
+  EXPECT_THROW(StokesSolver(g, o), granrt::RunError);
+  // automatic: direct up to auto_direct_max_cells
+  StokesSolverOptions oa = options(WallBc::no_slip, WallBc::free_slip, StokesSolverType::automatic);
+  oa.auto_direct_max_cells = 1024;
+  EXPECT_TRUE(StokesSolver(StaggeredGrid{32, 32, 1, 1}, oa).direct());
+  EXPECT_FALSE(StokesSolver(StaggeredGrid{64, 32, 1, 1}, oa).direct());
 }
 
 TEST(StokesSolver, RejectsBadViscosity) {

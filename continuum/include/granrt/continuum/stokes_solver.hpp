@@ -62,7 +62,7 @@ struct StokesSolverOptions {
 };
 
 struct StokesSolveReport {
-  std::string method;            ///< e.g. "direct:mumps" or "iterative:fgmres+fieldsplit(hypre)"
+  std::string method;            ///< what ran, e.g. "direct:mumps" or "iterative:fgmres+fieldsplit(v:hypre)"
   int iterations = 0;            ///< KSP iterations (1 for a direct solve)
   double seconds = 0.0;          ///< wall time of assembly + setup + solve
   double relative_residual = 0;  ///< ||b - A x|| / ||b|| of the scaled system after the solve
