@@ -13,6 +13,8 @@
 #include <cstddef>
 #include <string>
 
+#include "granrt/diagnostics/field.hpp"
+
 namespace granrt::continuum {
 
 /// Tangential condition at a wall; the normal velocity w is zero at both walls always.
@@ -54,5 +56,9 @@ struct StaggeredGrid {
   /// top-stress extrapolation make sense on) and W, H > 0.
   void validate() const;
 };
+
+/// The staggered grid whose cells are those of a diagnostics grid (same cell indexing i + nx k, so a
+/// diag::Field's values are directly a cell-centre array of this grid).
+inline StaggeredGrid staggered_grid(const diag::Grid& g) { return StaggeredGrid{g.nx, g.nz, g.W, g.H}; }
 
 }  // namespace granrt::continuum
