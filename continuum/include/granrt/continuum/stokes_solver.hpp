@@ -55,9 +55,9 @@ struct StokesSolverOptions {
   double rtol = 1e-9;                   ///< iterative: relative residual reduction (unpreconditioned)
   int max_iterations = 1000;            ///< iterative: a solve that needs more is a RunError
   /// automatic: largest grid (cells) solved directly. 2D sparse LU costs ~N^1.5, the iterative solve
-  /// ~N; measured on the 2-core development machine they cost the same near 64 x 64 cells and the
-  /// iterative one is 2-4x cheaper at 128^2-256^2 (docs/verification-stokes.md).
-  std::size_t auto_direct_max_cells = 64 * 64;
+  /// ~N; measured on the shared 2-core development machine the crossover lies between 2048 and 4096
+  /// cells, and the iterative solve is 2.5x cheaper at 128^2, 4x at 256^2 (docs/verification-stokes.md).
+  std::size_t auto_direct_max_cells = 64 * 32;
   MPI_Comm comm = MPI_COMM_SELF;  ///< communicator of the solve (fields are replicated on every rank)
 };
 
