@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "granrt/continuum/petsc_session.hpp"
 #include "granrt/continuum/stokes_solver.hpp"
 #include "granrt/errors.hpp"
 
@@ -245,6 +246,18 @@ TEST(StokesSolver, PetscOptionsOverrideDefaultsPerSolver) {
   oa.auto_direct_max_cells = 1024;
   EXPECT_TRUE(StokesSolver(StaggeredGrid{32, 32, 1, 1}, oa).direct());
   EXPECT_FALSE(StokesSolver(StaggeredGrid{64, 32, 1, 1}, oa).direct());
+}
+
+// PETSc is initialised once per process: a guard created while PETSc is already running (here by
+// ensure_initialized) neither re-initialises nor finalises it, and solvers keep working afterwards.
+TEST(StokesSolver, PetscSessionGuardLeavesForeignInitialisationAlone) {
+  PetscSession::ensure_initialized();
+  ASSERT_TRUE(PetscSession::initialized());
+  { PetscSession guard; }
+  EXPECT_TRUE(PetscSession::initialized());
+  const StaggeredGrid g{8, 8, 1.0, 1.0};
+  StokesSolver s(g, options(WallBc::no_slip, WallBc::free_slip, StokesSolverType::direct));
+  EXPECT_NO_THROW(s.solve(std::vector<double>(g.cells(), 1.0), std::vector<double>(g.cells(), 0.0)));
 }
 
 TEST(StokesSolver, RejectsBadViscosity) {

@@ -23,7 +23,8 @@
 //               operator (StokesOperator::preconditioning_matrix()), Schur complement replaced by the
 //               lumped viscosity-scaled pressure mass matrix -1/(2 eta) (exact for constant eta); constant
 //               pressure attached as MatNullSpace, translation (free_slip/free_slip) pinned. Measured:
-//               22-31 iterations from 32^2 to 256^2 for viscosity contrasts 1-1e4 (docs/verification-stokes.md).
+//               18-31 iterations from 32^2 to 256^2 for smooth viscosity contrasts 1-1e4
+//               (docs/verification-stokes.md).
 //   automatic — direct up to auto_direct_max_cells cells, iterative above.
 // PETSc options in StokesSolverOptions::petsc_args (argv style, e.g. {"-stokes_ksp_monitor",
 // "-stokes_fieldsplit_v_pc_type", "gamg"}) use the prefix "stokes_" and override every default. They
