@@ -102,7 +102,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     steps_before = static_cast<long>(ck.read_double_attribute("/state", "steps"));
     solves_before = static_cast<long>(ck.read_double_attribute("/state", "stokes_solves"));
     iters_before = static_cast<long>(ck.read_double_attribute("/state", "stokes_iterations"));
-    series = TimeSeries::from_csv(ck.read_string_attribute("/series", "csv"));
+    series = TimeSeries::from_csv(ck.read_text("/series/csv"));
     if (ck.exists("/spacetime/c_bar")) {
       std::vector<size_t> dims;
       auto flat = ck.read("/spacetime/c_bar", &dims);
@@ -163,7 +163,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
       f.write_attribute("/state", "steps", static_cast<double>(steps_done));
       f.write_attribute("/state", "stokes_solves", static_cast<double>(solves_before + flow.stats().solves));
       f.write_attribute("/state", "stokes_iterations", static_cast<double>(iters_before + flow.stats().iterations));
-      f.write_attribute("/series", "csv", series.csv());
+      f.write_text("/series/csv", series.csv());
       if (!spacetime.rows().empty()) {
         f.write("/spacetime/t", spacetime.times(), {spacetime.times().size()});
         f.write("/spacetime/c_bar", spacetime.flat(), {spacetime.rows().size(), spacetime.nx()});
