@@ -15,7 +15,7 @@ foreach(area ${GRANRT_TEST_AREAS})
         GRANRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANRT_BINARY="$<TARGET_FILE:granrt>")
       add_dependencies(${target} granrt)
       gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
-                           PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+                           PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
     endforeach()
   endif()
 endforeach()
