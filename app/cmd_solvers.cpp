@@ -1,11 +1,18 @@
 // granrt continuum | dem | stability | map | calibrate: load and validate the
 // case (exit 2 on bad input before anything is written), then hand over to the
 // solver library.
+#include <mpi.h>
+
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
 #include "granrt/case.hpp"
 #include "granrt/continuum/continuum_run.hpp"
+#include "granrt/continuum/instability_map.hpp"
+#include "granrt/continuum/nonlinear_map_point.hpp"
+#include "granrt/continuum/petsc_session.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
 
@@ -33,8 +40,44 @@ int stability(const cli::Args& a) {
 }
 
 int map(const cli::Args& a) {
-  const Case c = load(a);
-  return not_built("the instability map");
+  const Case c = load(a);  // bad case file or --set: exit 2 before anything runs
+  continuum::MapSpec spec;
+  spec.case_path = a.positional.at(0);
+  spec.sets = a.sets;
+  spec.method = a.method;
+  for (const auto& v : a.vary) spec.axes.push_back({v.key, v.start, v.stop, v.n});
+  continuum::PointEvaluator eval;
+  continuum::MapOptions mo;
+  mo.out_dir = a.run.out_dir.empty() ? "runs/" + c.name + "-map-" + a.method : a.run.out_dir;
+  mo.force = a.run.force;
+  mo.quiet = a.run.quiet;
+  if (a.method == "nonlinear") {
+    // Cheap resolution per point unless the user chose one.
+    auto has = [&](const std::string& k) {
+      for (const auto& s : a.sets)
+        if (s.rfind(k + "=", 0) == 0) return true;
+      return false;
+    };
+    if (!has("continuum.nx")) spec.sets.push_back("continuum.nx=" + std::to_string(continuum::kMapNx));
+    if (!has("continuum.nz")) spec.sets.push_back("continuum.nz=" + std::to_string(continuum::kMapNz));
+    eval = continuum::nonlinear_map_point;
+    mo.thread_safe = false;  // PETSc solves: parallel over MPI ranks, not threads
+  } else {
+    return not_built("the linear-stability map evaluator");
+  }
+  continuum::PetscSession::ensure_initialized();  // also initialises MPI for mpirun -n P
+  const int failed = continuum::run_map(spec, eval, mo);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0) {
+    const std::string script = std::string(GRANRT_SOURCE_DIR) + "/scripts/plot_map.py";
+    if (std::filesystem::exists(script)) {
+      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + mo.out_dir + "' > '" + mo.out_dir + "/plot.log' 2>&1";
+      if (std::system(cmd.c_str()) != 0) std::cerr << "granrt map: figures failed; see " << mo.out_dir << "/plot.log\n";
+    }
+    if (failed > 0) std::cerr << "granrt map: " << failed << " point(s) failed; reasons in " << mo.out_dir << "/map.csv\n";
+  }
+  return 0;
 }
 
 int calibrate(const cli::Args& a) {
