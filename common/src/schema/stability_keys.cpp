@@ -3,8 +3,8 @@
 
 namespace granrt {
 void add_stability_keys(Schema& s) {
-  s.integer("stability.n_cheb", 64, "-", "Chebyshev collocation points in z", 8, 1024);
-  s.integer("stability.n_k", 64, "-", "Wavenumbers scanned", 1, 100000);
+  s.integer("stability.n_cheb", 64, "-", "Chebyshev collocation degree N in z (N + 1 points)", 8, 1024);
+  s.integer("stability.n_k", 64, "-", "Wavenumbers scanned (log-spaced in wavelength)", 1, 100000);
   auto& lmin = s.real("stability.lambda_min", 0.25, "H", "Shortest wavelength scanned", 0.0, 1e6);
   lmin.min_inclusive = false;
   auto& lmax = s.real("stability.lambda_max", 10.0, "H", "Longest wavelength scanned", 0.0, 1e6);
@@ -12,5 +12,21 @@ void add_stability_keys(Schema& s) {
   s.integer("stability.n_times", 40, "-", "Frozen times analysed between 0 and t_end", 1, 100000);
   auto& an = s.real("stability.noise_amplitude", 1e-3, "-", "Initial perturbation amplitude A_noise of c_bar", 0.0, 1.0);
   an.min_inclusive = false;
+  s.integer("stability.base_nz", 200, "-", "Finite-volume cells of the 1D base column c0(z, t) (same scheme as the continuum)",
+            8, 65536);
+  s.boolean("stability.cluster", true,
+            "Cluster the Chebyshev points (sinh map) at the steepest front of c0 when it is thinner than H/8");
+  auto& kt = s.real("stability.k_tolerance", 1e-3, "-",
+                    "Relative tolerance of the golden-section refinement of the fastest wavenumber k_max", 0.0, 0.1);
+  kt.min_inclusive = false;
+  s.choice("stability.accumulation", "signed", {"signed", "positive"},
+           "Onset estimate int sigma_max dt: signed (decay below the noise counts, as in a seeded continuum run) "
+           "or positive part only (fluctuations keep the noise level)");
+  s.integer("stability.map_n_cheb", 32, "-", "granrt map --method linear: Chebyshev degree per point", 8, 1024);
+  s.integer("stability.map_n_k", 12, "-", "granrt map --method linear: wavenumbers scanned per frozen time", 1, 100000);
+  s.integer("stability.map_n_times", 12, "-", "granrt map --method linear: frozen times per point", 1, 100000);
+  auto& mkt = s.real("stability.map_k_tolerance", 1e-2, "-", "granrt map --method linear: relative tolerance of k_max", 0.0, 0.1);
+  mkt.min_inclusive = false;
+  s.integer("stability.map_base_nz", 48, "-", "granrt map --method linear: cells of the base column per point", 8, 65536);
 }
 }  // namespace granrt

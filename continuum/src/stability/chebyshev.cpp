@@ -1,6 +1,8 @@
 // Chebyshev–Lobatto collocation on [0, H], plain or sinh-mapped (see chebyshev.hpp).
 #include "granrt/continuum/stability/chebyshev.hpp"
 
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -9,13 +11,19 @@
 
 namespace granrt::continuum::stability {
 
+void serial_eigen() {
+  if (!omp_in_parallel() && Eigen::nbThreads() != 1) Eigen::setNbThreads(1);
+}
+
 ChebyshevGrid::ChebyshevGrid(int n, double H) : n_(n), H_(H) {
+  serial_eigen();
   if (n < 4) throw InputError("Chebyshev grid: at least 5 points are needed (n_cheb = " + std::to_string(n) + ")");
   if (!(H > 0)) throw InputError("Chebyshev grid: H must be > 0");
   build();
 }
 
 ChebyshevGrid::ChebyshevGrid(int n, double H, double z_c, double eps) : n_(n), H_(H), zc_(z_c), eps_(eps), mapped_(true) {
+  serial_eigen();
   if (n < 4) throw InputError("Chebyshev grid: at least 5 points are needed (n_cheb = " + std::to_string(n) + ")");
   if (!(H > 0)) throw InputError("Chebyshev grid: H must be > 0");
   if (!(z_c >= 0 && z_c <= H) || !(eps > 0)) throw std::logic_error("ChebyshevGrid: cluster outside [0, H] or eps <= 0");

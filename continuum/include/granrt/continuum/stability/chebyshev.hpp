@@ -24,6 +24,12 @@
 
 namespace granrt::continuum::stability {
 
+/// Make Eigen run its dense products on one thread unless already inside an OpenMP parallel
+/// region (where Eigen is serial anyway). Why: the stability matrices have ~100 rows; Eigen's
+/// OpenMP GEMM gains nothing there and, on shared cores, was measured 50x slower (78 ms instead
+/// of 1.6 ms per eigenvalue solve at N = 64). Called by every ChebyshevGrid constructor.
+void serial_eigen();
+
 class ChebyshevGrid {
  public:
   /// Plain Lobatto grid with n + 1 points on [0, H]. InputError unless n >= 4 and H > 0.

@@ -1,0 +1,84 @@
+// bench_stability: cost of the linear stability analysis (printed, not a test).
+//   1. sigma(k) for 64 wavenumbers on one frozen base state (self-induced H = 20d, R_rho = 1.5,
+//      default calibration, frozen at t = t_end/2), n_cheb = 64            target < 0.2 s
+//   2. a 31 x 21 linear map (density_ratio 1-2.5 x size_ratio 1.2-3) at the map resolution,
+//      points spread over the OpenMP threads                                 target < 60 s on 2 cores
+// usage: bench_stability [CASE.toml] [--no-map]
+#include <omp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "granrt/case.hpp"
+#include "granrt/continuum/instability_map.hpp"
+#include "granrt/continuum/stability/base_state.hpp"
+#include "granrt/continuum/stability/column_model.hpp"
+#include "granrt/continuum/stability/dispersion.hpp"
+#include "granrt/continuum/stability/frozen_profiles.hpp"
+#include "granrt/continuum/stability/linear_map_point.hpp"
+#include "granrt/continuum/stability/perturbation_operator.hpp"
+
+namespace st = granrt::continuum::stability;
+using clk = std::chrono::steady_clock;
+
+static double since(clk::time_point t0) { return std::chrono::duration<double>(clk::now() - t0).count(); }
+
+int main(int argc, char** argv) {
+  std::string case_path = (std::filesystem::path(__FILE__).parent_path().parent_path() / "cases" / "self_induced_H20_R1.5.toml").string();
+  bool map = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--no-map")) map = false;
+    else case_path = argv[i];
+  }
+  const granrt::Case c = granrt::load_case(case_path);
+  const auto model = st::ColumnModel::from_case(c);
+  const double t_freeze = 0.5 * c.real("run.t_end");
+  auto t0 = clk::now();
+  st::BaseColumn col(c, model, static_cast<int>(c.integer("stability.base_nz")));
+  col.advance(t_freeze);
+  const double t_base = since(t0);
+  t0 = clk::now();
+  st::FreezeOptions fo;
+  fo.n_cheb = static_cast<int>(c.integer("stability.n_cheb"));
+  fo.flow_nz = static_cast<int>(c.integer("stability.base_nz"));
+  const auto fp = st::freeze_profiles(model, st::profile_from_cells(col.grid(), col.c()), t_freeze, fo, &col.c());
+  const st::PerturbationOperator op(fp);
+  const double t_freeze_s = since(t0);
+  st::DispersionSettings ds;
+  ds.lambda_min_over_H = c.real("stability.lambda_min");
+  ds.lambda_max_over_H = c.real("stability.lambda_max");
+  ds.n_k = 64;
+  ds.refine = false;
+  t0 = clk::now();
+  const auto d = st::dispersion(op, ds, model.H);
+  const double t_disp = since(t0);
+  std::printf("case %s, frozen at t = %.3g s (SI = %.4f), n_cheb = %d%s, base_nz = %d\n", c.name.c_str(), t_freeze,
+              col.segregation_index(), fo.n_cheb, fp.grid.mapped() ? " (clustered)" : "", fo.flow_nz);
+  std::printf("  base column to t:              %8.4f s\n", t_base);
+  std::printf("  frozen profiles + operator:    %8.4f s\n", t_freeze_s);
+  std::printf("  sigma(k), 64 wavenumbers:      %8.4f s   (target < 0.2 s)   sigma_max = %.5e 1/s at lambda/H = %.4f\n",
+              t_disp, d.sigma_max, d.lambda_max_over_H);
+  std::printf("  per eigenvalue solve:          %8.2f ms\n", 1e3 * t_disp / 64);
+  if (!map) return 0;
+  granrt::continuum::MapSpec spec;
+  spec.case_path = case_path;
+  spec.method = "linear";
+  spec.axes = {{"material.density_ratio", 1.0, 2.5, 31}, {"material.size_ratio", 1.2, 3.0, 21}};
+  granrt::continuum::MapOptions mo;
+  mo.out_dir = (std::filesystem::temp_directory_path() / ("granrt_bench_map_" + std::to_string(::getpid()))).string();
+  mo.quiet = true;
+  t0 = clk::now();
+  const int failed = granrt::continuum::run_map(spec, st::linear_map_evaluator(), mo);
+  const double t_map = since(t0);
+  std::printf("  31 x 21 linear map:            %8.2f s   (target < 60 s on 2 cores; %d threads, %d failed points)\n", t_map,
+              omp_get_max_threads(), failed);
+  std::printf("  per point:                     %8.1f ms (map_n_cheb %lld, map_n_k %lld, map_n_times %lld, map_base_nz %lld)\n",
+              1e3 * t_map * omp_get_max_threads() / (31 * 21), c.integer("stability.map_n_cheb"),
+              c.integer("stability.map_n_k"), c.integer("stability.map_n_times"), c.integer("stability.map_base_nz"));
+  std::printf("  map written to %s\n", mo.out_dir.c_str());
+  return 0;
+}

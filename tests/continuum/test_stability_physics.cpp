@@ -1,0 +1,197 @@
+// Physics of the linear stability analysis beyond the two-layer benchmark:
+//  - no density contrast (R_rho = 1, phi independent of c) -> no growing mode at any k or time;
+//  - resolution convergence of sigma_max with n_cheb on a segregated (unstable) base state;
+//  - the base column conserves the large-grain volume (it is the continuum's FV scheme);
+//  - the onset integral is exact for constant and linear sigma_max(t);
+//  - bad input: wavelength range, theta outside the steady-flow range -> InputError;
+//  - `granrt stability` writes the run-directory contract.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "granrt/atomic_file.hpp"
+#include "granrt/case.hpp"
+#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/stability/base_state.hpp"
+#include "granrt/continuum/stability/linear_map_point.hpp"
+#include "granrt/continuum/stability/stability_analysis.hpp"
+#include "granrt/continuum/stability/stability_run.hpp"
+#include "granrt/errors.hpp"
+#include "granrt/run_options.hpp"
+
+namespace st = granrt::continuum::stability;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string source(const std::string& rel) { return std::string(GRANRT_SOURCE_DIR) + "/" + rel; }
+
+/// The default calibration with phi(c) made independent of c (mix_excess = 0), written to a temp file.
+std::string flat_packing_calibration() {
+  std::string text = granrt::read_file(granrt::continuum::default_calibration_path());
+  const std::regex entry(R"((\[packing\.mix_excess\]\s*\nvalue\s*=\s*)[0-9.eE+-]+)");
+  text = std::regex_replace(text, entry, "$010.0");
+  const fs::path p = fs::temp_directory_path() / ("granrt_flat_packing_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+granrt::Case self_induced(const std::vector<std::string>& extra) {
+  std::vector<std::string> sets = {"run.t_end=60", "stability.n_times=7", "stability.n_k=16", "stability.n_cheb=48",
+                                   "stability.base_nz=100"};
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  return granrt::load_case(source("cases/self_induced_H20_R1.5.toml"), sets);
+}
+
+}  // namespace
+
+// With R_rho = 1 and phi independent of c the bulk density does not depend on c: the buoyancy of
+// a perturbation vanishes, W = 0, and the concentration operator is a 1D Fokker–Planck operator
+// d/dz(D dc/dz - a c) - k^2 D_x c with no-flux walls (all its w_s, D responses to c' are local
+// here: rho_p and p do not change, gammadot changes through d_bar only). Such an operator is
+// similar to a self-adjoint negative one: every eigenvalue is real and < 0 for k > 0.
+TEST(StabilityPhysics, NoDensityContrastNoGrowingMode) {
+  const std::string cal = flat_packing_calibration();
+  const auto c = self_induced({"material.density_ratio=1.0", "continuum.calibration=" + cal});
+  const auto r = st::analyse_stability(c, st::StabilitySettings::from_case(c));
+  fs::remove(cal);
+  for (const auto& f : r.times) {
+    double scale = 0;
+    for (double s : f.dispersion.sigma) scale = std::max(scale, std::abs(s));
+    std::printf("[R_rho = 1] t = %5.1f s  SI = %.4f  sigma_max = %.4e 1/s\n", f.t, f.si, f.dispersion.sigma_max);
+    // "Within round-off": the operator's entries are O(max|sigma|) and it is solved in double precision.
+    EXPECT_LE(f.dispersion.sigma_max, 1e-10 * scale) << "t = " << f.t;
+  }
+  EXPECT_FALSE(r.unstable);
+  EXPECT_FALSE(r.linearly_unstable);
+  EXPECT_FALSE(r.onset_time_s.has_value());
+}
+
+// sigma_max on a segregated base state (R_rho = 1.5, t = 30 s) converges with n_cheb: the
+// successive differences shrink (a spectral method on profiles with a sqrt(H - z) free-surface
+// behaviour of gammadot converges algebraically, at least first order: each doubling of N must
+// at least halve the difference), and the finest two agree to 1%.
+TEST(StabilityPhysics, GrowthRateConvergesWithResolution) {
+  const auto c = self_induced({});
+  const auto model = st::ColumnModel::from_case(c);
+  st::BaseColumn col(c, model, 200);
+  col.advance(30.0);
+  const auto prof = st::profile_from_cells(col.grid(), col.c());
+  std::vector<int> Ns = {24, 48, 96};
+  std::vector<double> sig;
+  for (int N : Ns) {
+    st::FreezeOptions fo;
+    fo.n_cheb = N;
+    const auto fp = st::freeze_profiles(model, prof, 30.0, fo, &col.c());
+    const st::PerturbationOperator op(fp);
+    st::DispersionSettings ds;
+    ds.n_k = 16;
+    ds.k_tolerance = 1e-5;
+    const auto d = st::dispersion(op, ds, model.H);
+    sig.push_back(d.sigma_max);
+    std::printf("[convergence] N = %3d  sigma_max = %.8e 1/s  lambda/H = %.5f%s\n", N, d.sigma_max, d.lambda_max_over_H,
+                fp.grid.mapped() ? " (clustered)" : "");
+  }
+  ASSERT_GT(sig.back(), 0.0) << "the segregated R_rho = 1.5 column is unstable";
+  const double d1 = std::abs(sig[1] - sig[0]), d2 = std::abs(sig[2] - sig[1]);
+  std::printf("[convergence] |s48 - s24| = %.3e, |s96 - s48| = %.3e, ratio %.2f\n", d1, d2, d1 / d2);
+  EXPECT_LT(d2, 0.5 * d1);
+  EXPECT_LT(d2 / std::abs(sig[2]), 1e-2);
+}
+
+// The base column is the continuum's conservative FV scheme: large-grain volume to round-off.
+TEST(StabilityPhysics, BaseColumnConservesLargeGrains) {
+  const auto c = self_induced({});
+  const auto model = st::ColumnModel::from_case(c);
+  st::BaseColumn col(c, model, 80);
+  const double v0 = col.large_volume(), si0 = col.segregation_index();
+  col.advance(20.0);
+  EXPECT_LT(std::abs(col.large_volume() - v0) / v0, 1e-12);
+  EXPECT_NEAR(si0, 0.0, 1e-12);
+  EXPECT_GT(col.segregation_index(), 0.5) << "size segregation lifts the large grains (R_d = 2 beats R_rho = 1.5)";
+  for (double x : col.c()) {
+    EXPECT_GE(x, 0.0);
+    EXPECT_LE(x, 1.0);
+  }
+}
+
+// G(t) = int sigma dt inverted exactly: constant sigma -> t = L / sigma; linear sigma = a t -> t = sqrt(2 L / a).
+TEST(StabilityPhysics, OnsetIntegralExact) {
+  const double L = std::log(0.1 / 1e-3);
+  auto t1 = st::onset_from_growth({0.0, 10.0, 20.0}, {0.5, 0.5, 0.5}, 20.0, L, false);
+  ASSERT_TRUE(t1.has_value());
+  EXPECT_NEAR(*t1, L / 0.5, 1e-12);
+  auto t2 = st::onset_from_growth({0.0, 20.0, 40.0}, {0.0, 0.2, 0.4}, 40.0, L, false);
+  ASSERT_TRUE(t2.has_value());
+  EXPECT_NEAR(*t2, std::sqrt(2 * L / 0.01), 1e-9);
+  // Negative growth first: signed accumulation delays the onset, positive-part does not.
+  std::vector<double> t = {0.0, 10.0, 20.0, 30.0}, s = {-0.5, -0.5, 1.0, 1.0};
+  auto signed_t = st::onset_from_growth(t, s, 30.0, L, false), pos_t = st::onset_from_growth(t, s, 30.0, L, true);
+  ASSERT_TRUE(signed_t && pos_t);
+  EXPECT_GT(*signed_t, *pos_t);
+  EXPECT_FALSE(st::onset_from_growth({0.0, 10.0}, {0.1, 0.1}, 10.0, L, false).has_value()) << "G(10) = 1 < L";
+  // A steady base state (one frozen time): G = sigma t.
+  auto t3 = st::onset_from_growth({0.0}, {0.25}, 100.0, L, false);
+  ASSERT_TRUE(t3.has_value());
+  EXPECT_NEAR(*t3, L / 0.25, 1e-12);
+}
+
+TEST(StabilityBadInput, WavelengthRangeInvalid) {
+  // The case itself refuses lambda_min >= lambda_max (cross-key check of Case::resolve) ...
+  EXPECT_THROW(self_induced({"stability.lambda_min=5", "stability.lambda_max=2"}), granrt::InputError);
+  // ... and so do the analysis settings, whatever their origin (maps may vary either key).
+  const auto c = self_induced({});
+  auto s = st::StabilitySettings::from_case(c);
+  s.dispersion.lambda_min_over_H = 5;
+  s.dispersion.lambda_max_over_H = 2;
+  EXPECT_THROW(st::analyse_stability(c, s), granrt::InputError);
+  s.dispersion.lambda_min_over_H = -1;
+  EXPECT_THROW(s.validate(), granrt::InputError);
+  granrt::RunOptions o;
+  o.out_dir = (fs::temp_directory_path() / ("granrt_bad_lambda_" + std::to_string(::getpid()))).string();
+  o.quiet = true;
+  const auto bad_theta = self_induced({"geometry.theta_deg=15"});
+  EXPECT_THROW(st::run_stability(bad_theta, o), granrt::InputError);
+  EXPECT_FALSE(fs::exists(o.out_dir)) << "nothing is written for bad input";
+  // n_k = 1 with a range is also refused (no wavenumber range can be scanned with one point).
+  const auto c1 = self_induced({"stability.n_k=1"});
+  EXPECT_THROW(st::analyse_stability(c1, st::StabilitySettings::from_case(c1)), granrt::InputError);
+}
+
+TEST(StabilityBadInput, SlopeOutsideSteadyFlowRange) {
+  // Default mu(I): mu_s = 0.383 (20.96 deg), mu_2 = 0.643 (32.74 deg).
+  for (const char* th : {"geometry.theta_deg=15", "geometry.theta_deg=40"}) {
+    const auto c = self_induced({th});
+    try {
+      st::analyse_stability(c, st::StabilitySettings::from_case(c));
+      ADD_FAILURE() << th << " must be refused";
+    } catch (const granrt::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("theta"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(st::linear_map_point(c, ""), granrt::InputError);
+  }
+}
+
+// `granrt stability` writes the run directory: summary.json with the contract keys, stability.h5,
+// timeseries.csv with SI(t).
+TEST(StabilityRun, WritesRunDirectory) {
+  const auto c = self_induced({"stability.n_times=4", "stability.n_k=8", "stability.n_cheb=32"});
+  granrt::RunOptions o;
+  o.out_dir = (fs::temp_directory_path() / ("granrt_stability_run_" + std::to_string(::getpid()))).string();
+  o.quiet = true;
+  o.force = true;
+  ASSERT_EQ(st::run_stability(c, o), 0);
+  for (const char* f : {"summary.json", "stability.h5", "timeseries.csv", "data.h5", "case.resolved.toml", "log.txt"})
+    EXPECT_TRUE(fs::exists(fs::path(o.out_dir) / f)) << f;
+  const std::string s = granrt::read_file((fs::path(o.out_dir) / "summary.json").string());
+  for (const char* k : {"\"unstable\"", "\"onset_time_s\"", "\"wavelength_over_H\"", "\"growth_rate_max_per_s\"", "\"final\""})
+    EXPECT_NE(s.find(k), std::string::npos) << k;
+  const std::string ts = granrt::read_file((fs::path(o.out_dir) / "timeseries.csv").string());
+  EXPECT_EQ(ts.rfind("t,si,", 0), 0u);
+  fs::remove_all(o.out_dir);
+}
