@@ -3,7 +3,8 @@
 //      default calibration, frozen at t = t_end/2), n_cheb = 64            target < 0.2 s
 //   2. a 31 x 21 linear map (density_ratio 1-2.5 x size_ratio 1.2-3) at the map resolution,
 //      points spread over the OpenMP threads                                 target < 60 s on 2 cores
-// usage: bench_stability [CASE.toml] [--no-map]
+//   3. with --run DIR: the full `granrt stability` analysis of the case into DIR (wall time printed)
+// usage: bench_stability [CASE.toml] [--no-map] [--run DIR] [--set KEY=VALUE]...
 #include <omp.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "granrt/case.hpp"
 #include "granrt/continuum/instability_map.hpp"
@@ -21,6 +23,8 @@
 #include "granrt/continuum/stability/frozen_profiles.hpp"
 #include "granrt/continuum/stability/linear_map_point.hpp"
 #include "granrt/continuum/stability/perturbation_operator.hpp"
+#include "granrt/continuum/stability/stability_run.hpp"
+#include "granrt/run_options.hpp"
 
 namespace st = granrt::continuum::stability;
 using clk = std::chrono::steady_clock;
@@ -30,11 +34,24 @@ static double since(clk::time_point t0) { return std::chrono::duration<double>(c
 int main(int argc, char** argv) {
   std::string case_path = (std::filesystem::path(__FILE__).parent_path().parent_path() / "cases" / "self_induced_H20_R1.5.toml").string();
   bool map = true;
+  std::string run_dir;
+  std::vector<std::string> sets;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-map")) map = false;
+    else if (!std::strcmp(argv[i], "--run") && i + 1 < argc) run_dir = argv[++i];
+    else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) sets.push_back(argv[++i]);
     else case_path = argv[i];
   }
-  const granrt::Case c = granrt::load_case(case_path);
+  const granrt::Case c = granrt::load_case(case_path, sets);
+  if (!run_dir.empty()) {
+    granrt::RunOptions o;
+    o.out_dir = run_dir;
+    o.force = true;
+    const auto t0 = clk::now();
+    const int rc = st::run_stability(c, o);
+    std::printf("granrt stability %s: exit %d, wall %.2f s\n", c.name.c_str(), rc, since(t0));
+    return rc;
+  }
   const auto model = st::ColumnModel::from_case(c);
   const double t_freeze = 0.5 * c.real("run.t_end");
   auto t0 = clk::now();

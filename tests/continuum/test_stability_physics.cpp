@@ -18,6 +18,7 @@
 #include "granrt/case.hpp"
 #include "granrt/continuum/calibration_file.hpp"
 #include "granrt/continuum/stability/base_state.hpp"
+#include "granrt/continuum/transport_operator.hpp"
 #include "granrt/continuum/stability/linear_map_point.hpp"
 #include "granrt/continuum/stability/stability_analysis.hpp"
 #include "granrt/continuum/stability/stability_run.hpp"
@@ -194,4 +195,64 @@ TEST(StabilityRun, WritesRunDirectory) {
   const std::string ts = granrt::read_file((fs::path(o.out_dir) / "timeseries.csv").string());
   EXPECT_EQ(ts.rfind("t,si,", 0), 0u);
   fs::remove_all(o.out_dir);
+}
+
+// The linearised column operator -D Q (segregation flux with dw_s/dc, the non-local shear-rate
+// and overburden response G, P, diffusion with dD/dc) is the derivative of the continuum's own
+// nonlinear 1D right-hand side (TransportOperator + ClosureCoefficients, the FV scheme the
+// continuum integrates). Both discretise the same PDE, so they agree to the FV truncation error:
+// at least first order in h (the Koren limiter is first order at extrema), so doubling nz must at
+// least halve the interior difference (ratio <= 0.5 up to pre-asymptotic slack: we require <= 0.6).
+TEST(StabilityPhysics, LinearisedColumnIsDerivativeOfContinuumRHS) {
+  const auto c = self_induced({});
+  const auto model = st::ColumnModel::from_case(c);
+  const double H = model.H;
+  std::vector<double> errs;
+  for (int nz : {200, 400}) {
+    st::BaseColumn col(c, model, nz);
+    col.advance(10.0);
+    const auto prof = st::profile_from_cells(col.grid(), col.c());
+    st::FreezeOptions fo;
+    fo.n_cheb = 96;
+    const auto fp = st::freeze_profiles(model, prof, 10.0, fo, &col.c());
+    const st::PerturbationOperator op(fp);
+    auto chat = [&](double z) { return 0.05 * std::cos(2 * M_PI * z / H) + 0.03 * std::sin(3 * M_PI * z / H); };
+    Eigen::VectorXd ch(fp.grid.points());
+    for (Eigen::Index j = 0; j < ch.size(); ++j) ch(j) = chat(fp.grid.z()(j));
+    const Eigen::VectorXd lin = op.column_operator() * ch;
+    // Nonlinear FV right-hand side of the continuum, differentiated by central differences.
+    const auto& g = col.grid();
+    granrt::continuum::ClosureCoefficients coef(g, model.material, model.calibration, model.base_flow(nz), model.switches);
+    granrt::continuum::TransportOperator T(g);
+    granrt::continuum::FaceVelocity uw(g);
+    auto rhs = [&](const std::vector<double>& cc) {
+      granrt::continuum::TransportCoefficients tc;
+      coef(cc, 0.0, tc);
+      std::vector<double> a, b;
+      T.explicit_rhs(cc, uw, tc.ws, a);
+      T.diffusion_rhs(cc, tc.Dx, tc.Dz, b);
+      for (size_t q = 0; q < a.size(); ++q) a[q] += b[q];
+      return a;
+    };
+    const double eps = 1e-5;
+    std::vector<double> cp = col.c(), cm = col.c(), zc;
+    for (int k = 0; k < nz; ++k) {
+      cp[static_cast<size_t>(k)] += eps * chat(g.z(k));
+      cm[static_cast<size_t>(k)] -= eps * chat(g.z(k));
+      zc.push_back(g.z(k));
+    }
+    const auto rp = rhs(cp), rm = rhs(cm);
+    const Eigen::VectorXd lin_cells = fp.grid.interpolation(zc) * lin;
+    double num = 0, den = 0;
+    for (int k = 0; k < nz; ++k) {
+      if (g.z(k) < 0.1 * H || g.z(k) > 0.9 * H) continue;  // walls: boundary rows differ by construction
+      const double fd = (rp[static_cast<size_t>(k)] - rm[static_cast<size_t>(k)]) / (2 * eps);
+      num = std::max(num, std::abs(fd - lin_cells(k)));
+      den = std::max(den, std::abs(fd));
+    }
+    errs.push_back(num / den);
+    std::printf("[linearisation] nz = %d: max interior |FV derivative - (-D Q) c^| / max = %.3e\n", nz, num / den);
+  }
+  EXPECT_LT(errs[1], 0.6 * errs[0]);
+  EXPECT_LT(errs[1], 0.05);
 }

@@ -22,6 +22,10 @@ void add_stability_keys(Schema& s) {
   s.choice("stability.accumulation", "signed", {"signed", "positive"},
            "Onset estimate int sigma_max dt: signed (decay below the noise counts, as in a seeded continuum run) "
            "or positive part only (fluctuations keep the noise level)");
+  auto& sty = s.real("stability.steady_tolerance", 1e-5, "-",
+                     "Base column taken as steady (later frozen times reuse the last analysis, integration stops) "
+                     "once max |c0(t_j) - c0(t_j-1)| over a frozen interval is below this", 0.0, 1.0);
+  sty.min_inclusive = true;
   s.integer("stability.map_n_cheb", 32, "-", "granrt map --method linear: Chebyshev degree per point", 8, 1024);
   s.integer("stability.map_n_k", 12, "-", "granrt map --method linear: wavenumbers scanned per frozen time", 1, 100000);
   s.integer("stability.map_n_times", 12, "-", "granrt map --method linear: frozen times per point", 1, 100000);

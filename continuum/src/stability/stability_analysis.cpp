@@ -24,6 +24,7 @@ StabilitySettings common_settings(const Case& c) {
   s.noise_amplitude = c.real("stability.noise_amplitude");
   s.onset_threshold = c.real("diagnostics.onset_threshold");
   s.accumulate_positive = c.str("stability.accumulation") == "positive";
+  s.steady_tolerance = c.real("stability.steady_tolerance");
   return s;
 }
 }  // namespace
@@ -106,15 +107,15 @@ StabilityResult analyse_stability(const Case& c, const StabilitySettings& s, con
   StabilityResult r;
   for (int q = 0; q < opt.n_samples; ++q) r.z_samples.push_back(H * q / (opt.n_samples - 1));
   std::vector<double> previous;
-  const double steady_tol = c.real("continuum.atol");
   for (size_t j = 0; j < times.size(); ++j) {
     column.advance(times[j]);
-    // Steady base state (no cell moved by more than continuum.atol since the last frozen time): the
-    // frozen analysis would repeat itself, so the last result is reused and integration stops.
+    // Steady base state (no cell moved by more than steady_tolerance since the last frozen time):
+    // the frozen analysis would repeat itself to that accuracy, so the last result is reused and
+    // the integration stops (most of the cost of a map point is this CFL-limited integration).
     double change = previous.empty() ? 1.0 : 0.0;
     for (size_t q = 0; q < previous.size(); ++q) change = std::max(change, std::abs(previous[q] - column.c()[q]));
     previous = column.c();
-    if (change < steady_tol && !r.times.empty()) {
+    if (change < s.steady_tolerance && !r.times.empty()) {
       for (size_t q = j; q < times.size(); ++q) {
         FrozenTimeResult f = r.times.back();
         f.t = times[q];

@@ -62,6 +62,9 @@ class PerturbationOperator {
   Mode leading_mode(double k) const;
 
   const FrozenProfiles& base() const { return base_; }
+  /// The k-independent column part -D Q at all nodes ((N+1) x (N+1)): dc^/dt of the 1D
+  /// (k = 0, no flow) linearised segregation–diffusion column, before the boundary rows.
+  const Eigen::MatrixXd& column_operator() const { return A0_; }
   /// Full nodal c^ from the reduced unknowns ((N+1) x n_red).
   const Eigen::MatrixXd& boundary_extension() const { return E_; }
 

@@ -6,7 +6,9 @@
 //    frozen times t_j = j t_end / (n_times - 1), j = 0..n_times-1 (t_0 = 0 only if n_times = 1).
 // 2. At each t_j: profiles on the Chebyshev grid (frozen_profiles.hpp), the perturbation operator
 //    (perturbation_operator.hpp) and sigma(k) with its maximum sigma_max(t_j), k_max(t_j)
-//    (dispersion.hpp); the leading eigenfunctions at k_max on request.
+//    (dispersion.hpp); the leading eigenfunctions at k_max on request. Once the column is steady
+//    (max |c0(t_j) - c0(t_{j-1})| < stability.steady_tolerance) the last result is reused for the
+//    remaining frozen times and the integration stops.
 // 3. Onset estimate. A perturbation seeded at amplitude A_noise (stability.noise_amplitude) that
 //    follows the fastest mode grows as A(t) = A_noise exp(G(t)),
 //        G(t) = int_0^t sigma_max(t') dt'      (accumulation = "signed")
@@ -44,6 +46,7 @@ struct StabilitySettings {
   double noise_amplitude = 1e-3;
   double onset_threshold = 0.1;
   bool accumulate_positive = false;
+  double steady_tolerance = 1e-5;  ///< max |c0(t_j) - c0(t_{j-1})| below which the column is steady
   /// Full-resolution settings of `granrt stability` (stability.n_cheb, n_k, n_times, base_nz).
   static StabilitySettings from_case(const Case& c);
   /// Cheaper per-point settings of `granrt map` (stability.map_n_cheb, map_n_k, map_n_times, map_base_nz).
