@@ -31,6 +31,10 @@ void add_stability_keys(Schema& s) {
   s.integer("stability.map_n_times", 12, "-", "granrt map --method linear: frozen times per point", 1, 100000);
   auto& mkt = s.real("stability.map_k_tolerance", 1e-2, "-", "granrt map --method linear: relative tolerance of k_max", 0.0, 0.1);
   mkt.min_inclusive = false;
+  auto& msty = s.real("stability.map_steady_tolerance", 1e-3, "-",
+                      "granrt map --method linear: steady_tolerance per point (a map needs sigma to ~1e-3, not the slow "
+                      "diffusive tail of the column)", 0.0, 1.0);
+  msty.min_inclusive = true;
   s.integer("stability.map_base_nz", 48, "-", "granrt map --method linear: cells of the base column per point", 8, 65536);
 }
 }  // namespace granrt

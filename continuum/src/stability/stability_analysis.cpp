@@ -46,6 +46,7 @@ StabilitySettings StabilitySettings::for_map(const Case& c) {
   s.n_times = static_cast<int>(c.integer("stability.map_n_times"));
   s.base_nz = static_cast<int>(c.integer("stability.map_base_nz"));
   s.dispersion.k_tolerance = c.real("stability.map_k_tolerance");
+  s.steady_tolerance = c.real("stability.map_steady_tolerance");
   s.freeze.flow_nz = s.base_nz;
   return s;
 }

@@ -49,7 +49,8 @@ struct StabilitySettings {
   double steady_tolerance = 1e-5;  ///< max |c0(t_j) - c0(t_{j-1})| below which the column is steady
   /// Full-resolution settings of `granrt stability` (stability.n_cheb, n_k, n_times, base_nz).
   static StabilitySettings from_case(const Case& c);
-  /// Cheaper per-point settings of `granrt map` (stability.map_n_cheb, map_n_k, map_n_times, map_base_nz).
+  /// Cheaper per-point settings of `granrt map` (stability.map_n_cheb, map_n_k, map_n_times, map_base_nz,
+  /// map_k_tolerance, map_steady_tolerance).
   static StabilitySettings for_map(const Case& c);
   /// InputError for an invalid combination (wavelength range, thresholds).
   void validate() const;
