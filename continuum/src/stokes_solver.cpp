@@ -67,7 +67,7 @@ struct StokesSolver::Impl {
     // The translation is pinned in both paths: it is also a null vector of the velocity block, which
     // an AMG coarse-grid LU could not factor.
     pins.translation = opt.bottom == WallBc::free_slip && opt.top == WallBc::free_slip;
-    op = std::make_unique<StokesOperator>(grid, opt.bottom, opt.top, pins, opt.comm);
+    op = std::make_unique<StokesOperator>(grid, opt.bottom, opt.top, pins, opt.comm, !direct);
 
     check(PetscOptionsCreate(options.out()), "PetscOptionsCreate");
     std::string defaults;
@@ -91,14 +91,17 @@ struct StokesSolver::Impl {
 
     check(KSPCreate(opt.comm, ksp.out()), "KSPCreate");
     check(KSPSetOptionsPrefix(ksp, "stokes_"), "KSPSetOptionsPrefix");
-    check(KSPSetOperators(ksp, op->matrix(), op->matrix()), "KSPSetOperators");
+    check(KSPSetOperators(ksp, op->matrix(), direct ? op->matrix() : op->preconditioning_matrix()),
+          "KSPSetOperators");
     PC pc;
     check(KSPGetPC(ksp, &pc), "KSPGetPC");
     if (direct) {
       check(KSPSetType(ksp, KSPPREONLY), "KSPSetType(preonly)");
       check(PCSetType(pc, PCLU), "PCSetType(lu)");
       const char* package = MATSOLVERPETSC;
-      for (const char* candidate : {MATSOLVERMUMPS, MATSOLVERUMFPACK}) {
+      // UMFPACK is deliberately not a fallback: on this saddle-point matrix (PETSc 3.18 interface) it
+      // returned a wrong solution (relative residual 0.7) without reporting an error.
+      for (const char* candidate : {MATSOLVERMUMPS, MATSOLVERSUPERLU}) {
         PetscBool ok = PETSC_FALSE;
         check(MatGetFactorAvailable(op->matrix(), candidate, MAT_FACTOR_LU, &ok), "MatGetFactorAvailable");
         if (ok) {
@@ -149,6 +152,38 @@ struct StokesSolver::Impl {
     fx_zero.assign(grid.x_faces(), 0.0);
   }
 
+  /// What actually ran (PETSc options may have replaced the defaults): "direct:<package>" or
+  /// "iterative:<ksp>+<pc>[(<velocity-block pc>)]".
+  std::string describe_method() const {
+    PC pc;
+    check(KSPGetPC(ksp, &pc), "KSPGetPC");
+    KSPType kt;
+    PCType pt;
+    check(KSPGetType(ksp, &kt), "KSPGetType");
+    check(PCGetType(pc, &pt), "PCGetType");
+    const std::string k = kt ? kt : "?", p = pt ? pt : "?";
+    if (direct && k == KSPPREONLY && (p == PCLU || p == PCCHOLESKY)) {
+      MatSolverType package = nullptr;
+      check(PCFactorGetMatSolverType(pc, &package), "PCFactorGetMatSolverType");
+      return std::string("direct:") + (package ? package : "?");
+    }
+    std::string m = std::string(direct ? "direct-path:" : "iterative:") + k + "+" + p;
+    if (p == PCFIELDSPLIT) {
+      KSP* sub = nullptr;
+      PetscInt n = 0;
+      check(PCFieldSplitGetSubKSP(pc, &n, &sub), "PCFieldSplitGetSubKSP");
+      if (n > 0) {
+        PC sub_pc;
+        PCType sub_type;
+        check(KSPGetPC(sub[0], &sub_pc), "KSPGetPC(sub)");
+        check(PCGetType(sub_pc, &sub_type), "PCGetType(sub)");
+        m += std::string("(v:") + (sub_type ? sub_type : "?") + ")";
+      }
+      check(PetscFree(sub), "PetscFree");
+    }
+    return m;
+  }
+
   void solve(const std::vector<double>& eta, const std::vector<double>& fx, const std::vector<double>& fz,
              StokesFlow& out) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -162,7 +197,8 @@ struct StokesSolver::Impl {
     }
     {
       OptionsScope scope(options);
-      check(KSPSetOperators(ksp, op->matrix(), op->matrix()), "KSPSetOperators");
+      check(KSPSetOperators(ksp, op->matrix(), direct ? op->matrix() : op->preconditioning_matrix()),
+            "KSPSetOperators");
       check(KSPSolve(ksp, b, x), "KSPSolve(stokes)");
     }
     KSPConvergedReason reason;
@@ -181,6 +217,14 @@ struct StokesSolver::Impl {
     check(VecNorm(r, NORM_2, &nr), "VecNorm");
     check(VecNorm(b, NORM_2, &nb), "VecNorm");
     report.relative_residual = nb > 0 ? nr / nb : nr;
+    report.method = describe_method();
+    if (direct) {
+      // A backward-stable LU leaves a residual near round-off; anything large means a factorisation
+      // that went wrong silently (seen with UMFPACK), which must not pass as a solution.
+      if (!(report.relative_residual < 1e-6))
+        throw RunError("Stokes solve (" + report.method + "): relative residual " +
+                       std::to_string(report.relative_residual) + " after a direct solve");
+    }
 
     out.grid = grid;
     op->extract(x, out.u, out.w, out.p);

@@ -15,12 +15,16 @@
 // null space; see stokes_operator.hpp for how each solver handles them).
 //
 // Solvers:
-//   direct    — KSPPREONLY + PCLU with MUMPS (fallback UMFPACK, then PETSc's LU with
-//               -pc_factor_nonzeros_along_diagonal); pressure (and translation) pinned, then normalised.
+//   direct    — KSPPREONLY + PCLU with MUMPS (fallback SuperLU, then PETSc's LU reordered for a non-zero
+//               diagonal); pressure (and translation) pinned, then normalised. A direct solve whose true
+//               residual exceeds 1e-6 is a RunError.
 //   iterative — FGMRES(100) on the full system, PCFIELDSPLIT Schur (upper factorisation): velocity block
-//               one BoomerAMG V-cycle (hypre; GAMG if hypre is missing), Schur complement replaced by the
+//               one BoomerAMG V-cycle (hypre; GAMG if hypre is missing) built on the decoupled velocity
+//               operator (StokesOperator::preconditioning_matrix()), Schur complement replaced by the
 //               lumped viscosity-scaled pressure mass matrix -1/(2 eta) (exact for constant eta); constant
-//               pressure attached as MatNullSpace, translation (free_slip/free_slip) pinned.
+//               pressure attached as MatNullSpace, translation (free_slip/free_slip) pinned. Measured:
+//               18-31 iterations from 32^2 to 256^2 for smooth viscosity contrasts 1-1e4
+//               (docs/verification-stokes.md).
 //   automatic — direct up to auto_direct_max_cells cells, iterative above.
 // PETSc options in StokesSolverOptions::petsc_args (argv style, e.g. {"-stokes_ksp_monitor",
 // "-stokes_fieldsplit_v_pc_type", "gamg"}) use the prefix "stokes_" and override every default. They
@@ -51,14 +55,15 @@ struct StokesSolverOptions {
   std::vector<std::string> petsc_args;  ///< argv-style PETSc options, prefix "stokes_"
   double rtol = 1e-9;                   ///< iterative: relative residual reduction (unpreconditioned)
   int max_iterations = 1000;            ///< iterative: a solve that needs more is a RunError
-  /// automatic: largest grid (cells) solved directly. 2D sparse LU costs ~N^1.5; at 256 x 128 the
-  /// direct and iterative solves cost about the same on this machine (docs/verification-stokes.md).
-  std::size_t auto_direct_max_cells = 256 * 128;
+  /// automatic: largest grid (cells) solved directly. 2D sparse LU costs ~N^1.5, the iterative solve
+  /// ~N; measured on the shared 2-core development machine the crossover lies between 2048 and 4096
+  /// cells, and the iterative solve is 2.5x cheaper at 128^2, 4x at 256^2 (docs/verification-stokes.md).
+  std::size_t auto_direct_max_cells = 64 * 32;
   MPI_Comm comm = MPI_COMM_SELF;  ///< communicator of the solve (fields are replicated on every rank)
 };
 
 struct StokesSolveReport {
-  std::string method;            ///< e.g. "direct:mumps" or "iterative:fgmres+fieldsplit(hypre)"
+  std::string method;            ///< what ran, e.g. "direct:mumps" or "iterative:fgmres+fieldsplit(v:hypre)"
   int iterations = 0;            ///< KSP iterations (1 for a direct solve)
   double seconds = 0.0;          ///< wall time of assembly + setup + solve
   double relative_residual = 0;  ///< ||b - A x|| / ||b|| of the scaled system after the solve
