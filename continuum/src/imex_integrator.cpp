@@ -38,6 +38,7 @@ struct ImexIntegrator::Impl {
   std::vector<double> ce, ci, cp, out, src;  // scratch copies of the state and RHS
   std::exception_ptr error;
   std::string reason;     // last recoverable problem seen by a callback
+  bool cfl_collapse = false;  // the explicit CFL limit fell below min_dt
   long velocity_evals = 0;
   bool velocity_valid = false;
 
@@ -83,6 +84,15 @@ struct ImexIntegrator::Impl {
         s.pb_.source(t, im->src);
         for (size_t j = 0; j < im->out.size(); ++j) im->out[j] += im->src[j];
       }
+      for (size_t j = 0; j < im->out.size(); ++j)
+        if (!std::isfinite(im->out[j])) {
+          // A finite c with a non-finite rate: the velocity or the coefficients are broken;
+          // smaller steps cannot cure that, so the failure is unrecoverable.
+          std::ostringstream os;
+          os << "non-finite explicit rate (velocity or segregation coefficient) in cell " << j << " at t = " << t << " s";
+          im->reason = os.str();
+          return -1;
+        }
       std::copy(im->out.begin(), im->out.end(), N_VGetArrayPointer(ydot));
       return 0;
     } catch (...) {
@@ -116,6 +126,13 @@ struct ImexIntegrator::Impl {
     }
     const double h = s.op_.explicit_stable_dt(s.uw_, im->coef_e.ws, 1.0);
     *hstab = std::isfinite(h) ? h : std::numeric_limits<double>::max();
+    if (s.opt_.cfl * h < s.opt_.min_dt) {
+      std::ostringstream os;
+      os << "explicit CFL limit " << s.opt_.cfl * h << " s (max transverse speed " << s.uw_.max_speed()
+         << " m/s) is below continuum.min_dt = " << s.opt_.min_dt << " s";
+      im->reason = os.str();
+      im->cfl_collapse = true;
+    }
     return 0;
   }
 
@@ -188,9 +205,17 @@ void ImexIntegrator::initialize(double t0, const std::vector<double>& c0) {
     check_flag(ARKStepSetPreconditioner(im.mem, Impl::psetup, Impl::psolve), "ARKStepSetPreconditioner");
     if (!pb_.coefficients_depend_on_c) check_flag(ARKStepSetLinear(im.mem, 1), "ARKStepSetLinear");
   } else {
-    check_flag(ARKStepSetTableNum(im.mem, ARKODE_DIRK_NONE,
-                                  a436 ? ARKODE_ARK436L2SA_ERK_6_3_4 : ARKODE_ARK324L2SA_ERK_4_2_3),
-               "ARKStepSetTableNum");
+    // Explicit only: SSPRK(3,3) of Shu & Osher (SSP coefficient 1: bounded under the same
+    // CFL as forward Euler), embedded Heun/SSPRK(2,2) (first two stages) for error control.
+    realtype cE[3] = {0.0, 1.0, 0.5};
+    realtype AE[9] = {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.25, 0.25, 0.0};
+    realtype bE[3] = {1.0 / 6.0, 1.0 / 6.0, 2.0 / 3.0};
+    realtype dE[3] = {0.5, 0.5, 0.0};
+    ARKodeButcherTable Be = ARKodeButcherTable_Create(3, 3, 2, cE, AE, bE, dE);
+    if (!Be) throw std::runtime_error("ARKodeButcherTable_Create failed");
+    const int flag = ARKStepSetTables(im.mem, 3, 2, nullptr, Be);
+    ARKodeButcherTable_Free(Be);
+    check_flag(flag, "ARKStepSetTables");
   }
   check_flag(ARKStepSetMaxNumSteps(im.mem, opt_.max_steps), "ARKStepSetMaxNumSteps");
   if (opt_.fixed_dt > 0.0) {
@@ -250,6 +275,11 @@ void ImexIntegrator::advance(double t_out) {
       if (flag == ARK_ERR_FAILURE || flag == ARK_CONV_FAILURE)
         os << " (the step collapsed: error test or nonlinear solve failing at the smallest allowed step)";
       if (!im.reason.empty()) os << "; " << im.reason;
+      throw RunError(os.str());
+    }
+    if (im.cfl_collapse) {
+      std::ostringstream os;
+      os << "continuum time step collapsed at t = " << tret << " s: " << im.reason;
       throw RunError(os.str());
     }
     t_ = tret;
