@@ -1,7 +1,7 @@
 // Linear Rayleigh–Taylor of two superposed equal-viscosity layers: the collocation operator
 // (variable-viscosity Stokes + linearised concentration, W eliminated) against the analytic
-// Green's-function result (rt_two_layer_reference.hpp) for all wall pairs, within 0.5%
-// (the verification tolerance of issue 6).
+// layered-Stokes result (granrt/continuum/rt_analytic.hpp, the 8x8 interface system) for all wall
+// pairs, within 0.5% (the verification tolerance of issue 6).
 //
 // Why the numbers must agree: with segregation and diffusion off, sigma c^ = -W dc0/dz, and a
 // density step smoothed as tanh((z - z_i)/delta) differs from the sharp interface by
@@ -18,7 +18,8 @@
 #include "granrt/continuum/stability/dispersion.hpp"
 #include "granrt/continuum/stability/frozen_profiles.hpp"
 #include "granrt/continuum/stability/perturbation_operator.hpp"
-#include "rt_two_layer_reference.hpp"
+#include "granrt/continuum/rt_analytic.hpp"
+#include "granrt/continuum/staggered_grid.hpp"
 
 namespace st = granrt::continuum::stability;
 
@@ -60,7 +61,23 @@ st::ColumnProfile tanh_profile() {
           }};
 }
 
-rtref::Wall wall(const std::string& s) { return s == "no_slip" ? rtref::Wall::no_slip : rtref::Wall::free_slip; }
+namespace rt = granrt::continuum::rt;
+using granrt::continuum::WallBc;
+
+WallBc wall(const std::string& s) { return s == "no_slip" ? WallBc::no_slip : WallBc::free_slip; }
+
+/// Equal layers of thickness b, heavy (rho_l) on top, for the analytic reference.
+rt::TwoLayerSetup setup(WallBc bottom, WallBc top, double sign = 1.0) {
+  rt::TwoLayerSetup s;
+  s.thickness_bottom = s.thickness_top = kB;
+  s.viscosity_bottom = s.viscosity_top = kEta;
+  s.density_bottom = sign > 0 ? kRhoS : kRhoL;
+  s.density_top = sign > 0 ? kRhoL : kRhoS;
+  s.gravity = kG;
+  s.bottom = bottom;
+  s.top = top;
+  return s;
+}
 
 struct Walls {
   const char* bottom;
@@ -79,10 +96,10 @@ TEST_P(StabilityRT, GrowthRateAndFastestWavelengthMatchAnalytic) {
   const auto base = st::freeze_profiles(model, tanh_profile(), 0.0, fo);
   ASSERT_TRUE(base.grid.mapped()) << "a front of width 1e-3 H must be clustered";
   const st::PerturbationOperator op(base);
-  const double gdr = kG * (kRhoL - kRhoS);
+  const rt::TwoLayerSetup ref_setup = setup(wall(w.bottom), wall(w.top));
   for (double kb : {0.5, 1.0, 2.0, 2.448, 4.0, 8.0}) {
     const double k = kb / kB;
-    const double ref = rtref::growth_rate(k, 2 * kB, kB, kEta, gdr, wall(w.bottom), wall(w.top));
+    const double ref = rt::growth_rate(ref_setup, k);
     const auto sg = op.leading_growth_rate(k);
     const double rel = std::abs(sg.real() - ref) / ref;
     std::printf("[rt %s/%s] k b = %5.3f  sigma = %.10g 1/s  analytic = %.10g 1/s  rel.err = %.2e\n", w.bottom, w.top,
@@ -99,15 +116,18 @@ TEST_P(StabilityRT, GrowthRateAndFastestWavelengthMatchAnalytic) {
   ds.k_tolerance = 1e-5;
   const auto d = st::dispersion(op, ds, 2 * kB);
   ASSERT_TRUE(d.interior);
-  const double k_ref = rtref::fastest_k(2 * kB, kB, wall(w.bottom), wall(w.top), 0.05, 50.0);
-  const double lam_ref = 2 * std::numbers::pi / k_ref;
+  const rt::FastestGrowingMode fm = rt::fastest_growing_mode(ref_setup, 0.05, 50.0);
+  const double lam_ref = 2 * std::numbers::pi / fm.wavenumber;
   const double lam = d.lambda_max_over_H * 2 * kB;
-  const double s_ref = rtref::growth_rate(k_ref, 2 * kB, kB, kEta, gdr, wall(w.bottom), wall(w.top));
+  const double s_ref = fm.growth_rate;
   std::printf("[rt %s/%s] lambda_max = %.6f b (analytic %.6f b, rel.err %.2e); sigma_max = %.8g (analytic %.8g, rel.err %.2e)\n",
               w.bottom, w.top, lam / kB, lam_ref / kB, std::abs(lam - lam_ref) / lam_ref, d.sigma_max, s_ref,
               std::abs(d.sigma_max - s_ref) / s_ref);
   EXPECT_LT(std::abs(lam - lam_ref) / lam_ref, 5e-3);
   EXPECT_LT(std::abs(d.sigma_max - s_ref) / s_ref, 5e-3);
+  if (std::string(w.bottom) == "no_slip" && std::string(w.top) == "no_slip") {
+    EXPECT_NEAR(lam / kB, 2.567, 5e-3 * 2.567);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Walls, StabilityRT,
@@ -117,8 +137,7 @@ INSTANTIATE_TEST_SUITE_P(Walls, StabilityRT,
 // The classical number: equal layers of thickness b between no-slip walls grow fastest at
 // lambda = 2.567 b (given to 4 digits, so a tolerance of half a unit in the last digit).
 TEST(StabilityRTReference, NoSlipFastestWavelengthIs2567b) {
-  const double k = rtref::fastest_k(2.0, 1.0, rtref::Wall::no_slip, rtref::Wall::no_slip, 0.05, 50.0);
-  const double lam = 2 * std::numbers::pi / k;
+  const double lam = 2 * std::numbers::pi / rt::fastest_growing_mode(setup(WallBc::no_slip, WallBc::no_slip), 0.05, 50.0).wavenumber;
   std::printf("[rt reference] no-slip/no-slip lambda_max = %.5f b\n", lam);
   EXPECT_NEAR(lam, 2.567, 0.0005);
 }
@@ -136,8 +155,7 @@ TEST(StabilityRTReference, StableStratificationDecays) {
   const auto base = st::freeze_profiles(model, flipped, 0.0, fo);
   const st::PerturbationOperator op(base);
   for (double k : {0.5, 2.0, 6.0}) {
-    const double ref = rtref::growth_rate(k, 2 * kB, kB, kEta, -kG * (kRhoL - kRhoS), rtref::Wall::no_slip,
-                                          rtref::Wall::free_slip);
+    const double ref = rt::growth_rate(setup(WallBc::no_slip, WallBc::free_slip, -1.0), k);
     const auto sg = op.leading_growth_rate(k);
     // All eigenvalues <= 0; the interface mode is the only non-zero one and decays at the analytic rate,
     // the other modes are neutral (sigma = 0: no dynamics away from the interface).

@@ -10,9 +10,7 @@ ColumnModel ColumnModel::from_case(const Case& c) {
   ColumnModel m;
   m.material = Material::from_case(c);
   m.calibration = load_calibration(c.str("continuum.calibration"));
-  m.switches.segregation = c.flag("continuum.model.segregation");
-  m.switches.diffusion = c.flag("continuum.model.diffusion");
-  if (c.has("continuum.model.diffusivity_value")) m.switches.diffusivity_value = c.real("continuum.model.diffusivity_value");
+  m.switches = ClosureCoefficients::Switches::from_case(c);
   m.viscosity_mu_I = c.str("continuum.model.viscosity") == "mu_I";
   m.viscosity_value = c.real("continuum.model.viscosity_value");
   m.density_linear = c.str("continuum.model.density") == "linear";
