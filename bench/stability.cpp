@@ -23,6 +23,7 @@
 #include "granrt/continuum/stability/frozen_profiles.hpp"
 #include "granrt/continuum/stability/linear_map_point.hpp"
 #include "granrt/continuum/stability/perturbation_operator.hpp"
+#include "granrt/continuum/stability/stability_analysis.hpp"
 #include "granrt/continuum/stability/stability_run.hpp"
 #include "granrt/run_options.hpp"
 
@@ -80,10 +81,23 @@ int main(int argc, char** argv) {
   std::printf("  sigma(k), 64 wavenumbers:      %8.4f s   (target < 0.2 s)   sigma_max = %.5e 1/s at lambda/H = %.4f\n",
               t_disp, d.sigma_max, d.lambda_max_over_H);
   std::printf("  per eigenvalue solve:          %8.2f ms\n", 1e3 * t_disp / 64);
+  {
+    // One map point, timed by parts (base column vs. frozen-time analyses).
+    const auto ms = st::StabilitySettings::for_map(c);
+    auto t1 = clk::now();
+    st::BaseColumn col1(c, model, ms.base_nz);
+    for (int j = 1; j < ms.n_times; ++j) col1.advance(c.real("run.t_end") * j / (ms.n_times - 1));
+    const double t_col = since(t1);
+    t1 = clk::now();
+    const auto pr = st::linear_map_point(c, "");
+    std::printf("  one map point:                 %8.4f s   (base column alone to t_end: %.4f s; onset %.4g s, lambda/H %.4g)\n",
+                since(t1), t_col, pr.onset_time_s.value_or(-1), pr.wavelength_over_H.value_or(-1));
+  }
   if (!map) return 0;
   granrt::continuum::MapSpec spec;
   spec.case_path = case_path;
   spec.method = "linear";
+  spec.sets = sets;
   spec.axes = {{"material.density_ratio", 1.0, 2.5, 31}, {"material.size_ratio", 1.2, 3.0, 21}};
   granrt::continuum::MapOptions mo;
   mo.out_dir = (std::filesystem::temp_directory_path() / ("granrt_bench_map_" + std::to_string(::getpid()))).string();

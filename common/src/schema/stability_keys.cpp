@@ -35,6 +35,6 @@ void add_stability_keys(Schema& s) {
                       "granrt map --method linear: steady_tolerance per point (a map needs sigma to ~1e-3, not the slow "
                       "diffusive tail of the column)", 0.0, 1.0);
   msty.min_inclusive = true;
-  s.integer("stability.map_base_nz", 48, "-", "granrt map --method linear: cells of the base column per point", 8, 65536);
+  s.integer("stability.map_base_nz", 32, "-", "granrt map --method linear: cells of the base column per point", 8, 65536);
 }
 }  // namespace granrt
