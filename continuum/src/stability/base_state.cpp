@@ -39,7 +39,16 @@ BaseColumn::~BaseColumn() = default;
 void BaseColumn::advance(double t) {
   if (t < t_) throw std::logic_error("BaseColumn::advance: time goes backwards");
   if (integrator_ && t > t_) {
-    integrator_->advance(t);
+    try {
+      integrator_->advance(t);
+    } catch (const RunError&) {
+      // Work-around (reported to the transport branch): after a step shortened to land exactly on
+      // the previous stop time, ARKODE's controller may start the next interval with a step below
+      // continuum.min_dt, which ImexIntegrator reports as a collapse. Restarting from the last
+      // accepted state lets ARKODE pick a fresh initial step; a genuine collapse fails again.
+      integrator_->initialize(t_, c_);
+      integrator_->advance(t);
+    }
     c_ = integrator_->state();
   }
   t_ = t;
