@@ -26,6 +26,8 @@ void add_stability_keys(Schema& s) {
                      "Base column taken as steady (later frozen times reuse the last analysis, integration stops) "
                      "once max |c0(t_j) - c0(t_j-1)| over a frozen interval is below this", 0.0, 1.0);
   sty.min_inclusive = true;
+  s.integer("stability.onset_refine", 4, "-",
+            "Extra frozen times inserted in the interval that holds the predicted onset (0 = none)", 0, 1000);
   s.integer("stability.map_n_cheb", 32, "-", "granrt map --method linear: Chebyshev degree per point", 8, 1024);
   s.integer("stability.map_n_k", 12, "-", "granrt map --method linear: wavenumbers scanned per frozen time", 1, 100000);
   s.integer("stability.map_n_times", 12, "-", "granrt map --method linear: frozen times per point", 1, 100000);

@@ -54,6 +54,13 @@ void BaseColumn::advance(double t) {
   t_ = t;
 }
 
+void BaseColumn::restart(double t, const std::vector<double>& c) {
+  if (c.size() != c_.size()) throw std::logic_error("BaseColumn::restart: wrong state size");
+  c_ = c;
+  t_ = t;
+  if (integrator_) integrator_->initialize(t, c);
+}
+
 double BaseColumn::segregation_index() const {
   diag::Field f(grid_), phi(grid_);
   for (int k = 0; k < grid_.nz; ++k) {

@@ -25,6 +25,7 @@ StabilitySettings common_settings(const Case& c) {
   s.onset_threshold = c.real("diagnostics.onset_threshold");
   s.accumulate_positive = c.str("stability.accumulation") == "positive";
   s.steady_tolerance = c.real("stability.steady_tolerance");
+  s.onset_refine = static_cast<int>(c.integer("stability.onset_refine"));
   return s;
 }
 }  // namespace
@@ -107,25 +108,10 @@ StabilityResult analyse_stability(const Case& c, const StabilitySettings& s, con
 
   StabilityResult r;
   for (int q = 0; q < opt.n_samples; ++q) r.z_samples.push_back(H * q / (opt.n_samples - 1));
-  std::vector<double> previous;
-  for (size_t j = 0; j < times.size(); ++j) {
-    column.advance(times[j]);
-    // Steady base state (no cell moved by more than steady_tolerance since the last frozen time):
-    // the frozen analysis would repeat itself to that accuracy, so the last result is reused and
-    // the integration stops (most of the cost of a map point is this CFL-limited integration).
-    double change = previous.empty() ? 1.0 : 0.0;
-    for (size_t q = 0; q < previous.size(); ++q) change = std::max(change, std::abs(previous[q] - column.c()[q]));
-    previous = column.c();
-    if (change < s.steady_tolerance && !r.times.empty()) {
-      for (size_t q = j; q < times.size(); ++q) {
-        FrozenTimeResult f = r.times.back();
-        f.t = times[q];
-        r.times.push_back(std::move(f));
-      }
-      break;
-    }
+  // The frozen-time analysis of the column's current state.
+  auto analyse_now = [&](double t) {
     FrozenTimeResult f;
-    f.t = times[j];
+    f.t = t;
     f.si = column.segregation_index();
     const ColumnProfile prof = profile_from_cells(column.grid(), column.c());
     const FrozenProfiles fp = freeze_profiles(model, prof, f.t, s.freeze, &column.c());
@@ -147,7 +133,29 @@ StabilityResult analyse_stability(const Case& c, const StabilitySettings& s, con
       put(I * f.mode->w_hat.real(), f.samples.w_re);
       put(I * f.mode->w_hat.imag(), f.samples.w_im);
     }
-    r.times.push_back(std::move(f));
+    return f;
+  };
+  std::vector<std::vector<double>> states;  // column state at each analysed frozen time
+  std::vector<double> previous;
+  for (size_t j = 0; j < times.size(); ++j) {
+    column.advance(times[j]);
+    // Steady base state (no cell moved by more than steady_tolerance since the last frozen time):
+    // the frozen analysis would repeat itself to that accuracy, so the last result is reused and
+    // the integration stops (most of the cost of a map point is this CFL-limited integration).
+    double change = previous.empty() ? 1.0 : 0.0;
+    for (size_t q = 0; q < previous.size(); ++q) change = std::max(change, std::abs(previous[q] - column.c()[q]));
+    previous = column.c();
+    if (change < s.steady_tolerance && !r.times.empty()) {
+      for (size_t q = j; q < times.size(); ++q) {
+        FrozenTimeResult f = r.times.back();
+        f.t = times[q];
+        r.times.push_back(std::move(f));
+        states.push_back(column.c());
+      }
+      break;
+    }
+    r.times.push_back(analyse_now(times[j]));
+    states.push_back(column.c());
     if (opt.on_time && !opt.on_time(j, times.size(), r.times.back())) {
       r.interrupted = true;
       break;
@@ -155,14 +163,38 @@ StabilityResult analyse_stability(const Case& c, const StabilitySettings& s, con
   }
   r.base_volume_drift = V0 > 0 ? std::abs(column.large_volume() - V0) / V0 : 0.0;
 
-  std::vector<double> tt, sg;
-  for (const auto& f : r.times) {
-    tt.push_back(f.t);
-    sg.push_back(f.dispersion.sigma_max);
-  }
   const double target = std::log(s.onset_threshold / s.noise_amplitude);
-  r.onset_time_s = onset_from_growth(tt, sg, r.interrupted ? tt.back() : s.t_end, target, s.accumulate_positive,
-                                     &r.accumulated);
+  const double t_stop = r.interrupted ? r.times.back().t : s.t_end;
+  std::vector<double> tt, sg;
+  auto onset_now = [&]() {
+    tt.clear();
+    sg.clear();
+    for (const auto& f : r.times) {
+      tt.push_back(f.t);
+      sg.push_back(f.dispersion.sigma_max);
+    }
+    return onset_from_growth(tt, sg, t_stop, target, s.accumulate_positive, &r.accumulated);
+  };
+  r.onset_time_s = onset_now();
+  // Refine the frozen-time interval that holds the onset: onset_refine extra frozen times,
+  // integrated again from the stored state at its start (sigma_max and lambda_max can change
+  // quickly while the layer forms; the map resolution has only a dozen frozen times).
+  if (r.onset_time_s && s.onset_refine > 0 && !r.interrupted && tt.size() > 1) {
+    size_t j = 0;
+    while (j + 1 < tt.size() && tt[j + 1] < *r.onset_time_s) ++j;
+    if (j + 1 < tt.size()) {
+      const double ta = tt[j], tb = tt[j + 1];
+      column.restart(ta, states[j]);
+      std::vector<FrozenTimeResult> extra;
+      for (int q = 1; q <= s.onset_refine; ++q) {
+        const double t = ta + (tb - ta) * q / (s.onset_refine + 1);
+        column.advance(t);
+        extra.push_back(analyse_now(t));
+      }
+      r.times.insert(r.times.begin() + static_cast<std::ptrdiff_t>(j + 1), extra.begin(), extra.end());
+      r.onset_time_s = onset_now();
+    }
+  }
   r.unstable = r.onset_time_s.has_value();
   size_t imax = 0;
   for (size_t j = 0; j < r.times.size(); ++j) {
@@ -177,7 +209,10 @@ StabilityResult analyse_stability(const Case& c, const StabilitySettings& s, con
     size_t j = 0;
     while (j + 1 < tt.size() && tt[j + 1] < to) ++j;
     if (j + 1 < tt.size()) {
-      const double w = (to - tt[j]) / (tt[j + 1] - tt[j]);
+      double w = (to - tt[j]) / (tt[j + 1] - tt[j]);
+      // lambda_max of a decaying mode says nothing about the instability: use the growing end only.
+      if (sg[j] <= 0) w = 1;
+      if (sg[j + 1] <= 0) w = 0;
       r.wavelength_over_H = (1 - w) * r.times[j].dispersion.lambda_max_over_H + w * r.times[j + 1].dispersion.lambda_max_over_H;
     } else {
       r.wavelength_over_H = r.times[j].dispersion.lambda_max_over_H;

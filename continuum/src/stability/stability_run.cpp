@@ -95,11 +95,14 @@ void write_h5(const std::string& path, const StabilityResult& r, const Case& c, 
 
 }  // namespace
 
-bool make_stability_figures(const std::string& run_dir) {
+namespace {
+// Debian's python3 (python3-matplotlib, python3-h5py) lives in /usr/bin; a python3 earlier on PATH
+// (pyenv, venv) may lack them. The scripts are found next to calibration/ in the source tree.
+bool run_plot_script(const std::string& name, const char* env, const std::string& run_dir) {
   std::string py = "/usr/bin/python3";
   if (!fs::exists(py)) py = "python3";
-  std::string script = std::string(GRANRT_CALIBRATION_SOURCE_DIR) + "/../scripts/plot_stability.py";
-  if (const char* e = std::getenv("GRANRT_STABILITY_PLOT_SCRIPT")) script = e;
+  std::string script = std::string(GRANRT_CALIBRATION_SOURCE_DIR) + "/../scripts/" + name;
+  if (const char* e = std::getenv(env)) script = e;
   if (!fs::exists(script)) {
     std::cerr << "granrt: figures skipped: plotting script " << script << " not found\n";
     return false;
@@ -116,6 +119,15 @@ bool make_stability_figures(const std::string& run_dir) {
     return false;
   }
   return true;
+}
+}  // namespace
+
+bool make_stability_figures(const std::string& run_dir) {
+  return run_plot_script("plot_stability.py", "GRANRT_STABILITY_PLOT_SCRIPT", run_dir);
+}
+
+bool make_map_figures(const std::string& map_dir) {
+  return run_plot_script("plot_map.py", "GRANRT_MAP_PLOT_SCRIPT", map_dir);
 }
 
 int run_stability(const Case& c, const RunOptions& options) {

@@ -37,6 +37,8 @@ class BaseColumn {
 
   /// Integrate to t (s, >= time()). RunError on integrator failure.
   void advance(double t);
+  /// Restart from a stored state (t, cells), e.g. to re-integrate an interval more finely.
+  void restart(double t, const std::vector<double>& c);
   double time() const { return t_; }
   const std::vector<double>& c() const { return c_; }  ///< cell values, bottom first
   const diag::Grid& grid() const { return grid_; }

@@ -21,6 +21,8 @@
 //    sigma_max over-estimates the growth of any single mode: the estimate is an earliest onset.
 //    Frozen-time analysis of an evolving base state is itself an approximation (valid while
 //    sigma_max >> |d ln c0 / dt|); compare with the nonlinear run's early growth.
+//    The frozen-time interval holding the onset is then refined with stability.onset_refine extra
+//    frozen times (the column re-integrated from its stored state) and the onset recomputed.
 //    wavelength_over_H = lambda_max(t)/H interpolated at the onset time.
 // Cost: n_times x (n_k + refinement) eigenvalue solves of size ~N, plus the 1D base column.
 #include <functional>
@@ -47,6 +49,7 @@ struct StabilitySettings {
   double onset_threshold = 0.1;
   bool accumulate_positive = false;
   double steady_tolerance = 1e-5;  ///< max |c0(t_j) - c0(t_{j-1})| below which the column is steady
+  int onset_refine = 4;            ///< extra frozen times inserted in the interval holding the onset
   /// Full-resolution settings of `granrt stability` (stability.n_cheb, n_k, n_times, base_nz).
   static StabilitySettings from_case(const Case& c);
   /// Cheaper per-point settings of `granrt map` (stability.map_n_cheb, map_n_k, map_n_times, map_base_nz,

@@ -30,4 +30,8 @@ int run_stability(const Case& c, const RunOptions& options);
 /// and h5py). $GRANRT_STABILITY_PLOT_SCRIPT overrides the script. False (reason on stderr) if not possible.
 bool make_stability_figures(const std::string& run_dir);
 
+/// Run scripts/plot_map.py on a `granrt map` output directory (heat maps with the stability
+/// boundary, or the 1D plot). $GRANRT_MAP_PLOT_SCRIPT overrides the script.
+bool make_map_figures(const std::string& map_dir);
+
 }  // namespace granrt::continuum::stability
