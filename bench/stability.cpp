@@ -4,12 +4,15 @@
 //   2. a 31 x 21 linear map (density_ratio 1-2.5 x size_ratio 1.2-3) at the map resolution,
 //      points spread over the OpenMP threads                                 target < 60 s on 2 cores
 //   3. with --run DIR: the full `granrt stability` analysis of the case into DIR (wall time printed)
-// usage: bench_stability [CASE.toml] [--no-map] [--run DIR] [--set KEY=VALUE]...
+//   4. with --vary KEY=A:B:N (once or twice) --out DIR: that linear map into DIR, then scripts/plot_map.py
+//      (stand-in for `granrt map` until the CLI is wired)
+// usage: bench_stability [CASE.toml] [--no-map] [--run DIR] [--set KEY=VALUE]... [--vary KEY=A:B:N --out DIR]
 #include <omp.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -37,11 +40,41 @@ int main(int argc, char** argv) {
   bool map = true;
   std::string run_dir;
   std::vector<std::string> sets;
+  std::vector<granrt::continuum::MapAxis> vary;
+  std::string map_out;
   for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--vary") && i + 1 < argc) {
+      const std::string v = argv[++i];
+      const auto eq = v.find('='), c1 = v.find(':', eq), c2 = v.find(':', c1 + 1);
+      vary.push_back({v.substr(0, eq), std::stod(v.substr(eq + 1, c1 - eq - 1)), std::stod(v.substr(c1 + 1, c2 - c1 - 1)),
+                      std::stoll(v.substr(c2 + 1))});
+      continue;
+    }
+    if (!std::strcmp(argv[i], "--out") && i + 1 < argc) {
+      map_out = argv[++i];
+      continue;
+    }
     if (!std::strcmp(argv[i], "--no-map")) map = false;
     else if (!std::strcmp(argv[i], "--run") && i + 1 < argc) run_dir = argv[++i];
     else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) sets.push_back(argv[++i]);
     else case_path = argv[i];
+  }
+  if (!vary.empty()) {
+    granrt::continuum::MapSpec spec;
+    spec.case_path = case_path;
+    spec.method = "linear";
+    spec.sets = sets;
+    spec.axes = vary;
+    granrt::continuum::MapOptions mo;
+    mo.out_dir = map_out.empty() ? "map-out" : map_out;
+    mo.force = true;
+    const auto t0 = clk::now();
+    const int failed = granrt::continuum::run_map(spec, st::linear_map_evaluator(), mo);
+    std::printf("map: %d failed points, wall %.2f s\n", failed, since(t0));
+    const std::string plot = "/usr/bin/python3 '" +
+                             (std::filesystem::path(__FILE__).parent_path().parent_path() / "scripts" / "plot_map.py").string() +
+                             "' '" + mo.out_dir + "'";
+    return std::system(plot.c_str()) == 0 ? 0 : 1;
   }
   const granrt::Case c = granrt::load_case(case_path, sets);
   if (!run_dir.empty()) {
