@@ -13,6 +13,8 @@
 #include "granrt/continuum/instability_map.hpp"
 #include "granrt/continuum/nonlinear_map_point.hpp"
 #include "granrt/continuum/petsc_session.hpp"
+#include "granrt/continuum/stability/linear_map_point.hpp"
+#include "granrt/continuum/stability/stability_run.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
 
@@ -34,10 +36,7 @@ int dem(const cli::Args& a) {
   return not_built("the DEM engine");
 }
 
-int stability(const cli::Args& a) {
-  const Case c = load(a);
-  return not_built("the linear stability analysis");
-}
+int stability(const cli::Args& a) { return continuum::stability::run_stability(load(a), a.run); }
 
 int map(const cli::Args& a) {
   const Case c = load(a);  // bad case file or --set: exit 2 before anything runs
@@ -63,18 +62,15 @@ int map(const cli::Args& a) {
     eval = continuum::nonlinear_map_point;
     mo.thread_safe = false;  // PETSc solves: parallel over MPI ranks, not threads
   } else {
-    return not_built("the linear-stability map evaluator");
+    eval = continuum::stability::linear_map_evaluator();
+    mo.thread_safe = true;  // Eigen eigenproblems per point: OpenMP threads within a rank
   }
   continuum::PetscSession::ensure_initialized();  // also initialises MPI for mpirun -n P
   const int failed = continuum::run_map(spec, eval, mo);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0) {
-    const std::string script = std::string(GRANRT_SOURCE_DIR) + "/scripts/plot_map.py";
-    if (std::filesystem::exists(script)) {
-      const std::string cmd = "/usr/bin/python3 '" + script + "' '" + mo.out_dir + "' > '" + mo.out_dir + "/plot.log' 2>&1";
-      if (std::system(cmd.c_str()) != 0) std::cerr << "granrt map: figures failed; see " << mo.out_dir << "/plot.log\n";
-    }
+    continuum::stability::make_map_figures(mo.out_dir);
     if (failed > 0) std::cerr << "granrt map: " << failed << " point(s) failed; reasons in " << mo.out_dir << "/map.csv\n";
   }
   return 0;
