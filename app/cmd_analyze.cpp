@@ -18,13 +18,7 @@ int analyze(const cli::Args& a) {
     return 0;
   }
   const RunRecord r = load_run(a.positional.at(0));
-  diag::SummaryInputs in;
-  in.solver = r.solver;
-  in.the_case = &r.the_case;
-  in.series = &r.series;
-  in.spacetime = &r.spacetime;
-  in.wall_time_s = r.wall_time_s;
-  Json s = diag::build_summary(in);
+  Json s = summarize(r);
   s["analyzed"] = true;
   s.check_finite();
   write_file_atomic(r.dir + "/summary.json", s.dump());

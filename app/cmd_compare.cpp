@@ -45,13 +45,7 @@ int compare(const cli::Args& a) {
   Json list = Json::array();
   auto num = [](Json& j, const char* k) { return j[k].dump(0).substr(0, j[k].dump(0).size() - 1); };
   for (const auto& r : runs) {
-    diag::SummaryInputs in;
-    in.solver = r.solver;
-    in.the_case = &r.the_case;
-    in.series = &r.series;
-    in.spacetime = &r.spacetime;
-    in.wall_time_s = r.wall_time_s;
-    Json s = diag::build_summary(in);
+    Json s = summarize(r);
     s["run_dir"] = r.dir;
     csv << r.dir << "," << r.solver << "," << r.the_case.name;
     for (const char* k : {"t_end_s", "si.initial", "si.max", "si.final", "unstable", "onset_time_s", "wavelength_over_H",

@@ -12,30 +12,14 @@ snapshots and summary.json, and writes RUN_DIR/figures/:
   velocity.png     transverse speed statistics over time (if stored)
 Needs Debian's python3-matplotlib and python3-h5py.
 """
-import json
 import os
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import h5py  # noqa: E402
-import numpy as np  # noqa: E402
+import h5py
+import numpy as np
 
-
-def read_summary(run):
-    p = os.path.join(run, "summary.json")
-    if os.path.exists(p):
-        with open(p) as f:
-            return json.load(f)
-    return {}
-
-
-def save(fig, path):
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    os.replace(tmp, path)  # never a half-written PNG under the final name
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from granrt_plot import plt, read_summary, save  # noqa: E402
 
 
 def main(run):

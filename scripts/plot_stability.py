@@ -11,31 +11,20 @@ Reads RUN_DIR/stability.h5 and summary.json, writes RUN_DIR/figures/:
                      one wavelength with streamlines of psi', and the profiles c^(z), |Psi(z)|, c0(z)
 Needs Debian's python3-matplotlib and python3-h5py.
 """
-import json
 import os
 import sys
 
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import h5py  # noqa: E402
-import numpy as np  # noqa: E402
+import h5py
+import numpy as np
 
-
-def save(fig, path):
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=120, bbox_inches="tight")
-    plt.close(fig)
-    os.replace(tmp, path)  # never a half-written PNG under the final name
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from granrt_plot import plt, read_summary, save  # noqa: E402
 
 
 def main(run):
     figs = os.path.join(run, "figures")
     os.makedirs(figs, exist_ok=True)
-    summary = {}
-    if os.path.exists(os.path.join(run, "summary.json")):
-        with open(os.path.join(run, "summary.json")) as f:
-            summary = json.load(f)
+    summary = read_summary(run)
     with h5py.File(os.path.join(run, "stability.h5"), "r") as h:
         H = float(h.attrs["H"])
         t = h["t"][()]

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "granrt/atomic_file.hpp"
+#include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/h5_file.hpp"
 
@@ -39,6 +40,16 @@ RunRecord load_run(const std::string& dir) {
   }
   if (r.series.has("wall_s") && r.series.rows() > 0) r.wall_time_s = r.series.column("wall_s").back();
   return r;
+}
+
+Json summarize(const RunRecord& r) {
+  diag::SummaryInputs in;
+  in.solver = r.solver;
+  in.the_case = &r.the_case;
+  in.series = &r.series;
+  in.spacetime = &r.spacetime;
+  in.wall_time_s = r.wall_time_s;
+  return diag::build_summary(in);
 }
 
 }  // namespace granrt

@@ -6,6 +6,7 @@
 
 #include "granrt/case.hpp"
 #include "granrt/diagnostics/spacetime.hpp"
+#include "granrt/json.hpp"
 #include "granrt/timeseries.hpp"
 
 namespace granrt {
@@ -22,5 +23,8 @@ struct RunRecord {
 /// Read RUN_DIR/case.resolved.toml, timeseries.csv and data.h5. Throws InputError
 /// naming the missing or damaged file.
 RunRecord load_run(const std::string& dir);
+
+/// summary.json of a stored run, recomputed with the shared diagnostics (analyze, compare).
+Json summarize(const RunRecord& r);
 
 }  // namespace granrt
