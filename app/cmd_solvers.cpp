@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "granrt/case.hpp"
 #include "granrt/continuum/continuum_run.hpp"
+#include "granrt/dem/dem_run.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
 
@@ -24,7 +25,8 @@ int continuum(const cli::Args& a) {
 
 int dem(const cli::Args& a) {
   const Case c = load(a);
-  return not_built("the DEM engine");
+  if (!a.run.export_lammps.empty()) throw RunError("--export-lammps is not available yet");
+  return dem::run_dem(c, a.run);
 }
 
 int stability(const cli::Args& a) {

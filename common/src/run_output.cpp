@@ -65,7 +65,8 @@ void RunOutput::write_particles(double t, const ParticleSnapshot& p) {
   particle_counts_.push_back(n);
 }
 
-void RunOutput::update(const TimeSeries& series, const diag::SpaceTime& st) {
+void RunOutput::update(const TimeSeries& series, const diag::SpaceTime& st,
+                       const std::function<void(H5File&)>& extra) {
   dir_.write_text("timeseries.csv", series.csv());
   H5File f(dir_.file("data.h5"));
   f.write_attribute("/", "solver", solver_);
@@ -90,6 +91,7 @@ void RunOutput::update(const TimeSeries& series, const diag::SpaceTime& st) {
   }
   f.write("/snapshots/t", field_times_, {field_times_.size()});
   f.write("/snapshots/particle_t", particle_times_, {particle_times_.size()});
+  if (extra) extra(f);
   f.close();
   write_xdmf();
 }

@@ -13,6 +13,7 @@
 //
 // data.h5, timeseries.csv and data.xdmf are rewritten atomically at every
 // update(), snapshots are written once each: a killed run leaves only complete files.
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@ namespace granrt {
 
 class Case;
 class RunDirectory;
+class H5File;
 
 struct ParticleSnapshot {
   std::vector<double> position;  ///< n x 3 (x, y, z), m
@@ -42,8 +44,10 @@ class RunOutput {
   void write_fields(double t, const std::map<std::string, const diag::Field*>& fields);
   /// Write one particle snapshot at time t (DEM).
   void write_particles(double t, const ParticleSnapshot& p);
-  /// Rewrite data.h5, timeseries.csv and data.xdmf from the current series.
-  void update(const TimeSeries& series, const diag::SpaceTime& st);
+  /// Rewrite data.h5, timeseries.csv and data.xdmf from the current series. `extra`, if
+  /// given, adds solver-specific datasets to data.h5 before it is closed (DEM: /layers).
+  void update(const TimeSeries& series, const diag::SpaceTime& st,
+              const std::function<void(H5File&)>& extra = {});
   /// Write summary.json (checked finite), then run the plotting script (scripts/plot_run.py).
   void finish(const Json& summary, bool make_figures = true);
 

@@ -1,0 +1,359 @@
+// The DEM run driver (see dem_run.hpp for the numbered steps).
+#include "granrt/dem/dem_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "granrt/checkpoint.hpp"
+#include "granrt/dem/engine.hpp"
+#include "granrt/dem/engine_checkpoint.hpp"
+#include "granrt/dem/layer_statistics.hpp"
+#include "granrt/dem/parameters.hpp"
+#include "granrt/dem/stress_field.hpp"
+#include "granrt/diagnostics/particle_frame.hpp"
+#include "granrt/diagnostics/spacetime.hpp"
+#include "granrt/diagnostics/summary.hpp"
+#include "granrt/errors.hpp"
+#include "granrt/h5_file.hpp"
+#include "granrt/progress.hpp"
+#include "granrt/run_directory.hpp"
+#include "granrt/run_output.hpp"
+#include "granrt/signals.hpp"
+
+namespace granrt::dem {
+
+const std::vector<std::string>& dem_timeseries_columns() {
+  static const std::vector<std::string> cols = {
+      "t",        "si",    "lateral_rms", "vrms",        "max_transverse_speed", "mean_downslope_speed",
+      "kinetic_energy", "contacts", "max_overlap_over_d", "virial_zz_ratio", "escaped", "steps", "list_builds",
+      "particle_steps_per_s", "wall_s"};
+  return cols;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Steps of the driver loop between interrupt, wall-checkpoint and progress checks.
+constexpr long long kChunk = 500;
+
+std::string fmt(double v, const char* f = "%.4g") {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+diag::Grid field_grid(const Case& c, const DemParameters& p) {
+  const double d = p.species[kSmall].diameter;
+  diag::Grid g;
+  g.W = p.W;
+  g.H = 1.25 * p.H;  // room for the dilated flow above the nominal depth (as lammps_import)
+  g.nx = c.integer("diagnostics.field_nx") > 0 ? static_cast<int>(c.integer("diagnostics.field_nx"))
+                                               : std::max(4, static_cast<int>(std::lround(g.W / d)));
+  g.nz = c.integer("diagnostics.field_nz") > 0 ? static_cast<int>(c.integer("diagnostics.field_nz"))
+                                               : std::max(4, static_cast<int>(std::lround(g.H / d)));
+  return g;
+}
+
+diag::ParticleFrame make_frame(const Engine& e, double t) {
+  const Particles& p = e.particles();
+  const DemParameters& par = e.parameters();
+  diag::ParticleFrame f;
+  f.t = t;
+  f.L = par.L;
+  f.density_small = par.species[kSmall].density;
+  f.density_large = par.species[kLarge].density;
+  const std::size_t n = p.size();
+  f.x.resize(n);
+  f.y.resize(n);
+  f.z = p.z;
+  f.vx = p.vx;
+  f.vy = p.vy;
+  f.vz = p.vz;
+  f.radius = p.radius;
+  f.species.assign(p.species.begin(), p.species.end());
+  for (std::size_t i = 0; i < n; ++i) {
+    f.x[i] = p.x[i] - par.W * std::floor(p.x[i] / par.W);
+    f.y[i] = p.y[i] - par.L * std::floor(p.y[i] / par.L);
+  }
+  return f;
+}
+
+ParticleSnapshot make_snapshot(const diag::ParticleFrame& f) {
+  ParticleSnapshot s;
+  const std::size_t n = f.x.size();
+  s.position.resize(3 * n);
+  s.velocity.resize(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.position[3 * i] = f.x[i];
+    s.position[3 * i + 1] = f.y[i];
+    s.position[3 * i + 2] = f.z[i];
+    s.velocity[3 * i] = f.vx[i];
+    s.velocity[3 * i + 1] = f.vy[i];
+    s.velocity[3 * i + 2] = f.vz[i];
+  }
+  s.radius = f.radius;
+  s.species = f.species;
+  return s;
+}
+
+struct Counts {
+  std::size_t small = 0, large = 0, base = 0;
+};
+Counts count_species(const Particles& p) {
+  Counts c;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.species[i] == kSmall) ++c.small;
+    else if (p.species[i] == kLarge) ++c.large;
+    else ++c.base;
+  }
+  return c;
+}
+
+}  // namespace
+
+int run_dem(const Case& c, const RunOptions& opt) {
+  const auto wall0 = Clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(Clock::now() - wall0).count(); };
+
+  // 1. Validate (exit 2 before anything is written) -----------------------------------
+  const DemParameters par = DemParameters::from_case(c);
+  const diag::Grid grid = field_grid(c, par);
+  const double d = par.species[kSmall].diameter;
+  const double sigma = c.real("dem.coarse_grain_width") * d;
+  const int n_layers = std::max(1, static_cast<int>(std::lround(grid.H / d)));
+  const double t_end = c.real("run.t_end"), dt_out = c.real("run.output_interval");
+  if (!(dt_out > 0)) throw InputError("run.output_interval = " + fmt(dt_out) + " s: must be positive for a DEM run");
+  const long long end_step = std::llround(t_end / par.dt);
+  const double snap = c.real("dem.snapshot_interval");
+  const long long snap_every = snap > 0 ? std::max<long long>(1, std::llround(snap / dt_out)) : 1;
+  auto output_step = [&](long long k) { return std::min(end_step, std::llround(static_cast<double>(k) * dt_out / par.dt)); };
+  if (!opt.restart.empty()) (void)open_checkpoint(opt.restart, c, "dem");
+
+  // 2. Run directory --------------------------------------------------------------------
+  RunDirectory dir(opt.out_dir.empty() ? RunDirectory::default_path(c, "dem") : opt.out_dir, opt.force);
+  dir.write_case(c);
+  auto say = [&](const std::string& line) {
+    dir.log(line);
+    if (!opt.quiet) std::cout << "[dem] " << line << "\n";
+  };
+  say("case " + c.name + " (hash " + c.hash({"run.", "title", "description"}) + "), seed " +
+      std::to_string(c.integer("initial.seed")) + ", dt = " + fmt(par.dt) + " s (t_c = " + fmt(par.contact_time) +
+      " s), theta = " + fmt(c.real("geometry.theta_deg")) + " deg");
+
+  // 3. Prepare or restore ---------------------------------------------------------------
+  Engine engine(par);
+  TimeSeries series(dem_timeseries_columns());
+  diag::SpaceTime spacetime(grid.W);
+  LayerStatistics layers(par, grid.H, n_layers);
+  double max_overlap_run = 0;
+  long long escaped_max = 0;
+  if (opt.restart.empty()) {
+    const auto tp = Clock::now();
+    engine.prepare();
+    engine.step(0);  // forces for the tilted gravity (what the first step does anyway): state() is valid from here
+    const auto cn = engine.counters();
+    say("prepared: settling took " + fmt(static_cast<double>(cn.prep_steps) * par.dt) + " s simulated (" +
+        std::to_string(cn.prep_steps) + " steps, " + fmt(std::chrono::duration<double>(Clock::now() - tp).count()) +
+        " s wall); t = 0 is the tilt");
+  } else {
+    H5File ck = open_checkpoint(opt.restart, c, "dem");
+    engine.restore(read_engine_state(ck));
+    series = TimeSeries::from_csv(ck.read_text("/series/csv"));
+    if (series.columns() != dem_timeseries_columns())
+      throw InputError("--restart '" + opt.restart + "': its time series has other columns than this granrt's DEM");
+    if (ck.exists("/spacetime/c_bar")) {
+      std::vector<size_t> dims;
+      const auto flat = ck.read("/spacetime/c_bar", &dims);
+      const auto st = ck.read("/spacetime/t");
+      for (size_t r = 0; r < dims[0]; ++r)
+        spacetime.add(st[r], std::vector<double>(flat.begin() + static_cast<long>(r * dims[1]),
+                                                 flat.begin() + static_cast<long>((r + 1) * dims[1])));
+    }
+    layers.read_checkpoint(ck);
+    max_overlap_run = ck.read_double_attribute("/driver", "max_overlap_over_d");
+    escaped_max = static_cast<long long>(ck.read_double_attribute("/driver", "escaped_max"));
+    say("restarted from " + opt.restart + " at t = " + fmt(engine.time(), "%.9g") + " s (step " +
+        std::to_string(engine.steps()) + ")");
+  }
+  const Counts counts = count_species(engine.particles());
+  say("particles: " + std::to_string(counts.small) + " small + " + std::to_string(counts.large) + " large moving, " +
+      std::to_string(counts.base) + " base; box W x L = " + fmt(par.W / d) + "d x " + fmt(par.L / d) + "d, H = " +
+      fmt(par.H / d) + "d; fields " + std::to_string(grid.nx) + " x " + std::to_string(grid.nz) + ", " +
+      std::to_string(n_layers) + " layers");
+
+  // 4.–6. Output loop ------------------------------------------------------------------
+  RunOutput out(dir, c, grid, "dem");
+  Checkpointer ckpt(dir, c, "dem");
+  ckpt.start_at(engine.time());
+  install_interrupt_handlers();
+  Progress progress("dem", engine.time(), t_end, c.real("run.progress_interval_s"), opt.quiet, "particle-steps/s");
+  const double n_moving = static_cast<double>(engine.n_moving());
+  const long long step0 = engine.steps();
+  double step_wall = 0, output_wall = 0;
+  double last_out_wall = wall();
+  long long last_out_step = engine.steps();
+  std::size_t output_index = 0;  // field snapshots written by this process
+
+  auto write_layers = [&](H5File& f) { layers.write(f); };
+  auto write_checkpoint = [&](const EngineState& s, double t) {
+    const std::string path = ckpt.write(t, s.step, [&](H5File& f) {
+      write_engine_state(f, s);
+      f.write_text("/series/csv", series.csv());
+      if (!spacetime.rows().empty()) {
+        f.write("/spacetime/t", spacetime.times(), {spacetime.times().size()});
+        f.write("/spacetime/c_bar", spacetime.flat(), {spacetime.rows().size(), spacetime.nx()});
+      }
+      layers.write_checkpoint(f);
+      f.write_attribute("/driver", "max_overlap_over_d", max_overlap_run);
+      f.write_attribute("/driver", "escaped_max", static_cast<double>(escaped_max));
+      f.write_attribute("/driver", "settle_time_s", static_cast<double>(s.prep_steps) * par.dt);
+    });
+    dir.log("checkpoint " + path + " at t = " + fmt(t, "%.9g") + " s");
+  };
+
+  auto record = [&](bool particle_snapshot) {
+    const auto tw = Clock::now();
+    const double t = engine.time();
+    const diag::ParticleFrame frame = make_frame(engine, t);
+    const diag::FrameDiagnostics fd = diag::analyze_frame(frame, grid, par.H, sigma);
+    const std::vector<double> moments = engine.contact_moments();
+    const StressFields st = coarse_grain_stress(engine.particles(), moments, grid, sigma, par.L);
+    layers.record(t, engine, moments);
+    // Virial check of the stress: int szz dV over sum m z (-g_z); 1 in equilibrium, and
+    // on time average in steady flow (dem_run.hpp).
+    double szz_int = 0, weight_moment = 0;
+    for (double v : st.szz.v) szz_int += v * grid.dx() * grid.dz() * par.L;
+    const Particles& pp = engine.particles();
+    for (std::size_t i = 0; i < pp.n_moving; ++i) weight_moment -= pp.mass[i] * pp.z[i] * engine.gravity()[2];
+    const double virial = weight_moment > 0 ? szz_int / weight_moment : 0.0;
+    const StepCounters cn = engine.counters();
+    const long long escaped = static_cast<long long>(engine.escaped().size());
+    if (escaped > escaped_max) {
+      const auto ids = engine.escaped();
+      std::string list;
+      for (std::size_t k = 0; k < std::min<std::size_t>(ids.size(), 10); ++k) list += " " + std::to_string(ids[k]);
+      dir.log("t = " + fmt(t) + " s: " + std::to_string(escaped) + " particles above the escape height (ids" + list +
+              (ids.size() > 10 ? " ..." : "") + ")");
+    }
+    escaped_max = std::max(escaped_max, escaped);
+    max_overlap_run = std::max(max_overlap_run, cn.max_overlap / d);
+    const double w_now = wall();
+    const double rate = w_now > last_out_wall && engine.steps() > last_out_step
+                            ? n_moving * static_cast<double>(engine.steps() - last_out_step) / (w_now - last_out_wall)
+                            : 0.0;
+    series.add_row({t, fd.si, fd.lateral_rms, fd.vrms, fd.max_transverse_speed, fd.mean_downslope_speed,
+                    engine.kinetic_energy(), static_cast<double>(cn.contacts), cn.max_overlap / d, virial,
+                    static_cast<double>(escaped), static_cast<double>(engine.steps()),
+                    static_cast<double>(cn.list_builds), rate, w_now});
+    spacetime.add(t, fd.c_bar);
+    out.write_fields(t, {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v},
+                         {"w", &fd.w}, {"sxx", &st.sxx}, {"syy", &st.syy}, {"szz", &st.szz}, {"sxy", &st.sxy},
+                         {"sxz", &st.sxz}, {"syz", &st.syz}, {"p", &st.p}, {"p_kinetic", &st.p_kinetic},
+                         {"tau_yz", &st.tau_yz}});
+    if (particle_snapshot) out.write_particles(t, make_snapshot(frame));
+    out.update(series, spacetime, write_layers);
+    ++output_index;
+    last_out_wall = w_now;
+    last_out_step = engine.steps();
+    output_wall += std::chrono::duration<double>(Clock::now() - tw).count();
+  };
+
+  // Next output index after the current step.
+  long long k = 0;
+  while (output_step(k) <= engine.steps() && output_step(k) < end_step) ++k;
+  if (opt.restart.empty()) record(true);  // t = 0
+  else if (engine.steps() >= end_step) k = -1;  // nothing left to do
+  EngineState last_good = engine.state();
+  bool interrupted = false;
+  try {
+    while (k >= 0 && engine.steps() < end_step) {
+      const long long target = output_step(k);
+      while (engine.steps() < target) {
+        const auto ts = Clock::now();
+        engine.step(std::min(kChunk, target - engine.steps()));
+        step_wall += std::chrono::duration<double>(Clock::now() - ts).count();
+        if (interrupt_requested()) break;
+        if (engine.steps() < target) {
+          last_good = engine.state();
+          if (ckpt.due(engine.time())) write_checkpoint(last_good, engine.time());
+        }
+        progress.update(engine.time(), n_moving * static_cast<double>(engine.steps() - step0),
+                        series.rows() ? "SI " + fmt(series.column("si").back(), "%.3f") + "  v " +
+                                            fmt(series.column("mean_downslope_speed").back(), "%.3g") + " m/s"
+                                      : "");
+      }
+      if (interrupt_requested() && engine.steps() < target) {
+        interrupted = true;
+        break;
+      }
+      record(target == end_step || k % snap_every == 0);
+      last_good = engine.state();
+      ++k;
+      if (interrupt_requested()) {
+        interrupted = true;
+        break;
+      }
+      if (ckpt.due(engine.time()) && engine.steps() < end_step) write_checkpoint(last_good, engine.time());
+    }
+  } catch (const RunError& e) {
+    // Keep the last good state: checkpoint, outputs so far and a summary marked failed.
+    const double t_good = static_cast<double>(last_good.step) * par.dt;
+    write_checkpoint(last_good, t_good);
+    out.update(series, spacetime, write_layers);
+    diag::SummaryInputs si{"dem", &c, &series, &spacetime, wall(), false};
+    Json s = diag::build_summary(si);
+    s["failed"] = std::string(e.what());
+    out.finish(s, false);
+    throw RunError(std::string(e.what()) + " (last good state at t = " + fmt(t_good, "%.9g") + " s written to " +
+                   ckpt.last_path() + ")");
+  }
+  const EngineState final_state = engine.state();
+  write_checkpoint(final_state, engine.time());
+  if (interrupted) out.update(series, spacetime, write_layers);
+
+  // 7. Summary and figures ------------------------------------------------------------
+  const StepCounters cn = engine.counters();
+  diag::SummaryInputs si{"dem", &c, &series, &spacetime, wall(), interrupted};
+  Json s = diag::build_summary(si);
+  s["particles.small"] = static_cast<double>(counts.small);
+  s["particles.large"] = static_cast<double>(counts.large);
+  s["particles.base"] = static_cast<double>(counts.base);
+  s["particles.moving"] = n_moving;
+  s["dem.dt_s"] = par.dt;
+  s["dem.contact_time_s"] = par.contact_time;
+  s["dem.steps"] = static_cast<double>(engine.steps());
+  s["dem.steps_this_run"] = static_cast<double>(engine.steps() - step0);
+  s["dem.list_builds"] = static_cast<double>(cn.list_builds);
+  const double pss = step_wall > 0 ? n_moving * static_cast<double>(engine.steps() - step0) / step_wall : 0.0;
+  s["particle_steps_per_s"] = pss;
+  s["settle_time_s"] = static_cast<double>(cn.prep_steps) * par.dt;
+  s["settle_steps"] = static_cast<double>(cn.prep_steps);
+  s["max_overlap_over_d"] = max_overlap_run;
+  s["escaped_particles"] = series.rows() ? series.column("escaped").back() : 0.0;
+  s["escaped_particles_max"] = static_cast<double>(escaped_max);
+  s["profile.step_wall_s"] = step_wall;
+  s["profile.output_wall_s"] = output_wall;
+  s["profile.force_s"] = cn.wall_force_s;
+  s["profile.neighbor_s"] = cn.wall_neighbor_s;
+  s["profile.integrate_s"] = cn.wall_integrate_s;
+  s["restarted_from"] = opt.restart.empty() ? Json(nullptr) : Json(opt.restart);
+  out.finish(s, !interrupted);
+  dir.log("finished at t = " + fmt(engine.time(), "%.9g") + " s after " + fmt(wall()) + " s wall");
+  if (!opt.quiet)
+    std::cout << "[dem] done: " << dir.path() << "/summary.json  (wall " << Progress::format_duration(wall()) << ", "
+              << engine.steps() - step0 << " steps, " << fmt(pss, "%.3g")
+              << " particle-steps/s)\n";
+  if (interrupted) {
+    std::cerr << "granrt: interrupted by signal " << interrupt_signal() << " at t = " << engine.time()
+              << " s; checkpoint " << ckpt.last_path() << "\n";
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace granrt::dem

@@ -1,0 +1,115 @@
+// Exact restart of `granrt dem` (issue 7, DEM part): on the tiny case (dem_cli_support.hpp,
+// dt = 6e-6 s), a run to 2T = 0.018 s (3000 steps, re-sorts every 500 steps, list rebuilds
+// and periodic wraps in between) and a run to T = 0.009 s followed by `--restart` from its
+// final checkpoint to 2T (into a new run directory) must end bit-identical:
+//   - every row of timeseries.csv character for character, except the wall-clock
+//     columns particle_steps_per_s and wall_s;
+//   - the final engine state in the last checkpoint (positions, velocities, angular
+//     velocities, forces, floor springs, pair list, contact springs, counters) compared
+//     as raw doubles/integers with ==;
+//   - the layer statistics in data.h5 (mean-square displacements need the displacement
+//     reference carried through the checkpoint).
+// A restart with a changed physical key is refused (exit 2, the key named).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "dem_cli_support.hpp"
+#include "granrt/h5_file.hpp"
+
+namespace fs = std::filesystem;
+using demtest::csv_cells;
+using demtest::newest_checkpoint;
+using demtest::run_granrt;
+using demtest::tiny_case;
+using testsupport::slurp;
+using testsupport::spit;
+using testsupport::TempDir;
+
+namespace {
+
+const double kT = 0.009, kOut = 0.003;
+
+void expect_same_datasets(const std::string& a, const std::string& b, const std::vector<std::string>& doubles,
+                          const std::vector<std::string>& ints) {
+  granrt::H5File fa(a, granrt::H5File::Mode::Read), fb(b, granrt::H5File::Mode::Read);
+  for (const auto& n : doubles) {
+    const auto va = fa.read(n), vb = fb.read(n);
+    ASSERT_EQ(va.size(), vb.size()) << n;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < va.size(); ++i)
+      if (!(va[i] == vb[i])) ++differ;
+    EXPECT_EQ(differ, 0u) << n << ": " << differ << " of " << va.size() << " values differ";
+  }
+  for (const auto& n : ints) EXPECT_EQ(fa.read_int64(n), fb.read_int64(n)) << n;
+}
+
+}  // namespace
+
+TEST(DemRestart, RunToTwoTEqualsRunToTPlusRestart) {
+  TempDir tmp;
+  spit(tmp / "full.toml", tiny_case(2 * kT, kOut));
+  spit(tmp / "half.toml", tiny_case(kT, kOut));
+  const auto full = run_granrt(tmp.path(), {"dem", "full.toml", "--out", "full", "--quiet"});
+  ASSERT_EQ(full.status, 0) << full.err;
+  const auto half = run_granrt(tmp.path(), {"dem", "half.toml", "--out", "half", "--quiet"});
+  ASSERT_EQ(half.status, 0) << half.err;
+  const std::string ck = newest_checkpoint(tmp / "half");
+  ASSERT_FALSE(ck.empty());
+  // The restart extends run.t_end (allowed) and continues into a new directory.
+  const auto rest = run_granrt(tmp.path(), {"dem", "full.toml", "--restart", ck, "--out", "rest", "--quiet"});
+  ASSERT_EQ(rest.status, 0) << rest.err;
+
+  const auto a = csv_cells(slurp(tmp / "full/timeseries.csv"));
+  const auto b = csv_cells(slurp(tmp / "rest/timeseries.csv"));
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), 1u + 7u);  // header + t = 0, 0.003, ..., 0.018
+  ASSERT_EQ(a.front(), b.front());
+  std::vector<bool> wall(a.front().size(), false);
+  for (std::size_t j = 0; j < a.front().size(); ++j)
+    wall[j] = a.front()[j] == "wall_s" || a.front()[j] == "particle_steps_per_s";
+  for (std::size_t r = 1; r < a.size(); ++r) {
+    ASSERT_EQ(a[r].size(), b[r].size());
+    for (std::size_t j = 0; j < a[r].size(); ++j)
+      if (!wall[j]) {
+        EXPECT_EQ(a[r][j], b[r][j]) << "row " << r << " column " << a.front()[j];
+      }
+  }
+  std::printf("[restart] last row: %s ... (%zu columns compared per row)\n", [&] {
+    std::string s;
+    for (std::size_t j = 0; j < 6; ++j) s += a.back()[j] + " ";
+    return s;
+  }().c_str(), a.front().size() - 2);
+
+  const std::string fa = newest_checkpoint(tmp / "full"), fb = newest_checkpoint(tmp / "rest");
+  ASSERT_EQ(fs::path(fa).filename(), fs::path(fb).filename());  // same final step
+  std::vector<std::string> doubles, ints = {"/state/particles/id", "/state/particles/image_x",
+                                            "/state/particles/image_y", "/state/counters"};
+  for (const char* n : {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz", "fx", "fy", "fz", "tx", "ty", "tz", "hwx",
+                        "hwy", "hwz", "x0", "y0", "z0", "radius"})
+    doubles.push_back(std::string("/state/particles/") + n);
+  for (const char* n : {"xi_x", "xi_y", "xi_z"}) doubles.push_back(std::string("/state/pairs/") + n);
+  expect_same_datasets(fa, fb, doubles, ints);
+  {
+    granrt::H5File f1(fa, granrt::H5File::Mode::Read), f2(fb, granrt::H5File::Mode::Read);
+    EXPECT_EQ(f1.read_int("/state/pairs/first"), f2.read_int("/state/pairs/first"));
+    EXPECT_EQ(f1.read_int("/state/pairs/second"), f2.read_int("/state/pairs/second"));
+    EXPECT_EQ(f1.read_int("/state/particles/species"), f2.read_int("/state/particles/species"));
+  }
+  expect_same_datasets(tmp / "full/data.h5", tmp / "rest/data.h5",
+                       {"/layers/t", "/layers/all/msd_x", "/layers/all/msd_z", "/layers/large/dz_mean",
+                        "/layers/all/p", "/layers/all/tau", "/spacetime/c_bar"},
+                       {});
+}
+
+TEST(DemRestart, ChangedPhysicsIsRefusedBeforeWriting) {
+  TempDir tmp;
+  spit(tmp / "half.toml", tiny_case(kOut, kOut));
+  ASSERT_EQ(run_granrt(tmp.path(), {"dem", "half.toml", "--out", "half", "--quiet"}).status, 0);
+  const std::string ck = newest_checkpoint(tmp / "half");
+  const auto r = run_granrt(tmp.path(), {"dem", "half.toml", "--set", "geometry.theta_deg=24", "--restart", ck,
+                                         "--out", "rest", "--quiet"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("geometry.theta_deg"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "rest"));
+}
