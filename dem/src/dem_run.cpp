@@ -152,9 +152,19 @@ int run_dem(const Case& c, const RunOptions& opt) {
   LayerStatistics layers(par, grid.H, n_layers);
   double max_overlap_run = 0;
   long long escaped_max = 0;
+  RunOutput out(dir, c, grid, "dem");
   if (opt.restart.empty()) {
     const auto tp = Clock::now();
-    engine.prepare();
+    try {
+      engine.prepare();
+    } catch (const RunError& e) {
+      // Nothing to keep yet: the summary says why preparation failed.
+      diag::SummaryInputs si{"dem", &c, &series, &spacetime, wall(), false};
+      Json s = diag::build_summary(si);
+      s["failed"] = std::string(e.what());
+      out.finish(s, false);
+      throw RunError(std::string("preparation failed: ") + e.what());
+    }
     engine.step(0);  // forces for the tilted gravity (what the first step does anyway): state() is valid from here
     const auto cn = engine.counters();
     say("prepared: settling took " + fmt(static_cast<double>(cn.prep_steps) * par.dt) + " s simulated (" +
@@ -187,7 +197,6 @@ int run_dem(const Case& c, const RunOptions& opt) {
       std::to_string(n_layers) + " layers");
 
   // 4.–6. Output loop ------------------------------------------------------------------
-  RunOutput out(dir, c, grid, "dem");
   Checkpointer ckpt(dir, c, "dem");
   ckpt.start_at(engine.time());
   install_interrupt_handlers();
