@@ -147,7 +147,7 @@ void LayerStatistics::record(double t, const Engine& e, const std::vector<double
       const char* names[4] = {"sxx", "syy", "szz", "syz"};
       for (int c = 0; c < 4; ++c) r[names[c]][k] = (a.w[c] + kin[c]) / Vl;
       r["p"][k] = (r["sxx"][k] + r["syy"][k] + r["szz"][k]) / 3.0;
-      r["tau"][k] = r["syz"][k];
+      r["tau"][k] = -r["syz"][k];  // compression-positive: syz < 0 for flow down y
       if (g == 2) r["mu"][k] = r["p"][k] > 0 ? r["tau"][k] / r["p"][k] : 0.0;
     }
   // Shear rate and inertial number (needs the neighbouring layers).

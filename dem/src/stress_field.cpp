@@ -56,7 +56,8 @@ StressFields coarse_grain_stress(const Particles& p, const std::vector<double>& 
   s.p = diag::Field(g);
   for (std::size_t j = 0; j < g.size(); ++j) s.p.v[j] = (s.sxx.v[j] + s.syy.v[j] + s.szz.v[j]) / 3.0;
   s.p_kinetic = pk;
-  s.tau_yz = s.syz;
+  s.tau_yz = diag::Field(g);
+  for (std::size_t j = 0; j < g.size(); ++j) s.tau_yz.v[j] = -s.syz.v[j];
   return s;
 }
 

@@ -21,13 +21,15 @@
 //                  partial stress of the group (Pa): contact moments W_i of its particles
 //                  (measurements.hpp; "all" also takes the base particles' half of the base
 //                  contacts) plus the kinetic flux sum m (v - v_group)(v - v_group), over V;
-//                  p = (sxx + syy + szz) / 3, tau = syz (downslope shear stress)
+//                  (compression positive); p = (sxx + syy + szz) / 3, tau = -syz the
+//                  shear stress resisting the downslope flow (> 0; stress_field.hpp)
 //   shear_rate     d vy / dz of the group's mean velocity (1/s), central differences
 //                  (one-sided at the ends; 0 where a neighbour layer is empty)
 //   inertial_number  I = |shear_rate| d / sqrt(p_all / rho_p): d and rho_p the species'
 //                  nominal diameter and density; for "all" d_bar = c d_l + (1 - c) d_s and
 //                  rho_p = c rho_l + (1 - c) rho_s (model.md §4); p_all the mixture pressure
-//   mu             (all only) tau / p, the effective friction coefficient
+//   mu             (all only) tau / p, the effective friction coefficient (tau / szz
+//                  -> tan(theta) in steady uniform flow)
 // Empty layers (count 0) hold 0 for every mean.
 //
 // HDF5 layout (data.h5 and checkpoints), n_out outputs x n_layers:

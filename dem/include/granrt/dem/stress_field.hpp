@@ -15,9 +15,11 @@
 // K_i is the kernel per unit volume (1 / (dx dz L) times the cell integral). The
 // off-diagonal contact components are symmetrised, (W_ab + W_ba) / 2: the antisymmetric
 // part is the couple stress of the tangential forces, zero on average in steady flow.
-// Derived: p = (sxx + syy + szz) / 3 and tau_yz = syz, the downslope shear stress on
-// planes parallel to the bed. In steady uniform flow the momentum balance gives
-// szz(z) = int_z^h rho g cos(theta) and syz(z) = tan(theta) szz(z).
+// Derived: p = (sxx + syy + szz) / 3 and tau_yz = -syz, the shear stress on planes
+// parallel to the bed that resists the downslope flow (compression-positive convention:
+// a faster upper layer is dragged back by the one below, l_z F_y < 0, so syz < 0 and
+// tau_yz > 0). In steady uniform flow the momentum balance gives
+// szz(z) = int_z^h rho g cos(theta) dz' and tau_yz(z) = tan(theta) szz(z).
 // The particle-centre form puts each particle's whole moment at its centre; it differs
 // from the branch-vector form only at gradients over a particle diameter (sigma ~ d).
 #include <vector>
@@ -32,7 +34,7 @@ struct StressFields {
   diag::Field sxx, syy, szz, sxy, sxz, syz;  ///< total stress (Pa)
   diag::Field p;                             ///< mean normal stress (Pa)
   diag::Field p_kinetic;                     ///< kinetic part of p (Pa)
-  diag::Field tau_yz;                        ///< = syz (Pa)
+  diag::Field tau_yz;                        ///< = -syz (Pa), > 0 for flow down y
 };
 
 /// `moments`: Engine::contact_moments() (9 per particle, every particle); L: box length along y (m).
