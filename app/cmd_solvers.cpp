@@ -15,6 +15,7 @@
 #include "granrt/continuum/petsc_session.hpp"
 #include "granrt/continuum/stability/linear_map_point.hpp"
 #include "granrt/continuum/stability/stability_run.hpp"
+#include "granrt/dem/dem_run.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
 
@@ -33,7 +34,8 @@ int continuum(const cli::Args& a) {
 
 int dem(const cli::Args& a) {
   const Case c = load(a);
-  return not_built("the DEM engine");
+  if (!a.run.export_lammps.empty()) throw RunError("--export-lammps is not available yet");
+  return dem::run_dem(c, a.run);
 }
 
 int stability(const cli::Args& a) { return continuum::stability::run_stability(load(a), a.run); }

@@ -34,7 +34,9 @@ def main(run):
         if isinstance(solver, bytes):
             solver = solver.decode()
         W = float(h["grid"].attrs["W"])
-        H = float(h["grid"].attrs["H"])
+        H_grid = float(h["grid"].attrs["H"])
+        # Lengths are in units of the flow depth; DEM grids extend above it (H_grid > H).
+        H = float(h["grid"].attrs["H_flow"]) if "H_flow" in h["grid"].attrs else H_grid
         ts = {k: h["timeseries"][k][()] for k in h["timeseries"]} if "timeseries" in h else {}
         st_t = h["spacetime/t"][()] if "spacetime/t" in h else None
         st_c = h["spacetime/c_bar"][()] if "spacetime/c_bar" in h else None
@@ -85,8 +87,8 @@ def main(run):
             return
         # Wide boxes (W/H ~ 10) get a wide, short figure; z is stretched at most 3x for legibility.
         aspect = max(1.0, min(3.0, 0.3 * (W / H)))
-        fig, ax = plt.subplots(figsize=(11, min(8.0, 11 * aspect * H / W + 1.6)))
-        m = ax.imshow(c, origin="lower", extent=[0, W / H, 0, 1], cmap="viridis", vmin=0, vmax=1,
+        fig, ax = plt.subplots(figsize=(11, min(8.0, 11 * aspect * H_grid / W + 1.6)))
+        m = ax.imshow(c, origin="lower", extent=[0, W / H, 0, H_grid / H], cmap="viridis", vmin=0, vmax=1,
                       aspect=aspect, interpolation="nearest")
         cb = fig.colorbar(m, ax=ax, shrink=0.9, pad=0.02)
         cb.set_label("large fraction c (-)", fontsize=9)
