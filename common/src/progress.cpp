@@ -8,8 +8,9 @@
 
 namespace granrt {
 
-Progress::Progress(std::string label, double t_start, double t_end, double interval_s, bool quiet, std::string unit)
-    : label_(std::move(label)), unit_(std::move(unit)), t0_(t_start), t1_(t_end), interval_(interval_s), quiet_(quiet) {
+Progress::Progress(std::string label, double t_start, double t_end, double interval_s, bool quiet, std::string unit,
+                   std::string quantity)
+    : label_(std::move(label)), unit_(std::move(unit)), quantity_(std::move(quantity)), t0_(t_start), t1_(t_end), interval_(interval_s), quiet_(quiet) {
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
@@ -34,9 +35,10 @@ std::string Progress::update(double t, double work, const std::string& extra) {
   const double frac = t1_ > t0_ ? std::clamp((t - t0_) / (t1_ - t0_), 0.0, 1.0) : 1.0;
   const double eta = frac > 0 ? el * (1 - frac) / frac : NAN;
   const double rate = since > 0 ? (work - last_work_) / since : 0.0;
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "[%s] t = %.4g s / %.4g s (%.1f%%)  ETA %s  %.3g %s", label_.c_str(), t, t1_,
-                100 * frac, format_duration(eta).c_str(), rate, unit_.c_str());
+  char q[128], buf[320];
+  std::snprintf(q, sizeof q, quantity_.c_str(), t, t1_);
+  std::snprintf(buf, sizeof buf, "[%s] %s (%.1f%%)  ETA %s  %.3g %s", label_.c_str(), q, 100 * frac,
+                format_duration(eta).c_str(), rate, unit_.c_str());
   std::string line = buf;
   if (!extra.empty()) line += "  " + extra;
   if (!quiet_) std::cout << line << std::endl;

@@ -165,7 +165,8 @@ int run_map(const MapSpec& spec, const PointEvaluator& eval, const MapOptions& o
     std::cout << "[map] " << pts.size() << " points over " << size << " rank(s); " << mine.size()
               << " to compute on rank 0 (finished points are reused)\n";
   (void)skipped_total;
-  Progress progress("map", 0, static_cast<double>(mine.size()), 5.0, opt.quiet || rank != 0, "points/s");
+  Progress progress("map", 0, static_cast<double>(mine.size()), 5.0, opt.quiet || rank != 0, "points/s",
+                    "point %.0f / %.0f");
   size_t done = 0;
   auto do_point = [&](size_t p) {
     PointResult r;

@@ -10,7 +10,7 @@ namespace granrt {
 class Progress {
  public:
   Progress(std::string label, double t_start, double t_end, double interval_s, bool quiet,
-           std::string rate_unit = "steps/s");
+           std::string rate_unit = "steps/s", std::string quantity = "t = %.4g s / %.4g s");
   /// Report simulated time t and the cumulative work done (e.g. particle-steps). Prints if due.
   /// Returns the line printed ("" if none).
   std::string update(double t, double work_done, const std::string& extra = "");
@@ -20,7 +20,7 @@ class Progress {
   static std::string format_duration(double s);
 
  private:
-  std::string label_, unit_;
+  std::string label_, unit_, quantity_;
   double t0_, t1_, interval_;
   bool quiet_;
   std::chrono::steady_clock::time_point start_, last_;
