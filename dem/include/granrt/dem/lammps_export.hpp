@@ -1,0 +1,69 @@
+#pragma once
+// Export of a granrt DEM case to LAMMPS (issue 4, item 7): the same particles, base,
+// box, gravity, contact law and coefficients, run by `lmp -in in.granrt` (or under
+// `mpirun -np N lmp -in in.granrt`) from DIR. The output follows the import contract
+// of lammps_import.hpp, so `granrt analyze DIR` turns it into a run directory.
+//
+//   DIR/case.resolved.toml  the case (with its seed)
+//   DIR/data.granrt         particles at t = 0 (lammps_data.hpp)
+//   DIR/in.granrt           the deck
+//
+// The deck (LAMMPS 29 Sep 2021, GRANULAR package):
+//   units si; atom_style sphere; boundary p p m; processors * * 1; comm_modify vel yes
+//   pair_style granular with, for every type pair (1 small, 2 large, 3 base),
+//     pair_coeff i j hooke k_n gamma_n tangential linear_history k_t x_gamma_t mu damping velocity
+//   (absolute damping gamma_n in kg/s, x_gamma_t = gamma_t / gamma_n = dem.tangential_damping);
+//   the base (type 3) is not integrated and feels no gravity; base-base pairs are
+//   excluded from the neighbour list; the flat floor z = 0 is a fix wall/gran granular
+//   per moving species (small and large) with the species-base coefficients;
+//   fix gravity g (0, sin theta, -cos theta) on the moving particles; fix nve/sphere;
+//   timestep = granrt's dt; reset_timestep 0 at t = 0; dump.granrt.* every output
+//   interval with `id type radius x y z vx vy vz`; run to t_end.
+//
+// Differences to granrt that remain (documented in docs/performance-dem.md):
+//   - tangential springs start at zero in LAMMPS (a data file carries no pair history);
+//     the export is taken right after settling, when the springs hold only static friction;
+//   - LAMMPS skips the projection of the spring onto the contact plane when
+//     |xi . n| k_t < 1e-10 mu |F_n| (granrt always projects): a round-off-level difference;
+//   - summation order, masses (4/3 pi r^3 rho evaluated in a different order) and
+//     periodic-image arithmetic differ at the last bit.
+#include <string>
+
+namespace granrt {
+class Case;
+}
+
+namespace granrt::dem {
+
+class Engine;
+
+struct LammpsDeckOptions {
+  double t_end = 0;             ///< s of simulated time after the exported state
+  double output_interval = 0;   ///< s between dump.granrt.* files
+  double skin = 0;              ///< m, `neighbor SKIN ...` (<= 0: lammps_default_skin)
+  std::string neighbor_style = "bin";  ///< "bin" or "multi"
+  /// > 0: also dump every step of the first trace_steps steps to dump.trace.* with
+  /// id x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz (cross-check test).
+  long long trace_steps = 0;
+  bool dumps = true;            ///< false: no dump.granrt.* (benchmark runs)
+  long long thermo_interval = 0;  ///< steps between thermo lines (0: every output interval)
+};
+
+/// The neighbour setting found fastest for LAMMPS on the benchmark case (bench/dem.sh
+/// scan, docs/performance-dem.md), in units of d_small.
+inline constexpr double kLammpsSkinOverD = 0.1;
+inline constexpr const char* kLammpsNeighborStyle = "bin";
+
+/// Deck options from the case: run.t_end, run.output_interval, the tuned neighbour setting.
+LammpsDeckOptions lammps_deck_options(const Case& c);
+
+/// Write DIR/in.granrt, DIR/data.granrt and DIR/case.resolved.toml for the engine's
+/// current particles (taken as t = 0 of the LAMMPS run). DIR must exist.
+void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, const LammpsDeckOptions& o);
+
+/// Build the engine from the case, prepare() it (base, placement, settling, tilt:
+/// t = 0) and write the deck into DIR. Refuses a non-empty DIR unless `force`
+/// (InputError); with force, stale dump.granrt.* / dump.trace.* / log.lammps files go.
+void export_lammps(const Case& c, const std::string& dir, bool force);
+
+}  // namespace granrt::dem

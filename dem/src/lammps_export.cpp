@@ -1,0 +1,172 @@
+// Export of a granrt DEM case to a LAMMPS deck + data file (see lammps_export.hpp).
+// SI units throughout; every real in the deck and data file has 17 significant digits.
+#include "granrt/dem/lammps_export.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+
+#include "granrt/atomic_file.hpp"
+#include "granrt/case.hpp"
+#include "granrt/dem/engine.hpp"
+#include "granrt/dem/lammps_data.hpp"
+#include "granrt/errors.hpp"
+#include "granrt/version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace granrt::dem {
+
+namespace {
+
+class Text {
+ public:
+  template <class... A>
+  void operator()(const char* fmt, A... args) {
+    char buf[1024];
+    std::snprintf(buf, sizeof buf, fmt, args...);
+    s_ += buf;
+  }
+  void raw(const std::string& t) { s_ += t; }
+  const std::string& str() const { return s_; }
+
+ private:
+  std::string s_;
+};
+
+long long steps_of(double t, double dt) { return std::max(0LL, static_cast<long long>(std::llround(t / dt))); }
+
+/// `hooke k_n gamma_n tangential linear_history k_t x_gamma_t mu damping velocity`.
+std::string granular_model(const PairCoefficient& q) {
+  char buf[512];
+  const double xg = q.gamma_n > 0 ? q.gamma_t / q.gamma_n : 0.0;
+  std::snprintf(buf, sizeof buf, "hooke %.17g %.17g tangential linear_history %.17g %.17g %.17g damping velocity", q.k_n,
+                q.gamma_n, q.k_t, xg, q.mu);
+  return buf;
+}
+
+LammpsBox export_box(const Engine& e) {
+  const DemParameters& p = e.parameters();
+  const Particles& q = e.particles();
+  double ztop = 0;
+  for (std::size_t i = 0; i < q.n_moving; ++i) ztop = std::max(ztop, q.z[i]);
+  LammpsBox b;
+  b.xhi = p.W;
+  b.yhi = p.L;
+  b.zlo = -2.0 * p.max_radius();
+  // Room above the bed; `boundary p p m` grows the box if a grain flies higher.
+  b.zhi = std::max(ztop + 4.0 * p.max_radius(), 1.5 * p.H);
+  return b;
+}
+
+}  // namespace
+
+LammpsDeckOptions lammps_deck_options(const Case& c) {
+  LammpsDeckOptions o;
+  o.t_end = c.real("run.t_end");
+  o.output_interval = c.real("run.output_interval");
+  o.skin = kLammpsSkinOverD * c.real("material.d_small");
+  o.neighbor_style = kLammpsNeighborStyle;
+  return o;
+}
+
+void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, const LammpsDeckOptions& o) {
+  const DemParameters& p = e.parameters();
+  if (o.neighbor_style != "bin" && o.neighbor_style != "multi")
+    throw InputError("LAMMPS export: neighbour style '" + o.neighbor_style + "' is not bin or multi");
+  if (!(o.t_end >= 0) || !(o.output_interval > 0 || !o.dumps))
+    throw InputError("LAMMPS export: t_end must be >= 0 and output_interval > 0");
+  const double dt = p.dt;
+  const long long nsteps = steps_of(o.t_end, dt);
+  const long long every = std::max(1LL, steps_of(o.output_interval, dt));
+  const long long thermo = o.thermo_interval > 0 ? o.thermo_interval : every;
+  const double skin = o.skin > 0 ? o.skin : kLammpsSkinOverD * p.species[kSmall].diameter;
+  const std::array<double, 3> g = e.gravity();
+  const double gmag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+  if (!(gmag > 0)) throw InputError("LAMMPS export: the engine has no gravity set (call prepare() first)");
+  const LammpsBox box = export_box(e);
+  const LammpsData data = lammps_data_of(e, box);
+
+  Text d;
+  d("# granrt %s -> LAMMPS (29 Sep 2021, GRANULAR package): case '%s', seed %lld\n", granrt::kVersionString,
+    c.name.c_str(), static_cast<long long>(p.seed));
+  d("# Exported at granrt t = %.17g s (step %lld after tilting); %zu moving + %zu base particles.\n", e.time(),
+    e.steps(), e.n_moving(), e.n_base());
+  d("# Coordinates are granrt's: x across, y downslope, z normal to the bed (base centres at z = 0).\n");
+  d("# Tangential springs start at zero (a data file carries no pair history).\n");
+  d("# Run from this directory: lmp -in in.granrt   or   mpirun -np 2 lmp -in in.granrt\n\n");
+  d("units si\natom_style sphere\ndimension 3\nboundary p p m\nnewton on\n");
+  d("processors * * 1  # the box is tall and mostly empty: decompose in x and y only\n");
+  d("comm_modify vel yes  # granular pair forces need ghost velocities\n");
+  d("read_data data.granrt\n\n");
+  d("group flow type 1 2\ngroup small type 1\ngroup large type 2\ngroup base type 3\n\n");
+  d("# Neighbour list: skin %.17g m (%.3g d), rebuilt when any particle moved more than skin/2\n", skin,
+    skin / p.species[kSmall].diameter);
+  d("neighbor %.17g %s\n", skin, o.neighbor_style.c_str());
+  d("neigh_modify delay 0 every 1 check yes exclude type 3 3\n\n");
+  d("# Linear spring-dashpot + Cundall-Strack spring with Coulomb limit, per species pair\n");
+  d("# (t_c = %.6g s, e = %.6g at nominal masses; base = infinite mass). Absolute damping.\n", p.contact_time,
+    p.restitution);
+  d("pair_style granular\n");
+  for (int a = 0; a < kNumSpecies; ++a)
+    for (int b = a; b < kNumSpecies; ++b) {
+      // Base-base pairs are excluded from the neighbour list; LAMMPS still needs a
+      // coefficient: the small-base one (never evaluated).
+      const PairCoefficient& q = (a == kBase && b == kBase) ? p.coefficients(kSmall, kBase) : p.coefficients(a, b);
+      d("pair_coeff %d %d %s%s\n", lammps_type(static_cast<std::int8_t>(a)), lammps_type(static_cast<std::int8_t>(b)),
+        granular_model(q).c_str(), (a == kBase && b == kBase) ? "  # excluded" : "");
+    }
+  d("\ntimestep %.17g\n", dt);
+  d("# Gravity tilted by theta = %.6g deg in the y-z plane; the base feels none.\n", p.theta * 180.0 / std::numbers::pi);
+  d("fix gravity flow gravity %.17g vector %.17g %.17g %.17g\n", gmag, g[0] / gmag, g[1] / gmag, g[2] / gmag);
+  if (p.floor) {
+    d("# Flat frictional floor at the base's centre plane, felt by moving particles only.\n");
+    d("fix floor_small small wall/gran granular %s zplane 0.0 NULL\n",
+      granular_model(p.coefficients(kSmall, kBase)).c_str());
+    d("fix floor_large large wall/gran granular %s zplane 0.0 NULL\n",
+      granular_model(p.coefficients(kLarge, kBase)).c_str());
+  }
+  d("fix integrate flow nve/sphere  # the base is never integrated: frozen\n\n");
+  d("reset_timestep 0  # t = 0: the instant granrt tilted gravity\n");
+  d("thermo_style custom step time atoms ke cpu\nthermo_modify norm no\nthermo %lld\n", thermo);
+  if (o.dumps) {
+    d("dump granrt all custom %lld dump.granrt.* id type radius x y z vx vy vz\n", every);
+    d("dump_modify granrt format float %%.17g sort id\n");
+  }
+  if (o.trace_steps > 0) {
+    d("# Per-step trace of the first %lld steps (cross-check)\n", o.trace_steps);
+    d("variable trace_next equal \"step + 1 + (step >= %lld) * 1000000000\"\n", o.trace_steps);
+    d("dump trace all custom 1 dump.trace id x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz\n");
+    d("dump_modify trace format float %%.17g sort id first yes every v_trace_next\n");
+  }
+  d("run %lld  # t_end = %.17g s\n", nsteps, o.t_end);
+
+  fs::create_directories(dir);
+  write_file_atomic((fs::path(dir) / "data.granrt").string(),
+                    format_lammps_data(data, "granrt particles (atom_style sphere) for in.granrt"));
+  write_file_atomic((fs::path(dir) / "in.granrt").string(), d.str());
+  write_file_atomic((fs::path(dir) / "case.resolved.toml").string(), c.to_toml());
+}
+
+void export_lammps(const Case& c, const std::string& dir, bool force) {
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) throw InputError("--export-lammps '" + dir + "' exists and is not a directory");
+    if (!fs::is_empty(dir, ec) && !force)
+      throw InputError("--export-lammps '" + dir + "' is not empty; refusing to overwrite it (use --force)");
+  }
+  Engine e(c);
+  e.prepare();
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError("--export-lammps '" + dir + "': cannot create directory: " + ec.message());
+  // Stale LAMMPS output would be mixed into `granrt analyze DIR`.
+  for (const auto& f : fs::directory_iterator(dir)) {
+    const std::string n = f.path().filename().string();
+    if (n.rfind("dump.granrt.", 0) == 0 || n == "dump.trace" || n == "log.lammps") fs::remove(f.path());
+  }
+  write_lammps_deck(e, c, dir, lammps_deck_options(c));
+}
+
+}  // namespace granrt::dem

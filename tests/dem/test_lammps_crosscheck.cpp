@@ -1,0 +1,321 @@
+// LAMMPS cross-check (issue 4, verification 7): a tiny chute (W = L = 8 d, H = 6 d,
+// paper contacts t_c = 1e-4 s, dt = t_c/50, theta = 23 deg) is prepared by granrt,
+// exported (lammps_export.hpp), run by `lmp`, and run by granrt's engine from the same
+// data file (so both start from bit-identical particles with zero springs).
+//
+// 1. Round-off agreement, per particle, for the first kTraceSteps steps (LAMMPS dumps
+//    every step). The bound is derived from the round-off of the contact separation, not
+//    fitted: the engines form r_i - r_j + shift in different orders (LAMMPS shifts the
+//    ghost copy, granrt the difference), so the overlap of one contact can differ by a
+//    few ulps of the largest coordinate X (eps X with eps = 2^-52), i.e. its force by
+//    k_n eps X. With at most 16 contacts per particle and a factor 4 for the other
+//    reorderings (force summation order, masses evaluated as 4/3 pi r^3 rho in another
+//    order, the periodic wrap at different rebuild steps), one step gives
+//      |dF| <= F_tol = 64 k_n,max eps X,  |dT| <= F_tol r_max,  |dx| <= 4 eps X.
+//    Without chaotic amplification (a settled bed, 1 ms = 10 contact times) independent
+//    per-step round-off adds up linearly: after n steps the bounds are n times larger.
+//    Velocities (and r_max times angular velocities):
+//      |dv| <= n (dt max(F_tol / m_min, r_max T_tol / I_min) + 4 eps v_max).
+//    The measured maxima are printed (typically 1e-2..1e-1 of these bounds).
+// 2. Statistical agreement over kStatTime of flow (both engines tilted from rest):
+//    LAMMPS differs from granrt by round-off, which chaos amplifies; so LAMMPS must lie
+//    within the spread of granrt runs whose initial positions differ by round-off (every
+//    moving coordinate moved by one ulp, seeded). Criterion, at every output time, for
+//    Q = mean downslope velocity and SI (both from diag::analyze_frame, the same code for
+//    both engines): |Q_lammps - Q_granrt| <= 3 max_r |Q_r - Q_granrt| + 1e-9 |Q_granrt| + 1e-12,
+//    the last terms covering the first outputs, where all differences are still round-off.
+// Skipped (with a message) when `lmp` is not on PATH. About 20 s on 2 cores.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <unistd.h>
+
+#include "granrt/atomic_file.hpp"
+#include "granrt/case.hpp"
+#include "granrt/dem/engine.hpp"
+#include "granrt/dem/lammps_data.hpp"
+#include "granrt/dem/lammps_export.hpp"
+#include "granrt/dem/lammps_import.hpp"
+#include "granrt/dem/preparation.hpp"
+#include "granrt/diagnostics/particle_frame.hpp"
+
+namespace fs = std::filesystem;
+using namespace granrt::dem;
+
+namespace {
+
+constexpr long long kTraceSteps = 500;
+constexpr double kStatTime = 0.06;       // s of flow for the statistical comparison
+constexpr double kStatInterval = 0.005;  // s between compared outputs
+constexpr int kReplicas = 3;
+
+bool on_path(const std::string& exe) {
+  const char* path = std::getenv("PATH");
+  if (!path) return false;
+  std::stringstream ss(path);
+  for (std::string dir; std::getline(ss, dir, ':');) {
+    const fs::path p = fs::path(dir.empty() ? "." : dir) / exe;
+    if (access(p.c_str(), X_OK) == 0) return true;
+  }
+  return false;
+}
+
+granrt::Case tiny_case() {
+  granrt::Case c;
+  c.set("geometry.W", 8.0);
+  c.set("geometry.L", 8.0);
+  c.set("geometry.H", 6.0);
+  c.set("geometry.theta_deg", 23.0);
+  c.set("dem.threads", 1LL);
+  c.set("dem.placement_fraction", 0.45);
+  c.set("run.t_end", kStatTime);
+  c.set("run.output_interval", kStatInterval);
+  c.set("initial.seed", 7LL);
+  c.name = "lammps_crosscheck";
+  return c;
+}
+
+struct TraceRow {
+  double x[3], v[3], f[3], w[3], t[3];
+};
+using TraceFrame = std::map<long long, TraceRow>;  // by LAMMPS id
+
+std::map<long long, TraceFrame> read_trace(const std::string& path) {
+  std::ifstream in(path);
+  std::map<long long, TraceFrame> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM: TIMESTEP", 0) != 0) continue;
+    std::getline(in, line);
+    const long long step = std::stoll(line);
+    std::getline(in, line);  // NUMBER OF ATOMS
+    std::getline(in, line);
+    const long long n = std::stoll(line);
+    for (int k = 0; k < 5; ++k) std::getline(in, line);  // BOX BOUNDS header, 3 bounds, ATOMS header
+    TraceFrame& f = out[step];
+    for (long long a = 0; a < n; ++a) {
+      std::getline(in, line);
+      std::istringstream is(line);
+      long long id;
+      TraceRow r;
+      is >> id >> r.x[0] >> r.x[1] >> r.x[2] >> r.v[0] >> r.v[1] >> r.v[2] >> r.f[0] >> r.f[1] >> r.f[2] >> r.w[0] >>
+          r.w[1] >> r.w[2] >> r.t[0] >> r.t[1] >> r.t[2];
+      f[id] = r;
+    }
+  }
+  return out;
+}
+
+/// Periodic difference (m).
+double pdiff(double a, double b, double period) {
+  double d = a - b;
+  if (period > 0) d -= period * std::nearbyint(d / period);
+  return d;
+}
+
+granrt::diag::ParticleFrame frame_of(const Engine& e, double t) {
+  granrt::diag::ParticleFrame f;
+  const Particles& p = e.particles();
+  f.t = t;
+  f.L = e.parameters().L;
+  f.density_small = e.parameters().species[kSmall].density;
+  f.density_large = e.parameters().species[kLarge].density;
+  Particles q = p;
+  wrap_positions(q, e.box());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    f.x.push_back(q.x[i]);
+    f.y.push_back(q.y[i]);
+    f.z.push_back(q.z[i]);
+    f.vx.push_back(q.vx[i]);
+    f.vy.push_back(q.vy[i]);
+    f.vz.push_back(q.vz[i]);
+    f.radius.push_back(q.radius[i]);
+    f.species.push_back(q.species[i]);
+  }
+  return f;
+}
+
+struct Observables {
+  double si, v;
+};
+
+class LammpsCrosscheck : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!on_path("lmp")) return;
+    dir_ = (fs::temp_directory_path() / ("granrt_lammps_crosscheck_" + std::to_string(getpid()))).string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    case_ = new granrt::Case(tiny_case());
+    Engine e(*case_);
+    e.prepare();
+    LammpsDeckOptions o = lammps_deck_options(*case_);
+    o.trace_steps = kTraceSteps;
+    write_lammps_deck(e, *case_, dir_, o);
+    const std::string cmd = "cd '" + dir_ + "' && lmp -in in.granrt -log log.lammps -screen none";
+    lmp_status_ = std::system(cmd.c_str());
+  }
+  static void TearDownTestSuite() {
+    if (!dir_.empty() && std::getenv("GRANRT_KEEP_LAMMPS_CROSSCHECK") == nullptr) fs::remove_all(dir_);
+    delete case_;
+    case_ = nullptr;
+  }
+  void SetUp() override {
+    if (!on_path("lmp"))
+      GTEST_SKIP() << "LAMMPS cross-check skipped: `lmp` is not on PATH (Debian: apt-get install lammps)";
+    ASSERT_EQ(lmp_status_, 0) << "lmp failed in " << dir_ << " (see log.lammps there)";
+  }
+
+  /// granrt engine started from the exported data file (resolved case from the directory).
+  /// perturb > 0: every moving coordinate moved by one ulp up or down (seeded by perturb).
+  static std::unique_ptr<Engine> engine_from_export(int perturb = 0) {
+    const std::string toml = (fs::path(dir_) / "case.resolved.toml").string();
+    const granrt::Case c = granrt::parse_case_text(granrt::read_file(toml), toml);
+    auto e = std::make_unique<Engine>(c);
+    LammpsData d = read_lammps_data((fs::path(dir_) / "data.granrt").string());
+    if (perturb > 0) {
+      std::mt19937_64 gen(1000 + perturb);
+      for (LammpsAtom& a : d.atoms)
+        if (a.type != 3)
+          for (double& x : a.x) x = std::nextafter(x, (gen() & 1) ? 1e300 : -1e300);
+    }
+    load_lammps_data(*e, d);
+    e->set_gravity(slope_gravity(e->parameters().gravity, e->parameters().theta));
+    return e;
+  }
+
+  static Observables observe(const granrt::diag::ParticleFrame& f, const DemParameters& p) {
+    granrt::diag::Grid g;
+    g.W = p.W;
+    g.H = 1.25 * p.H;
+    g.nx = 8;
+    g.nz = 8;
+    const auto d = granrt::diag::analyze_frame(f, g, p.H, p.species[kSmall].diameter);
+    return {d.si, d.mean_downslope_speed};
+  }
+
+  static inline std::string dir_;
+  static inline granrt::Case* case_ = nullptr;
+  static inline int lmp_status_ = -1;
+};
+
+TEST_F(LammpsCrosscheck, PerParticleStateAgreesToRoundOffForTheFirstSteps) {
+  auto e = engine_from_export();
+  const DemParameters& p = e->parameters();
+  const auto trace = read_trace((fs::path(dir_) / "dump.trace").string());
+  ASSERT_EQ(trace.size(), static_cast<std::size_t>(kTraceSteps + 1)) << "dump.trace should hold steps 0.." << kTraceSteps;
+
+  const double eps = std::ldexp(1.0, -52);
+  double X = std::max(p.W, p.L), kn_max = 0, m_min = 1e300, I_min = 1e300, r_max = p.max_radius(), v_max = 0;
+  for (int a = 0; a < kNumSpecies; ++a)
+    for (int b = 0; b < kNumSpecies; ++b) kn_max = std::max(kn_max, p.coefficients(a, b).k_n);
+  for (std::size_t i = 0; i < e->n_moving(); ++i) {
+    m_min = std::min(m_min, e->particles().mass[i]);
+    I_min = std::min(I_min, 1.0 / e->particles().inv_inertia[i]);
+    X = std::max(X, e->particles().z[i]);
+  }
+  const double F_tol = 64.0 * kn_max * eps * X, T_tol = F_tol * r_max, X_tol = 4.0 * eps * X;
+
+  double worst_ratio = 0;
+  long long worst_step = -1;
+  std::string worst_what;
+  for (long long s = 0; s <= kTraceSteps; ++s) {
+    e->step(s > 0 ? 1 : 0);  // step(0): forces of the initial state
+    const Particles& q = e->particles();
+    const TraceFrame& lf = trace.at(s);
+    ASSERT_EQ(lf.size(), q.size());
+    for (std::size_t i = 0; i < q.n_moving; ++i) v_max = std::max(v_max, std::hypot(q.vx[i], q.vy[i], q.vz[i]));
+    const double n = static_cast<double>(std::max(1LL, s));
+    const double V_tol = n * (p.dt * std::max(F_tol / m_min, r_max * T_tol / I_min) + 4.0 * eps * std::max(v_max, 1e-3));
+    double dxm = 0, dvm = 0, dfm = 0, dtm = 0;
+    for (std::size_t i = 0; i < q.n_moving; ++i) {
+      const TraceRow& r = lf.at(q.id[i] + 1);
+      const double dx = std::max({std::fabs(pdiff(q.x[i], r.x[0], p.W)), std::fabs(pdiff(q.y[i], r.x[1], p.L)),
+                                  std::fabs(q.z[i] - r.x[2])});
+      const double dv = std::max({std::fabs(q.vx[i] - r.v[0]), std::fabs(q.vy[i] - r.v[1]), std::fabs(q.vz[i] - r.v[2]),
+                                  r_max * std::fabs(q.wx[i] - r.w[0]), r_max * std::fabs(q.wy[i] - r.w[1]),
+                                  r_max * std::fabs(q.wz[i] - r.w[2])});
+      const double df = std::max({std::fabs(q.fx[i] - r.f[0]), std::fabs(q.fy[i] - r.f[1]), std::fabs(q.fz[i] - r.f[2])});
+      const double dt = std::max({std::fabs(q.tx[i] - r.t[0]), std::fabs(q.ty[i] - r.t[1]), std::fabs(q.tz[i] - r.t[2])});
+      dxm = std::max(dxm, dx);
+      dvm = std::max(dvm, dv);
+      dfm = std::max(dfm, df);
+      dtm = std::max(dtm, dt);
+    }
+    const double ratios[4] = {dxm / (n * X_tol), dvm / V_tol, dfm / (n * F_tol), dtm / (n * T_tol)};
+    const char* names[4] = {"position", "velocity", "force", "torque"};
+    for (int k = 0; k < 4; ++k)
+      if (ratios[k] > worst_ratio) {
+        worst_ratio = ratios[k];
+        worst_step = s;
+        worst_what = names[k];
+      }
+    if (s == 0 || s == 1 || s == 10 || s == 100 || s == kTraceSteps)
+      std::printf("step %4lld: max |dx| %.2e m, |dv| %.2e m/s, |dF| %.2e N, |dT| %.2e N m "
+                  "(tolerances %.2e, %.2e, %.2e, %.2e)\n",
+                  s, dxm, dvm, dfm, dtm, n * X_tol, V_tol, n * F_tol, n * T_tol);
+    EXPECT_LE(dxm, n * X_tol) << "positions differ at step " << s;
+    EXPECT_LE(dvm, V_tol) << "velocities differ at step " << s;
+    EXPECT_LE(dfm, n * F_tol) << "forces differ at step " << s;
+    EXPECT_LE(dtm, n * T_tol) << "torques differ at step " << s;
+  }
+  std::printf("largest difference/tolerance %.3g (%s, step %lld)\n", worst_ratio, worst_what.c_str(), worst_step);
+}
+
+TEST_F(LammpsCrosscheck, MeanVelocityAndSegregationIndexAgreeStatistically) {
+  const double dt = case_->real("dem.contact_time") * case_->real("dem.dt_over_contact_time");
+  const long long every = std::llround(kStatInterval / dt);
+  const long long total = std::llround(kStatTime / dt);
+  std::vector<std::pair<long long, std::string>> dumps;
+  for (const auto& f : fs::directory_iterator(dir_)) {
+    const std::string n = f.path().filename().string();
+    if (n.rfind("dump.granrt.", 0) == 0) dumps.push_back({std::stoll(n.substr(12)), f.path().string()});
+  }
+  std::sort(dumps.begin(), dumps.end());
+  ASSERT_EQ(dumps.size(), static_cast<std::size_t>(total / every + 1));
+
+  // Reference granrt run and round-off-perturbed replicas, observed at the dump steps.
+  std::vector<std::vector<Observables>> runs(kReplicas + 1);
+  DemParameters par;
+  for (int r = 0; r <= kReplicas; ++r) {
+    auto e = engine_from_export(r);  // r > 0: one ulp in every moving coordinate
+    par = e->parameters();
+    for (const auto& d : dumps) {
+      e->step(d.first - e->steps());
+      runs[r].push_back(observe(frame_of(*e, e->time()), par));
+    }
+  }
+  bool ok = true;
+  std::printf("   t (s)   v_granrt   v_lammps  |dv|/spread     SI_granrt    SI_lammps  |dSI|/spread\n");
+  for (std::size_t k = 0; k < dumps.size(); ++k) {
+    auto frames = read_lammps_dump(dumps[k].second, dt);
+    ASSERT_EQ(frames.size(), 1u);
+    frames[0].density_small = par.species[kSmall].density;
+    frames[0].density_large = par.species[kLarge].density;
+    const Observables L = observe(frames[0], par), G = runs[0][k];
+    double sv = 0, ss = 0;
+    for (int r = 1; r <= kReplicas; ++r) {
+      sv = std::max(sv, std::fabs(runs[r][k].v - G.v));
+      ss = std::max(ss, std::fabs(runs[r][k].si - G.si));
+    }
+    const double tv = 3.0 * sv + 1e-9 * std::fabs(G.v) + 1e-12, ts = 3.0 * ss + 1e-9 * std::fabs(G.si) + 1e-12;
+    const double dv = std::fabs(L.v - G.v), ds = std::fabs(L.si - G.si);
+    std::printf("%8.4f %10.6f %10.6f %10.3g %12.6f %12.6f %10.3g\n", dumps[k].first * dt, G.v, L.v,
+                sv > 0 ? dv / sv : 0.0, G.si, L.si, ss > 0 ? ds / ss : 0.0);
+    if (dv > tv || ds > ts) ok = false;
+    EXPECT_LE(dv, tv) << "mean downslope velocity at t = " << dumps[k].first * dt;
+    EXPECT_LE(ds, ts) << "SI at t = " << dumps[k].first * dt;
+  }
+  EXPECT_TRUE(ok);
+}
+
+}  // namespace
