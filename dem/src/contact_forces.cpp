@@ -212,7 +212,7 @@ ForceStats ContactForces::run(Particles& p, const NeighborList& list, ContactHis
         FLX[j] = ft[0];
         FLY[j] = ft[1];
         FLZ[j] = fn + ft[2];
-        const double l = rj - 0.5 * delta;
+        const double l = rj;  // lever arm: the radius (as LAMMPS fix wall/gran)
         // T = -l n x F_t with n = z: n x F_t = (-F_ty, F_tx, 0)
         tx += l * ft[1];
         ty -= l * ft[0];

@@ -9,6 +9,9 @@
 // (lever arm to the middle of the overlap, as LAMMPS pair granular). The floor at z = 0
 // acts on a moving particle with z < R as a pair with an immovable partner of zero
 // radius, n = +z and the base-species coefficients; its spring lives in Particles::hw*.
+// Its torque is T = -R n x F_t: the lever arm is the full radius, as in LAMMPS fix
+// wall/gran (the LAMMPS cross-check found the mid-overlap arm R - delta/2 differing from
+// LAMMPS by delta / 2R ~ 6e-5 in the floor torque, which destroys round-off agreement).
 //
 // Summation order (deterministic, independent of the thread count): each particle's
 // force is the sum over its pairs as first particle in list order, then the sum over
