@@ -1,56 +1,154 @@
-// DEM engine micro-benchmark (prints figures; never part of ctest).
+// DEM engine benchmark (prints figures; never part of ctest). Driven by bench/dem.sh.
+//
 // The issue-4 performance case: homogeneous, H = 20 d, W = 40 d, L = 10 d, R_d = 2,
-// R_rho = 1.5, theta = 23 deg, paper contacts (t_c = 1e-4 s, dt = t_c/50).
-// The bed is prepared with the paper contacts and a loose settling threshold (1e-6 J per
-// grain), tilted, and run 2000 warm-up steps; the same state is then timed on 1 and 2 threads. Figures: flowing-particle-steps per second for
-// 1 and 2 threads on the same state, with the force / neighbour / integration breakdown.
+// R_rho = 1.5, theta = 23 deg, paper contacts (t_c = 1e-4 s, dt = t_c/50). The bed is
+// prepared with the paper contacts and a loose settling threshold (1e-6 J per grain),
+// tilted, and spun up (default 10^4 steps = 0.02 s, the flow has started); that state is
+// exported for LAMMPS (--export DIR, no dumps: a pure timing deck) and then timed in
+// granrt on 1 and 2 threads, --repeats runs of --steps steps each, every run restored
+// from the same spun-up state. Figure: flowing-particle-steps per second (moving
+// particles x steps / wall time of Engine::step), median over the repeats, with the
+// engine's force / neighbour / integration wall-time breakdown of the median run.
+// cpu = process CPU time of the run (all threads), a load-independent cross-check of wall.
+// Output (no snapshots are written: "output" = 0 for granrt).
+//
+//   bench_dem_engine [--steps N] [--repeats R] [--spinup S] [--export DIR] [--lammps-steps M]
+//                    [--skin-d S] [--neighbor bin|multi] [--granrt-skin-d S] [--from-data FILE]
+// --from-data starts from a data file written by an earlier --export (no preparation, no
+// spin-up; springs start at zero), for quick timing experiments.
+// --granrt-skin-d sets granrt's Verlet skin (default: the case default dem.skin).
+// Machine-readable lines start with "granrt threads=" and "export moving=".
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <string>
+#include <vector>
 
 #include "granrt/case.hpp"
 #include "granrt/dem/engine.hpp"
+#include "granrt/dem/lammps_data.hpp"
+#include "granrt/dem/lammps_export.hpp"
+#include "granrt/dem/preparation.hpp"
 
 using namespace granrt::dem;
 
+namespace {
+double seconds(std::chrono::steady_clock::time_point a) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+}
+}  // namespace
+
 int main(int argc, char** argv) {
-  const long long steps = argc > 1 ? std::atoll(argv[1]) : 5000;
+  long long steps = 5000, spinup = 10000, lammps_steps = 2000;
+  int repeats = 3;
+  std::string export_dir, neighbor = kLammpsNeighborStyle, from_data;
+  double granrt_skin_d = 0;
+  double skin_d = kLammpsSkinOverD;
+  for (int a = 1; a < argc; ++a) {
+    auto val = [&]() -> const char* {
+      if (a + 1 >= argc) {
+        std::fprintf(stderr, "bench_dem_engine: %s needs a value\n", argv[a]);
+        std::exit(2);
+      }
+      return argv[++a];
+    };
+    if (!std::strcmp(argv[a], "--steps")) steps = std::atoll(val());
+    else if (!std::strcmp(argv[a], "--repeats")) repeats = std::atoi(val());
+    else if (!std::strcmp(argv[a], "--spinup")) spinup = std::atoll(val());
+    else if (!std::strcmp(argv[a], "--export")) export_dir = val();
+    else if (!std::strcmp(argv[a], "--lammps-steps")) lammps_steps = std::atoll(val());
+    else if (!std::strcmp(argv[a], "--skin-d")) skin_d = std::atof(val());
+    else if (!std::strcmp(argv[a], "--neighbor")) neighbor = val();
+    else if (!std::strcmp(argv[a], "--granrt-skin-d")) granrt_skin_d = std::atof(val());
+    else if (!std::strcmp(argv[a], "--from-data")) from_data = val();
+    else {
+      std::fprintf(stderr, "bench_dem_engine: unknown argument %s\n", argv[a]);
+      return 2;
+    }
+  }
   granrt::Case c;
+  c.name = "bench_dem_homogeneous_H20_W40_L10";
   c.set("geometry.H", 20.0);
   c.set("geometry.W", 40.0);
   c.set("geometry.L", 10.0);
+  c.set("geometry.theta_deg", 23.0);
   c.set("dem.threads", 2LL);
   c.set("dem.placement_fraction", 0.45);
   c.set("dem.settle_ke_threshold", 1e-6);
-  DemParameters paper = DemParameters::from_case(c);
+  if (granrt_skin_d > 0) c.set("dem.skin", granrt_skin_d);
+  const DemParameters paper = DemParameters::from_case(c);
+  std::printf("granrt skin %.3g d, sort interval %lld steps\n", paper.skin / paper.species[kSmall].diameter,
+              paper.sort_interval);
   auto t0 = std::chrono::steady_clock::now();
   Engine prep(paper);
-  prep.prepare();
-  prep.step(1);
-  std::printf("prepared %zu moving + %zu base particles in %.1f s (%lld settling steps)\n",
-              prep.n_moving(), prep.n_base(),
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), prep.counters().prep_steps);
-  EngineState s = prep.state();
-  {
-    Engine warm(paper);
-    warm.restore(s);
-    warm.step(2000);
-    s = warm.state();
+  if (from_data.empty()) {
+    prep.prepare();
+    std::printf("prepared %zu moving + %zu base particles in %.1f s (%lld settling steps)\n", prep.n_moving(),
+                prep.n_base(), seconds(t0), prep.counters().prep_steps);
+    t0 = std::chrono::steady_clock::now();
+    prep.step(spinup);
+    std::printf("spin-up: %lld steps (%.3f s of flow) in %.1f s, mean v_y %.4f m/s\n", spinup, prep.time(), seconds(t0),
+                prep.mean_downslope_velocity());
+  } else {
+    load_lammps_data(prep, read_lammps_data(from_data));
+    prep.set_gravity(slope_gravity(paper.gravity, paper.theta));
+    prep.step(1);
+    std::printf("loaded %zu moving + %zu base particles from %s\n", prep.n_moving(), prep.n_base(), from_data.c_str());
   }
+  const EngineState s = prep.state();
+
+  if (!export_dir.empty()) {
+    LammpsDeckOptions o;
+    o.t_end = static_cast<double>(lammps_steps) * paper.dt;
+    o.output_interval = o.t_end;
+    o.dumps = false;
+    o.skin = skin_d * paper.species[kSmall].diameter;
+    o.neighbor_style = neighbor;
+    o.thermo_interval = std::max(1LL, lammps_steps / 4);
+    write_lammps_deck(prep, c, export_dir, o);
+    std::printf("export moving=%zu base=%zu steps=%lld dir=%s skin_d=%g neighbor=%s\n", prep.n_moving(), prep.n_base(),
+                lammps_steps, export_dir.c_str(), skin_d, neighbor.c_str());
+  }
+
   for (int threads : {1, 2}) {
     DemParameters p = paper;
     p.threads = threads;
-    Engine e(p);
-    e.restore(s);
-    const auto a = std::chrono::steady_clock::now();
-    e.step(steps);
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
-    const StepCounters k = e.counters();
-    std::printf("threads=%d: %lld steps of %zu particles in %.2f s -> %.3e particle-steps/s "
-                "(force %.2f s, neighbour %.2f s, integrate %.2f s; %lld builds, %zu listed pairs, %lld contacts, v_y %.3f m/s)\n",
-                threads, steps, e.n_moving(), wall, static_cast<double>(steps) * e.n_moving() / wall, k.wall_force_s,
-                k.wall_neighbor_s, k.wall_integrate_s, static_cast<long long>(k.list_builds), k.listed_pairs,
-                static_cast<long long>(k.contacts), e.mean_downslope_velocity());
+    struct Run {
+      double rate, wall;
+      StepCounters k;
+      double vy, cpu;
+    };
+    std::vector<Run> runs;
+    for (int r = 0; r < repeats; ++r) {
+      Engine e(p);
+      e.restore(s);
+      const StepCounters k0 = e.counters();
+      const std::clock_t c0 = std::clock();
+      const auto a = std::chrono::steady_clock::now();
+      e.step(steps);
+      const double wall = seconds(a);
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      StepCounters k = e.counters();
+      k.wall_force_s -= k0.wall_force_s;
+      k.wall_neighbor_s -= k0.wall_neighbor_s;
+      k.wall_integrate_s -= k0.wall_integrate_s;
+      k.list_builds -= k0.list_builds;
+      runs.push_back({static_cast<double>(steps) * static_cast<double>(e.n_moving()) / wall, wall, k,
+                      e.mean_downslope_velocity(), cpu});
+    }
+    std::vector<Run> sorted = runs;
+    std::sort(sorted.begin(), sorted.end(), [](const Run& u, const Run& v) { return u.rate < v.rate; });
+    const Run& m = sorted[sorted.size() / 2];
+    std::printf("granrt threads=%d median_rate=%.4e runs=", threads, m.rate);
+    for (std::size_t r = 0; r < runs.size(); ++r) std::printf("%s%.4e", r ? "," : "", runs[r].rate);
+    const double other = m.wall - m.k.wall_force_s - m.k.wall_neighbor_s - m.k.wall_integrate_s;
+    std::printf(" steps=%lld moving=%zu wall=%.3f cpu=%.3f force=%.3f neighbor=%.3f integrate=%.3f other=%.3f output=0"
+                " builds=%lld pairs=%zu contacts=%lld vy=%.4f\n",
+                steps, prep.n_moving(), m.wall, m.cpu, m.k.wall_force_s, m.k.wall_neighbor_s, m.k.wall_integrate_s, other,
+                static_cast<long long>(m.k.list_builds), m.k.listed_pairs, static_cast<long long>(m.k.contacts), m.vy);
   }
   return 0;
 }
