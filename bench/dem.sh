@@ -9,7 +9,11 @@
 # flow up (0.02 s), exports that state as a LAMMPS deck (no dumps) and times granrt on 1
 # and 2 OpenMP threads; this script then runs the same deck with `mpirun -np 1` and
 # `-np 2 lmp`. Figure: flowing-particle-steps per second (moving particles x steps / loop
-# time; LAMMPS: its "Loop time"), median of REPEATS runs (default 3).
+# time; LAMMPS: its "Loop time"), median of REPEATS runs (default 3). The timed runs of
+# both engines start from the exported data file (so from identical particles, springs
+# at zero) and are interleaved (granrt 1 and 2 threads, LAMMPS np 1 and 2, repeated), so
+# that a drifting machine load biases neither engine. Per-CPU-second figures (process CPU
+# time) are printed as well: on a shared machine they are the load-independent comparison.
 # Environment: BUILD (build dir, default build), REPEATS, GRANRT_STEPS (default 5000),
 # LAMMPS_STEPS (default 2000), KEEP=1 keeps the work directory.
 # The LAST line is ratio_2cores=<granrt 2 threads over LAMMPS np 2, particle-steps/s>.
@@ -39,8 +43,8 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/granrt-bench-dem.XXXXXX")
 deck="$work/deck"
 
 echo "# machine: $(nproc) cores; load before: $(uptime | sed 's/.*load average: //')"
-"$BENCH" --steps "$GRANRT_STEPS" --repeats "$REPEATS" --export "$deck" --lammps-steps "$LAMMPS_STEPS" | tee "$work/granrt.txt"
-moving=$(sed -n 's/^export moving=\([0-9]*\).*/\1/p' "$work/granrt.txt")
+"$BENCH" --repeats 0 --export "$deck" --lammps-steps "$LAMMPS_STEPS" | tee "$work/prep.txt"
+moving=$(sed -n 's/^export moving=\([0-9]*\).*/\1/p' "$work/prep.txt")
 
 # One LAMMPS run: prints "<particle-steps/s> <loop> <pair> <neigh> <comm> <modify> <output> <other> <cpu>"
 # (seconds; cpu = loop x "% CPU use" x np, the CPU time LAMMPS got, busy-waiting included).
@@ -73,20 +77,34 @@ if [[ $scan == 1 ]]; then
 fi
 
 declare -A lrate lcpu
+: >"$work/granrt.txt"
+: >"$work/lammps.1"
+: >"$work/lammps.2"
+for r in $(seq 1 "$REPEATS"); do
+  "$BENCH" --from-data "$deck/data.granrt" --steps "$GRANRT_STEPS" --repeats 1 | grep '^granrt threads=' | tee -a "$work/granrt.txt"
+  for np in 1 2; do
+    lammps_run "$np" "log.np$np.$r" | tee -a "$work/lammps.$np" | awk -v np="$np" '{ printf "lammps np=%s rate=%s loop=%s cpu=%s\n", np, $1, $2, $9 }'
+  done
+done
 for np in 1 2; do
-  : >"$work/lammps.$np"
-  for r in $(seq 1 "$REPEATS"); do lammps_run "$np" "log.np$np.$r" >>"$work/lammps.$np"; done
   lrate[$np]=$(awk '{ print $1 }' "$work/lammps.$np" | median)
   lcpu[$np]=$(awk -v n="$moving" -v s="$LAMMPS_STEPS" '{ print s * n / $9 }' "$work/lammps.$np" | median)
   echo "lammps np=$np median_rate=${lrate[$np]} runs=$(awk '{ print $1 }' "$work/lammps.$np" | paste -sd,)"
   # Breakdown of the median run (LAMMPS timer, seconds of the loop).
   awk -v m="${lrate[$np]}" '$1 == m { printf "  lammps np=%s loop %.2f s: pair %.2f, neigh %.2f, comm %.2f, modify (fixes) %.2f, output %.2f, other %.2f\n", np, $2, $3, $4, $5, $6, $7, $8; exit }' np="$np" "$work/lammps.$np"
 done
+for t in 1 2; do
+  grep "^granrt threads=$t " "$work/granrt.txt" | sed 's/.*median_rate=\([^ ]*\) .*/\1/' | median >"$work/g$t"
+  m=$(cat "$work/g$t")
+  echo "granrt threads=$t median_rate=$m runs=$(grep "^granrt threads=$t " "$work/granrt.txt" | sed 's/.*median_rate=\([^ ]*\) .*/\1/' | paste -sd,)"
+  grep "^granrt threads=$t median_rate=$m " "$work/granrt.txt" | head -1 |
+    sed 's/.* wall=\([^ ]*\) cpu=\([^ ]*\) force=\([^ ]*\) neighbor=\([^ ]*\) integrate=\([^ ]*\) other=\([^ ]*\) output=\([^ ]*\).*/  granrt threads='"$t"' wall \1 s (cpu \2 s): force \3, neighbour \4, integrate \5, other \6, output \7/'
+done
 
-g1=$(sed -n 's/^granrt threads=1 median_rate=\([^ ]*\).*/\1/p' "$work/granrt.txt")
-g2=$(sed -n 's/^granrt threads=2 median_rate=\([^ ]*\).*/\1/p' "$work/granrt.txt")
-# granrt per CPU-second of the median run: steps x moving / cpu.
-gc() { sed -n "s/^granrt threads=$1 .* steps=\([0-9]*\) moving=\([0-9]*\) wall=[^ ]* cpu=\([^ ]*\).*/\1 \2 \3/p" "$work/granrt.txt" | awk '{ print $1 * $2 / $3 }'; }
+g1=$(cat "$work/g1")
+g2=$(cat "$work/g2")
+# granrt per CPU-second: steps x moving / cpu, median over the runs.
+gc() { sed -n "s/^granrt threads=$1 .* steps=\([0-9]*\) moving=\([0-9]*\) wall=[^ ]* cpu=\([^ ]*\).*/\1 \2 \3/p" "$work/granrt.txt" | awk '{ print $1 * $2 / $3 }' | median; }
 gc1=$(gc 1)
 gc2=$(gc 2)
 echo

@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
   }
 
   for (int threads : {1, 2}) {
+    if (repeats <= 0) break;  // --repeats 0: prepare and export only
     DemParameters p = paper;
     p.threads = threads;
     struct Run {
