@@ -24,7 +24,8 @@
 //    Q = mean downslope velocity and SI (both from diag::analyze_frame, the same code for
 //    both engines): |Q_lammps - Q_granrt| <= 3 max_r |Q_r - Q_granrt| + 1e-9 |Q_granrt| + 1e-12,
 //    the last terms covering the first outputs, where all differences are still round-off.
-// Skipped (with a message) when `lmp` is not on PATH. About 20 s on 2 cores.
+// 3. export_lammps writes the contract files and refuses a non-empty directory (no lmp needed).
+// 1 and 2 are skipped (with a message) when `lmp` is not on PATH. About 30 s on 2 cores.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,6 +48,7 @@
 #include "granrt/dem/lammps_import.hpp"
 #include "granrt/dem/preparation.hpp"
 #include "granrt/diagnostics/particle_frame.hpp"
+#include "granrt/errors.hpp"
 
 namespace fs = std::filesystem;
 using namespace granrt::dem;
@@ -316,6 +318,39 @@ TEST_F(LammpsCrosscheck, MeanVelocityAndSegregationIndexAgreeStatistically) {
     EXPECT_LE(ds, ts) << "SI at t = " << dumps[k].first * dt;
   }
   EXPECT_TRUE(ok);
+}
+
+}  // namespace
+
+namespace {
+
+// export_lammps itself (no LAMMPS needed): it writes the import contract's files, with the
+// deck's run length and dump interval from the case, and refuses a non-empty directory
+// unless forced (bad input, nothing written).
+TEST(LammpsExport, WritesTheContractAndRefusesANonEmptyDirectory) {
+  const fs::path dir = fs::temp_directory_path() / ("granrt_lammps_export_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  granrt::Case c = tiny_case();
+  c.set("run.t_end", 0.01);
+  c.set("run.output_interval", 0.002);
+  export_lammps(c, dir.string(), false);
+  for (const char* f : {"in.granrt", "data.granrt", "case.resolved.toml"}) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_TRUE(is_lammps_dir(dir.string()));
+  const std::string deck = granrt::read_file((dir / "in.granrt").string());
+  EXPECT_NE(deck.find("\nrun 5000 "), std::string::npos) << "t_end 0.01 s at dt 2e-6 s";
+  EXPECT_NE(deck.find("dump granrt all custom 1000 dump.granrt.* id type radius x y z vx vy vz"), std::string::npos);
+  EXPECT_NE(deck.find("exclude type 3 3"), std::string::npos);
+  EXPECT_NE(deck.find("processors * * 1"), std::string::npos);
+  const LammpsData d = read_lammps_data((dir / "data.granrt").string());
+  int per_type[4] = {0, 0, 0, 0};
+  for (const LammpsAtom& a : d.atoms) ++per_type[a.type];
+  EXPECT_GT(per_type[1], 0);
+  EXPECT_GT(per_type[2], 0);
+  EXPECT_GT(per_type[3], 0);
+  EXPECT_NE(deck.find(std::to_string(per_type[1] + per_type[2]) + " moving + " + std::to_string(per_type[3]) + " base"),
+            std::string::npos);
+  EXPECT_THROW(export_lammps(c, dir.string(), false), granrt::InputError);
+  fs::remove_all(dir);
 }
 
 }  // namespace
