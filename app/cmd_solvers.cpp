@@ -16,6 +16,7 @@
 #include "granrt/continuum/stability/linear_map_point.hpp"
 #include "granrt/continuum/stability/stability_run.hpp"
 #include "granrt/dem/dem_run.hpp"
+#include "granrt/dem/lammps_export.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
 
@@ -34,7 +35,14 @@ int continuum(const cli::Args& a) {
 
 int dem(const cli::Args& a) {
   const Case c = load(a);
-  if (!a.run.export_lammps.empty()) throw RunError("--export-lammps is not available yet");
+  if (!a.run.export_lammps.empty()) {
+    // The same particles at t = 0 (after granrt's own settling) as a LAMMPS deck.
+    dem::export_lammps(c, a.run.export_lammps, a.run.force);
+    if (!a.run.quiet)
+      std::cout << "granrt dem: LAMMPS deck in " << a.run.export_lammps << "/in.granrt (run `lmp -in in.granrt` there, then `granrt analyze "
+                << a.run.export_lammps << "`)\n";
+    return 0;
+  }
   return dem::run_dem(c, a.run);
 }
 

@@ -8,9 +8,11 @@
 // not the paper's numbers.
 //
 // Checks:
-//  1. steady: the mean downslope velocity averaged over [2, 2.5] s and [2.5, 3] s differ by
-//     less than 5% (window means of a flow still accelerating as in the first second would
-//     differ by > 20%), and it did grow from the first second;
+//  1. steady: the acceleration of the mean downslope velocity, fitted (least squares) over
+//     (2, 3] s, is below a quarter of the acceleration of the first second; and the velocity
+//     did grow from the first second. (Two 0.5 s window means fluctuate by ~4% at steady
+//     state — measured to 5 s with this seed — so a fixed 5% bound on their difference was
+//     a one-sigma criterion; the drift criterion compares like with like.)
 //  2. profile: the time-averaged v(z) (0.5 d bins, last second) increases from the base to
 //     the surface, with the lowest bin below 15% of the surface speed (rough base, no plug);
 //  3. shape: the deficit v_s - v(z) = A (h - z)^alpha fitted over depths 1 d .. h - 1.5 d. For
@@ -80,7 +82,22 @@ TEST(ChuteFlow, ReachesSteadyStateWithMonotoneDepthProfile) {
   std::printf("[chute] %zu grains: mean v_y over (0,1] s = %.4f, (2,2.5] = %.4f, (2.5,3] = %.4f m/s (change %.1f%%), "
               "max overlap %.2f%% d\n",
               e.n_moving(), v1, va, vb, 100 * (vb / va - 1), 100 * e.counters().max_overlap / d);
-  EXPECT_LT(std::fabs(vb / va - 1), 0.05);
+  auto slope = [&](double a, double b) {  // least-squares dv/dt over (a, b]
+    double st = 0, sv2 = 0, stt = 0, stv = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (t[k] > a && t[k] <= b) {
+        st += t[k];
+        sv2 += v[k];
+        stt += t[k] * t[k];
+        stv += t[k] * v[k];
+        ++n;
+      }
+    return (n * stv - st * sv2) / (n * stt - st * st);
+  };
+  const double accel_early = (window(0.5, 1.0) - window(0.0, 0.5)) / 0.5, accel_late = slope(2.0, 3.0);
+  std::printf("[chute] acceleration: first second %.4f m/s^2, (2,3] s %.4f m/s^2\n", accel_early, accel_late);
+  EXPECT_LT(std::fabs(accel_late), 0.25 * accel_early);
   EXPECT_GT(va, 1.2 * v1);
 
   // Time-averaged profile; the surface is the highest bin holding at least half the bulk count.
