@@ -252,7 +252,9 @@ int run_continuum(const Case& c, const RunOptions& opt) {
         const double dt_last = integ->stats().last_dt;
         write_checkpoint(t, integ->state(), dt_last);
         // Restart point: the continuous run re-initialises the integrator exactly as a
-        // restarted run does (same state, time and first step), so both are identical.
+        // restarted run does (same state, time and first step, a fresh Stokes solver state), so
+        // both are identical.
+        flow.reset();
         integ = make_integrator(t, integ->state(), dt_last);
         integ_steps_base = 0;
       }

@@ -56,6 +56,27 @@ struct StokesSolver::Impl {
   std::string method;
   StokesSolveReport report;
   std::vector<double> fx_zero;  // x-face forces of a buoyancy-only solve
+  // Preconditioner reuse and warm start (iterative path only).
+  std::vector<double> eta_setup;  // viscosity of the last preconditioner set-up (empty: none yet)
+  int setup_iterations = 0;       // iterations of the solve right after that set-up
+  bool force_setup = true;
+  bool have_guess = false;
+
+  void reset() {
+    eta_setup.clear();
+    force_setup = true;
+    have_guess = false;
+    check(VecSet(x, 0.0), "VecSet(x)");
+  }
+
+  /// Decide whether the kept preconditioner is still good for viscosity `eta`.
+  bool can_reuse(const std::vector<double>& eta) const {
+    if (direct || force_setup || eta_setup.size() != eta.size() || !(opt.reuse_preconditioner_max_change > 0))
+      return false;
+    for (std::size_t j = 0; j < eta.size(); ++j)
+      if (std::fabs(eta[j] / eta_setup[j] - 1.0) > opt.reuse_preconditioner_max_change) return false;
+    return true;
+  }
 
   Impl(const StaggeredGrid& g, const StokesSolverOptions& o) : grid(g), opt(o) {
     grid.validate();
@@ -191,7 +212,9 @@ struct StokesSolver::Impl {
     report = StokesSolveReport{};
     report.method = method;
     report.removed_mean_force_x = op->build_rhs(fx, fz, b);
-    if (schur_pre) {
+    const bool reuse = can_reuse(eta);
+    report.preconditioner_reused = reuse;
+    if (schur_pre && !reuse) {
       op->schur_preconditioner_diagonal(diag_p);
       check(MatDiagonalSet(schur_pre, diag_p, INSERT_VALUES), "MatDiagonalSet(schur)");
     }
@@ -199,6 +222,12 @@ struct StokesSolver::Impl {
       OptionsScope scope(options);
       check(KSPSetOperators(ksp, op->matrix(), direct ? op->matrix() : op->preconditioning_matrix()),
             "KSPSetOperators");
+      if (!direct) {
+        check(KSPSetReusePreconditioner(ksp, reuse ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
+        const bool warm = opt.warm_start && have_guess;
+        if (!warm) check(VecSet(x, 0.0), "VecSet(x)");
+        check(KSPSetInitialGuessNonzero(ksp, warm ? PETSC_TRUE : PETSC_FALSE), "KSPSetInitialGuessNonzero");
+      }
       check(KSPSolve(ksp, b, x), "KSPSolve(stokes)");
     }
     KSPConvergedReason reason;
@@ -207,6 +236,16 @@ struct StokesSolver::Impl {
     check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
     report.iterations = static_cast<int>(its);
     report.converged_reason = KSPConvergedReasons[reason];
+    if (!direct) {
+      if (!reuse) {
+        eta_setup = eta;
+        setup_iterations = report.iterations;
+        force_setup = false;
+      } else if (report.iterations > opt.reuse_max_iteration_growth * setup_iterations + 2) {
+        force_setup = true;  // the kept preconditioner has aged: set it up afresh at the next solve
+      }
+      have_guess = reason > 0;
+    }
     if (reason < 0)
       throw RunError("Stokes solve (" + method + ") did not converge: " + report.converged_reason + " after " +
                      std::to_string(its) + " iterations");
@@ -282,6 +321,7 @@ StokesFlow StokesSolver::solve_with_face_forces(const std::vector<double>& eta, 
 }
 
 const StokesSolveReport& StokesSolver::last_report() const { return impl_->report; }
+void StokesSolver::reset() { impl_->reset(); }
 bool StokesSolver::direct() const { return impl_->direct; }
 const StaggeredGrid& StokesSolver::grid() const { return impl_->grid; }
 const StokesSolverOptions& StokesSolver::options() const { return impl_->opt; }

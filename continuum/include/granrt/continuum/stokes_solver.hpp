@@ -60,6 +60,15 @@ struct StokesSolverOptions {
   /// cells, and the iterative solve is 2.5x cheaper at 128^2, 4x at 256^2 (docs/verification-stokes.md).
   std::size_t auto_direct_max_cells = 64 * 32;
   MPI_Comm comm = MPI_COMM_SELF;  ///< communicator of the solve (fields are replicated on every rank)
+  /// iterative: start each solve from the previous solution (the convergence test stays relative to
+  /// ||b||, so the accuracy of the result is unchanged; only the iteration count drops).
+  bool warm_start = true;
+  /// iterative: keep the preconditioner (AMG hierarchy, Schur diagonal) of an earlier viscosity while
+  /// max_j |eta_j / eta_setup_j - 1| <= this and the iteration count stays below
+  /// reuse_max_iteration_growth x that of the last fresh set-up (+2). 0 = set up at every solve.
+  /// The operator itself is always the current one, so only the iteration count can change.
+  double reuse_preconditioner_max_change = 0.1;
+  double reuse_max_iteration_growth = 1.5;
 };
 
 struct StokesSolveReport {
@@ -69,6 +78,7 @@ struct StokesSolveReport {
   double relative_residual = 0;  ///< ||b - A x|| / ||b|| of the scaled system after the solve
   std::string converged_reason;  ///< PETSc KSPConvergedReason name
   double removed_mean_force_x = 0.0;  ///< mean f_x removed (free_slip/free_slip only)
+  bool preconditioner_reused = false;  ///< iterative: the preconditioner of an earlier viscosity was kept
 };
 
 class StokesSolver {
@@ -89,6 +99,9 @@ class StokesSolver {
                               const std::vector<double>& fz_zface, StokesFlow& out);
 
   const StokesSolveReport& last_report() const;
+  /// Forget the warm start and the kept preconditioner: the next solve is what a fresh solver would
+  /// compute, bit for bit (used at restart points so that a restarted run replays the continuous one).
+  void reset();
   bool direct() const;  ///< true if this instance solves directly (after resolving `automatic`)
   const StaggeredGrid& grid() const;
   const StokesSolverOptions& options() const;

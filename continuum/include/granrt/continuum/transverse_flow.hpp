@@ -34,6 +34,8 @@ class TransverseFlow {
 
   /// Solve for the velocity of concentration c; fills uw (faces) and keeps the last flow.
   void solve(const std::vector<double>& c, FaceVelocity& uw);
+  /// Drop the Stokes solver's warm start and kept preconditioner (restart points: see StokesSolver::reset).
+  void reset() { stokes_->reset(); }
 
   /// Bulk density rho(c) per cell (kg/m^3).
   void density(const std::vector<double>& c, std::vector<double>& rho) const;

@@ -1,0 +1,123 @@
+// Linear Rayleigh–Taylor growth in the full nonlinear continuum solver (issue 3, verification 3).
+//
+// `granrt continuum cases/verification/rt_linear_equal_viscosity.toml`: the plain two-fluid mode of
+// the solver (viscosity constant, segregation and diffusion off, density linear, theta = 0,
+// length_unit m): two layers of thickness b = H/2 = 0.5 m, eta = 1 Pa s, heavy (c = 1) above light
+// (c = 0), drho g = 1 Pa/m, no-slip walls, one wavelength lambda = 2.567 b in the periodic box,
+// interface z_i = b + A0 cos(kx), A0 = 1e-3 H (k A0 = 4.9e-3: linear).
+//
+// Measured quantity: the interface displacement from the column content of heavy fluid,
+//   zeta(x, t) = H - z_i = int_0^H c dz  ->  A(t) = -(cos(kx) projection of int c dz),
+// which the transport changes only through horizontal fluxes: d/dt int c dz = -d/dx int u c dz = -w(z_i)
+// for a sharp interface (continuity, impermeable walls), i.e. exactly the kinematic condition of the
+// linear theory, independent of how the step is smeared vertically (to O(smear^2)).
+// Linear theory (rt_analytic.hpp, the 8x8 two-layer system): A(t) = A0 exp(sigma t) with
+//   sigma = 0.07670 drho g b / eta = 0.03835 1/s (fastest-growing mode between no-slip walls,
+//   Turcotte & Schubert: tau_min = 13.04 eta / (drho g b)).
+// The solver's sigma is the least-squares slope of ln A(t) over t = 0..30 s (A grows by e^1.15, still
+// linear: k A < 0.02). Tolerance 2% (the brief); the discretisation error expected from the Stokes
+// part alone at 16 cells per layer is ~0.5% (test_rayleigh_taylor_linear_stokes), the time error at
+// rtol 1e-6 is negligible.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "granrt/continuum/rt_analytic.hpp"
+#include "granrt/h5_file.hpp"
+
+namespace fs = std::filesystem;
+using namespace granrt::continuum;
+
+namespace {
+
+int run_granrt(const std::string& args) {
+  const std::string cmd = std::string("GRANRT_PLOT_SCRIPT=/nonexistent OMPI_ALLOW_RUN_AS_ROOT=1 "
+                                      "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '") +
+                          GRANRT_BINARY + "' continuum " + args + " --quiet --force > /dev/null 2>&1";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+struct Sample {
+  double t, amplitude;
+};
+
+/// Interface amplitude A(t) = -(cos(kx) projection of the column content int c dz) of every field file.
+std::vector<Sample> interface_amplitudes(const fs::path& run, int nx, int nz, double W, double H, double k) {
+  std::vector<Sample> out;
+  const double dx = W / nx, dz = H / nz;
+  for (int n = 0;; ++n) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.h5", n);
+    const fs::path p = run / "fields" / name;
+    if (!fs::exists(p)) break;
+    granrt::H5File f(p.string(), granrt::H5File::Mode::Read);
+    const std::vector<double> c = f.read("/c");
+    double num = 0, den = 0;
+    for (int i = 0; i < nx; ++i) {
+      double content = 0;
+      for (int kz = 0; kz < nz; ++kz) content += c[static_cast<size_t>(i + nx * kz)] * dz;
+      const double ck = std::cos(k * (i + 0.5) * dx);
+      num += content * ck;
+      den += ck * ck;
+    }
+    out.push_back({f.read_double_attribute("/", "time"), -num / den});
+  }
+  return out;
+}
+
+TEST(RtLinearGrowth, NonlinearSolverGrowsAtTheAnalyticStokesRate) {
+  const fs::path run = fs::temp_directory_path() / "granrt_test_rt_linear_growth";
+  fs::remove_all(run);
+  const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/cases/verification/rt_linear_equal_viscosity.toml";
+  ASSERT_EQ(run_granrt("'" + case_file + "' --out '" + run.string() + "'"), 0);
+
+  const int nx = 42, nz = 32;  // as in the case file
+  const double H = 1.0, b = 0.5, lambda = 1.2835, W = lambda, k = 2 * std::numbers::pi / lambda;
+  const auto s = interface_amplitudes(run, nx, nz, W, H, k);
+  ASSERT_GE(s.size(), 7u);
+  EXPECT_NEAR(s.front().amplitude, 1e-3 * H, 2e-5);  // the initial condition's sinusoid (cell-averaged)
+
+  // least-squares slope of ln A(t)
+  double st = 0, sy = 0, stt = 0, sty = 0;
+  for (const auto& p : s) {
+    ASSERT_GT(p.amplitude, 0.0);
+    const double y = std::log(p.amplitude);
+    st += p.t;
+    sy += y;
+    stt += p.t * p.t;
+    sty += p.t * y;
+  }
+  const double n = static_cast<double>(s.size());
+  const double sigma_num = (n * sty - st * sy) / (n * stt - st * st);
+  // linearity of the growth: the first and last halves give the same rate
+  const size_t h = s.size() / 2;
+  const double sigma_early = std::log(s[h].amplitude / s[0].amplitude) / (s[h].t - s[0].t);
+  const double sigma_late = std::log(s.back().amplitude / s[h].amplitude) / (s.back().t - s[h].t);
+
+  rt::TwoLayerSetup setup;
+  setup.thickness_bottom = setup.thickness_top = b;
+  setup.density_bottom = 1000.0;
+  setup.density_top = 1001.0;
+  setup.gravity = 1.0;
+  setup.bottom = setup.top = WallBc::no_slip;
+  const double sigma_exact = rt::growth_rate(setup, k);
+  std::printf("RT linear growth: sigma_exact %.6f 1/s (%.5f drho g b/eta), solver %.6f 1/s (%+.3f%%); "
+              "early %.6f late %.6f; A(0) %.4e A(%g) %.4e\n",
+              sigma_exact, sigma_exact / b, sigma_num,
+              100 * (sigma_num / sigma_exact - 1), sigma_early, sigma_late, s.front().amplitude, s.back().t,
+              s.back().amplitude);
+  EXPECT_NEAR(sigma_exact / b, 1.0 / 13.04, 2e-4);  // Turcotte & Schubert's tau_min (drho g / eta = 1)
+  EXPECT_NEAR(sigma_num / sigma_exact, 1.0, 0.02);
+  EXPECT_NEAR(sigma_early / sigma_late, 1.0, 0.01);  // exponential, not yet nonlinear
+  fs::remove_all(run);
+}
+
+}  // namespace
