@@ -61,6 +61,9 @@ struct StokesSolver::Impl {
   int setup_iterations = 0;       // iterations of the solve right after that set-up
   bool force_setup = true;
   bool have_guess = false;
+  // Direct path: a kept LU factorisation of an earlier viscosity preconditions FGMRES on the current
+  // operator (only when the configured solver is the default preonly + LU).
+  bool direct_reuse = false;
 
   void reset() {
     eta_setup.clear();
@@ -71,7 +74,8 @@ struct StokesSolver::Impl {
 
   /// Decide whether the kept preconditioner is still good for viscosity `eta`.
   bool can_reuse(const std::vector<double>& eta) const {
-    if (direct || force_setup || eta_setup.size() != eta.size() || !(opt.reuse_preconditioner_max_change > 0))
+    if ((direct && !direct_reuse) || force_setup || eta_setup.size() != eta.size() ||
+        !(opt.reuse_preconditioner_max_change > 0))
       return false;
     for (std::size_t j = 0; j < eta.size(); ++j)
       if (std::fabs(eta[j] / eta_setup[j] - 1.0) > opt.reuse_preconditioner_max_change) return false;
@@ -171,6 +175,14 @@ struct StokesSolver::Impl {
     OptionsScope scope(options);
     check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
     fx_zero.assign(grid.x_faces(), 0.0);
+    if (direct) {
+      KSPType kt;
+      PCType pt;
+      check(KSPGetType(ksp, &kt), "KSPGetType");
+      check(PCGetType(pc, &pt), "PCGetType");
+      direct_reuse = kt && pt && std::string(kt) == KSPPREONLY && std::string(pt) == PCLU &&
+                     opt.reuse_preconditioner_max_change > 0;
+    }
   }
 
   /// What actually ran (PETSc options may have replaced the defaults): "direct:<package>" or
@@ -183,7 +195,7 @@ struct StokesSolver::Impl {
     check(KSPGetType(ksp, &kt), "KSPGetType");
     check(PCGetType(pc, &pt), "PCGetType");
     const std::string k = kt ? kt : "?", p = pt ? pt : "?";
-    if (direct && k == KSPPREONLY && (p == PCLU || p == PCCHOLESKY)) {
+    if (direct && (k == KSPPREONLY || (direct_reuse && k == KSPFGMRES)) && (p == PCLU || p == PCCHOLESKY)) {
       MatSolverType package = nullptr;
       check(PCFactorGetMatSolverType(pc, &package), "PCFactorGetMatSolverType");
       return std::string("direct:") + (package ? package : "?");
@@ -222,6 +234,20 @@ struct StokesSolver::Impl {
       OptionsScope scope(options);
       check(KSPSetOperators(ksp, op->matrix(), direct ? op->matrix() : op->preconditioning_matrix()),
             "KSPSetOperators");
+      if (direct_reuse) {
+        // Fresh factorisation: the plain direct solve. Kept factorisation: FGMRES (right
+        // preconditioned, so the test is on the true residual, relative to ||b||) from the previous
+        // solution, preconditioned by the old LU.
+        check(KSPSetType(ksp, reuse ? KSPFGMRES : KSPPREONLY), "KSPSetType");
+        if (reuse) {
+          check(KSPSetTolerances(ksp, opt.rtol, 0.0, PETSC_DEFAULT, opt.max_iterations), "KSPSetTolerances");
+          check(KSPSetInitialGuessNonzero(ksp, opt.warm_start ? PETSC_TRUE : PETSC_FALSE), "KSPSetInitialGuessNonzero");
+          if (!opt.warm_start) check(VecSet(x, 0.0), "VecSet(x)");
+        } else {
+          check(KSPSetInitialGuessNonzero(ksp, PETSC_FALSE), "KSPSetInitialGuessNonzero");
+        }
+        check(KSPSetReusePreconditioner(ksp, reuse ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
+      }
       if (!direct) {
         check(KSPSetReusePreconditioner(ksp, reuse ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
         const bool warm = opt.warm_start && have_guess;
@@ -236,7 +262,14 @@ struct StokesSolver::Impl {
     check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
     report.iterations = static_cast<int>(its);
     report.converged_reason = KSPConvergedReasons[reason];
-    if (!direct) {
+    if (direct_reuse) {
+      if (!reuse) {
+        eta_setup = eta;
+        force_setup = false;
+      } else if (report.iterations > opt.reuse_direct_max_iterations) {
+        force_setup = true;  // refactor at the next solve
+      }
+    } else if (!direct) {
       if (!reuse) {
         eta_setup = eta;
         setup_iterations = report.iterations;

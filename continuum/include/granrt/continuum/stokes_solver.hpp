@@ -26,6 +26,12 @@
 //               18-31 iterations from 32^2 to 256^2 for smooth viscosity contrasts 1-1e4
 //               (docs/verification-stokes.md).
 //   automatic — direct up to auto_direct_max_cells cells, iterative above.
+// Reuse across solves (the viscosity changes slowly in time): while max |eta / eta_setup - 1| <=
+// reuse_preconditioner_max_change, the direct path keeps its LU factorisation and uses it to precondition
+// FGMRES on the current operator (refactor when that needs > reuse_direct_max_iterations), the iterative
+// path keeps its AMG/Schur set-up (re-set-up when the iterations grow by reuse_max_iteration_growth);
+// both start from the previous solution (warm_start). The convergence test is always ||r|| <= rtol ||b||
+// on the current operator, so reuse changes the cost, not the accuracy. reset() forgets all of it.
 // PETSc options in StokesSolverOptions::petsc_args (argv style, e.g. {"-stokes_ksp_monitor",
 // "-stokes_fieldsplit_v_pc_type", "gamg"}) use the prefix "stokes_" and override every default. They
 // live in a private options database, so two solvers in one process never see each other's options.
@@ -69,6 +75,9 @@ struct StokesSolverOptions {
   /// The operator itself is always the current one, so only the iteration count can change.
   double reuse_preconditioner_max_change = 0.1;
   double reuse_max_iteration_growth = 1.5;
+  /// direct: the kept LU factorisation preconditions FGMRES (to rtol) on the current operator; refactor
+  /// when such a solve needs more than this many iterations.
+  int reuse_direct_max_iterations = 6;
 };
 
 struct StokesSolveReport {
