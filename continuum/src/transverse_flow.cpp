@@ -29,6 +29,10 @@ TransverseFlow::TransverseFlow(const Case& c, const CalibrationFile& cal, const 
   so.top = parse_wall_bc(c.str("continuum.top_bc"), "continuum.top_bc");
   so.type = parse_stokes_solver_type(c.str("continuum.stokes_solver"), "continuum.stokes_solver");
   so.petsc_args = petsc_args;
+  // With the LU factorisation kept across solves (stokes_solver.hpp) the direct path is the cheaper one
+  // up to the demo grid: 128 x 32 cells, self-induced case to t = 10 s, 263 solves: direct 4.5 s CPU,
+  // iterative 7.5 s CPU (docs/performance-continuum.md).
+  so.auto_direct_max_cells = 128 * 32;
   stokes_ = std::make_unique<StokesSolver>(sg, so);
   eta_.assign(g.size(), viscosity_value_);
   rho_.resize(g.size());
