@@ -6,12 +6,12 @@
 #    for a bench): wall, steps, Stokes solves, mean Stokes solve time and iterations, time per unknown
 #    per Stokes solve (3 nx nz unknowns)
 # 3. iterative Stokes solve cost per unknown at 64x32 and 512x256 (bench_continuum_stokes, median of
-#    REPEAT fresh solves) -> stokes_scaling
+#    21 resp. REPEAT (default 5) fresh solves: the machine is shared, medians tame the noise) -> stokes_scaling
 # Last line: demo_wall_s=<s> stokes_scaling=<cost per unknown at 512x256 / at 64x32>
 set -euo pipefail
 build="${1:-build}"
 T_SHORT="${T_SHORT:-10}"
-REPEAT="${REPEAT:-3}"
+REPEAT="${REPEAT:-5}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_WAIT_POLICY=PASSIVE
 if [ ! -x "$build/app/granrt" ] || [ ! -x "$build/bench/bench_continuum_stokes" ]; then
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release > "$build.configure.log" 2>&1 || { cat "$build.configure.log"; exit 1; }
@@ -45,8 +45,8 @@ for g in "64 16" "128 32" "256 64"; do
   summ "$out/r$1" "t<=${T_SHORT}"
 done
 echo
-echo "iterative Stokes solve (fieldsplit Schur + BoomerAMG), fresh set-up each solve, median of $REPEAT:"
-"$build/bench/bench_continuum_stokes" iterative "$REPEAT" 64 32 512 256 | tee "$out/stokes.txt"
+echo "iterative Stokes solve (fieldsplit Schur + BoomerAMG), fresh set-up each solve, median of 21 (64x32) / $REPEAT (512x256):"
+{ "$build/bench/bench_continuum_stokes" iterative 21 64 32; "$build/bench/bench_continuum_stokes" iterative "$REPEAT" 512 256 | tail -n +2; } | tee "$out/stokes.txt"
 scaling=$(awk '$1 ~ /^ *64x32/ {a=$6} $1 ~ /^ *512x256/ {b=$6} END {printf "%.2f", b/a}' "$out/stokes.txt")
 echo "machine after: $(uptime)"
 echo "demo_wall_s=${demo_wall} stokes_scaling=${scaling}"
