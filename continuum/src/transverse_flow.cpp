@@ -47,6 +47,16 @@ void TransverseFlow::density(const std::vector<double>& c, std::vector<double>& 
 }
 
 void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
+  // The velocity is a function of c alone: a call with bitwise the same c (the state recorded at an
+  // output and then the first stage of the next step; a retried step; the integrator's start) gets the
+  // last flow again instead of a new solve.
+  if (!last_c_.empty() && c == last_c_) {
+    ++stats_.reused;
+    if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
+    uw.u = flow_.u;
+    uw.w = flow_.w;
+    return;
+  }
   if (base_) base_->compute(c, base_state_);
   density(c, rho_);
   const double mean = std::accumulate(rho_.begin(), rho_.end(), 0.0) / static_cast<double>(rho_.size());
@@ -59,6 +69,7 @@ void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
   ++stats_.solves;
   stats_.iterations += rep.iterations;
   stats_.seconds += rep.seconds;
+  last_c_ = c;
   if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
   uw.u = flow_.u;
   uw.w = flow_.w;

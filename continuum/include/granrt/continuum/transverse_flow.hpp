@@ -23,6 +23,7 @@ namespace granrt::continuum {
 
 struct TransverseFlowStats {
   long solves = 0;
+  long reused = 0;  ///< calls answered from the last solve (bitwise the same concentration)
   long iterations = 0;
   double seconds = 0;
 };
@@ -35,7 +36,10 @@ class TransverseFlow {
   /// Solve for the velocity of concentration c; fills uw (faces) and keeps the last flow.
   void solve(const std::vector<double>& c, FaceVelocity& uw);
   /// Drop the Stokes solver's warm start and kept preconditioner (restart points: see StokesSolver::reset).
-  void reset() { stokes_->reset(); }
+  void reset() {
+    stokes_->reset();
+    last_c_.clear();
+  }
 
   /// Bulk density rho(c) per cell (kg/m^3).
   void density(const std::vector<double>& c, std::vector<double>& rho) const;
@@ -59,6 +63,7 @@ class TransverseFlow {
   double density_small_, density_large_;
   std::unique_ptr<StokesSolver> stokes_;
   std::vector<double> eta_, rho_, buoyancy_;
+  std::vector<double> last_c_;  // concentration of the last solve (empty: none)
   BaseFlowState base_state_;
   StokesFlow flow_;
   TransverseFlowStats stats_;
