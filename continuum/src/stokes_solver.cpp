@@ -56,6 +56,31 @@ struct StokesSolver::Impl {
   std::string method;
   StokesSolveReport report;
   std::vector<double> fx_zero;  // x-face forces of a buoyancy-only solve
+  // Preconditioner reuse and warm start (iterative path only).
+  std::vector<double> eta_setup;  // viscosity of the last preconditioner set-up (empty: none yet)
+  int setup_iterations = 0;       // iterations of the solve right after that set-up
+  bool force_setup = true;
+  bool have_guess = false;
+  // Direct path: a kept LU factorisation of an earlier viscosity preconditions FGMRES on the current
+  // operator (only when the configured solver is the default preonly + LU).
+  bool direct_reuse = false;
+
+  void reset() {
+    eta_setup.clear();
+    force_setup = true;
+    have_guess = false;
+    check(VecSet(x, 0.0), "VecSet(x)");
+  }
+
+  /// Decide whether the kept preconditioner is still good for viscosity `eta`.
+  bool can_reuse(const std::vector<double>& eta) const {
+    if ((direct && !direct_reuse) || force_setup || eta_setup.size() != eta.size() ||
+        !(opt.reuse_preconditioner_max_change > 0))
+      return false;
+    for (std::size_t j = 0; j < eta.size(); ++j)
+      if (std::fabs(eta[j] / eta_setup[j] - 1.0) > opt.reuse_preconditioner_max_change) return false;
+    return true;
+  }
 
   Impl(const StaggeredGrid& g, const StokesSolverOptions& o) : grid(g), opt(o) {
     grid.validate();
@@ -150,6 +175,14 @@ struct StokesSolver::Impl {
     OptionsScope scope(options);
     check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
     fx_zero.assign(grid.x_faces(), 0.0);
+    if (direct) {
+      KSPType kt;
+      PCType pt;
+      check(KSPGetType(ksp, &kt), "KSPGetType");
+      check(PCGetType(pc, &pt), "PCGetType");
+      direct_reuse = kt && pt && std::string(kt) == KSPPREONLY && std::string(pt) == PCLU &&
+                     opt.reuse_preconditioner_max_change > 0;
+    }
   }
 
   /// What actually ran (PETSc options may have replaced the defaults): "direct:<package>" or
@@ -162,7 +195,7 @@ struct StokesSolver::Impl {
     check(KSPGetType(ksp, &kt), "KSPGetType");
     check(PCGetType(pc, &pt), "PCGetType");
     const std::string k = kt ? kt : "?", p = pt ? pt : "?";
-    if (direct && k == KSPPREONLY && (p == PCLU || p == PCCHOLESKY)) {
+    if (direct && (k == KSPPREONLY || (direct_reuse && k == KSPFGMRES)) && (p == PCLU || p == PCCHOLESKY)) {
       MatSolverType package = nullptr;
       check(PCFactorGetMatSolverType(pc, &package), "PCFactorGetMatSolverType");
       return std::string("direct:") + (package ? package : "?");
@@ -191,7 +224,9 @@ struct StokesSolver::Impl {
     report = StokesSolveReport{};
     report.method = method;
     report.removed_mean_force_x = op->build_rhs(fx, fz, b);
-    if (schur_pre) {
+    const bool reuse = can_reuse(eta);
+    report.preconditioner_reused = reuse;
+    if (schur_pre && !reuse) {
       op->schur_preconditioner_diagonal(diag_p);
       check(MatDiagonalSet(schur_pre, diag_p, INSERT_VALUES), "MatDiagonalSet(schur)");
     }
@@ -199,6 +234,26 @@ struct StokesSolver::Impl {
       OptionsScope scope(options);
       check(KSPSetOperators(ksp, op->matrix(), direct ? op->matrix() : op->preconditioning_matrix()),
             "KSPSetOperators");
+      if (direct_reuse) {
+        // Fresh factorisation: the plain direct solve. Kept factorisation: FGMRES (right
+        // preconditioned, so the test is on the true residual, relative to ||b||) from the previous
+        // solution, preconditioned by the old LU.
+        check(KSPSetType(ksp, reuse ? KSPFGMRES : KSPPREONLY), "KSPSetType");
+        if (reuse) {
+          check(KSPSetTolerances(ksp, opt.rtol, 0.0, PETSC_DEFAULT, opt.max_iterations), "KSPSetTolerances");
+          check(KSPSetInitialGuessNonzero(ksp, opt.warm_start ? PETSC_TRUE : PETSC_FALSE), "KSPSetInitialGuessNonzero");
+          if (!opt.warm_start) check(VecSet(x, 0.0), "VecSet(x)");
+        } else {
+          check(KSPSetInitialGuessNonzero(ksp, PETSC_FALSE), "KSPSetInitialGuessNonzero");
+        }
+        check(KSPSetReusePreconditioner(ksp, reuse ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
+      }
+      if (!direct) {
+        check(KSPSetReusePreconditioner(ksp, reuse ? PETSC_TRUE : PETSC_FALSE), "KSPSetReusePreconditioner");
+        const bool warm = opt.warm_start && have_guess;
+        if (!warm) check(VecSet(x, 0.0), "VecSet(x)");
+        check(KSPSetInitialGuessNonzero(ksp, warm ? PETSC_TRUE : PETSC_FALSE), "KSPSetInitialGuessNonzero");
+      }
       check(KSPSolve(ksp, b, x), "KSPSolve(stokes)");
     }
     KSPConvergedReason reason;
@@ -207,6 +262,23 @@ struct StokesSolver::Impl {
     check(KSPGetIterationNumber(ksp, &its), "KSPGetIterationNumber");
     report.iterations = static_cast<int>(its);
     report.converged_reason = KSPConvergedReasons[reason];
+    if (direct_reuse) {
+      if (!reuse) {
+        eta_setup = eta;
+        force_setup = false;
+      } else if (report.iterations > opt.reuse_direct_max_iterations) {
+        force_setup = true;  // refactor at the next solve
+      }
+    } else if (!direct) {
+      if (!reuse) {
+        eta_setup = eta;
+        setup_iterations = report.iterations;
+        force_setup = false;
+      } else if (report.iterations > opt.reuse_max_iteration_growth * setup_iterations + 2) {
+        force_setup = true;  // the kept preconditioner has aged: set it up afresh at the next solve
+      }
+      have_guess = reason > 0;
+    }
     if (reason < 0)
       throw RunError("Stokes solve (" + method + ") did not converge: " + report.converged_reason + " after " +
                      std::to_string(its) + " iterations");
@@ -282,6 +354,7 @@ StokesFlow StokesSolver::solve_with_face_forces(const std::vector<double>& eta, 
 }
 
 const StokesSolveReport& StokesSolver::last_report() const { return impl_->report; }
+void StokesSolver::reset() { impl_->reset(); }
 bool StokesSolver::direct() const { return impl_->direct; }
 const StaggeredGrid& StokesSolver::grid() const { return impl_->grid; }
 const StokesSolverOptions& StokesSolver::options() const { return impl_->opt; }

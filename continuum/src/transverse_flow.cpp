@@ -29,6 +29,10 @@ TransverseFlow::TransverseFlow(const Case& c, const CalibrationFile& cal, const 
   so.top = parse_wall_bc(c.str("continuum.top_bc"), "continuum.top_bc");
   so.type = parse_stokes_solver_type(c.str("continuum.stokes_solver"), "continuum.stokes_solver");
   so.petsc_args = petsc_args;
+  // With the LU factorisation kept across solves (stokes_solver.hpp) the direct path is the cheaper one
+  // up to the demo grid: 128 x 32 cells, self-induced case to t = 10 s, 263 solves: direct 4.5 s CPU,
+  // iterative 7.5 s CPU (docs/performance-continuum.md).
+  so.auto_direct_max_cells = 128 * 32;
   stokes_ = std::make_unique<StokesSolver>(sg, so);
   eta_.assign(g.size(), viscosity_value_);
   rho_.resize(g.size());
@@ -43,6 +47,16 @@ void TransverseFlow::density(const std::vector<double>& c, std::vector<double>& 
 }
 
 void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
+  // The velocity is a function of c alone: a call with bitwise the same c (the state recorded at an
+  // output and then the first stage of the next step; a retried step; the integrator's start) gets the
+  // last flow again instead of a new solve.
+  if (!last_c_.empty() && c == last_c_) {
+    ++stats_.reused;
+    if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
+    uw.u = flow_.u;
+    uw.w = flow_.w;
+    return;
+  }
   if (base_) base_->compute(c, base_state_);
   density(c, rho_);
   const double mean = std::accumulate(rho_.begin(), rho_.end(), 0.0) / static_cast<double>(rho_.size());
@@ -55,6 +69,7 @@ void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
   ++stats_.solves;
   stats_.iterations += rep.iterations;
   stats_.seconds += rep.seconds;
+  last_c_ = c;
   if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
   uw.u = flow_.u;
   uw.w = flow_.w;
