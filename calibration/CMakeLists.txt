@@ -5,3 +5,5 @@ add_library(granrt_calibration STATIC ${GRANRT_CALIBRATION_SOURCES})
 target_include_directories(granrt_calibration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(granrt_calibration PUBLIC granrt_common PRIVATE granrt_warnings)
 target_link_libraries(granrt_calibration PUBLIC granrt_dem granrt_continuum Eigen3::Eigen)
+# scripts/plot_calibration.py is found through the source tree (or $GRANRT_CALIBRATION_PLOT_SCRIPT).
+target_compile_definitions(granrt_calibration PRIVATE GRANRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,74 @@
+#pragma once
+// `granrt calibrate RUN_DIR... --out FILE.toml`: DEM run directories -> calibration file.
+//
+//   1. Read every run (dem_run_samples.hpp): missing files or /layers datasets, a flow
+//      that stopped or never became steady, no core layer -> InputError naming the run
+//      and the reason; nothing is written.
+//   2. Fit (each fit rejected -> FitRejected, nothing written):
+//        mu(I)          rheology_fit.hpp      -> rheology.mu_s, mu_2, I_0
+//        phi(I, c)      rheology_fit.hpp      (reported in [fit]; groups with too few points noted)
+//        phi(c)         packing_fit.hpp       -> packing.phi_small, phi_large, mix_excess
+//        kappa_x, kappa_z diffusivity_fit.hpp -> diffusion.kappa_x, kappa_z
+//        segregation    segregation_fit.hpp   -> [segregation] law, length_scale,
+//                       pressure_weakening and C_size, C_dens (+ C_size_c, C_dens_c, C_p)
+//      Not measured here (kept from calibration/default.toml with its source and a note):
+//      viscosity.factor (needs the transverse-forcing runs, issue 5 item 2) and
+//      viscosity.surface_layer (a regularisation choice).
+//   3. Write FILE.toml (calibration_writer.hpp: validated, atomic), then FILE-figures/:
+//      fits.json (the data with error bars and the fitted curves) and the PNGs of
+//      scripts/plot_calibration.py (if /usr/bin/python3 has matplotlib).
+//
+// Single-species runs (R_d = R_rho = 1) count as the pure large phase (c = 1) when
+// their diameter equals d_l of a mixture run of the set, otherwise as the pure small
+// phase (c = 0).
+#include <string>
+#include <vector>
+
+#include "granrt/calibration/calibration_writer.hpp"
+#include "granrt/calibration/dem_run_samples.hpp"
+#include "granrt/calibration/diffusivity_fit.hpp"
+#include "granrt/calibration/packing_fit.hpp"
+#include "granrt/calibration/rheology_fit.hpp"
+#include "granrt/calibration/segregation_fit.hpp"
+#include "granrt/json.hpp"
+
+namespace granrt::calibration {
+
+struct CalibrationOptions {
+  SampleOptions samples;
+  LeastSquaresOptions lsq;
+  std::string name = "dem";  ///< calibration name (default: the output file stem)
+};
+
+struct CalibrationReport {
+  std::vector<RunSamples> runs;
+  std::vector<RheologyPoint> rheology;
+  std::vector<PackingPoint> packing;
+  std::vector<DisplacementSample> disp_x, disp_z;
+  std::vector<SegregationSample> segregation;
+  MuOfIFit mu_of_i;
+  std::vector<PhiOfIGroup> phi_of_i;
+  PackingFit packing_fit;
+  KappaFit kappa_x, kappa_z;
+  SegregationFit segregation_fit;
+  CalibrationResults results;
+  CalibrationProvenance provenance;
+  std::vector<std::string> notes;
+  /// Data and fitted curves for the plots (FILE-figures/fits.json).
+  Json figures_json() const;
+  /// Human-readable summary (printed by run_calibrate).
+  std::string text() const;
+};
+
+/// Steps 1-2 (no file written). Throws InputError / FitRejected.
+CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const CalibrationOptions& opt = {});
+
+/// Steps 1-3. Returns 0 on success. InputError when `dirs` is empty, when `out` exists
+/// and !force, or from steps 1-2 (nothing written); RunError on I/O failure.
+int run_calibrate(const std::vector<std::string>& dirs, const std::string& out, bool force);
+
+/// Run scripts/plot_calibration.py on FIG_DIR (holding fits.json). False (reason on
+/// stderr) when python3/matplotlib or the script is missing.
+bool plot_calibration(const std::string& fig_dir);
+
+}  // namespace granrt::calibration

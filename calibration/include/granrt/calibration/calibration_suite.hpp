@@ -1,0 +1,75 @@
+#pragma once
+// `granrt calibrate --suite CASE.toml --out FILE.toml`: the DEM runs a calibration
+// needs, as overrides of one base case (its materials: d, rho_s, R_d, R_rho, e, mu,
+// contact time), then run_calibrate on their directories.
+//
+// Plan (plan_calibration_suite), small periodic boxes (default H = 10 d, W = 10 d,
+// L = 8 d; W and L at least 3 (2 r_max + skin) = 7.05 d for the cell list):
+//   rheo_small_thXX    pure small phase (R_d = R_rho = 1) at every slope           mu(I), phi(I), kappa
+//   rheo_large_thXX    pure large phase (d = R_d d, rho = R_rho rho_s, R = 1)       mu(I), phi_large
+//   rheo_cCC_thXX      homogeneous mixtures c = 0.25, 0.5, 0.75 at every slope      mu(I), phi(I, c), kappa,
+//                                                                                   segregation (R_rho of the case)
+//   seg_rRR_cCC        segregation transients, R_d of the case, R_rho = 1, 1.5, 2,
+//                      c = 0.25, 0.5, 0.75 at the reference slope                   w_s(c, gammadot, p), sign change
+// Each run: t_end_steady (rheology) or t_end_segregation, output_interval, its own
+// seed (base seed + index). Slopes must lie between the stopping angle of an
+// H = 10 d layer and the angle where it accelerates for ever (checked by the
+// steady-window test of the calibration, which rejects a run that never became steady).
+//
+// Cost estimate per run: particles N = phi_0 W L H [(1 - c) / (pi d^3/6) + c / (pi d_l^3/6)],
+// steps = t_end / (dt_over_contact_time t_c), particle-steps = N x steps, wall time at
+// `particle_steps_per_core_s` (7e6 measured for granrt dem, one core) with `parallel_runs`
+// runs side by side on the 2 cores.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "granrt/case.hpp"
+#include "granrt/run_options.hpp"
+
+namespace granrt::calibration {
+
+struct SuiteOptions {
+  std::vector<double> slopes_deg = {24.0, 25.0, 26.0, 27.0, 28.0};
+  std::vector<double> mixtures = {0.25, 0.5, 0.75};
+  std::vector<double> segregation_density_ratios = {1.0, 1.5, 2.0};
+  double reference_slope_deg = 25.0;
+  double H = 10, W = 10, L = 8;      ///< d_small
+  double t_end_steady = 4.0;         ///< s
+  double t_end_segregation = 4.0;    ///< s
+  double output_interval = 0.05;     ///< s (also the displacement lag of the diffusion fit)
+  double particle_steps_per_core_s = 7e6;
+  int parallel_runs = 2;
+};
+
+struct SuiteRun {
+  std::string name;
+  std::string purpose;
+  std::vector<std::string> overrides;  ///< "key=value", applied to the base case in order
+  double particles = 0, steps = 0;
+  double core_seconds = 0;             ///< estimated
+};
+
+struct SuitePlan {
+  std::vector<SuiteRun> runs;
+  double particle_steps = 0;
+  double wall_seconds = 0;  ///< estimated with parallel_runs side by side
+  std::string text() const; ///< table: name, purpose, particles, steps, est. time
+};
+
+/// The plan for `base` (overrides validated against the schema: InputError on a bad
+/// key or value, e.g. a slope out of range).
+SuitePlan plan_calibration_suite(const Case& base, const SuiteOptions& opt = {});
+
+/// The DEM entry point (the lead passes granrt::dem::run_dem).
+using DemRunner = std::function<int(const Case&, const RunOptions&)>;
+
+/// Run every planned run into OUT_DIR/<name> (a run whose directory already holds a
+/// summary.json without "failed"/"interrupted" is kept: the suite resumes), one at a
+/// time, with progress and ETA on stdout, then run_calibrate(all dirs, out, force).
+/// OUT_DIR = FILE-runs next to `out`. Returns run_calibrate's code, or 1 if a run was
+/// interrupted.
+int run_calibration_suite(const std::string& case_path, const std::string& out, bool force, const DemRunner& run_dem,
+                          const SuiteOptions& opt = {});
+
+}  // namespace granrt::calibration

@@ -1,0 +1,93 @@
+#pragma once
+// From one DEM run directory to the samples of every calibration fit.
+//
+// Steady window: the outputs with t >= t_end - window_fraction (t_end - t_0) (at least
+// min_outputs). The flow is steady there when the mean downslope speed U(t)
+// (timeseries.csv) drifts by less than max_relative_drift: |dU/dt| T_window / <U> (dU/dt
+// from a least-squares line over the window); a flow with <U> < min_speed has stopped.
+// Otherwise the run is rejected (InputError naming the run, the drift and the window).
+//
+// Core layers: time-averaged phi_all(z) over the window; the free surface z_s is the
+// highest layer centre with phi >= phi_max / 2; core = layers with
+// base_margin d <= z <= z_s - surface_margin d_l (d, d_l the nominal diameters).
+//
+// Samples (time averages over the steady window with block-averaged standard errors:
+// the window is cut into min(5, n) blocks, stderr = std(block means) / sqrt(blocks)):
+//   rheology: per core layer, I = inertial_number_all, mu = mu_all, phi = phi_all, c = c_all;
+//   packing:  per core layer, (c, phi, rho* = phi_small + R_rho phi_large);
+//   diffusion: per core layer and steady output k >= 1, group all:
+//             var_x = msd_x - dx_mean^2, var_z likewise, lag = interval_k, sigma = var sqrt(2/(n-1)),
+//             gammadot = time-averaged |shear_rate_all|, d_bar = c d_l + (1 - c) d;
+//   segregation (runs with both species, R_d or R_rho != 1): per core layer and every
+//             output k >= 1 with c_min < c < 1 - c_min and both species present:
+//             w_s = (dz_mean_large - dz_mean_small) / interval, w_rel = (1 - c) w_s,
+//             sigma^2 = (1 - c)^2 (var_l / n_l + var_s / n_s) / interval^2; c, gammadot, p
+//             averaged over rows k - 1 and k.
+// Runs of one species (R_d = R_rho = 1) give rheology, packing and diffusion samples;
+// their packing c is `pure_phase_c` (0: small, 1: large), decided by run_calibrate.
+#include <string>
+#include <vector>
+
+#include "granrt/calibration/diffusivity_fit.hpp"
+#include "granrt/calibration/layer_history.hpp"
+#include "granrt/calibration/packing_fit.hpp"
+#include "granrt/calibration/rheology_fit.hpp"
+#include "granrt/calibration/segregation_fit.hpp"
+#include "granrt/case.hpp"
+#include "granrt/continuum/material.hpp"
+#include "granrt/timeseries.hpp"
+
+namespace granrt::calibration {
+
+struct SampleOptions {
+  double window_fraction = 0.5;
+  int min_outputs = 4;
+  double max_relative_drift = 0.05;
+  double min_speed = 1e-3;   ///< m/s
+  double base_margin = 2.0;  ///< d_small
+  double surface_margin = 1.5;  ///< d_large
+  double c_min = 0.02;
+};
+
+struct DemRunData {
+  std::string dir;
+  Case the_case;
+  continuum::Material material;
+  TimeSeries series;
+  LayerHistory layers;
+  long long seed = 0;
+  std::string granrt_version;
+  bool single_species() const;  ///< R_d = 1 and R_rho = 1
+};
+
+/// load_run() + /layers + the run's version attribute. InputError naming what is missing.
+DemRunData load_dem_run(const std::string& dir);
+
+struct SteadyWindow {
+  bool steady = false;
+  std::string reason;           ///< why not steady
+  size_t k_begin = 0, k_end = 0;  ///< outputs [k_begin, k_end)
+  double t_begin = 0, t_end = 0;
+  double mean_speed = 0, relative_drift = 0;
+};
+
+SteadyWindow find_steady_window(const DemRunData& run, const SampleOptions& opt = {});
+
+struct RunSamples {
+  SteadyWindow window;
+  std::vector<size_t> core_layers;
+  double surface_z = 0;
+  std::vector<RheologyPoint> rheology;
+  std::vector<PackingPoint> packing;
+  std::vector<DisplacementSample> disp_x, disp_z;
+  std::vector<SegregationSample> segregation;
+};
+
+/// All samples of a run. InputError: the flow is not steady (reason), no core layer.
+/// `pure_phase_c` is used for single-species runs only.
+RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const SampleOptions& opt = {});
+
+/// Mean and block-averaged standard error of `v` (min(5, n) blocks).
+std::pair<double, double> block_mean(const std::vector<double>& v);
+
+}  // namespace granrt::calibration

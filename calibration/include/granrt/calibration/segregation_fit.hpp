@@ -1,0 +1,85 @@
+#pragma once
+// Segregation velocity laws fitted to DEM segregation transients (issue 5, item 3).
+//
+// Convention (segregation_velocity.hpp): flux F = w_s c (1 - c); the large grains move
+// relative to the mixture (volume-weighted) with
+//
+//   w_l - w_mix = w_s (1 - c)      and   w_s = w_l - w_small.
+//
+// Each sample is one layer and one output interval of a mixed DEM run:
+// (c, gammadot, p, w_l - w_mix) with w = mean z-displacement / interval of the species
+// (drift over the interval, not the instantaneous velocity) and sigma from the
+// displacement scatter. The model is the continuum closure itself
+// (continuum::SegregationVelocity::w_s, so the file reproduces what was fitted):
+//
+//   fan :  w_s = gammadot l (C_size ln R_d - C_dens ln R_rho)                    (Fan 2014)
+//   duan:  w_s = gammadot l [(C_size ln R_d - C_dens ln R_rho)
+//                            + c (C_size_c ln R_d - C_dens_c ln R_rho)]           (Duan 2021)
+//   + pressure weakening (Trewhela, Ancey & Gray 2021 form):
+//          w_s -> w_s / (1 + p / (C_p rho_p g d_bar))
+//   l = d_small or d_bar.
+//
+// Every candidate (law x weakening x length scale) is fitted by weighted least squares
+// and ranked by AICc = n ln(chi2/n) + 2k + 2k(k+1)/(n-k-1); the smallest wins. C_size
+// needs samples with R_d != 1, C_dens samples with R_rho != 1 (else the candidate is
+// rejected, naming the missing material). Sign change: for the chosen law and each
+// material, c* with w_s(c*) = 0 in (0, 1) and its delta-method stderr; and the
+// concentration where the binned measured w_s changes sign.
+#include <string>
+#include <vector>
+
+#include "granrt/calibration/least_squares.hpp"
+#include "granrt/continuum/closures/segregation_velocity.hpp"
+#include "granrt/continuum/material.hpp"
+
+namespace granrt::calibration {
+
+struct SegregationSample {
+  double c = 0;         ///< large-particle concentration of the layer
+  double gammadot = 0;  ///< |shear rate|, 1/s
+  double p = 0;         ///< mixture pressure, Pa
+  double w_rel = 0;     ///< w_l - w_mix = (1 - c)(w_l - w_small), m/s
+  double w_err = 0;     ///< standard error of w_rel, m/s
+  continuum::Material material;  ///< R_d, R_rho, d, rho_s, g of the run
+  std::string origin;
+};
+
+struct SegregationCandidate {
+  continuum::SegregationLaw law = continuum::SegregationLaw::fan;
+  continuum::SegregationLength length = continuum::SegregationLength::d_small;
+  bool pressure_weakening = false;
+  std::string label() const;  ///< e.g. "duan/d_bar/pressure"
+};
+
+struct SegregationCandidateFit {
+  SegregationCandidate candidate;
+  bool ok = false;
+  std::string rejected;  ///< reason when !ok
+  FitResult fit;         ///< parameters C_size, C_dens [, C_size_c, C_dens_c] [, C_p]
+  continuum::SegregationVelocity closure() const;  ///< the fitted closure
+};
+
+struct SignChange {
+  double size_ratio = 1, density_ratio = 1;
+  bool predicted = false;        ///< the chosen law has w_s = 0 at some c in (0, 1)
+  double c_star = 0, c_star_err = 0;
+  bool measured = false;         ///< the binned measured w_s changes sign
+  double c_measured = 0;
+};
+
+struct SegregationFit {
+  std::vector<SegregationCandidateFit> candidates;  ///< every candidate, fitted or rejected
+  int best = -1;                                    ///< index of the smallest AICc
+  std::vector<SignChange> sign_changes;             ///< per material
+  const SegregationCandidateFit& chosen() const { return candidates.at(static_cast<size_t>(best)); }
+};
+
+/// All 8 candidates by default.
+std::vector<SegregationCandidate> all_segregation_candidates();
+
+/// Fit the candidates; FitRejected if every one is rejected (reasons joined).
+SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
+                               const std::vector<SegregationCandidate>& candidates = all_segregation_candidates(),
+                               const LeastSquaresOptions& opt = {});
+
+}  // namespace granrt::calibration

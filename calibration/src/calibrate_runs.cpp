@@ -1,0 +1,394 @@
+// granrt calibrate RUN_DIR... (see calibrate_runs.hpp).
+#include "granrt/calibration/calibrate_runs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "granrt/atomic_file.hpp"
+#include "granrt/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace granrt::calibration {
+
+namespace {
+
+std::string range_text(const char* var, double lo, double hi, const std::string& unit = "") {
+  std::ostringstream os;
+  os.precision(4);
+  os << var << " in [" << lo << ", " << hi << "]" << (unit.empty() ? "" : " " + unit);
+  return os.str();
+}
+
+continuum::CalibrationEntry measured(const FitResult& f, const std::string& param, const std::string& fit_range,
+                                     const std::string& provenance) {
+  continuum::CalibrationEntry e;
+  e.value = f.value(param);
+  e.std_error = f.std_error(param);
+  e.source = kDemCalibrationSource;
+  e.provenance = provenance;
+  std::ostringstream os;
+  os.precision(4);
+  os << fit_range << "; fit '" << f.what << "': n = " << f.n_points << ", chi2/dof = " << f.residual_variance
+     << ", rms residual = " << f.rms_residual;
+  e.fit_range = os.str();
+  return e;
+}
+
+Json vec(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (double x : v) a.push_back(Json(x));
+  return a;
+}
+
+}  // namespace
+
+CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const CalibrationOptions& opt) {
+  if (dirs.empty()) throw InputError("granrt calibrate: no DEM run directory given");
+  CalibrationReport rep;
+  std::vector<DemRunData> runs;
+  for (const auto& d : dirs) runs.push_back(load_dem_run(d));
+  std::vector<double> large_diameters;
+  for (const auto& r : runs)
+    if (!r.single_species()) large_diameters.push_back(r.material.d_large());
+  std::set<std::string> versions;
+  for (const auto& r : runs) {
+    double phase = 0.0;
+    if (r.single_species())
+      for (double dl : large_diameters)
+        if (std::abs(r.material.d_small - dl) <= 1e-6 * dl) phase = 1.0;
+    RunSamples s = extract_samples(r, phase, opt.samples);
+    rep.rheology.insert(rep.rheology.end(), s.rheology.begin(), s.rheology.end());
+    rep.packing.insert(rep.packing.end(), s.packing.begin(), s.packing.end());
+    rep.disp_x.insert(rep.disp_x.end(), s.disp_x.begin(), s.disp_x.end());
+    rep.disp_z.insert(rep.disp_z.end(), s.disp_z.begin(), s.disp_z.end());
+    rep.segregation.insert(rep.segregation.end(), s.segregation.begin(), s.segregation.end());
+    rep.runs.push_back(std::move(s));
+    rep.provenance.run_dirs.push_back(fs::absolute(r.dir).lexically_normal().string());
+    rep.provenance.case_names.push_back(r.the_case.name);
+    rep.provenance.seeds.push_back(r.seed);
+    versions.insert(r.granrt_version);
+  }
+  for (const auto& v : versions) rep.provenance.granrt_version += (rep.provenance.granrt_version.empty() ? "" : ", ") + v;
+  rep.provenance.date = utc_now_iso8601();
+  rep.provenance.name = opt.name;
+  const std::string prov = rep.provenance.summary();
+
+  // Fits: every rejection propagates (nothing is written).
+  rep.mu_of_i = fit_mu_of_i(rep.rheology, opt.lsq);
+  try {
+    rep.phi_of_i = fit_phi_of_i(rep.rheology, opt.lsq);
+  } catch (const FitRejected& e) {
+    rep.notes.push_back(std::string("phi(I, c) not reported: ") + e.what());
+  }
+  rep.packing_fit = fit_packing(rep.packing, opt.lsq);
+  rep.kappa_x = fit_kappa("x", rep.disp_x, OffsetMode::automatic, opt.lsq);
+  rep.kappa_z = fit_kappa("z", rep.disp_z, OffsetMode::automatic, opt.lsq);
+  if (rep.segregation.empty())
+    throw FitRejected("fit 'segregation' rejected: no segregation samples (the runs need both species, R_d or R_rho != 1, "
+                      "and layers with " + std::to_string(opt.samples.c_min) + " < c < " +
+                      std::to_string(1 - opt.samples.c_min) + ")");
+  rep.segregation_fit = fit_segregation(rep.segregation, all_segregation_candidates(), opt.lsq);
+
+  // Results.
+  CalibrationResults& res = rep.results;
+  const auto& mf = rep.mu_of_i.fit;
+  const std::string I_range = range_text("I", rep.mu_of_i.I_min, rep.mu_of_i.I_max) + " (" +
+                              std::to_string(mf.n_points) + " core layers)";
+  for (const char* p : {"mu_s", "mu_2", "I_0"}) res.entries[std::string("rheology.") + p] = measured(mf, p, I_range, prov);
+  const std::string c_range = range_text("c", rep.packing_fit.c_min, rep.packing_fit.c_max);
+  for (const char* p : {"phi_small", "phi_large", "mix_excess"})
+    res.entries[std::string("packing.") + p] = measured(rep.packing_fit.fit, p, c_range, prov);
+  for (const KappaFit* k : {&rep.kappa_x, &rep.kappa_z}) {
+    std::string fr = range_text("gammadot tau", k->min_strain, k->max_strain) + ", " +
+                     std::to_string(k->distinct_lags) + " lag(s)" +
+                     (k->fit.names.size() > 1 ? ", ballistic offset fitted" : "");
+    res.entries["diffusion.kappa_" + k->direction] = measured(k->fit, "kappa", fr, prov);
+  }
+  const auto& ch = rep.segregation_fit.chosen();
+  res.segregation_law = continuum::to_string(ch.candidate.law);
+  res.segregation_length = continuum::to_string(ch.candidate.length);
+  res.pressure_weakening = ch.candidate.pressure_weakening;
+  {
+    double cl = 1, chh = 0, gl = 1e300, gh = 0, pl = 1e300, ph = 0;
+    std::set<double> rr;
+    for (const auto& a : rep.segregation) {
+      cl = std::min(cl, a.c), chh = std::max(chh, a.c);
+      gl = std::min(gl, a.gammadot), gh = std::max(gh, a.gammadot);
+      pl = std::min(pl, a.p), ph = std::max(ph, a.p);
+      rr.insert(a.material.density_ratio);
+    }
+    std::ostringstream fr;
+    fr.precision(4);
+    fr << range_text("c", cl, chh) << ", " << range_text("gammadot", gl, gh, "1/s") << ", "
+       << range_text("p", pl, ph, "Pa") << ", R_rho in {";
+    bool first = true;
+    for (double r : rr) {
+      fr << (first ? "" : ", ") << r;
+      first = false;
+    }
+    fr << "}";
+    for (const auto& n : ch.fit.names) res.entries["segregation." + n] = measured(ch.fit, n, fr.str(), prov);
+    std::ostringstream ls;
+    ls.precision(5);
+    ls << "granrt DEM calibration: " << ch.candidate.label() << " has the smallest AICc of "
+       << rep.segregation_fit.candidates.size() << " candidate laws";
+    res.law_source = ls.str();
+  }
+  // Not measured: from the literature default.
+  const continuum::CalibrationFile def = continuum::load_calibration("default");
+  for (const char* n : {"viscosity.factor", "viscosity.surface_layer"}) {
+    continuum::CalibrationEntry e = def.entries.at(n);
+    e.provenance = "not measured by granrt calibrate (" + e.provenance + "; from " + def.path + ")";
+    res.entries[n] = e;
+  }
+  res.viscosity_law = def.settings.at("viscosity.law");
+  res.notes.push_back("viscosity.factor: the transverse-forcing measurement (issue 5, item 2) is not part of this "
+                      "calibration; the plain secant viscosity of default.toml is kept.");
+  // Fit statistics.
+  auto stat = [&](const FitResult& f) { return describe(f); };
+  res.fit_statistics["mu_of_i"] = stat(mf);
+  res.fit_statistics["packing"] = stat(rep.packing_fit.fit);
+  {
+    std::ostringstream os;
+    os.precision(4);
+    os << rep.packing_fit.rho_star_rms_residual;
+    res.fit_statistics["packing.rho_star_rms_residual"] = os.str();
+  }
+  res.fit_statistics["kappa_x"] = stat(rep.kappa_x.fit);
+  res.fit_statistics["kappa_z"] = stat(rep.kappa_z.fit);
+  for (const auto& g : rep.phi_of_i) res.fit_statistics["phi_of_i." + g.fit.what.substr(g.fit.what.find("c = "))] = stat(g.fit);
+  for (const auto& cf : rep.segregation_fit.candidates) {
+    std::ostringstream os;
+    os.precision(6);
+    if (cf.ok)
+      os << "AICc = " << cf.fit.aicc() << "; " << describe(cf.fit);
+    else
+      os << "rejected: " << cf.rejected;
+    res.fit_statistics["segregation." + cf.candidate.label()] = os.str();
+  }
+  for (const auto& sc : rep.segregation_fit.sign_changes) {
+    std::ostringstream os;
+    os.precision(4);
+    os << "law: " << (sc.predicted ? "w_s = 0 at c* = " + std::to_string(sc.c_star) + " +- " + std::to_string(sc.c_star_err)
+                                   : std::string("no sign change in (0, 1)"))
+       << "; data: "
+       << (sc.measured ? "binned w_s changes sign at c = " + std::to_string(sc.c_measured)
+                       : std::string("no sign change"));
+    std::ostringstream key;
+    key << "sign_change.R_d=" << sc.size_ratio << ",R_rho=" << sc.density_ratio;
+    res.fit_statistics[key.str()] = os.str();
+  }
+  for (const auto& n : rep.notes) res.notes.push_back(n);
+  return rep;
+}
+
+Json CalibrationReport::figures_json() const {
+  Json j = Json::object();
+  {
+    Json m = Json::object();
+    std::vector<double> I, mu, err;
+    for (const auto& p : rheology) {
+      I.push_back(p.I);
+      mu.push_back(p.mu);
+      err.push_back(p.mu_err);
+    }
+    m["I"] = vec(I);
+    m["mu"] = vec(mu);
+    m["mu_err"] = vec(err);
+    std::vector<double> ci, cm;
+    const double lo = std::max(mu_of_i.I_min * 0.5, 1e-4), hi = mu_of_i.I_max * 1.5;
+    for (int i = 0; i <= 100; ++i) {
+      const double x = lo * std::pow(hi / lo, i / 100.0);
+      ci.push_back(x);
+      cm.push_back(mu_of_i.mu(x));
+    }
+    m["curve_I"] = vec(ci);
+    m["curve_mu"] = vec(cm);
+    m["label"] = describe(mu_of_i.fit);
+    j["mu_of_i"] = m;
+  }
+  {
+    Json pk = Json::object();
+    std::vector<double> c, phi, err, rs, rr;
+    for (const auto& p : packing) {
+      c.push_back(p.c);
+      phi.push_back(p.phi);
+      err.push_back(p.phi_err);
+      rs.push_back(p.rho_star);
+      rr.push_back(p.density_ratio);
+    }
+    pk["c"] = vec(c);
+    pk["phi"] = vec(phi);
+    pk["phi_err"] = vec(err);
+    pk["rho_star"] = vec(rs);
+    pk["density_ratio"] = vec(rr);
+    std::vector<double> cc, cp;
+    for (int i = 0; i <= 50; ++i) {
+      cc.push_back(i / 50.0);
+      cp.push_back(packing_fit.packing().phi(i / 50.0));
+    }
+    pk["curve_c"] = vec(cc);
+    pk["curve_phi"] = vec(cp);
+    Json rsc = Json::array();  // one curve per density ratio (object keys would nest on the dot)
+    std::set<double> ratios(rr.begin(), rr.end());
+    for (double R : ratios) {
+      std::vector<double> v;
+      for (double x : cc) v.push_back(packing_fit.rho_star(x, R));
+      Json cur = Json::object();
+      cur["density_ratio"] = Json(R);
+      cur["rho_star"] = vec(v);
+      rsc.push_back(cur);
+    }
+    pk["curve_rho_star"] = rsc;
+    pk["label"] = describe(packing_fit.fit);
+    j["packing"] = pk;
+  }
+  for (const KappaFit* k : {&kappa_x, &kappa_z}) {
+    const auto& ds = k->direction == "x" ? disp_x : disp_z;
+    Json d = Json::object();
+    std::vector<double> X, y, e;
+    for (const auto& a : ds) {
+      X.push_back(2 * std::abs(a.gammadot) * a.lag);
+      y.push_back(a.variance / (a.d_bar * a.d_bar));
+      e.push_back(a.variance_err / (a.d_bar * a.d_bar));
+    }
+    d["X"] = vec(X);
+    d["y"] = vec(y);
+    d["y_err"] = vec(e);
+    d["kappa"] = Json(k->fit.value("kappa"));
+    d["b"] = Json(k->fit.names.size() > 1 ? k->fit.value("b") : 0.0);
+    d["label"] = describe(k->fit);
+    j["kappa_" + k->direction] = d;
+  }
+  {
+    Json s = Json::object();
+    const auto& ch = segregation_fit.chosen();
+    const continuum::SegregationVelocity sv = ch.closure();
+    Json groups = Json::array();
+    std::map<std::pair<double, double>, std::vector<const SegregationSample*>> by;
+    for (const auto& a : segregation) by[{a.material.size_ratio, a.material.density_ratio}].push_back(&a);
+    for (const auto& [key, list] : by) {
+      Json g = Json::object();
+      std::vector<double> c, S, e, pp;
+      const auto& m = list.front()->material;
+      for (const auto* a : list) {
+        const double l = ch.candidate.length == continuum::SegregationLength::d_small ? m.d_small : m.d_bar(a->c);
+        const double sc = (1 - a->c) * a->gammadot * l;
+        c.push_back(a->c);
+        S.push_back(a->w_rel / sc);
+        e.push_back(a->w_err / sc);
+        pp.push_back(a->p);
+      }
+      std::vector<double> sorted = pp;
+      std::sort(sorted.begin(), sorted.end());
+      const double p_med = sorted[sorted.size() / 2];
+      std::vector<double> cc, cs;
+      for (int i = 0; i <= 50; ++i) {
+        const double x = i / 50.0;
+        const double l = ch.candidate.length == continuum::SegregationLength::d_small ? m.d_small : m.d_bar(x);
+        cc.push_back(x);
+        cs.push_back(sv.w_s(x, 1.0, p_med, m) / l);  // S(c) x weakening at the median pressure
+      }
+      g["size_ratio"] = Json(key.first);
+      g["density_ratio"] = Json(key.second);
+      g["c"] = vec(c);
+      g["S"] = vec(S);
+      g["S_err"] = vec(e);
+      g["curve_c"] = vec(cc);
+      g["curve_S"] = vec(cs);
+      g["p_median"] = Json(p_med);
+      groups.push_back(g);
+    }
+    s["groups"] = groups;
+    s["law"] = ch.candidate.label();
+    s["label"] = describe(ch.fit);
+    Json table = Json::array();
+    for (const auto& cf : segregation_fit.candidates) {
+      Json t = Json::object();
+      t["law"] = cf.candidate.label();
+      t["ok"] = Json(cf.ok);
+      if (cf.ok) t["aicc"] = Json(std::isfinite(cf.fit.aicc()) ? cf.fit.aicc() : cf.fit.aic());
+      t["detail"] = cf.ok ? describe(cf.fit) : cf.rejected;
+      table.push_back(t);
+    }
+    s["candidates"] = table;
+    j["segregation"] = s;
+  }
+  return j;
+}
+
+std::string CalibrationReport::text() const {
+  std::ostringstream os;
+  os << "calibration from " << runs.size() << " DEM run(s)\n";
+  os << "  " << describe(mu_of_i.fit) << "\n    I range [" << mu_of_i.I_min << ", " << mu_of_i.I_max << "]\n";
+  for (const auto& g : phi_of_i) os << "  " << describe(g.fit) << "\n";
+  os << "  " << describe(packing_fit.fit) << "\n";
+  os << "  " << describe(kappa_x.fit) << "\n  " << describe(kappa_z.fit) << "\n";
+  os << "  segregation laws (AICc, smaller is better):\n";
+  for (size_t i = 0; i < segregation_fit.candidates.size(); ++i) {
+    const auto& cf = segregation_fit.candidates[i];
+    os << "    " << (static_cast<int>(i) == segregation_fit.best ? "* " : "  ") << cf.candidate.label() << ": ";
+    if (cf.ok)
+      os << "AICc " << cf.fit.aicc() << "  " << describe(cf.fit) << "\n";
+    else
+      os << cf.rejected << "\n";
+  }
+  for (const auto& n : notes) os << "  note: " << n << "\n";
+  return os.str();
+}
+
+bool plot_calibration(const std::string& fig_dir) {
+  std::string py = "/usr/bin/python3";
+  if (!fs::exists(py)) py = "python3";
+  std::string script = std::string(GRANRT_SOURCE_DIR) + "/scripts/plot_calibration.py";
+  if (const char* s = std::getenv("GRANRT_CALIBRATION_PLOT_SCRIPT")) script = s;
+  if (!fs::exists(script)) {
+    std::cerr << "granrt calibrate: figures skipped: plotting script " << script << " not found\n";
+    return false;
+  }
+  const std::string probe = py + " -c 'import matplotlib' >/dev/null 2>&1";
+  if (std::system(probe.c_str()) != 0) {
+    std::cerr << "granrt calibrate: figures skipped: " << py << " lacks matplotlib (install python3-matplotlib)\n";
+    return false;
+  }
+  const std::string cmd = py + " '" + script + "' '" + fig_dir + "' > '" + fig_dir + "/plot.log' 2>&1";
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "granrt calibrate: figures failed; see " << fig_dir << "/plot.log\n";
+    return false;
+  }
+  return true;
+}
+
+int run_calibrate(const std::vector<std::string>& dirs, const std::string& out, bool force) {
+  if (out.empty()) throw InputError("granrt calibrate: --out FILE.toml is required");
+  if (dirs.empty()) throw InputError("granrt calibrate: no DEM run directory given (granrt calibrate RUN_DIR... --out FILE)");
+  std::error_code ec;
+  if (fs::exists(out, ec) && !force)
+    throw InputError("granrt calibrate: '" + out + "' exists (use --force to replace it)");
+  CalibrationOptions opt;
+  opt.name = fs::path(out).stem().string();
+  CalibrationReport rep = calibrate_runs(dirs, opt);
+  write_calibration(out, rep.results, rep.provenance);
+  std::cout << rep.text() << "wrote " << out << "\n";
+  const fs::path fig = fs::path(out).parent_path() / (fs::path(out).stem().string() + "-figures");
+  fs::create_directories(fig, ec);
+  if (ec) throw RunError("granrt calibrate: cannot create " + fig.string() + ": " + ec.message());
+  try {
+    Json j = rep.figures_json();
+    j.check_finite();
+    write_file_atomic((fig / "fits.json").string(), j.dump());
+  } catch (const std::logic_error& e) {  // a non-finite plot value: the calibration itself is written and valid
+    std::cerr << "granrt calibrate: figures skipped: " << e.what() << "\n";
+    return 0;
+  }
+  if (plot_calibration(fig.string())) std::cout << "figures in " << fig.string() << "\n";
+  return 0;
+}
+
+}  // namespace granrt::calibration

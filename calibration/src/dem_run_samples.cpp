@@ -1,0 +1,248 @@
+// DEM run directory -> calibration samples (see dem_run_samples.hpp).
+#include "granrt/calibration/dem_run_samples.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "granrt/errors.hpp"
+#include "granrt/h5_file.hpp"
+#include "granrt/run_record.hpp"
+
+namespace fs = std::filesystem;
+
+namespace granrt::calibration {
+
+bool DemRunData::single_species() const {
+  return std::abs(material.size_ratio - 1.0) < 1e-12 && std::abs(material.density_ratio - 1.0) < 1e-12;
+}
+
+DemRunData load_dem_run(const std::string& dir) {
+  RunRecord rec = load_run(dir);
+  DemRunData r;
+  r.dir = dir;
+  if (rec.solver != "dem" && rec.solver != "lammps")
+    throw InputError("run directory '" + dir + "': solver is '" + rec.solver +
+                     "', the calibration needs DEM runs (granrt dem)");
+  r.the_case = rec.the_case;
+  r.material = continuum::Material::from_case(r.the_case);
+  r.series = rec.series;
+  if (!r.series.has("mean_downslope_speed"))
+    throw InputError("run directory '" + dir + "': timeseries.csv has no column 'mean_downslope_speed'");
+  const std::string h5 = (fs::path(dir) / "data.h5").string();
+  r.layers = read_layer_history(h5);
+  r.seed = r.the_case.integer("initial.seed");
+  H5File f(h5, H5File::Mode::Read);
+  try {
+    r.granrt_version = f.read_string_attribute("/", "granrt_version");
+  } catch (const std::exception&) {
+    r.granrt_version = "unknown";
+  }
+  if (r.layers.n_out < 2) throw InputError("run directory '" + dir + "': /layers holds fewer than 2 outputs");
+  return r;
+}
+
+std::pair<double, double> block_mean(const std::vector<double>& v) {
+  const size_t n = v.size();
+  if (n == 0) return {0.0, 0.0};
+  double m = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(n);
+  const size_t nb = std::min<size_t>(5, n);
+  if (nb < 2) return {m, 0.0};
+  std::vector<double> bm(nb, 0.0);
+  for (size_t b = 0; b < nb; ++b) {
+    const size_t i0 = b * n / nb, i1 = (b + 1) * n / nb;
+    for (size_t i = i0; i < i1; ++i) bm[b] += v[i];
+    bm[b] /= static_cast<double>(i1 - i0);
+  }
+  double s = 0;
+  for (double x : bm) s += (x - m) * (x - m);
+  return {m, std::sqrt(s / static_cast<double>(nb - 1) / static_cast<double>(nb))};
+}
+
+SteadyWindow find_steady_window(const DemRunData& run, const SampleOptions& opt) {
+  SteadyWindow w;
+  const auto& t = run.layers.t;
+  const size_t n = t.size();
+  const double t_cut = t.back() - opt.window_fraction * (t.back() - t.front());
+  size_t k0 = n;
+  while (k0 > 0 && t[k0 - 1] >= t_cut) --k0;
+  k0 = std::min(k0, n >= static_cast<size_t>(opt.min_outputs) ? n - static_cast<size_t>(opt.min_outputs) : 0);
+  k0 = std::max<size_t>(k0, 1);  // row 0 has no displacement interval
+  w.k_begin = k0;
+  w.k_end = n;
+  w.t_begin = t[std::min(k0, n - 1)];
+  w.t_end = t.back();
+  std::ostringstream why;
+  if (n - k0 < static_cast<size_t>(opt.min_outputs)) {
+    why << n - std::min(k0, n) << " outputs in the averaging window (need " << opt.min_outputs << ")";
+    w.reason = why.str();
+    return w;
+  }
+  // Mean downslope speed of timeseries.csv at the window's times (same output times).
+  const auto ts = run.series.column("t"), U = run.series.column("mean_downslope_speed");
+  std::vector<double> tt, uu;
+  for (size_t i = 0; i < ts.size(); ++i)
+    if (ts[i] >= w.t_begin - 1e-12 && ts[i] <= w.t_end + 1e-12) {
+      tt.push_back(ts[i]);
+      uu.push_back(U[i]);
+    }
+  if (tt.size() < 2) {
+    w.reason = "timeseries.csv has no rows in the averaging window";
+    return w;
+  }
+  double mt = 0, mu = 0;
+  for (size_t i = 0; i < tt.size(); ++i) {
+    mt += tt[i];
+    mu += uu[i];
+  }
+  mt /= static_cast<double>(tt.size());
+  mu /= static_cast<double>(tt.size());
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < tt.size(); ++i) {
+    sxy += (tt[i] - mt) * (uu[i] - mu);
+    sxx += (tt[i] - mt) * (tt[i] - mt);
+  }
+  const double slope = sxx > 0 ? sxy / sxx : 0.0;
+  w.mean_speed = mu;
+  w.relative_drift = mu != 0 ? std::abs(slope) * (w.t_end - w.t_begin) / std::abs(mu) : 0.0;
+  if (std::abs(mu) < opt.min_speed) {
+    why << "the flow has stopped: mean downslope speed " << mu << " m/s over t in [" << w.t_begin << ", " << w.t_end
+        << "] s (below " << opt.min_speed << " m/s)";
+    w.reason = why.str();
+    return w;
+  }
+  if (w.relative_drift > opt.max_relative_drift) {
+    why << "the flow never became steady: mean downslope speed " << (slope > 0 ? "grows" : "falls") << " by "
+        << 100.0 * w.relative_drift << "% over the averaging window t in [" << w.t_begin << ", " << w.t_end
+        << "] s (mean " << mu << " m/s; tolerance " << 100.0 * opt.max_relative_drift
+        << "%); run longer (run.t_end) or choose a slope where the flow is steady";
+    w.reason = why.str();
+    return w;
+  }
+  w.steady = true;
+  return w;
+}
+
+RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const SampleOptions& opt) {
+  RunSamples s;
+  s.window = find_steady_window(run, opt);
+  if (!s.window.steady) throw InputError("DEM run '" + run.dir + "' rejected: " + s.window.reason);
+  const LayerHistory& L = run.layers;
+  const continuum::Material& m = run.material;
+  const size_t k0 = s.window.k_begin, k1 = s.window.k_end, nl = L.n_layers;
+  auto series = [&](const std::string& gq, size_t j) {
+    std::vector<double> v;
+    for (size_t k = k0; k < k1; ++k) v.push_back(L.at(gq, k, j));
+    return v;
+  };
+  // Free surface and core.
+  std::vector<double> phi_avg(nl);
+  double phi_max = 0;
+  for (size_t j = 0; j < nl; ++j) {
+    phi_avg[j] = block_mean(series("all/phi", j)).first;
+    phi_max = std::max(phi_max, phi_avg[j]);
+  }
+  size_t top = 0;
+  for (size_t j = 0; j < nl; ++j)
+    if (phi_avg[j] >= 0.5 * phi_max) top = j;
+  s.surface_z = L.z[top];
+  const double z_lo = opt.base_margin * m.d_small, z_hi = s.surface_z - opt.surface_margin * m.d_large();
+  for (size_t j = 0; j < nl; ++j)
+    if (L.z[j] >= z_lo && L.z[j] <= z_hi) s.core_layers.push_back(j);
+  if (s.core_layers.empty()) {
+    std::ostringstream os;
+    os << "DEM run '" << run.dir << "' rejected: no core layer between " << z_lo << " m above the base and "
+       << z_hi << " m (free surface at " << s.surface_z << " m): the flow is too thin for the margins";
+    throw InputError(os.str());
+  }
+  const bool single = run.single_species();
+  const double floor_rel = 1e-6;
+  auto err = [&](double se, double mean) { return std::max({se, floor_rel * std::abs(mean), 1e-12}); };
+  const double c_nominal = single ? pure_phase_c : run.the_case.real("initial.large_fraction");
+  for (size_t j : s.core_layers) {
+    const std::string origin = run.dir + " layer " + std::to_string(j);
+    const auto [I, I_se] = block_mean(series("all/inertial_number", j));
+    const auto [mu, mu_se] = block_mean(series("all/mu", j));
+    const auto [phi, phi_se] = block_mean(series("all/phi", j));
+    auto [c, c_se] = block_mean(series("all/c", j));
+    if (single) c = pure_phase_c;
+    (void)I_se;
+    (void)c_se;
+    RheologyPoint rp;
+    rp.I = I;
+    rp.mu = mu;
+    rp.mu_err = err(mu_se, mu);
+    rp.phi = phi;
+    rp.phi_err = err(phi_se, phi);
+    rp.c = c;
+    rp.c_group = c_nominal;
+    rp.origin = origin;
+    s.rheology.push_back(rp);
+    PackingPoint pp;
+    pp.c = c;
+    pp.phi = phi;
+    pp.phi_err = rp.phi_err;
+    const double ps = block_mean(series("small/phi", j)).first, pl = block_mean(series("large/phi", j)).first;
+    pp.density_ratio = m.density_ratio;
+    pp.rho_star = single ? 0.0 : ps + m.density_ratio * pl;  // single species: no reference density here
+    pp.origin = origin;
+    s.packing.push_back(pp);
+    // Diffusion: one sample per steady output.
+    const double gd = block_mean([&] {
+                        auto v = series("all/shear_rate", j);
+                        for (double& x : v) x = std::abs(x);
+                        return v;
+                      }()).first;
+    const double d_bar = single ? m.d_small : m.d_bar(c);
+    for (size_t k = k0; k < k1; ++k) {
+      const double n = L.at("all/count", k - 1, j);
+      if (!(L.interval[k] > 0) || n < 3) continue;
+      for (int dir = 0; dir < 2; ++dir) {
+        const std::string q = dir == 0 ? "x" : "z";
+        const double mean = L.at("all/d" + q + "_mean", k, j), msd = L.at("all/msd_" + q, k, j);
+        const double var = msd - mean * mean;
+        if (!(var > 0)) continue;
+        DisplacementSample d;
+        d.lag = L.interval[k];
+        d.variance = var;
+        d.variance_err = var * std::sqrt(2.0 / (n - 1.0));
+        d.gammadot = gd;
+        d.d_bar = d_bar;
+        d.origin = origin + " output " + std::to_string(k);
+        (dir == 0 ? s.disp_x : s.disp_z).push_back(d);
+      }
+    }
+  }
+  // Segregation: the whole run (the transient), core layers.
+  if (!single) {
+    for (size_t k = 1; k < L.n_out; ++k) {
+      const double dt = L.interval[k];
+      if (!(dt > 0)) continue;
+      for (size_t j : s.core_layers) {
+        const double nl_ = L.at("large/count", k - 1, j), ns = L.at("small/count", k - 1, j);
+        if (nl_ < 2 || ns < 2) continue;
+        const double c = 0.5 * (L.at("all/c", k - 1, j) + L.at("all/c", k, j));
+        if (!(c > opt.c_min && c < 1.0 - opt.c_min)) continue;
+        const double ml = L.at("large/dz_mean", k, j), ms = L.at("small/dz_mean", k, j);
+        const double vl = std::max(0.0, L.at("large/msd_z", k, j) - ml * ml);
+        const double vs = std::max(0.0, L.at("small/msd_z", k, j) - ms * ms);
+        SegregationSample a;
+        a.c = c;
+        a.gammadot = 0.5 * (std::abs(L.at("all/shear_rate", k - 1, j)) + std::abs(L.at("all/shear_rate", k, j)));
+        a.p = 0.5 * (L.at("all/p", k - 1, j) + L.at("all/p", k, j));
+        a.w_rel = (1.0 - c) * (ml - ms) / dt;
+        a.w_err = (1.0 - c) * std::sqrt(vl / nl_ + vs / ns) / dt;
+        if (!(a.w_err > 0) || !(a.gammadot > 0)) continue;
+        a.material = m;
+        a.origin = run.dir + " layer " + std::to_string(j) + " output " + std::to_string(k);
+        s.segregation.push_back(a);
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace granrt::calibration

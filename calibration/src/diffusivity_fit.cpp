@@ -1,0 +1,85 @@
+// kappa from displacement variances (see diffusivity_fit.hpp).
+#include "granrt/calibration/diffusivity_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+namespace granrt::calibration {
+
+KappaFit fit_kappa(const std::string& direction, const std::vector<DisplacementSample>& samples, OffsetMode offset,
+                   const LeastSquaresOptions& opt) {
+  const std::string what = "kappa_" + direction;
+  const int n = static_cast<int>(samples.size());
+  Eigen::VectorXd X(n), y(n), s(n);
+  std::set<long long> lags;
+  KappaFit out;
+  out.direction = direction;
+  out.min_strain = 1e300;
+  for (int i = 0; i < n; ++i) {
+    const auto& a = samples[static_cast<size_t>(i)];
+    if (!(a.d_bar > 0) || !(a.lag > 0))
+      throw FitRejected("fit '" + what + "' rejected: sample at " + a.origin + " has lag or d_bar <= 0");
+    X[i] = 2.0 * std::abs(a.gammadot) * a.lag;
+    y[i] = a.variance / (a.d_bar * a.d_bar);
+    s[i] = a.variance_err / (a.d_bar * a.d_bar);
+    lags.insert(std::llround(a.lag * 1e9));
+    out.min_strain = std::min(out.min_strain, X[i] / 2);
+    out.max_strain = std::max(out.max_strain, X[i] / 2);
+  }
+  if (n == 0) out.min_strain = 0;
+  out.distinct_lags = static_cast<int>(lags.size());
+  if (n > 0 && !(X.maxCoeff() > 0)) throw FitRejected("fit '" + what + "' rejected: no shear in any sample (gammadot = 0)");
+  bool with_b = offset == OffsetMode::always || (offset == OffsetMode::automatic && out.distinct_lags >= 2);
+  if (offset == OffsetMode::always && out.distinct_lags < 2)
+    throw FitRejected("fit '" + what + "' rejected: the ballistic offset needs at least two distinct lags (have " +
+                      std::to_string(out.distinct_lags) + ")");
+  LeastSquaresOptions o = opt;
+  if (o.min_points < 0) o.min_points = with_b ? 4 : 3;
+  if (with_b) {
+    auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return (q[0] * X.array() + q[1]).matrix(); };
+    Eigen::VectorXd p0(2);
+    p0 << 0.04, 0.0;
+    out.fit = weighted_least_squares(what, {"kappa", "b"}, y, s, model, p0, {}, o);
+  } else {
+    auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return (q[0] * X.array()).matrix(); };
+    Eigen::VectorXd p0(1);
+    p0 << 0.04;
+    out.fit = weighted_least_squares(what, {"kappa"}, y, s, model, p0, {}, o);
+  }
+  return out;
+}
+
+FitResult msd_growth_rate(const std::vector<double>& lag, const std::vector<double>& msd,
+                          const std::vector<double>& msd_err, const LeastSquaresOptions& opt) {
+  const int n = static_cast<int>(lag.size());
+  if (msd.size() != lag.size() || msd_err.size() != lag.size())
+    throw std::logic_error("msd_growth_rate: lag, msd and msd_err differ in size");
+  Eigen::VectorXd t(n), y(n), s(n);
+  for (int i = 0; i < n; ++i) {
+    t[i] = lag[static_cast<size_t>(i)];
+    y[i] = msd[static_cast<size_t>(i)];
+    s[i] = msd_err[static_cast<size_t>(i)];
+  }
+  // Scale to O(1) internally (D ~ 1e-6 m^2/s), report in SI.
+  const double ts = n ? std::max(t.cwiseAbs().maxCoeff(), 1e-300) : 1.0;
+  const double ys = n ? std::max(y.cwiseAbs().maxCoeff(), 1e-300) : 1.0;
+  auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return (2.0 * q[0] * (t.array() / ts) + q[1]).matrix(); };
+  Eigen::VectorXd p0(2);
+  p0 << 0.5, 0.0;
+  FitResult r = weighted_least_squares("MSD growth", {"D", "b"}, y / ys, s / ys, model, p0, {}, opt);
+  const double fD = ys / ts, fb = ys;
+  r.values[0] *= fD;
+  r.values[1] *= fb;
+  r.std_errors[0] *= fD;
+  r.std_errors[1] *= fb;
+  r.covariance(0, 0) *= fD * fD;
+  r.covariance(1, 1) *= fb * fb;
+  r.covariance(0, 1) *= fD * fb;
+  r.covariance(1, 0) *= fD * fb;
+  r.residuals *= ys;
+  r.rms_residual *= ys;
+  return r;
+}
+
+}  // namespace granrt::calibration

@@ -1,0 +1,190 @@
+// Segregation-law fits and model selection (see segregation_fit.hpp).
+#include "granrt/calibration/segregation_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace granrt::calibration {
+
+using continuum::SegregationLaw;
+using continuum::SegregationLength;
+using continuum::SegregationVelocity;
+
+std::string SegregationCandidate::label() const {
+  return std::string(continuum::to_string(law)) + "/" + continuum::to_string(length) +
+         (pressure_weakening ? "/pressure" : "");
+}
+
+static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
+  std::vector<std::string> n = {"C_size", "C_dens"};
+  if (c.law == SegregationLaw::duan) {
+    n.push_back("C_size_c");
+    n.push_back("C_dens_c");
+  }
+  if (c.pressure_weakening) n.push_back("C_p");
+  return n;
+}
+
+static SegregationVelocity make_closure(const SegregationCandidate& c, const Eigen::VectorXd& q) {
+  SegregationVelocity s;
+  s.law = c.law;
+  s.length = c.length;
+  s.pressure_weakening = c.pressure_weakening;
+  s.C_size = q[0];
+  s.C_dens = q[1];
+  int j = 2;
+  if (c.law == SegregationLaw::duan) {
+    s.C_size_c = q[j++];
+    s.C_dens_c = q[j++];
+  } else {
+    s.C_size_c = s.C_dens_c = 0;
+  }
+  s.C_p = c.pressure_weakening ? q[j] : 1.0;
+  return s;
+}
+
+SegregationVelocity SegregationCandidateFit::closure() const { return make_closure(candidate, fit.values); }
+
+std::vector<SegregationCandidate> all_segregation_candidates() {
+  std::vector<SegregationCandidate> out;
+  for (auto law : {SegregationLaw::fan, SegregationLaw::duan})
+    for (bool pw : {false, true})
+      for (auto len : {SegregationLength::d_small, SegregationLength::d_bar}) out.push_back({law, len, pw});
+  return out;
+}
+
+SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
+                               const std::vector<SegregationCandidate>& candidates, const LeastSquaresOptions& opt) {
+  const int n = static_cast<int>(samples.size());
+  Eigen::VectorXd y(n), s(n);
+  bool any_size = false, any_dens = false;
+  double p_min = 1e300, p_max = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& a = samples[static_cast<size_t>(i)];
+    y[i] = a.w_rel;
+    s[i] = a.w_err;
+    any_size = any_size || std::abs(std::log(a.material.size_ratio)) > 1e-12;
+    any_dens = any_dens || std::abs(std::log(a.material.density_ratio)) > 1e-12;
+    p_min = std::min(p_min, a.p);
+    p_max = std::max(p_max, a.p);
+  }
+  SegregationFit out;
+  std::string reasons;
+  for (const auto& cand : candidates) {
+    SegregationCandidateFit cf;
+    cf.candidate = cand;
+    const auto names = parameter_names(cand);
+    const std::string what = "segregation " + cand.label();
+    try {
+      if (!any_size)
+        throw FitRejected("fit '" + what + "' rejected: C_size needs runs with size ratio R_d != 1 (none given)");
+      if (!any_dens)
+        throw FitRejected("fit '" + what +
+                          "' rejected: C_dens needs runs with density ratio R_rho != 1 (every sample has R_rho = 1)");
+      auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
+        const SegregationVelocity sv = make_closure(cand, q);
+        Eigen::VectorXd m(n);
+        for (int i = 0; i < n; ++i) {
+          const auto& a = samples[static_cast<size_t>(i)];
+          m[i] = sv.w_s(a.c, a.gammadot, a.p, a.material) * (1.0 - a.c);
+        }
+        return m;
+      };
+      // Start: literature coefficients; C_p at the geometric middle of the pressure range
+      // in units of rho_p g d (weakening matters only if the data span p ~ p_ref).
+      std::vector<Eigen::VectorXd> starts;
+      for (double cp : {0.3, 3.0, 30.0}) {
+        Eigen::VectorXd p0(static_cast<int>(names.size()));
+        p0[0] = 0.26;
+        p0[1] = 0.081;
+        int j = 2;
+        if (cand.law == SegregationLaw::duan) {
+          p0[j++] = 0.0;
+          p0[j++] = 0.0;
+        }
+        if (cand.pressure_weakening) p0[j] = cp;
+        starts.push_back(p0);
+        if (!cand.pressure_weakening) break;
+      }
+      std::vector<bool> positive(names.size(), false);
+      if (cand.pressure_weakening) positive.back() = true;
+      cf.fit = weighted_least_squares_multistart(what, names, y, s, model, starts, positive, opt);
+      cf.ok = true;
+    } catch (const FitRejected& e) {
+      cf.rejected = e.what();
+      reasons += std::string("\n  ") + e.what();
+    }
+    out.candidates.push_back(std::move(cf));
+  }
+  double best = 1e300;
+  for (size_t i = 0; i < out.candidates.size(); ++i)
+    if (out.candidates[i].ok) {
+      const auto& f = out.candidates[i].fit;
+      const double a = std::isfinite(f.aicc()) ? f.aicc() : f.aic();
+      if (a < best) {
+        best = a;
+        out.best = static_cast<int>(i);
+      }
+    }
+  if (out.best < 0) throw FitRejected("segregation: every law was rejected:" + reasons);
+
+  // Sign changes per material.
+  const auto& ch = out.chosen();
+  std::map<std::pair<double, double>, std::vector<const SegregationSample*>> by_material;
+  for (const auto& a : samples) by_material[{a.material.size_ratio, a.material.density_ratio}].push_back(&a);
+  for (const auto& [key, list] : by_material) {
+    SignChange sc;
+    sc.size_ratio = key.first;
+    sc.density_ratio = key.second;
+    const continuum::Material& m = list.front()->material;
+    // Predicted: S(c) = a + b c = 0 (duan); the length scale and weakening are positive factors.
+    auto c_star_of = [&](const Eigen::VectorXd& q) {
+      const SegregationVelocity sv = make_closure(ch.candidate, q);
+      const double a = sv.S(0.0, m), b = sv.S(1.0, m) - a;
+      return b != 0.0 ? -a / b : std::numeric_limits<double>::quiet_NaN();
+    };
+    const double cs = c_star_of(ch.fit.values);
+    if (ch.candidate.law == SegregationLaw::duan && cs > 0.0 && cs < 1.0) {
+      sc.predicted = true;
+      sc.c_star = cs;
+      Eigen::VectorXd g(ch.fit.values.size());
+      for (int j = 0; j < g.size(); ++j) {
+        const double h = 1e-6 * std::max(std::abs(ch.fit.values[j]), 1e-3);
+        Eigen::VectorXd qp = ch.fit.values, qm = ch.fit.values;
+        qp[j] += h;
+        qm[j] -= h;
+        g[j] = (c_star_of(qp) - c_star_of(qm)) / (2 * h);
+      }
+      sc.c_star_err = std::sqrt(std::max(0.0, g.dot(ch.fit.covariance * g)));
+    }
+    // Measured: weighted mean of w_s = w_rel / ((1 - c) gammadot l) in 10 bins of c.
+    constexpr int nb = 10;
+    std::vector<double> sw(nb, 0), sww(nb, 0);
+    for (const auto* a : list) {
+      const double l = ch.candidate.length == SegregationLength::d_small ? m.d_small : m.d_bar(a->c);
+      const double scale = (1.0 - a->c) * a->gammadot * l;
+      if (!(scale > 0)) continue;
+      const int b = std::clamp(static_cast<int>(a->c * nb), 0, nb - 1);
+      const double wgt = scale * scale / (a->w_err * a->w_err);
+      sw[static_cast<size_t>(b)] += wgt;
+      sww[static_cast<size_t>(b)] += wgt * a->w_rel / scale;
+    }
+    double prev_c = -1, prev_v = 0;
+    for (int b = 0; b < nb && !sc.measured; ++b) {
+      if (sw[static_cast<size_t>(b)] <= 0) continue;
+      const double v = sww[static_cast<size_t>(b)] / sw[static_cast<size_t>(b)], cc = (b + 0.5) / nb;
+      if (prev_c >= 0 && ((prev_v > 0) != (v > 0))) {
+        sc.measured = true;
+        sc.c_measured = prev_c + (cc - prev_c) * prev_v / (prev_v - v);
+      }
+      prev_c = cc;
+      prev_v = v;
+    }
+    out.sign_changes.push_back(sc);
+  }
+  return out;
+}
+
+}  // namespace granrt::calibration
