@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <numbers>
+#include <tuple>
 #include <set>
 #include <sstream>
 
@@ -87,6 +89,24 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     rep.notes.push_back(std::string("phi(I, c) not reported: ") + e.what());
   }
   rep.packing_fit = fit_packing(rep.packing, opt.lsq);
+  {
+    std::ostringstream os;
+    os.precision(4);
+    const double mu_ref = std::tan(opt.reference_slope_deg * std::numbers::pi / 180.0);
+    const double ms = rep.mu_of_i.fit.value("mu_s"), m2 = rep.mu_of_i.fit.value("mu_2");
+    if (!rep.packing_fit.dilatancy) {
+      rep.I_ref = rep.packing_fit.I_min;
+      os << "single inertial number in the data";
+    } else if (mu_ref > ms && mu_ref < m2) {
+      rep.I_ref = rep.mu_of_i.fit.value("I_0") * (mu_ref - ms) / (m2 - mu_ref);
+      os << "I(tan " << opt.reference_slope_deg << " deg) of the fitted mu(I)";
+    } else {
+      rep.I_ref = 0.0;
+      os << "tan " << opt.reference_slope_deg << " deg outside (mu_s, mu_2): no steady flow there; phi at I -> 0";
+      rep.notes.push_back("packing written at I -> 0: " + os.str());
+    }
+    rep.notes_I_ref = os.str();
+  }
   rep.kappa_x = fit_kappa("x", rep.disp_x, OffsetMode::automatic, opt.lsq);
   rep.kappa_z = fit_kappa("z", rep.disp_z, OffsetMode::automatic, opt.lsq);
   if (rep.segregation.empty())
@@ -101,9 +121,18 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   const std::string I_range = range_text("I", rep.mu_of_i.I_min, rep.mu_of_i.I_max) + " (" +
                               std::to_string(mf.n_points) + " core layers)";
   for (const char* p : {"mu_s", "mu_2", "I_0"}) res.entries[std::string("rheology.") + p] = measured(mf, p, I_range, prov);
-  const std::string c_range = range_text("c", rep.packing_fit.c_min, rep.packing_fit.c_max);
-  for (const char* p : {"phi_small", "phi_large", "mix_excess"})
-    res.entries[std::string("packing.") + p] = measured(rep.packing_fit.fit, p, c_range, prov);
+  {
+    const PackingFit& pf = rep.packing_fit;
+    std::ostringstream fr;
+    fr.precision(4);
+    fr << range_text("c", pf.c_min, pf.c_max) << ", " << range_text("I", pf.I_min, pf.I_max) << "; phi at I_ref = "
+       << rep.I_ref << " (" << rep.notes_I_ref << ")";
+    for (const char* p : {"phi_small", "phi_large", "mix_excess"}) {
+      continuum::CalibrationEntry e = measured(pf.fit, p, fr.str(), prov);
+      std::tie(e.value, e.std_error) = pf.coefficient(p, rep.I_ref);
+      res.entries[std::string("packing.") + p] = e;
+    }
+  }
   for (const KappaFit* k : {&rep.kappa_x, &rep.kappa_z}) {
     std::string fr = range_text("gammadot tau", k->min_strain, k->max_strain) + ", " +
                      std::to_string(k->distinct_lags) + " lag(s)" +
@@ -231,7 +260,7 @@ Json CalibrationReport::figures_json() const {
     std::vector<double> cc, cp;
     for (int i = 0; i <= 50; ++i) {
       cc.push_back(i / 50.0);
-      cp.push_back(packing_fit.packing().phi(i / 50.0));
+      cp.push_back(packing_fit.packing(I_ref).phi(i / 50.0));
     }
     pk["curve_c"] = vec(cc);
     pk["curve_phi"] = vec(cp);
@@ -239,7 +268,7 @@ Json CalibrationReport::figures_json() const {
     std::set<double> ratios(rr.begin(), rr.end());
     for (double R : ratios) {
       std::vector<double> v;
-      for (double x : cc) v.push_back(packing_fit.rho_star(x, R));
+      for (double x : cc) v.push_back(packing_fit.rho_star(x, R, I_ref));
       Json cur = Json::object();
       cur["density_ratio"] = Json(R);
       cur["rho_star"] = vec(v);
@@ -247,6 +276,11 @@ Json CalibrationReport::figures_json() const {
     }
     pk["curve_rho_star"] = rsc;
     pk["label"] = describe(packing_fit.fit);
+    pk["I_ref"] = Json(I_ref);
+    std::vector<double> pi;
+    for (const auto& p : packing) pi.push_back(p.I);
+    pk["I"] = vec(pi);
+    pk["phi_I"] = Json(packing_fit.dilatancy ? packing_fit.fit.value("phi_I") : 0.0);
     j["packing"] = pk;
   }
   for (const KappaFit* k : {&kappa_x, &kappa_z}) {
@@ -255,8 +289,9 @@ Json CalibrationReport::figures_json() const {
     std::vector<double> X, y, e;
     for (const auto& a : ds) {
       X.push_back(2 * std::abs(a.gammadot) * a.lag);
-      y.push_back(a.variance / (a.d_bar * a.d_bar));
-      e.push_back(a.variance_err / (a.d_bar * a.d_bar));
+      const double v = a.variance * a.count / (a.count - 1) / (a.d_bar * a.d_bar);
+      y.push_back(v);
+      e.push_back(v * std::sqrt(2.0 / (a.count - 1)));
     }
     d["X"] = vec(X);
     d["y"] = vec(y);

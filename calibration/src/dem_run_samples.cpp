@@ -185,6 +185,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
     pp.c = c;
     pp.phi = phi;
     pp.phi_err = rp.phi_err;
+    pp.I = I;
     const double ps = block_mean(series("small/phi", j)).first, pl = block_mean(series("large/phi", j)).first;
     pp.density_ratio = m.density_ratio;
     pp.rho_star = single ? 0.0 : ps + m.density_ratio * pl;  // single species: no reference density here
@@ -208,7 +209,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
         DisplacementSample d;
         d.lag = L.interval[k];
         d.variance = var;
-        d.variance_err = var * std::sqrt(2.0 / (n - 1.0));
+        d.count = n;
         d.gammadot = gd;
         d.d_bar = d_bar;
         d.origin = origin + " output " + std::to_string(k);

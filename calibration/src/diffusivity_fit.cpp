@@ -11,7 +11,7 @@ KappaFit fit_kappa(const std::string& direction, const std::vector<DisplacementS
                    const LeastSquaresOptions& opt) {
   const std::string what = "kappa_" + direction;
   const int n = static_cast<int>(samples.size());
-  Eigen::VectorXd X(n), y(n), s(n);
+  Eigen::VectorXd X(n), y(n), s(n), rel(n);
   std::set<long long> lags;
   KappaFit out;
   out.direction = direction;
@@ -20,9 +20,12 @@ KappaFit fit_kappa(const std::string& direction, const std::vector<DisplacementS
     const auto& a = samples[static_cast<size_t>(i)];
     if (!(a.d_bar > 0) || !(a.lag > 0))
       throw FitRejected("fit '" + what + "' rejected: sample at " + a.origin + " has lag or d_bar <= 0");
+    if (!(a.count >= 3))
+      throw FitRejected("fit '" + what + "' rejected: sample at " + a.origin + " holds fewer than 3 particles");
     X[i] = 2.0 * std::abs(a.gammadot) * a.lag;
-    y[i] = a.variance / (a.d_bar * a.d_bar);
-    s[i] = a.variance_err / (a.d_bar * a.d_bar);
+    y[i] = a.variance * a.count / (a.count - 1.0) / (a.d_bar * a.d_bar);
+    rel[i] = std::sqrt(2.0 / (a.count - 1.0));
+    s[i] = std::max(std::abs(y[i]), 1e-300) * rel[i];  // first pass: measured variance
     lags.insert(std::llround(a.lag * 1e9));
     out.min_strain = std::min(out.min_strain, X[i] / 2);
     out.max_strain = std::max(out.max_strain, X[i] / 2);
@@ -36,16 +39,19 @@ KappaFit fit_kappa(const std::string& direction, const std::vector<DisplacementS
                       std::to_string(out.distinct_lags) + ")");
   LeastSquaresOptions o = opt;
   if (o.min_points < 0) o.min_points = with_b ? 4 : 3;
-  if (with_b) {
-    auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return (q[0] * X.array() + q[1]).matrix(); };
-    Eigen::VectorXd p0(2);
-    p0 << 0.04, 0.0;
-    out.fit = weighted_least_squares(what, {"kappa", "b"}, y, s, model, p0, {}, o);
-  } else {
-    auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd { return (q[0] * X.array()).matrix(); };
-    Eigen::VectorXd p0(1);
-    p0 << 0.04;
-    out.fit = weighted_least_squares(what, {"kappa"}, y, s, model, p0, {}, o);
+  auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
+    Eigen::VectorXd m = q[0] * X;
+    if (with_b) m.array() += q[1];
+    return m;
+  };
+  const std::vector<std::string> names = with_b ? std::vector<std::string>{"kappa", "b"} : std::vector<std::string>{"kappa"};
+  Eigen::VectorXd p0 = Eigen::VectorXd::Zero(with_b ? 2 : 1);
+  p0[0] = 0.04;
+  for (int pass = 0; pass < 4; ++pass) {
+    out.fit = weighted_least_squares(what, names, y, s, model, p0, {}, o);
+    p0 = out.fit.values;
+    const Eigen::VectorXd m = model(out.fit.values);
+    for (int i = 0; i < n; ++i) s[i] = std::max(std::abs(m[i]), 1e-12 * std::abs(y.maxCoeff())) * rel[i];
   }
   return out;
 }

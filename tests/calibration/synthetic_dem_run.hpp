@@ -16,6 +16,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
@@ -47,12 +49,13 @@ struct SyntheticRunSpec {
   int particles_per_layer = 60;
   double speed_growth = 0.0;  ///< relative growth of the mean speed per second (0 = steady)
   unsigned seed = 1;
+  double pure_c = 0.0;  ///< single-species runs: 0 = the small phase (phi_small), 1 = the large phase
 };
 
-inline void write_synthetic_run(const std::string& dir, const SyntheticRunSpec& spec, const SyntheticTruth& truth) {
+inline void write_synthetic_run(const std::string& dir, Case cs, const SyntheticRunSpec& spec,
+                                const SyntheticTruth& truth) {
   namespace fs = std::filesystem;
   fs::create_directories(dir);
-  Case cs = parse_case_text("", "<synthetic>", spec.overrides);
   cs.name = fs::path(dir).filename().string();
   {
     std::ofstream(fs::path(dir) / "case.resolved.toml") << cs.to_toml();
@@ -86,9 +89,10 @@ inline void write_synthetic_run(const std::string& dir, const SyntheticRunSpec& 
       const size_t idx = static_cast<size_t>(k) * static_cast<size_t>(nl) + static_cast<size_t>(j);
       const double zz = z[static_cast<size_t>(j)];
       if (zz > H) continue;  // above the free surface: empty
-      double c = single ? (c0 > 0.5 ? 1.0 : 0.0) : std::clamp(c0 + spec.c_slope * (zz / H - 0.5), 0.03, 0.97);
-      if (single) c = 0.0;  // one species: the "small" group holds everything
-      const double phi_true = single ? truth.packing.phi_small : truth.packing.phi(c);
+      // One species: the "small" group holds everything (c = 0 in the layer statistics).
+      const double c = single ? 0.0 : std::clamp(c0 + spec.c_slope * (zz / H - 0.5), 0.03, 0.97);
+      const double phi_true = single ? (spec.pure_c > 0.5 ? truth.packing.phi_large : truth.packing.phi_small)
+                                     : truth.packing.phi(c);
       const double rho_p = single ? m.rho_small : m.rho_p(c);
       const double d_bar = single ? m.d_small : m.d_bar(c);
       const double phi = phi_true + truth.phi_1 * I + truth.noise_phi * N01(rng);
@@ -168,6 +172,10 @@ inline void write_synthetic_run(const std::string& dir, const SyntheticRunSpec& 
   f.write_attribute("/layers", "thickness_m", h);
   for (const auto& [name, v] : L) f.write("/layers/" + name, v, {t.size(), static_cast<size_t>(nl)});
   f.close();
+}
+
+inline void write_synthetic_run(const std::string& dir, const SyntheticRunSpec& spec, const SyntheticTruth& truth) {
+  write_synthetic_run(dir, parse_case_text("", "<synthetic>", spec.overrides), spec, truth);
 }
 
 }  // namespace granrt::calibration::testing

@@ -7,7 +7,8 @@
 //   2. Fit (each fit rejected -> FitRejected, nothing written):
 //        mu(I)          rheology_fit.hpp      -> rheology.mu_s, mu_2, I_0
 //        phi(I, c)      rheology_fit.hpp      (reported in [fit]; groups with too few points noted)
-//        phi(c)         packing_fit.hpp       -> packing.phi_small, phi_large, mix_excess
+//        phi(c, I)      packing_fit.hpp       -> packing.phi_small, phi_large, mix_excess at
+//                       I_ref = I(tan reference_slope_deg) of the fitted mu(I)
 //        kappa_x, kappa_z diffusivity_fit.hpp -> diffusion.kappa_x, kappa_z
 //        segregation    segregation_fit.hpp   -> [segregation] law, length_scale,
 //                       pressure_weakening and C_size, C_dens (+ C_size_c, C_dens_c, C_p)
@@ -38,6 +39,9 @@ struct CalibrationOptions {
   SampleOptions samples;
   LeastSquaresOptions lsq;
   std::string name = "dem";  ///< calibration name (default: the output file stem)
+  /// Slope of the flows the continuum will model: the packing is written at
+  /// I_ref = I(tan theta_ref) of the fitted mu(I) (the study's 23 deg).
+  double reference_slope_deg = 23.0;
 };
 
 struct CalibrationReport {
@@ -49,6 +53,8 @@ struct CalibrationReport {
   MuOfIFit mu_of_i;
   std::vector<PhiOfIGroup> phi_of_i;
   PackingFit packing_fit;
+  double I_ref = 0;  ///< inertial number at which the packing is written
+  std::string notes_I_ref;  ///< how I_ref was chosen
   KappaFit kappa_x, kappa_z;
   SegregationFit segregation_fit;
   CalibrationResults results;

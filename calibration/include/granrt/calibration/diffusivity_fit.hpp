@@ -13,7 +13,12 @@
 // only when the samples hold at least two distinct lags (fit_offset = auto); with a
 // single lag (the DEM layer statistics give one lag: the output interval) b = 0 and the
 // smallest gammadot tau is reported so the diffusive regime can be judged.
-// sigma of a sample variance from n particles: var sqrt(2 / (n - 1)) (Gaussian).
+// Statistics of a layer's variance from n particles: the DEM gives the population
+// variance msd - mean^2, whose expectation is (n - 1)/n of the true one, so
+// var n / (n - 1) is fitted; its Gaussian standard error is sqrt(2 / (n - 1)) times the
+// TRUE variance. Weighting with the measured variance would favour the samples that
+// came out low (a bias of ~2/(n - 1)); the weights are therefore taken from the model
+// (iteratively reweighted: sigma_i = model_i sqrt(2 / (n_i - 1)), 4 passes).
 //
 // msd_growth_rate(): the same fit for one mean-square-displacement curve MSD(tau):
 // MSD = 2 D tau + b over the window, D and its stderr.
@@ -26,8 +31,8 @@ namespace granrt::calibration {
 
 struct DisplacementSample {
   double lag = 0;        ///< tau, s
-  double variance = 0;   ///< var of the displacements over tau, m^2
-  double variance_err = 0;
+  double variance = 0;   ///< population variance msd - mean^2 of the displacements over tau, m^2
+  double count = 0;      ///< particles n in the sample (>= 3)
   double gammadot = 0;   ///< |shear rate|, 1/s
   double d_bar = 0;      ///< mixture diameter, m
   std::string origin;

@@ -1,0 +1,163 @@
+// Segregation laws: coefficient recovery, model selection by AICc, sign change of w_s,
+// pressure weakening, and the rejection when a coefficient is not determined.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "granrt/calibration/segregation_fit.hpp"
+
+using namespace granrt::calibration;
+using granrt::continuum::Material;
+using granrt::continuum::SegregationLaw;
+using granrt::continuum::SegregationLength;
+using granrt::continuum::SegregationVelocity;
+
+namespace {
+
+// Duan-type truth with a sign change at c* = 0.5 for R_d = R_rho = 2:
+// S(c) = (C_size - C_dens) ln 2 + c (C_size_c - C_dens_c) ln 2 = ln 2 (-0.04 + 0.08 c).
+SegregationVelocity duan_truth() {
+  SegregationVelocity s;
+  s.law = SegregationLaw::duan;
+  s.C_size = 0.26;
+  s.C_dens = 0.30;
+  s.C_size_c = 0.10;
+  s.C_dens_c = 0.02;
+  return s;
+}
+
+// Samples at R_d = 2, R_rho in {1, 1.5, 2}, c in (0.05, 0.95), gammadot 5-30 1/s, p from
+// 0.2 to 20 rho g d. Noise sigma_rel of the typical |w| (gammadot d 0.1 (1 - c)).
+std::vector<SegregationSample> samples(const SegregationVelocity& truth, std::mt19937_64& rng, double sigma_rel = 0.05,
+                                       std::vector<double> ratios = {1.0, 1.5, 2.0}, int per = 80) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::vector<SegregationSample> out;
+  for (double R : ratios) {
+    Material m;
+    m.density_ratio = R;
+    for (int i = 0; i < per; ++i) {
+      SegregationSample a;
+      a.material = m;
+      a.c = 0.05 + 0.9 * (i + 0.5) / per;
+      a.gammadot = 5.0 + 25.0 * U(rng);
+      a.p = m.rho_p(a.c) * m.gravity * m.d_bar(a.c) * 0.2 * std::pow(100.0, U(rng));
+      const double w = truth.w_s(a.c, a.gammadot, a.p, m) * (1 - a.c);
+      a.w_err = sigma_rel * a.gammadot * m.d_small * 0.1 * (1 - a.c);
+      a.w_rel = w + a.w_err * N(rng);
+      out.push_back(a);
+    }
+  }
+  return out;
+}
+
+void expect_recovered(const FitResult& f, const SegregationVelocity& t) {
+  EXPECT_LT(std::abs(f.value("C_size") - t.C_size), 4 * f.std_error("C_size"));
+  EXPECT_LT(std::abs(f.value("C_dens") - t.C_dens), 4 * f.std_error("C_dens"));
+  if (t.law == SegregationLaw::duan) {
+    EXPECT_LT(std::abs(f.value("C_size_c") - t.C_size_c), 4 * f.std_error("C_size_c"));
+    EXPECT_LT(std::abs(f.value("C_dens_c") - t.C_dens_c), 4 * f.std_error("C_dens_c"));
+  }
+}
+
+}  // namespace
+
+TEST(SegregationFit, DuanTruthIsChosenAndRecoveredWithItsSignChange) {
+  std::mt19937_64 rng(21);
+  const SegregationVelocity t = duan_truth();
+  const SegregationFit f = fit_segregation(samples(t, rng));
+  const auto& ch = f.chosen();
+  EXPECT_EQ(ch.candidate.law, SegregationLaw::duan) << ch.candidate.label();
+  EXPECT_EQ(ch.candidate.length, SegregationLength::d_small) << ch.candidate.label();
+  expect_recovered(ch.fit, t);
+  // Fan cannot follow the c dependence: far worse AICc.
+  for (const auto& cf : f.candidates)
+    if (cf.ok && cf.candidate.law == SegregationLaw::fan) {
+      EXPECT_GT(cf.fit.aicc(), ch.fit.aicc() + 10);
+    }
+  // Sign change: only R_rho = 2 has w_s = 0 inside (0, 1), at c* = 0.5.
+  bool seen = false;
+  for (const auto& sc : f.sign_changes) {
+    if (sc.density_ratio == 2.0) {
+      seen = true;
+      ASSERT_TRUE(sc.predicted);
+      EXPECT_LT(std::abs(sc.c_star - 0.5), 4 * sc.c_star_err) << sc.c_star << " +- " << sc.c_star_err;
+      ASSERT_TRUE(sc.measured);
+      EXPECT_NEAR(sc.c_measured, 0.5, 0.1);  // bins of width 0.1
+    } else {
+      EXPECT_FALSE(sc.predicted) << sc.density_ratio;
+      EXPECT_FALSE(sc.measured) << sc.density_ratio;
+    }
+  }
+  EXPECT_TRUE(seen);
+}
+
+TEST(SegregationFit, DuanStandardErrorsMatchMonteCarloSpread) {
+  std::mt19937_64 rng(33);
+  const SegregationVelocity t = duan_truth();
+  const SegregationCandidate cand{SegregationLaw::duan, SegregationLength::d_small, false};
+  const int trials = 60;
+  const char* names[4] = {"C_size", "C_dens", "C_size_c", "C_dens_c"};
+  std::vector<std::vector<double>> v(4);
+  double se[4] = {0, 0, 0, 0};
+  for (int k = 0; k < trials; ++k) {
+    const SegregationFit f = fit_segregation(samples(t, rng), {cand});
+    for (int j = 0; j < 4; ++j) {
+      v[static_cast<size_t>(j)].push_back(f.chosen().fit.value(names[j]));
+      se[j] += f.chosen().fit.std_error(names[j]) / trials;
+    }
+  }
+  for (int j = 0; j < 4; ++j) {
+    double m = 0, s = 0;
+    for (double x : v[static_cast<size_t>(j)]) m += x / trials;
+    for (double x : v[static_cast<size_t>(j)]) s += (x - m) * (x - m) / (trials - 1);
+    s = std::sqrt(s);
+    EXPECT_GT(se[j] / s, 0.5) << names[j];
+    EXPECT_LT(se[j] / s, 2.0) << names[j];
+  }
+}
+
+TEST(SegregationFit, FanTruthIsChosenWithLiteratureCoefficients) {
+  std::mt19937_64 rng(5);
+  SegregationVelocity t;  // fan, C_size 0.26, C_dens 0.081
+  const SegregationFit f = fit_segregation(samples(t, rng));
+  EXPECT_EQ(f.chosen().candidate.law, SegregationLaw::fan) << f.chosen().candidate.label();
+  EXPECT_FALSE(f.chosen().candidate.pressure_weakening);
+  expect_recovered(f.chosen().fit, t);
+  for (const auto& sc : f.sign_changes) EXPECT_FALSE(sc.predicted);
+}
+
+TEST(SegregationFit, PressureWeakeningIsDetectedAndCpRecovered) {
+  std::mt19937_64 rng(8);
+  SegregationVelocity t;
+  t.pressure_weakening = true;
+  t.C_p = 2.0;
+  const SegregationFit f = fit_segregation(samples(t, rng, 0.03));
+  const auto& ch = f.chosen();
+  EXPECT_TRUE(ch.candidate.pressure_weakening) << ch.candidate.label();
+  EXPECT_EQ(ch.candidate.length, SegregationLength::d_small) << ch.candidate.label();
+  EXPECT_LT(std::abs(ch.fit.value("C_p") - 2.0), 4 * ch.fit.std_error("C_p"));
+  if (ch.candidate.law == SegregationLaw::fan) expect_recovered(ch.fit, t);
+}
+
+TEST(SegregationFit, OnlyEqualDensitiesCannotDetermineTheDensityCoefficient) {
+  std::mt19937_64 rng(1);
+  try {
+    fit_segregation(samples(SegregationVelocity{}, rng, 0.05, {1.0}));
+    FAIL() << "C_dens fitted from R_rho = 1 only";
+  } catch (const FitRejected& e) {
+    EXPECT_NE(std::string(e.what()).find("R_rho"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SegregationFit, OneMaterialCannotSeparateSizeFromDensity) {
+  // R_d = 2, R_rho = 1.5 only: C_size ln R_d - C_dens ln R_rho is one number.
+  std::mt19937_64 rng(1);
+  try {
+    fit_segregation(samples(SegregationVelocity{}, rng, 0.05, {1.5}));
+    FAIL();
+  } catch (const FitRejected& e) {
+    EXPECT_NE(std::string(e.what()).find("ill-conditioned"), std::string::npos) << e.what();
+  }
+}
