@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "granrt/errors.hpp"
@@ -217,8 +218,25 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
       }
     }
   }
-  // Segregation: the whole run (the transient), core layers.
+  // Segregation: the whole run (the transient), core layers. The displacement variance of
+  // a species in a layer is pooled over the run's outputs (it changes slowly; a
+  // per-interval estimate from a handful of large grains would make the weights noisy
+  // and bias the fit towards samples whose scatter came out low).
   if (!single) {
+    std::map<std::pair<size_t, int>, double> pooled;  // (layer, species) -> variance
+    for (size_t j : s.core_layers)
+      for (int sp = 0; sp < 2; ++sp) {
+        const std::string g = sp ? "large/" : "small/";
+        double sum = 0, w = 0;
+        for (size_t k = 1; k < L.n_out; ++k) {
+          const double n = L.at(g + "count", k - 1, j);
+          if (!(L.interval[k] > 0) || n < 2) continue;
+          const double mean = L.at(g + "dz_mean", k, j);
+          sum += (L.at(g + "msd_z", k, j) - mean * mean) * n;  // n/(n-1) unbiased, weight n - 1
+          w += n - 1;
+        }
+        pooled[{j, sp}] = w > 0 ? std::max(sum / w, 0.0) : 0.0;
+      }
     for (size_t k = 1; k < L.n_out; ++k) {
       const double dt = L.interval[k];
       if (!(dt > 0)) continue;
@@ -228,8 +246,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
         const double c = 0.5 * (L.at("all/c", k - 1, j) + L.at("all/c", k, j));
         if (!(c > opt.c_min && c < 1.0 - opt.c_min)) continue;
         const double ml = L.at("large/dz_mean", k, j), ms = L.at("small/dz_mean", k, j);
-        const double vl = std::max(0.0, L.at("large/msd_z", k, j) - ml * ml);
-        const double vs = std::max(0.0, L.at("small/msd_z", k, j) - ms * ms);
+        const double vl = pooled[{j, 1}], vs = pooled[{j, 0}];
         SegregationSample a;
         a.c = c;
         a.gammadot = 0.5 * (std::abs(L.at("all/shear_rate", k - 1, j)) + std::abs(L.at("all/shear_rate", k, j)));

@@ -114,21 +114,33 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
       cf.ok = true;
     } catch (const FitRejected& e) {
       cf.rejected = e.what();
+      if (cand.pressure_weakening && cf.rejected.find("parameter 'C_p' (zero sensitivity)") != std::string::npos)
+        cf.rejected = "fit '" + what +
+                      "' rejected: no pressure weakening in the data (C_p runs to infinity: w_s does not depend on p "
+                      "over the pressure range covered)";
       reasons += std::string("\n  ") + e.what();
     }
     out.candidates.push_back(std::move(cf));
   }
+  // Selection: smallest AICc; among the laws within kAiccSupport of it (not distinguishable
+  // by the data, Burnham & Anderson 2002) the one with the fewest parameters.
+  auto score = [](const FitResult& f) { return std::isfinite(f.aicc()) ? f.aicc() : f.aic(); };
   double best = 1e300;
-  for (size_t i = 0; i < out.candidates.size(); ++i)
-    if (out.candidates[i].ok) {
-      const auto& f = out.candidates[i].fit;
-      const double a = std::isfinite(f.aicc()) ? f.aicc() : f.aic();
-      if (a < best) {
-        best = a;
-        out.best = static_cast<int>(i);
-      }
+  for (const auto& cf : out.candidates)
+    if (cf.ok) best = std::min(best, score(cf.fit));
+  if (best >= 1e300) throw FitRejected("segregation: every law was rejected:" + reasons);
+  for (size_t i = 0; i < out.candidates.size(); ++i) {
+    const auto& cf = out.candidates[i];
+    if (!cf.ok || score(cf.fit) > best + kAiccSupport) continue;
+    if (out.best < 0) {
+      out.best = static_cast<int>(i);
+      continue;
     }
-  if (out.best < 0) throw FitRejected("segregation: every law was rejected:" + reasons);
+    const auto& cur = out.candidates[static_cast<size_t>(out.best)].fit;
+    if (cf.fit.n_parameters < cur.n_parameters ||
+        (cf.fit.n_parameters == cur.n_parameters && score(cf.fit) < score(cur)))
+      out.best = static_cast<int>(i);
+  }
 
   // Sign changes per material.
   const auto& ch = out.chosen();

@@ -20,7 +20,10 @@
 //   l = d_small or d_bar.
 //
 // Every candidate (law x weakening x length scale) is fitted by weighted least squares
-// and ranked by AICc = n ln(chi2/n) + 2k + 2k(k+1)/(n-k-1); the smallest wins. C_size
+// and ranked by AICc = n ln(chi2/n) + 2k + 2k(k+1)/(n-k-1). The chosen law: among the
+// candidates within kAiccSupport = 2 of the smallest AICc (the data do not distinguish
+// them: "substantial support", Burnham & Anderson 2002, Model Selection and Multimodel
+// Inference, §2.6) the one with the fewest parameters (then the smaller AICc). C_size
 // needs samples with R_d != 1, C_dens samples with R_rho != 1 (else the candidate is
 // rejected, naming the missing material). Sign change: for the chosen law and each
 // material, c* with w_s(c*) = 0 in (0, 1) and its delta-method stderr; and the
@@ -33,6 +36,9 @@
 #include "granrt/continuum/material.hpp"
 
 namespace granrt::calibration {
+
+/// AICc difference below which two laws count as equally supported.
+inline constexpr double kAiccSupport = 2.0;
 
 struct SegregationSample {
   double c = 0;         ///< large-particle concentration of the layer
@@ -69,7 +75,7 @@ struct SignChange {
 
 struct SegregationFit {
   std::vector<SegregationCandidateFit> candidates;  ///< every candidate, fitted or rejected
-  int best = -1;                                    ///< index of the smallest AICc
+  int best = -1;                                    ///< index of the chosen law (see above)
   std::vector<SignChange> sign_changes;             ///< per material
   const SegregationCandidateFit& chosen() const { return candidates.at(static_cast<size_t>(best)); }
 };

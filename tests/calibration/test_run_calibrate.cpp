@@ -1,0 +1,213 @@
+// granrt calibrate RUN_DIR... end to end on synthetic DEM run directories with known
+// closures (synthetic_dem_run.hpp), and the bad-input contract: missing data, a flow
+// that never became steady, too few points -> a clear message and no file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "granrt/atomic_file.hpp"
+#include "granrt/calibration/calibrate_runs.hpp"
+#include "granrt/errors.hpp"
+#include "synthetic_dem_run.hpp"
+
+using namespace granrt::calibration;
+using granrt::calibration::testing::SyntheticRunSpec;
+using granrt::calibration::testing::SyntheticTruth;
+using granrt::calibration::testing::write_synthetic_run;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<double> kSlopes = {22, 24, 26, 28, 30};
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::vector<std::string> base_overrides() { return {"geometry.H=10", "geometry.W=10", "geometry.L=8", "run.output_interval=0.05"}; }
+
+// The suite's layout: pure small, pure large and three mixtures at every slope, plus
+// segregation runs at R_rho = 1 and 2.
+std::vector<std::string> make_set(const fs::path& root, const SyntheticTruth& truth, const std::vector<double>& slopes) {
+  std::vector<std::string> dirs;
+  unsigned seed = 100;
+  auto add = [&](const std::string& name, std::vector<std::string> ov, double c_slope, double pure_c) {
+    SyntheticRunSpec s;
+    s.overrides = base_overrides();
+    s.overrides.insert(s.overrides.end(), ov.begin(), ov.end());
+    s.overrides.push_back("initial.seed=" + std::to_string(seed));
+    s.c_slope = c_slope;
+    s.pure_c = pure_c;
+    s.seed = seed++;
+    const std::string d = (root / name).string();
+    write_synthetic_run(d, s, truth);
+    dirs.push_back(d);
+  };
+  for (double th : slopes) {
+    const std::string t = "geometry.theta_deg=" + fmt(th);
+    add("small_" + fmt(th), {t, "material.size_ratio=1", "material.density_ratio=1"}, 0, 0);
+    add("large_" + fmt(th),
+        {t, "material.d_small=0.012", "material.rho_small=1962", "material.size_ratio=1", "material.density_ratio=1"}, 0, 1);
+    for (double c : {0.25, 0.5, 0.75}) add("mix_" + fmt(c) + "_" + fmt(th), {t, "initial.large_fraction=" + fmt(c)}, 0.6, 0);
+  }
+  for (double R : {1.0, 2.0})
+    add("seg_" + fmt(R), {"geometry.theta_deg=25", "material.density_ratio=" + fmt(R), "initial.large_fraction=0.5"}, 0.8, 0);
+  return dirs;
+}
+
+class RunCalibrate : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("granrt_calib_e2e_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    dirs_ = make_set(root_ / "runs", truth_, kSlopes);
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static inline fs::path root_;
+  static inline std::vector<std::string> dirs_;
+  static inline SyntheticTruth truth_;
+};
+
+}  // namespace
+
+TEST_F(RunCalibrate, RecoversTheSyntheticClosuresAndWritesALoadableFile) {
+  const std::string out = (root_ / "cal" / "synthetic.toml").string();
+  ASSERT_EQ(run_calibrate(dirs_, out, false), 0);
+  const auto cal = granrt::continuum::load_calibration(out);
+  EXPECT_EQ(cal.name, "synthetic");
+  auto near = [&](const std::string& name, double truth) {
+    const auto& e = cal.entries.at(name);
+    EXPECT_GT(e.std_error, 0.0) << name;
+    EXPECT_LT(std::abs(e.value - truth), 4 * e.std_error) << name << " = " << e.value << " +- " << e.std_error
+                                                          << ", true " << truth;
+    EXPECT_EQ(e.source, "granrt DEM calibration") << name;
+    EXPECT_FALSE(e.fit_range.empty()) << name;
+    EXPECT_NE(e.provenance.find("seed 100"), std::string::npos) << name;
+  };
+  near("rheology.mu_s", truth_.mu_of_i.mu_s);
+  near("rheology.mu_2", truth_.mu_of_i.mu_2);
+  near("rheology.I_0", truth_.mu_of_i.I_0);
+  near("diffusion.kappa_x", truth_.kappa_x);
+  near("diffusion.kappa_z", truth_.kappa_z);
+  // The fan truth (literature coefficients, l = d_small) is the chosen law.
+  EXPECT_EQ(cal.settings.at("segregation.law"), "fan");
+  EXPECT_EQ(cal.settings.at("segregation.length_scale"), "d_small");
+  EXPECT_EQ(cal.settings.at("segregation.pressure_weakening"), "false");
+  near("segregation.C_size", truth_.seg.C_size);
+  near("segregation.C_dens", truth_.seg.C_dens);
+  // Packing at I_ref = I(tan 23 deg) of the true mu(I): phi(c) + phi_1 I_ref.
+  const double I_ref = truth_.mu_of_i.I_of_slope(23.0 * std::numbers::pi / 180.0);
+  near("packing.phi_small", truth_.packing.phi_small + truth_.phi_1 * I_ref);
+  near("packing.phi_large", truth_.packing.phi_large + truth_.phi_1 * I_ref);
+  near("packing.mix_excess", truth_.packing.mix_excess);
+  // Not measured: the literature viscosity, said so.
+  EXPECT_NE(cal.entries.at("viscosity.factor").provenance.find("not measured"), std::string::npos);
+  // I range covered: the five slopes span I(tan 22 deg) .. I(tan 30 deg).
+  const std::string fr = cal.entries.at("rheology.mu_s").fit_range;
+  EXPECT_NE(fr.find("I in ["), std::string::npos) << fr;
+  // Provenance table and figures.
+  const std::string text = granrt::read_file(out);
+  for (const auto& d : dirs_) EXPECT_NE(text.find(fs::absolute(d).lexically_normal().string()), std::string::npos) << d;
+  const fs::path fig = root_ / "cal" / "synthetic-figures";
+  EXPECT_TRUE(fs::exists(fig / "fits.json"));
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
+    for (const char* png : {"mu_of_i.png", "packing.png", "diffusion.png", "segregation.png", "segregation_laws.png"})
+      EXPECT_TRUE(fs::exists(fig / png)) << png;
+  }
+  // An existing output is not replaced without --force, and is with it.
+  EXPECT_THROW(run_calibrate(dirs_, out, false), granrt::InputError);
+  EXPECT_EQ(run_calibrate(dirs_, out, true), 0);
+}
+
+TEST_F(RunCalibrate, FlowThatNeverBecameSteadyIsRejectedAndNothingWritten) {
+  SyntheticRunSpec s;
+  s.overrides = base_overrides();
+  s.overrides.push_back("geometry.theta_deg=31");
+  s.speed_growth = 0.5;  // the mean speed keeps growing by 50% per second
+  const std::string bad = (root_ / "accelerating").string();
+  write_synthetic_run(bad, s, truth_);
+  std::vector<std::string> dirs = dirs_;
+  dirs.push_back(bad);
+  const std::string out = (root_ / "never.toml").string();
+  try {
+    run_calibrate(dirs, out, false);
+    FAIL() << "an accelerating flow was accepted";
+  } catch (const granrt::InputError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("accelerating"), std::string::npos) << w;
+    EXPECT_NE(w.find("never became steady"), std::string::npos) << w;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(RunCalibrate, StoppedFlowIsRejected) {
+  SyntheticRunSpec s;
+  s.overrides = base_overrides();
+  s.speed_growth = -1.0 / 2.0;  // U(t) = 0.3 (1 - t/2): zero at the end of the 2 s run
+  const std::string bad = (root_ / "stopping").string();
+  write_synthetic_run(bad, s, truth_);
+  try {
+    run_calibrate({bad}, (root_ / "stop.toml").string(), false);
+    FAIL();
+  } catch (const granrt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stopping"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(root_ / "stop.toml"));
+}
+
+TEST_F(RunCalibrate, MissingDataIsNamed) {
+  // No /layers in data.h5.
+  const fs::path d = root_ / "nolayers";
+  fs::create_directories(d);
+  fs::copy_file(fs::path(dirs_[0]) / "case.resolved.toml", d / "case.resolved.toml");
+  fs::copy_file(fs::path(dirs_[0]) / "timeseries.csv", d / "timeseries.csv");
+  {
+    granrt::H5File f((d / "data.h5").string());
+    f.write_attribute("/", "solver", std::string("dem"));
+    f.write_attribute("/", "case_name", std::string("nolayers"));
+    f.write("/grid/x", std::vector<double>{0.5}, {1});
+    f.write_attribute("/grid", "W", 0.06);
+    f.close();
+  }
+  try {
+    run_calibrate({d.string()}, (root_ / "x.toml").string(), false);
+    FAIL();
+  } catch (const granrt::InputError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("no /layers"), std::string::npos) << w;
+    EXPECT_NE(w.find("/layers/large/dz_mean"), std::string::npos) << w;
+  }
+  // No timeseries.csv.
+  const fs::path d2 = root_ / "nots";
+  fs::create_directories(d2);
+  fs::copy_file(fs::path(dirs_[0]) / "case.resolved.toml", d2 / "case.resolved.toml");
+  fs::copy_file(fs::path(dirs_[0]) / "data.h5", d2 / "data.h5");
+  try {
+    run_calibrate({d2.string()}, (root_ / "x.toml").string(), false);
+    FAIL();
+  } catch (const granrt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("timeseries.csv"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(run_calibrate({(root_ / "does_not_exist").string()}, (root_ / "x.toml").string(), false),
+               granrt::InputError);
+  EXPECT_THROW(run_calibrate({}, (root_ / "x.toml").string(), false), granrt::InputError);
+  EXPECT_FALSE(fs::exists(root_ / "x.toml"));
+}
+
+TEST_F(RunCalibrate, OneSlopeCannotDetermineMuOfI) {
+  // Every run at 25 deg: one inertial number -> the mu(I) fit is rejected, no file.
+  const auto dirs = make_set(root_ / "one_slope", truth_, {25.0});
+  const std::string out = (root_ / "one.toml").string();
+  try {
+    run_calibrate(dirs, out, false);
+    FAIL() << "mu(I) from one slope accepted";
+  } catch (const FitRejected& e) {
+    EXPECT_NE(std::string(e.what()).find("mu(I)"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
