@@ -136,7 +136,8 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   for (const KappaFit* k : {&rep.kappa_x, &rep.kappa_z}) {
     std::string fr = range_text("gammadot tau", k->min_strain, k->max_strain) + ", " +
                      std::to_string(k->distinct_lags) + " lag(s)" +
-                     (k->fit.names.size() > 1 ? ", ballistic offset fitted" : "");
+                     (k->fit.names.size() > 1 ? ", ballistic offset fitted" : "") + ", " +
+                     std::to_string(k->dropped_ballistic) + " ballistic samples (gammadot tau < 1) dropped";
     res.entries["diffusion.kappa_" + k->direction] = measured(k->fit, "kappa", fr, prov);
   }
   const auto& ch = rep.segregation_fit.chosen();
@@ -289,9 +290,9 @@ Json CalibrationReport::figures_json() const {
     std::vector<double> X, y, e;
     for (const auto& a : ds) {
       X.push_back(2 * std::abs(a.gammadot) * a.lag);
-      const double v = a.variance * a.count / (a.count - 1) / (a.d_bar * a.d_bar);
+      const double v = a.variance / (a.d_bar * a.d_bar);
       y.push_back(v);
-      e.push_back(v * std::sqrt(2.0 / (a.count - 1)));
+      e.push_back(v * std::sqrt(2.0 / a.dof));
     }
     d["X"] = vec(X);
     d["y"] = vec(y);

@@ -172,6 +172,13 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
     if (single) c = pure_phase_c;
     (void)I_se;
     (void)c_se;
+    if (!(mu > 0)) {
+      std::ostringstream os;
+      os << "DEM run '" << run.dir << "' rejected: mu = tau / p = " << mu << " <= 0 in core layer " << j
+         << " (z = " << L.z[j] << " m): the shear stress must resist the downslope flow (tau = -syz > 0); "
+         << "/layers written with the earlier sign convention of granrt dem? rerun the DEM case";
+      throw InputError(os.str());
+    }
     RheologyPoint rp;
     rp.I = I;
     rp.mu = mu;
@@ -200,17 +207,28 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
                       }()).first;
     const double d_bar = single ? m.d_small : m.d_bar(c);
     for (size_t k = k0; k < k1; ++k) {
-      const double n = L.at("all/count", k - 1, j);
-      if (!(L.interval[k] > 0) || n < 3) continue;
+      if (!(L.interval[k] > 0)) continue;
       for (int dir = 0; dir < 2; ++dir) {
         const std::string q = dir == 0 ? "x" : "z";
-        const double mean = L.at("all/d" + q + "_mean", k, j), msd = L.at("all/msd_" + q, k, j);
-        const double var = msd - mean * mean;
+        // Each species about its own mean (the drift between them is segregation, not
+        // spreading), pooled: var = sum_g n_g (msd_g - mean_g^2) / (n - groups).
+        double ss = 0, n = 0;
+        int groups = 0;
+        for (const char* g : {"small/", "large/"}) {
+          const double ng = L.at(std::string(g) + "count", k - 1, j);
+          if (ng < 1) continue;
+          const double mean = L.at(std::string(g) + "d" + q + "_mean", k, j);
+          ss += ng * (L.at(std::string(g) + "msd_" + q, k, j) - mean * mean);
+          n += ng;
+          ++groups;
+        }
+        if (n - groups < 2) continue;
+        const double var = ss / (n - groups);
         if (!(var > 0)) continue;
         DisplacementSample d;
         d.lag = L.interval[k];
         d.variance = var;
-        d.count = n;
+        d.dof = n - groups;
         d.gammadot = gd;
         d.d_bar = d_bar;
         d.origin = origin + " output " + std::to_string(k);

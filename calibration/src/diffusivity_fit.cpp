@@ -4,27 +4,50 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
 
 namespace granrt::calibration {
 
-KappaFit fit_kappa(const std::string& direction, const std::vector<DisplacementSample>& samples, OffsetMode offset,
-                   const LeastSquaresOptions& opt) {
+KappaFit fit_kappa(const std::string& direction, const std::vector<DisplacementSample>& all, OffsetMode offset,
+                   const LeastSquaresOptions& opt, double min_strain) {
   const std::string what = "kappa_" + direction;
+  std::vector<DisplacementSample> samples;
+  double s_lo = 1e300, s_hi = 0, tau_lo = 1e300, g_lo = 1e300;
+  for (const auto& a : all) {
+    const double strain = std::abs(a.gammadot) * a.lag;
+    s_lo = std::min(s_lo, strain);
+    s_hi = std::max(s_hi, strain);
+    tau_lo = std::min(tau_lo, a.lag);
+    if (strain >= min_strain)
+      samples.push_back(a);
+    else if (a.gammadot != 0.0)
+      g_lo = std::min(g_lo, std::abs(a.gammadot));
+  }
+  if (!all.empty() && samples.empty() && s_hi > 0) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "fit '" << what << "' rejected: every sample is ballistic (gammadot tau in [" << s_lo << ", " << s_hi
+       << "] < " << min_strain << "): the displacement lag (run.output_interval, " << tau_lo
+       << " s) must reach a strain of " << min_strain << ", i.e. >= " << min_strain / g_lo << " s at gammadot = " << g_lo
+       << " 1/s";
+    throw FitRejected(os.str());
+  }
   const int n = static_cast<int>(samples.size());
   Eigen::VectorXd X(n), y(n), s(n), rel(n);
   std::set<long long> lags;
   KappaFit out;
   out.direction = direction;
+  out.dropped_ballistic = static_cast<int>(all.size() - samples.size());
   out.min_strain = 1e300;
   for (int i = 0; i < n; ++i) {
     const auto& a = samples[static_cast<size_t>(i)];
     if (!(a.d_bar > 0) || !(a.lag > 0))
       throw FitRejected("fit '" + what + "' rejected: sample at " + a.origin + " has lag or d_bar <= 0");
-    if (!(a.count >= 3))
-      throw FitRejected("fit '" + what + "' rejected: sample at " + a.origin + " holds fewer than 3 particles");
+    if (!(a.dof >= 2))
+      throw FitRejected("fit '" + what + "' rejected: sample at " + a.origin + " has fewer than 2 degrees of freedom");
     X[i] = 2.0 * std::abs(a.gammadot) * a.lag;
-    y[i] = a.variance * a.count / (a.count - 1.0) / (a.d_bar * a.d_bar);
-    rel[i] = std::sqrt(2.0 / (a.count - 1.0));
+    y[i] = a.variance / (a.d_bar * a.d_bar);
+    rel[i] = std::sqrt(2.0 / a.dof);
     s[i] = std::max(std::abs(y[i]), 1e-300) * rel[i];  // first pass: measured variance
     lags.insert(std::llround(a.lag * 1e9));
     out.min_strain = std::min(out.min_strain, X[i] / 2);

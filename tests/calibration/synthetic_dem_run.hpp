@@ -45,7 +45,7 @@ struct SyntheticRunSpec {
   std::vector<std::string> overrides;  ///< case overrides (slope, material, c)
   double c_slope = 0.0;
   int n_out = 41;
-  double output_interval = 0.05;
+  double output_interval = 0.25;
   int particles_per_layer = 60;
   double speed_growth = 0.0;  ///< relative growth of the mean speed per second (0 = steady)
   unsigned seed = 1;

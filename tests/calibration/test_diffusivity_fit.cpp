@@ -29,8 +29,8 @@ std::vector<DisplacementSample> walks(double kappa, std::mt19937_64& rng, std::v
           s += x;
           s2 += x * x;
         }
-        const double mean = s / n, var = s2 / n - mean * mean;
-        out.push_back({tau, var, static_cast<double>(n), gd, d_bar, "layer " + std::to_string(j)});
+        const double mean = s / n, var = (s2 / n - mean * mean) * n / (n - 1.0);  // unbiased
+        out.push_back({tau, var, n - 1.0, gd, d_bar, "layer " + std::to_string(j)});
       }
     }
   return out;
@@ -41,7 +41,7 @@ std::vector<DisplacementSample> walks(double kappa, std::mt19937_64& rng, std::v
 TEST(DiffusivityFit, RecoversKappaFromRandomWalks) {
   std::mt19937_64 rng(3);
   for (double kappa : {0.02, 0.05}) {
-    const KappaFit f = fit_kappa("z", walks(kappa, rng));
+    const KappaFit f = fit_kappa("z", walks(kappa, rng), OffsetMode::automatic, {}, 0.0);
     EXPECT_EQ(f.fit.names.size(), 1u);  // one lag: no offset
     EXPECT_LT(std::abs(f.fit.value("kappa") - kappa), 4 * f.fit.std_error("kappa")) << kappa;
     EXPECT_EQ(f.distinct_lags, 1);
@@ -54,7 +54,7 @@ TEST(DiffusivityFit, StandardErrorMatchesMonteCarloSpread) {
   std::vector<double> v;
   double se = 0;
   for (int k = 0; k < trials; ++k) {
-    const KappaFit f = fit_kappa("x", walks(0.04, rng, {0.05}, 5, 10, 30));
+    const KappaFit f = fit_kappa("x", walks(0.04, rng, {0.05}, 5, 10, 30), OffsetMode::automatic, {}, 0.0);
     v.push_back(f.fit.value("kappa"));
     se += f.fit.std_error("kappa") / trials;
   }
@@ -69,7 +69,7 @@ TEST(DiffusivityFit, StandardErrorMatchesMonteCarloSpread) {
 
 TEST(DiffusivityFit, SeveralLagsFitTheBallisticOffset) {
   std::mt19937_64 rng(4);
-  const KappaFit f = fit_kappa("z", walks(0.04, rng, {0.02, 0.05, 0.1}));
+  const KappaFit f = fit_kappa("z", walks(0.04, rng, {0.02, 0.05, 0.1}), OffsetMode::automatic, {}, 0.0);
   ASSERT_EQ(f.fit.names.size(), 2u);
   EXPECT_EQ(f.distinct_lags, 3);
   EXPECT_LT(std::abs(f.fit.value("kappa") - 0.04), 4 * f.fit.std_error("kappa"));
@@ -79,12 +79,24 @@ TEST(DiffusivityFit, SeveralLagsFitTheBallisticOffset) {
 TEST(DiffusivityFit, Rejections) {
   std::mt19937_64 rng(4);
   auto two = walks(0.04, rng, {0.05}, 1, 2);
-  EXPECT_THROW(fit_kappa("z", two), FitRejected);  // 2 samples
+  EXPECT_THROW(fit_kappa("z", two, OffsetMode::automatic, {}, 0.0), FitRejected);  // 2 samples
   auto one_lag = walks(0.04, rng);
-  EXPECT_THROW(fit_kappa("z", one_lag, OffsetMode::always), FitRejected);
+  EXPECT_THROW(fit_kappa("z", one_lag, OffsetMode::always, {}, 0.0), FitRejected);
+  // Lag 0.05 s at gammadot 5-32 1/s: strains 0.25-1.6; with lag 0.01 s every sample is ballistic.
+  auto short_lag = walks(0.04, rng, {0.01});
+  try {
+    fit_kappa("z", short_lag);
+    FAIL() << "ballistic samples accepted";
+  } catch (const FitRejected& e) {
+    EXPECT_NE(std::string(e.what()).find("ballistic"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("run.output_interval"), std::string::npos) << e.what();
+  }
+  const KappaFit part = fit_kappa("z", one_lag);  // default min strain 1: the low-shear layers are dropped
+  EXPECT_GT(part.dropped_ballistic, 0);
+  EXPECT_GE(part.min_strain, 1.0);
   for (auto& s : one_lag) s.gammadot = 0.0;
   try {
-    fit_kappa("x", one_lag);
+    fit_kappa("x", one_lag, OffsetMode::automatic, {}, 0.0);
     FAIL();
   } catch (const FitRejected& e) {
     EXPECT_NE(std::string(e.what()).find("no shear"), std::string::npos) << e.what();

@@ -28,7 +28,7 @@ std::string fmt(double v) {
   return os.str();
 }
 
-std::vector<std::string> base_overrides() { return {"geometry.H=10", "geometry.W=10", "geometry.L=8", "run.output_interval=0.05"}; }
+std::vector<std::string> base_overrides() { return {"geometry.H=10", "geometry.W=10", "geometry.L=8", "run.output_interval=0.25"}; }
 
 // The suite's layout: pure small, pure large and three mixtures at every slope, plus
 // segregation runs at R_rho = 1 and 2.

@@ -37,7 +37,9 @@ struct SuiteOptions {
   double H = 10, W = 10, L = 8;      ///< d_small
   double t_end_steady = 4.0;         ///< s
   double t_end_segregation = 4.0;    ///< s
-  double output_interval = 0.05;     ///< s (also the displacement lag of the diffusion fit)
+  /// s; also the displacement lag of the diffusion fit, which needs gammadot tau >= 1
+  /// (diffusivity_fit.hpp): gammadot ~ 5-20 1/s in 10 d layers -> 0.25 s.
+  double output_interval = 0.25;
   double particle_steps_per_core_s = 7e6;
   int parallel_runs = 2;
 };

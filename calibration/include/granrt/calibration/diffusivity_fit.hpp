@@ -13,12 +13,20 @@
 // only when the samples hold at least two distinct lags (fit_offset = auto); with a
 // single lag (the DEM layer statistics give one lag: the output interval) b = 0 and the
 // smallest gammadot tau is reported so the diffusive regime can be judged.
-// Statistics of a layer's variance from n particles: the DEM gives the population
-// variance msd - mean^2, whose expectation is (n - 1)/n of the true one, so
-// var n / (n - 1) is fitted; its Gaussian standard error is sqrt(2 / (n - 1)) times the
+// Statistics of a layer's variance: each sample carries the unbiased variance and its
+// degrees of freedom nu (n - 1 for one group of n particles; n - 2 for the two species
+// pooled, each about its own mean, so that the segregation drift between the species
+// does not count as spreading). Its Gaussian standard error is sqrt(2 / nu) times the
 // TRUE variance. Weighting with the measured variance would favour the samples that
-// came out low (a bias of ~2/(n - 1)); the weights are therefore taken from the model
-// (iteratively reweighted: sigma_i = model_i sqrt(2 / (n_i - 1)), 4 passes).
+// came out low (a bias of ~2/nu); the weights are therefore taken from the model
+// (iteratively reweighted: sigma_i = model_i sqrt(2 / nu_i), 4 passes).
+//
+// Ballistic samples are dropped: only samples with gammadot tau >= min_strain (default 1:
+// in dense sheared flows the velocity fluctuations decorrelate after a strain of order
+// one, and the MSD turns from ~tau^2 to ~tau there) enter the fit. If none is left the
+// fit is rejected, naming the strain range and the output interval that would be
+// needed. (Measured in a granrt dem run, H = 10 d at 25 deg, output every 0.05 s:
+// gammadot tau = 0.07-0.26, ballistic, and kappa came out 0.02-0.03 with chi2/dof ~ 4.)
 //
 // msd_growth_rate(): the same fit for one mean-square-displacement curve MSD(tau):
 // MSD = 2 D tau + b over the window, D and its stderr.
@@ -31,8 +39,8 @@ namespace granrt::calibration {
 
 struct DisplacementSample {
   double lag = 0;        ///< tau, s
-  double variance = 0;   ///< population variance msd - mean^2 of the displacements over tau, m^2
-  double count = 0;      ///< particles n in the sample (>= 3)
+  double variance = 0;   ///< unbiased variance of the displacements over tau (drift removed), m^2
+  double dof = 0;        ///< its degrees of freedom nu (>= 2)
   double gammadot = 0;   ///< |shear rate|, 1/s
   double d_bar = 0;      ///< mixture diameter, m
   std::string origin;
@@ -43,13 +51,16 @@ enum class OffsetMode { automatic, never, always };
 struct KappaFit {
   std::string direction;        ///< "x" or "z"
   FitResult fit;                ///< kappa [, b]
-  double min_strain = 0, max_strain = 0;  ///< range of gammadot tau covered
+  double min_strain = 0, max_strain = 0;  ///< range of gammadot tau of the samples used
   int distinct_lags = 0;
+  int dropped_ballistic = 0;    ///< samples with gammadot tau < min_strain
 };
 
-/// Fit kappa for one direction. FitRejected: < 3 samples, no shear, one lag with mode always.
+/// Fit kappa for one direction. FitRejected: < 3 samples, no shear, every sample
+/// ballistic, one lag with mode always.
 KappaFit fit_kappa(const std::string& direction, const std::vector<DisplacementSample>& samples,
-                   OffsetMode offset = OffsetMode::automatic, const LeastSquaresOptions& opt = {});
+                   OffsetMode offset = OffsetMode::automatic, const LeastSquaresOptions& opt = {},
+                   double min_strain = 1.0);
 
 /// D (m^2/s) from MSD(tau) over a window: MSD = 2 D tau + b; names "D", "b".
 FitResult msd_growth_rate(const std::vector<double>& lag, const std::vector<double>& msd,
