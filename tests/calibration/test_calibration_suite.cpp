@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 const std::string kCase = std::string(GRANRT_SOURCE_DIR) + "/cases/self_induced_H20_R1.5.toml";
 
-// The suite's slopes 24-28 deg need a mu(I) with mu_s < tan 24 and mu_2 > tan 28.
+// The suite's slopes 25-28 deg need a mu(I) with mu_s < tan 24 and mu_2 > tan 28.
 granrt::calibration::testing::SyntheticTruth suite_truth() {
   granrt::calibration::testing::SyntheticTruth t;
   t.mu_of_i = {0.40, 0.62, 0.3};
@@ -31,7 +31,7 @@ TEST(CalibrationSuite, PlanCoversSpeciesMixturesSlopesAndDensityRatios) {
   const granrt::Case base = granrt::load_case(kCase);
   const SuitePlan plan = plan_calibration_suite(base);
   const SuiteOptions opt;
-  // 5 slopes x (pure small + pure large + 3 mixtures) + 3 density ratios x 3 concentrations.
+  // 4 slopes x (pure small + pure large + 3 mixtures) + 3 density ratios x 3 concentrations.
   EXPECT_EQ(plan.runs.size(), opt.slopes_deg.size() * (2 + opt.mixtures.size()) +
                                   opt.segregation_density_ratios.size() * opt.mixtures.size());
   std::set<std::string> names;
@@ -48,8 +48,9 @@ TEST(CalibrationSuite, PlanCoversSpeciesMixturesSlopesAndDensityRatios) {
   EXPECT_EQ(names.size(), plan.runs.size());  // unique directory names
   EXPECT_EQ(seeds.size(), plan.runs.size());  // independent seeds
   EXPECT_EQ(rr, (std::set<std::string>{"1", "1.5", "2"}));
-  // Paper stiffness (dt = 2e-6 s): 4 s = 2e6 steps per run.
-  EXPECT_DOUBLE_EQ(plan.runs.front().steps, 2e6);
+  // Paper stiffness (dt = 2e-6 s): 8 s = 4e6 steps per rheology run, 4 s = 2e6 per segregation run.
+  EXPECT_DOUBLE_EQ(plan.runs.front().steps, 4e6);
+  EXPECT_DOUBLE_EQ(plan.runs.back().steps, 2e6);
   // The budget: the whole suite within an hour on 2 cores (at the measured rate).
   std::cout << plan.text();
   EXPECT_LT(plan.wall_seconds, 3600.0);

@@ -3,7 +3,7 @@
 // needs, as overrides of one base case (its materials: d, rho_s, R_d, R_rho, e, mu,
 // contact time), then run_calibrate on their directories.
 //
-// Plan (plan_calibration_suite), small periodic boxes (default H = 10 d, W = 10 d,
+// Plan (plan_calibration_suite), small periodic boxes (default H = 10 d, W = 8 d,
 // L = 8 d; W and L at least 3 (2 r_max + skin) = 7.05 d for the cell list):
 //   rheo_small_thXX    pure small phase (R_d = R_rho = 1) at every slope           mu(I), phi(I), kappa
 //   rheo_large_thXX    pure large phase (d = R_d d, rho = R_rho rho_s, R = 1)       mu(I), phi_large
@@ -29,13 +29,17 @@
 
 namespace granrt::calibration {
 
+// Defaults from granrt dem runs of the 10 d layer (paper stiffness, R_d = 2, R_rho = 1.5,
+// c = 0.5, W = 10 d, L = 8 d): 23 and 24 deg jam (U < 1e-5 m/s by t = 2.5 s), 26 deg reaches
+// a plateau U ~ 0.44 m/s at t ~ 4 s (U = 0.36, 0.45, 0.44, 0.43 m/s at t = 3, 4, 5, 6 s):
+// hence slopes from 25 deg and t_end 8 s, so the steady window (last half) is t = 4-8 s.
 struct SuiteOptions {
-  std::vector<double> slopes_deg = {24.0, 25.0, 26.0, 27.0, 28.0};
+  std::vector<double> slopes_deg = {25.0, 26.0, 27.0, 28.0};
   std::vector<double> mixtures = {0.25, 0.5, 0.75};
   std::vector<double> segregation_density_ratios = {1.0, 1.5, 2.0};
   double reference_slope_deg = 25.0;
-  double H = 10, W = 10, L = 8;      ///< d_small
-  double t_end_steady = 4.0;         ///< s
+  double H = 10, W = 8, L = 8;       ///< d_small (W, L >= 7.05 d for the cell list)
+  double t_end_steady = 8.0;         ///< s
   double t_end_segregation = 4.0;    ///< s
   /// s; also the displacement lag of the diffusion fit, which needs gammadot tau >= 1
   /// (diffusivity_fit.hpp): gammadot ~ 5-20 1/s in 10 d layers -> 0.25 s.
