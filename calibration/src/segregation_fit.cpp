@@ -6,6 +6,8 @@
 #include <map>
 #include <sstream>
 
+#include "granrt/continuum/calibration_file.hpp"
+
 namespace granrt::calibration {
 
 using continuum::SegregationLaw;
@@ -111,6 +113,25 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
       std::vector<bool> positive(names.size(), false);
       if (cand.pressure_weakening) positive.back() = true;
       cf.fit = weighted_least_squares_multistart(what, names, y, s, model, starts, positive, opt);
+      // A law whose coefficients the calibration file cannot hold is not a usable result.
+      std::string outside;
+      for (size_t j = 0; j < names.size(); ++j)
+        for (const auto& spec : continuum::calibration_entry_specs())
+          if (spec.name == "segregation." + names[j]) {
+            const double v = cf.fit.values[static_cast<int>(j)];
+            const bool lo = spec.min_inclusive ? v >= spec.min : v > spec.min;
+            const bool hi = spec.max_inclusive ? v <= spec.max : v < spec.max;
+            if (!lo || !hi) {
+              std::ostringstream os;
+              os << (outside.empty() ? "" : ", ") << names[j] << " = " << v << " +- " << cf.fit.std_errors[static_cast<int>(j)]
+                 << " not in " << (spec.min_inclusive ? "[" : "(") << spec.min << ", " << spec.max
+                 << (spec.max_inclusive ? "]" : ")");
+              outside += os.str();
+            }
+          }
+      if (!outside.empty())
+        throw FitRejected("fit '" + what + "' rejected: coefficients outside the calibration file's admissible range (" +
+                          outside + ")");
       cf.ok = true;
     } catch (const FitRejected& e) {
       cf.rejected = e.what();

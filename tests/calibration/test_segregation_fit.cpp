@@ -161,3 +161,20 @@ TEST(SegregationFit, OneMaterialCannotSeparateSizeFromDensity) {
     EXPECT_NE(std::string(e.what()).find("ill-conditioned"), std::string::npos) << e.what();
   }
 }
+
+TEST(SegregationFit, CoefficientsOutsideTheFileRangeAreNotUsable) {
+  // Density lifting the large grains (C_dens < 0) cannot be written (C_dens in [0, 5]):
+  // every law is rejected with the coefficient named.
+  std::mt19937_64 rng(6);
+  SegregationVelocity t;
+  t.C_dens = -0.2;
+  try {
+    fit_segregation(samples(t, rng, 0.02), {{SegregationLaw::fan, SegregationLength::d_small, false}});
+    FAIL() << "C_dens < 0 accepted";
+  } catch (const FitRejected& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("admissible range"), std::string::npos) << w;
+    EXPECT_NE(w.find("C_dens = -"), std::string::npos) << w;
+    EXPECT_NE(w.find("not in [0, 5]"), std::string::npos) << w;
+  }
+}

@@ -25,7 +25,9 @@
 // them: "substantial support", Burnham & Anderson 2002, Model Selection and Multimodel
 // Inference, §2.6) the one with the fewest parameters (then the smaller AICc). C_size
 // needs samples with R_d != 1, C_dens samples with R_rho != 1 (else the candidate is
-// rejected, naming the missing material). Sign change: for the chosen law and each
+// rejected, naming the missing material). A candidate whose fitted coefficients lie
+// outside the ranges of continuum::calibration_entry_specs() (e.g. C_dens < 0) is
+// rejected too: the continuum could not use it. Sign change: for the chosen law and each
 // material, c* with w_s(c*) = 0 in (0, 1) and its delta-method stderr; and the
 // concentration where the binned measured w_s changes sign.
 #include <string>
