@@ -7,7 +7,7 @@ Reads FIG_DIR/fits.json (written by granrt calibrate next to FILE.toml as
 FILE-figures/) and writes, in FIG_DIR, data points with error bars and the fitted
 curve of every fit:
   mu_of_i.png       mu = tau/p against I (log axis) with mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1)
-  packing.png       phi against c (colour: I) with phi(c) at I_ref; rho*(c) per density ratio
+  packing.png       phi against c (colour: I) with phi(c) at I_ref; rho*(c) per density ratio (data shifted to I_ref)
   diffusion.png     var/d_bar^2 against 2 gammadot tau with slope kappa, for x and z
   segregation.png   S = w_s / (gammadot l) against c per material with the chosen law
   segregation_laws.png  AICc of every candidate law (rejected ones listed)
@@ -66,14 +66,18 @@ def plot_packing(d, out):
     a1.set_ylabel("solid fraction phi")
     a1.legend(fontsize=8)
     a1.set_title(wrap(p["label"], 60), fontsize=7)
-    rs = np.array(p["rho_star"])
-    sel = rs > 0
-    if sel.any():
-        a2.plot(np.array(p["c"])[sel], rs[sel], "o", ms=3, label="DEM (phi_s + R_rho phi_l)")
-    for cur in p["curve_rho_star"]:
-        a2.plot(p["curve_c"], cur["rho_star"], "-", label="fit, R_rho = %g" % cur["density_ratio"])
+    # measured rho* = phi_small + R_rho phi_large, shifted to I_ref with the fitted dilatancy
+    # slope: rho* + phi_I (I_ref - I)(1 - c + R_rho c), coloured by density ratio like the curves
+    rs, c, I, R = (np.array(p[k]) for k in ("rho_star", "c", "I", "density_ratio"))
+    rs_ref = rs + p["phi_I"] * (p["I_ref"] - I) * (1 - c + R * c)
+    for i, cur in enumerate(p["curve_rho_star"]):
+        col = "C%d" % i
+        sel = (rs > 0) & (np.abs(R - cur["density_ratio"]) < 1e-9)
+        if sel.any():
+            a2.plot(c[sel], rs_ref[sel], "o", ms=3, color=col, label="DEM at I_ref, R_rho = %g" % cur["density_ratio"])
+        a2.plot(p["curve_c"], cur["rho_star"], "-", color=col, label="fit, R_rho = %g" % cur["density_ratio"])
     a2.set_xlabel("c")
-    a2.set_ylabel("rho* = rho / rho_small")
+    a2.set_ylabel("rho* = rho / rho_small at I_ref")
     a2.legend(fontsize=8)
     save(fig, os.path.join(out, "packing.png"))
 
