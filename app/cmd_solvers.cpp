@@ -8,6 +8,8 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "granrt/calibration/calibrate_runs.hpp"
+#include "granrt/calibration/calibration_suite.hpp"
 #include "granrt/case.hpp"
 #include "granrt/continuum/continuum_run.hpp"
 #include "granrt/continuum/instability_map.hpp"
@@ -23,10 +25,6 @@
 namespace granrt::cmd {
 
 static Case load(const cli::Args& a) { return load_case(a.positional.at(0), a.sets); }
-
-static int not_built(const std::string& what) {
-  throw RunError(what + " is not part of this build yet (see the open issues); the case file was validated");
-}
 
 int continuum(const cli::Args& a) {
   const Case c = load(a);
@@ -87,8 +85,11 @@ int map(const cli::Args& a) {
 }
 
 int calibrate(const cli::Args& a) {
-  if (!a.suite.empty()) (void)load_case(a.suite, a.sets);
-  return not_built("the calibration");
+  if (!a.suite.empty()) {
+    (void)load_case(a.suite, a.sets);  // bad suite case: exit 2 before any DEM run
+    return calibration::run_calibration_suite(a.suite, a.run.out_dir, a.run.force, dem::run_dem);
+  }
+  return calibration::run_calibrate(a.positional, a.run.out_dir, a.run.force);
 }
 
 }  // namespace granrt::cmd

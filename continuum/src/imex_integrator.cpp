@@ -247,6 +247,10 @@ void ImexIntegrator::advance(double t_out) {
   Impl& im = *impl_;
   if (t_out <= t_) return;
   check_flag(ARKStepSetStopTime(im.mem, t_out), "ARKStepSetStopTime");
+  // The first step after a stop time can be a short remainder that ARKODE carries over
+  // from the clipped previous step: it is not a collapse (found by the stability maps:
+  // 4 of 651 points failed with a 2e-11 s first step). ARKStepSetMinStep still guards it.
+  bool first_step = true;
   while (t_ < t_out) {
     realtype tret = t_;
     im.reason.clear();
@@ -284,7 +288,7 @@ void ImexIntegrator::advance(double t_out) {
     }
     t_ = tret;
     const bool final_step = std::fabs(t_ - t_out) <= 1e-12 * std::max(1.0, std::fabs(t_out));
-    if (opt_.fixed_dt <= 0.0 && h < opt_.min_dt * (1.0 - 1e-12) && !final_step) {
+    if (opt_.fixed_dt <= 0.0 && h < opt_.min_dt * (1.0 - 1e-12) && !final_step && !first_step) {
       std::ostringstream os;
       os << "continuum time step collapsed to " << h << " s < continuum.min_dt = " << opt_.min_dt << " s at t = " << t_
          << " s";
@@ -292,6 +296,7 @@ void ImexIntegrator::advance(double t_out) {
       throw RunError(os.str());
     }
     if (final_step) t_ = t_out;
+    first_step = false;
     // Lagged coupling: the velocity of the accepted state is used during the next step.
     if (pb_.velocity && opt_.coupling == VelocityCoupling::per_step) {
       const double* p = N_VGetArrayPointer(im.y);
