@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# ASan + UBSan (-fno-sanitize-recover=all) over the unit tests: builds the `asan`
+# preset (build-asan/) and runs the test executables of the chosen areas; fails on
+# any failing test and on any sanitizer report from any process (the tests spawn
+# granrt itself: every process writes its reports to build-asan/sanitizer-logs/).
+#
+#   scripts/ci-sanitize.sh                 areas: common cli dem
+#   SANITIZE_AREAS="common cli" scripts/ci-sanitize.sh
+#   SANITIZE_AREAS="common cli dem continuum reliability" scripts/ci-sanitize.sh   (full)
+#
+# Leaks: OpenMPI, PMIx, hwloc and libevent keep allocations past exit (MPI_Init is
+# reached through PETSc by granrt continuum/map and by the continuum tests). Those
+# libraries are suppressed for LeakSanitizer (build-asan/lsan.supp, written below);
+# every other leak fails the run. Set SANITIZE_NO_LEAKS=1 to switch leak checking off.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BUILD=${SANITIZE_BUILD:-build-asan}
+AREAS=${SANITIZE_AREAS:-common cli dem}
+JOBS=${JOBS:-$(nproc)}
+export OMP_WAIT_POLICY=PASSIVE OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+start=$(date +%s)
+
+if [ ! -f "$BUILD/CMakeCache.txt" ]; then
+  cmake --preset asan -B "$BUILD" > "$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 1; }
+fi
+targets=(granrt)
+for area in $AREAS; do
+  for src in tests/"$area"/test_*.cpp; do
+    [ -e "$src" ] || continue
+    targets+=("${area}_$(basename "$src" .cpp)")
+  done
+done
+echo "[sanitize] building ${#targets[@]} targets in $BUILD (areas: $AREAS)"
+cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}"
+built=$(date +%s)
+
+LOGS="$BUILD/sanitizer-logs"
+rm -rf "$LOGS"
+mkdir -p "$LOGS"
+cat > "$BUILD/lsan.supp" <<'SUPP'
+# Allocations that MPI and its runtime keep until exit (not granrt's).
+leak:libmpi.so
+leak:libopen-pal.so
+leak:libopen-rte.so
+leak:libpmix.so
+leak:libhwloc.so
+leak:libevent
+leak:mca_
+leak:libpetsc
+leak:libhdf5_openmpi
+leak:libgomp.so
+SUPP
+detect_leaks=1
+[ "${SANITIZE_NO_LEAKS:-0}" = 1 ] && detect_leaks=0
+export ASAN_OPTIONS="detect_leaks=$detect_leaks:halt_on_error=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$PWD/$LOGS/asan"
+export LSAN_OPTIONS="suppressions=$PWD/$BUILD/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$PWD/$LOGS/ubsan"
+# The reliability tests cap the child's address space; ASan's shadow memory needs it uncapped.
+export GRANRT_TEST_AS_LIMIT_GB=0
+
+failed=()
+n=0
+for t in "${targets[@]:1}"; do
+  n=$((n + 1))
+  if (cd "$BUILD" && "$PWD/tests/$t" --gtest_brief=1 > "$LOGS/$t.out" 2>&1); then
+    echo "[sanitize] $t: ok"
+  else
+    echo "[sanitize] $t: FAILED (log $LOGS/$t.out)"
+    tail -n 40 "$LOGS/$t.out"
+    failed+=("$t")
+  fi
+done
+reports=$(find "$LOGS" -name 'asan.*' -o -name 'ubsan.*' | sort)
+if [ -n "$reports" ]; then
+  echo "[sanitize] sanitizer reports:"
+  for r in $reports; do echo "== $r"; head -n 60 "$r"; done
+fi
+end=$(date +%s)
+echo "[sanitize] $n test executables, ${#failed[@]} failed, $(echo "$reports" | grep -c . || true) report file(s);" \
+     "build $((built - start)) s, tests $((end - built)) s"
+[ ${#failed[@]} -eq 0 ] && [ -z "$reports" ]
