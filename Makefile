@@ -1,6 +1,8 @@
 # granrt — the two commands:
 #   make demo   install missing Debian packages, build (Release), run the flagship case
-#   make test   same set-up, then run every test with ctest
+#   make test   same set-up, then run every test with ctest, then the sanitizer and
+#               fuzz checks (scripts/ci-sanitize.sh, scripts/ci-fuzz.sh; scope below)
+#   make test-sanitize / make test-fuzz   the full-scope variants (docs/reliability.md)
 BUILD ?= build
 JOBS  ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=Release
@@ -8,7 +10,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1
 export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
 
-.PHONY: all deps configure build demo test bench clean docs-check
+.PHONY: all deps configure build demo test test-ctest test-sanitize test-fuzz bench clean docs-check
 
 all: build
 
@@ -24,8 +26,23 @@ build: configure
 demo: build
 	@bash scripts/demo.sh $(BUILD)
 
-test: build
+# Scope of the sanitizer and fuzz checks inside `make test` (CI budget: see docs/reliability.md).
+CI_SANITIZE_AREAS ?= common cli dem
+CI_FUZZ_SECONDS ?= 60
+
+test: test-ctest
+	@SANITIZE_AREAS="$(CI_SANITIZE_AREAS)" JOBS=$(JOBS) bash scripts/ci-sanitize.sh
+	@FUZZ_SECONDS=$(CI_FUZZ_SECONDS) JOBS=$(JOBS) bash scripts/ci-fuzz.sh
+
+test-ctest: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# Full scope: every test area under ASan + UBSan (MPI/PETSc leaks suppressed), 5 min per fuzz harness.
+test-sanitize: deps
+	@SANITIZE_AREAS="common cli dem continuum calibration reliability" JOBS=$(JOBS) bash scripts/ci-sanitize.sh
+
+test-fuzz: deps
+	@FUZZ_SECONDS=300 JOBS=$(JOBS) bash scripts/ci-fuzz.sh
+
 clean:
-	rm -rf $(BUILD) $(BUILD).configure.log
+	rm -rf $(BUILD) $(BUILD).configure.log build-asan build-asan.configure.log build-fuzz build-fuzz.configure.log

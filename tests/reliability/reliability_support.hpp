@@ -220,11 +220,11 @@ inline std::map<std::string, Entry> snapshot_tree(const std::string& root, const
   for (auto it = fs::recursive_directory_iterator(root, fs::directory_options::skip_permission_denied, ec);
        it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (ec) break;
-    const std::string rel = fs::relative(it->path(), root).string();
+    const std::string rel = it->path().lexically_relative(root).string();
     bool skipped = false;
     for (const auto& s : skip) skipped |= rel == s || rel.rfind(s + "/", 0) == 0;
     if (skipped) {
-      if (it->is_directory()) it.disable_recursion_pending();
+      if (it->is_directory(ec)) it.disable_recursion_pending();
       continue;
     }
     struct stat st {};
@@ -266,10 +266,11 @@ inline std::string check_run_files(const std::string& dir, size_t* files_checked
   std::error_code ec;
   if (!fs::exists(dir, ec)) return "";
   for (const auto& e : fs::recursive_directory_iterator(dir, ec)) {
-    if (!e.is_regular_file()) continue;
+    std::error_code fec;
+    if (!e.is_regular_file(fec)) continue;
     const std::string p = e.path().string();
     const std::string name = e.path().filename().string();
-    const std::string rel = fs::relative(e.path(), dir).string();
+    const std::string rel = e.path().lexically_relative(dir).string();
     if (name.find(".tmp-") != std::string::npos) {
       if (temps) temps->push_back(rel);
       continue;

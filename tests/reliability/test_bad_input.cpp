@@ -16,6 +16,9 @@
 #include "granrt/h5_file.hpp"
 #include "reliability_support.hpp"
 
+// The table rows are aggregates that leave trailing members at their defaults.
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+
 namespace fs = std::filesystem;
 using reliability::contains;
 using reliability::Result;
@@ -46,19 +49,30 @@ struct BadInput {
 
 void file(const std::string& dir, const std::string& name, const std::string& text) { spit(dir + "/" + name, text); }
 
-// Case text with `key = value` put in `section` (appended as a new table if absent... TOML
-// allows one [section] header, so the base case sections are rewritten instead).
+// The base case with `key = value` set in [section] (an existing `key = ...` line of that
+// section is replaced; a missing section is appended).
 std::string with(const std::string& section, const std::string& line) {
   std::string t = kOkCase;
   const std::string hdr = "[" + section + "]\n";
   const auto p = t.find(hdr);
   if (p == std::string::npos) return t + hdr + line + "\n";
+  const std::string key = line.substr(0, line.find(' '));
+  const auto end = t.find("\n[", p + hdr.size());
+  const auto k = t.find("\n" + key + " = ", p + hdr.size() - 1);
+  if (k != std::string::npos && (end == std::string::npos || k < end)) {
+    const auto eol = t.find('\n', k + 1);
+    return t.replace(k + 1, eol - k - 1, line);
+  }
   return t.insert(p + hdr.size(), line + "\n");
 }
 
-std::string edit_calibration(const std::string& pattern, const std::string& replacement) {
-  return std::regex_replace(default_calibration(), std::regex(pattern), replacement,
-                            std::regex_constants::format_first_only);
+// default.toml with the first `from` after the table header `table` replaced by `to`.
+std::string edit_calibration(const std::string& table, const std::string& from, const std::string& to) {
+  std::string t = default_calibration();
+  const auto h = t.find(table);
+  const auto p = h == std::string::npos ? h : t.find(from, h);
+  if (p == std::string::npos) throw std::runtime_error("calibration/default.toml has no " + table + " " + from);
+  return t.replace(p, from.size(), to);
 }
 
 std::vector<BadInput> table() {
@@ -151,11 +165,13 @@ std::vector<BadInput> table() {
   add({"grid size beyond the allowed range", {"continuum", "ok.toml", "--set", "continuum.nx=1000000"}, ok, 2,
        {"continuum.nx", "1000000"}});
   add({"integer overflow in the case file", {"continuum", "c.toml"},
-       case_file(with("continuum", "nz = 99999999999999999999999")), 2, {"c.toml"}});
+       case_file(with("continuum", "nz = 99999999999999999999999")), 2, {"continuum.nz"}});
   add({"huge grid in a nonlinear map",
        {"map", "ok.toml", "--vary", "geometry.theta_deg=22:24:2", "--method", "nonlinear", "--set",
         "continuum.nx=16384", "--set", "continuum.nz=16384", "--out", "bigmap"},
        ok, 2, {"continuum.nx", "GB"}});
+  add({"huge stability base column (stability.base_nz = 65536)",
+       {"stability", "ok.toml", "--set", "stability.base_nz=65536", "--out", "st"}, ok, 2, {"stability.base_nz"}});
   add({"map with too many points", {"map", "ok.toml", "--vary", "geometry.theta_deg=20:25:100000", "--vary",
                                     "material.size_ratio=1.5:2.5:100000"},
        ok, 2, {"points"}});
@@ -278,14 +294,13 @@ std::vector<BadInput> table() {
        cal_case(std::regex_replace(default_calibration(), std::regex(R"(\[diffusion\.kappa_z\][^\[]*)"), "")), 2,
        {"cal.toml", "diffusion.kappa_z", "missing"}});
   add({"calibration: out-of-range entry", {"continuum", "c.toml", "--out", "r"},
-       cal_case(edit_calibration(R"((\[packing\.phi_large\]\nvalue = )0\.60)", "${1}0.80")), 2,
+       cal_case(edit_calibration("[packing.phi_large]", "value = 0.60", "value = 0.80")), 2,
        {"cal.toml", "packing.phi_large", "0.8"}});
   add({"calibration: NaN entry", {"continuum", "c.toml", "--out", "r"},
-       cal_case(edit_calibration(R"((\[rheology\.mu_s\]\nvalue = )0\.383)", "${1}nan")), 2,
+       cal_case(edit_calibration("[rheology.mu_s]", "value = 0.383", "value = nan")), 2,
        {"cal.toml", "rheology.mu_s"}});
   add({"calibration: wrong units", {"continuum", "c.toml", "--out", "r"},
-       cal_case(edit_calibration(R"((\[segregation\.C_size\]\nvalue = [0-9.]+\nstderr = [0-9.]+\nunits = )\"-\")",
-                                 "${1}\"m\"")),
+       cal_case(edit_calibration("[segregation.C_size]", "units = \"-\"", "units = \"m\"")),
        2, {"cal.toml", "segregation.C_size", "units"}});
   add({"calibration: missing file", {"continuum", "c.toml", "--out", "r"}, cal_case("", "nocal.toml"), 2,
        {"nocal.toml"}});
@@ -299,7 +314,7 @@ std::vector<BadInput> table() {
        {"cal.toml", "invalid TOML"}});
   add({"calibration: bad entry in a nonlinear map",
        {"map", "c.toml", "--vary", "geometry.theta_deg=22:24:2", "--method", "nonlinear", "--out", "m"},
-       cal_case(edit_calibration(R"((\[packing\.phi_large\]\nvalue = )0\.60)", "${1}0.80")), 2,
+       cal_case(edit_calibration("[packing.phi_large]", "value = 0.60", "value = 0.80")), 2,
        {"cal.toml", "packing.phi_large"}});
 
   // ---- disk full (RLIMIT_FSIZE, SIGXFSZ ignored: writes fail with EFBIG) ----------------------------
@@ -357,6 +372,12 @@ TEST_P(BadInputTable, RejectedCleanly) {
   spec.args = b.args;
   spec.fsize_limit = b.fsize_limit;
   spec.drop_privileges = b.unreadable;
+  if (b.fsize_limit) {
+    // The limit stands for a full disk under the run directory. MPI's own session files
+    // (PMIx shared-memory store, shared-memory BTL) live elsewhere on a real system; keep
+    // them out of the limit, or MPI_Init itself fails before granrt runs.
+    spec.env = {"PMIX_MCA_gds=hash", "OMPI_MCA_btl=self"};
+  }
   const Result r = reliability::run_granrt(spec);
 
   EXPECT_FALSE(r.timed_out) << "granrt hung (killed after the watchdog)";

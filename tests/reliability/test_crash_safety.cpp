@@ -133,6 +133,27 @@ class CrashSafety : public ::testing::Test {
 
 }  // namespace
 
+// The integrity checker itself: it must notice a truncated file under a final name
+// (otherwise the kill tests below would pass vacuously).
+TEST_F(CrashSafety, CheckerDetectsTruncatedFiles) {
+  const std::string d = tmp / "run";
+  testsupport::write_synthetic_run(d);
+  size_t n = 0;
+  ASSERT_EQ(reliability::check_run_files(d, &n), "");
+  EXPECT_GE(n, 6u);  // case.resolved.toml, data.h5, 3 snapshots, timeseries.csv, summary.json, data.xdmf
+  for (const char* f : {"data.h5", "fields/000001.h5", "timeseries.csv", "summary.json", "data.xdmf"}) {
+    const std::string p = d + "/" + f;
+    const std::string keep = slurp(p);
+    spit(p, keep.substr(0, keep.size() * 2 / 3));
+    EXPECT_TRUE(contains(reliability::check_run_files(d), f)) << "truncated " << f << " not detected";
+    spit(p, keep);
+  }
+  std::vector<std::string> temps;
+  spit(d + "/.data.h5.tmp-1-0", "partial");
+  EXPECT_EQ(reliability::check_run_files(d, nullptr, &temps), "");
+  EXPECT_EQ(temps, std::vector<std::string>{".data.h5.tmp-1-0"});
+}
+
 TEST_F(CrashSafety, SigkillAtRandomMomentsAndDuringOutput) {
   std::mt19937 rng(20240607);  // seeded: the same kill schedule every time
   std::uniform_real_distribution<double> when(0.2, 2.5);
@@ -140,7 +161,8 @@ TEST_F(CrashSafety, SigkillAtRandomMomentsAndDuringOutput) {
     bool during_output;
     double after_first_output_s;
   };
-  const std::vector<Kill> schedule = {{false, when(rng)}, {true, 0}, {false, when(rng)}, {true, 0}, {false, when(rng)}};
+  std::vector<Kill> schedule;
+  for (int k = 0; k < 8; ++k) schedule.push_back({k % 2 == 1, when(rng)});  // alternate: random moment, mid-write
   int kills = 0, mid_write = 0, restarts = 0;
   size_t files_checked = 0;
   for (size_t k = 0; k < schedule.size(); ++k) {
