@@ -35,7 +35,7 @@ echo "[sanitize] building ${#targets[@]} targets in $BUILD (areas: $AREAS)"
 cmake --build "$BUILD" -j "$JOBS" --target "${targets[@]}"
 built=$(date +%s)
 
-LOGS="$BUILD/sanitizer-logs"
+LOGS="$PWD/$BUILD/sanitizer-logs"
 rm -rf "$LOGS"
 mkdir -p "$LOGS"
 cat > "$BUILD/lsan.supp" <<'SUPP'
@@ -53,9 +53,9 @@ leak:libgomp.so
 SUPP
 detect_leaks=1
 [ "${SANITIZE_NO_LEAKS:-0}" = 1 ] && detect_leaks=0
-export ASAN_OPTIONS="detect_leaks=$detect_leaks:halt_on_error=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$PWD/$LOGS/asan"
+export ASAN_OPTIONS="detect_leaks=$detect_leaks:halt_on_error=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$LOGS/asan"
 export LSAN_OPTIONS="suppressions=$PWD/$BUILD/lsan.supp:print_suppressions=0"
-export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$PWD/$LOGS/ubsan"
+export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$LOGS/ubsan"
 # The reliability tests cap the child's address space; ASan's shadow memory needs it uncapped.
 export GRANRT_TEST_AS_LIMIT_GB=0
 
@@ -67,7 +67,7 @@ for t in "${targets[@]:1}"; do
     echo "[sanitize] $t: ok"
   else
     echo "[sanitize] $t: FAILED (log $LOGS/$t.out)"
-    tail -n 40 "$LOGS/$t.out"
+    tail -n 40 "$LOGS/$t.out" || true
     failed+=("$t")
   fi
 done
