@@ -53,7 +53,9 @@ leak:libgomp.so
 SUPP
 detect_leaks=1
 [ "${SANITIZE_NO_LEAKS:-0}" = 1 ] && detect_leaks=0
-export ASAN_OPTIONS="detect_leaks=$detect_leaks:halt_on_error=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$LOGS/asan"
+# max_allocation_size_mb: the reliability tests lift their RLIMIT_AS cap under ASan (its shadow
+# memory needs the address space), so a runaway allocation is stopped here instead (a report, i.e. a failure).
+export ASAN_OPTIONS="detect_leaks=$detect_leaks:max_allocation_size_mb=8192:halt_on_error=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$LOGS/asan"
 export LSAN_OPTIONS="suppressions=$PWD/$BUILD/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$LOGS/ubsan"
 # The reliability tests cap the child's address space; ASan's shadow memory needs it uncapped.

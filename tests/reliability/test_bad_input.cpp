@@ -11,7 +11,6 @@
 #include <sys/stat.h>
 
 #include <functional>
-#include <regex>
 
 #include "granrt/h5_file.hpp"
 #include "reliability_support.hpp"
@@ -64,6 +63,14 @@ std::string with(const std::string& section, const std::string& line) {
     return t.replace(k + 1, eol - k - 1, line);
   }
   return t.insert(p + hdr.size(), line + "\n");
+}
+
+// `text` without the table that starts at `header` (up to the next table header).
+std::string without_table(std::string text, const std::string& header) {
+  const auto b = text.find(header);
+  if (b == std::string::npos) throw std::runtime_error("no " + header);
+  const auto e = text.find("\n[", b + header.size());
+  return text.erase(b, e == std::string::npos ? std::string::npos : e + 1 - b);
 }
 
 // default.toml with the first `from` after the table header `table` replaced by `to`.
@@ -291,7 +298,7 @@ std::vector<BadInput> table() {
     };
   };
   add({"calibration: missing entry", {"continuum", "c.toml", "--out", "r"},
-       cal_case(std::regex_replace(default_calibration(), std::regex(R"(\[diffusion\.kappa_z\][^\[]*)"), "")), 2,
+       cal_case(without_table(default_calibration(), "[diffusion.kappa_z]")), 2,
        {"cal.toml", "diffusion.kappa_z", "missing"}});
   add({"calibration: out-of-range entry", {"continuum", "c.toml", "--out", "r"},
        cal_case(edit_calibration("[packing.phi_large]", "value = 0.60", "value = 0.80")), 2,

@@ -159,7 +159,7 @@ TEST_F(CrashSafety, SigkillAtRandomMomentsAndDuringOutput) {
   std::uniform_real_distribution<double> when(0.2, 2.5);
   struct Kill {
     bool during_output;
-    double after_first_output_s;
+    double after_first_checkpoint_s;
   };
   std::vector<Kill> schedule;
   for (int k = 0; k < 8; ++k) schedule.push_back({k % 2 == 1, when(rng)});  // alternate: random moment, mid-write
@@ -173,12 +173,13 @@ TEST_F(CrashSafety, SigkillAtRandomMomentsAndDuringOutput) {
     // Start the clock at the first output: PETSc start-up is not what the kills probe.
     const bool running = wait_for(c, [&] { return fs::exists(tmp / (run + "/timeseries.csv")); }, 90, 0.01);
     ASSERT_TRUE(running) << "the run ended before its first output:\n" << reliability::wait_granrt(c).err;
+    // Every kill comes after the first checkpoint, so that each one has a checkpoint to restart from.
+    wait_for(c, [&] { return !final_checkpoints(tmp / run).empty(); }, 60, 0.005);
     if (schedule[k].during_output) {
-      // Kill while a file is being written (a temporary is present), after a checkpoint exists.
-      wait_for(c, [&] { return !final_checkpoints(tmp / run).empty(); }, 30, 0.005);
+      // Kill while a file is being written (a temporary is present).
       wait_for(c, [&] { return has_temp(tmp / run); }, 20, 0.0005);
     } else {
-      wait_for(c, [] { return false; }, schedule[k].after_first_output_s, 0.01);
+      wait_for(c, [] { return false; }, schedule[k].after_first_checkpoint_s, 0.01);
     }
     ASSERT_EQ(::kill(c.pid, SIGKILL), 0);
     const Result r = reliability::wait_granrt(c);
@@ -198,7 +199,7 @@ TEST_F(CrashSafety, SigkillAtRandomMomentsAndDuringOutput) {
   }
   EXPECT_EQ(slurp(tmp / "untouched.txt"), "outside every run directory\n");
   // How many kills caught a write in progress is reported, not asserted (it depends on timing).
-  EXPECT_GE(restarts, kills - 1) << "too few kills left a checkpoint to restart from";
+  EXPECT_EQ(restarts, kills) << "a kill left no checkpoint to restart from";
   std::cout << "[crash-safety] " << kills << " SIGKILLs survived (" << mid_write << " during a write), " << restarts
             << " restarts from the newest checkpoint, " << files_checked << " files verified\n";
 }
