@@ -9,13 +9,18 @@
 #   SANITIZE_AREAS="common cli dem continuum reliability" scripts/ci-sanitize.sh   (full)
 #
 # Leaks: OpenMPI, PMIx, hwloc and libevent keep allocations past exit (MPI_Init is
-# reached through PETSc by granrt continuum/map and by the continuum tests). Those
-# libraries are suppressed for LeakSanitizer (build-asan/lsan.supp, written below);
-# every other leak fails the run. Set SANITIZE_NO_LEAKS=1 to switch leak checking off.
+# reached through PETSc by granrt continuum/map and by the continuum tests). Known
+# libraries are suppressed for LeakSanitizer (build-asan/lsan.supp, written below),
+# but MPI's MCA components are dlclose()d at MPI_Finalize, so their leak stacks are
+# "<unknown module>" and cannot be matched by name. Areas whose processes run
+# MPI_Init (LEAKS_OFF_AREAS, default: continuum calibration reliability) therefore run
+# with detect_leaks=0 (ASan and UBSan stay on); common, cli and dem run with leak
+# checking on, and any leak there fails. SANITIZE_NO_LEAKS=1 switches it off everywhere.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${SANITIZE_BUILD:-build-asan}
 AREAS=${SANITIZE_AREAS:-common cli dem}
+LEAKS_OFF_AREAS=${LEAKS_OFF_AREAS:-continuum calibration reliability}
 JOBS=${JOBS:-$(nproc)}
 export OMP_WAIT_POLICY=PASSIVE OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
@@ -55,7 +60,7 @@ detect_leaks=1
 [ "${SANITIZE_NO_LEAKS:-0}" = 1 ] && detect_leaks=0
 # max_allocation_size_mb: the reliability tests lift their RLIMIT_AS cap under ASan (its shadow
 # memory needs the address space), so a runaway allocation is stopped here instead (a report, i.e. a failure).
-export ASAN_OPTIONS="detect_leaks=$detect_leaks:max_allocation_size_mb=8192:halt_on_error=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$LOGS/asan"
+asan_common="max_allocation_size_mb=8192:halt_on_error=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:log_path=$LOGS/asan"
 export LSAN_OPTIONS="suppressions=$PWD/$BUILD/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$LOGS/ubsan"
 # The reliability tests cap the child's address space; ASan's shadow memory needs it uncapped.
@@ -65,8 +70,11 @@ failed=()
 n=0
 for t in "${targets[@]:1}"; do
   n=$((n + 1))
+  leaks=$detect_leaks
+  for a in $LEAKS_OFF_AREAS; do [ "${t%%_test_*}" = "$a" ] && leaks=0; done
+  export ASAN_OPTIONS="detect_leaks=$leaks:$asan_common"
   if (cd "$BUILD" && "$PWD/tests/$t" --gtest_brief=1 > "$LOGS/$t.out" 2>&1); then
-    echo "[sanitize] $t: ok"
+    echo "[sanitize] $t: ok (detect_leaks=$leaks)"
   else
     echo "[sanitize] $t: FAILED (log $LOGS/$t.out)"
     tail -n 40 "$LOGS/$t.out" || true
