@@ -9,6 +9,7 @@
 #include <toml.hpp>
 
 #include "granrt/errors.hpp"
+#include "granrt/toml_error.hpp"
 
 namespace fs = std::filesystem;
 
@@ -148,31 +149,7 @@ Case parse_case_text(const std::string& text, const std::string& origin, const s
     std::istringstream is(text);
     root = toml::parse(is, origin);
   } catch (const std::exception& e) {
-    // toml11 messages are multi-line with a source excerpt; keep one line: the
-    // reason and the location ("--> file:line").
-    std::string msg = e.what(), first, where;
-    std::istringstream ls(msg);
-    for (std::string l; std::getline(ls, l);) {
-      if (first.empty() && !l.empty()) first = l;
-      auto arrow = l.find("--> ");
-      if (where.empty() && arrow != std::string::npos) where = l.substr(arrow + 4);
-    }
-    if (first.rfind("[error] ", 0) == 0) first = first.substr(8);
-    // Also name the source line number from the excerpt (" N | text").
-    std::string lineno;
-    std::istringstream ls2(msg);
-    for (std::string l; std::getline(ls2, l);) {
-      auto bar = l.find(" | ");
-      if (bar != std::string::npos && bar > 0) {
-        std::string num = l.substr(0, bar);
-        num.erase(0, num.find_first_not_of(' '));
-        if (!num.empty() && num.find_first_not_of("0123456789") == std::string::npos) {
-          lineno = num;
-          break;
-        }
-      }
-    }
-    throw InputError("invalid TOML in " + origin + (lineno.empty() ? "" : " line " + lineno) + ": " + first);
+    throw InputError("invalid TOML in " + origin + toml_error_one_line(e.what()));
   }
   Case c;
   c.source_path = origin;

@@ -14,7 +14,12 @@ namespace granrt {
 namespace {
 struct QuietErrors {
   // HDF5 prints its own error stack to stderr; we report errors ourselves.
-  QuietErrors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  QuietErrors() {
+    // No HDF5 clean-up at exit: after a failed close (disk full) it would crash the process
+    // that already reported the error; every file we open is closed explicitly.
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 };
 const QuietErrors quiet_errors;
 

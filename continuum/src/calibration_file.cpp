@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "granrt/errors.hpp"
+#include "granrt/toml_error.hpp"
 
 namespace fs = std::filesystem;
 
@@ -87,7 +88,7 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
     std::istringstream is(text);
     root = toml::parse(is, origin);
   } catch (const std::exception& e) {
-    throw InputError("calibration file '" + origin + "': invalid TOML: " + e.what());
+    throw InputError("calibration file '" + origin + "': invalid TOML" + toml_error_one_line(e.what()));
   }
   auto fail = [&](const std::string& entry, const std::string& why) -> void {
     throw InputError("calibration file '" + origin + "', entry '" + entry + "': " + why);
@@ -233,6 +234,10 @@ std::string default_calibration_path() {
 
 CalibrationFile load_calibration(const std::string& path_or_default) {
   const std::string path = path_or_default == "default" ? default_calibration_path() : path_or_default;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw InputError("calibration file '" + path + "' does not exist (continuum.calibration)");
+  if (fs::is_directory(path, ec))
+    throw InputError("calibration file '" + path + "' is a directory, not a file (continuum.calibration)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("calibration file '" + path + "': cannot be read (continuum.calibration)");
   std::ostringstream ss;

@@ -48,6 +48,11 @@ void check_grid_size(long long nx, long long nz) {
 
 }  // namespace
 
+void check_continuum_inputs(const Case& c) {
+  check_grid_size(c.integer("continuum.nx"), c.integer("continuum.nz"));
+  (void)load_calibration(c.str("continuum.calibration"));
+}
+
 int run_continuum(const Case& c, const RunOptions& opt) {
   using clock = std::chrono::steady_clock;
   const auto wall0 = clock::now();

@@ -12,6 +12,7 @@
 #include <toml.hpp>
 
 #include "granrt/atomic_file.hpp"
+#include "granrt/continuum/continuum_run.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/h5_file.hpp"
 #include "granrt/progress.hpp"
@@ -107,7 +108,9 @@ std::vector<std::vector<double>> map_points(const MapSpec& spec) {
       pts.push_back(v);
     }
   // Validate the first point's full case now (bad --set, bad case file) -> InputError before any work.
-  (void)load_case(spec.case_path, point_sets(spec, pts.front()));
+  const Case first = load_case(spec.case_path, point_sets(spec, pts.front()));
+  // A nonlinear map whose every point would fail (grid too large, bad calibration) is bad input.
+  if (spec.method == "nonlinear") check_continuum_inputs(first);
   return pts;
 }
 

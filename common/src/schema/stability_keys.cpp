@@ -12,8 +12,9 @@ void add_stability_keys(Schema& s) {
   s.integer("stability.n_times", 40, "-", "Frozen times analysed between 0 and t_end", 1, 100000);
   auto& an = s.real("stability.noise_amplitude", 1e-3, "-", "Initial perturbation amplitude A_noise of c_bar", 0.0, 1.0);
   an.min_inclusive = false;
+  // At most 4096: the frozen-profile response uses dense nz x nz Jacobians (134 MB at 4096).
   s.integer("stability.base_nz", 200, "-", "Finite-volume cells of the 1D base column c0(z, t) (same scheme as the continuum)",
-            8, 65536);
+            8, 4096);
   s.boolean("stability.cluster", true,
             "Cluster the Chebyshev points (sinh map) at the steepest front of c0 when it is thinner than H/8");
   auto& kt = s.real("stability.k_tolerance", 1e-3, "-",
@@ -37,6 +38,6 @@ void add_stability_keys(Schema& s) {
                       "granrt map --method linear: steady_tolerance per point (a map needs sigma to ~1e-3, not the slow "
                       "diffusive tail of the column)", 0.0, 1.0);
   msty.min_inclusive = true;
-  s.integer("stability.map_base_nz", 32, "-", "granrt map --method linear: cells of the base column per point", 8, 65536);
+  s.integer("stability.map_base_nz", 32, "-", "granrt map --method linear: cells of the base column per point", 8, 4096);
 }
 }  // namespace granrt

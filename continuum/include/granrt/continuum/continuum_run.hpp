@@ -20,6 +20,10 @@
 
 namespace granrt::continuum {
 
+/// Checks that need more than the schema, done before anything is written: the grid fits in
+/// memory and the calibration file loads. Throws InputError.
+void check_continuum_inputs(const Case& c);
+
 /// Run the continuum model; returns the exit status (0). Throws InputError / RunError.
 int run_continuum(const Case& c, const RunOptions& opt);
 
