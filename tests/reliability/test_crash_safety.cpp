@@ -6,7 +6,7 @@
 //     new directory, exit 0) and nothing outside the run directory changed;
 //   - SIGINT and SIGTERM: exit 1, summary.json with "interrupted": true, and a checkpoint
 //     that restarts.
-// (The DEM run joins this test when `granrt dem` runs; see docs/reliability.md.)
+// The same kills for the DEM driver (`granrt dem` on a ~120-particle case).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -66,7 +66,7 @@ class CrashSafety : public ::testing::Test {
   Child start(const std::string& out) {
     RunSpec s;
     s.cwd = tmp.path();
-    s.args = {"continuum", "case.toml", "--out", out, "--quiet"};
+    s.args = {solver_, case_file_, "--out", out, "--quiet"};
     s.timeout_s = 120;
     return reliability::start_granrt(s);
   }
@@ -106,10 +106,10 @@ class CrashSafety : public ::testing::Test {
       t_ck = f.read_double_attribute("/", "time");
     }
     char t_end[64];
-    std::snprintf(t_end, sizeof t_end, "run.t_end=%.17g", t_ck + 1.0);
+    std::snprintf(t_end, sizeof t_end, "run.t_end=%.17g", t_ck + restart_span_s_);
     RunSpec s;
     s.cwd = tmp.path();
-    s.args = {"continuum", "case.toml", "--restart", cks.back(), "--out", into, "--quiet", "--set", t_end};
+    s.args = {solver_, case_file_, "--restart", cks.back(), "--out", into, "--quiet", "--set", t_end};
     s.timeout_s = 120;
     const Result r = reliability::run_granrt(s);
     EXPECT_EQ(r.status, 0) << "restart from " << cks.back() << " failed:\n" << r.err;
@@ -128,6 +128,8 @@ class CrashSafety : public ::testing::Test {
 
   testsupport::TempDir tmp;
   std::vector<std::string> skip_;
+  std::string solver_ = "continuum", case_file_ = "case.toml";
+  double restart_span_s_ = 1.0;  // simulated time a restart runs past its checkpoint
   std::map<std::string, reliability::Entry> source_before_ = reliability::snapshot_tree(source_dir());
 };
 
@@ -244,3 +246,41 @@ TEST_P(Interrupt, ExitsOneWithInterruptedSummaryAndRestartableCheckpoint) {
 
 INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM),
                          [](const ::testing::TestParamInfo<int>& i) { return i.param == SIGINT ? "SIGINT" : "SIGTERM"; });
+
+// The DEM driver under the same kills: a ~120-particle case with soft test contacts
+// (t_c = 3e-4 s, as tests/dem), outputs and checkpoints every 0.01 s of flow.
+TEST_F(CrashSafety, DemSigkillLeavesCompleteFilesAndARestartableCheckpoint) {
+  spit(tmp / "dem.toml",
+       "title = \"dem_crash\"\n[geometry]\nH = 3\nW = 8\nL = 8\ntheta_deg = 25.0\n"
+       "[initial]\nkind = \"homogeneous\"\nseed = 42\n"
+       "[run]\nt_end = 100\noutput_interval = 0.01\ncheckpoint_interval = 0.01\ncheckpoint_wall_s = 0\n"
+       "keep_checkpoints = 2\nprogress_interval_s = 1000\n"
+       "[dem]\ncontact_time = 3e-4\nplacement_fraction = 0.45\nsettle_ke_threshold = 1e-6\nthreads = 1\n"
+       "sort_interval = 500\n");
+  solver_ = "dem";
+  case_file_ = "dem.toml";
+  restart_span_s_ = 0.02;
+  std::mt19937 rng(777);
+  std::uniform_real_distribution<double> when(0.05, 1.0);
+  int kills = 0, restarts = 0;
+  size_t files_checked = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::string run = "demkill" + std::to_string(k), again = "demrestart" + std::to_string(k);
+    skip_ = {run, again};
+    const auto outside_before = reliability::snapshot_tree(tmp.path(), skip_);
+    Child c = start(run);
+    const bool running = wait_for(c, [&] { return !final_checkpoints(tmp / run).empty(); }, 90, 0.005);
+    ASSERT_TRUE(running) << "the DEM run ended before its first checkpoint:\n" << reliability::wait_granrt(c).err;
+    if (k == 1) wait_for(c, [&] { return has_temp(tmp / run); }, 20, 0.0005);  // mid-write
+    else wait_for(c, [] { return false; }, when(rng), 0.01);
+    ASSERT_EQ(::kill(c.pid, SIGKILL), 0);
+    const Result r = reliability::wait_granrt(c);
+    ASSERT_EQ(r.signal, SIGKILL) << "the DEM run was not killed (exit " << r.status << "):\n" << r.err;
+    ++kills;
+    check_after(run, outside_before, &files_checked);
+    if (restart_newest(run, again) >= 0) ++restarts;
+  }
+  EXPECT_EQ(restarts, kills) << "a DEM kill left no checkpoint to restart from";
+  std::cout << "[crash-safety] DEM: " << kills << " SIGKILLs survived, " << restarts << " restarts, " << files_checked
+            << " files verified\n";
+}
