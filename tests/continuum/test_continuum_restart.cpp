@@ -16,27 +16,18 @@
 
 #include "granrt/timeseries.hpp"
 
+#include "continuum_cli_support.hpp"
+
 namespace fs = std::filesystem;
+using continuum_cli::run_granrt;
+using continuum_cli::read_series;
 
 namespace {
 
-int run_granrt(const std::string& args) {
-  const std::string cmd = std::string("GRANRT_PLOT_SCRIPT=/nonexistent OMPI_ALLOW_RUN_AS_ROOT=1 "
-                                      "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '") +
-                          GRANRT_BINARY + "' continuum " + args + " --quiet --force > /dev/null 2>&1";
-  const int st = std::system(cmd.c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
 
-granrt::TimeSeries read_series(const fs::path& run) {
-  std::ifstream in(run / "timeseries.csv");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return granrt::TimeSeries::from_csv(ss.str());
-}
 
 void check_restart(const std::string& solver, const std::string& grid) {
-  const fs::path base = fs::temp_directory_path() / ("granrt_test_continuum_restart_" + solver);
+  const fs::path base = continuum_cli::scratch("granrt_test_continuum_restart_" + solver);
   fs::remove_all(base);
   const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/cases/self_induced_H20_R1.5.toml";
   const double T = 6.0;

@@ -31,27 +31,18 @@
 #include "granrt/h5_file.hpp"
 #include "granrt/timeseries.hpp"
 
+#include "continuum_cli_support.hpp"
+
 namespace fs = std::filesystem;
+using continuum_cli::run_granrt;
+using continuum_cli::read_series;
 
 namespace {
 
-int run_granrt(const std::string& args) {
-  const std::string cmd = std::string("GRANRT_PLOT_SCRIPT=/nonexistent OMPI_ALLOW_RUN_AS_ROOT=1 "
-                                      "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '") +
-                          GRANRT_BINARY + "' continuum " + args + " --quiet --force > /dev/null 2>&1";
-  const int st = std::system(cmd.c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
 
-granrt::TimeSeries read_series(const fs::path& run) {
-  std::ifstream in(run / "timeseries.csv");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return granrt::TimeSeries::from_csv(ss.str());
-}
 
 TEST(ContinuumSymmetry, MirrorSymmetricStartStaysSymmetric) {
-  const fs::path run = fs::temp_directory_path() / "granrt_test_continuum_mirror";
+  const fs::path run = continuum_cli::scratch("granrt_test_continuum_mirror");
   fs::remove_all(run);
   const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/cases/verification/symmetry_two_layer_R1.5.toml";
   ASSERT_EQ(run_granrt("'" + case_file + "' --out '" + run.string() + "'"), 0);
@@ -93,7 +84,7 @@ TEST(ContinuumSymmetry, MirrorSymmetricStartStaysSymmetric) {
 }
 
 TEST(ContinuumSymmetry, NoLateralStructureWithoutDensityContrast) {
-  const fs::path run = fs::temp_directory_path() / "granrt_test_continuum_R1";
+  const fs::path run = continuum_cli::scratch("granrt_test_continuum_R1");
   fs::remove_all(run);
   const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/cases/self_induced_H20_R1.toml";
   ASSERT_EQ(run_granrt("'" + case_file + "' --out '" + run.string() +

@@ -32,18 +32,14 @@
 #include "granrt/continuum/rt_analytic.hpp"
 #include "granrt/h5_file.hpp"
 
+#include "continuum_cli_support.hpp"
+
 namespace fs = std::filesystem;
+using continuum_cli::run_granrt;
 using namespace granrt::continuum;
 
 namespace {
 
-int run_granrt(const std::string& args) {
-  const std::string cmd = std::string("GRANRT_PLOT_SCRIPT=/nonexistent OMPI_ALLOW_RUN_AS_ROOT=1 "
-                                      "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 '") +
-                          GRANRT_BINARY + "' continuum " + args + " --quiet --force > /dev/null 2>&1";
-  const int st = std::system(cmd.c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
 
 struct Sample {
   double t, amplitude;
@@ -74,7 +70,7 @@ std::vector<Sample> interface_amplitudes(const fs::path& run, int nx, int nz, do
 }
 
 TEST(RtLinearGrowth, NonlinearSolverGrowsAtTheAnalyticStokesRate) {
-  const fs::path run = fs::temp_directory_path() / "granrt_test_rt_linear_growth";
+  const fs::path run = continuum_cli::scratch("granrt_test_rt_linear_growth");
   fs::remove_all(run);
   const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/cases/verification/rt_linear_equal_viscosity.toml";
   ASSERT_EQ(run_granrt("'" + case_file + "' --out '" + run.string() + "'"), 0);
