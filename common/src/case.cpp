@@ -144,6 +144,8 @@ static void flatten(const toml::value& table, const std::string& prefix, Case& c
 }
 
 Case parse_case_text(const std::string& text, const std::string& origin, const std::vector<std::string>& overrides) {
+  if (const long long bad = first_invalid_utf8(text); bad >= 0)
+    throw InputError("invalid TOML in " + origin + ": not valid UTF-8 at byte " + std::to_string(bad));
   toml::value root;
   try {
     std::istringstream is(text);

@@ -83,6 +83,8 @@ std::string CalibrationFile::describe() const {
 }
 
 CalibrationFile parse_calibration_text(const std::string& text, const std::string& origin) {
+  if (const long long bad = first_invalid_utf8(text); bad >= 0)
+    throw InputError("calibration file '" + origin + "': invalid TOML: not valid UTF-8 at byte " + std::to_string(bad));
   toml::value root;
   try {
     std::istringstream is(text);
