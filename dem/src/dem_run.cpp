@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <numbers>
 #include <sstream>
 
 #include "granrt/checkpoint.hpp"
@@ -133,6 +134,17 @@ int run_dem(const Case& c, const RunOptions& opt) {
   const long long snap_every = snap > 0 ? std::max<long long>(1, std::llround(snap / dt_out)) : 1;
   auto output_step = [&](long long k) { return std::min(end_step, std::llround(static_cast<double>(k) * dt_out / par.dt)); };
   if (!opt.restart.empty()) (void)open_checkpoint(opt.restart, c, "dem");
+  // A slope steeper than atan(mu_2) has no steady mu(I) flow: the layer accelerates without
+  // bound. mu_2 = 0.643 (Jop et al. 2006, calibration/default.toml; DEM spheres of friction
+  // 0.5-0.7 are close). A warning, not an error: accelerating flows are legitimate DEM runs.
+  constexpr double kMu2Literature = 0.643;
+  std::string slope_warning;
+  if (std::tan(par.theta) >= kMu2Literature) {
+    slope_warning = "warning: geometry.theta_deg = " + fmt(c.real("geometry.theta_deg")) +
+                    " deg is at or above atan(mu_2) = " + fmt(std::atan(kMu2Literature) * 180.0 / std::numbers::pi) +
+                    " deg (mu_2 = 0.643, Jop et al. 2006): no steady flow exists, the layer will accelerate without bound";
+    std::cerr << "granrt: " << slope_warning << "\n";
+  }
 
   // 2. Run directory --------------------------------------------------------------------
   RunDirectory dir(opt.out_dir.empty() ? RunDirectory::default_path(c, "dem") : opt.out_dir, opt.force);
@@ -144,6 +156,7 @@ int run_dem(const Case& c, const RunOptions& opt) {
   say("case " + c.name + " (hash " + c.hash({"run.", "title", "description"}) + "), seed " +
       std::to_string(c.integer("initial.seed")) + ", dt = " + fmt(par.dt) + " s (t_c = " + fmt(par.contact_time) +
       " s), theta = " + fmt(c.real("geometry.theta_deg")) + " deg");
+  if (!slope_warning.empty()) dir.log(slope_warning);
 
   // 3. Prepare or restore ---------------------------------------------------------------
   Engine engine(par);

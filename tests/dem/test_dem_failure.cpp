@@ -33,3 +33,20 @@ TEST(DemFailure, OverlapGuardGivesExitOneAndFailedSummary) {
   EXPECT_NE(s.at("failed").str.find("overlap"), std::string::npos) << s.at("failed").str;
   EXPECT_EQ(s.at("solver").str, "dem");
 }
+
+// Issue 4, bad input: a slope above the angle where mu(I) has no steady flow (atan mu_2 =
+// 32.7 deg) is allowed (accelerating flows are legitimate runs) but warned about, on stderr
+// and in the run log; a slope below it gives no warning.
+TEST(DemFailure, RunawaySlopeWarnsButRuns) {
+  TempDir tmp;
+  spit(tmp / "tiny.toml", tiny_case(0.002, 0.002));
+  const auto steep = run_granrt(tmp.path(), {"dem", "tiny.toml", "--set", "geometry.theta_deg=35", "--out", "steep", "--quiet"});
+  EXPECT_EQ(steep.status, 0) << steep.err;
+  EXPECT_NE(steep.err.find("granrt: warning: geometry.theta_deg = 35 deg"), std::string::npos) << steep.err;
+  EXPECT_NE(steep.err.find("accelerate without bound"), std::string::npos) << steep.err;
+  EXPECT_NE(slurp(tmp / "steep/log.txt").find("accelerate without bound"), std::string::npos);
+  EXPECT_TRUE(fs::exists(tmp / "steep/summary.json"));
+  const auto mild = run_granrt(tmp.path(), {"dem", "tiny.toml", "--set", "geometry.theta_deg=25", "--out", "mild", "--quiet"});
+  EXPECT_EQ(mild.status, 0) << mild.err;
+  EXPECT_EQ(mild.err.find("warning"), std::string::npos) << mild.err;
+}
