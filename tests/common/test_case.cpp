@@ -146,11 +146,12 @@ TEST(CaseParse, NameIsTitleOrFileStem) {
   EXPECT_EQ(c.source_path, tmp / "titled.toml");
 }
 
+// Every case file under cases/ (and its subfolders: verification/, closure/, ...) loads.
 TEST(CaseParse, RealCaseFilesOfTheRepositoryLoad) {
   const std::filesystem::path dir = std::filesystem::path(GRANRT_SOURCE_DIR) / "cases";
   if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "no cases/ directory";
   int n = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
     if (e.path().extension() != ".toml") continue;
     EXPECT_NO_THROW(granrt::load_case(e.path().string())) << e.path();
     ++n;
