@@ -1,0 +1,348 @@
+// The nonlinear continuum solver's early exponential growth against the linear stability code's
+// sigma(k), on the same base state and wavenumber (issue 6, verification item 2; tolerance 3%).
+//
+// The continuum is assembled from the same library pieces, in the same way, as `granrt continuum`
+// (continuum_run.cpp steps 1 and 3–5: make_base_flow, ClosureCoefficients, TransverseFlow with the
+// PETSc Stokes solve, TransportProblem, ImexIntegrator / ARKODE), so that the initial condition can be
+// the base column plus a small multiple of the linear code's leading eigenfunction:
+//   c(x, z, 0) = c_b(z) + eps Re[c^(z) e^{ikx}],   W = 2 pi / k (one wavelength in the box).
+// Measured: the L2 norm over z of the x-Fourier coefficient of c at k,
+//   M(t) = ( sum_k |c_k(z_k, t)|^2 dz )^{1/2},   c_k(z) = (2 / nx) sum_i c(x_i, z) e^{-i k x_i},
+// sampled every `sample` seconds; sigma_nonlinear = least-squares slope of ln M over the window
+// [t_fit0, t_end] (after the projection transient of the interpolated eigenfunction onto the FV grid).
+// The first and second halves of the window must give the same rate (exponential, still linear).
+//
+// 1. Two equal-viscosity layers (segregation and diffusion off, linear density, theta = 0, no-slip
+//    walls), interface smoothed as c_b = (1 + tanh((z - b)/delta))/2 with delta resolved by the FV grid;
+//    the continuum's base cells are the exact cell averages of that profile (initial.smoothing_width).
+//    Nothing moves the x-uniform base, so it is steady in the solver as it is.
+// 2. The self-induced flagship physics (cases/self_induced_H20_R1.5.toml: segregation, diffusion, mu(I)
+//    viscosity, R_rho = 1.5, R_d = 2, H = 20 d) frozen at t* = 35 s: the base column is the stability
+//    code's BaseColumn (the continuum's own FV column scheme) on the continuum's nz cells, integrated to
+//    t*; the linear code is given exactly those cells (PCHIP profile, base flow evaluated on the cells).
+//    The solver holds the base fixed with frozen_base.hpp (dc/dt = F(c) - F(c_b)).
+//
+// GRANRT_GROWTH_SCAN=1 additionally runs the resolution scans quoted in docs/stability.md.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "granrt/case.hpp"
+#include "granrt/continuum/base_flow.hpp"
+#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/frozen_base.hpp"
+#include "granrt/continuum/imex_integrator.hpp"
+#include "granrt/continuum/initial_condition.hpp"
+#include "granrt/continuum/material.hpp"
+#include "granrt/continuum/petsc_session.hpp"
+#include "granrt/continuum/stability/base_state.hpp"
+#include "granrt/continuum/stability/column_model.hpp"
+#include "granrt/continuum/stability/dispersion.hpp"
+#include "granrt/continuum/stability/frozen_profiles.hpp"
+#include "granrt/continuum/stability/perturbation_operator.hpp"
+#include "granrt/continuum/transport_coefficients.hpp"
+#include "granrt/continuum/transverse_flow.hpp"
+
+namespace st = granrt::continuum::stability;
+using namespace granrt::continuum;
+namespace diag = granrt::diag;
+
+namespace {
+
+std::string source(const std::string& rel) { return std::string(GRANRT_SOURCE_DIR) + "/" + rel; }
+
+bool scan_requested() {
+  const char* e = std::getenv("GRANRT_GROWTH_SCAN");
+  return e && std::string(e) == "1";
+}
+
+struct GrowthRun {
+  double sigma = 0, sigma_early = 0, sigma_late = 0;  ///< 1/s
+  double m0 = 0, m_end = 0;                            ///< M(t) at 0 and at the end
+  double wall_s = 0;
+  long steps = 0, stokes_solves = 0;
+};
+
+struct GrowthSettings {
+  double eps = 1e-4;      ///< amplitude of the eigenfunction (max |c^| = 1)
+  double t_end = 20.0;    ///< s after the start
+  double t_fit0 = 4.0;    ///< s: start of the fit window
+  double sample = 1.0;    ///< s
+  bool freeze_base = false;
+  double rtol = 1e-6, atol = 1e-10, max_dt = 0.5;
+};
+
+/// The continuum solver (as run_continuum builds it) on case `c`, started from c_b + eps Re[c^ e^{ikx}],
+/// and the growth rate of the k-mode norm M(t).
+GrowthRun nonlinear_growth(const granrt::Case& c, const std::vector<double>& column, const st::Mode& mode,
+                           const st::ChebyshevGrid& cheb, const GrowthSettings& gs) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const CalibrationFile cal = load_calibration(c.str("continuum.calibration"));
+  diag::Grid g;
+  g.nx = static_cast<int>(c.integer("continuum.nx"));
+  g.nz = static_cast<int>(c.integer("continuum.nz"));
+  g.W = c.length_m("geometry.W");
+  g.H = c.length_m("geometry.H");
+  const Material mat = Material::from_case(c);
+  const auto sw = ClosureCoefficients::Switches::from_case(c);
+  const bool mu_I = c.str("continuum.model.viscosity") == "mu_I";
+  const bool need_base = mu_I || sw.segregation || (sw.diffusion && !sw.diffusivity_value);
+  std::shared_ptr<const BaseFlow> base;
+  if (need_base) base = std::shared_ptr<const BaseFlow>(make_base_flow(c, cal, g));
+  PetscSession::ensure_initialized();
+  auto closures = std::make_shared<ClosureCoefficients>(g, mat, cal, base, sw);
+  TransverseFlow flow(c, cal, g, base, {});
+  TransportProblem pb;
+  pb.grid = g;
+  pb.coefficients = [closures](const std::vector<double>& cc, double tt, TransportCoefficients& out) {
+    (*closures)(cc, tt, out);
+  };
+  pb.coefficients_depend_on_c = closures->depends_on_c();
+  pb.diffusion = sw.diffusion;
+  pb.velocity = [&flow](const std::vector<double>& cc, double, FaceVelocity& uw) { flow.solve(cc, uw); };
+
+  // Base cells (x-uniform) and the perturbation.
+  std::vector<double> cb(g.size()), c0(g.size());
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) cb[g.index(i, k)] = column[static_cast<size_t>(k)];
+  if (gs.freeze_base) pb.source = frozen_base_source(pb, cb);
+  std::vector<double> zc(static_cast<size_t>(g.nz));
+  for (int k = 0; k < g.nz; ++k) zc[static_cast<size_t>(k)] = g.z(k);
+  const Eigen::MatrixXd to_cells = cheb.interpolation(zc);
+  const Eigen::VectorXd cr = to_cells * mode.c_hat.real(), ci = to_cells * mode.c_hat.imag();
+  const double kx = mode.k;
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      const double x = g.x(i);
+      c0[g.index(i, k)] = cb[g.index(i, k)] + gs.eps * (cr(k) * std::cos(kx * x) - ci(k) * std::sin(kx * x));
+    }
+
+  auto norm_k = [&](const std::vector<double>& cc) {
+    double s = 0;
+    for (int k = 0; k < g.nz; ++k) {
+      std::complex<double> a = 0;
+      for (int i = 0; i < g.nx; ++i) a += cc[g.index(i, k)] * std::exp(std::complex<double>(0, -kx * g.x(i)));
+      a *= 2.0 / g.nx;
+      s += std::norm(a) * g.dz();
+    }
+    return std::sqrt(s);
+  };
+
+  ImexOptions o;
+  o.rtol = gs.rtol;
+  o.atol = gs.atol;
+  o.max_dt = gs.max_dt;
+  o.min_dt = 1e-10;
+  o.coupling = VelocityCoupling::every_rhs;
+  ImexIntegrator integ(pb, o);
+  integ.initialize(0.0, c0);
+  std::vector<double> ts, ys;
+  GrowthRun r;
+  r.m0 = norm_k(c0);
+  for (double t = gs.sample; t <= gs.t_end + 1e-9; t += gs.sample) {
+    integ.advance(t);
+    const double m = norm_k(integ.state());
+    if (t >= gs.t_fit0 - 1e-9) {
+      ts.push_back(t);
+      ys.push_back(std::log(m));
+    }
+    r.m_end = m;
+  }
+  auto slope = [&](size_t a, size_t b) {  // least squares over [a, b)
+    double st_ = 0, sy = 0, stt = 0, sty = 0;
+    const double n = static_cast<double>(b - a);
+    for (size_t j = a; j < b; ++j) {
+      st_ += ts[j];
+      sy += ys[j];
+      stt += ts[j] * ts[j];
+      sty += ts[j] * ys[j];
+    }
+    return (n * sty - st_ * sy) / (n * stt - st_ * st_);
+  };
+  const size_t n = ts.size(), h = n / 2;
+  r.sigma = slope(0, n);
+  r.sigma_early = slope(0, h + 1);
+  r.sigma_late = slope(h, n);
+  r.steps = integ.stats().steps;
+  r.stokes_solves = flow.stats().solves;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// 1. Two-layer
+// ---------------------------------------------------------------------------------------------
+const double kH = 1.0, kB = 0.5;  // m; layers of thickness b
+
+granrt::Case two_layer_case(int nx, int nz, double W, double delta) {
+  const std::string text = R"(
+[geometry]
+length_unit = "m"
+H = 1.0
+W = )" + std::to_string(W) + R"(
+theta_deg = 0.0
+gravity = 1.0
+[initial]
+kind = "two_layer"
+interface_height = 0.5
+smoothing_width = )" + std::to_string(delta) + R"(
+noise = 0.0
+[continuum]
+nx = )" + std::to_string(nx) + R"(
+nz = )" + std::to_string(nz) + R"(
+bottom_bc = "no_slip"
+top_bc = "no_slip"
+stokes_solver = "direct"
+[continuum.model]
+viscosity = "constant"
+viscosity_value = 1.0
+segregation = false
+diffusion = false
+density = "linear"
+density_small = 1000.0
+density_large = 1001.0
+)";
+  return granrt::parse_case_text(text, "two-layer-growth");
+}
+
+struct TwoLayerResult {
+  double sigma_lin, sigma_nl, k;
+  GrowthRun run;
+};
+
+TwoLayerResult two_layer(int nx, int nz, double delta, int n_cheb = 96) {
+  // Linear: the same tanh profile, at the fastest-growing k of that smoothed base.
+  const granrt::Case probe = two_layer_case(nx, nz, 1.0, delta);
+  const auto model = st::ColumnModel::from_case(probe);
+  const st::ColumnProfile prof{[delta](double z) { return 0.5 * (1 + std::tanh((z - kB) / delta)); },
+                               [delta](double z) {
+                                 const double t = std::tanh((z - kB) / delta);
+                                 return 0.5 * (1 - t * t) / delta;
+                               }};
+  st::FreezeOptions fo;
+  fo.n_cheb = n_cheb;
+  const auto fp = st::freeze_profiles(model, prof, 0.0, fo);
+  const st::PerturbationOperator op(fp);
+  st::DispersionSettings ds;
+  ds.lambda_min_over_H = 0.5;
+  ds.lambda_max_over_H = 4.0;
+  ds.n_k = 16;
+  ds.k_tolerance = 1e-5;
+  const auto d = st::dispersion(op, ds, kH);
+  const st::Mode mode = op.leading_mode(d.k_max);
+  const double W = 2 * std::numbers::pi / d.k_max;
+
+  // Nonlinear: base cells = exact cell averages of the same tanh (the case's initial condition, unperturbed).
+  const granrt::Case c = two_layer_case(nx, nz, W, delta);
+  diag::Grid g;
+  g.nx = nx;
+  g.nz = nz;
+  g.W = W;
+  g.H = kH;
+  const auto init = initial_concentration(c, g);
+  std::vector<double> column(static_cast<size_t>(nz));
+  for (int k = 0; k < nz; ++k) column[static_cast<size_t>(k)] = init(0, k);
+  GrowthSettings gs;
+  gs.t_end = 40.0;  // sigma ~ 0.035 1/s: growth e^1.1 over the window; linear (eps e^1.4 = 4e-4)
+  gs.t_fit0 = 8.0;
+  gs.sample = 2.0;
+  gs.max_dt = 0.5;
+  TwoLayerResult r{mode.sigma.real(), 0, d.k_max, nonlinear_growth(c, column, mode, fp.grid, gs)};
+  r.sigma_nl = r.run.sigma;
+  std::printf("[two-layer] delta %.4f H, grid %d x %d, lambda %.5f H: sigma_linear %.6e, sigma_nonlinear %.6e 1/s "
+              "(%+.3f%%); early %.6e late %.6e; M %.3e -> %.3e; %ld steps, %.1f s wall\n",
+              delta / kH, nx, nz, W / kH, r.sigma_lin, r.sigma_nl, 100 * (r.sigma_nl / r.sigma_lin - 1),
+              r.run.sigma_early, r.run.sigma_late, r.run.m0, r.run.m_end, r.run.steps, r.run.wall_s);
+  return r;
+}
+
+}  // namespace
+
+TEST(LinearVsNonlinearGrowth, TwoLayerEqualViscosity) {
+  if (scan_requested())
+    for (auto [nx, nz] : {std::pair{16, 32}, std::pair{32, 64}, std::pair{48, 96}}) (void)two_layer(nx, nz, 0.05);
+  const auto r = two_layer(32, 64, 0.05);
+  EXPECT_GT(r.sigma_lin, 0.0);
+  EXPECT_NEAR(r.sigma_nl / r.sigma_lin, 1.0, 0.03);
+  EXPECT_NEAR(r.run.sigma_early / r.run.sigma_late, 1.0, 0.01) << "exponential, not yet nonlinear";
+}
+
+// ---------------------------------------------------------------------------------------------
+// 2. Frozen self-induced base state
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+const double kTStar = 35.0;  // s: segregated (SI ~ 0.8) and unstable
+
+struct SelfInducedResult {
+  double sigma_lin, sigma_nl, k, lambda_over_H, si, sigma_lin_fine;
+  GrowthRun run;
+};
+
+SelfInducedResult self_induced(int nx, int nz, int n_cheb = 64, double t_end = 16.0) {
+  const std::string file = source("cases/self_induced_H20_R1.5.toml");
+  const std::vector<std::string> grid = {"continuum.nx=" + std::to_string(nx), "continuum.nz=" + std::to_string(nz)};
+  const granrt::Case probe = granrt::load_case(file, grid);
+  const auto model = st::ColumnModel::from_case(probe);
+  // The base column on the continuum's own nz cells (what the continuum evolves as its x-mean while no
+  // lateral structure grows), frozen at t*.
+  st::BaseColumn col(probe, model, nz);
+  col.advance(kTStar);
+  st::FreezeOptions fo;
+  fo.n_cheb = n_cheb;
+  const auto fp = st::freeze_profiles(model, st::profile_from_cells(col.grid(), col.c()), kTStar, fo, &col.c());
+  const st::PerturbationOperator op(fp);
+  st::DispersionSettings ds;
+  ds.n_k = 24;
+  ds.k_tolerance = 1e-5;
+  const auto d = st::dispersion(op, ds, model.H);
+  const st::Mode mode = op.leading_mode(d.k_max);
+  // Reference only: sigma at the same k on a fine base column (the base state's own resolution error).
+  st::BaseColumn fine(probe, model, 200);
+  fine.advance(kTStar);
+  const auto fpf = st::freeze_profiles(model, st::profile_from_cells(fine.grid(), fine.c()), kTStar, fo, &fine.c());
+  const double sigma_fine = st::PerturbationOperator(fpf).leading_growth_rate(d.k_max).real();
+
+  const double d_small = probe.real("material.d_small");
+  const double W = 2 * std::numbers::pi / d.k_max;
+  char wset[64];
+  std::snprintf(wset, sizeof wset, "geometry.W=%.12g", W / d_small);
+  std::vector<std::string> sets = grid;
+  sets.push_back(wset);
+  const granrt::Case c = granrt::load_case(file, sets);
+  GrowthSettings gs;
+  gs.freeze_base = true;
+  gs.t_end = t_end;
+  gs.t_fit0 = 4.0;
+  gs.sample = 0.5;
+  SelfInducedResult r{mode.sigma.real(), 0, d.k_max, d.lambda_max_over_H, col.segregation_index(), sigma_fine,
+                      nonlinear_growth(c, col.c(), mode, fp.grid, gs)};
+  r.sigma_nl = r.run.sigma;
+  std::printf("[self-induced t* = %.0f s, SI %.3f] grid %d x %d (N = %d), lambda %.4f H: sigma_linear %.6e, "
+              "sigma_nonlinear %.6e 1/s (%+.3f%%); early %.6e late %.6e; M %.3e -> %.3e; %ld steps, %ld Stokes "
+              "solves, %.1f s wall; [fine base nz = 200: sigma_linear(k) %.6e]\n",
+              kTStar, r.si, nx, nz, n_cheb, r.lambda_over_H, r.sigma_lin, r.sigma_nl,
+              100 * (r.sigma_nl / r.sigma_lin - 1), r.run.sigma_early, r.run.sigma_late, r.run.m0, r.run.m_end,
+              r.run.steps, r.run.stokes_solves, r.run.wall_s, r.sigma_lin_fine);
+  return r;
+}
+
+}  // namespace
+
+TEST(LinearVsNonlinearGrowth, FrozenSelfInducedBaseState) {
+  if (scan_requested())
+    for (auto [nx, nz] : {std::pair{16, 16}, std::pair{24, 32}, std::pair{48, 64}})
+      for (int n : {64, 128}) (void)self_induced(nx, nz, n);
+  const auto r = self_induced(24, 32);
+  EXPECT_GT(r.sigma_lin, 0.0);
+  EXPECT_NEAR(r.sigma_nl / r.sigma_lin, 1.0, 0.03);
+  EXPECT_NEAR(r.run.sigma_early / r.run.sigma_late, 1.0, 0.01) << "exponential, not yet nonlinear";
+}
