@@ -25,11 +25,13 @@
 // GRANRT_GROWTH_SCAN=1 additionally runs the resolution scans quoted in docs/stability.md.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -67,6 +69,8 @@ bool scan_requested() {
 struct GrowthRun {
   double sigma = 0, sigma_early = 0, sigma_late = 0;  ///< 1/s
   double m0 = 0, m_end = 0;                            ///< M(t) at 0 and at the end
+  double mean_drift = 0;                               ///< max_z |mean_x c - c_b| at the end
+  double pert_max = 0;                                 ///< max |c - mean_x c| at the end
   double wall_s = 0;
   long steps = 0, stokes_solves = 0;
 };
@@ -171,6 +175,12 @@ GrowthRun nonlinear_growth(const granrt::Case& c, const std::vector<double>& col
   r.sigma = slope(0, n);
   r.sigma_early = slope(0, h + 1);
   r.sigma_late = slope(h, n);
+  for (int k = 0; k < g.nz; ++k) {
+    double mean = 0;
+    for (int i = 0; i < g.nx; ++i) mean += integ.state()[g.index(i, k)] / g.nx;
+    r.mean_drift = std::max(r.mean_drift, std::abs(mean - cb[g.index(0, k)]));
+    for (int i = 0; i < g.nx; ++i) r.pert_max = std::max(r.pert_max, std::abs(integ.state()[g.index(i, k)] - mean));
+  }
   r.steps = integ.stats().steps;
   r.stokes_solves = flow.stats().solves;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -267,8 +277,11 @@ TwoLayerResult two_layer(int nx, int nz, double delta, int n_cheb = 96) {
 }  // namespace
 
 TEST(LinearVsNonlinearGrowth, TwoLayerEqualViscosity) {
-  if (scan_requested())
+  if (scan_requested()) {
     for (auto [nx, nz] : {std::pair{16, 32}, std::pair{32, 64}, std::pair{48, 96}}) (void)two_layer(nx, nz, 0.05);
+    // a thinner interface (delta = 0.025 H): 1.6 and 3.2 cells per delta
+    for (auto [nx, nz] : {std::pair{32, 64}, std::pair{64, 128}}) (void)two_layer(nx, nz, 0.025);
+  }
   const auto r = two_layer(32, 64, 0.05);
   EXPECT_GT(r.sigma_lin, 0.0);
   EXPECT_NEAR(r.sigma_nl / r.sigma_lin, 1.0, 0.03);
@@ -280,14 +293,14 @@ TEST(LinearVsNonlinearGrowth, TwoLayerEqualViscosity) {
 // ---------------------------------------------------------------------------------------------
 namespace {
 
-const double kTStar = 35.0;  // s: segregated (SI ~ 0.8) and unstable
 
 struct SelfInducedResult {
   double sigma_lin, sigma_nl, k, lambda_over_H, si, sigma_lin_fine;
   GrowthRun run;
 };
 
-SelfInducedResult self_induced(int nx, int nz, int n_cheb = 64, double t_end = 16.0) {
+SelfInducedResult self_induced(int nx, int nz, int n_cheb = 64, const char* label = "",
+                               const std::function<void(GrowthSettings&)>& tweak = {}, double t_star = 35.0) {
   const std::string file = source("cases/self_induced_H20_R1.5.toml");
   const std::vector<std::string> grid = {"continuum.nx=" + std::to_string(nx), "continuum.nz=" + std::to_string(nz)};
   const granrt::Case probe = granrt::load_case(file, grid);
@@ -295,10 +308,10 @@ SelfInducedResult self_induced(int nx, int nz, int n_cheb = 64, double t_end = 1
   // The base column on the continuum's own nz cells (what the continuum evolves as its x-mean while no
   // lateral structure grows), frozen at t*.
   st::BaseColumn col(probe, model, nz);
-  col.advance(kTStar);
+  col.advance(t_star);
   st::FreezeOptions fo;
   fo.n_cheb = n_cheb;
-  const auto fp = st::freeze_profiles(model, st::profile_from_cells(col.grid(), col.c()), kTStar, fo, &col.c());
+  const auto fp = st::freeze_profiles(model, st::profile_from_cells(col.grid(), col.c()), t_star, fo, &col.c());
   const st::PerturbationOperator op(fp);
   st::DispersionSettings ds;
   ds.n_k = 24;
@@ -307,8 +320,8 @@ SelfInducedResult self_induced(int nx, int nz, int n_cheb = 64, double t_end = 1
   const st::Mode mode = op.leading_mode(d.k_max);
   // Reference only: sigma at the same k on a fine base column (the base state's own resolution error).
   st::BaseColumn fine(probe, model, 200);
-  fine.advance(kTStar);
-  const auto fpf = st::freeze_profiles(model, st::profile_from_cells(fine.grid(), fine.c()), kTStar, fo, &fine.c());
+  fine.advance(t_star);
+  const auto fpf = st::freeze_profiles(model, st::profile_from_cells(fine.grid(), fine.c()), t_star, fo, &fine.c());
   const double sigma_fine = st::PerturbationOperator(fpf).leading_growth_rate(d.k_max).real();
 
   const double d_small = probe.real("material.d_small");
@@ -320,29 +333,49 @@ SelfInducedResult self_induced(int nx, int nz, int n_cheb = 64, double t_end = 1
   const granrt::Case c = granrt::load_case(file, sets);
   GrowthSettings gs;
   gs.freeze_base = true;
-  gs.t_end = t_end;
+  gs.t_end = 16.0;
   gs.t_fit0 = 4.0;
   gs.sample = 0.5;
+  if (tweak) tweak(gs);
   SelfInducedResult r{mode.sigma.real(), 0, d.k_max, d.lambda_max_over_H, col.segregation_index(), sigma_fine,
                       nonlinear_growth(c, col.c(), mode, fp.grid, gs)};
   r.sigma_nl = r.run.sigma;
-  std::printf("[self-induced t* = %.0f s, SI %.3f] grid %d x %d (N = %d), lambda %.4f H: sigma_linear %.6e, "
-              "sigma_nonlinear %.6e 1/s (%+.3f%%); early %.6e late %.6e; M %.3e -> %.3e; %ld steps, %ld Stokes "
-              "solves, %.1f s wall; [fine base nz = 200: sigma_linear(k) %.6e]\n",
-              kTStar, r.si, nx, nz, n_cheb, r.lambda_over_H, r.sigma_lin, r.sigma_nl,
+  std::printf("[self-induced%s t* = %.0f s, SI %.3f] grid %d x %d (N = %d), lambda %.4f H: sigma_linear %.6e, "
+              "sigma_nonlinear %.6e 1/s (%+.3f%%); early %.6e late %.6e; M %.3e -> %.3e; base drift %.1e (max|c'| %.1e); %ld steps, "
+              "%ld Stokes solves, %.1f s wall; [fine base nz = 200: sigma_linear(k) %.6e]\n",
+              label, t_star, r.si, nx, nz, n_cheb, r.lambda_over_H, r.sigma_lin, r.sigma_nl,
               100 * (r.sigma_nl / r.sigma_lin - 1), r.run.sigma_early, r.run.sigma_late, r.run.m0, r.run.m_end,
-              r.run.steps, r.run.stokes_solves, r.run.wall_s, r.sigma_lin_fine);
+              r.run.mean_drift, r.run.pert_max, r.run.steps, r.run.stokes_solves, r.run.wall_s, r.sigma_lin_fine);
   return r;
 }
 
 }  // namespace
 
 TEST(LinearVsNonlinearGrowth, FrozenSelfInducedBaseState) {
-  if (scan_requested())
+  if (scan_requested()) {
     for (auto [nx, nz] : {std::pair{16, 16}, std::pair{24, 32}, std::pair{48, 64}})
       for (int n : {64, 128}) (void)self_induced(nx, nz, n);
-  const auto r = self_induced(24, 32);
-  EXPECT_GT(r.sigma_lin, 0.0);
-  EXPECT_NEAR(r.sigma_nl / r.sigma_lin, 1.0, 0.03);
-  EXPECT_NEAR(r.run.sigma_early / r.run.sigma_late, 1.0, 0.01) << "exponential, not yet nonlinear";
+    // sensitivity of the measurement itself (time error, amplitude, fit window)
+    (void)self_induced(24, 32, 64, " rtol 1e-8", [](GrowthSettings& s) { s.rtol = 1e-8; s.atol = 1e-12; });
+    (void)self_induced(24, 32, 64, " eps 1e-3", [](GrowthSettings& s) { s.eps = 1e-3; });
+    (void)self_induced(24, 32, 64, " window 8-24 s", [](GrowthSettings& s) { s.t_fit0 = 8; s.t_end = 24; });
+    // the flagship demo resolution: dx = W/64 = 3.1 d (10.4 cells per wavelength here), dz = 1.25 d, rtol 1e-4
+    (void)self_induced(10, 16, 64, " flagship resolution (rtol 1e-4)", [](GrowthSettings& s) {
+      s.rtol = 1e-4;
+      s.atol = 1e-7;
+    });
+    (void)self_induced(24, 32, 64, " base evolving (no freeze)", [](GrowthSettings& s) { s.freeze_base = false; });
+    (void)self_induced(24, 32, 64, "", {}, 25.0);
+  }
+  // t* = 35 s (SI 0.87, sigma ~ 0.23 1/s) and t* = 45 s (SI 0.93, sigma ~ 0.27 1/s): both segregated and unstable.
+  for (double t_star : {35.0, 45.0}) {
+    const auto r = self_induced(24, 32, 64, "", {}, t_star);
+    EXPECT_GT(r.sigma_lin, 0.0);
+    EXPECT_NEAR(r.sigma_nl / r.sigma_lin, 1.0, 0.03) << "t* = " << t_star;
+    EXPECT_NEAR(r.run.sigma_early / r.run.sigma_late, 1.0, 0.01) << "exponential, not yet nonlinear; t* = " << t_star;
+    // The base is held: its x-mean moves only by the quadratic mean-field correction of the perturbation
+    // (measured drift / max|c'|^2 = 1.4 at t* = 35 s), not by the O(1) evolution of the base (0.34 over the
+    // same 16 s without the frozen-base source).
+    EXPECT_LT(r.run.mean_drift, 10 * r.run.pert_max * r.run.pert_max) << "t* = " << t_star;
+  }
 }
