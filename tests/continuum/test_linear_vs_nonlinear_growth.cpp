@@ -374,7 +374,7 @@ TEST(LinearVsNonlinearGrowth, FrozenSelfInducedBaseState) {
     EXPECT_NEAR(r.sigma_nl / r.sigma_lin, 1.0, 0.03) << "t* = " << t_star;
     EXPECT_NEAR(r.run.sigma_early / r.run.sigma_late, 1.0, 0.01) << "exponential, not yet nonlinear; t* = " << t_star;
     // The base is held: its x-mean moves only by the quadratic mean-field correction of the perturbation
-    // (measured drift / max|c'|^2 = 1.4 at t* = 35 s), not by the O(1) evolution of the base (0.34 over the
+    // (measured drift / max|c'|^2 = 1.3 at t* = 35 s, 1.1 at 45 s), not by the O(1) evolution of the base (0.34 over the
     // same 16 s without the frozen-base source).
     EXPECT_LT(r.run.mean_drift, 10 * r.run.pert_max * r.run.pert_max) << "t* = " << t_star;
   }
