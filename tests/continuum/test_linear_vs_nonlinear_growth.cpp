@@ -21,6 +21,8 @@
 //    code's BaseColumn (the continuum's own FV column scheme) on the continuum's nz cells, integrated to
 //    t*; the linear code is given exactly those cells (PCHIP profile, base flow evaluated on the cells).
 //    The solver holds the base fixed with frozen_base.hpp (dc/dt = F(c) - F(c_b)).
+// 3. FrozenBase: the frozen-base source alone: the base column at t* = 35 s stays put to round-off
+//    under the full solver, and moves without it.
 //
 // GRANRT_GROWTH_SCAN=1 additionally runs the resolution scans quoted in docs/stability.md.
 #include <gtest/gtest.h>
@@ -52,6 +54,7 @@
 #include "granrt/continuum/stability/perturbation_operator.hpp"
 #include "granrt/continuum/transport_coefficients.hpp"
 #include "granrt/continuum/transverse_flow.hpp"
+#include "granrt/errors.hpp"
 
 namespace st = granrt::continuum::stability;
 using namespace granrt::continuum;
@@ -378,4 +381,63 @@ TEST(LinearVsNonlinearGrowth, FrozenSelfInducedBaseState) {
     // same 16 s without the frozen-base source).
     EXPECT_LT(r.run.mean_drift, 10 * r.run.pert_max * r.run.pert_max) << "t* = " << t_star;
   }
+}
+
+// The frozen-base source makes the base column an exact steady state of the solver (segregation,
+// diffusion, mu(I) Stokes all active), while the same column without it keeps evolving; the source sums to
+// zero (the large-grain volume is conserved); a base of the wrong size is refused.
+TEST(FrozenBase, BaseColumnIsSteadyState) {
+  const granrt::Case c = granrt::load_case(source("cases/self_induced_H20_R1.5.toml"),
+                                           {"continuum.nx=8", "continuum.nz=16", "geometry.W=32"});
+  const auto model = st::ColumnModel::from_case(c);
+  st::BaseColumn col(c, model, 16);
+  col.advance(35.0);
+  const CalibrationFile cal = load_calibration(c.str("continuum.calibration"));
+  diag::Grid g;
+  g.nx = 8;
+  g.nz = 16;
+  g.W = c.length_m("geometry.W");
+  g.H = c.length_m("geometry.H");
+  std::shared_ptr<const BaseFlow> base(make_base_flow(c, cal, g));
+  PetscSession::ensure_initialized();
+  auto closures =
+      std::make_shared<ClosureCoefficients>(g, Material::from_case(c), cal, base, ClosureCoefficients::Switches::from_case(c));
+  TransverseFlow flow(c, cal, g, base, {});
+  TransportProblem pb;
+  pb.grid = g;
+  pb.coefficients = [closures](const std::vector<double>& cc, double tt, TransportCoefficients& out) { (*closures)(cc, tt, out); };
+  pb.diffusion = true;
+  pb.velocity = [&flow](const std::vector<double>& cc, double, FaceVelocity& uw) { flow.solve(cc, uw); };
+  std::vector<double> cb(g.size());
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) cb[g.index(i, k)] = col.c()[static_cast<size_t>(k)];
+  EXPECT_THROW(frozen_base_source(pb, std::vector<double>(3, 0.5)), granrt::InputError);
+
+  std::vector<double> s(g.size(), 0.0);
+  const SourceFn src = frozen_base_source(pb, cb);
+  src(0.0, s);
+  double sum = 0, smax = 0;
+  for (double x : s) {
+    sum += x;
+    smax = std::max(smax, std::abs(x));
+  }
+  EXPECT_GT(smax, 1e-4) << "the base column is far from steady (it is still segregating)";
+  EXPECT_LT(std::abs(sum), 1e-12 * smax * static_cast<double>(s.size()));
+
+  auto drift = [&](bool freeze) {
+    TransportProblem p = pb;
+    if (freeze) p.source = src;
+    ImexOptions o;
+    ImexIntegrator integ(p, o);
+    integ.initialize(0.0, cb);
+    integ.advance(5.0);
+    double d = 0;
+    for (size_t j = 0; j < cb.size(); ++j) d = std::max(d, std::abs(integ.state()[j] - cb[j]));
+    return d;
+  };
+  const double frozen = drift(true), free = drift(false);
+  std::printf("[frozen base] max |c(5 s) - c_b|: %.2e with the source, %.2e without; max|F(c_b)| %.2e 1/s\n", frozen,
+              free, smax);
+  EXPECT_LT(frozen, 1e-12);
+  EXPECT_GT(free, 1e-3);
 }
