@@ -1,4 +1,4 @@
-// Column-wise mu(I) base flow (see base_flow.hpp for the equations).
+// Column-wise mu(I) base flow (see base_flow.hpp for the equations) and the base-flow factory.
 #include "granrt/continuum/base_flow.hpp"
 
 #include <cmath>
@@ -6,6 +6,7 @@
 
 #include "granrt/case.hpp"
 #include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/full_base_flow.hpp"
 #include "granrt/errors.hpp"
 
 namespace granrt::continuum {
@@ -70,13 +71,19 @@ double bagnold_velocity(double z, double H, double I_theta, double d_bar, double
   return (2.0 / 3.0) * (I_theta / d_bar) * std::sqrt(phi * g_cos_theta) * (std::pow(H, 1.5) - std::pow(H - z, 1.5));
 }
 
-std::unique_ptr<BaseFlow> make_base_flow(const Case& c, const CalibrationFile& cal, const diag::Grid& grid) {
+std::unique_ptr<BaseFlow> make_base_flow(const Case& c, const CalibrationFile& cal, const diag::Grid& grid,
+                                         const std::vector<std::string>& petsc_args) {
   const std::string& kind = c.str("continuum.base_flow");
   if (kind == "column")
     return std::make_unique<ColumnBaseFlow>(grid, Material::from_case(c), cal.mu_of_i, cal.packing,
                                             cal.viscosity.surface_layer);
-  throw InputError("continuum.base_flow = \"" + kind +
-                   "\": the full 2D y-momentum base flow (PETSc SNES) is not implemented yet; use \"column\"");
+  if (kind == "full") {
+    FullBaseFlowOptions o;
+    o.petsc_args = petsc_args;
+    return std::make_unique<FullBaseFlow>(grid, Material::from_case(c), cal.mu_of_i, cal.packing,
+                                          cal.viscosity.surface_layer, o);
+  }
+  throw InputError("continuum.base_flow = \"" + kind + "\": expected \"column\" or \"full\"");
 }
 
 }  // namespace granrt::continuum

@@ -11,6 +11,7 @@
 
 #include "granrt/checkpoint.hpp"
 #include "granrt/continuum/base_flow.hpp"
+#include "granrt/continuum/full_base_flow.hpp"
 #include "granrt/continuum/calibration_file.hpp"
 #include "granrt/continuum/dynamic_topography.hpp"
 #include "granrt/continuum/imex_integrator.hpp"
@@ -74,7 +75,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   // The base flow is needed for the mu(I) viscosity and for shear-rate-driven closures.
   const bool need_base = mu_I || segregation || (diffusion && !constant_D);
   std::shared_ptr<const BaseFlow> base;
-  if (need_base) base = std::shared_ptr<const BaseFlow>(make_base_flow(c, cal, g));
+  if (need_base) base = std::shared_ptr<const BaseFlow>(make_base_flow(c, cal, g, opt.petsc_args));
   const ImexOptions imex_opt = [&] {
     ImexOptions o = ImexOptions::from_case(c);
     o.coupling = c.str("continuum.coupling") == "per_step" ? VelocityCoupling::per_step : VelocityCoupling::every_rhs;
@@ -285,6 +286,13 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   s["coupling"] = c.str("continuum.coupling");
   s["base_flow"] = need_base ? base->name() : std::string("none");
   if (need_base) s["I_theta"] = flow.base_state().I;
+  if (const auto* full = dynamic_cast<const FullBaseFlow*>(base.get())) {
+    const FullBaseFlowReport r = full->report();
+    s["base_solver.solves"] = static_cast<double>(r.solves);
+    s["base_solver.cached"] = static_cast<double>(r.cached);
+    s["base_solver.mean_newton_iterations"] = static_cast<double>(r.total_newton_iterations) / std::max(1L, r.solves);
+    s["base_solver.seconds"] = r.total_seconds;
+  }
   s["integrator.steps"] = static_cast<double>(steps_done);
   s["stokes.solver"] = flow.solver().last_report().method;
   s["stokes.solves"] = static_cast<double>(solves_before + flow.stats().solves);

@@ -112,19 +112,14 @@ TEST(BaseFlow, SlopeOutsideTheSteadyRangeIsAnInputError) {
   EXPECT_NO_THROW(ColumnBaseFlow(g, study_material(22.0), MuOfI{}, Packing{}));
 }
 
-TEST(BaseFlow, CaseSelectsTheColumnSolutionAndRefusesTheUnimplementedFullOne) {
+TEST(BaseFlow, CaseSelectsTheColumnSolutionByDefault) {
   granrt::Case c;  // defaults: theta 23 deg, base_flow = "column"
   const CalibrationFile cal = load_calibration("default");
   Grid g{8, 10, c.length_m("geometry.W"), c.length_m("geometry.H")};
   auto bf = make_base_flow(c, cal, g);
   EXPECT_EQ(bf->name(), "column");
-  c.set("continuum.base_flow", std::string("full"));
-  try {
-    make_base_flow(c, cal, g);
-    FAIL() << "expected InputError";
-  } catch (const granrt::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("continuum.base_flow"), std::string::npos) << e.what();
-  }
+  c.set("continuum.base_flow", std::string("full"));  // FullBaseFlow: test_full_base_flow.cpp
+  EXPECT_EQ(make_base_flow(c, cal, g)->name(), "full");
   const auto sw = ClosureCoefficients::Switches::from_case(c);
   EXPECT_TRUE(sw.segregation);
   EXPECT_TRUE(sw.diffusion);

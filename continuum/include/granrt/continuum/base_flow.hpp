@@ -23,9 +23,10 @@
 // and within a relative p_min^2 / (2 p^2) of the secant value below the top layer.
 // The regularisation is used only for eta, never for p, gammadot or v.
 //
-// Column-wise ("column" base flow): each x-column uses its own c(z). The full 2D
-// y-momentum balance ("full", PETSc SNES) is a later BaseFlow implementation with
-// the same interface.
+// Column-wise ("column" base flow): each x-column uses its own c(z), no lateral
+// momentum exchange. The full 2D y-momentum balance ("full", PETSc SNES, lateral
+// momentum diffusion, same pressure and field definitions) is FullBaseFlow in
+// full_base_flow.hpp; docs/base-flow.md compares the two.
 #include <memory>
 #include <string>
 #include <vector>
@@ -90,7 +91,9 @@ class ColumnBaseFlow final : public BaseFlow {
 /// Bagnold profile for uniform c (reference for tests and diagnostics), m/s.
 double bagnold_velocity(double z, double H, double I_theta, double d_bar, double phi, double g_cos_theta);
 
-/// The base flow selected by continuum.base_flow ("column"; "full" -> InputError until implemented).
-std::unique_ptr<BaseFlow> make_base_flow(const Case& c, const CalibrationFile& cal, const diag::Grid& grid);
+/// The base flow selected by continuum.base_flow: "column" (ColumnBaseFlow) or "full" (FullBaseFlow,
+/// whose SNES reads the -base_ options among petsc_args, the PETSc options after `--`).
+std::unique_ptr<BaseFlow> make_base_flow(const Case& c, const CalibrationFile& cal, const diag::Grid& grid,
+                                         const std::vector<std::string>& petsc_args = {});
 
 }  // namespace granrt::continuum
