@@ -7,8 +7,8 @@
 //   v = 0 at z = 0 (no slip),  dv/dz = 0 at z = H (stress-free)
 //   eta = mu(I) p / G,  I = G d_bar / sqrt(p / rho_p),  G = sqrt(|grad v|^2 + gammadot_min^2)
 // Pressure stays lithostatic column by column, p(x, z) = int_z^H rho(c(x, z')) g cos(theta) dz'
-// (exactly the column model's p): lateral density differences drive the transverse Stokes flow,
-// whose pressure p' is not fed back into the base flow (p' / p is O(1e-3) in the study).
+// (exactly the column model's p). Lateral density differences drive the transverse Stokes flow; its
+// dynamic pressure p' is not fed back into the base flow (a simplification kept from the column model).
 //
 // Regularisation
 //  * gammadot -> 0: eta = mu(I) p / |gammadot| is unbounded (mu(0) = mu_s > 0: a yield stress).
@@ -16,12 +16,13 @@
 //    smooth function of |grad v|^2 (an analytic Newton Jacobian exists everywhere) and the stress
 //    magnitude eta |grad v| = mu(I) p |grad v| / G goes to 0 linearly (Newtonian, viscosity mu_s p /
 //    gammadot_min) instead of jumping to mu_s p. gammadot_min = gammadot_min_factor sqrt(g / d_small),
-//    factor 1e-4 by default (4e-3 1/s in the study, where the smallest resolved shear rate, at the top
-//    cell of a 128 x 32 grid, is ~0.5 1/s). Effect: where |grad v| >> gammadot_min the stress ratio
-//    is raised by gammadot_min^2 / (2 |grad v|^2); because mu(I) is so flat (d ln mu / d ln I ~ 0.08
-//    at I_theta) that raises the local shear rate by ~12x as much. The surface velocity of a uniform
-//    layer changes by ~6 gammadot_min^2 int dz / gammadot, i.e. 6e-6 of v(H) at factor 1e-4 and 6e-4 at
-//    factor 1e-3 (measured in tests/continuum/test_full_base_flow.cpp, docs/base-flow.md).
+//    factor 1e-5 by default (4e-4 1/s in the study, where the smallest resolved shear rate, at the top
+//    cell of a 128 x 32 grid, is ~0.5 1/s). Effect: where |grad v| >> gammadot_min the stress at a
+//    given rate is lowered by a factor 1 - gammadot_min^2 / (2 |grad v|^2); mu(I) is so flat
+//    (d ln mu / d ln I = 0.08 at I_theta) that this raises the local shear rate ~12x as much, so the
+//    layer is slightly softer. v(H) of a uniform layer grows by ~6 gammadot_min^2 int dz / gammadot:
+//    measured 5.0e-6 of v(H) at factor 1e-4 and 5.0e-4 at 1e-3 (quadratic), so ~5e-8 at the default
+//    (tests/continuum/test_full_base_flow.cpp, docs/base-flow.md).
 //  * p -> 0 at the free surface: the momentum balance needs no pressure regularisation, because the
 //    top face carries no flux (stress-free) and every face that does has p >= rho g cos(theta) dz / 2
 //    > 0. The viscosity handed to the Stokes solver is regularised exactly as in the column model,
@@ -34,25 +35,31 @@
 // Discretisation: cell-centred finite volume on diag::Grid, unknown v at cell centres. Each face
 // carries the flux eta_f g_n of the face gradient g = (g_x, g_z): z-faces g_z = (v_T - v_P)/dz, g_x the
 // mean of the central x-differences of the two cells; x-faces g_x = (v_E - v_P)/dx, g_z the mean of
-// the cells' dv/dz; the base face g_z = v_P / (dz/2), g_x = 0 (v = 0 along the wall). The cell
-// dv/dz is the sqrt(p)-weighted mean of its z-face gradients, sqrt(p_c) mean_f(g_z,f / sqrt(p_f)),
-// i.e. an interpolation of the inertial number I ~ gammadot / sqrt(p), which is smooth (constant for
-// Bagnold) where gammadot ~ sqrt(H - z) is not; the top cell uses its lower face only. eta_f is
-// evaluated with the face pressure (z-faces: the lithostatic face value; x-faces: mean of the two
-// columns) and the face material factor m = d_bar sqrt(rho_p) averaged harmonically: for a flux
-// crossing a material interface (two half cells in series at the same stress) the column solution
-// has gammadot ~ 1/m on each side, so the exact face gradient is the mean of the one-sided rates,
-// i.e. the harmonic mean of m; with it a layered x-uniform column is reproduced at jumps as well
-// (the same "mean of one-sided shear rates" as the column model's gammadot_face).
+// the two cells' dv/dz; the base face g_z = v_P / (dz/2), g_x = 0 (v = 0 along the wall).
+// Face viscosity: eta_f = mu(I_f) p_f / G_f with the face pressure p_f (z-faces: the lithostatic face
+// value, so the flux balance of a column is exact; x-faces: mean of the two columns) and the face
+// inertial number I_f = G_f / K_f, where K_f = < sqrt(p) / m >, m = d_bar sqrt(rho_p), is the mean over
+// the centre-to-centre path of the face. In the column solution gammadot = I sqrt(p) / m, so K_f is
+// exactly the factor that turns I into the mean shear rate over that path: a z-face integrates
+// sqrt(p) / m exactly over its two half cells (p linear, c uniform in each), x-faces average the two
+// cells' values. This is the harmonic ("series") average of the material's resistance m / sqrt(p):
+// across a material interface both half cells carry the same stress, and the face gradient must be
+// the mean of the one-sided rates, not the rate at a mean material. With it the column solution
+// (exact for piecewise-constant c, c jumps included) solves the discrete problem for x-uniform c:
+// the two models then agree to the gammadot_min regularisation error (~1e-7), and the 2D operator
+// converges at second order under refinement (measured 1.85-1.88 on a smooth c(x, z)).
+// Cell dv/dz = (sqrt(p_c) / m_P) mean_f (g_z,f / K_f) over its flux-carrying z-faces (top cell: the
+// lower one): the face inertial numbers interpolated to the centre, exact for the column solution,
+// where interpolating gammadot ~ sqrt(H - z) itself would be poor in the top cells.
 // The 9-point Jacobian is analytic; Newton (line search) with a direct LU solve, options prefix
 // -base_ (private options database, set with petsc_args; e.g. -base_snes_monitor, -base_snes_rtol).
 //
 // Output (BaseFlowState, same meaning as for ColumnBaseFlow): p, p_face, rho, phi as the column
 // model; v the solution; gammadot = |grad v| at cells (x: central difference; z: as above);
-// gammadot_face = |g| of the z-face gradients (top face: |dv/dx| of the top row); v_face = mean of
-// the adjacent cells, 0 at the base, and v_top = v_P + (dz/3) dv/dz (the sqrt(H - z) profile of the
-// top half cell); eta as eta_out above; I = I_theta (the uniform column value, for reference).
-//
+// gammadot_face = I_f sqrt(p_f) <1/m>, I_f = |g| / K_f (the column model's mean of the one-sided
+// rates for x-uniform c; top face: |dv/dx| of the top row); v_face = v_below + (dz/2) g_z k_lo / K_f
+// (the lower half-interval integral), 0 at the base, v_top = v_P + (dz/3) dv/dz (the sqrt(H - z)
+// profile of the top half cell); eta as eta_out above; I = I_theta (the uniform column value).
 // Cost: compute() warm-starts Newton from the previous solution (the first call starts from the
 // column solution) and returns a cached state when c is bitwise unchanged. A failed solve is retried
 // once from the column solution; failing again is a RunError (never a NaN field).
