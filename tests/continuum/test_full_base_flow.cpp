@@ -321,5 +321,11 @@ TEST(FullBaseFlow, CaseSelectsItAndTheCliRunsIt) {
   std::stringstream ss;
   ss << in.rdbuf();
   EXPECT_NE(ss.str().find("\"base_flow\": \"full\""), std::string::npos) << ss.str().substr(0, 2000);
+  // PETSc options after `--` reach the base-flow SNES (prefix -base_): one Newton step is too few -> exit 1.
+  // (run_granrt appends --quiet --force, which land after `--` here: use a fresh directory.)
+  std::filesystem::remove_all(out);
+  EXPECT_EQ(continuum_cli::run_granrt("'" + cs + "' --out '" + out.string() +
+                                      "' --set run.t_end=1 --set continuum.base_flow=full -- -base_snes_max_it 1"),
+            1);
   std::filesystem::remove_all(out);
 }
