@@ -93,7 +93,7 @@ struct FullBaseFlow::Impl {
   std::vector<double> flux;     // F of each face at the last residual evaluation, Pa
 
   // Warm start and cache
-  mutable std::mutex mutex;
+  std::mutex mutex;  // compute() and the accessors are serialised
   std::vector<double> v_prev;
   std::vector<double> last_c;
   BaseFlowState cached;
@@ -370,7 +370,6 @@ struct FullBaseFlow::Impl {
         for (int q = 0; q < vz_nterms[j]; ++q) s += vz_terms[j][q].second * v[vz_terms[j][q].first];
         vz[j] = s;
         vx[j] = (v[cell(i + 1, k)] - v[cell(i - 1, k)]) / (2.0 * dx);
-        if (nx < 3) vx[j] = 0.0;
         const double gd = std::sqrt(vx[j] * vx[j] + vz[j] * vz[j]);
         out.gammadot[j] = gd;
         const double pc = col.p[j], G = std::sqrt(gd * gd + gmin * gmin);

@@ -63,7 +63,7 @@
 // Cost: compute() warm-starts Newton from the previous solution (the first call starts from the
 // column solution) and returns a cached state when c is bitwise unchanged. A failed solve is retried
 // once from the column solution; failing again is a RunError (never a NaN field).
-// Not thread-safe for concurrent compute() on one object beyond the internal mutex serialising calls.
+// Calls on one object are serialised by an internal mutex (the cache and warm start are shared state).
 #include <memory>
 #include <string>
 #include <vector>
