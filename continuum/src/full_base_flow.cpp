@@ -16,17 +16,9 @@
 namespace granrt::continuum {
 
 using petsc::check;
+using petsc::OptionsScope;
 
 namespace {
-
-/// Makes a private options database the default while SNES reads options or sets up its LU.
-class OptionsScope {
- public:
-  explicit OptionsScope(PetscOptions o) { check(PetscOptionsPush(o), "PetscOptionsPush"); }
-  ~OptionsScope() { PetscOptionsPop(); }
-  OptionsScope(const OptionsScope&) = delete;
-  OptionsScope& operator=(const OptionsScope&) = delete;
-};
 
 /// One cell's coefficient in a face gradient g = sum_t (cx_t, cz_t) v_{j_t}.
 struct Term {

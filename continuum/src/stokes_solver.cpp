@@ -13,6 +13,7 @@
 namespace granrt::continuum {
 
 using petsc::check;
+using petsc::OptionsScope;
 
 StokesSolverType parse_stokes_solver_type(const std::string& text, const std::string& key) {
   if (text == "direct") return StokesSolverType::direct;
@@ -22,16 +23,6 @@ StokesSolverType parse_stokes_solver_type(const std::string& text, const std::st
 }
 
 namespace {
-
-/// Makes a private options database the default for the lifetime of the guard: KSPSetFromOptions
-/// and the lazy set-up of sub-solvers (fieldsplit, AMG) all read from it.
-class OptionsScope {
- public:
-  explicit OptionsScope(PetscOptions o) { check(PetscOptionsPush(o), "PetscOptionsPush"); }
-  ~OptionsScope() { PetscOptionsPop(); }
-  OptionsScope(const OptionsScope&) = delete;
-  OptionsScope& operator=(const OptionsScope&) = delete;
-};
 
 std::string join(const std::vector<std::string>& args) {
   std::string s;

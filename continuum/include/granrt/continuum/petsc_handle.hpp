@@ -47,4 +47,15 @@ class Handle {
   T h_ = nullptr;
 };
 
+/// Makes a private options database the default for the lifetime of the guard, so that
+/// *SetFromOptions and the lazy set-up of sub-solvers (fieldsplit, AMG, LU) read from it
+/// and granrt's solvers never see each other's (or the user's global) options.
+class OptionsScope {
+ public:
+  explicit OptionsScope(PetscOptions o) { check(PetscOptionsPush(o), "PetscOptionsPush"); }
+  ~OptionsScope() { PetscOptionsPop(); }
+  OptionsScope(const OptionsScope&) = delete;
+  OptionsScope& operator=(const OptionsScope&) = delete;
+};
+
 }  // namespace granrt::continuum::petsc
