@@ -65,16 +65,33 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       for (double dl : large_diameters)
         if (std::abs(r.material.d_small - dl) <= 1e-6 * dl) phase = 1.0;
     RunSamples s = extract_samples(r, phase, opt.samples);
+    if (!s.excluded_reason.empty())
+      rep.notes.push_back("run " + r.dir + ": " +
+                          (s.segregation.empty() ? std::string("excluded from every fit")
+                                                 : std::string("segregation samples only")) +
+                          " (" + s.excluded_reason + ")");
+    rep.provenance.run_dirs.push_back(fs::absolute(r.dir).lexically_normal().string());
+    rep.provenance.case_names.push_back(r.the_case.name);
+    rep.provenance.seeds.push_back(r.seed);
+    versions.insert(r.granrt_version);
+    // A transversely forced run measures the transverse viscosity only: its extra cross-slope
+    // shear would bias the other fits (|gammadot|, kappa_x).
+    if (const double A = r.the_case.real("dem.transverse_forcing"); A != 0) {
+      if (!s.excluded_reason.empty()) {
+        rep.runs.push_back(std::move(s));
+        continue;  // an unsteady forced run: noted above, no viscosity samples
+      }
+      const auto v = viscosity_samples(r, s, A);
+      rep.viscosity.insert(rep.viscosity.end(), v.begin(), v.end());
+      rep.runs.push_back(std::move(s));
+      continue;
+    }
     rep.rheology.insert(rep.rheology.end(), s.rheology.begin(), s.rheology.end());
     rep.packing.insert(rep.packing.end(), s.packing.begin(), s.packing.end());
     rep.disp_x.insert(rep.disp_x.end(), s.disp_x.begin(), s.disp_x.end());
     rep.disp_z.insert(rep.disp_z.end(), s.disp_z.begin(), s.disp_z.end());
     rep.segregation.insert(rep.segregation.end(), s.segregation.begin(), s.segregation.end());
     rep.runs.push_back(std::move(s));
-    rep.provenance.run_dirs.push_back(fs::absolute(r.dir).lexically_normal().string());
-    rep.provenance.case_names.push_back(r.the_case.name);
-    rep.provenance.seeds.push_back(r.seed);
-    versions.insert(r.granrt_version);
   }
   for (const auto& v : versions) rep.provenance.granrt_version += (rep.provenance.granrt_version.empty() ? "" : ", ") + v;
   rep.provenance.date = utc_now_iso8601();
@@ -170,16 +187,35 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
        << rep.segregation_fit.candidates.size() << " candidate laws";
     res.law_source = ls.str();
   }
-  // Not measured: from the literature default.
+  // Transverse viscosity: measured when forced runs were given, else the literature default.
   const continuum::CalibrationFile def = continuum::load_calibration("default");
-  for (const char* n : {"viscosity.factor", "viscosity.surface_layer"}) {
+  std::vector<const char*> from_default = {"viscosity.surface_layer"};
+  if (!rep.viscosity.empty()) {
+    rep.viscosity_fit = fit_viscosity_factor(rep.viscosity);
+    const ViscosityFit& vf = *rep.viscosity_fit;
+    continuum::CalibrationEntry e;
+    e.value = vf.factor;
+    e.std_error = vf.factor_err;
+    e.units = "-";
+    e.source = kDemCalibrationSource;
+    e.provenance = prov;
+    std::ostringstream os;
+    os.precision(4);
+    os << "transverse forcing: " << vf.n << " core layers, z in [" << vf.z_min << ", " << vf.z_max
+       << "] m, eta_secant in [" << vf.eta_min << ", " << vf.eta_max << "] Pa s; chi2/dof = " << vf.chi2_dof;
+    e.fit_range = os.str();
+    res.entries["viscosity.factor"] = e;
+  } else {
+    from_default.push_back("viscosity.factor");
+    res.notes.push_back("viscosity.factor: no transversely forced run (dem.transverse_forcing != 0) in the set; "
+                        "the plain secant viscosity of default.toml is kept.");
+  }
+  for (const char* n : from_default) {
     continuum::CalibrationEntry e = def.entries.at(n);
     e.provenance = "not measured by granrt calibrate (" + e.provenance + "; from " + def.path + ")";
     res.entries[n] = e;
   }
   res.viscosity_law = def.settings.at("viscosity.law");
-  res.notes.push_back("viscosity.factor: the transverse-forcing measurement (issue 5, item 2) is not part of this "
-                      "calibration; the plain secant viscosity of default.toml is kept.");
   // Fit statistics.
   auto stat = [&](const FitResult& f) { return describe(f); };
   res.fit_statistics["mu_of_i"] = stat(mf);
@@ -402,12 +438,15 @@ bool plot_calibration(const std::string& fig_dir) {
 }
 
 int run_calibrate(const std::vector<std::string>& dirs, const std::string& out, bool force) {
+  return run_calibrate(dirs, out, force, CalibrationOptions{});
+}
+
+int run_calibrate(const std::vector<std::string>& dirs, const std::string& out, bool force, CalibrationOptions opt) {
   if (out.empty()) throw InputError("granrt calibrate: --out FILE.toml is required");
   if (dirs.empty()) throw InputError("granrt calibrate: no DEM run directory given (granrt calibrate RUN_DIR... --out FILE)");
   std::error_code ec;
   if (fs::exists(out, ec) && !force)
     throw InputError("granrt calibrate: '" + out + "' exists (use --force to replace it)");
-  CalibrationOptions opt;
   opt.name = fs::path(out).stem().string();
   CalibrationReport rep = calibrate_runs(dirs, opt);
   write_calibration(out, rep.results, rep.provenance);

@@ -159,7 +159,9 @@ int run_calibration_suite(const std::string& case_path, const std::string& out, 
       return rc;
     }
   }
-  return run_calibrate(dirs, out, force);
+  CalibrationOptions copt;
+  copt.samples.unsteady_segregation_only = true;
+  return run_calibrate(dirs, out, force, copt);
 }
 
 }  // namespace granrt::calibration

@@ -130,7 +130,12 @@ SteadyWindow find_steady_window(const DemRunData& run, const SampleOptions& opt)
 RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const SampleOptions& opt) {
   RunSamples s;
   s.window = find_steady_window(run, opt);
-  if (!s.window.steady) throw InputError("DEM run '" + run.dir + "' rejected: " + s.window.reason);
+  if (!s.window.steady) {
+    if (!opt.unsteady_segregation_only) throw InputError("DEM run '" + run.dir + "' rejected: " + s.window.reason);
+    s.excluded_reason = s.window.reason;
+    if (std::abs(s.window.mean_speed) < opt.min_speed) return s;  // stopped (or too few outputs): nothing local to measure
+  }
+  const bool local_only = !s.window.steady;
   const LayerHistory& L = run.layers;
   const continuum::Material& m = run.material;
   const size_t k0 = s.window.k_begin, k1 = s.window.k_end, nl = L.n_layers;
@@ -164,6 +169,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
   auto err = [&](double se, double mean) { return std::max({se, floor_rel * std::abs(mean), 1e-12}); };
   const double c_nominal = single ? pure_phase_c : run.the_case.real("initial.large_fraction");
   for (size_t j : s.core_layers) {
+    if (local_only) break;  // rheology, packing and diffusion need the steady window
     const std::string origin = run.dir + " layer " + std::to_string(j);
     const auto [I, I_se] = block_mean(series("all/inertial_number", j));
     const auto [mu, mu_se] = block_mean(series("all/mu", j));

@@ -3,17 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 #include "granrt/calibration/least_squares.hpp"
 #include "granrt/errors.hpp"
+#include "granrt/transverse_forcing.hpp"
 
 namespace granrt::calibration {
-
-double transverse_forcing_profile(double A, double z, double H) {
-  return A * std::sin(0.5 * std::numbers::pi * std::clamp(z / H, 0.0, 1.0));
-}
 
 std::vector<ViscositySample> viscosity_samples(const DemRunData& run, const RunSamples& s, double A) {
   if (A == 0) throw InputError("DEM run '" + run.dir + "': no transverse forcing (dem.transverse_forcing = 0)");
@@ -36,7 +32,7 @@ std::vector<ViscositySample> viscosity_samples(const DemRunData& run, const RunS
   std::vector<double> tau_xz(nl, 0.0);
   double above = 0;
   for (size_t j = nl; j-- > 0;) {
-    const double f = rho[j] * transverse_forcing_profile(A, L.z[j], H) * h;  // Pa
+    const double f = rho[j] * transverse_forcing_acceleration(A, L.z[j], H) * h;  // Pa
     tau_xz[j] = above + 0.5 * f;
     above += f;
   }

@@ -158,6 +158,9 @@ int run_dem(const Case& c, const RunOptions& opt) {
       " s), theta = " + fmt(c.real("geometry.theta_deg")) + " deg");
   if (!slope_warning.empty()) dir.log(slope_warning);
 
+  const double forcing_A = c.real("dem.transverse_forcing");
+  if (forcing_A != 0)
+    say("transverse forcing a_x = " + fmt(forcing_A) + " sin(pi/2 min(z/H, 1)) m/s^2 on every moving grain during the flow");
   // 3. Prepare or restore ---------------------------------------------------------------
   Engine engine(par);
   TimeSeries series(dem_timeseries_columns());
@@ -178,6 +181,7 @@ int run_dem(const Case& c, const RunOptions& opt) {
       out.finish(s, false);
       throw RunError(std::string("preparation failed: ") + e.what());
     }
+    engine.set_transverse_forcing(forcing_A, par.H);  // during the flow only, not while settling
     engine.step(0);  // forces for the tilted gravity (what the first step does anyway): state() is valid from here
     const auto cn = engine.counters();
     say("prepared: settling took " + fmt(static_cast<double>(cn.prep_steps) * par.dt) + " s simulated (" +
@@ -186,6 +190,7 @@ int run_dem(const Case& c, const RunOptions& opt) {
   } else {
     H5File ck = open_checkpoint(opt.restart, c, "dem");
     engine.restore(read_engine_state(ck));
+    engine.set_transverse_forcing(forcing_A, par.H);
     series = TimeSeries::from_csv(ck.read_text("/series/csv"));
     if (series.columns() != dem_timeseries_columns())
       throw InputError("--restart '" + opt.restart + "': its time series has other columns than this granrt's DEM");

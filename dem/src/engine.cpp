@@ -3,6 +3,8 @@
 // measurements (see engine.hpp). SI units throughout.
 #include "granrt/dem/engine.hpp"
 
+#include "granrt/transverse_forcing.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -91,6 +93,10 @@ ForceStats Engine::compute_forces(bool update_history) {
   const auto t0 = Clock::now();
   ForceStats s = forces_.compute(p_, list_, hist_, box_, par_.coefficients, gravity_, par_.dt, par_.floor,
                                  update_history, active_threads());
+  if (forcing_A_ != 0) {  // a separate pass: the force kernel stays untouched, and it costs nothing when off
+    for (std::size_t i = 0; i < p_.n_moving; ++i)
+      p_.fx[i] += p_.mass[i] * transverse_forcing_acceleration(forcing_A_, p_.z[i], forcing_H_);
+  }
   cnt_.wall_force_s += seconds_since(t0);
   return s;
 }

@@ -151,6 +151,9 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
 }
 
 void export_lammps(const Case& c, const std::string& dir, bool force) {
+  if (c.real("dem.transverse_forcing") != 0)
+    throw InputError("--export-lammps: dem.transverse_forcing = " + std::to_string(c.real("dem.transverse_forcing")) +
+                     " is not exported (the deck has no z-dependent body force); export the case without it");
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) throw InputError("--export-lammps '" + dir + "' exists and is not a directory");

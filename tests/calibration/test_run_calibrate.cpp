@@ -145,6 +145,42 @@ TEST_F(RunCalibrate, FlowThatNeverBecameSteadyIsRejectedAndNothingWritten) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// The suite's mode (SampleOptions::unsteady_segregation_only): an accelerating run and a
+// stopped run among steady ones do not abort the calibration. The accelerating run keeps
+// only its segregation samples, the stopped one gives none; both are named in the file's
+// notes, and the coefficients still come out within 4 stderr of the truth.
+TEST_F(RunCalibrate, SuiteModeExcludesUnsteadyRunsAndSaysSo) {
+  SyntheticRunSpec acc;
+  acc.overrides = base_overrides();
+  acc.overrides.push_back("geometry.theta_deg=31");
+  acc.speed_growth = 0.5;
+  const std::string fast = (root_ / "suite_accelerating").string();
+  write_synthetic_run(fast, acc, truth_);
+  SyntheticRunSpec stop;
+  stop.overrides = base_overrides();
+  stop.speed_growth = -1.0 / 7.5;  // U(t) = U0 (1 - t/7.5): mean zero over the window t in [5, 10] s
+  const std::string slow = (root_ / "suite_stopping").string();
+  write_synthetic_run(slow, stop, truth_);
+  std::vector<std::string> dirs = dirs_;
+  dirs.push_back(fast);
+  dirs.push_back(slow);
+  const std::string out = (root_ / "suite_mode.toml").string();
+  CalibrationOptions opt;
+  opt.samples.unsteady_segregation_only = true;
+  ASSERT_EQ(run_calibrate(dirs, out, false, opt), 0);
+  const std::string text = granrt::read_file(out);
+  EXPECT_NE(text.find("suite_accelerating: segregation samples only (the flow never became steady"), std::string::npos)
+      << text.substr(0, 2000);
+  EXPECT_NE(text.find("suite_stopping: excluded from every fit (the flow has stopped"), std::string::npos)
+      << text.substr(0, 2000);
+  const auto cal = granrt::continuum::load_calibration(out);
+  for (const auto& [name, truth] : std::vector<std::pair<std::string, double>>{
+           {"rheology.mu_s", truth_.mu_of_i.mu_s}, {"diffusion.kappa_z", truth_.kappa_z}, {"segregation.C_size", truth_.seg.C_size}}) {
+    const auto& e = cal.entries.at(name);
+    EXPECT_LT(std::abs(e.value - truth), 4 * e.std_error) << name << " = " << e.value << " +- " << e.std_error;
+  }
+}
+
 TEST_F(RunCalibrate, StoppedFlowIsRejected) {
   SyntheticRunSpec s;
   s.overrides = base_overrides();

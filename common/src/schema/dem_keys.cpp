@@ -40,6 +40,10 @@ void add_dem_keys(Schema& s) {
   auto& sm = s.real("dem.settle_max_time", 20.0, "s", "Settling that has not reached settle_ke_threshold by then fails", 0.0,
                     1e6);
   sm.min_inclusive = false;
+  // Calibration of the transverse viscosity (calibration/viscosity_fit.hpp).
+  s.real("dem.transverse_forcing", 0.0, "m/s^2",
+         "Amplitude A of a body acceleration across the slope during the flow, a_x = A sin(pi/2 min(z/H, 1)) (0 = none)",
+         -10.0, 10.0);
   s.boolean("dem.allow_unstable_dt", false, "Accept a time step above the Verlet stability limit of the stiffest pair");
 }
 }  // namespace granrt

@@ -22,6 +22,7 @@
 // Single-species runs (R_d = R_rho = 1) count as the pure large phase (c = 1) when
 // their diameter equals d_l of a mixture run of the set, otherwise as the pure small
 // phase (c = 0).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,7 @@
 #include "granrt/calibration/packing_fit.hpp"
 #include "granrt/calibration/rheology_fit.hpp"
 #include "granrt/calibration/segregation_fit.hpp"
+#include "granrt/calibration/viscosity_fit.hpp"
 #include "granrt/json.hpp"
 
 namespace granrt::calibration {
@@ -57,6 +59,8 @@ struct CalibrationReport {
   std::string notes_I_ref;  ///< how I_ref was chosen
   KappaFit kappa_x, kappa_z;
   SegregationFit segregation_fit;
+  std::vector<ViscositySample> viscosity;  ///< core layers of the transversely forced runs
+  std::optional<ViscosityFit> viscosity_fit;  ///< when forced runs were given
   CalibrationResults results;
   CalibrationProvenance provenance;
   std::vector<std::string> notes;
@@ -72,6 +76,9 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
 /// Steps 1-3. Returns 0 on success. InputError when `dirs` is empty, when `out` exists
 /// and !force, or from steps 1-2 (nothing written); RunError on I/O failure.
 int run_calibrate(const std::vector<std::string>& dirs, const std::string& out, bool force);
+/// The same with options (the suite sets samples.unsteady_segregation_only: one of 29 runs
+/// that did not settle must not waste the other 28; the excluded runs are listed in the notes).
+int run_calibrate(const std::vector<std::string>& dirs, const std::string& out, bool force, CalibrationOptions opt);
 
 /// Run scripts/plot_calibration.py on FIG_DIR (holding fits.json). False (reason on
 /// stderr) when python3/matplotlib or the script is missing.

@@ -47,6 +47,12 @@ struct SampleOptions {
   double base_margin = 2.0;  ///< d_small
   double surface_margin = 1.5;  ///< d_large
   double c_min = 0.02;
+  /// A run that is not steady but flows (the suite's segregation transients, mixtures whose
+  /// speed changes as they segregate): true = keep only its segregation samples (local in
+  /// gammadot, c, p: no steady state needed) and record why (RunSamples::excluded_reason);
+  /// a stopped run then gives no samples. false = reject the run (InputError), the default
+  /// for runs the user names explicitly.
+  bool unsteady_segregation_only = false;
 };
 
 struct DemRunData {
@@ -75,6 +81,9 @@ SteadyWindow find_steady_window(const DemRunData& run, const SampleOptions& opt 
 
 struct RunSamples {
   SteadyWindow window;
+  /// Non-empty when the run gave no rheology, packing or diffusion samples (unsteady or
+  /// stopped, with SampleOptions::unsteady_segregation_only): the reason.
+  std::string excluded_reason;
   std::vector<size_t> core_layers;
   double surface_z = 0;
   std::vector<RheologyPoint> rheology;
@@ -83,7 +92,8 @@ struct RunSamples {
   std::vector<SegregationSample> segregation;
 };
 
-/// All samples of a run. InputError: the flow is not steady (reason), no core layer.
+/// All samples of a run. InputError: the flow is not steady (reason; unless
+/// opt.unsteady_segregation_only), no core layer.
 /// `pure_phase_c` is used for single-species runs only.
 RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const SampleOptions& opt = {});
 

@@ -5,7 +5,8 @@
 // (closures/transverse_viscosity.hpp). `factor` is what this fit measures. A steady DEM chute
 // flow is given a small body acceleration across the slope (dem.transverse_forcing = A, m/s^2):
 //
-//   a_x(z) = A sin(pi/2 min(z / H, 1))          (H = the flow depth geometry.H)
+//   a_x(z) = A sin(pi/2 min(z / H, 1))          (H = the flow depth geometry.H;
+//                                                 granrt/transverse_forcing.hpp)
 //
 // zero at the base, largest at the free surface. Averaged over x and y (periodic box) the
 // steady x-momentum balance is d tau_xz / dz = -rho(z) a_x(z) with tau_xz = 0 at the free
@@ -57,9 +58,6 @@ struct ViscosityFit {
   double eta_min = 0, eta_max = 0; ///< range of eta_secant covered, Pa s
   std::vector<ViscositySample> samples;
 };
-
-/// Transverse forcing profile a_x(z) (m/s^2) of amplitude A for a layer of depth H (m).
-double transverse_forcing_profile(double A, double z, double H);
 
 /// Samples of one steady forced run (core layers of `s`; A = the run's amplitude, m/s^2).
 /// InputError if the run has no forcing (A = 0).

@@ -60,6 +60,13 @@ class Engine {
                             const std::array<double, 3>& v = {0, 0, 0}, const std::array<double, 3>& w = {0, 0, 0});
   /// Gravity vector (m/s^2). prepare() sets (0, 0, -g) while settling, then the slope.
   void set_gravity(const std::array<double, 3>& g);
+  /// Body acceleration across the slope a_x = A sin(pi/2 min(z/H, 1)) on every moving grain
+  /// (granrt/transverse_forcing.hpp; A in m/s^2, H in m; A = 0: none). Not part of the engine
+  /// state: the driver sets it from the case after preparation or restore.
+  void set_transverse_forcing(double A, double H) {
+    forcing_A_ = A;
+    forcing_H_ = H;
+  }
   const std::array<double, 3>& gravity() const { return gravity_; }
 
   /// Rough base (if enabled and not built yet), random placement, settling under
@@ -116,6 +123,7 @@ class Engine {
   Rng rng_;
   RoughBase base_;
   std::array<double, 3> gravity_{0, 0, 0};
+  double forcing_A_ = 0, forcing_H_ = 1;  // transverse forcing (m/s^2, m)
   ForceStats last_;
   StepCounters cnt_;
   long long step_ = 0, prep_steps_ = 0, last_sort_step_ = 0;
