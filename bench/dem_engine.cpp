@@ -20,6 +20,7 @@
 // Machine-readable lines start with "granrt threads=" and "export moving=".
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -36,6 +37,19 @@
 using namespace granrt::dem;
 
 namespace {
+// FNV-1a over the bits of the moving particles' positions, velocities, spins and forces:
+// equal checksums = bit-identical states (for A/B runs of optimisations).
+std::uint64_t state_checksum(const Particles& p) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const std::vector<double>* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.wx, &p.wy, &p.wz, &p.fx, &p.fy, &p.fz,
+                                       &p.tx, &p.ty, &p.tz})
+    for (std::size_t i = 0; i < p.n_moving; ++i) {
+      std::uint64_t b;
+      std::memcpy(&b, &(*v)[i], sizeof b);
+      h = (h ^ b) * 1099511628211ull;
+    }
+  return h;
+}
 double seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
@@ -121,6 +135,7 @@ int main(int argc, char** argv) {
       double rate, wall;
       StepCounters k;
       double vy, cpu;
+      std::uint64_t sum;
     };
     std::vector<Run> runs;
     for (int r = 0; r < repeats; ++r) {
@@ -138,7 +153,7 @@ int main(int argc, char** argv) {
       k.wall_integrate_s -= k0.wall_integrate_s;
       k.list_builds -= k0.list_builds;
       runs.push_back({static_cast<double>(steps) * static_cast<double>(e.n_moving()) / wall, wall, k,
-                      e.mean_downslope_velocity(), cpu});
+                      e.mean_downslope_velocity(), cpu, state_checksum(e.particles())});
     }
     std::vector<Run> sorted = runs;
     std::sort(sorted.begin(), sorted.end(), [](const Run& u, const Run& v) { return u.rate < v.rate; });
@@ -147,9 +162,10 @@ int main(int argc, char** argv) {
     for (std::size_t r = 0; r < runs.size(); ++r) std::printf("%s%.4e", r ? "," : "", runs[r].rate);
     const double other = m.wall - m.k.wall_force_s - m.k.wall_neighbor_s - m.k.wall_integrate_s;
     std::printf(" steps=%lld moving=%zu wall=%.3f cpu=%.3f force=%.3f neighbor=%.3f integrate=%.3f other=%.3f output=0"
-                " builds=%lld pairs=%zu contacts=%lld vy=%.4f\n",
+                " builds=%lld pairs=%zu contacts=%lld vy=%.4f checksum=%016llx\n",
                 steps, prep.n_moving(), m.wall, m.cpu, m.k.wall_force_s, m.k.wall_neighbor_s, m.k.wall_integrate_s, other,
-                static_cast<long long>(m.k.list_builds), m.k.listed_pairs, static_cast<long long>(m.k.contacts), m.vy);
+                static_cast<long long>(m.k.list_builds), m.k.listed_pairs, static_cast<long long>(m.k.contacts), m.vy,
+                static_cast<unsigned long long>(m.sum));
   }
   return 0;
 }

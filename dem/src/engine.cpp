@@ -121,22 +121,67 @@ void Engine::ensure_ready() {
 
 void Engine::step(long long n) {
   ensure_ready();
+  if (n <= 0) return;
   const double half_skin2 = 0.25 * par_.skin * par_.skin;
   const int threads = active_threads();
-  for (long long k = 0; k < n; ++k) {
-    auto t0 = Clock::now();
-    const DriftResult dr = VelocityVerlet::kick_drift(p_, par_.dt, threads);
-    cnt_.wall_integrate_s += seconds_since(t0);
-    if (!dr.finite) report_non_finite(p_, time(), step_);
-    if (par_.floor && dr.min_z < 0.0) check_above_base(p_, time(), step_);
-    if (dr.max_displacement2 > half_skin2) rebuild(true);
-    last_ = compute_forces(true);
-    t0 = Clock::now();
+  std::vector<DriftResult> part(static_cast<std::size_t>(threads));
+  // Each step runs in one parallel region (the force pass's): every thread applies the
+  // previous step's closing half kick (deferred to here: the force pass reads the
+  // neighbours' velocities, so it cannot kick in place), the opening half kick and the
+  // drift to its share, then all agree after a barrier whether a guard or a list rebuild
+  // comes first; if so the force pass is left to the path below.
+  bool pending_kick = false;  // the closing half kick of the previous step is due
+  double t_drift = 0;
+  DriftResult drift_all;
+  const ContactForces::Prologue drift = [&](int t, int team) {
+    const auto t0 = Clock::now();
+    const std::size_t nm = p_.n_moving;
+    part[t] = VelocityVerlet::kick_drift_range(p_, par_.dt, nm * t / team, nm * (t + 1) / team, pending_kick);
+#pragma omp barrier
+    DriftResult dr = part[0];
+    for (int u = 1; u < team; ++u) dr = VelocityVerlet::combine(dr, part[u]);
+    if (t == 0) {
+      t_drift = seconds_since(t0);
+      drift_all = dr;
+    }
+    return dr.finite && !(par_.floor && dr.min_z < 0.0) && !(dr.max_displacement2 > half_skin2);
+  };
+  auto close_step = [&] {
+    const auto t0 = Clock::now();
     VelocityVerlet::kick(p_, par_.dt, threads);
+    pending_kick = false;
     cnt_.wall_integrate_s += seconds_since(t0);
+  };
+  for (long long k = 0; k < n; ++k) {
+    const auto t0 = Clock::now();
+    ForceStats st;
+    const bool fused = forces_.step_after(drift, st, p_, list_, hist_, box_, par_.coefficients, gravity_, par_.dt,
+                                          par_.floor, threads);
+    pending_kick = false;  // applied by the prologue
+    if (fused) {
+      const double total = seconds_since(t0);
+      cnt_.wall_integrate_s += t_drift;
+      cnt_.wall_force_s += total - t_drift;
+      last_ = st;
+    } else {
+      // The kicks and the drift are done; finish the step as the unfused sequence does.
+      cnt_.wall_integrate_s += seconds_since(t0);
+      const DriftResult& dr = drift_all;
+      if (!dr.finite) report_non_finite(p_, time(), step_);
+      if (par_.floor && dr.min_z < 0.0) check_above_base(p_, time(), step_);
+      if (dr.max_displacement2 > half_skin2) rebuild(true);
+      last_ = compute_forces(true);
+    }
+    pending_kick = true;
     ++step_;
-    check_overlap(last_, p_, list_, par_.max_overlap, par_.species[kSmall].diameter, time(), step_);
+    try {
+      check_overlap(last_, p_, list_, par_.max_overlap, par_.species[kSmall].diameter, time(), step_);
+    } catch (...) {
+      close_step();  // leave the state as the step completed
+      throw;
+    }
   }
+  close_step();
 }
 
 void Engine::prepare() {

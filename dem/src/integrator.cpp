@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -21,8 +22,8 @@ int thread_count(int threads) {
 }
 }  // namespace
 
-DriftResult VelocityVerlet::kick_drift(Particles& p, double dt, int threads) {
-  const std::int64_t nm = static_cast<std::int64_t>(p.n_moving);
+DriftResult VelocityVerlet::kick_drift_range(Particles& p, double dt, std::size_t begin, std::size_t end,
+                                             bool close_first) {
   const double h = 0.5 * dt;
   double *X = p.x.data(), *Y = p.y.data(), *Z = p.z.data();
   double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
@@ -33,10 +34,16 @@ DriftResult VelocityVerlet::kick_drift(Particles& p, double dt, int threads) {
   const double *X0 = p.x0.data(), *Y0 = p.y0.data(), *Z0 = p.z0.data();
   double dmax = 0, zmin = 1e300, zmax = -1e300;
   int bad = 0;
-#pragma omp parallel for schedule(static) num_threads(thread_count(threads)) reduction(max : dmax, zmax) \
-    reduction(min : zmin) reduction(| : bad)
-  for (std::int64_t i = 0; i < nm; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     const double a = h * IM[i], b = h * II[i];
+    if (close_first) {
+      VX[i] += a * FX[i];
+      VY[i] += a * FY[i];
+      VZ[i] += a * FZ[i];
+      WX[i] += b * TX[i];
+      WY[i] += b * TY[i];
+      WZ[i] += b * TZ[i];
+    }
     const double vx = VX[i] + a * FX[i], vy = VY[i] + a * FY[i], vz = VZ[i] + a * FZ[i];
     VX[i] = vx;
     VY[i] = vy;
@@ -59,6 +66,29 @@ DriftResult VelocityVerlet::kick_drift(Particles& p, double dt, int threads) {
   return {dmax, bad == 0, zmin, zmax};
 }
 
+DriftResult VelocityVerlet::combine(const DriftResult& a, const DriftResult& b) {
+  return {std::max(a.max_displacement2, b.max_displacement2), a.finite && b.finite, std::min(a.min_z, b.min_z),
+          std::max(a.max_z, b.max_z)};
+}
+
+DriftResult VelocityVerlet::kick_drift(Particles& p, double dt, int threads) {
+  const std::size_t nm = p.n_moving;
+  const int nt = thread_count(threads);
+  std::vector<DriftResult> part(static_cast<std::size_t>(nt), DriftResult{0, true, 1e300, -1e300});
+#pragma omp parallel num_threads(nt)
+  {
+    int t = 0, team = 1;
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+    team = omp_get_num_threads();
+#endif
+    part[t] = kick_drift_range(p, dt, nm * t / team, nm * (t + 1) / team);
+  }
+  DriftResult r = part[0];
+  for (std::size_t t = 1; t < part.size(); ++t) r = combine(r, part[t]);
+  return r;
+}
+
 void VelocityVerlet::kick(Particles& p, double dt, int threads) {
   const std::int64_t nm = static_cast<std::int64_t>(p.n_moving);
   const double h = 0.5 * dt;
@@ -69,13 +99,15 @@ void VelocityVerlet::kick(Particles& p, double dt, int threads) {
   const double *IM = p.inv_mass.data(), *II = p.inv_inertia.data();
 #pragma omp parallel for schedule(static) num_threads(thread_count(threads))
   for (std::int64_t i = 0; i < nm; ++i) {
-    const double a = h * IM[i], b = h * II[i];
-    VX[i] += a * FX[i];
-    VY[i] += a * FY[i];
-    VZ[i] += a * FZ[i];
-    WX[i] += b * TX[i];
-    WY[i] += b * TY[i];
-    WZ[i] += b * TZ[i];
+    double v[3] = {VX[i], VY[i], VZ[i]}, w[3] = {WX[i], WY[i], WZ[i]};
+    const double f[3] = {FX[i], FY[i], FZ[i]}, t[3] = {TX[i], TY[i], TZ[i]};
+    kick_one(v, w, f, t, IM[i], II[i], h);
+    VX[i] = v[0];
+    VY[i] = v[1];
+    VZ[i] = v[2];
+    WX[i] = w[0];
+    WY[i] = w[1];
+    WZ[i] = w[2];
   }
 }
 

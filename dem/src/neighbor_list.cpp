@@ -164,6 +164,12 @@ void NeighborList::index(std::size_t nm, std::size_t n) {
   t_pairs_.resize(np);
   std::vector<std::int64_t> fill(t_offset_.begin(), t_offset_.end() - 1);
   for (std::size_t k = 0; k < np; ++k) t_pairs_[fill[second_[k]]++] = static_cast<std::int64_t>(k);
+  t_first_.resize(np);
+  t_code_.resize(np);
+  for (std::size_t q = 0; q < np; ++q) {
+    t_first_[q] = first_[t_pairs_[q]];
+    t_code_[q] = static_cast<std::uint8_t>(8 - code_[t_pairs_[q]]);  // (s_x, s_y) -> (-s_x, -s_y)
+  }
 }
 
 }  // namespace granrt::dem

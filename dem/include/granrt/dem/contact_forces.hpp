@@ -16,10 +16,17 @@
 // Summation order (deterministic, independent of the thread count): each particle's
 // force is the sum over its pairs as first particle in list order, then the sum over
 // its pairs as second particle in list order (transposed index), then the floor, then
-// gravity m g. No atomics; pair contributions to the second particle are stored per
-// pair and reduced afterwards.
+// gravity m g. No atomics and one pass: thread t owns the particles [lo, hi) of a static
+// split. Its second-particle sums first receive, in pair order, the pairs whose first
+// particle is below lo (evaluated again from the second particle's side: the exactly
+// negated force, see contact_forces.cpp), then the owned pairs pushed on in list order;
+// since first < second, particle i's sums are complete when the scan reaches i. This is
+// the single-thread order for any thread count, without per-pair stores, a second
+// reduction pass or a barrier. The springs are read from ContactHistory and the advanced
+// ones written to a second buffer that is swapped in at the end.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "granrt/dem/contact_history.hpp"
@@ -47,6 +54,18 @@ class ContactForces {
                      const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor,
                      bool update_history, int threads);
 
+  /// Run inside the force pass's parallel region before the passes: called once per
+  /// thread with (thread, team size); must end with `#pragma omp barrier` and return the
+  /// same value on every thread (false: compute nothing).
+  using Prologue = std::function<bool(int thread, int threads)>;
+  /// One time step's force pass (springs advanced) preceded by `prologue` in the same
+  /// parallel region: the engine runs the half kicks and the drift there, which makes one
+  /// fork/join per step. Returns false, computing nothing, when the
+  /// prologue returned false (a list rebuild or a guard is due first).
+  bool step_after(const Prologue& prologue, ForceStats& out, Particles& p, const NeighborList& list,
+                  ContactHistory& hist, const PeriodicBox& box, const PairCoefficients& coef,
+                  const std::array<double, 3>& g, double dt, bool floor, int threads);
+
   /// Force on the first particle of each pair (N), from the last compute().
   const std::vector<double>& pair_fx() const { return pfx_; }
   const std::vector<double>& pair_fy() const { return pfy_; }
@@ -58,9 +77,12 @@ class ContactForces {
 
  private:
   template <bool update>
-  ForceStats run(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
-                 const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor, int threads);
-  std::vector<double> pfx_, pfy_, pfz_, ptx_, pty_, ptz_, flx_, fly_, flz_;
+  bool run(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
+           const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor, int threads,
+           const Prologue* prologue, ForceStats& out);
+  std::vector<double> pfx_, pfy_, pfz_, flx_, fly_, flz_;
+  std::vector<double> sx_, sy_, sz_, ux_, uy_, uz_;  ///< second-particle force / torque sums
+  std::vector<double> hnx_, hny_, hnz_;             ///< advanced springs (swapped into ContactHistory)
 };
 
 }  // namespace granrt::dem

@@ -6,7 +6,8 @@
 //   while (e.time() < t_end) e.step(1000);
 //   e.particles().x, ...; e.kinetic_energy(); e.counters();
 //
-// One step (velocity Verlet, integrator.hpp): half kick + drift; list rebuild when a
+// One step (velocity Verlet, integrator.hpp; one parallel region per step, see
+// Engine::step): half kick + drift; list rebuild when a
 // particle has moved more than skin / 2 since the last build (positions wrapped, history
 // carried by identity, periodic spatial re-sort); forces (contact_forces.hpp) with the
 // springs advanced; half kick; guards (overlap limit, NaN, below base). Results are a
@@ -41,7 +42,9 @@ struct StepCounters {
   std::int64_t contacts = 0;        ///< pairs in contact at the last step
   std::int64_t floor_contacts = 0;  ///< moving particles touching the floor
   double max_overlap = 0;           ///< m, last step
-  double wall_force_s = 0, wall_neighbor_s = 0, wall_integrate_s = 0;  ///< wall-clock profile (s)
+  /// Wall-clock profile (s). wall_integrate_s: the half kicks and the drift (run in the
+  /// force pass's parallel region, timed on thread 0 up to the barrier that follows).
+  double wall_force_s = 0, wall_neighbor_s = 0, wall_integrate_s = 0;
 };
 
 class Engine {

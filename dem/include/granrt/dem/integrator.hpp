@@ -18,7 +18,25 @@ struct DriftResult {
 
 struct VelocityVerlet {
   static DriftResult kick_drift(Particles& p, double dt, int threads);
+  /// kick_drift of the moving particles [begin, end) only (serial; for a caller's own
+  /// parallel region), preceded by the previous step's closing kick if `close_first`
+  /// (the same two half kicks in the same order as kick() then kick_drift()). Combine
+  /// the parts with combine().
+  static DriftResult kick_drift_range(Particles& p, double dt, std::size_t begin, std::size_t end,
+                                      bool close_first = false);
+  static DriftResult combine(const DriftResult& a, const DriftResult& b);
   static void kick(Particles& p, double dt, int threads);
+  /// The closing half kick of one particle (h = dt/2).
+  static inline void kick_one(double* v, double* w, const double* f, const double* t, double inv_mass,
+                              double inv_inertia, double h) {
+    const double a = h * inv_mass, b = h * inv_inertia;
+    v[0] += a * f[0];
+    v[1] += a * f[1];
+    v[2] += a * f[2];
+    w[0] += b * t[0];
+    w[1] += b * t[1];
+    w[2] += b * t[2];
+  }
 };
 
 }  // namespace granrt::dem

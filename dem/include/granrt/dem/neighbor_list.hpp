@@ -10,7 +10,10 @@
 // Layout: pairs grouped by their first particle i (CSR: offset[i] .. offset[i + 1]),
 // in a fixed order that does not depend on the thread count. The transposed index
 // lists, for each particle j, the pairs where j is second, in increasing pair order:
-// fixed-order per-particle force sums need both.
+// fixed-order per-particle force sums need both. Along the transposed index the list
+// also keeps the pair's first particle and the image code seen from j (8 - code: the
+// opposite shift), so that the force pass can evaluate a pair from its second particle's
+// side without indirect loads (contact_forces.hpp).
 #include <cstdint>
 #include <vector>
 
@@ -50,6 +53,8 @@ class NeighborList {
   const std::vector<std::int64_t>& offset() const { return offset_; }        ///< n_moving + 1
   const std::vector<std::int64_t>& t_offset() const { return t_offset_; }    ///< n + 1
   const std::vector<std::int64_t>& t_pairs() const { return t_pairs_; }
+  const std::vector<std::int32_t>& t_first() const { return t_first_; }   ///< first[t_pairs[q]]
+  const std::vector<std::uint8_t>& t_code() const { return t_code_; }     ///< 8 - code[t_pairs[q]]
   const CellGrid& grid() const { return grid_; }
   std::int64_t builds() const { return builds_; }
 
@@ -59,6 +64,8 @@ class NeighborList {
   std::vector<std::int32_t> first_, second_;
   std::vector<std::uint8_t> code_;
   std::vector<std::int64_t> offset_, t_offset_, t_pairs_;
+  std::vector<std::int32_t> t_first_;
+  std::vector<std::uint8_t> t_code_;
   std::int64_t builds_ = 0;
 };
 
