@@ -43,7 +43,8 @@ struct StepCounters {
   std::int64_t floor_contacts = 0;  ///< moving particles touching the floor
   double max_overlap = 0;           ///< m, last step
   /// Wall-clock profile (s). wall_integrate_s: the half kicks and the drift (run in the
-  /// force pass's parallel region, timed on thread 0 up to the barrier that follows).
+  /// force pass's parallel region, timed on thread 0 including its wait at the barrier
+  /// that follows, so with several threads it also counts load imbalance and descheduling).
   double wall_force_s = 0, wall_neighbor_s = 0, wall_integrate_s = 0;
 };
 
