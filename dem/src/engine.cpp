@@ -93,12 +93,18 @@ ForceStats Engine::compute_forces(bool update_history) {
   const auto t0 = Clock::now();
   ForceStats s = forces_.compute(p_, list_, hist_, box_, par_.coefficients, gravity_, par_.dt, par_.floor,
                                  update_history, active_threads());
-  if (forcing_A_ != 0) {  // a separate pass: the force kernel stays untouched, and it costs nothing when off
-    for (std::size_t i = 0; i < p_.n_moving; ++i)
-      p_.fx[i] += p_.mass[i] * transverse_forcing_acceleration(forcing_A_, p_.z[i], forcing_H_);
-  }
   cnt_.wall_force_s += seconds_since(t0);
+  apply_transverse_forcing();
   return s;
+}
+
+// A separate pass after the force kernel (fused or not): the kernel stays untouched, and it
+// costs nothing when the forcing is off. The forces are final here; the closing half kick
+// that uses them comes later (next step's prologue or close_step).
+void Engine::apply_transverse_forcing() {
+  if (forcing_A_ == 0) return;
+  for (std::size_t i = 0; i < p_.n_moving; ++i)
+    p_.fx[i] += p_.mass[i] * transverse_forcing_acceleration(forcing_A_, p_.z[i], forcing_H_);
 }
 
 int Engine::active_threads() const {
@@ -169,6 +175,7 @@ void Engine::step(long long n) {
       cnt_.wall_integrate_s += t_drift;
       cnt_.wall_force_s += total - t_drift;
       last_ = st;
+      apply_transverse_forcing();
     } else {
       // The kicks and the drift are done; finish the step as the unfused sequence does.
       cnt_.wall_integrate_s += seconds_since(t0);

@@ -117,6 +117,7 @@ class Engine {
   int active_threads() const;
   void rebuild(bool allow_sort);
   ForceStats compute_forces(bool update_history);
+  void apply_transverse_forcing();
 
   DemParameters par_;
   PeriodicBox box_;
