@@ -151,7 +151,13 @@ TEST(CaseParse, RealCaseFilesOfTheRepositoryLoad) {
   const std::filesystem::path dir = std::filesystem::path(GRANRT_SOURCE_DIR) / "cases";
   if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "no cases/ directory";
   int n = 0;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+  for (auto it = std::filesystem::recursive_directory_iterator(dir); it != std::filesystem::recursive_directory_iterator(); ++it) {
+    const auto& e = *it;
+    // reference/ folders hold benchmark data (e.g. the calibration a closure test uses), not cases.
+    if (e.is_directory() && e.path().filename() == "reference") {
+      it.disable_recursion_pending();
+      continue;
+    }
     if (e.path().extension() != ".toml") continue;
     EXPECT_NO_THROW(granrt::load_case(e.path().string())) << e.path();
     ++n;
