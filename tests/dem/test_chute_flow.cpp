@@ -15,13 +15,16 @@
 //     a one-sigma criterion; the drift criterion compares like with like.)
 //  2. profile: the time-averaged v(z) (0.5 d bins, last second) increases from the base to
 //     the surface, with the lowest bin below 15% of the surface speed (rough base, no plug);
-//  3. shape: the deficit v_s - v(z) = A (h - z)^alpha fitted over depths 1 d .. h - 1.5 d. For
-//     thick piles (H >~ 20 d) mu(I) gives Bagnold, alpha = 3/2; thin piles near H_stop give a
-//     linear profile, alpha = 1 (Silbert et al. 2003, Phys. Fluids 15, 1). This pile is thin:
-//     we require 1 - 0.25 <= alpha <= 3/2 + 0.25 (the 0.25 covers the fit on ~14 bins).
-//     Finding: measured alpha ~ 1.0 at H = 8 d, i.e. the thin-pile linear profile, not 3/2; a
-//     real Bagnold check needs H >~ 20 d (>= 10^3 grains, ~10 s of flow): a benchmark-scale
-//     run, not a ctest.
+//  3. shape: the deficit v_s - v(z) = A (h - z)^alpha fitted (log-log least squares) over depths
+//     1 d .. h - 1.5 d, on the (2, 3] s average and on four 0.25 s blocks. For thick piles
+//     (H >~ 20 d) mu(I) gives Bagnold, alpha = 3/2 (test_chute_bagnold.cpp checks that); thin
+//     piles near H_stop give a nearly linear profile, alpha = 1 (Silbert et al. 2003, Phys.
+//     Fluids 15, 1). This pile is thin and documents that regime. Measured (seed 1): alpha =
+//     1.076 on the average, blocks 1.114 1.021 1.058 1.122, block mean 1.079 +- 0.024 (standard
+//     error; consecutive blocks are correlated, so this is a lower bound of the uncertainty).
+//     Tolerance |alpha - 1| <= 0.15 = the measured offset from 1 (0.08) plus 3 standard errors;
+//     we also require the standard error below 0.05 and 3/2 - alpha > 6 se, so the check
+//     separates the thin-pile regime from Bagnold (measured: 0.42 = 18 se).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,8 +54,9 @@ TEST(ChuteFlow, ReachesSteadyStateWithMonotoneDepthProfile) {
   const double d = test::kD;
   const long long per_sample = static_cast<long long>(std::lround(0.02 / e.dt()));
   std::vector<double> t, v;
-  const int nbins = 40;
+  const int nbins = 40, K = 4;  // K blocks of 0.25 s over (2, 3] s for the exponent's standard error
   std::vector<double> sv(nbins, 0.0), sn(nbins, 0.0);
+  std::vector<std::vector<double>> bv(K, std::vector<double>(nbins, 0.0)), bn = bv;
   while (e.time() < 3.0 - 1e-9) {
     e.step(per_sample);
     t.push_back(e.time());
@@ -61,9 +65,12 @@ TEST(ChuteFlow, ReachesSteadyStateWithMonotoneDepthProfile) {
       const Particles& p = e.particles();
       for (std::size_t i = 0; i < p.n_moving; ++i) {
         const int b = static_cast<int>(std::floor(p.z[i] / (0.5 * d)));
+        const int k = std::min(K - 1, static_cast<int>((e.time() - 2.0 - 1e-9) / 0.25));
         if (b >= 0 && b < nbins) {
           sv[b] += p.vy[i];
           sn[b] += 1;
+          bv[k][b] += p.vy[i];
+          bn[k][b] += 1;
         }
       }
     }
@@ -114,21 +121,41 @@ TEST(ChuteFlow, ReachesSteadyStateWithMonotoneDepthProfile) {
   const double h = z.back(), vs = vz.back();
   for (std::size_t k = 1; k < vz.size(); ++k) EXPECT_GT(vz[k], vz[k - 1]) << "bin " << k;
   EXPECT_LT(vz.front(), 0.15 * vs);
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n = 0;
-  for (std::size_t k = 0; k < z.size(); ++k) {
-    const double depth = h - z[k];
-    if (depth < 1.0 * d || z[k] < 1.5 * d) continue;
-    const double x = std::log(depth), y = std::log(vs - vz[k]);
-    sx += x;
-    sy += y;
-    sxx += x * x;
-    sxy += x * y;
-    ++n;
+  // Log-log fit of the deficit against the geometric depth h - z, over depths >= 1 d and
+  // heights >= 1.5 d, for the full average and for each 0.25 s block (its own surface speed).
+  auto fit = [&](const std::vector<double>& s_v, const std::vector<double>& s_n, int& nfit) {
+    const double v_top = s_v[top] / s_n[top];
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (int b = 0; b <= top; ++b) {
+      const double zb = (b + 0.5) * 0.5 * d, depth = h - zb;
+      if (depth < 1.0 * d || zb < 1.5 * d || s_n[b] <= 0) continue;
+      const double x = std::log(depth), y = std::log(v_top - s_v[b] / s_n[b]);
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+      ++n;
+    }
+    nfit = n;
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  };
+  int n = 0, nb = 0;
+  const double alpha = fit(sv, sn, n);
+  double s1 = 0, s2 = 0;
+  std::printf("[chute] block exponents:");
+  for (int k = 0; k < K; ++k) {
+    const double a = fit(bv[k], bn[k], nb);
+    s1 += a;
+    s2 += a * a;
+    std::printf(" %.3f", a);
   }
-  const double alpha = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  std::printf("[chute] surface h = %.2f d, v_s = %.4f m/s, base bin v = %.4f m/s, deficit exponent alpha = %.3f (%d bins)\n",
-              h / d, vs, vz.front(), alpha, n);
-  EXPECT_GE(alpha, 0.75);
-  EXPECT_LE(alpha, 1.75);
+  const double bm = s1 / K, se = std::sqrt((s2 - K * bm * bm) / (K - 1) / K);
+  std::printf("\n[chute] surface h = %.2f d, v_s = %.4f m/s, base bin v = %.4f m/s, deficit exponent alpha = %.3f (%d bins), "
+              "block mean %.3f +- %.3f (standard error, %d blocks)\n",
+              h / d, vs, vz.front(), alpha, n, bm, se, K);
+  // Thin pile near H_stop: a linear profile (alpha = 1), not Bagnold (see the header).
+  EXPECT_NEAR(alpha, 1.0, 0.15);
+  EXPECT_LT(se, 0.05);                 // the block spread is what the tolerance is built on
+  EXPECT_GT(1.5 - alpha, 6.0 * se);    // distinguishable from Bagnold's 3/2
 }
