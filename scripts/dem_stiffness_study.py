@@ -7,10 +7,13 @@
     scripts/dem_stiffness_study.py run     [--runs DIR] [--granrt build/app/granrt]
     scripts/dem_stiffness_study.py analyze [--runs DIR] [--out docs/dem-stiffness]
 
-`run` runs the six cases one after another, single-threaded, under `nice -n 10` (skips a run
-whose summary.json exists). Cost on this machine (measured, docs/dem-stiffness.md): ~800 moving
-grains, 5e6 + 2 x 1.7e6 + 3 x 5e5 steps plus settling, ~1.0e10 particle-steps in total, about
-20 core-minutes at ~8e6 particle-steps per CPU-second (the paper-stiffness run is ~60% of it).
+`run` runs the nine cases one after another, single-threaded, under `nice -n 10` (skips a run
+whose summary.json exists); `run --probes` also runs the slope probes (23-25 deg, a few seconds
+each, into DIR/../probe*). Cost on this machine (measured, docs/dem-stiffness.md): ~793 moving
+grains; 2 x 5e6 (t_c = 1e-4 s) + 2.5e6 (2e-4) + 3 x 1.7e6 (3e-4) steps plus settling, and three
+t_c = 1e-3 s runs that abort within ~2 s: 1.47e10 particle-steps, ~16 core-minutes at the measured
+1.3-1.6e7 particle-steps per CPU-second (the two paper-stiffness runs are 57% of it); the probes
+add 1.9e9 (~2 core-minutes).
 `analyze` reads timeseries.csv and fields/*.h5 of each run, writes summary CSVs and the figures.
 """
 import argparse
@@ -38,8 +41,20 @@ PROFILE_WINDOW = (8.0, 10.0)                           # s, time average of v(z)
 D = 0.006
 
 
+PROBES = [("probe_tc1e-4_23", 1e-4, 23, 1.0), ("probe", 1e-3, 23, 0.5), ("probe_tc1e-4_24", 1e-4, 24, 2.5),
+          ("probe_tc1e-3_24", 1e-3, 24, 3.0), ("probe_tc1e-3_25", 1e-3, 25, 3.0)]
+
+
 def run_all(args):
     os.makedirs(args.runs, exist_ok=True)
+    if args.probes:
+        for name, tc, theta, t_end in PROBES:
+            out = os.path.join(os.path.dirname(args.runs.rstrip("/")), name)
+            cmd = ["nice", "-n", "10", args.granrt, "dem", CASE, "--out", out, "--force", "--quiet",
+                   "--set", "dem.contact_time=%g" % tc, "--set", "geometry.theta_deg=%g" % theta,
+                   "--set", "run.t_end=%g" % t_end, "--set", "dem.threads=1"]
+            print(" ".join(cmd), flush=True)
+            subprocess.run(cmd, check=False)
     for name, tc, seed in RUNS:
         out = os.path.join(args.runs, name)
         if os.path.exists(os.path.join(out, "summary.json")):
@@ -48,7 +63,7 @@ def run_all(args):
         cmd = ["nice", "-n", "10", args.granrt, "dem", CASE, "--out", out, "--force", "--quiet",
                "--set", "dem.contact_time=%g" % tc, "--set", "initial.seed=%d" % seed, "--set", "dem.threads=1"]
         print(" ".join(cmd), flush=True)
-        subprocess.run(cmd, check=True)
+        subprocess.run(cmd, check=False)  # the t_c = 1e-3 s runs abort on the overlap guard (exit 1)
 
 
 def run_cost(run):
@@ -267,8 +282,7 @@ def analyze(args):
     colours = {1e-4: "k", 2e-4: "tab:green", 3e-4: "tab:blue", 1e-3: "tab:red"}
     styles = {1: "-", 2: "--", 3: ":"}
     # Probes (slope choice): the same column at 23-25 deg, see docs/dem-stiffness.md.
-    probes = [("probe_tc1e-4_23", 1e-4, 23), ("probe", 1e-3, 23), ("probe_tc1e-4_24", 1e-4, 24), ("probe_tc1e-3_24", 1e-3, 24),
-              ("probe_tc1e-3_25", 1e-3, 25)]
+    probes = [(n, tc, th) for n, tc, th, _ in PROBES]
     have = [(n, tc, th) for n, tc, th in probes if os.path.exists(os.path.join(os.path.dirname(args.runs.rstrip("/")), n, "timeseries.csv"))]
     if have:
         fig, ax = plt.subplots(figsize=(6, 4))
@@ -324,6 +338,7 @@ def main():
     ap.add_argument("--runs", default="runs/stiff")
     ap.add_argument("--out", default="docs/dem-stiffness")
     ap.add_argument("--granrt", default="build/app/granrt")
+    ap.add_argument("--probes", action="store_true", help="run: also the slope probes")
     args = ap.parse_args()
     if args.mode in ("run", "all"):
         run_all(args)
