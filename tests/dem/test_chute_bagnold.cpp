@@ -6,12 +6,14 @@
 // settle, tilt). Each run is deterministic (seeded, single thread).
 //
 // Softening (test only): t_c = 1e-3 s (10x the paper's, k_n / 100; dt = t_c/50). At the paper
-// stiffness the same run would cost 10x (~8 CPU-minutes for the fast version). The Bagnold
+// stiffness the same run would cost 10x (~9 CPU-minutes for the fast version). The Bagnold
 // exponent is a property of the rheology: with constant inertial number I, gammadot ~ sqrt(p)
-// whatever the contact law, as long as the contacts are rigid enough that the flow is
-// inertial (k_n / (p d) >> 1; here ~150 at the base, max overlaps ~9% d in the steady flow).
-// Stiffness does change the speed (docs/dem-stiffness.md: at 26 deg the mixture at
-// t_c = 3e-4 s flows ~30% faster than at 1e-4 s): this test checks the shape, not the speed.
+// whatever the contact law, as long as the contacts are stiff enough for the flow to stay
+// inertial (k_n / (p d) ~ 150 at the base here; max overlaps 7-9% d in the steady flow). The
+// stiffness study (docs/dem-stiffness.md) measured how much stiffness moves it for the mixture:
+// alpha = 1.45 +- 0.02 (2 seeds) at t_c = 1e-4 s and 1.62 +- 0.06 (3 seeds) at 3e-4 s, a
+// 2-sigma shift of ~0.17, while the speed changed by ~30%. So this test checks the Bagnold-like
+// shape to within ~0.2 (its tolerance), not the paper-stiffness speed or a sharper exponent.
 // The overlap guard is raised to 15% d for the same reason.
 //
 // Polydispersity 0.15 instead of the study's 0.05: in this narrow column the 0.05 pile flows in
@@ -27,7 +29,7 @@
 //
 // Checks:
 //  1. steady: the least-squares drift of the mean velocity over the averaging window changes
-//     it by less than 5% across the window (the window means of this 551-grain flow fluctuate
+//     it by less than 5% across the window (the window means of this 538-grain flow fluctuate
 //     by ~2% rms at steady state), and the acceleration there is below 5% of the first
 //     second's;
 //  2. v(z) increases monotonically over the core;
@@ -175,7 +177,11 @@ BagnoldResult run_chute(double t_spin, double t_avg, int blocks, long long seed)
 
 // Fast version (CTest): 10 s of spin-up (~2.5 relaxation times), then 4 s averaged in four
 // 1 s blocks. 14 s of flow = 7e5 steps x 538 grains = 3.8e8 particle-steps, ~45 CPU-s on one
-// idle core (several minutes of wall time on the loaded 2-core machine).
+// idle core (several minutes of wall time on the loaded 2-core machine). Measured (seed 1):
+// alpha = 1.527 (windows 1.574 1.628 1.527 1.582, sys 0.050), blocks 1.595 1.477 1.448 1.623 ->
+// se 0.043, u = 0.066, so |alpha - 3/2| = 0.03 <= 3u = 0.20; drift -1.3% across the window
+// (v = 1.367 m/s), acceleration -0.005 vs 0.43 m/s^2 in the first second; max overlap 6.6% d;
+// 54 CPU-s, 215 s wall at load ~6.
 TEST(ChuteBagnold, ThickPileDeficitGrowsAsOverburdenToThreeHalves) {
   const BagnoldResult r = run_chute(10.0, 4.0, 4, 1);
   EXPECT_LT(std::fabs(r.drift_rel), 0.05);
