@@ -191,8 +191,12 @@ TEST(ChuteBagnold, ThickPileDeficitGrowsAsOverburdenToThreeHalves) {
   EXPECT_LE(std::fabs(r.alpha - 1.5), 3.0 * r.u());
 }
 
-// Long version (scripts/chute_bagnold_long.sh, output in docs/chute-bagnold.md): 14 s of
-// spin-up, 16 s averaged in eight 2 s blocks, seeds 1-3. Disabled in CTest (~100 CPU-s per seed).
+// Long version (scripts/chute_bagnold_long.sh, results in docs/dem-chute.md): 14 s of spin-up,
+// 16 s averaged in eight 2 s blocks, seeds 1-3. Disabled in CTest (~110 CPU-s per seed).
+// Measured: alpha = 1.487, 1.498, 1.496 (u = 0.061, 0.048, 0.052): all within 3u of 3/2; FAILS
+// the steady criterion for seed 2 (mean velocity drifts +7.0% across (14, 30] s; seeds 1 and 3:
+// +0.1%, -1.3%). The steady speed of this 5d x 5d column differs between seeds by ~7%
+// (1.36, 1.20, 1.24 m/s); the profile's exponent does not. Kept as measured, not loosened.
 TEST(ChuteBagnold, DISABLED_LongThickPileThreeSeeds) {
   for (long long seed = 1; seed <= 3; ++seed) {
     const BagnoldResult r = run_chute(14.0, 16.0, 8, seed);
