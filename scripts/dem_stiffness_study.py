@@ -32,7 +32,7 @@ from granrt_plot import plt  # noqa: E402
 CASE = "cases/stiffness/homogeneous_H20_W8_L8.toml"
 RUNS = [("tc1e-4_s1", 1e-4, 1), ("tc1e-3_s1", 1e-3, 1), ("tc3e-4_s1", 3e-4, 1), ("tc3e-4_s2", 3e-4, 2),
         ("tc1e-3_s2", 1e-3, 2), ("tc1e-3_s3", 1e-3, 3), ("tc1e-4_s2", 1e-4, 2), ("tc2e-4_s1", 2e-4, 1),
-        ("tc3e-4_s3", 3e-4, 3)]
+        ("tc3e-4_s3", 3e-4, 3), ("tc2e-4_s2", 2e-4, 2)]
 TCS = [1e-4, 2e-4, 3e-4, 1e-3]
 T_END = 10.0
 REF = 1e-4
