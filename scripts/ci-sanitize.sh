@@ -29,11 +29,16 @@ start=$(date +%s)
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake --preset asan -B "$BUILD" > "$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 1; }
 fi
+# Long physics runs that exercise no code the shorter tests of their area do not (the thick-pile
+# Bagnold chute: ~50 CPU-s in Release, 2-3x that under ASan) are left to the Release ctest.
+SKIP="${SANITIZE_SKIP:-dem_test_chute_bagnold}"
 targets=(granrt)
 for area in $AREAS; do
   for src in tests/"$area"/test_*.cpp; do
     [ -e "$src" ] || continue
-    targets+=("${area}_$(basename "$src" .cpp)")
+    t="${area}_$(basename "$src" .cpp)"
+    case " $SKIP " in *" $t "*) echo "[sanitize] skipping $t (SANITIZE_SKIP)"; continue ;; esac
+    targets+=("$t")
   done
 done
 echo "[sanitize] building ${#targets[@]} targets in $BUILD (areas: $AREAS)"
