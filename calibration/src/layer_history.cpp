@@ -49,7 +49,11 @@ LayerHistory read_layer_history(const std::string& data_h5) {
   if (h.interval.size() != h.n_out)
     throw InputError("DEM run data '" + data_h5 + "': /layers/interval_s has " + std::to_string(h.interval.size()) +
                      " values for " + std::to_string(h.n_out) + " outputs");
-  for (const auto& gq : required_layer_datasets()) {
+  std::vector<std::string> to_read = required_layer_datasets();
+  // Optional: the mean velocities (the transverse viscosity fit needs all/vx and says so if absent).
+  for (const char* gq : {"all/vx", "all/vy", "all/vz"})
+    if (f.exists(std::string("/layers/") + gq)) to_read.push_back(gq);
+  for (const auto& gq : to_read) {
     std::vector<size_t> dims;
     auto v = f.read("/layers/" + gq, &dims);
     if (dims.size() != 2 || dims[0] != h.n_out || dims[1] != h.n_layers)

@@ -14,6 +14,9 @@ namespace granrt::calibration {
 std::vector<ViscositySample> viscosity_samples(const DemRunData& run, const RunSamples& s, double A) {
   if (A == 0) throw InputError("DEM run '" + run.dir + "': no transverse forcing (dem.transverse_forcing = 0)");
   const LayerHistory& L = run.layers;
+  if (!L.data.count("all/vx"))
+    throw InputError("DEM run '" + run.dir + "': data.h5 has no /layers/all/vx (mean transverse velocity per layer), "
+                     "which the transverse viscosity fit needs; rerun the forced case with this granrt");
   const size_t k0 = s.window.k_begin, k1 = s.window.k_end, nl = L.n_layers;
   const double h = L.thickness, H = run.the_case.length_m("geometry.H");
   const double rho_s = run.material.rho_small, rho_l = run.material.rho_large();
