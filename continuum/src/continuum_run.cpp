@@ -54,19 +54,24 @@ void check_continuum_inputs(const Case& c) {
   (void)load_calibration(c.str("continuum.calibration"));
 }
 
+diag::Grid continuum_grid(const Case& c) {
+  check_grid_size(c.integer("continuum.nx"), c.integer("continuum.nz"));
+  diag::Grid g;
+  g.nx = static_cast<int>(c.integer("continuum.nx"));
+  g.nz = static_cast<int>(c.integer("continuum.nz"));
+  g.W = c.length_m("geometry.W");
+  g.H = c.length_m("geometry.H");
+  return g;
+}
+
 int run_continuum(const Case& c, const RunOptions& opt) {
   using clock = std::chrono::steady_clock;
   const auto wall0 = clock::now();
   auto wall = [&] { return std::chrono::duration<double>(clock::now() - wall0).count(); };
 
   // 1. Case, calibration, grid -------------------------------------------------
-  check_grid_size(c.integer("continuum.nx"), c.integer("continuum.nz"));
+  const diag::Grid g = continuum_grid(c);
   const CalibrationFile cal = load_calibration(c.str("continuum.calibration"));
-  diag::Grid g;
-  g.nx = static_cast<int>(c.integer("continuum.nx"));
-  g.nz = static_cast<int>(c.integer("continuum.nz"));
-  g.W = c.length_m("geometry.W");
-  g.H = c.length_m("geometry.H");
   const Material mat = Material::from_case(c);
   const bool segregation = c.flag("continuum.model.segregation");
   const bool diffusion = c.flag("continuum.model.diffusion");

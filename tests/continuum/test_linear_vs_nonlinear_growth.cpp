@@ -42,6 +42,7 @@
 #include "granrt/case.hpp"
 #include "granrt/continuum/base_flow.hpp"
 #include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/continuum_run.hpp"
 #include "granrt/continuum/frozen_base.hpp"
 #include "granrt/continuum/imex_integrator.hpp"
 #include "granrt/continuum/initial_condition.hpp"
@@ -93,11 +94,7 @@ GrowthRun nonlinear_growth(const granrt::Case& c, const std::vector<double>& col
                            const st::ChebyshevGrid& cheb, const GrowthSettings& gs) {
   const auto wall0 = std::chrono::steady_clock::now();
   const CalibrationFile cal = load_calibration(c.str("continuum.calibration"));
-  diag::Grid g;
-  g.nx = static_cast<int>(c.integer("continuum.nx"));
-  g.nz = static_cast<int>(c.integer("continuum.nz"));
-  g.W = c.length_m("geometry.W");
-  g.H = c.length_m("geometry.H");
+  const diag::Grid g = continuum_grid(c);
   const Material mat = Material::from_case(c);
   const auto sw = ClosureCoefficients::Switches::from_case(c);
   const bool mu_I = c.str("continuum.model.viscosity") == "mu_I";

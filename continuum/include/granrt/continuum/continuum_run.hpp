@@ -16,6 +16,7 @@
 // Cost: per explicit stage one Stokes solve of 3 nx nz unknowns (direct LU up to 64^2
 // cells, fieldsplit-AMG above), O(nx nz) transport.
 #include "granrt/case.hpp"
+#include "granrt/diagnostics/field.hpp"
 #include "granrt/run_options.hpp"
 
 namespace granrt::continuum {
@@ -23,6 +24,10 @@ namespace granrt::continuum {
 /// Checks that need more than the schema, done before anything is written: the grid fits in
 /// memory and the calibration file loads. Throws InputError.
 void check_continuum_inputs(const Case& c);
+
+/// The continuum grid of a case: continuum.nx x continuum.nz cells over geometry.W x geometry.H
+/// (InputError if the grid is too small or too large for memory).
+diag::Grid continuum_grid(const Case& c);
 
 /// Run the continuum model; returns the exit status (0). Throws InputError / RunError.
 int run_continuum(const Case& c, const RunOptions& opt);
