@@ -11,6 +11,7 @@ curve of every fit:
   diffusion.png     var/d_bar^2 against 2 gammadot tau with slope kappa, for x and z
   segregation.png   S = w_s / (gammadot l) against c per material with the chosen law
   segregation_laws.png  AICc of every candidate law (rejected ones listed)
+  viscosity.png     transverse shear rate against tau_xz / eta_secant with slope 1/factor (forced runs only)
 Needs Debian's python3-matplotlib (run with /usr/bin/python3).
 """
 import json
@@ -134,6 +135,22 @@ def plot_segregation(d, out):
     save(fig, os.path.join(out, "segregation_laws.png"))
 
 
+def plot_viscosity(d, out):
+    v = d.get("viscosity")
+    if not v:
+        return
+    fig, ax = plt.subplots(figsize=(5, 4.2))
+    X = np.array(v["X"])
+    ax.errorbar(X, v["gammadot_x"], yerr=v["gammadot_x_err"], fmt="o", ms=3, capsize=2, label="DEM core layers")
+    xs = np.linspace(0, X.max() * 1.05 if X.size else 1, 20)
+    ax.plot(xs, xs / v["factor"], "k-", label="factor = %.3f +- %.3f" % (v["factor"], v["factor_err"]))
+    ax.plot(xs, xs, "k:", label="secant viscosity (factor 1)")
+    ax.set_xlabel("tau_xz / eta_secant (1/s)")
+    ax.set_ylabel("transverse shear rate d<v_x>/dz (1/s)")
+    ax.legend(fontsize=8)
+    save(fig, os.path.join(out, "viscosity.png"))
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -144,6 +161,7 @@ def main():
     plot_packing(d, out)
     plot_diffusion(d, out)
     plot_segregation(d, out)
+    plot_viscosity(d, out)
 
 
 if __name__ == "__main__":

@@ -392,6 +392,23 @@ Json CalibrationReport::figures_json() const {
     s["candidates"] = table;
     j["segregation"] = s;
   }
+  if (viscosity_fit) {  // transverse forcing: gammadot_x against X = tau_xz / eta_secant, slope 1 / factor
+    Json v = Json::object();
+    std::vector<double> z, X, gd, gd_err;
+    for (const auto& a : viscosity_fit->samples) {
+      z.push_back(a.z);
+      X.push_back(a.tau_xz / a.eta_secant);
+      gd.push_back(a.gammadot_x);
+      gd_err.push_back(a.gammadot_x_err);
+    }
+    v["z"] = vec(z);
+    v["X"] = vec(X);
+    v["gammadot_x"] = vec(gd);
+    v["gammadot_x_err"] = vec(gd_err);
+    v["factor"] = viscosity_fit->factor;
+    v["factor_err"] = viscosity_fit->factor_err;
+    j["viscosity"] = v;
+  }
   return j;
 }
 
@@ -411,6 +428,9 @@ std::string CalibrationReport::text() const {
     else
       os << cf.rejected << "\n";
   }
+  if (viscosity_fit)
+    os << "  viscosity factor (transverse forcing) = " << viscosity_fit->factor << " +- " << viscosity_fit->factor_err
+       << " (" << viscosity_fit->n << " layers, chi2/dof " << viscosity_fit->chi2_dof << ")\n";
   for (const auto& n : notes) os << "  note: " << n << "\n";
   return os.str();
 }

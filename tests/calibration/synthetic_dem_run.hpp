@@ -29,6 +29,7 @@
 #include "granrt/continuum/material.hpp"
 #include "granrt/h5_file.hpp"
 #include "granrt/timeseries.hpp"
+#include "granrt/transverse_forcing.hpp"
 
 namespace granrt::calibration::testing {
 
@@ -50,6 +51,12 @@ struct SyntheticRunSpec {
   double speed_growth = 0.0;  ///< relative growth of the mean speed per second (0 = steady)
   unsigned seed = 1;
   double pure_c = 0.0;  ///< single-species runs: 0 = the small phase (phi_small), 1 = the large phase
+  /// Transverse forcing (single-species runs): the case must carry dem.transverse_forcing = A
+  /// (an override); all/vx is then the steady response of a fluid whose transverse viscosity is
+  /// viscosity_factor x the secant mu(I) p / gammadot of the synthetic flow, plus noise
+  /// vx_noise x the surface speed per layer and output.
+  double viscosity_factor = 1.0;
+  double vx_noise = 0.01;
 };
 
 inline void write_synthetic_run(const std::string& dir, Case cs, const SyntheticRunSpec& spec,
@@ -151,6 +158,42 @@ inline void write_synthetic_run(const std::string& dir, Case cs, const Synthetic
         L[gn + "/msd_z"][idx] = sq[gidx][1] / counts[gidx];
       }
     }
+  }
+  if (const double A = cs.real("dem.transverse_forcing"); A != 0) {
+    // u(z) = int_0^z tau_xz / (factor eta_secant) dz', tau_xz(z) = int_z^H rho a_x dz', with the
+    // noise-free profiles of the loop above (uniform phase: rho = phi rho_p, eta_secant = mu(I) d_bar
+    // sqrt(rho_p p) / I with p = rho g cos(theta) (H - z)). Midpoint quadrature on 4000 cells.
+    const double phi_true = spec.pure_c > 0.5 ? truth.packing.phi_large : truth.packing.phi_small;
+    const double phi = phi_true + truth.phi_1 * I, rho = phi * m.rho_small, mu = truth.mu_of_i.mu(I);
+    // The layers with centres below H are filled (phi) over their whole thickness: the mass
+    // that the forcing pushes ends at z_fill = the top of the last filled layer, not at H.
+    int j_top = 0;
+    for (int j = 0; j < nl; ++j)
+      if (z[static_cast<size_t>(j)] <= H) j_top = j;
+    const double z_fill = (j_top + 1) * h;
+    const int nq = 4000;
+    const double dzq = H / nq;
+    std::vector<double> tau(nq + 1, 0.0), u(nq + 1, 0.0);  // at z_q = q dzq
+    {
+      double above = 0;  // int_H^z_fill rho a_x dz' (a_x = A above H)
+      if (z_fill > H) above = rho * A * (z_fill - H);
+      else above = -rho * A * (H - z_fill);  // first order: the last layer ends below H
+      tau[nq] = above;
+    }
+    for (int q = nq - 1; q >= 0; --q)
+      tau[q] = tau[q + 1] + rho * granrt::transverse_forcing_acceleration(A, (q + 0.5) * dzq, H) * dzq;
+    for (int q = 0; q < nq; ++q) {
+      const double zm = (q + 0.5) * dzq, p = rho * g * std::cos(th) * (H - zm);
+      const double eta = mu * m.d_small * std::sqrt(m.rho_small * p) / I;
+      u[q + 1] = u[q] + 0.5 * (tau[q] + tau[q + 1]) / (spec.viscosity_factor * eta) * dzq;
+    }
+    for (int k = 0; k < spec.n_out; ++k)
+      for (int j = 0; j < nl; ++j) {
+        const double zz = z[static_cast<size_t>(j)];
+        const double uz = u[static_cast<size_t>(std::min(nq, static_cast<int>(std::lround(zz / dzq))))];
+        L["all/vx"][static_cast<size_t>(k) * static_cast<size_t>(nl) + static_cast<size_t>(j)] =
+            zz > H ? 0.0 : uz + spec.vx_noise * u[nq] * N01(rng);
+      }
   }
   TimeSeries ts({"t", "si", "lateral_rms", "mean_downslope_speed"});
   for (int k = 0; k < spec.n_out; ++k) {

@@ -181,6 +181,40 @@ TEST_F(RunCalibrate, SuiteModeExcludesUnsteadyRunsAndSaysSo) {
   }
 }
 
+// Transversely forced runs (dem.transverse_forcing != 0) measure viscosity.factor: two pure-phase
+// runs whose synthetic transverse viscosity is 0.8 x secant, added to the set. The file then
+// holds the measured factor (within 4 stderr of 0.8, source granrt DEM calibration, fit range
+// naming the layers) instead of the literature default; the forced runs feed no other fit.
+TEST_F(RunCalibrate, ForcedRunsMeasureTheViscosityFactor) {
+  std::vector<std::string> dirs = dirs_;
+  for (double th : {24.0, 26.0}) {
+    SyntheticRunSpec f;
+    f.overrides = base_overrides();
+    f.overrides.push_back("material.size_ratio=1");
+    f.overrides.push_back("material.density_ratio=1");
+    f.overrides.push_back("geometry.theta_deg=" + fmt(th));
+    f.overrides.push_back("dem.transverse_forcing=0.3");
+    f.viscosity_factor = 0.8;
+    f.seed = static_cast<unsigned>(900 + th);
+    const std::string d = (root_ / ("forced_th" + fmt(th))).string();
+    write_synthetic_run(d, f, truth_);
+    dirs.push_back(d);
+  }
+  const std::string out = (root_ / "forced.toml").string();
+  ASSERT_EQ(run_calibrate(dirs, out, false), 0);
+  const auto cal = granrt::continuum::load_calibration(out);
+  const auto& e = cal.entries.at("viscosity.factor");
+  std::printf("[forced] viscosity.factor = %.4f +- %.4f (truth 0.8); %s\n", e.value, e.std_error, e.fit_range.c_str());
+  EXPECT_GT(e.std_error, 0.0);
+  EXPECT_LT(std::abs(e.value - 0.8), 4 * e.std_error);
+  EXPECT_EQ(e.source, "granrt DEM calibration");
+  EXPECT_NE(e.fit_range.find("transverse forcing"), std::string::npos) << e.fit_range;
+  // The other fits are those of the unforced set: mu_s unchanged to round-off.
+  ASSERT_EQ(run_calibrate(dirs_, (root_ / "unforced.toml").string(), true), 0);
+  const auto base = granrt::continuum::load_calibration((root_ / "unforced.toml").string());
+  EXPECT_DOUBLE_EQ(cal.entries.at("rheology.mu_s").value, base.entries.at("rheology.mu_s").value);
+}
+
 TEST_F(RunCalibrate, StoppedFlowIsRejected) {
   SyntheticRunSpec s;
   s.overrides = base_overrides();
