@@ -58,9 +58,8 @@ std::vector<ViscositySample> viscosity_samples(const DemRunData& run, const RunS
     v.ratio = v.eta_x / v.eta_secant;
     // Relative errors add in quadrature; tau_xz is exact up to the phi noise (negligible:
     // an integral over many layers).
-    const double rel = std::sqrt(std::pow(v.gammadot_x_err / v.gammadot_x, 2) + std::pow(tau_se / tau, 2) +
-                                 std::pow(gd_se / gd, 2));
-    v.ratio_err = std::abs(v.ratio) * rel;
+    v.eta_secant_rel_err = std::hypot(tau_se / tau, gd_se / gd);
+    v.ratio_err = std::abs(v.ratio) * std::hypot(v.gammadot_x_err / v.gammadot_x, v.eta_secant_rel_err);
     v.origin = run.dir + " layer " + std::to_string(j);
     out.push_back(v);
   }
@@ -94,11 +93,7 @@ ViscosityFit fit_viscosity_factor(const std::vector<ViscositySample>& samples) {
   // such a mean low (-1.6 % at 2 % velocity noise in the synthetic test). Instead the linear
   // model gammadot_x = b X, X = tau_xz / eta_secant, b = 1 / factor, fitted through the origin
   // with errors that do not depend on the measured value: sigma^2 = se(gammadot_x)^2 +
-  // (b X rel_secant)^2, rel_secant the relative error of eta_secant (2 passes for b).
-  auto rel_secant = [](const ViscositySample& s) {
-    const double rel_total = s.ratio_err / std::abs(s.ratio), rel_gd = s.gammadot_x_err / std::abs(s.gammadot_x);
-    return std::sqrt(std::max(0.0, rel_total * rel_total - rel_gd * rel_gd));
-  };
+  // (b X rel)^2, rel = eta_secant_rel_err (2 passes for b).
   double b = 0, sxx = 0;
   for (const auto& s : samples) b += s.gammadot_x * (s.tau_xz / s.eta_secant), sxx += std::pow(s.tau_xz / s.eta_secant, 2);
   b /= sxx;
@@ -108,7 +103,7 @@ ViscosityFit fit_viscosity_factor(const std::vector<ViscositySample>& samples) {
     sxx = 0;
     for (const auto& s : samples) {
       const double X = s.tau_xz / s.eta_secant;
-      const double var = s.gammadot_x_err * s.gammadot_x_err + std::pow(b * X * rel_secant(s), 2);
+      const double var = s.gammadot_x_err * s.gammadot_x_err + std::pow(b * X * s.eta_secant_rel_err, 2);
       sxy += X * s.gammadot_x / var;
       sxx += X * X / var;
     }
@@ -116,7 +111,7 @@ ViscosityFit fit_viscosity_factor(const std::vector<ViscositySample>& samples) {
     chi2 = 0;
     for (const auto& s : samples) {
       const double X = s.tau_xz / s.eta_secant;
-      const double var = s.gammadot_x_err * s.gammadot_x_err + std::pow(b * X * rel_secant(s), 2);
+      const double var = s.gammadot_x_err * s.gammadot_x_err + std::pow(b * X * s.eta_secant_rel_err, 2);
       chi2 += std::pow(s.gammadot_x - b * X, 2) / var;
     }
   }

@@ -71,24 +71,6 @@ DriftResult VelocityVerlet::combine(const DriftResult& a, const DriftResult& b) 
           std::max(a.max_z, b.max_z)};
 }
 
-DriftResult VelocityVerlet::kick_drift(Particles& p, double dt, int threads) {
-  const std::size_t nm = p.n_moving;
-  const int nt = thread_count(threads);
-  std::vector<DriftResult> part(static_cast<std::size_t>(nt), DriftResult{0, true, 1e300, -1e300});
-#pragma omp parallel num_threads(nt)
-  {
-    int t = 0, team = 1;
-#ifdef _OPENMP
-    t = omp_get_thread_num();
-    team = omp_get_num_threads();
-#endif
-    part[t] = kick_drift_range(p, dt, nm * t / team, nm * (t + 1) / team);
-  }
-  DriftResult r = part[0];
-  for (std::size_t t = 1; t < part.size(); ++t) r = combine(r, part[t]);
-  return r;
-}
-
 void VelocityVerlet::kick(Particles& p, double dt, int threads) {
   const std::int64_t nm = static_cast<std::int64_t>(p.n_moving);
   const double h = 0.5 * dt;

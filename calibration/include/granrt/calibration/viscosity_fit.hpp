@@ -46,6 +46,7 @@ struct ViscositySample {
   double gammadot_x = 0, gammadot_x_err = 0;  ///< 1/s
   double eta_x = 0;           ///< Pa s
   double eta_secant = 0;      ///< Pa s
+  double eta_secant_rel_err = 0;  ///< relative standard error of eta_secant (tau_yz and gammadot_y)
   double ratio = 0, ratio_err = 0;
   std::string origin;
 };

@@ -1,7 +1,7 @@
 #pragma once
 // Velocity Verlet for translation and rotation of spheres (moving particles only; the
 // base never moves):
-//   v <- v + (dt/2) F / m,   w <- w + (dt/2) T / I,   x <- x + dt v      (kick_drift)
+//   v <- v + (dt/2) F / m,   w <- w + (dt/2) T / I,   x <- x + dt v      (kick_drift_range)
 //   forces and torques at the new positions (with the half-step velocities)
 //   v <- v + (dt/2) F / m,   w <- w + (dt/2) T / I                      (kick)
 // The same splitting as LAMMPS fix nve/sphere. Orientation is not tracked (spheres).
@@ -17,11 +17,10 @@ struct DriftResult {
 };
 
 struct VelocityVerlet {
-  static DriftResult kick_drift(Particles& p, double dt, int threads);
-  /// kick_drift of the moving particles [begin, end) only (serial; for a caller's own
-  /// parallel region), preceded by the previous step's closing kick if `close_first`
-  /// (the same two half kicks in the same order as kick() then kick_drift()). Combine
-  /// the parts with combine().
+  /// Opening half kick and drift of the moving particles [begin, end) (serial; for the
+  /// caller's own parallel region: Engine::step runs it inside the force pass's region),
+  /// preceded by the previous step's closing kick if `close_first` (the same two half kicks
+  /// in the same order as kick() then the opening kick). Combine the parts with combine().
   static DriftResult kick_drift_range(Particles& p, double dt, std::size_t begin, std::size_t end,
                                       bool close_first = false);
   static DriftResult combine(const DriftResult& a, const DriftResult& b);
