@@ -25,9 +25,9 @@ const std::vector<CommandSpec>& commands() {
       {"map", "granrt map CASE.toml --vary KEY=START:STOP:N [--vary ...] [--method linear|nonlinear] [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
        "Parametric instability map over one or two case keys.",
        {"--vary", "--method", "--set", "--out", "--force", "--quiet"}, 1, 1},
-      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml | granrt calibrate --suite CASE.toml --out FILE.toml",
+      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
        "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
-       {"--out", "--suite", "--force", "--quiet"}, 0, -1},
+       {"--out", "--suite", "--plan", "--force", "--quiet"}, 0, -1},
       {"compare", "granrt compare RUN_DIR RUN_DIR... [--out DIR] [--force]",
        "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table and overlay figures.",
        {"--out", "--force"}, 2, -1},
@@ -71,6 +71,7 @@ std::string command_help(const CommandSpec& c) {
   if (has("--vary")) os << "  --vary KEY=A:B:N     vary a numeric case key over N values from A to B (repeat for 2D maps)\n";
   if (has("--method")) os << "  --method M           linear (stability analysis per point) or nonlinear (continuum per point)\n";
   if (has("--suite")) os << "  --suite CASE.toml    run the DEM calibration suite for the materials of CASE, then fit\n";
+  if (has("--plan")) os << "  --plan               with --suite: print the planned runs as granrt dem command lines and exit\n";
   if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
   if (has("--quiet")) os << "  --quiet              no progress lines\n";
   if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";
@@ -183,6 +184,7 @@ Args parse(int argc, char** argv) {
       else if (s == "--export-lammps") a.run.export_lammps = need_value(s);
       else if (s == "--vary") a.vary.push_back(parse_vary(need_value(s)));
       else if (s == "--suite") a.suite = need_value(s);
+      else if (s == "--plan") a.plan_only = true;
       else if (s == "--markdown") markdown = true;
       else if (s == "--method") {
         a.method = need_value(s);
@@ -200,6 +202,7 @@ Args parse(int argc, char** argv) {
   if (a.command == "calibrate") {
     if (a.suite.empty() && np == 0) throw InputError("granrt calibrate: give DEM run directories or --suite CASE.toml");
     if (!a.suite.empty() && np > 0) throw InputError("granrt calibrate: --suite and run directories are exclusive");
+    if (a.plan_only && a.suite.empty()) throw InputError("granrt calibrate: --plan needs --suite CASE.toml");
     if (a.run.out_dir.empty()) throw InputError("granrt calibrate: --out FILE.toml is required");
   } else {
     if (np < spec->min_positional)

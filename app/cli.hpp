@@ -22,6 +22,7 @@ struct Args {
   std::vector<Vary> vary;               ///< map: --vary KEY=START:STOP:N
   std::string method = "linear";        ///< map: linear | nonlinear
   std::string suite;                    ///< calibrate --suite CASE.toml
+  bool plan_only = false;               ///< calibrate --suite ... --plan
   bool help = false;
   RunOptions run;
 };

@@ -87,6 +87,10 @@ int map(const cli::Args& a) {
 int calibrate(const cli::Args& a) {
   if (!a.suite.empty()) {
     (void)load_case(a.suite, a.sets);  // bad suite case: exit 2 before any DEM run
+    if (a.plan_only) {
+      std::cout << calibration::suite_plan_text(a.suite, a.run.out_dir);
+      return 0;
+    }
     return calibration::run_calibration_suite(a.suite, a.run.out_dir, a.run.force, dem::run_dem);
   }
   return calibration::run_calibrate(a.positional, a.run.out_dir, a.run.force);

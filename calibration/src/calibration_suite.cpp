@@ -21,8 +21,20 @@ namespace {
 
 std::string fmt(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
+  std::snprintf(b, sizeof b, "%.6g", v);
   return b;
+}
+
+// The physics of a run: its resolved case without names and execution settings.
+std::string physics_hash(const Case& c) {
+  return c.hash({"title", "description", "dem.threads", "run.progress_interval_s", "run.checkpoint_interval"});
+}
+
+std::string shell_quote(const std::string& s) {
+  if (s.find_first_of(" '\"$`\\") == std::string::npos) return s;
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
 }
 
 std::string tag(double v) {  // 0.25 -> "025", 1.5 -> "150", 24 -> "24"
@@ -81,16 +93,40 @@ SuitePlan plan_calibration_suite(const Case& base, const SuiteOptions& opt) {
         {ts, "material.d_small=" + fmt(d * Rd), "material.rho_small=" + fmt(rho * Rr), "material.size_ratio=1",
          "material.density_ratio=1"},
         opt.t_end_steady);
-    for (double c : opt.mixtures)
-      add("rheo_c" + tag(c) + "_th" + tag(th), "mixture: mu(I), phi(I, c), kappa, segregation",
-          {ts, "initial.large_fraction=" + fmt(c)}, opt.t_end_steady);
   }
   for (double R : opt.segregation_density_ratios)
     for (double c : opt.mixtures)
       add("seg_r" + tag(R) + "_c" + tag(c), "segregation transient: w_s(c, gammadot, p)",
-          {"geometry.theta_deg=" + fmt(opt.reference_slope_deg), "material.density_ratio=" + fmt(R),
+          {"geometry.theta_deg=" + fmt(opt.segregation_slope_deg), "material.density_ratio=" + fmt(R),
            "initial.large_fraction=" + fmt(c)},
           opt.t_end_segregation);
+  // Plane-shear cells: the phase's overrides, then the lid. t_end from the target shear rate
+  // U / H = I sqrt(P / rho_bar) / d_bar of the phase (wall slip makes the real one ~10 % lower).
+  struct Phase {
+    std::string name;
+    std::vector<std::string> ov;
+    double d_bar, rho_bar;
+  };
+  std::vector<Phase> phases = {
+      {"small", {"material.size_ratio=1", "material.density_ratio=1"}, d, rho},
+      {"large",
+       {"material.d_small=" + fmt(d * Rd), "material.rho_small=" + fmt(rho * Rr), "material.size_ratio=1",
+        "material.density_ratio=1"},
+       d * Rd, rho * Rr}};
+  for (double c : opt.mixtures)
+    phases.push_back({"c" + tag(c), {"initial.large_fraction=" + fmt(c)}, c * d * Rd + (1 - c) * d,
+                      c * rho * Rr + (1 - c) * rho});
+  for (const Phase& ph : phases)
+    for (double I : opt.shear_inertial_numbers) {
+      const double rate = I * std::sqrt(opt.shear_pressure / ph.rho_bar) / ph.d_bar;  // 1/s
+      std::vector<std::string> ov = ph.ov;
+      for (const std::string& o : {std::string("dem.cell=shear"), "dem.shear_pressure=" + fmt(opt.shear_pressure),
+                                   "dem.shear_inertial_number=" + fmt(I),
+                                   "run.output_interval=" + fmt(opt.shear_strain_per_output / rate)})
+        ov.push_back(o);
+      add("shear_" + ph.name + "_I" + tag(I), "plane shear at I = " + fmt(I) + ": mu(I, c), phi(I, c), kappa", ov,
+          opt.shear_strain / rate);
+    }
   double core = 0;
   for (const auto& r : plan.runs) core += r.core_seconds;
   plan.wall_seconds = core / std::max(1, opt.parallel_runs);
@@ -113,6 +149,26 @@ std::string SuitePlan::text() const {
   return os.str();
 }
 
+std::string SuitePlan::commands(const std::string& case_path, const std::string& runs_dir) const {
+  std::ostringstream os;
+  for (const auto& r : runs) {
+    os << "granrt dem " << shell_quote(case_path) << " --out " << shell_quote((fs::path(runs_dir) / r.name).string())
+       << " --force --quiet --set title=" << r.name;
+    for (const auto& o : r.overrides) os << " --set " << shell_quote(o);
+    os << "\n";
+  }
+  return os.str();
+}
+
+fs::path suite_runs_dir(const std::string& out) {
+  return fs::path(out).parent_path() / (fs::path(out).stem().string() + "-runs");
+}
+
+std::string suite_plan_text(const std::string& case_path, const std::string& out, const SuiteOptions& opt) {
+  const SuitePlan plan = plan_calibration_suite(load_case(case_path), opt);
+  return plan.text() + plan.commands(case_path, suite_runs_dir(out).string());
+}
+
 int run_calibration_suite(const std::string& case_path, const std::string& out, bool force, const DemRunner& run_dem,
                           const SuiteOptions& opt) {
   if (!run_dem) throw std::logic_error("run_calibration_suite: no DEM runner");
@@ -120,7 +176,7 @@ int run_calibration_suite(const std::string& case_path, const std::string& out, 
   const SuitePlan plan = plan_calibration_suite(base, opt);
   std::error_code ec;
   if (fs::exists(out, ec) && !force) throw InputError("granrt calibrate: '" + out + "' exists (use --force to replace it)");
-  const fs::path runs_dir = fs::path(out).parent_path() / (fs::path(out).stem().string() + "-runs");
+  const fs::path runs_dir = suite_runs_dir(out);
   fs::create_directories(runs_dir, ec);
   std::cout << plan.text() << std::flush;
   std::vector<std::string> dirs;
@@ -131,18 +187,28 @@ int run_calibration_suite(const std::string& case_path, const std::string& out, 
     const fs::path dir = runs_dir / r.name;
     dirs.push_back(dir.string());
     const fs::path summary = dir / "summary.json";
-    if (fs::exists(summary)) {
-      const std::string s = read_file(summary.string());
-      if (s.find("\"failed\"") == std::string::npos && s.find("\"interrupted\": true") == std::string::npos) {
-        std::cout << "[" << i + 1 << "/" << plan.runs.size() << "] " << r.name << ": done earlier, kept\n";
-        done_est += r.core_seconds;
-        continue;
-      }
-    }
     Case c = base;
     for (const auto& o : r.overrides) c.set_from_string(o);
     c.resolve();
     c.name = r.name;
+    if (fs::exists(summary)) {
+      const std::string s = read_file(summary.string());
+      if (s.find("\"failed\"") == std::string::npos && s.find("\"interrupted\": true") == std::string::npos) {
+        std::string why;
+        try {
+          if (physics_hash(load_case((dir / "case.resolved.toml").string())) == physics_hash(c)) {
+            std::cout << "[" << i + 1 << "/" << plan.runs.size() << "] " << r.name << ": done earlier, kept\n";
+            done_est += r.core_seconds;
+            continue;
+          }
+          why = "its case differs from the plan";
+        } catch (const std::exception& e) {
+          why = std::string("its case cannot be read: ") + e.what();
+        }
+        std::cout << "[" << i + 1 << "/" << plan.runs.size() << "] " << r.name << ": existing run replaced (" << why
+                  << ")\n";
+      }
+    }
     RunOptions ro;
     ro.out_dir = dir.string();
     ro.force = true;  // a failed or interrupted earlier attempt is replaced

@@ -27,12 +27,17 @@
 
 namespace granrt::dem {
 
-const std::vector<std::string>& dem_timeseries_columns() {
+const std::vector<std::string>& dem_timeseries_columns(bool shear_cell) {
   static const std::vector<std::string> cols = {
       "t",        "si",    "lateral_rms", "vrms",        "max_transverse_speed", "mean_downslope_speed",
       "kinetic_energy", "contacts", "max_overlap_over_d", "virial_zz_ratio", "escaped", "steps", "list_builds",
       "particle_steps_per_s", "wall_s"};
-  return cols;
+  static const std::vector<std::string> shear = [] {
+    std::vector<std::string> c = cols;
+    c.insert(c.end() - 2, {"lid_height", "lid_pressure"});
+    return c;
+  }();
+  return shear_cell ? shear : cols;
 }
 
 namespace {
@@ -139,7 +144,7 @@ int run_dem(const Case& c, const RunOptions& opt) {
   // 0.5-0.7 are close). A warning, not an error: accelerating flows are legitimate DEM runs.
   constexpr double kMu2Literature = 0.643;
   std::string slope_warning;
-  if (std::tan(par.theta) >= kMu2Literature) {
+  if (!par.shear_cell && std::tan(par.theta) >= kMu2Literature) {
     slope_warning = "warning: geometry.theta_deg = " + fmt(c.real("geometry.theta_deg")) +
                     " deg is at or above atan(mu_2) = " + fmt(std::atan(kMu2Literature) * 180.0 / std::numbers::pi) +
                     " deg (mu_2 = 0.643, Jop et al. 2006): no steady flow exists, the layer will accelerate without bound";
@@ -161,9 +166,13 @@ int run_dem(const Case& c, const RunOptions& opt) {
   const double forcing_A = c.real("dem.transverse_forcing");
   if (forcing_A != 0)
     say("transverse forcing a_x = " + fmt(forcing_A) + " sin(pi/2 min(z/H, 1)) m/s^2 on every moving grain during the flow");
+  if (par.shear_cell)
+    say("plane-shear cell: no gravity, rough lid at P = " + fmt(par.shear_pressure) + " Pa moving at U = " +
+        fmt(par.shear_wall_speed()) + " m/s (target I = " + fmt(par.shear_inertial_number) + " over H = " +
+        fmt(par.H / d) + "d); geometry.theta_deg is not used");
   // 3. Prepare or restore ---------------------------------------------------------------
   Engine engine(par);
-  TimeSeries series(dem_timeseries_columns());
+  TimeSeries series(dem_timeseries_columns(par.shear_cell));
   diag::SpaceTime spacetime(grid.W);
   LayerStatistics layers(par, grid.H, n_layers);
   double max_overlap_run = 0;
@@ -192,7 +201,7 @@ int run_dem(const Case& c, const RunOptions& opt) {
     engine.restore(read_engine_state(ck));
     engine.set_transverse_forcing(forcing_A, par.H);
     series = TimeSeries::from_csv(ck.read_text("/series/csv"));
-    if (series.columns() != dem_timeseries_columns())
+    if (series.columns() != dem_timeseries_columns(par.shear_cell))
       throw InputError("--restart '" + opt.restart + "': its time series has other columns than this granrt's DEM");
     if (ck.exists("/spacetime/c_bar")) {
       std::vector<size_t> dims;
@@ -223,6 +232,7 @@ int run_dem(const Case& c, const RunOptions& opt) {
   const long long step0 = engine.steps();
   double step_wall = 0, output_wall = 0;
   double last_out_wall = wall();
+  double last_out_impulse = engine.lid().impulse_z, last_out_t = engine.time();  // shear cell: lid pressure
   long long last_out_step = engine.steps();
   std::size_t output_index = 0;  // field snapshots written by this process
 
@@ -273,10 +283,22 @@ int run_dem(const Case& c, const RunOptions& opt) {
     const double rate = w_now > last_out_wall && engine.steps() > last_out_step
                             ? n_moving * static_cast<double>(engine.steps() - last_out_step) / (w_now - last_out_wall)
                             : 0.0;
-    series.add_row({t, fd.si, fd.lateral_rms, fd.vrms, fd.max_transverse_speed, fd.mean_downslope_speed,
-                    engine.kinetic_energy(), static_cast<double>(cn.contacts), cn.max_overlap / d, virial,
-                    static_cast<double>(escaped), static_cast<double>(engine.steps()),
-                    static_cast<double>(cn.list_builds), rate, w_now});
+    std::vector<double> row = {t, fd.si, fd.lateral_rms, fd.vrms, fd.max_transverse_speed, fd.mean_downslope_speed,
+                               engine.kinetic_energy(), static_cast<double>(cn.contacts), cn.max_overlap / d, virial,
+                               static_cast<double>(escaped), static_cast<double>(engine.steps()),
+                               static_cast<double>(cn.list_builds)};
+    if (par.shear_cell) {
+      // Mean normal stress on the lid over the output interval (instantaneous at t = 0).
+      const ShearLid& lid = engine.lid();
+      const double dt_int = t - last_out_t;
+      row.push_back(lid.height(engine.particles()));
+      row.push_back(dt_int > 0 ? (lid.impulse_z - last_out_impulse) / (dt_int * lid.area) : lid.measured_pressure());
+      last_out_impulse = lid.impulse_z;
+      last_out_t = t;
+    }
+    row.push_back(rate);
+    row.push_back(w_now);
+    series.add_row(row);
     spacetime.add(t, fd.c_bar);
     out.write_fields(t, {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v},
                          {"w", &fd.w}, {"sxx", &st.sxx}, {"syy", &st.syy}, {"szz", &st.szz}, {"sxy", &st.sxy},
@@ -368,6 +390,11 @@ int run_dem(const Case& c, const RunOptions& opt) {
   s["profile.force_s"] = cn.wall_force_s;
   s["profile.neighbor_s"] = cn.wall_neighbor_s;
   s["profile.integrate_s"] = cn.wall_integrate_s;
+  if (par.shear_cell) {
+    s["shear.pressure_Pa"] = par.shear_pressure;
+    s["shear.wall_speed_m_s"] = par.shear_wall_speed();
+    s["shear.target_inertial_number"] = par.shear_inertial_number;
+  }
   s["restarted_from"] = opt.restart.empty() ? Json(nullptr) : Json(opt.restart);
   out.finish(s, !interrupted);
   dir.log("finished at t = " + fmt(engine.time(), "%.9g") + " s after " + fmt(wall()) + " s wall");

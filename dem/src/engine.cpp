@@ -73,6 +73,7 @@ void Engine::rebuild(bool allow_sort) {
   std::vector<ContactHistory::Entry> entries = dirty_ ? std::move(pending_) : hist_.collect(list_, p_);
   pending_.clear();
   wrap_positions(p_, box_);
+  if (lid_.active()) lid_.on_rebuild(p_, box_.L);
   const long long total = prep_steps_ + step_;
   if (allow_sort && par_.sort_interval > 0 && (sorts_ == 0 || total - last_sort_step_ >= par_.sort_interval)) {
     CellGrid g;
@@ -94,8 +95,15 @@ ForceStats Engine::compute_forces(bool update_history) {
   ForceStats s = forces_.compute(p_, list_, hist_, box_, par_.coefficients, gravity_, par_.dt, par_.floor,
                                  update_history, active_threads());
   cnt_.wall_force_s += seconds_since(t0);
-  apply_transverse_forcing();
+  after_force_pass();
   return s;
+}
+
+// Everything that follows a force pass (fused or not), outside the kernel.
+void Engine::after_force_pass() {
+  apply_transverse_forcing();
+  if (lid_.active())
+    lid_.force_z = lid_contact_force_z(lid_, list_, forces_) + apply_ceiling(lid_, p_, par_.coefficients);
 }
 
 // A separate pass after the force kernel (fused or not): the kernel stays untouched, and it
@@ -145,10 +153,19 @@ void Engine::step(long long n) {
   bool pending_kick = false;  // the closing half kick of the previous step is due
   double t_drift = 0;
   DriftResult drift_all;
+  // A pair closes by at most the largest grain displacement plus the lid's (shear cell).
+  auto needs_rebuild = [&](const DriftResult& dr) {
+    const double s = std::sqrt(dr.max_displacement2) + lid_.displacement();
+    return s * s > half_skin2;
+  };
   const ContactForces::Prologue drift = [&](int t, int team) {
     const auto t0 = Clock::now();
     const std::size_t nm = p_.n_moving;
     part[t] = VelocityVerlet::kick_drift_range(p_, par_.dt, nm * t / team, nm * (t + 1) / team, pending_kick);
+    if (t == 0 && lid_.active()) {  // opening half kick and drift of the lid (its closing kick follows the forces)
+      lid_.kick(0.5 * par_.dt);
+      lid_.drift(p_, par_.dt);
+    }
 #pragma omp barrier
     DriftResult dr = part[0];
     for (int u = 1; u < team; ++u) dr = VelocityVerlet::combine(dr, part[u]);
@@ -156,7 +173,7 @@ void Engine::step(long long n) {
       t_drift = seconds_since(t0);
       drift_all = dr;
     }
-    return dr.finite && !(par_.floor && dr.min_z < 0.0) && !(dr.max_displacement2 > half_skin2);
+    return dr.finite && !(par_.floor && dr.min_z < 0.0) && !needs_rebuild(dr);
   };
   auto close_step = [&] {
     const auto t0 = Clock::now();
@@ -175,16 +192,17 @@ void Engine::step(long long n) {
       cnt_.wall_integrate_s += t_drift;
       cnt_.wall_force_s += total - t_drift;
       last_ = st;
-      apply_transverse_forcing();
+      after_force_pass();
     } else {
       // The kicks and the drift are done; finish the step as the unfused sequence does.
       cnt_.wall_integrate_s += seconds_since(t0);
       const DriftResult& dr = drift_all;
       if (!dr.finite) report_non_finite(p_, time(), step_);
       if (par_.floor && dr.min_z < 0.0) check_above_base(p_, time(), step_);
-      if (dr.max_displacement2 > half_skin2) rebuild(true);
+      if (needs_rebuild(dr)) rebuild(true);
       last_ = compute_forces(true);
     }
+    if (lid_.active()) lid_.close_step(par_.dt);
     pending_kick = true;
     ++step_;
     try {
@@ -227,8 +245,37 @@ void Engine::prepare() {
   }
   prep_steps_ += step_;
   step_ = 0;
-  set_gravity(slope_gravity(par_.gravity, par_.theta));
+  if (par_.shear_cell) {
+    build_lid();
+    set_gravity({0.0, 0.0, 0.0});
+  } else {
+    set_gravity(slope_gravity(par_.gravity, par_.theta));
+  }
   prepared_ = true;
+}
+
+// The shear cell's lid: a second rough monolayer (lid_compacity, seeded like the base)
+// just above the highest settled grain, appended to the frozen range.
+void Engine::build_lid() {
+  double top = 0;
+  for (std::size_t i = 0; i < p_.n_moving; ++i) top = std::max(top, p_.z[i] + p_.radius[i]);
+  DemParameters q = par_;
+  q.base_compacity = par_.lid_compacity;
+  const RoughBase g = dem::build_rough_base(q, rng_);
+  double r_max = 0;
+  for (const BaseGrain& b : g.grains) r_max = std::max(r_max, b.r);
+  const double z_lid = top + r_max + 0.01 * par_.species[kSmall].diameter;
+  lid_ = ShearLid{};
+  lid_.begin = p_.size();
+  for (const BaseGrain& b : g.grains) add_particle(kBase, b.r, {b.x, b.y, z_lid});
+  lid_.end = p_.size();
+  for (std::size_t i = lid_.begin; i < lid_.end; ++i) {
+    lid_.mass += p_.mass[i];
+    p_.vy[i] = par_.shear_wall_speed();
+  }
+  lid_.speed = par_.shear_wall_speed();
+  lid_.area = par_.W * par_.L;
+  lid_.pressure = par_.shear_pressure;
 }
 
 StepCounters Engine::counters() const {
@@ -279,6 +326,7 @@ EngineState Engine::state() const {
   s.gravity = gravity_;
   s.rng_state = rng_.state();
   s.next_id = next_id_;
+  s.lid = lid_;
   return s;
 }
 
@@ -299,6 +347,7 @@ void Engine::restore(const EngineState& s) {
   gravity_ = s.gravity;
   rng_.set_state(s.rng_state);
   next_id_ = s.next_id;
+  lid_ = s.lid;
   pending_.clear();
   dirty_ = false;
   forces_stale_ = false;

@@ -73,6 +73,12 @@ void write_engine_state(H5File& f, const EngineState& s, const std::string& g) {
                                 static_cast<std::int64_t>(s.step), static_cast<std::int64_t>(s.prep_steps),
                                 s.prepared ? 1 : 0, s.next_id});
   f.write_text(g + "/rng", s.rng_state);
+  // Shear-cell lid (shear_lid.hpp); absent for chutes and in checkpoints of earlier versions.
+  if (s.lid.active()) {
+    const ShearLid& l = s.lid;
+    put(f, g + "/lid/range", std::vector<std::int64_t>{static_cast<std::int64_t>(l.begin), static_cast<std::int64_t>(l.end)});
+    put(f, g + "/lid/state", std::vector<double>{l.speed, l.w, l.force_z, l.mass, l.area, l.pressure, l.dy, l.dz, l.impulse_z});
+  }
 }
 
 EngineState read_engine_state(const H5File& f, const std::string& g) {
@@ -115,6 +121,25 @@ EngineState read_engine_state(const H5File& f, const std::string& g) {
   s.prepared = c[6] != 0;
   s.next_id = c[7];
   s.rng_state = f.read_text(g + "/rng");
+  if (f.exists(g + "/lid/range")) {
+    const auto r = get_l(f, g + "/lid/range");
+    const auto v = get_d(f, g + "/lid/state");
+    if (r.size() != 2 || v.size() != 9 || r[0] < static_cast<std::int64_t>(p.n_moving) || r[1] < r[0] ||
+        r[1] > static_cast<std::int64_t>(n) || !(v[3] > 0))
+      throw InputError("checkpoint: malformed shear-cell lid state");
+    ShearLid& l = s.lid;
+    l.begin = static_cast<std::size_t>(r[0]);
+    l.end = static_cast<std::size_t>(r[1]);
+    l.speed = v[0];
+    l.w = v[1];
+    l.force_z = v[2];
+    l.mass = v[3];
+    l.area = v[4];
+    l.pressure = v[5];
+    l.dy = v[6];
+    l.dz = v[7];
+    l.impulse_z = v[8];
+  }
   return s;
 }
 

@@ -151,6 +151,9 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
 }
 
 void export_lammps(const Case& c, const std::string& dir, bool force) {
+  if (c.str("dem.cell") != "chute")
+    throw InputError("--export-lammps: dem.cell = \"" + c.str("dem.cell") +
+                     "\" is not exported (only chutes: the deck has no pressure-controlled moving lid)");
   if (c.real("dem.transverse_forcing") != 0)
     throw InputError("--export-lammps: dem.transverse_forcing = " + std::to_string(c.real("dem.transverse_forcing")) +
                      " is not exported (the deck has no z-dependent body force); export the case without it");

@@ -50,6 +50,10 @@ DemParameters DemParameters::from_case(const Case& c) {
   p.max_overlap = c.real("dem.max_overlap") * d;
   p.escape_height = c.real("dem.escape_height") * p.H;
 
+  p.shear_cell = c.str("dem.cell") == "shear";
+  p.shear_pressure = c.real("dem.shear_pressure");
+  p.shear_inertial_number = c.real("dem.shear_inertial_number");
+  p.lid_compacity = c.real("dem.lid_compacity");
   p.initial_kind = c.str("initial.kind");
   p.large_fraction = c.real("initial.large_fraction");
   p.interface_height = c.has("initial.interface_height") ? c.real("initial.interface_height") : 1.0 - p.large_fraction;
@@ -66,6 +70,14 @@ double DemParameters::max_radius() const {
   double r = 0;
   for (const auto& s : species) r = std::max(r, 0.5 * s.diameter * (1.0 + s.polydispersity));
   return r;
+}
+
+double DemParameters::shear_wall_speed() const {
+  // Mixture means of the initial composition, as the layer statistics' "all" group.
+  const double c = large_fraction;
+  const double d_bar = c * species[kLarge].diameter + (1 - c) * species[kSmall].diameter;
+  const double rho_bar = c * species[kLarge].density + (1 - c) * species[kSmall].density;
+  return shear_inertial_number * std::sqrt(shear_pressure / rho_bar) * H / d_bar;
 }
 
 double DemParameters::max_cutoff() const { return 2.0 * max_radius() + skin; }

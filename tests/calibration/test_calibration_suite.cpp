@@ -3,6 +3,8 @@
 // with known closures, so the whole suite -> calibration chain is exercised).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -31,9 +33,10 @@ TEST(CalibrationSuite, PlanCoversSpeciesMixturesSlopesAndDensityRatios) {
   const granrt::Case base = granrt::load_case(kCase);
   const SuitePlan plan = plan_calibration_suite(base);
   const SuiteOptions opt;
-  // 4 slopes x (pure small + pure large + 3 mixtures) + 3 density ratios x 3 concentrations.
-  EXPECT_EQ(plan.runs.size(), opt.slopes_deg.size() * (2 + opt.mixtures.size()) +
-                                  opt.segregation_density_ratios.size() * opt.mixtures.size());
+  // 4 chute slopes x (pure small + pure large) + 3 density ratios x 3 concentrations
+  // + plane-shear cells: (pure small + pure large + 3 mixtures) x 4 inertial numbers.
+  EXPECT_EQ(plan.runs.size(), opt.slopes_deg.size() * 2 + opt.segregation_density_ratios.size() * opt.mixtures.size() +
+                                  (2 + opt.mixtures.size()) * opt.shear_inertial_numbers.size());
   std::set<std::string> names;
   std::set<std::string> rr, seeds;
   for (const auto& r : plan.runs) {
@@ -50,7 +53,24 @@ TEST(CalibrationSuite, PlanCoversSpeciesMixturesSlopesAndDensityRatios) {
   EXPECT_EQ(rr, (std::set<std::string>{"1", "1.5", "2"}));
   // Paper stiffness (dt = 2e-6 s): 8 s = 4e6 steps per rheology run, 4 s = 2e6 per segregation run.
   EXPECT_DOUBLE_EQ(plan.runs.front().steps, 4e6);
-  EXPECT_DOUBLE_EQ(plan.runs.back().steps, 2e6);
+  int shear = 0;
+  for (const auto& r : plan.runs) {
+    if (r.name.rfind("seg_", 0) == 0) EXPECT_DOUBLE_EQ(r.steps, 2e6) << r.name;
+    if (r.name.rfind("shear_", 0) != 0) continue;
+    // A shear cell: its strain (target rate x t_end) and one output per unit strain.
+    ++shear;
+    granrt::Case c = base;
+    for (const auto& o : r.overrides) c.set_from_string(o);
+    c.resolve();
+    EXPECT_EQ(c.str("dem.cell"), "shear") << r.name;
+    const double cl = c.real("initial.large_fraction"), d = c.real("material.d_small"), R = c.real("material.size_ratio");
+    const double d_bar = cl * R * d + (1 - cl) * d;
+    const double rho = c.real("material.rho_small"), rho_bar = cl * c.real("material.density_ratio") * rho + (1 - cl) * rho;
+    const double rate = c.real("dem.shear_inertial_number") * std::sqrt(c.real("dem.shear_pressure") / rho_bar) / d_bar;
+    EXPECT_NEAR(rate * c.real("run.t_end"), opt.shear_strain, 1e-4 * opt.shear_strain) << r.name;
+    EXPECT_NEAR(rate * c.real("run.output_interval"), opt.shear_strain_per_output, 1e-4) << r.name;
+  }
+  EXPECT_EQ(shear, 20);
   // The budget: the whole suite within an hour on 2 cores (at the measured rate).
   std::cout << plan.text();
   EXPECT_LT(plan.wall_seconds, 3600.0);
@@ -105,6 +125,20 @@ TEST(CalibrationSuite, RunnerRunsEveryPlannedRunResumesAndCalibrates) {
   calls = 0;
   ASSERT_EQ(run_calibration_suite(kCase, out, true, fake, opt), 0);
   EXPECT_EQ(calls, 0);
+  // A kept run must have the planned physics: one whose case differs is rerun, one that
+  // differs only in the thread count is kept.
+  {
+    const fs::path runs = root / "suite-runs";
+    granrt::Case c = granrt::load_case((runs / "seg_r150_c050" / "case.resolved.toml").string());
+    c.set_from_string("geometry.theta_deg=27");
+    std::ofstream(runs / "seg_r150_c050" / "case.resolved.toml") << c.to_toml();
+    granrt::Case k = granrt::load_case((runs / "rheo_small_th26" / "case.resolved.toml").string());
+    k.set_from_string("dem.threads=1");
+    std::ofstream(runs / "rheo_small_th26" / "case.resolved.toml") << k.to_toml();
+  }
+  calls = 0;
+  ASSERT_EQ(run_calibration_suite(kCase, out, true, fake, opt), 0);
+  EXPECT_EQ(calls, 1);
   // An existing output without --force is refused before any run.
   EXPECT_THROW(run_calibration_suite(kCase, out, false, fake, opt), granrt::InputError);
   fs::remove_all(root);

@@ -44,6 +44,17 @@ void add_dem_keys(Schema& s) {
   s.real("dem.transverse_forcing", 0.0, "m/s^2",
          "Amplitude A of a body acceleration across the slope during the flow, a_x = A sin(pi/2 min(z/H, 1)) (0 = none)",
          -10.0, 10.0);
+  // Plane-shear cell for mu(I), phi(I, c) and kappa over decades of I (dem/shear_lid.hpp).
+  s.choice("dem.cell", "chute", {"chute", "shear"},
+           "chute: inclined layer under gravity (free surface); shear: no gravity, the settled grains are sheared "
+           "between the rough base and a rough lid at imposed pressure moving along the flow (y)");
+  auto& sp = s.real("dem.shear_pressure", 1000.0, "Pa", "cell = \"shear\": normal pressure imposed on the lid", 0.0, 1e7);
+  sp.min_inclusive = false;
+  auto& si = s.real("dem.shear_inertial_number", 0.1, "-",
+                    "cell = \"shear\": target I of the lid speed U = I sqrt(P / rho_bar) H / d_bar (before wall slip)", 0.0,
+                    2.0);
+  si.min_inclusive = false;
+  s.real("dem.lid_compacity", 0.7, "-", "cell = \"shear\": areal compacity of the lid monolayer (small grains)", 0.3, 0.85);
   s.boolean("dem.allow_unstable_dt", false, "Accept a time step above the Verlet stability limit of the stiffest pair");
 }
 }  // namespace granrt

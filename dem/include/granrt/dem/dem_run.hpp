@@ -62,7 +62,11 @@
 namespace granrt::dem {
 
 /// Columns of the DEM timeseries.csv, in order (the wall-clock ones are the last two).
-const std::vector<std::string>& dem_timeseries_columns();
+/// The shear cell (dem.cell = "shear") adds lid_height (m, the lid grains' centre plane
+/// above the base's) and lid_pressure (Pa, the grains' normal force on the lid over W L;
+/// mean over the output interval; equals dem.shear_pressure on average in steady shear)
+/// before them.
+const std::vector<std::string>& dem_timeseries_columns(bool shear_cell = false);
 
 /// Run the DEM case `c` end to end (steps above). Returns 0, or 1 when interrupted;
 /// throws InputError (exit 2) for bad input before writing, RunError (exit 1) on failure.

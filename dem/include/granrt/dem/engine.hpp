@@ -25,6 +25,7 @@
 #include "granrt/dem/periodic_box.hpp"
 #include "granrt/dem/rng.hpp"
 #include "granrt/dem/rough_base.hpp"
+#include "granrt/dem/shear_lid.hpp"
 
 namespace granrt {
 class Case;
@@ -76,7 +77,9 @@ class Engine {
   /// Rough base (if enabled and not built yet), random placement, settling under
   /// untilted gravity until the kinetic energy per particle is below the threshold (and
   /// at least the free-fall time of the highest grain, sqrt(2 z_max / g), has passed),
-  /// then gravity tilted by theta: time() = 0 from here. Throws RunError if settling
+  /// then gravity tilted by theta — or, for the shear cell (parameters().shear_cell), the
+  /// lid placed just above the highest grain, gravity off, the lid driven at
+  /// shear_wall_speed() under shear_pressure: time() = 0 from here. Throws RunError if settling
   /// takes longer than settle_max_time.
   void prepare();
 
@@ -94,6 +97,7 @@ class Engine {
   const ContactHistory& contact_history() const { return hist_; }
   const ContactForces& contact_forces() const { return forces_; }
   const PeriodicBox& box() const { return box_; }
+  const ShearLid& lid() const { return lid_; }  ///< inactive unless a shear cell
   StepCounters counters() const;
 
   double kinetic_energy() const;   ///< translational + rotational, moving particles (J)
@@ -118,6 +122,8 @@ class Engine {
   void rebuild(bool allow_sort);
   ForceStats compute_forces(bool update_history);
   void apply_transverse_forcing();
+  void after_force_pass();
+  void build_lid();
 
   DemParameters par_;
   PeriodicBox box_;
@@ -127,6 +133,7 @@ class Engine {
   ContactForces forces_;
   Rng rng_;
   RoughBase base_;
+  ShearLid lid_;
   std::array<double, 3> gravity_{0, 0, 0};
   double forcing_A_ = 0, forcing_H_ = 1;  // transverse forcing (m/s^2, m)
   ForceStats last_;

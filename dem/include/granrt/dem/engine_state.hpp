@@ -2,13 +2,14 @@
 // Everything a DEM run needs to continue bit-identically (issue 7 checkpoints): the
 // particle arrays (including the forces of the current step, the floor springs and the
 // positions at the last list build), the pair list exactly as built (its order fixes
-// the force summation order), the contact springs, counters, gravity and the RNG state.
+// the force summation order), the contact springs, counters, gravity, the RNG state and the shear-cell lid.
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "granrt/dem/particles.hpp"
+#include "granrt/dem/shear_lid.hpp"
 
 namespace granrt::dem {
 
@@ -24,6 +25,7 @@ struct EngineState {
   std::array<double, 3> gravity{0, 0, 0};
   std::string rng_state;
   std::int64_t next_id = 0;
+  ShearLid lid;                ///< shear cell only (inactive for chutes)
 };
 
 }  // namespace granrt::dem

@@ -53,6 +53,15 @@ struct DemParameters {
   double max_overlap = 0;        ///< m: abort above
   double escape_height = 0;      ///< m above the base: flagged above
 
+  // Plane-shear cell (shear_lid.hpp): instead of the chute, a rough lid at imposed normal
+  // pressure moves along y at wall_speed above the settled grains; no gravity during the run.
+  bool shear_cell = false;
+  double shear_pressure = 1000;      ///< Pa
+  double shear_inertial_number = 0.1;  ///< target I of the wall speed (nominal, before wall slip)
+  double lid_compacity = 0.7;        ///< areal compacity of the lid monolayer
+  /// U = I sqrt(P / rho_bar) H / d_bar with the initial composition's d_bar, rho_bar (m/s).
+  double shear_wall_speed() const;
+
   // Preparation
   std::string initial_kind = "homogeneous";  ///< or "two_layer"
   double large_fraction = 0.5;   ///< solid-volume fraction of large particles
