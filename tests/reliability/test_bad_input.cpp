@@ -154,6 +154,11 @@ std::vector<BadInput> table() {
        {"run.output_interval"}});
   add({"zero grain diameter", {"stability", "ok.toml", "--set", "material.d_small=0"}, ok, 2, {"material.d_small"}});
   add({"negative grid size", {"continuum", "ok.toml", "--set", "continuum.nx=-4"}, ok, 2, {"continuum.nx"}});
+  add({"unknown DEM cell", {"dem", "ok.toml", "--set", "dem.cell=couette"}, ok, 2, {"dem.cell", "couette"}});
+  add({"negative shear-cell pressure", {"dem", "ok.toml", "--set", "dem.cell=shear", "--set", "dem.shear_pressure=-5"}, ok,
+       2, {"dem.shear_pressure"}});
+  add({"shear cell exported to LAMMPS", {"dem", "ok.toml", "--set", "dem.cell=shear", "--export-lammps", "deck"}, ok, 2,
+       {"dem.cell", "shear"}});
   add({"zero restitution", {"dem", "ok.toml", "--set", "material.restitution=0"}, ok, 2,
        {"material.restitution", "(0, 1]"}});
   add({"fraction above one", {"continuum", "ok.toml", "--set", "initial.large_fraction=1.5"}, ok, 2,
@@ -212,6 +217,8 @@ std::vector<BadInput> table() {
        {"spectral", "linear"}});
   add({"map --vary N = 0", {"map", "ok.toml", "--vary", "geometry.H=10:20:0"}, ok, 2, {"geometry.H", "N"}});
   add({"calibrate without --out", {"calibrate", "somerun"}, nullptr, 2, {"--out"}});
+  add({"calibrate --plan without --suite", {"calibrate", "somerun", "--plan", "--out", "cal.toml"}, nullptr, 2,
+       {"--plan", "--suite"}});
   add({"compare with one run", {"compare", "one"}, [](const std::string& d) { fs::create_directory(d + "/one"); }, 2,
        {"missing argument"}});
   add({"compare a missing run", {"compare", "nowhere", "alsonowhere"}, nullptr, 2, {"nowhere"}});
