@@ -115,11 +115,23 @@ SteadyWindow find_steady_window(const DemRunData& run, const SampleOptions& opt)
     w.reason = why.str();
     return w;
   }
-  if (w.relative_drift > opt.max_relative_drift) {
+  // A trend within the output-to-output fluctuations is not a drift: slow, intermittent flows
+  // (plane shear at I ~ 0.01) fluctuate by ~20 % between outputs around a constant mean, and a
+  // least-squares line through 10 such outputs changes by ~20 % across the window by chance
+  // alone. Such a window is steady when the fitted trend is below 2 standard errors of the slope
+  // (the block-mean standard errors of the samples then carry the fluctuation).
+  const size_t nw = tt.size();
+  double ss = 0;
+  for (size_t i = 0; i < nw; ++i) ss += std::pow(uu[i] - mu - slope * (tt[i] - mt), 2);
+  const double slope_se = nw > 2 && sxx > 0 ? std::sqrt(ss / static_cast<double>(nw - 2) / sxx) : 0.0;
+  w.drift_significance = slope_se > 0 ? std::abs(slope) / slope_se : (slope != 0 ? 1e300 : 0.0);
+  const bool within_noise = w.drift_significance < 2.0;
+  if (w.relative_drift > opt.max_relative_drift && !within_noise) {
     why << "the flow never became steady: mean downslope speed " << (slope > 0 ? "grows" : "falls") << " by "
         << 100.0 * w.relative_drift << "% over the averaging window t in [" << w.t_begin << ", " << w.t_end
-        << "] s (mean " << mu << " m/s; tolerance " << 100.0 * opt.max_relative_drift
-        << "%); run longer (run.t_end) or choose a slope where the flow is steady";
+        << "] s (mean " << mu << " m/s; tolerance " << 100.0 * opt.max_relative_drift << "%, and the trend is "
+        << w.drift_significance << " standard errors of its slope, above the 2 of a fluctuation); run longer "
+        << "(run.t_end) or choose a slope where the flow is steady";
     w.reason = why.str();
     return w;
   }

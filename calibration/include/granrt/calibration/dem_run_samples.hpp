@@ -4,7 +4,9 @@
 // Steady window: the outputs with t >= t_end - window_fraction (t_end - t_0) (at least
 // min_outputs). The flow is steady there when the mean downslope speed U(t)
 // (timeseries.csv) drifts by less than max_relative_drift: |dU/dt| T_window / <U> (dU/dt
-// from a least-squares line over the window); a flow with <U> < min_speed has stopped.
+// from a least-squares line over the window), or with a trend below 2 standard errors of
+// the fitted slope (a fluctuation, not a drift: a slow, intermittent flow around a constant
+// mean, e.g. plane shear at I ~ 0.01); a flow with <U> < min_speed has stopped.
 // Otherwise the run is rejected (InputError naming the run, the drift and the window).
 //
 // Core layers: time-averaged phi_all(z) over the window; the free surface z_s is the
@@ -75,6 +77,7 @@ struct SteadyWindow {
   size_t k_begin = 0, k_end = 0;  ///< outputs [k_begin, k_end)
   double t_begin = 0, t_end = 0;
   double mean_speed = 0, relative_drift = 0;
+  double drift_significance = 0;  ///< |fitted slope| / its standard error
 };
 
 SteadyWindow find_steady_window(const DemRunData& run, const SampleOptions& opt = {});
