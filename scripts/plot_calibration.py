@@ -6,7 +6,8 @@ usage: plot_calibration.py FIG_DIR
 Reads FIG_DIR/fits.json (written by granrt calibrate next to FILE.toml as
 FILE-figures/) and writes, in FIG_DIR, data points with error bars and the fitted
 curve of every fit:
-  mu_of_i.png       mu = tau/p against I (log axis) with mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1)
+  mu_of_i.png       mu = tau/p against I (log axis; chute and plane-shear points) with
+                    mu(I) = mu_s + (mu_2 - mu_s)/(I_0/I + 1) and the Jop et al. 2006 curve
   packing.png       phi against c (colour: I) with phi(c) at I_ref; rho*(c) per density ratio (data shifted to I_ref)
   diffusion.png     var/d_bar^2 against 2 gammadot tau with slope kappa, for x and z
   segregation.png   S = w_s / (gammadot l) against c per material with the chosen law
@@ -43,15 +44,29 @@ def wrap(text, width=90):
     return "\n".join(lines)
 
 
+# Literature reference drawn with the fit: Jop, Forterre & Pouliquen (2006), glass beads
+# (the values of calibration/default.toml).
+JOP2006 = (0.383, 0.643, 0.279)
+
+
 def plot_mu(d, out):
     m = d["mu_of_i"]
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    ax.errorbar(m["I"], m["mu"], yerr=m["mu_err"], fmt="o", ms=3, capsize=2, label="DEM core layers")
+    I, mu, err = m["I"], m["mu"], m["mu_err"]
+    shear = m.get("shear_cell", [0] * len(I))
+    for kind, marker, name in ((0, "o", "chute core layers"), (1, "s", "plane-shear core layers")):
+        idx = [k for k in range(len(I)) if int(shear[k]) == kind]
+        if idx:
+            ax.errorbar([I[k] for k in idx], [mu[k] for k in idx], yerr=[err[k] for k in idx], fmt=marker, ms=3,
+                        capsize=2, label="DEM " + name)
     ax.plot(m["curve_I"], m["curve_mu"], "-", label="fit mu(I)")
+    ms, m2, i0 = JOP2006
+    ax.plot(m["curve_I"], [ms + (m2 - ms) / (i0 / x + 1) for x in m["curve_I"]], "--", color="gray",
+            label="Jop et al. 2006 (glass beads)")
     ax.set_xscale("log")
     ax.set_xlabel("inertial number I")
     ax.set_ylabel("mu = tau / p")
-    ax.legend()
+    ax.legend(fontsize=7)
     ax.set_title(wrap(m["label"]), fontsize=7)
     save(fig, os.path.join(out, "mu_of_i.png"))
 

@@ -265,15 +265,19 @@ Json CalibrationReport::figures_json() const {
   Json j = Json::object();
   {
     Json m = Json::object();
-    std::vector<double> I, mu, err;
+    std::vector<double> I, mu, err, cc, shear;
     for (const auto& p : rheology) {
       I.push_back(p.I);
       mu.push_back(p.mu);
       err.push_back(p.mu_err);
+      cc.push_back(p.c);
+      shear.push_back(p.shear_cell ? 1.0 : 0.0);
     }
     m["I"] = vec(I);
     m["mu"] = vec(mu);
     m["mu_err"] = vec(err);
+    m["c"] = vec(cc);
+    m["shear_cell"] = vec(shear);  // 1: plane-shear cell, 0: chute
     std::vector<double> ci, cm;
     const double lo = std::max(mu_of_i.I_min * 0.5, 1e-4), hi = mu_of_i.I_max * 1.5;
     for (int i = 0; i <= 100; ++i) {

@@ -206,6 +206,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
     rp.c = c;
     rp.c_group = c_nominal;
     rp.origin = origin;
+    rp.shear_cell = run.the_case.str("dem.cell") == "shear";
     s.rheology.push_back(rp);
     PackingPoint pp;
     pp.c = c;

@@ -216,26 +216,32 @@ static std::string exe_dir() {
   return fs::path(buf).parent_path().string();
 }
 
-std::string default_calibration_path() {
+bool is_shipped_calibration_name(const std::string& s) { return s == "default" || s == "study"; }
+
+std::string named_calibration_path(const std::string& name) {
+  const std::string file = name + ".toml";
   std::vector<std::string> candidates;
   if (const char* env = std::getenv("GRANRT_CALIBRATION_DIR"); env && *env)
-    candidates.push_back((fs::path(env) / "default.toml").string());
+    candidates.push_back((fs::path(env) / file).string());
 #ifdef GRANRT_CALIBRATION_SOURCE_DIR
-  candidates.push_back((fs::path(GRANRT_CALIBRATION_SOURCE_DIR) / "default.toml").string());
+  candidates.push_back((fs::path(GRANRT_CALIBRATION_SOURCE_DIR) / file).string());
 #endif
   if (const std::string e = exe_dir(); !e.empty()) {
-    candidates.push_back((fs::path(e) / ".." / ".." / "calibration" / "default.toml").lexically_normal().string());
-    candidates.push_back((fs::path(e) / ".." / "share" / "granrt" / "calibration" / "default.toml").lexically_normal().string());
+    candidates.push_back((fs::path(e) / ".." / ".." / "calibration" / file).lexically_normal().string());
+    candidates.push_back((fs::path(e) / ".." / "share" / "granrt" / "calibration" / file).lexically_normal().string());
   }
   for (const auto& c : candidates)
     if (fs::is_regular_file(c)) return c;
   std::string list;
   for (const auto& c : candidates) list += "\n  " + c;
-  throw InputError("continuum.calibration = \"default\": calibration/default.toml not found; searched:" + list);
+  throw InputError("continuum.calibration = \"" + name + "\": calibration/" + file + " not found; searched:" + list);
 }
 
+std::string default_calibration_path() { return named_calibration_path("default"); }
+
 CalibrationFile load_calibration(const std::string& path_or_default) {
-  const std::string path = path_or_default == "default" ? default_calibration_path() : path_or_default;
+  const std::string path =
+      is_shipped_calibration_name(path_or_default) ? named_calibration_path(path_or_default) : path_or_default;
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError("calibration file '" + path + "' does not exist (continuum.calibration)");
   if (fs::is_directory(path, ec))

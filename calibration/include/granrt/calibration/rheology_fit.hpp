@@ -29,6 +29,7 @@ struct RheologyPoint {
   double c = 0;        ///< local large-particle concentration
   double c_group = 0;  ///< nominal concentration of the run (groups of the phi(I, c) fit)
   std::string origin;  ///< run directory and layer, for reports
+  bool shear_cell = false;  ///< from a plane-shear cell (dem.cell = "shear"), else a chute
 };
 
 struct MuOfIFit {

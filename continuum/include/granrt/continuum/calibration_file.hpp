@@ -17,8 +17,10 @@
 //
 // load_calibration() refuses a missing entry, a missing field of an entry, a
 // wrong unit or an out-of-range value with granrt::InputError naming the entry and
-// the file. "default" resolves to calibration/default.toml of the source tree
-// (compile definition) or next to the executable (see default_calibration_path()).
+// the file. The shipped names resolve to calibration/<name>.toml of the source tree
+// (compile definition) or next to the executable (see named_calibration_path()):
+// "default" (literature values) and "study" (measured by `granrt calibrate` for the
+// study's materials, the study cases' choice).
 #include <map>
 #include <string>
 #include <vector>
@@ -58,7 +60,7 @@ struct CalibrationFile {
   std::string describe() const;
 };
 
-/// Load and validate a calibration file; "default" -> default_calibration_path().
+/// Load and validate a calibration file: a path, or a shipped name ("default", "study").
 CalibrationFile load_calibration(const std::string& path_or_default);
 /// Parse calibration text (tests); `origin` names it in error messages.
 CalibrationFile parse_calibration_text(const std::string& text, const std::string& origin);
@@ -68,6 +70,10 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
 /// <exe>/../share/granrt/calibration/default.toml (installed). InputError listing
 /// the places searched if none exists.
 std::string default_calibration_path();
+/// The same search for a shipped calibration <name>.toml ("default" or "study").
+std::string named_calibration_path(const std::string& name);
+/// True for the names named_calibration_path() resolves.
+bool is_shipped_calibration_name(const std::string& s);
 
 /// Specification of every numeric entry (name, units, range): used by the
 /// validator and by the calibration writer (issue 5).
