@@ -65,6 +65,13 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       for (double dl : large_diameters)
         if (std::abs(r.material.d_small - dl) <= 1e-6 * dl) phase = 1.0;
     RunSamples s = extract_samples(r, phase, opt.samples);
+    // A plane-shear cell has no gravity, so nothing drives the segregation laws of
+    // model.md §4 (their w_s is gravity-driven percolation/buoyancy): its drifts are not used.
+    if (r.the_case.str("dem.cell") == "shear") {
+      if (!s.segregation.empty() && s.excluded_reason.empty())
+        rep.notes.push_back("run " + r.dir + ": plane-shear cell (no gravity): rheology, packing and diffusion only");
+      s.segregation.clear();
+    }
     if (!s.excluded_reason.empty())
       rep.notes.push_back("run " + r.dir + ": " +
                           (s.segregation.empty() ? std::string("excluded from every fit")
@@ -90,13 +97,6 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     rep.packing.insert(rep.packing.end(), s.packing.begin(), s.packing.end());
     rep.disp_x.insert(rep.disp_x.end(), s.disp_x.begin(), s.disp_x.end());
     rep.disp_z.insert(rep.disp_z.end(), s.disp_z.begin(), s.disp_z.end());
-    // A plane-shear cell has no gravity, so nothing drives the segregation laws of
-    // model.md §4 (their w_s is gravity-driven percolation/buoyancy): its drifts are not used.
-    if (r.the_case.str("dem.cell") == "shear") {
-      if (!s.segregation.empty())
-        rep.notes.push_back("run " + r.dir + ": plane-shear cell (no gravity): rheology, packing and diffusion only");
-      s.segregation.clear();
-    }
     rep.segregation.insert(rep.segregation.end(), s.segregation.begin(), s.segregation.end());
     rep.runs.push_back(std::move(s));
   }

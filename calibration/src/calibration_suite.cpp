@@ -25,9 +25,11 @@ std::string fmt(double v) {
   return b;
 }
 
-// The physics of a run: its resolved case without names and execution settings.
+// The physics of a DEM run: its resolved case without names, execution settings and the
+// continuum/stability keys (which a DEM run does not read).
 std::string physics_hash(const Case& c) {
-  return c.hash({"title", "description", "dem.threads", "run.progress_interval_s", "run.checkpoint_interval"});
+  return c.hash({"title", "description", "dem.threads", "run.progress_interval_s", "run.checkpoint_interval", "continuum.",
+                 "stability.", "map."});
 }
 
 std::string shell_quote(const std::string& s) {
@@ -125,7 +127,7 @@ SuitePlan plan_calibration_suite(const Case& base, const SuiteOptions& opt) {
                                    "run.output_interval=" + fmt(opt.shear_strain_per_output / rate)})
         ov.push_back(o);
       add("shear_" + ph.name + "_I" + tag(I), "plane shear at I = " + fmt(I) + ": mu(I, c), phi(I, c), kappa", ov,
-          opt.shear_strain / rate);
+          opt.shear_strain * std::max(1.0, I / 0.1) / rate);
     }
   double core = 0;
   for (const auto& r : plan.runs) core += r.core_seconds;

@@ -51,8 +51,8 @@ TEST(CalibrationSuite, PlanCoversSpeciesMixturesSlopesAndDensityRatios) {
   EXPECT_EQ(names.size(), plan.runs.size());  // unique directory names
   EXPECT_EQ(seeds.size(), plan.runs.size());  // independent seeds
   EXPECT_EQ(rr, (std::set<std::string>{"1", "1.5", "2"}));
-  // Paper stiffness (dt = 2e-6 s): 8 s = 4e6 steps per rheology run, 4 s = 2e6 per segregation run.
-  EXPECT_DOUBLE_EQ(plan.runs.front().steps, 4e6);
+  // Paper stiffness (dt = 2e-6 s): 16 s = 8e6 steps per rheology run, 4 s = 2e6 per segregation run.
+  EXPECT_DOUBLE_EQ(plan.runs.front().steps, 8e6);
   int shear = 0;
   for (const auto& r : plan.runs) {
     if (r.name.rfind("seg_", 0) == 0) EXPECT_DOUBLE_EQ(r.steps, 2e6) << r.name;
@@ -67,7 +67,8 @@ TEST(CalibrationSuite, PlanCoversSpeciesMixturesSlopesAndDensityRatios) {
     const double d_bar = cl * R * d + (1 - cl) * d;
     const double rho = c.real("material.rho_small"), rho_bar = cl * c.real("material.density_ratio") * rho + (1 - cl) * rho;
     const double rate = c.real("dem.shear_inertial_number") * std::sqrt(c.real("dem.shear_pressure") / rho_bar) / d_bar;
-    EXPECT_NEAR(rate * c.real("run.t_end"), opt.shear_strain, 1e-4 * opt.shear_strain) << r.name;
+    const double strain = opt.shear_strain * std::max(1.0, c.real("dem.shear_inertial_number") / 0.1);
+    EXPECT_NEAR(rate * c.real("run.t_end"), strain, 1e-4 * strain) << r.name;
     EXPECT_NEAR(rate * c.real("run.output_interval"), opt.shear_strain_per_output, 1e-4) << r.name;
   }
   EXPECT_EQ(shear, 20);

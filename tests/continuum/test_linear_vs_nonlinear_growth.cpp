@@ -302,7 +302,9 @@ struct SelfInducedResult {
 SelfInducedResult self_induced(int nx, int nz, int n_cheb = 64, const char* label = "",
                                const std::function<void(GrowthSettings&)>& tweak = {}, double t_star = 35.0) {
   const std::string file = source("cases/self_induced_H20_R1.5.toml");
-  const std::vector<std::string> grid = {"continuum.nx=" + std::to_string(nx), "continuum.nz=" + std::to_string(nz)};
+  // Literature closures (calibration/default.toml): the regimes and numbers verified here were chosen with them.
+  const std::vector<std::string> grid = {"continuum.nx=" + std::to_string(nx), "continuum.nz=" + std::to_string(nz),
+                                         "continuum.calibration=default"};
   const granrt::Case probe = granrt::load_case(file, grid);
   const auto model = st::ColumnModel::from_case(probe);
   // The base column on the continuum's own nz cells (what the continuum evolves as its x-mean while no
@@ -385,7 +387,8 @@ TEST(LinearVsNonlinearGrowth, FrozenSelfInducedBaseState) {
 // zero (the large-grain volume is conserved); a base of the wrong size is refused.
 TEST(FrozenBase, BaseColumnIsSteadyState) {
   const granrt::Case c = granrt::load_case(source("cases/self_induced_H20_R1.5.toml"),
-                                           {"continuum.nx=8", "continuum.nz=16", "geometry.W=32"});
+                                           {"continuum.nx=8", "continuum.nz=16", "geometry.W=32",
+                                            "continuum.calibration=default"});
   const auto model = st::ColumnModel::from_case(c);
   st::BaseColumn col(c, model, 16);
   col.advance(35.0);

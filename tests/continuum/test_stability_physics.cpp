@@ -43,8 +43,9 @@ std::string flat_packing_calibration() {
 }
 
 granrt::Case self_induced(const std::vector<std::string>& extra) {
+  // Literature closures (calibration/default.toml, read below): the numbers checked here were measured with them.
   std::vector<std::string> sets = {"run.t_end=60", "stability.n_times=7", "stability.n_k=16", "stability.n_cheb=48",
-                                   "stability.base_nz=100"};
+                                   "stability.base_nz=100", "continuum.calibration=default"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return granrt::load_case(source("cases/self_induced_H20_R1.5.toml"), sets);
 }

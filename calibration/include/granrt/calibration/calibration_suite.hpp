@@ -16,8 +16,9 @@
 // 10 d layer means I > 0.15 (measured, docs/calibration.md §5): the upper, flat part of
 // mu(I). The shear cell sets I directly (here 0.01-0.3) and keeps a mixture mixed (no gravity:
 // no segregation), so it gives mu(I, c) at fixed c, which a segregating chute cannot.
-// Each run: t_end_steady (chutes), t_end_segregation, or shear_strain / gammadot_target (shear,
-// one output per shear_strain_per_output of strain); its own seed (base seed + index).
+// Each run: t_end_steady (chutes), t_end_segregation, or shear_strain max(1, I / 0.1) /
+// gammadot_target (shear, one output per shear_strain_per_output of strain); its own seed
+// (base seed + index).
 // Slopes must lie between the stopping angle of an H = 10 d layer and the angle where it
 // accelerates for ever (checked by the steady-window test of the calibration, which rejects
 // a run that never became steady).
@@ -57,10 +58,14 @@ struct SuiteOptions {
   /// stiffness (rigid-grain limit). 20 strain units: steady from ~4 (measured), window = last half.
   std::vector<double> shear_inertial_numbers = {0.01, 0.03, 0.1, 0.3};
   double shear_pressure = 1000.0;       ///< Pa
+  /// Strain of a run: shear_strain up to I = 0.1, then x I / 0.1 (at I = 0.3 the mean speed
+  /// still grew by 20-28 % over strain 10-20: the collisional layer dilates for longer).
   double shear_strain = 20.0;
   double shear_strain_per_output = 1.0; ///< gammadot tau = 1 for the diffusion fit
   double H = 10, W = 8, L = 8;       ///< d_small (W, L >= 7.05 d for the cell list)
-  double t_end_steady = 8.0;         ///< s
+  /// s. 16: at the paper stiffness 6 of the 8 pure-phase chutes still drifted by 6-17 % over
+  /// t = 4-8 s (first study suite); their spin-up is slower than at t_c = 3e-4 s.
+  double t_end_steady = 16.0;
   double t_end_segregation = 4.0;    ///< s
   /// s; also the displacement lag of the diffusion fit, which needs gammadot tau >= 1
   /// (diffusivity_fit.hpp): gammadot ~ 5-20 1/s in 10 d layers -> 0.25 s.
