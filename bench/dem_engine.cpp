@@ -14,9 +14,11 @@
 //
 //   bench_dem_engine [--steps N] [--repeats R] [--spinup S] [--export DIR] [--lammps-steps M]
 //                    [--skin-d S] [--neighbor bin|multi] [--granrt-skin-d S] [--from-data FILE]
+//                    [--threads 1|2|1,2]
 // --from-data starts from a data file written by an earlier --export (no preparation, no
 // spin-up; springs start at zero), for quick timing experiments.
 // --granrt-skin-d sets granrt's Verlet skin (default: the case default dem.skin).
+// --threads: the thread counts timed (default 1,2).
 // Machine-readable lines start with "granrt threads=" and "export moving=".
 #include <algorithm>
 #include <chrono>
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
   int repeats = 3;
   std::string export_dir, neighbor = kLammpsNeighborStyle, from_data;
   double granrt_skin_d = 0;
+  std::vector<int> thread_counts = {1, 2};
   double skin_d = kLammpsSkinOverD;
   for (int a = 1; a < argc; ++a) {
     auto val = [&]() -> const char* {
@@ -78,6 +81,12 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--neighbor")) neighbor = val();
     else if (!std::strcmp(argv[a], "--granrt-skin-d")) granrt_skin_d = std::atof(val());
     else if (!std::strcmp(argv[a], "--from-data")) from_data = val();
+    else if (!std::strcmp(argv[a], "--threads")) {
+      const std::string v = val();
+      thread_counts.clear();
+      for (char ch : v)
+        if (ch >= '1' && ch <= '9') thread_counts.push_back(ch - '0');
+    }
     else {
       std::fprintf(stderr, "bench_dem_engine: unknown argument %s\n", argv[a]);
       return 2;
@@ -127,7 +136,8 @@ int main(int argc, char** argv) {
                 lammps_steps, export_dir.c_str(), skin_d, neighbor.c_str());
   }
 
-  for (int threads : {1, 2}) {
+  std::printf("force kernel: %s\n", ContactForces::vector_kernel() ? "avx512" : "scalar");
+  for (int threads : thread_counts) {
     if (repeats <= 0) break;  // --repeats 0: prepare and export only
     DemParameters p = paper;
     p.threads = threads;

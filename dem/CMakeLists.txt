@@ -5,3 +5,6 @@ add_library(granrt_dem STATIC ${GRANRT_DEM_SOURCES})
 target_include_directories(granrt_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(granrt_dem PUBLIC granrt_common PRIVATE granrt_warnings)
 target_link_libraries(granrt_dem PUBLIC OpenMP::OpenMP_CXX)
+# No FMA contraction anywhere in the DEM library: the AVX-512 force kernel
+# (contact_forces.cpp) must round exactly as the portable one, on any CPU.
+target_compile_options(granrt_dem PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)

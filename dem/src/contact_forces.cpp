@@ -2,10 +2,27 @@
 // Units: positions m, velocities m/s, forces N, torques N m.
 #include "granrt/dem/contact_forces.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 
 #ifdef _OPENMP
 #include <omp.h>
+#endif
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(GRANRT_DEM_NO_AVX512)
+#define GRANRT_DEM_AVX512 1
+// GCC 12 reports the intrinsics' _mm512_undefined_*() sources as maybe-uninitialized.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#ifdef GRANRT_DEM_PROFILE
+#include <x86intrin.h>
+
+#include <cstdio>
+#endif
+#else
+#define GRANRT_DEM_AVX512 0
 #endif
 
 #include "granrt/dem/integrator.hpp"
@@ -81,7 +98,772 @@ inline void pair_kernel(double dx, double dy, double dz, double r2, double rsum,
   o.c[2] = -(n[0] * ft[1] - n[1] * ft[0]);
   o.delta = delta;
 }
+
+// Everything the per-thread force pass reads or writes.
+struct Pass {
+  const double *X, *Y, *Z, *VX, *VY, *VZ, *WX, *WY, *WZ, *R, *M;
+  const std::int8_t* S;
+  const std::int32_t *F, *J;  // first and second particle of each pair
+  const std::uint8_t *CODE, *SP;  // image code, species pair code
+  const std::int64_t *OFF, *TOFF, *TP;
+  const std::int32_t* TF;
+  const std::uint8_t* TCODE;
+  double *HX, *HY, *HZ;  // springs (read; written in place by the vector pass)
+  double *NX, *NY, *NZ, *PFX, *PFY, *PFZ;  // advanced springs, pair forces (portable pass)
+  double *SX, *SY, *SZ, *UX, *UY, *UZ;
+  double *FX, *FY, *FZ, *TX, *TY, *TZ;
+  double *FLX, *FLY, *FLZ, *HWX, *HWY, *HWZ;
+  const double* shx;  // 9 entries
+  const double* shy;
+  const CoefTable* C;
+  double dt, g[3];
+  bool floor;
+  std::size_t nm, n_all;  // moving, all particles
+};
+
+// One thread's running state: its range [lo, hi), the first-particle sums of the
+// particle being swept, and the statistics.
+struct Sweep {
+  std::size_t lo = 0, hi = 0;
+  std::size_t dummy = 0;  // this thread's slot after the moving particles in S*, U*
+  std::size_t cur = 0;  // next particle to finish
+  double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+  ForceStats st;
+  double floor_max = 0;
+  std::int64_t floor_arg = -1;
+};
+
+// Particle i's pairs as first particle are summed in (s.fx ...), its pairs as second
+// particle in SX[i] ...: add them, the floor and gravity, store the force and torque.
+template <bool update>
+inline void finish_particle(const Pass& P, Sweep& s, std::size_t i) {
+  const CoefTable& C = *P.C;
+  const double zi = P.Z[i], ri = P.R[i];
+  double fx = s.fx + P.SX[i], fy = s.fy + P.SY[i], fz = s.fz + P.SZ[i];
+  double tx = s.tx + P.UX[i], ty = s.ty + P.UY[i], tz = s.tz + P.UZ[i];
+  s.fx = s.fy = s.fz = s.tx = s.ty = s.tz = 0;
+  if (P.floor && zi < ri) {
+    const double delta = ri - zi;
+    const int c = P.S[i] * kNumSpecies + kBase;
+    const double n[3] = {0.0, 0.0, 1.0};
+    const double vn = P.VZ[i];
+    const double fn = NormalContactLaw::force(C.kn[c], C.gn[c], delta, vn);
+    const double wrx = ri * P.WX[i], wry = ri * P.WY[i];
+    const double vt[3] = {P.VX[i] - wry, P.VY[i] + wrx, 0.0};
+    double h[3] = {P.HWX[i], P.HWY[i], P.HWZ[i]};
+    double ft[3];
+    TangentialContactLaw::apply<update>(n, vt, h, P.dt, C.kt[c], C.ikt[c], C.gt[c], C.mu[c] * std::fabs(fn), ft);
+    if constexpr (update) {
+      P.HWX[i] = h[0];
+      P.HWY[i] = h[1];
+      P.HWZ[i] = h[2];
+    }
+    fx += ft[0];
+    fy += ft[1];
+    fz += fn + ft[2];
+    P.FLX[i] = ft[0];
+    P.FLY[i] = ft[1];
+    P.FLZ[i] = fn + ft[2];
+    const double l = ri;  // lever arm: the radius (as LAMMPS fix wall/gran)
+    // T = -l n x F_t with n = z: n x F_t = (-F_ty, F_tx, 0)
+    tx += l * ft[1];
+    ty -= l * ft[0];
+    ++s.st.floor_contacts;
+    if (better(delta, static_cast<std::int64_t>(i), s.floor_max, s.floor_arg)) {
+      s.floor_max = delta;
+      s.floor_arg = static_cast<std::int64_t>(i);
+    }
+  } else {
+    P.FLX[i] = P.FLY[i] = P.FLZ[i] = 0.0;
+    if constexpr (update) P.HWX[i] = P.HWY[i] = P.HWZ[i] = 0.0;
+  }
+  const double m = P.M[i];
+  P.FX[i] = fx + m * P.g[0];
+  P.FY[i] = fy + m * P.g[1];
+  P.FZ[i] = fz + m * P.g[2];
+  P.TX[i] = tx;
+  P.TY[i] = ty;
+  P.TZ[i] = tz;
+}
+
+// The portable pass (any x86-64 / other CPU): pair by pair, the reference order.
+template <bool update>
+void scalar_thread(const Pass& P, Sweep& sw) {
+  const CoefTable& C = *P.C;
+  const std::size_t lo = sw.lo, hi = sw.hi;
+  const double *X = P.X, *Y = P.Y, *Z = P.Z, *VX = P.VX, *VY = P.VY, *VZ = P.VZ, *WX = P.WX, *WY = P.WY,
+               *WZ = P.WZ, *R = P.R, *HX = P.HX, *HY = P.HY, *HZ = P.HZ;
+  const std::int8_t* S = P.S;
+  const double *shx = P.shx, *shy = P.shy;
+  const double dt = P.dt;
+  // (1) Second-particle sums start at zero; for each owned j they first receive the
+  // pairs whose first particle lies below lo (an earlier thread's range), evaluated
+  // here from j's side. These are the first entries of j's transposed index, so the
+  // chain order is the single-thread order.
+  for (std::size_t j = lo; j < hi; ++j) {
+    double sx = 0, sy = 0, sz = 0, ux = 0, uy = 0, uz = 0;
+    const double xj = X[j], yj = Y[j], zj = Z[j], rj = R[j];
+    for (std::int64_t q = P.TOFF[j]; q < P.TOFF[j + 1]; ++q) {
+      const std::int32_t a = P.TF[q];
+      if (static_cast<std::size_t>(a) >= lo) break;
+      const double dx = xj - X[a] + shx[P.TCODE[q]];
+      const double dy = yj - Y[a] + shy[P.TCODE[q]];
+      const double dz = zj - Z[a];
+      const double ra = R[a];
+      const double rsum = ra + rj;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= rsum * rsum) continue;
+      const std::int64_t k = P.TP[q];
+      const double vr[3] = {VX[j] - VX[a], VY[j] - VY[a], VZ[j] - VZ[a]};
+      const double rw_a[3] = {ra * WX[a], ra * WY[a], ra * WZ[a]};
+      const double rw_j[3] = {rj * WX[j], rj * WY[j], rj * WZ[j]};
+      double h[3] = {-HX[k], -HY[k], -HZ[k]};  // stored as seen from the first particle
+      PairOut o;
+      pair_kernel<update>(dx, dy, dz, r2, rsum, vr, rw_a, rw_j, h, dt, C, S[a] * kNumSpecies + S[j], o);
+      // o.f = -F_first exactly: adding it is the chain's "minus F_first".
+      const double lj = rj - 0.5 * o.delta;
+      sx += o.f[0];
+      sy += o.f[1];
+      sz += o.f[2];
+      ux += lj * o.c[0];
+      uy += lj * o.c[1];
+      uz += lj * o.c[2];
+    }
+    P.SX[j] = sx;
+    P.SY[j] = sy;
+    P.SZ[j] = sz;
+    P.UX[j] = ux;
+    P.UY[j] = uy;
+    P.UZ[j] = uz;
+  }
+  // (2) Owned particles in index order: pairs with i first, in list order, summed on
+  // i and pushed onto the partner's chain (if owned; a later thread evaluates the
+  // pair itself in its step (1)). Since first < second, i's chain is complete when
+  // its turn comes: F_i = (pairs as first) + (pairs as second), floor, gravity.
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
+    const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
+    const double rw_i[3] = {ri * WX[i], ri * WY[i], ri * WZ[i]};
+    const int si = S[i] * kNumSpecies;
+    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+    for (std::int64_t k = P.OFF[i]; k < P.OFF[i + 1]; ++k) {
+      const std::int32_t j = P.J[k];
+      const double dx = xi - X[j] + shx[P.CODE[k]];
+      const double dy = yi - Y[j] + shy[P.CODE[k]];
+      const double dz = zi - Z[j];
+      const double rj = R[j];
+      const double rsum = ri + rj;
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      if (r2 >= rsum * rsum) {
+        if constexpr (update) P.NX[k] = P.NY[k] = P.NZ[k] = 0.0;
+        P.PFX[k] = P.PFY[k] = P.PFZ[k] = 0.0;
+        continue;
+      }
+      const double vr[3] = {vxi - VX[j], vyi - VY[j], vzi - VZ[j]};
+      const double rw_j[3] = {rj * WX[j], rj * WY[j], rj * WZ[j]};
+      double h[3] = {HX[k], HY[k], HZ[k]};
+      PairOut o;
+      pair_kernel<update>(dx, dy, dz, r2, rsum, vr, rw_i, rw_j, h, dt, C, si + S[j], o);
+      if constexpr (update) {
+        P.NX[k] = h[0];
+        P.NY[k] = h[1];
+        P.NZ[k] = h[2];
+      }
+      const double li = ri - 0.5 * o.delta;
+      fxi += o.f[0];
+      fyi += o.f[1];
+      fzi += o.f[2];
+      txi += li * o.c[0];
+      tyi += li * o.c[1];
+      tzi += li * o.c[2];
+      P.PFX[k] = o.f[0];
+      P.PFY[k] = o.f[1];
+      P.PFZ[k] = o.f[2];
+      if (static_cast<std::size_t>(j) < hi) {  // base particles (j >= n_moving) are never owned
+        const double lj = rj - 0.5 * o.delta;
+        P.SX[j] -= o.f[0];
+        P.SY[j] -= o.f[1];
+        P.SZ[j] -= o.f[2];
+        P.UX[j] += lj * o.c[0];
+        P.UY[j] += lj * o.c[1];
+        P.UZ[j] += lj * o.c[2];
+      }
+      ++sw.st.contacts;
+      if (better(o.delta, k, sw.st.max_overlap, sw.st.max_pair)) {
+        sw.st.max_overlap = o.delta;
+        sw.st.max_pair = k;
+      }
+    }
+    sw.fx = fxi;
+    sw.fy = fyi;
+    sw.fz = fzi;
+    sw.tx = txi;
+    sw.ty = tyi;
+    sw.tz = tzi;
+    finish_particle<update>(P, sw, i);
+  }
+}
+
+#if GRANRT_DEM_AVX512
+// ---------------------------------------------------------------------------------------
+// AVX-512 pass: the same arithmetic, eight pairs at a time, bit for bit. Only IEEE
+// +, -, *, /, sqrt (correctly rounded in every lane, as in scalar code), negation and
+// compares are used, in the scalar kernel's order; contraction to FMA is off for this
+// library (-ffp-contract=off), so every lane computes exactly what pair_kernel does.
+// (A) the listed pairs, eight per step: load both positions and radii, apply the image
+//     shift, test r^2 < (R_i + R_j)^2; separated pairs with a non-zero spring get it
+//     zeroed (masked store), touching ones are compacted into a small batch with their
+//     geometry and spring;
+// (B) when the batch holds >= 64 contacts: the contact law on it, eight per step;
+// (C) the sums in list order (scalar; the reference order of scalar_thread).
+// Springs are updated in place, except those of pairs whose second particle belongs to
+// a later thread (that thread evaluates the pair too, from the old spring): they are
+// written after the parallel region. Pair forces are kept as a compact per-thread list
+// (pair index, force), expanded to the dense per-pair arrays only when read.
+#define GRANRT_AVX512_FN __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq")))
+
+// Optional cycle profile of the vector pass (build with -DGRANRT_DEM_PROFILE; printed at
+// exit; thread 0's TSC cycles, i.e. wall-clock). "law" and "sums" are parts of
+// "boundary" and "sweep".
+#ifdef GRANRT_DEM_PROFILE
+struct KernelProfile {
+  unsigned long long collect = 0, boundary = 0, sweep = 0, finish = 0, law = 0, sums = 0, calls = 0;
+  ~KernelProfile() {
+    if (calls == 0) return;
+    const double c = 1e3 * static_cast<double>(calls);
+    std::fprintf(stderr,
+                 "kernel profile, kcycles per call (%llu calls): collect %.1f, boundary %.1f, sweep %.1f, finish %.1f;"
+                 " of boundary + sweep: law %.1f, sums %.1f, pair test %.1f\n",
+                 calls, collect / c, boundary / c, sweep / c, finish / c, law / c, sums / c,
+                 (boundary + sweep - law - sums) / c);
+  }
+};
+KernelProfile kprof;
+thread_local bool kprof_on = false;
+#define GRANRT_PROF_START(t) unsigned long long t = __rdtsc()
+#define GRANRT_PROF_ADD(field, t)                \
+  do {                                           \
+    const unsigned long long now_ = __rdtsc();   \
+    if (kprof_on) kprof.field += now_ - t;       \
+    t = now_;                                    \
+  } while (0)
+#else
+#define GRANRT_PROF_START(t) (void)0
+#define GRANRT_PROF_ADD(field, t) (void)0
+#endif
+
+struct alignas(64) Batch {
+  static constexpr int kFlush = 64, kCap = kFlush + 8;
+  // inputs (from A)
+  double dx[kCap], dy[kCap], dz[kCap], r2[kCap], ri[kCap], rj[kCap], h0[kCap], h1[kCap], h2[kCap];
+  // outputs (from B): force on the first particle, the torques on both, overlap, spring (h*)
+  double f0[kCap], f1[kCap], f2[kCap], ti0[kCap], ti1[kCap], ti2[kCap], tj0[kCap], tj1[kCap], tj2[kCap], del[kCap];
+  std::int32_t i[kCap], j[kCap], k[kCap], c[kCap];
+  int n = 0;
+};
+
+using Scratch = ContactForces::ThreadScratch;
+
+// 9-entry tables (image shifts, coefficients) as two registers for permutex2var.
+struct Table9 {
+  __m512d lo, hi;
+};
+GRANRT_AVX512_FN inline Table9 table9(const double* v) {
+  return {_mm512_loadu_pd(v), _mm512_set_pd(0, 0, 0, 0, 0, 0, 0, v[8])};
+}
+GRANRT_AVX512_FN inline __m512d lookup(const Table9& t, __m512i idx) { return _mm512_permutex2var_pd(t.lo, idx, t.hi); }
+
+struct VecCoef {
+  Table9 kn, gn, kt, ikt, gt, mu;
+};
+
+// Eight doubles base[idx[0..7]]: scalar loads and inserts, three times faster than
+// vgatherdpd on the CPU measured (AMD Zen 5: 16 ns for four 8-lane gathers, 5 ns so).
+GRANRT_AVX512_FN inline __m512d gather8(const double* base, const std::int32_t* idx) {
+  const __m128d a = _mm_loadh_pd(_mm_load_sd(base + idx[0]), base + idx[1]);
+  const __m128d b = _mm_loadh_pd(_mm_load_sd(base + idx[2]), base + idx[3]);
+  const __m128d c = _mm_loadh_pd(_mm_load_sd(base + idx[4]), base + idx[5]);
+  const __m128d d = _mm_loadh_pd(_mm_load_sd(base + idx[6]), base + idx[7]);
+  const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(a), b, 1);
+  const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(c), d, 1);
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+}
+
+// Loads of base[idx[l]] for nondecreasing idx (a first-particle run): when the eight
+// indices span fewer than 8 (16) entries, one (two) contiguous loads and a permute.
+struct RunLoad {
+  int mode;  // 0: one load, 1: two loads, 2: gather8
+  std::int32_t i0;
+  __m512i rel;
+  const std::int32_t* idx;
+};
+GRANRT_AVX512_FN inline RunLoad run_load(const std::int32_t* idx, std::size_t n_all) {
+  RunLoad r;
+  r.idx = idx;
+  r.i0 = idx[0];
+  const std::int32_t span = idx[7] - idx[0];
+  const std::size_t i0 = static_cast<std::size_t>(r.i0);
+  r.mode = (span >= 0 && span < 8 && i0 + 8 <= n_all) ? 0 : (span >= 0 && span < 16 && i0 + 16 <= n_all) ? 1 : 2;
+  r.rel = r.mode == 2 ? _mm512_setzero_si512()
+                      : _mm512_cvtepi32_epi64(_mm256_sub_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)),
+                                                               _mm256_set1_epi32(r.i0)));
+  return r;
+}
+GRANRT_AVX512_FN inline __m512d load_run(const RunLoad& r, const double* base) {
+  if (r.mode == 0) return _mm512_permutexvar_pd(r.rel, _mm512_loadu_pd(base + r.i0));
+  if (r.mode == 1) return _mm512_permutex2var_pd(_mm512_loadu_pd(base + r.i0), r.rel, _mm512_loadu_pd(base + r.i0 + 8));
+  return gather8(base, r.idx);
+}
+
+GRANRT_AVX512_FN inline __m512d neg(__m512d a) { return _mm512_xor_pd(a, _mm512_set1_pd(-0.0)); }
+
+// (B) The contact law on b[0, n): pair_kernel, lane by lane. `sorted`: b.i nondecreasing
+// (owned pairs); `load_h`: the springs are read here (boundary pairs), else by (A).
+template <bool update, bool sorted, bool load_h>
+GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b) {
+  const int n = b.n;
+  for (int q = n; q < ((n + 7) & ~7); ++q) {  // pad the last group with copies of the last contact
+    b.i[q] = b.i[n - 1];
+    b.j[q] = b.j[n - 1];
+    b.k[q] = b.k[n - 1];
+    b.c[q] = b.c[n - 1];
+    b.dx[q] = b.dx[n - 1];
+    b.dy[q] = b.dy[n - 1];
+    b.dz[q] = b.dz[n - 1];
+    b.r2[q] = b.r2[n - 1];
+    b.ri[q] = b.ri[n - 1];
+    b.rj[q] = b.rj[n - 1];
+    if constexpr (!load_h) {
+      b.h0[q] = b.h0[n - 1];
+      b.h1[q] = b.h1[n - 1];
+      b.h2[q] = b.h2[n - 1];
+    }
+  }
+  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vdt = _mm512_set1_pd(P.dt),
+                half = _mm512_set1_pd(0.5);
+  for (int g = 0; g < n; g += 8) {
+    const __m512i vc = _mm512_cvtepi32_epi64(_mm256_load_si256(reinterpret_cast<const __m256i*>(b.c + g)));
+    const __m512d dx = _mm512_load_pd(b.dx + g), dy = _mm512_load_pd(b.dy + g), dz = _mm512_load_pd(b.dz + g);
+    const __m512d r2 = _mm512_load_pd(b.r2 + g), ri = _mm512_load_pd(b.ri + g), rj = _mm512_load_pd(b.rj + g);
+    RunLoad li;
+    if constexpr (sorted) li = run_load(b.i + g, P.n_all);
+    else {
+      li.mode = 2;
+      li.idx = b.i + g;
+    }
+    const std::int32_t* jx = b.j + g;
+    const __m512d dist = _mm512_sqrt_pd(r2);
+    const __m512d inv = _mm512_div_pd(one, dist);
+    const __m512d n0 = _mm512_mul_pd(dx, inv), n1 = _mm512_mul_pd(dy, inv), n2 = _mm512_mul_pd(dz, inv);
+    const __m512d delta = _mm512_sub_pd(_mm512_add_pd(ri, rj), dist);
+    const __m512d vr0 = _mm512_sub_pd(load_run(li, P.VX), gather8(P.VX, jx));
+    const __m512d vr1 = _mm512_sub_pd(load_run(li, P.VY), gather8(P.VY, jx));
+    const __m512d vr2 = _mm512_sub_pd(load_run(li, P.VZ), gather8(P.VZ, jx));
+    const __m512d vn = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vr0, n0), _mm512_mul_pd(vr1, n1)), _mm512_mul_pd(vr2, n2));
+    const __m512d fn = _mm512_sub_pd(_mm512_mul_pd(lookup(T.kn, vc), delta), _mm512_mul_pd(lookup(T.gn, vc), vn));
+    const __m512d wrx = _mm512_add_pd(_mm512_mul_pd(ri, load_run(li, P.WX)), _mm512_mul_pd(rj, gather8(P.WX, jx)));
+    const __m512d wry = _mm512_add_pd(_mm512_mul_pd(ri, load_run(li, P.WY)), _mm512_mul_pd(rj, gather8(P.WY, jx)));
+    const __m512d wrz = _mm512_add_pd(_mm512_mul_pd(ri, load_run(li, P.WZ)), _mm512_mul_pd(rj, gather8(P.WZ, jx)));
+    const __m512d vt0 = _mm512_sub_pd(_mm512_sub_pd(vr0, _mm512_mul_pd(vn, n0)),
+                                      _mm512_sub_pd(_mm512_mul_pd(wry, n2), _mm512_mul_pd(wrz, n1)));
+    const __m512d vt1 = _mm512_sub_pd(_mm512_sub_pd(vr1, _mm512_mul_pd(vn, n1)),
+                                      _mm512_sub_pd(_mm512_mul_pd(wrz, n0), _mm512_mul_pd(wrx, n2)));
+    const __m512d vt2 = _mm512_sub_pd(_mm512_sub_pd(vr2, _mm512_mul_pd(vn, n2)),
+                                      _mm512_sub_pd(_mm512_mul_pd(wrx, n1), _mm512_mul_pd(wry, n0)));
+    // Tangential law (TangentialContactLaw::apply).
+    __m512d h0, h1, h2;
+    if constexpr (load_h) {
+      h0 = gather8(P.HX, b.k + g);
+      h1 = gather8(P.HY, b.k + g);
+      h2 = gather8(P.HZ, b.k + g);
+    } else {
+      h0 = _mm512_load_pd(b.h0 + g);
+      h1 = _mm512_load_pd(b.h1 + g);
+      h2 = _mm512_load_pd(b.h2 + g);
+    }
+    if constexpr (update) {
+      const __m512d old2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, h0), _mm512_mul_pd(h1, h1)), _mm512_mul_pd(h2, h2));
+      const __m512d xn = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, n0), _mm512_mul_pd(h1, n1)), _mm512_mul_pd(h2, n2));
+      h0 = _mm512_sub_pd(h0, _mm512_mul_pd(xn, n0));
+      h1 = _mm512_sub_pd(h1, _mm512_mul_pd(xn, n1));
+      h2 = _mm512_sub_pd(h2, _mm512_mul_pd(xn, n2));
+      const __m512d new2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, h0), _mm512_mul_pd(h1, h1)), _mm512_mul_pd(h2, h2));
+      const __mmask8 pos = _mm512_cmp_pd_mask(new2, zero, _CMP_GT_OQ);
+      const __m512d sc = _mm512_maskz_sqrt_pd(pos, _mm512_maskz_div_pd(pos, old2, new2));
+      h0 = _mm512_add_pd(_mm512_mul_pd(h0, sc), _mm512_mul_pd(vt0, vdt));
+      h1 = _mm512_add_pd(_mm512_mul_pd(h1, sc), _mm512_mul_pd(vt1, vdt));
+      h2 = _mm512_add_pd(_mm512_mul_pd(h2, sc), _mm512_mul_pd(vt2, vdt));
+    }
+    const __m512d nkt = neg(lookup(T.kt, vc)), gt = lookup(T.gt, vc);
+    __m512d ft0 = _mm512_sub_pd(_mm512_mul_pd(nkt, h0), _mm512_mul_pd(gt, vt0));
+    __m512d ft1 = _mm512_sub_pd(_mm512_mul_pd(nkt, h1), _mm512_mul_pd(gt, vt1));
+    __m512d ft2 = _mm512_sub_pd(_mm512_mul_pd(nkt, h2), _mm512_mul_pd(gt, vt2));
+    const __m512d f2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ft0, ft0), _mm512_mul_pd(ft1, ft1)), _mm512_mul_pd(ft2, ft2));
+    const __m512d fcrit = _mm512_mul_pd(lookup(T.mu, vc), _mm512_abs_pd(fn));
+    const __mmask8 slip = _mm512_cmp_pd_mask(f2, _mm512_mul_pd(fcrit, fcrit), _CMP_GT_OQ);
+    if (slip) {
+      const __m512d scale = _mm512_maskz_div_pd(slip, fcrit, _mm512_maskz_sqrt_pd(slip, f2));
+      ft0 = _mm512_mask_mul_pd(ft0, slip, ft0, scale);
+      ft1 = _mm512_mask_mul_pd(ft1, slip, ft1, scale);
+      ft2 = _mm512_mask_mul_pd(ft2, slip, ft2, scale);
+      if constexpr (update) {
+        const __m512d ikt = lookup(T.ikt, vc);
+        h0 = _mm512_mask_mul_pd(h0, slip, neg(_mm512_add_pd(ft0, _mm512_mul_pd(gt, vt0))), ikt);
+        h1 = _mm512_mask_mul_pd(h1, slip, neg(_mm512_add_pd(ft1, _mm512_mul_pd(gt, vt1))), ikt);
+        h2 = _mm512_mask_mul_pd(h2, slip, neg(_mm512_add_pd(ft2, _mm512_mul_pd(gt, vt2))), ikt);
+      }
+    }
+    _mm512_store_pd(b.f0 + g, _mm512_add_pd(_mm512_mul_pd(fn, n0), ft0));
+    _mm512_store_pd(b.f1 + g, _mm512_add_pd(_mm512_mul_pd(fn, n1), ft1));
+    _mm512_store_pd(b.f2 + g, _mm512_add_pd(_mm512_mul_pd(fn, n2), ft2));
+    // c = -(n x F_t); torques (R - delta/2) c on both particles
+    const __m512d c0 = neg(_mm512_sub_pd(_mm512_mul_pd(n1, ft2), _mm512_mul_pd(n2, ft1)));
+    const __m512d c1 = neg(_mm512_sub_pd(_mm512_mul_pd(n2, ft0), _mm512_mul_pd(n0, ft2)));
+    const __m512d c2 = neg(_mm512_sub_pd(_mm512_mul_pd(n0, ft1), _mm512_mul_pd(n1, ft0)));
+    const __m512d hd = _mm512_mul_pd(half, delta);
+    const __m512d lai = _mm512_sub_pd(ri, hd), laj = _mm512_sub_pd(rj, hd);
+    _mm512_store_pd(b.ti0 + g, _mm512_mul_pd(lai, c0));
+    _mm512_store_pd(b.ti1 + g, _mm512_mul_pd(lai, c1));
+    _mm512_store_pd(b.ti2 + g, _mm512_mul_pd(lai, c2));
+    _mm512_store_pd(b.tj0 + g, _mm512_mul_pd(laj, c0));
+    _mm512_store_pd(b.tj1 + g, _mm512_mul_pd(laj, c1));
+    _mm512_store_pd(b.tj2 + g, _mm512_mul_pd(laj, c2));
+    _mm512_store_pd(b.del + g, delta);
+    if constexpr (update) {
+      _mm512_store_pd(b.h0 + g, h0);
+      _mm512_store_pd(b.h1 + g, h1);
+      _mm512_store_pd(b.h2 + g, h2);
+    }
+  }
+}
+
+// (C) for the owned pairs: the sums of scalar_thread's step (2), in list order, into the
+// first-particle sums (F*, T*, zeroed) and the second-particle sums (S*, U*; a second
+// particle not owned is redirected to this thread's dummy slot). Springs in place, or
+// deferred; the pair forces appended to the thread's compact list.
+template <bool update>
+GRANRT_AVX512_FN void batch_sums(const Pass& P, Batch& b, Sweep& sw, Scratch& sc) {
+  const std::size_t hi = sw.hi, nm = P.nm;
+  const std::int32_t dummy = static_cast<std::int32_t>(sw.dummy);
+  const __m256i vhi = _mm256_set1_epi32(static_cast<std::int32_t>(hi));
+  const int n = b.n;
+  // Redirect the second particles not owned (vector compare and blend).
+  for (int g = 0; g < n; g += 8) {
+    const __m256i vj = _mm256_load_si256(reinterpret_cast<const __m256i*>(b.j + g));
+    const __mmask8 own = _mm256_cmplt_epi32_mask(vj, vhi);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(b.j + g), _mm256_mask_blend_epi32(own, _mm256_set1_epi32(dummy), vj));
+  }
+  for (int q = 0; q < n; ++q) {
+    const std::size_t i = static_cast<std::size_t>(b.i[q]);
+    const std::size_t j = static_cast<std::size_t>(b.j[q]);
+    const double f0 = b.f0[q], f1 = b.f1[q], f2 = b.f2[q];
+    P.FX[i] += f0;
+    P.FY[i] += f1;
+    P.FZ[i] += f2;
+    P.TX[i] += b.ti0[q];
+    P.TY[i] += b.ti1[q];
+    P.TZ[i] += b.ti2[q];
+    P.SX[j] -= f0;
+    P.SY[j] -= f1;
+    P.SZ[j] -= f2;
+    P.UX[j] += b.tj0[q];
+    P.UY[j] += b.tj1[q];
+    P.UZ[j] += b.tj2[q];
+  }
+  if constexpr (update) {
+    for (int q = 0; q < n; ++q) {
+      const std::int64_t k = b.k[q];
+      if (b.j[q] == dummy) {
+        const std::size_t j = static_cast<std::size_t>(P.J[k]);
+        if (j < nm) {  // owned by a later thread, which reads the old spring: write it later
+          sc.dk.push_back(static_cast<std::int32_t>(k));
+          sc.dh.push_back(b.h0[q]);
+          sc.dh.push_back(b.h1[q]);
+          sc.dh.push_back(b.h2[q]);
+          continue;
+        }
+      }
+      P.HX[k] = b.h0[q];
+      P.HY[k] = b.h1[q];
+      P.HZ[k] = b.h2[q];
+    }
+  }
+  // Pair forces: append the batch to the compact list (whole groups; the count is exact).
+  const std::size_t at = sc.np;
+  if (sc.pk.size() < at + Batch::kCap) {
+    sc.pk.resize(2 * (at + Batch::kCap));
+    sc.pf0.resize(sc.pk.size());
+    sc.pf1.resize(sc.pk.size());
+    sc.pf2.resize(sc.pk.size());
+  }
+  for (int g = 0; g < n; g += 8) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(sc.pk.data() + at + g),
+                        _mm256_load_si256(reinterpret_cast<const __m256i*>(b.k + g)));
+    _mm512_storeu_pd(sc.pf0.data() + at + g, _mm512_load_pd(b.f0 + g));
+    _mm512_storeu_pd(sc.pf1.data() + at + g, _mm512_load_pd(b.f1 + g));
+    _mm512_storeu_pd(sc.pf2.data() + at + g, _mm512_load_pd(b.f2 + g));
+  }
+  sc.np = at + static_cast<std::size_t>(n);
+  // Statistics: the count, and the largest overlap (ties: lowest pair index).
+  ForceStats& st = sw.st;
+  st.contacts += n;
+  for (int q = 0; q < n; ++q)
+    if (better(b.del[q], b.k[q], st.max_overlap, st.max_pair)) {
+      st.max_overlap = b.del[q];
+      st.max_pair = b.k[q];
+    }
+}
+
+// (C) for the pairs whose first particle belongs to an earlier thread: only the second
+// particle's sums (minus the first particle's force; the second particle's torque), in
+// the order of j's transposed index.
+inline void batch_second_sums(const Pass& P, const Batch& b) {
+  for (int q = 0; q < b.n; ++q) {
+    const std::size_t j = static_cast<std::size_t>(b.j[q]);
+    P.SX[j] -= b.f0[q];
+    P.SY[j] -= b.f1[q];
+    P.SZ[j] -= b.f2[q];
+    P.UX[j] += b.tj0[q];
+    P.UY[j] += b.tj1[q];
+    P.UZ[j] += b.tj2[q];
+  }
+}
+
+// After the sweep: F* T* hold the first-particle sums of [lo, hi). Add the second-
+// particle sums, and gravity, eight particles at a time; particles touching the floor
+// are finished by finish_particle (same order: first, second, floor, gravity).
+template <bool update>
+GRANRT_AVX512_FN void finish_range(const Pass& P, Sweep& sw) {
+  const __m512d g0 = _mm512_set1_pd(P.g[0]), g1 = _mm512_set1_pd(P.g[1]), g2 = _mm512_set1_pd(P.g[2]);
+  const __m512d zero = _mm512_setzero_pd();
+  for (std::size_t i = sw.lo; i < sw.hi; i += 8) {
+    const std::size_t left = sw.hi - i;
+    const __mmask8 lm = left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+    __mmask8 fl = 0;
+    if (P.floor)
+      fl = _mm512_mask_cmp_pd_mask(lm, _mm512_maskz_loadu_pd(lm, P.Z + i), _mm512_maskz_loadu_pd(lm, P.R + i),
+                                   _CMP_LT_OQ);
+    const __mmask8 free = static_cast<__mmask8>(lm & ~fl);
+    const __m512d m = _mm512_maskz_loadu_pd(lm, P.M + i);
+#define GRANRT_FINISH(F, S, G)                                                                                     \
+  _mm512_mask_storeu_pd(                                                                                          \
+      P.F + i, free,                                                                                              \
+      _mm512_add_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(lm, P.F + i), _mm512_maskz_loadu_pd(lm, P.S + i)), _mm512_mul_pd(m, G)))
+    GRANRT_FINISH(FX, SX, g0);
+    GRANRT_FINISH(FY, SY, g1);
+    GRANRT_FINISH(FZ, SZ, g2);
+#undef GRANRT_FINISH
+#define GRANRT_FINISH(T, U) \
+  _mm512_mask_storeu_pd(P.T + i, free, _mm512_add_pd(_mm512_maskz_loadu_pd(lm, P.T + i), _mm512_maskz_loadu_pd(lm, P.U + i)))
+    GRANRT_FINISH(TX, UX);
+    GRANRT_FINISH(TY, UY);
+    GRANRT_FINISH(TZ, UZ);
+#undef GRANRT_FINISH
+    _mm512_mask_storeu_pd(P.FLX + i, free, zero);
+    _mm512_mask_storeu_pd(P.FLY + i, free, zero);
+    _mm512_mask_storeu_pd(P.FLZ + i, free, zero);
+    if constexpr (update) {
+      _mm512_mask_storeu_pd(P.HWX + i, free, zero);
+      _mm512_mask_storeu_pd(P.HWY + i, free, zero);
+      _mm512_mask_storeu_pd(P.HWZ + i, free, zero);
+    }
+    for (unsigned f = fl; f != 0; f &= f - 1) {
+      const std::size_t u = i + static_cast<std::size_t>(__builtin_ctz(f));
+      sw.fx = P.FX[u];
+      sw.fy = P.FY[u];
+      sw.fz = P.FZ[u];
+      sw.tx = P.TX[u];
+      sw.ty = P.TY[u];
+      sw.tz = P.TZ[u];
+      finish_particle<update>(P, sw, u);
+    }
+  }
+}
+
+// (B) and (C) on the batch, then empty it.
+template <bool update, bool owned>
+GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw, Scratch& sc) {
+  GRANRT_PROF_START(t0);
+  batch_law<update, owned, !owned>(P, T, b);
+  GRANRT_PROF_ADD(law, t0);
+  if constexpr (owned) batch_sums<update>(P, b, sw, sc);
+  else batch_second_sums(P, b);
+  GRANRT_PROF_ADD(sums, t0);
+  b.n = 0;
+}
+
+// (A) over `count` pairs given by contiguous arrays (I, Jp: particles, CD: image code,
+// SPp: species pair; K: pair index, or nullptr for pair index k0 + t). `owned`: the
+// thread's own range (nondecreasing I; springs read here and zeroed when separated).
+template <bool update, bool owned>
+GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::int32_t* I, const std::int32_t* Jp,
+                                  const std::uint8_t* CD, const std::uint8_t* SPp, const std::int32_t* K,
+                                  std::int64_t k0, std::int64_t count, Batch& b, Sweep& sw, Scratch& sc) {
+  const Table9 tsx = table9(P.shx), tsy = table9(P.shy);
+  const __m512d zero = _mm512_setzero_pd();
+  const __m256i iota = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
+  alignas(32) std::int32_t ti[8], tj[8];
+  for (std::int64_t t = 0; t < count; t += 8) {
+    const std::int64_t left = count - t;
+    const __mmask8 lm = left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+    const std::int32_t *ii = I + t, *jj = Jp + t;
+    if (left < 8) {  // the last group: pad the indices with the last pair's
+      for (int l = 0; l < 8; ++l) {
+        ti[l] = ii[l < left ? l : left - 1];
+        tj[l] = jj[l < left ? l : left - 1];
+      }
+      ii = ti;
+      jj = tj;
+    }
+    const __m512i code = _mm512_cvtepu8_epi64(_mm_maskz_loadu_epi8(lm, CD + t));
+    RunLoad li;
+    if constexpr (owned) li = run_load(ii, P.n_all);
+    else {
+      li.mode = 2;
+      li.idx = ii;
+    }
+    const __m512d xi = load_run(li, P.X), xj = gather8(P.X, jj);
+    const __m512d yi = load_run(li, P.Y), yj = gather8(P.Y, jj);
+    const __m512d zi = load_run(li, P.Z), zj = gather8(P.Z, jj);
+    const __m512d ri = load_run(li, P.R), rj = gather8(P.R, jj);
+    const __m512d dx = _mm512_add_pd(_mm512_sub_pd(xi, xj), lookup(tsx, code));
+    const __m512d dy = _mm512_add_pd(_mm512_sub_pd(yi, yj), lookup(tsy, code));
+    const __m512d dz = _mm512_sub_pd(zi, zj);
+    const __m512d rsum = _mm512_add_pd(ri, rj);
+    const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    // Touching: !(r2 >= rsum^2), as the scalar test.
+    const __mmask8 m = _mm512_mask_cmp_pd_mask(lm, r2, _mm512_mul_pd(rsum, rsum), _CMP_NGE_UQ);
+    __m512d h0 = zero, h1 = zero, h2 = zero;
+    if constexpr (owned) {
+      const std::int64_t k = k0 + t;
+      h0 = _mm512_maskz_loadu_pd(lm, P.HX + k);
+      h1 = _mm512_maskz_loadu_pd(lm, P.HY + k);
+      h2 = _mm512_maskz_loadu_pd(lm, P.HZ + k);
+      if constexpr (update) {  // separated: the spring becomes +0 (only stored where it is not)
+        const __m512i bits = _mm512_or_si512(_mm512_or_si512(_mm512_castpd_si512(h0), _mm512_castpd_si512(h1)),
+                                             _mm512_castpd_si512(h2));
+        const __mmask8 clear = static_cast<__mmask8>(_mm512_test_epi64_mask(bits, bits) & lm & ~m);
+        if (clear) {
+          _mm512_mask_storeu_pd(P.HX + k, clear, zero);
+          _mm512_mask_storeu_pd(P.HY + k, clear, zero);
+          _mm512_mask_storeu_pd(P.HZ + k, clear, zero);
+        }
+      }
+    }
+    if (m == 0) continue;
+    const int at = b.n;
+    _mm512_storeu_pd(b.dx + at, _mm512_maskz_compress_pd(m, dx));
+    _mm512_storeu_pd(b.dy + at, _mm512_maskz_compress_pd(m, dy));
+    _mm512_storeu_pd(b.dz + at, _mm512_maskz_compress_pd(m, dz));
+    _mm512_storeu_pd(b.r2 + at, _mm512_maskz_compress_pd(m, r2));
+    _mm512_storeu_pd(b.ri + at, _mm512_maskz_compress_pd(m, ri));
+    _mm512_storeu_pd(b.rj + at, _mm512_maskz_compress_pd(m, rj));
+    if constexpr (owned) {
+      _mm512_storeu_pd(b.h0 + at, _mm512_maskz_compress_pd(m, h0));
+      _mm512_storeu_pd(b.h1 + at, _mm512_maskz_compress_pd(m, h1));
+      _mm512_storeu_pd(b.h2 + at, _mm512_maskz_compress_pd(m, h2));
+    }
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + at),
+                        _mm256_maskz_compress_epi32(m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ii))));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + at),
+                        _mm256_maskz_compress_epi32(m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(jj))));
+    const __m256i sp = _mm256_cvtepu8_epi32(_mm_maskz_loadu_epi8(lm, SPp + t));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.c + at), _mm256_maskz_compress_epi32(m, sp));
+    const __m256i vk = K ? _mm256_maskz_loadu_epi32(lm, K + t)
+                         : _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(k0 + t)), iota);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.k + at), _mm256_maskz_compress_epi32(m, vk));
+    b.n = at + __builtin_popcount(m);
+    if (b.n >= Batch::kFlush) flush<update, owned>(P, T, b, sw, sc);
+  }
+  if (b.n > 0) flush<update, owned>(P, T, b, sw, sc);
+}
+
+template <bool update>
+GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
+  VecCoef T;
+  T.kn = table9(P.C->kn);
+  T.gn = table9(P.C->gn);
+  T.kt = table9(P.C->kt);
+  T.ikt = table9(P.C->ikt);
+  T.gt = table9(P.C->gt);
+  T.mu = table9(P.C->mu);
+  Batch b;
+  const std::size_t lo = sw.lo, hi = sw.hi;
+  GRANRT_PROF_START(t0);
+  // Sums start at zero: first-particle sums in F*, T*, second-particle sums in S*, U*
+  // (and this thread's dummy slot).
+  for (double* a : {P.FX, P.FY, P.FZ, P.TX, P.TY, P.TZ, P.SX, P.SY, P.SZ, P.UX, P.UY, P.UZ})
+    std::fill(a + lo, a + hi, 0.0);
+  for (double* a : {P.SX, P.SY, P.SZ, P.UX, P.UY, P.UZ}) a[sw.dummy] = 0.0;
+  sc.np = 0;
+  sc.dk.clear();
+  sc.dh.clear();
+  // (1) The pairs from earlier ranges (scalar_thread (1)): the first entries of each
+  // owned j's transposed index.
+  sc.i.clear();
+  sc.j.clear();
+  sc.k.clear();
+  sc.code.clear();
+  sc.sp.clear();
+  if (lo > 0)
+    for (std::size_t j = lo; j < hi; ++j)
+      for (std::int64_t q = P.TOFF[j]; q < P.TOFF[j + 1]; ++q) {
+        const std::int32_t a = P.TF[q];
+        if (static_cast<std::size_t>(a) >= lo) break;
+        const std::int64_t k = P.TP[q];
+        sc.i.push_back(a);
+        sc.j.push_back(static_cast<std::int32_t>(j));
+        sc.k.push_back(static_cast<std::int32_t>(k));
+        sc.code.push_back(P.CODE[k]);
+        sc.sp.push_back(P.SP[k]);
+      }
+  GRANRT_PROF_ADD(collect, t0);
+  if (!sc.i.empty())
+    sweep_pairs<update, false>(P, T, sc.i.data(), sc.j.data(), sc.code.data(), sc.sp.data(), sc.k.data(), 0,
+                               static_cast<std::int64_t>(sc.i.size()), b, sw, sc);
+  GRANRT_PROF_ADD(boundary, t0);
+  // (2) The owned pairs in list order.
+  const std::int64_t k0 = P.OFF[lo], k1 = P.OFF[hi];
+  sweep_pairs<update, true>(P, T, P.F + k0, P.J + k0, P.CODE + k0, P.SP + k0, nullptr, k0, k1 - k0, b, sw, sc);
+  GRANRT_PROF_ADD(sweep, t0);
+  finish_range<update>(P, sw);
+  GRANRT_PROF_ADD(finish, t0);
+}
+
+bool avx512_usable() {
+  static const bool ok = [] {
+    const char* e = std::getenv("GRANRT_DEM_KERNEL");
+    if (e && std::strcmp(e, "scalar") == 0) return false;
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq");
+  }();
+  return ok;
+}
+#endif  // GRANRT_DEM_AVX512
 }  // namespace
+
+void ContactForces::dense_pair_forces() const {
+  if (!pf_sparse_) return;
+  pfx_.assign(pf_pairs_, 0.0);
+  pfy_.assign(pf_pairs_, 0.0);
+  pfz_.assign(pf_pairs_, 0.0);
+  for (const ThreadScratch& sc : scratch_)
+    for (std::size_t q = 0; q < sc.np; ++q) {
+      pfx_[sc.pk[q]] = sc.pf0[q];
+      pfy_[sc.pk[q]] = sc.pf1[q];
+      pfz_[sc.pk[q]] = sc.pf2[q];
+    }
+  pf_sparse_ = false;
+}
+
+bool ContactForces::vector_kernel() {
+#if GRANRT_DEM_AVX512
+  return avx512_usable();
+#else
+  return false;
+#endif
+}
 
 ForceStats ContactForces::compute(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
                                   const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor,
@@ -105,48 +887,91 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   const CoefTable C(coef);
   const std::size_t nm = p.n_moving;
   const std::size_t np = list.pairs();
-  pfx_.resize(np);
-  pfy_.resize(np);
-  pfz_.resize(np);
+  const int nt = thread_count(threads);
+  const bool vec = vector_kernel() && np < (std::size_t{1} << 31) && p.size() < (std::size_t{1} << 31);
+  if (!vec) {
+    pfx_.resize(np);
+    pfy_.resize(np);
+    pfz_.resize(np);
+    if constexpr (update) {
+      hnx_.resize(np);
+      hny_.resize(np);
+      hnz_.resize(np);
+    }
+  }
+  pf_sparse_ = vec;
+  pf_pairs_ = np;
   flx_.resize(nm);
   fly_.resize(nm);
   flz_.resize(nm);
-  for (std::vector<double>* v : {&sx_, &sy_, &sz_, &ux_, &uy_, &uz_}) v->resize(nm);
-  if constexpr (update) {
-    hnx_.resize(np);
-    hny_.resize(np);
-    hnz_.resize(np);
-  }
+  // Second-particle sums, plus one dummy slot per thread (vector pass).
+  for (std::vector<double>* v : {&sx_, &sy_, &sz_, &ux_, &uy_, &uz_}) v->resize(nm + static_cast<std::size_t>(nt));
+  if (scratch_.size() < static_cast<std::size_t>(nt)) scratch_.resize(static_cast<std::size_t>(nt));
   const auto shx = box.shift_x(), shy = box.shift_y();
-
-  const double *X = p.x.data(), *Y = p.y.data(), *Z = p.z.data();
-  const double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
-  const double *WX = p.wx.data(), *WY = p.wy.data(), *WZ = p.wz.data();
-  const double* R = p.radius.data();
-  const std::int8_t* S = p.species.data();
-  const std::int32_t* J = list.second().data();
-  const std::uint8_t* CODE = list.shift_code().data();
-  const std::int64_t* OFF = list.offset().data();
-  const std::int64_t* TOFF = list.t_offset().data();
-  const std::int64_t* TP = list.t_pairs().data();
-  const std::int32_t* TF = list.t_first().data();
-  const std::uint8_t* TCODE = list.t_code().data();
+  Pass P;
+  P.X = p.x.data();
+  P.Y = p.y.data();
+  P.Z = p.z.data();
+  P.VX = p.vx.data();
+  P.VY = p.vy.data();
+  P.VZ = p.vz.data();
+  P.WX = p.wx.data();
+  P.WY = p.wy.data();
+  P.WZ = p.wz.data();
+  P.R = p.radius.data();
+  P.M = p.mass.data();
+  P.S = p.species.data();
+  P.F = list.first().data();
+  P.J = list.second().data();
+  P.CODE = list.shift_code().data();
+  P.SP = list.species_pair().data();
+  P.OFF = list.offset().data();
+  P.TOFF = list.t_offset().data();
+  P.TP = list.t_pairs().data();
+  P.TF = list.t_first().data();
+  P.TCODE = list.t_code().data();
   // Springs are read from hist and the advanced ones written to a second buffer that
   // replaces it at the end: a boundary pair is evaluated by two threads, both from the
   // old spring.
-  const double *HX = hist.xi_x.data(), *HY = hist.xi_y.data(), *HZ = hist.xi_z.data();
-  double *NX = update ? hnx_.data() : nullptr, *NY = update ? hny_.data() : nullptr,
-         *NZ = update ? hnz_.data() : nullptr;
-  double *PFX = pfx_.data(), *PFY = pfy_.data(), *PFZ = pfz_.data();
+  P.HX = hist.xi_x.data();
+  P.HY = hist.xi_y.data();
+  P.HZ = hist.xi_z.data();
+  P.NX = update ? hnx_.data() : nullptr;
+  P.NY = update ? hny_.data() : nullptr;
+  P.NZ = update ? hnz_.data() : nullptr;
+  P.PFX = pfx_.data();
+  P.PFY = pfy_.data();
+  P.PFZ = pfz_.data();
   // Second-particle sums (force, torque), one chain per particle in pair order.
-  double *SX = sx_.data(), *SY = sy_.data(), *SZ = sz_.data();
-  double *UX = ux_.data(), *UY = uy_.data(), *UZ = uz_.data();
-  double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
-  double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
-  double *FLX = flx_.data(), *FLY = fly_.data(), *FLZ = flz_.data();
-  double *HWX = p.hwx.data(), *HWY = p.hwy.data(), *HWZ = p.hwz.data();
+  P.SX = sx_.data();
+  P.SY = sy_.data();
+  P.SZ = sz_.data();
+  P.UX = ux_.data();
+  P.UY = uy_.data();
+  P.UZ = uz_.data();
+  P.FX = p.fx.data();
+  P.FY = p.fy.data();
+  P.FZ = p.fz.data();
+  P.TX = p.tx.data();
+  P.TY = p.ty.data();
+  P.TZ = p.tz.data();
+  P.FLX = flx_.data();
+  P.FLY = fly_.data();
+  P.FLZ = flz_.data();
+  P.HWX = p.hwx.data();
+  P.HWY = p.hwy.data();
+  P.HWZ = p.hwz.data();
+  P.shx = shx.data();
+  P.shy = shy.data();
+  P.C = &C;
+  P.dt = dt;
+  P.g[0] = g[0];
+  P.g[1] = g[1];
+  P.g[2] = g[2];
+  P.floor = floor;
+  P.nm = nm;
+  P.n_all = p.size();
 
-  const int nt = thread_count(threads);
   total = ForceStats{};
   std::vector<ForceStats> per(nt);
   bool go = true;
@@ -162,157 +987,25 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     const bool run_here = prologue == nullptr || (*prologue)(t, team);
     if (t == 0) go = run_here;
     if (run_here) {
-      ForceStats st;
-      double floor_max = 0;
-      std::int64_t floor_arg = -1;
       // This thread owns the particles [lo, hi) and writes only their forces and sums.
-      const std::size_t lo = nm * static_cast<std::size_t>(t) / team, hi = nm * static_cast<std::size_t>(t + 1) / team;
-      // (1) Second-particle sums start at zero; for each owned j they first receive the
-      // pairs whose first particle lies below lo (an earlier thread's range), evaluated
-      // here from j's side. These are the first entries of j's transposed index, so the
-      // chain order is the single-thread order.
-      for (std::size_t j = lo; j < hi; ++j) {
-        double sx = 0, sy = 0, sz = 0, ux = 0, uy = 0, uz = 0;
-        const double xj = X[j], yj = Y[j], zj = Z[j], rj = R[j];
-        for (std::int64_t q = TOFF[j]; q < TOFF[j + 1]; ++q) {
-          const std::int32_t a = TF[q];
-          if (static_cast<std::size_t>(a) >= lo) break;
-          const double dx = xj - X[a] + shx[TCODE[q]];
-          const double dy = yj - Y[a] + shy[TCODE[q]];
-          const double dz = zj - Z[a];
-          const double ra = R[a];
-          const double rsum = ra + rj;
-          const double r2 = dx * dx + dy * dy + dz * dz;
-          if (r2 >= rsum * rsum) continue;
-          const std::int64_t k = TP[q];
-          const double vr[3] = {VX[j] - VX[a], VY[j] - VY[a], VZ[j] - VZ[a]};
-          const double rw_a[3] = {ra * WX[a], ra * WY[a], ra * WZ[a]};
-          const double rw_j[3] = {rj * WX[j], rj * WY[j], rj * WZ[j]};
-          double h[3] = {-HX[k], -HY[k], -HZ[k]};  // stored as seen from the first particle
-          PairOut o;
-          pair_kernel<update>(dx, dy, dz, r2, rsum, vr, rw_a, rw_j, h, dt, C, S[a] * kNumSpecies + S[j], o);
-          // o.f = -F_first exactly: adding it is the chain's "minus F_first".
-          const double lj = rj - 0.5 * o.delta;
-          sx += o.f[0];
-          sy += o.f[1];
-          sz += o.f[2];
-          ux += lj * o.c[0];
-          uy += lj * o.c[1];
-          uz += lj * o.c[2];
-        }
-        SX[j] = sx;
-        SY[j] = sy;
-        SZ[j] = sz;
-        UX[j] = ux;
-        UY[j] = uy;
-        UZ[j] = uz;
-      }
-      // (2) Owned particles in index order: pairs with i first, in list order, summed on
-      // i and pushed onto the partner's chain (if owned; a later thread evaluates the
-      // pair itself in its step (1)). Since first < second, i's chain is complete when
-      // its turn comes: F_i = (pairs as first) + (pairs as second), floor, gravity.
-      for (std::size_t i = lo; i < hi; ++i) {
-        const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
-        const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
-        const double rw_i[3] = {ri * WX[i], ri * WY[i], ri * WZ[i]};
-        const int si = S[i] * kNumSpecies;
-        double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-        for (std::int64_t k = OFF[i]; k < OFF[i + 1]; ++k) {
-          const std::int32_t j = J[k];
-          const double dx = xi - X[j] + shx[CODE[k]];
-          const double dy = yi - Y[j] + shy[CODE[k]];
-          const double dz = zi - Z[j];
-          const double rj = R[j];
-          const double rsum = ri + rj;
-          const double r2 = dx * dx + dy * dy + dz * dz;
-          if (r2 >= rsum * rsum) {
-            if constexpr (update) NX[k] = NY[k] = NZ[k] = 0.0;
-            PFX[k] = PFY[k] = PFZ[k] = 0.0;
-            continue;
-          }
-          const double vr[3] = {vxi - VX[j], vyi - VY[j], vzi - VZ[j]};
-          const double rw_j[3] = {rj * WX[j], rj * WY[j], rj * WZ[j]};
-          double h[3] = {HX[k], HY[k], HZ[k]};
-          PairOut o;
-          pair_kernel<update>(dx, dy, dz, r2, rsum, vr, rw_i, rw_j, h, dt, C, si + S[j], o);
-          if constexpr (update) {
-            NX[k] = h[0];
-            NY[k] = h[1];
-            NZ[k] = h[2];
-          }
-          const double li = ri - 0.5 * o.delta;
-          fxi += o.f[0];
-          fyi += o.f[1];
-          fzi += o.f[2];
-          txi += li * o.c[0];
-          tyi += li * o.c[1];
-          tzi += li * o.c[2];
-          PFX[k] = o.f[0];
-          PFY[k] = o.f[1];
-          PFZ[k] = o.f[2];
-          if (static_cast<std::size_t>(j) < hi) {  // base particles (j >= n_moving) are never owned
-            const double lj = rj - 0.5 * o.delta;
-            SX[j] -= o.f[0];
-            SY[j] -= o.f[1];
-            SZ[j] -= o.f[2];
-            UX[j] += lj * o.c[0];
-            UY[j] += lj * o.c[1];
-            UZ[j] += lj * o.c[2];
-          }
-          ++st.contacts;
-          if (better(o.delta, k, st.max_overlap, st.max_pair)) {
-            st.max_overlap = o.delta;
-            st.max_pair = k;
-          }
-        }
-        double fx = fxi + SX[i], fy = fyi + SY[i], fz = fzi + SZ[i];
-        double tx = txi + UX[i], ty = tyi + UY[i], tz = tzi + UZ[i];
-        if (floor && zi < ri) {
-          const double delta = ri - zi;
-          const int c = si + kBase;
-          const double n[3] = {0.0, 0.0, 1.0};
-          const double vn = vzi;
-          const double fn = NormalContactLaw::force(C.kn[c], C.gn[c], delta, vn);
-          const double wrx = rw_i[0], wry = rw_i[1];
-          const double vt[3] = {vxi - wry, vyi + wrx, 0.0};
-          double h[3] = {HWX[i], HWY[i], HWZ[i]};
-          double ft[3];
-          TangentialContactLaw::apply<update>(n, vt, h, dt, C.kt[c], C.ikt[c], C.gt[c], C.mu[c] * std::fabs(fn), ft);
-          if constexpr (update) {
-            HWX[i] = h[0];
-            HWY[i] = h[1];
-            HWZ[i] = h[2];
-          }
-          fx += ft[0];
-          fy += ft[1];
-          fz += fn + ft[2];
-          FLX[i] = ft[0];
-          FLY[i] = ft[1];
-          FLZ[i] = fn + ft[2];
-          const double l = ri;  // lever arm: the radius (as LAMMPS fix wall/gran)
-          // T = -l n x F_t with n = z: n x F_t = (-F_ty, F_tx, 0)
-          tx += l * ft[1];
-          ty -= l * ft[0];
-          ++st.floor_contacts;
-          if (better(delta, static_cast<std::int64_t>(i), floor_max, floor_arg)) {
-            floor_max = delta;
-            floor_arg = static_cast<std::int64_t>(i);
-          }
-        } else {
-          FLX[i] = FLY[i] = FLZ[i] = 0.0;
-          if constexpr (update) HWX[i] = HWY[i] = HWZ[i] = 0.0;
-        }
-        const double m = p.mass[i];
-        FX[i] = fx + m * g[0];
-        FY[i] = fy + m * g[1];
-        FZ[i] = fz + m * g[2];
-        TX[i] = tx;
-        TY[i] = ty;
-        TZ[i] = tz;
-      }
-      if (floor_max > st.max_overlap) {
-        st.max_overlap = floor_max;
-        st.max_floor = floor_arg;
+      Sweep sw;
+      sw.lo = nm * static_cast<std::size_t>(t) / team;
+      sw.hi = nm * static_cast<std::size_t>(t + 1) / team;
+      sw.dummy = nm + static_cast<std::size_t>(t);
+#if GRANRT_DEM_AVX512
+#ifdef GRANRT_DEM_PROFILE
+      kprof_on = t == 0;
+      if (t == 0) ++kprof.calls;
+#endif
+      if (vec) avx512_thread<update>(P, sw, scratch_[static_cast<std::size_t>(t)]);
+      else scalar_thread<update>(P, sw);
+#else
+      scalar_thread<update>(P, sw);
+#endif
+      ForceStats& st = sw.st;
+      if (sw.floor_max > st.max_overlap) {
+        st.max_overlap = sw.floor_max;
+        st.max_floor = sw.floor_arg;
         st.max_pair = -1;
       }
       per[t] = st;
@@ -320,9 +1013,20 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   }
   if (!go) return false;
   if constexpr (update) {
-    hist.xi_x.swap(hnx_);
-    hist.xi_y.swap(hny_);
-    hist.xi_z.swap(hnz_);
+    if (vec) {  // the springs of pairs evaluated by two threads, deferred by the first
+      for (int t = 0; t < nt; ++t) {
+        const ThreadScratch& sc = scratch_[static_cast<std::size_t>(t)];
+        for (std::size_t q = 0; q < sc.dk.size(); ++q) {
+          hist.xi_x[sc.dk[q]] = sc.dh[3 * q];
+          hist.xi_y[sc.dk[q]] = sc.dh[3 * q + 1];
+          hist.xi_z[sc.dk[q]] = sc.dh[3 * q + 2];
+        }
+      }
+    } else {
+      hist.xi_x.swap(hnx_);
+      hist.xi_y.swap(hny_);
+      hist.xi_z.swap(hnz_);
+    }
   }
   for (int t = 0; t < nt; ++t) {
     const ForceStats& s = per[t];

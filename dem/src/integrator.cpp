@@ -9,6 +9,17 @@
 #include <omp.h>
 #endif
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(GRANRT_DEM_NO_AVX512)
+#define GRANRT_DEM_AVX512 1
+// GCC 12 reports the intrinsics' _mm512_undefined_*() sources as maybe-uninitialized.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#else
+#define GRANRT_DEM_AVX512 0
+#endif
+
+#include "granrt/dem/contact_forces.hpp"
+
 namespace granrt::dem {
 
 namespace {
@@ -20,6 +31,88 @@ int thread_count(int threads) {
   return 1;
 #endif
 }
+
+#if GRANRT_DEM_AVX512
+// kick_drift_range eight particles at a time: the same element-wise operations in the
+// same order (no FMA contraction in this library), so bit-identical. The reductions are
+// exact whatever the order: max and min ignore NaN as std::max(acc, x) and
+// std::min(acc, x) do (a NaN is flagged through `finite`).
+__attribute__((target("avx512f,avx512vl,avx512dq"))) DriftResult kick_drift_avx512(Particles& p, double dt,
+                                                                                      std::size_t begin,
+                                                                                      std::size_t end,
+                                                                                      bool close_first) {
+#if GRANRT_DEM_AVX512
+  if (ContactForces::vector_kernel()) return kick_drift_avx512(p, dt, begin, end, close_first);
+#endif
+  const double h = 0.5 * dt;
+  double *X = p.x.data(), *Y = p.y.data(), *Z = p.z.data();
+  double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
+  double *WX = p.wx.data(), *WY = p.wy.data(), *WZ = p.wz.data();
+  const double *FX = p.fx.data(), *FY = p.fy.data(), *FZ = p.fz.data();
+  const double *TX = p.tx.data(), *TY = p.ty.data(), *TZ = p.tz.data();
+  const double *IM = p.inv_mass.data(), *II = p.inv_inertia.data();
+  const double *X0 = p.x0.data(), *Y0 = p.y0.data(), *Z0 = p.z0.data();
+  const __m512d vh = _mm512_set1_pd(h), vdt = _mm512_set1_pd(dt), big = _mm512_set1_pd(1e300);
+  __m512d dmax = _mm512_setzero_pd(), zmin = _mm512_set1_pd(1e300), zmax = _mm512_set1_pd(-1e300);
+  __mmask8 bad = 0;
+  for (std::size_t i = begin; i < end; i += 8) {
+    const std::size_t left = end - i;
+    const __mmask8 m = left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+#define LD(A) _mm512_maskz_loadu_pd(m, A + i)
+    const __m512d a = _mm512_mul_pd(vh, LD(IM)), b = _mm512_mul_pd(vh, LD(II));
+    const __m512d fx = LD(FX), fy = LD(FY), fz = LD(FZ), tx = LD(TX), ty = LD(TY), tz = LD(TZ);
+    __m512d vx = LD(VX), vy = LD(VY), vz = LD(VZ), wx = LD(WX), wy = LD(WY), wz = LD(WZ);
+    if (close_first) {
+      vx = _mm512_add_pd(vx, _mm512_mul_pd(a, fx));
+      vy = _mm512_add_pd(vy, _mm512_mul_pd(a, fy));
+      vz = _mm512_add_pd(vz, _mm512_mul_pd(a, fz));
+      wx = _mm512_add_pd(wx, _mm512_mul_pd(b, tx));
+      wy = _mm512_add_pd(wy, _mm512_mul_pd(b, ty));
+      wz = _mm512_add_pd(wz, _mm512_mul_pd(b, tz));
+    }
+    vx = _mm512_add_pd(vx, _mm512_mul_pd(a, fx));
+    vy = _mm512_add_pd(vy, _mm512_mul_pd(a, fy));
+    vz = _mm512_add_pd(vz, _mm512_mul_pd(a, fz));
+    wx = _mm512_add_pd(wx, _mm512_mul_pd(b, tx));
+    wy = _mm512_add_pd(wy, _mm512_mul_pd(b, ty));
+    wz = _mm512_add_pd(wz, _mm512_mul_pd(b, tz));
+    _mm512_mask_storeu_pd(VX + i, m, vx);
+    _mm512_mask_storeu_pd(VY + i, m, vy);
+    _mm512_mask_storeu_pd(VZ + i, m, vz);
+    _mm512_mask_storeu_pd(WX + i, m, wx);
+    _mm512_mask_storeu_pd(WY + i, m, wy);
+    _mm512_mask_storeu_pd(WZ + i, m, wz);
+    const __m512d x = _mm512_add_pd(LD(X), _mm512_mul_pd(vdt, vx));
+    const __m512d y = _mm512_add_pd(LD(Y), _mm512_mul_pd(vdt, vy));
+    const __m512d z = _mm512_add_pd(LD(Z), _mm512_mul_pd(vdt, vz));
+    _mm512_mask_storeu_pd(X + i, m, x);
+    _mm512_mask_storeu_pd(Y + i, m, y);
+    _mm512_mask_storeu_pd(Z + i, m, z);
+    const __m512d ex = _mm512_sub_pd(x, LD(X0)), ey = _mm512_sub_pd(y, LD(Y0)), ez = _mm512_sub_pd(z, LD(Z0));
+#undef LD
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ex, ex), _mm512_mul_pd(ey, ey)), _mm512_mul_pd(ez, ez));
+    const __m512d s = _mm512_add_pd(
+        _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(_mm512_add_pd(vx, vy), vz), wx), wy), wz);
+    // !(d2 < 1e300) | !isfinite(s)  (fpclass 0x99: NaN or infinity)
+    bad |= static_cast<__mmask8>((_mm512_cmp_pd_mask(d2, big, _CMP_NLT_UQ) | _mm512_fpclass_pd_mask(s, 0x99)) & m);
+    // std::max(dmax, d2) = dmax < d2 ? d2 : dmax; std::min(zmin, z) = z < zmin ? z : zmin
+    dmax = _mm512_mask_mov_pd(dmax, _mm512_mask_cmp_pd_mask(m, dmax, d2, _CMP_LT_OQ), d2);
+    zmin = _mm512_mask_mov_pd(zmin, _mm512_mask_cmp_pd_mask(m, z, zmin, _CMP_LT_OQ), z);
+    zmax = _mm512_mask_mov_pd(zmax, _mm512_mask_cmp_pd_mask(m, zmax, z, _CMP_LT_OQ), z);
+  }
+  alignas(64) double dm[8], zn[8], zx[8];
+  _mm512_store_pd(dm, dmax);
+  _mm512_store_pd(zn, zmin);
+  _mm512_store_pd(zx, zmax);
+  double d = 0, lo = 1e300, hi = -1e300;
+  for (int l = 0; l < 8; ++l) {
+    d = std::max(d, dm[l]);
+    lo = std::min(lo, zn[l]);
+    hi = std::max(hi, zx[l]);
+  }
+  return {d, bad == 0, lo, hi};
+}
+#endif
 }  // namespace
 
 DriftResult VelocityVerlet::kick_drift_range(Particles& p, double dt, std::size_t begin, std::size_t end,

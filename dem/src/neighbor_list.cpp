@@ -11,6 +11,7 @@
 #include <omp.h>
 #endif
 
+#include "granrt/dem/species.hpp"
 #include "granrt/errors.hpp"
 
 namespace granrt::dem {
@@ -59,7 +60,7 @@ void NeighborList::bin(const Particles& p, const PeriodicBox& box, double min_ce
 void NeighborList::build(const Particles& p, const PeriodicBox& box, double skin, double min_cell, int threads) {
   bin(p, box, min_cell, grid_);
   const CellGrid& g = grid_;
-  const std::size_t nm = p.n_moving, n = p.size();
+  const std::size_t nm = p.n_moving;
   const auto sx = box.shift_x(), sy = box.shift_y();
   const double* X = p.x.data();
   const double* Y = p.y.data();
@@ -134,7 +135,7 @@ void NeighborList::build(const Particles& p, const PeriodicBox& box, double skin
     std::copy(loc_code[t].begin(), loc_code[t].end(), code_.begin() + static_cast<std::ptrdiff_t>(o));
     o += loc_second[t].size();
   }
-  index(nm, n);
+  index(p);
   ++builds_;
 }
 
@@ -150,11 +151,15 @@ void NeighborList::restore(const Particles& p, std::vector<std::int32_t> first, 
   second_ = std::move(second);
   code_ = std::move(code);
   builds_ = builds;
-  index(p.n_moving, p.size());
+  index(p);
 }
 
-void NeighborList::index(std::size_t nm, std::size_t n) {
+void NeighborList::index(const Particles& p) {
+  const std::size_t nm = p.n_moving, n = p.size();
   const std::size_t np = second_.size();
+  spair_.resize(np);
+  for (std::size_t k = 0; k < np; ++k)
+    spair_[k] = static_cast<std::uint8_t>(p.species[first_[k]] * kNumSpecies + p.species[second_[k]]);
   offset_.assign(nm + 1, 0);
   for (std::size_t k = 0; k < np; ++k) ++offset_[first_[k] + 1];
   for (std::size_t i = 0; i < nm; ++i) offset_[i + 1] += offset_[i];

@@ -66,23 +66,56 @@ class ContactForces {
                   ContactHistory& hist, const PeriodicBox& box, const PairCoefficients& coef,
                   const std::array<double, 3>& g, double dt, bool floor, int threads);
 
-  /// Force on the first particle of each pair (N), from the last compute().
-  const std::vector<double>& pair_fx() const { return pfx_; }
-  const std::vector<double>& pair_fy() const { return pfy_; }
-  const std::vector<double>& pair_fz() const { return pfz_; }
+  /// Force on the first particle of each pair (N), from the last compute() (the vector
+  /// kernel keeps them per contact; the per-pair arrays are filled on first access).
+  const std::vector<double>& pair_fx() const {
+    dense_pair_forces();
+    return pfx_;
+  }
+  const std::vector<double>& pair_fy() const {
+    dense_pair_forces();
+    return pfy_;
+  }
+  const std::vector<double>& pair_fz() const {
+    dense_pair_forces();
+    return pfz_;
+  }
   /// Floor force on each moving particle (N), zero without floor contact.
   const std::vector<double>& floor_fx() const { return flx_; }
   const std::vector<double>& floor_fy() const { return fly_; }
   const std::vector<double>& floor_fz() const { return flz_; }
+
+  /// True when the pass runs the AVX-512 kernel (x86-64 CPU with AVX-512 F/VL/BW/DQ and
+  /// GRANRT_DEM_KERNEL != "scalar"); its results are bit-identical to the portable one.
+  static bool vector_kernel();
+
+  /// Per-thread scratch of the vector kernel.
+  struct ThreadScratch {
+    // pairs whose first particle belongs to an earlier thread's range
+    std::vector<std::int32_t> i, j, k;
+    std::vector<std::uint8_t> code, sp;
+    // this thread's contacts: pair index and force on the first particle (np entries)
+    std::vector<std::int32_t> pk;
+    std::vector<double> pf0, pf1, pf2;
+    std::size_t np = 0;
+    // springs of pairs shared with a later thread, written after the pass
+    std::vector<std::int32_t> dk;
+    std::vector<double> dh;
+  };
 
  private:
   template <bool update>
   bool run(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
            const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor, int threads,
            const Prologue* prologue, ForceStats& out);
-  std::vector<double> pfx_, pfy_, pfz_, flx_, fly_, flz_;
+  void dense_pair_forces() const;
+  mutable std::vector<double> pfx_, pfy_, pfz_;
+  mutable bool pf_sparse_ = false;  ///< pair forces only in scratch_ (vector kernel)
+  std::size_t pf_pairs_ = 0;
+  std::vector<double> flx_, fly_, flz_;
   std::vector<double> sx_, sy_, sz_, ux_, uy_, uz_;  ///< second-particle force / torque sums
   std::vector<double> hnx_, hny_, hnz_;             ///< advanced springs (swapped into ContactHistory)
+  std::vector<ThreadScratch> scratch_;
 };
 
 }  // namespace granrt::dem

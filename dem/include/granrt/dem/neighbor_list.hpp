@@ -13,7 +13,9 @@
 // fixed-order per-particle force sums need both. Along the transposed index the list
 // also keeps the pair's first particle and the image code seen from j (8 - code: the
 // opposite shift), so that the force pass can evaluate a pair from its second particle's
-// side without indirect loads (contact_forces.hpp).
+// side without indirect loads (contact_forces.hpp). Each pair also records its species
+// pair code S_first * kNumSpecies + S_second (the coefficient-table index; species are
+// fixed between builds), so the force kernel reads it contiguously.
 #include <cstdint>
 #include <vector>
 
@@ -50,6 +52,7 @@ class NeighborList {
   const std::vector<std::int32_t>& first() const { return first_; }
   const std::vector<std::int32_t>& second() const { return second_; }
   const std::vector<std::uint8_t>& shift_code() const { return code_; }
+  const std::vector<std::uint8_t>& species_pair() const { return spair_; }  ///< S_first * kNumSpecies + S_second
   const std::vector<std::int64_t>& offset() const { return offset_; }        ///< n_moving + 1
   const std::vector<std::int64_t>& t_offset() const { return t_offset_; }    ///< n + 1
   const std::vector<std::int64_t>& t_pairs() const { return t_pairs_; }
@@ -59,10 +62,10 @@ class NeighborList {
   std::int64_t builds() const { return builds_; }
 
  private:
-  void index(std::size_t n_moving, std::size_t n);
+  void index(const Particles& p);
   CellGrid grid_;
   std::vector<std::int32_t> first_, second_;
-  std::vector<std::uint8_t> code_;
+  std::vector<std::uint8_t> code_, spair_;
   std::vector<std::int64_t> offset_, t_offset_, t_pairs_;
   std::vector<std::int32_t> t_first_;
   std::vector<std::uint8_t> t_code_;
