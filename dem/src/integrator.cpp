@@ -41,9 +41,6 @@ __attribute__((target("avx512f,avx512vl,avx512dq"))) DriftResult kick_drift_avx5
                                                                                       std::size_t begin,
                                                                                       std::size_t end,
                                                                                       bool close_first) {
-#if GRANRT_DEM_AVX512
-  if (ContactForces::vector_kernel()) return kick_drift_avx512(p, dt, begin, end, close_first);
-#endif
   const double h = 0.5 * dt;
   double *X = p.x.data(), *Y = p.y.data(), *Z = p.z.data();
   double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
@@ -117,6 +114,9 @@ __attribute__((target("avx512f,avx512vl,avx512dq"))) DriftResult kick_drift_avx5
 
 DriftResult VelocityVerlet::kick_drift_range(Particles& p, double dt, std::size_t begin, std::size_t end,
                                              bool close_first) {
+#if GRANRT_DEM_AVX512
+  if (ContactForces::vector_kernel()) return kick_drift_avx512(p, dt, begin, end, close_first);
+#endif
   const double h = 0.5 * dt;
   double *X = p.x.data(), *Y = p.y.data(), *Z = p.z.data();
   double *VX = p.vx.data(), *VY = p.vy.data(), *VZ = p.vz.data();
