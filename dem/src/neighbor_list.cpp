@@ -11,6 +11,16 @@
 #include <omp.h>
 #endif
 
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(GRANRT_DEM_NO_AVX512)
+#define GRANRT_DEM_AVX512 1
+// GCC 12 reports the intrinsics' _mm512_undefined_*() sources as maybe-uninitialized.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+#else
+#define GRANRT_DEM_AVX512 0
+#endif
+
+#include "granrt/dem/contact_forces.hpp"
 #include "granrt/dem/species.hpp"
 #include "granrt/errors.hpp"
 
@@ -57,10 +67,43 @@ void NeighborList::bin(const Particles& p, const PeriodicBox& box, double min_ce
   for (std::size_t i = 0; i < n; ++i) g.items[fill[g.cell_of[i]]++] = static_cast<std::int32_t>(i);
 }
 
+namespace {
+#if GRANRT_DEM_AVX512
+// The candidates of one particle i in one cell, eight at a time: the same test as the
+// scalar loop (j > i and |r_i - r_j + shift|^2 < (R_i + R_j + skin)^2, same operation
+// order) on the cell's particles in item order, from cell-ordered copies of x, y, z, R.
+// Appends the accepted j to out (item order) and returns the new count.
+__attribute__((target("avx512f,avx512vl,avx512dq"))) std::size_t scan_cell(
+    std::int32_t i, double xi, double yi, double zi, double ri, double shx, double shy, double skin,
+    const std::int32_t* items, const double* bx, const double* by, const double* bz, const double* br,
+    std::int32_t q0, std::int32_t q1, std::int32_t* out, std::size_t m) {
+  const __m512d vx = _mm512_set1_pd(xi), vy = _mm512_set1_pd(yi), vz = _mm512_set1_pd(zi), vr = _mm512_set1_pd(ri);
+  const __m512d sx = _mm512_set1_pd(shx), sy = _mm512_set1_pd(shy), sk = _mm512_set1_pd(skin);
+  const __m256i vi = _mm256_set1_epi32(i);
+  for (std::int32_t q = q0; q < q1; q += 8) {
+    const std::int32_t left = q1 - q;
+    const __mmask8 lm = left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+    const __m256i vj = _mm256_maskz_loadu_epi32(lm, items + q);
+    const __m512d dx = _mm512_add_pd(_mm512_sub_pd(vx, _mm512_maskz_loadu_pd(lm, bx + q)), sx);
+    const __m512d dy = _mm512_add_pd(_mm512_sub_pd(vy, _mm512_maskz_loadu_pd(lm, by + q)), sy);
+    const __m512d dz = _mm512_sub_pd(vz, _mm512_maskz_loadu_pd(lm, bz + q));
+    const __m512d cut = _mm512_add_pd(_mm512_add_pd(vr, _mm512_maskz_loadu_pd(lm, br + q)), sk);
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    const __mmask8 ok = static_cast<__mmask8>(_mm512_mask_cmp_pd_mask(lm, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ) &
+                                              _mm256_cmpgt_epi32_mask(vj, vi));
+    if (ok == 0) continue;
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + m), _mm256_maskz_compress_epi32(ok, vj));
+    m += static_cast<std::size_t>(__builtin_popcount(ok));
+  }
+  return m;
+}
+#endif
+}  // namespace
+
 void NeighborList::build(const Particles& p, const PeriodicBox& box, double skin, double min_cell, int threads) {
   bin(p, box, min_cell, grid_);
   const CellGrid& g = grid_;
-  const std::size_t nm = p.n_moving;
+  const std::size_t nm = p.n_moving, n = p.size();
   const auto sx = box.shift_x(), sy = box.shift_y();
   const double* X = p.x.data();
   const double* Y = p.y.data();
@@ -77,12 +120,30 @@ void NeighborList::build(const Particles& p, const PeriodicBox& box, double skin
   std::vector<std::size_t> chunk_begin(nt + 1, 0);
   for (int t = 0; t <= nt; ++t) chunk_begin[t] = nm * static_cast<std::size_t>(t) / nt;
 
+  // Cell-ordered copies of the positions and radii (the vector scan loads them contiguously).
+  const bool vec = ContactForces::vector_kernel();
+  std::vector<double> bx, by, bz, br;
+  if (vec) {
+    bx.resize(n);
+    by.resize(n);
+    bz.resize(n);
+    br.resize(n);
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::int32_t j = g.items[q];
+      bx[q] = X[j];
+      by[q] = Y[j];
+      bz[q] = Z[j];
+      br[q] = R[j];
+    }
+  }
+
 #pragma omp parallel num_threads(nt)
   {
     int t = 0;
 #ifdef _OPENMP
     t = omp_get_thread_num();
 #endif
+    std::vector<std::int32_t> cand(vec ? n + 8 : 0);
     auto& lf = loc_first[t];
     auto& ls = loc_second[t];
     auto& lc = loc_code[t];
@@ -107,6 +168,21 @@ void NeighborList::build(const Particles& p, const PeriodicBox& box, double skin
             const std::uint8_t code = PeriodicBox::code(wx, wy);
             const int k = kx + g.nx * (ky + g.ny * kz);
             const double shx = sx[code], shy = sy[code];
+#if GRANRT_DEM_AVX512
+            if (vec) {
+              // Items are increasing within a cell: only those after i can pair with it.
+              const std::int32_t q1 = g.start[k + 1];
+              if (q1 == g.start[k] || g.items[q1 - 1] <= i) continue;
+              const std::int32_t q0 = static_cast<std::int32_t>(
+                  std::upper_bound(g.items.begin() + g.start[k], g.items.begin() + q1, i) - g.items.begin());
+              const std::size_t m = scan_cell(i, X[i], Y[i], Z[i], R[i], shx, shy, skin, g.items.data(), bx.data(),
+                                              by.data(), bz.data(), br.data(), q0, q1, cand.data(), 0);
+              lf.insert(lf.end(), m, i);
+              ls.insert(ls.end(), cand.begin(), cand.begin() + static_cast<std::ptrdiff_t>(m));
+              lc.insert(lc.end(), m, code);
+              continue;
+            }
+#endif
             for (std::int32_t q = g.start[k]; q < g.start[k + 1]; ++q) {
               const std::int32_t j = g.items[q];
               if (j <= i) continue;
