@@ -3,6 +3,7 @@
 #include "granrt/dem/contact_forces.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -857,13 +858,19 @@ void ContactForces::dense_pair_forces() const {
   pf_sparse_ = false;
 }
 
+namespace {
+std::atomic<bool> vector_allowed{true};
+}
+
 bool ContactForces::vector_kernel() {
 #if GRANRT_DEM_AVX512
-  return avx512_usable();
+  return vector_allowed.load(std::memory_order_relaxed) && avx512_usable();
 #else
   return false;
 #endif
 }
+
+void ContactForces::set_vector_kernel(bool allowed) { vector_allowed.store(allowed, std::memory_order_relaxed); }
 
 ForceStats ContactForces::compute(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
                                   const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor,

@@ -88,6 +88,9 @@ class ContactForces {
   /// True when the pass runs the AVX-512 kernel (x86-64 CPU with AVX-512 F/VL/BW/DQ and
   /// GRANRT_DEM_KERNEL != "scalar"); its results are bit-identical to the portable one.
   static bool vector_kernel();
+  /// Allow (default) or forbid the vector kernel for the whole process (tests compare the
+  /// two kernels bit for bit).
+  static void set_vector_kernel(bool allowed);
 
   /// Per-thread scratch of the vector kernel.
   struct ThreadScratch {
