@@ -16,6 +16,7 @@
 #define GRANRT_DEM_AVX512 1
 // GCC 12 reports the intrinsics' _mm512_undefined_*() sources as maybe-uninitialized.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 #ifdef GRANRT_DEM_PROFILE
 #include <x86intrin.h>
@@ -119,7 +120,8 @@ struct Pass {
   const CoefTable* C;
   double dt, g[3];
   bool floor;
-  std::size_t nm, n_all;  // moving, all particles
+  std::size_t nm, n_all;     // moving, all particles
+  std::uint64_t generation;  // of the pair list
 };
 
 // One thread's running state: its range [lo, hi), the first-particle sums of the
@@ -328,14 +330,14 @@ void scalar_thread(const Pass& P, Sweep& sw) {
 // "boundary" and "sweep".
 #ifdef GRANRT_DEM_PROFILE
 struct KernelProfile {
-  unsigned long long collect = 0, boundary = 0, sweep = 0, finish = 0, law = 0, sums = 0, calls = 0;
+  unsigned long long collect = 0, boundary = 0, sweep = 0, finish = 0, law = 0, sums = 0, calls = 0, rebuilds = 0;
   ~KernelProfile() {
     if (calls == 0) return;
     const double c = 1e3 * static_cast<double>(calls);
     std::fprintf(stderr,
-                 "kernel profile, kcycles per call (%llu calls): collect %.1f, boundary %.1f, sweep %.1f, finish %.1f;"
+                 "kernel profile, kcycles per call (%llu calls, %llu near-list builds): collect %.1f, boundary %.1f, sweep %.1f, finish %.1f;"
                  " of boundary + sweep: law %.1f, sums %.1f, pair test %.1f\n",
-                 calls, collect / c, boundary / c, sweep / c, finish / c, law / c, sums / c,
+                 calls, rebuilds, collect / c, boundary / c, sweep / c, finish / c, law / c, sums / c,
                  (boundary + sweep - law - sums) / c);
   }
 };
@@ -695,26 +697,32 @@ GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw
 
 // (A) over `count` pairs given by contiguous arrays (I, Jp: particles, CD: image code,
 // SPp: species pair; K: pair index, or nullptr for pair index k0 + t). `owned`: the
-// thread's own range (nondecreasing I; springs read here and zeroed when separated).
+// thread's own pairs (nondecreasing I; springs read here and zeroed when separated).
+// With `rec`, the pairs closer than R_i + R_j + s_near are also appended to *rec (the
+// near list that later steps sweep instead, see avx512_thread).
 template <bool update, bool owned>
 GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::int32_t* I, const std::int32_t* Jp,
                                   const std::uint8_t* CD, const std::uint8_t* SPp, const std::int32_t* K,
-                                  std::int64_t k0, std::int64_t count, Batch& b, Sweep& sw, Scratch& sc) {
+                                  std::int64_t k0, std::int64_t count, Batch& b, Sweep& sw, Scratch& sc,
+                                  Scratch::PairSet* rec, double s_near) {
   const Table9 tsx = table9(P.shx), tsy = table9(P.shy);
-  const __m512d zero = _mm512_setzero_pd();
+  const __m512d zero = _mm512_setzero_pd(), vnear = _mm512_set1_pd(s_near);
   const __m256i iota = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
-  alignas(32) std::int32_t ti[8], tj[8];
+  alignas(32) std::int32_t ti[8], tj[8], tk[8];
+  if (rec) rec->reserve(rec->n + static_cast<std::size_t>(count) + 8);
   for (std::int64_t t = 0; t < count; t += 8) {
     const std::int64_t left = count - t;
     const __mmask8 lm = left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
-    const std::int32_t *ii = I + t, *jj = Jp + t;
+    const std::int32_t *ii = I + t, *jj = Jp + t, *kk = K ? K + t : nullptr;
     if (left < 8) {  // the last group: pad the indices with the last pair's
       for (int l = 0; l < 8; ++l) {
         ti[l] = ii[l < left ? l : left - 1];
         tj[l] = jj[l < left ? l : left - 1];
+        if (K) tk[l] = kk[l < left ? l : left - 1];
       }
       ii = ti;
       jj = tj;
+      if (K) kk = tk;
     }
     const __m512i code = _mm512_cvtepu8_epi64(_mm_maskz_loadu_epi8(lm, CD + t));
     RunLoad li;
@@ -734,20 +742,52 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
     const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
     // Touching: !(r2 >= rsum^2), as the scalar test.
     const __mmask8 m = _mm512_mask_cmp_pd_mask(lm, r2, _mm512_mul_pd(rsum, rsum), _CMP_NGE_UQ);
+    const __m256i vk = K ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kk))
+                         : _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(k0 + t)), iota);
+    if (rec) {  // near pairs (touching ones included; NaN distances too)
+      const __m512d rn = _mm512_add_pd(rsum, vnear);
+      const __mmask8 near = static_cast<__mmask8>(m | _mm512_mask_cmp_pd_mask(lm, r2, _mm512_mul_pd(rn, rn), _CMP_NGE_UQ));
+      const std::size_t at = rec->n;
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(rec->i.data() + at),
+                          _mm256_maskz_compress_epi32(near, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ii))));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(rec->j.data() + at),
+                          _mm256_maskz_compress_epi32(near, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(jj))));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(rec->k.data() + at), _mm256_maskz_compress_epi32(near, vk));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(rec->code.data() + at),
+                       _mm256_cvtepi32_epi8(_mm256_maskz_compress_epi32(near, _mm512_cvtepi64_epi32(code))));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(rec->sp.data() + at),
+                       _mm256_cvtepi32_epi8(_mm256_maskz_compress_epi32(
+                           near, _mm256_cvtepu8_epi32(_mm_maskz_loadu_epi8(lm, SPp + t)))));
+      rec->n = at + static_cast<std::size_t>(__builtin_popcount(near));
+    }
     __m512d h0 = zero, h1 = zero, h2 = zero;
     if constexpr (owned) {
-      const std::int64_t k = k0 + t;
-      h0 = _mm512_maskz_loadu_pd(lm, P.HX + k);
-      h1 = _mm512_maskz_loadu_pd(lm, P.HY + k);
-      h2 = _mm512_maskz_loadu_pd(lm, P.HZ + k);
+      if (K) {
+        h0 = gather8(P.HX, kk);
+        h1 = gather8(P.HY, kk);
+        h2 = gather8(P.HZ, kk);
+      } else {
+        const std::int64_t k = k0 + t;
+        h0 = _mm512_maskz_loadu_pd(lm, P.HX + k);
+        h1 = _mm512_maskz_loadu_pd(lm, P.HY + k);
+        h2 = _mm512_maskz_loadu_pd(lm, P.HZ + k);
+      }
       if constexpr (update) {  // separated: the spring becomes +0 (only stored where it is not)
         const __m512i bits = _mm512_or_si512(_mm512_or_si512(_mm512_castpd_si512(h0), _mm512_castpd_si512(h1)),
                                              _mm512_castpd_si512(h2));
         const __mmask8 clear = static_cast<__mmask8>(_mm512_test_epi64_mask(bits, bits) & lm & ~m);
         if (clear) {
-          _mm512_mask_storeu_pd(P.HX + k, clear, zero);
-          _mm512_mask_storeu_pd(P.HY + k, clear, zero);
-          _mm512_mask_storeu_pd(P.HZ + k, clear, zero);
+          if (K) {
+            for (unsigned f = clear; f != 0; f &= f - 1) {
+              const std::int32_t k = kk[__builtin_ctz(f)];
+              P.HX[k] = P.HY[k] = P.HZ[k] = 0.0;
+            }
+          } else {
+            const std::int64_t k = k0 + t;
+            _mm512_mask_storeu_pd(P.HX + k, clear, zero);
+            _mm512_mask_storeu_pd(P.HY + k, clear, zero);
+            _mm512_mask_storeu_pd(P.HZ + k, clear, zero);
+          }
         }
       }
     }
@@ -770,14 +810,40 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
                         _mm256_maskz_compress_epi32(m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(jj))));
     const __m256i sp = _mm256_cvtepu8_epi32(_mm_maskz_loadu_epi8(lm, SPp + t));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.c + at), _mm256_maskz_compress_epi32(m, sp));
-    const __m256i vk = K ? _mm256_maskz_loadu_epi32(lm, K + t)
-                         : _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(k0 + t)), iota);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.k + at), _mm256_maskz_compress_epi32(m, vk));
     b.n = at + __builtin_popcount(m);
     if (b.n >= Batch::kFlush) flush<update, owned>(P, T, b, sw, sc);
   }
   if (b.n > 0) flush<update, owned>(P, T, b, sw, sc);
 }
+
+// Largest squared displacement of any particle since the near lists were made.
+GRANRT_AVX512_FN double max_shift2(const Pass& P, const Scratch& sc) {
+  __m512d mx = _mm512_setzero_pd();
+  const std::size_t n = P.n_all;
+  for (std::size_t i = 0; i < n; i += 8) {
+    const std::size_t left = n - i;
+    const __mmask8 lm = left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+    const __m512d ex = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.X + i), _mm512_maskz_loadu_pd(lm, sc.rx.data() + i));
+    const __m512d ey = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Y + i), _mm512_maskz_loadu_pd(lm, sc.ry.data() + i));
+    const __m512d ez = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Z + i), _mm512_maskz_loadu_pd(lm, sc.rz.data() + i));
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ex, ex), _mm512_mul_pd(ey, ey)), _mm512_mul_pd(ez, ez));
+    // a NaN displacement must not pass: count it as infinite
+    mx = _mm512_max_pd(mx, _mm512_mask_blend_pd(_mm512_cmp_pd_mask(d2, d2, _CMP_UNORD_Q), d2,
+                                                _mm512_set1_pd(__builtin_inf())));
+  }
+  return _mm512_reduce_max_pd(mx);
+}
+
+// Near lists: each thread keeps the pairs of its sweep (owned and boundary) closer than
+// R_i + R_j + s_near at some step, with the positions then. While no particle has moved
+// by 0.45 s_near since, every other listed pair is separated by more than 0.1 s_near:
+// it cannot touch, its spring is zero (zeroed at that step) and it contributes nothing,
+// so sweeping the near lists gives the same contacts, in the same order, and the same
+// bits as sweeping the whole list. s_near = 0.1 d_min (d_min: smallest particle
+// diameter). Only a pass that advances the springs (and so zeroes the separated ones)
+// makes near lists; each thread decides for its own lists.
+constexpr double kNearOverD = 0.1;
 
 template <bool update>
 GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
@@ -799,34 +865,76 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
   sc.np = 0;
   sc.dk.clear();
   sc.dh.clear();
-  // (1) The pairs from earlier ranges (scalar_thread (1)): the first entries of each
-  // owned j's transposed index.
-  sc.i.clear();
-  sc.j.clear();
-  sc.k.clear();
-  sc.code.clear();
-  sc.sp.clear();
-  if (lo > 0)
-    for (std::size_t j = lo; j < hi; ++j)
-      for (std::int64_t q = P.TOFF[j]; q < P.TOFF[j + 1]; ++q) {
-        const std::int32_t a = P.TF[q];
-        if (static_cast<std::size_t>(a) >= lo) break;
-        const std::int64_t k = P.TP[q];
-        sc.i.push_back(a);
-        sc.j.push_back(static_cast<std::int32_t>(j));
-        sc.k.push_back(static_cast<std::int32_t>(k));
-        sc.code.push_back(P.CODE[k]);
-        sc.sp.push_back(P.SP[k]);
-      }
+  const bool near_ok = sc.near_valid && sc.near_generation == P.generation && sc.near_lo == lo && sc.near_hi == hi &&
+                       sc.near_n == P.n_all && sc.near_shx == P.shx[0] && sc.near_shy == P.shy[0] &&
+                       max_shift2(P, sc) < sc.near_limit2;
   GRANRT_PROF_ADD(collect, t0);
-  if (!sc.i.empty())
-    sweep_pairs<update, false>(P, T, sc.i.data(), sc.j.data(), sc.code.data(), sc.sp.data(), sc.k.data(), 0,
-                               static_cast<std::int64_t>(sc.i.size()), b, sw, sc);
-  GRANRT_PROF_ADD(boundary, t0);
-  // (2) The owned pairs in list order.
-  const std::int64_t k0 = P.OFF[lo], k1 = P.OFF[hi];
-  sweep_pairs<update, true>(P, T, P.F + k0, P.J + k0, P.CODE + k0, P.SP + k0, nullptr, k0, k1 - k0, b, sw, sc);
-  GRANRT_PROF_ADD(sweep, t0);
+  if (near_ok) {
+    if (sc.near_bnd.n > 0)
+      sweep_pairs<update, false>(P, T, sc.near_bnd.i.data(), sc.near_bnd.j.data(), sc.near_bnd.code.data(),
+                                 sc.near_bnd.sp.data(), sc.near_bnd.k.data(), 0,
+                                 static_cast<std::int64_t>(sc.near_bnd.n), b, sw, sc, nullptr, 0.0);
+    GRANRT_PROF_ADD(boundary, t0);
+    if (sc.near_own.n > 0)
+      sweep_pairs<update, true>(P, T, sc.near_own.i.data(), sc.near_own.j.data(), sc.near_own.code.data(),
+                                sc.near_own.sp.data(), sc.near_own.k.data(), 0, static_cast<std::int64_t>(sc.near_own.n),
+                                b, sw, sc, nullptr, 0.0);
+    GRANRT_PROF_ADD(sweep, t0);
+  } else {
+    // The whole list (recording the near lists and the reference positions if update).
+    double rmin = __builtin_inf();
+    for (std::size_t i = 0; i < P.n_all; ++i) rmin = std::min(rmin, P.R[i]);
+    const double s_near = kNearOverD * 2.0 * rmin;
+    sc.near_valid = false;
+    sc.near_own.n = sc.near_bnd.n = 0;
+    // (1) The pairs from earlier ranges (scalar_thread (1)): the first entries of each
+    // owned j's transposed index.
+    sc.i.clear();
+    sc.j.clear();
+    sc.k.clear();
+    sc.code.clear();
+    sc.sp.clear();
+    if (lo > 0)
+      for (std::size_t j = lo; j < hi; ++j)
+        for (std::int64_t q = P.TOFF[j]; q < P.TOFF[j + 1]; ++q) {
+          const std::int32_t a = P.TF[q];
+          if (static_cast<std::size_t>(a) >= lo) break;
+          const std::int64_t k = P.TP[q];
+          sc.i.push_back(a);
+          sc.j.push_back(static_cast<std::int32_t>(j));
+          sc.k.push_back(static_cast<std::int32_t>(k));
+          sc.code.push_back(P.CODE[k]);
+          sc.sp.push_back(P.SP[k]);
+        }
+    GRANRT_PROF_ADD(collect, t0);
+    if (!sc.i.empty())
+      sweep_pairs<update, false>(P, T, sc.i.data(), sc.j.data(), sc.code.data(), sc.sp.data(), sc.k.data(), 0,
+                                 static_cast<std::int64_t>(sc.i.size()), b, sw, sc, update ? &sc.near_bnd : nullptr,
+                                 s_near);
+    GRANRT_PROF_ADD(boundary, t0);
+    // (2) The owned pairs in list order.
+    const std::int64_t k0 = P.OFF[lo], k1 = P.OFF[hi];
+    sweep_pairs<update, true>(P, T, P.F + k0, P.J + k0, P.CODE + k0, P.SP + k0, nullptr, k0, k1 - k0, b, sw, sc,
+                              update ? &sc.near_own : nullptr, s_near);
+    GRANRT_PROF_ADD(sweep, t0);
+    if constexpr (update) {
+      sc.rx.assign(P.X, P.X + P.n_all);
+      sc.ry.assign(P.Y, P.Y + P.n_all);
+      sc.rz.assign(P.Z, P.Z + P.n_all);
+      const double lim = 0.45 * s_near;
+      sc.near_limit2 = lim * lim;
+      sc.near_valid = std::isfinite(s_near) && s_near > 0;
+      sc.near_generation = P.generation;
+      sc.near_lo = lo;
+      sc.near_hi = hi;
+      sc.near_n = P.n_all;
+      sc.near_shx = P.shx[0];
+      sc.near_shy = P.shy[0];
+#ifdef GRANRT_DEM_PROFILE
+      if (kprof_on) ++kprof.rebuilds;
+#endif
+    }
+  }
   finish_range<update>(P, sw);
   GRANRT_PROF_ADD(finish, t0);
 }
@@ -978,6 +1086,7 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   P.floor = floor;
   P.nm = nm;
   P.n_all = p.size();
+  P.generation = list.generation();
 
   total = ForceStats{};
   std::vector<ForceStats> per(nt);

@@ -4,6 +4,7 @@
 #include "granrt/dem/neighbor_list.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <sstream>
 
@@ -68,6 +69,11 @@ void NeighborList::bin(const Particles& p, const PeriodicBox& box, double min_ce
 }
 
 namespace {
+std::uint64_t next_generation() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+
 #if GRANRT_DEM_AVX512
 // The candidates of one particle i in one cell, eight at a time: the same test as the
 // scalar loop (j > i and |r_i - r_j + shift|^2 < (R_i + R_j + skin)^2, same operation
@@ -213,6 +219,7 @@ void NeighborList::build(const Particles& p, const PeriodicBox& box, double skin
   }
   index(p);
   ++builds_;
+  generation_ = next_generation();
 }
 
 void NeighborList::restore(const Particles& p, std::vector<std::int32_t> first, std::vector<std::int32_t> second,
@@ -227,6 +234,7 @@ void NeighborList::restore(const Particles& p, std::vector<std::int32_t> first, 
   second_ = std::move(second);
   code_ = std::move(code);
   builds_ = builds;
+  generation_ = next_generation();
   index(p);
 }
 

@@ -104,6 +104,24 @@ class ContactForces {
     // springs of pairs shared with a later thread, written after the pass
     std::vector<std::int32_t> dk;
     std::vector<double> dh;
+    // near lists (pairs within R_i + R_j + s_near when made; see contact_forces.cpp)
+    struct PairSet {
+      std::vector<std::int32_t> i, j, k;
+      std::vector<std::uint8_t> code, sp;
+      std::size_t n = 0;
+      void reserve(std::size_t m) {
+        if (i.size() >= m) return;
+        for (auto* v : {&i, &j, &k}) v->resize(m);
+        code.resize(m);
+        sp.resize(m);
+      }
+    };
+    PairSet near_own, near_bnd;
+    std::vector<double> rx, ry, rz;  // positions when the near lists were made
+    bool near_valid = false;
+    std::uint64_t near_generation = 0;
+    std::size_t near_lo = 0, near_hi = 0, near_n = 0;
+    double near_shx = 0, near_shy = 0, near_limit2 = 0;
   };
 
  private:

@@ -60,6 +60,9 @@ class NeighborList {
   const std::vector<std::uint8_t>& t_code() const { return t_code_; }     ///< 8 - code[t_pairs[q]]
   const CellGrid& grid() const { return grid_; }
   std::int64_t builds() const { return builds_; }
+  /// Changes (to a value never used before in the process) whenever the pairs change:
+  /// build() and restore().
+  std::uint64_t generation() const { return generation_; }
 
  private:
   void index(const Particles& p);
@@ -70,6 +73,7 @@ class NeighborList {
   std::vector<std::int32_t> t_first_;
   std::vector<std::uint8_t> t_code_;
   std::int64_t builds_ = 0;
+  std::uint64_t generation_ = 0;
 };
 
 }  // namespace granrt::dem
