@@ -109,12 +109,14 @@ int main(int argc, char** argv) {
   Engine prep(paper);
   if (from_data.empty()) {
     prep.prepare();
-    std::printf("prepared %zu moving + %zu base particles in %.1f s (%lld settling steps)\n", prep.n_moving(),
-                prep.n_base(), seconds(t0), prep.counters().prep_steps);
+    std::printf("prepared %zu moving + %zu base particles in %.1f s (%lld settling steps), checksum=%016llx\n",
+                prep.n_moving(), prep.n_base(), seconds(t0), prep.counters().prep_steps,
+                static_cast<unsigned long long>(state_checksum(prep.particles())));
     t0 = std::chrono::steady_clock::now();
     prep.step(spinup);
-    std::printf("spin-up: %lld steps (%.3f s of flow) in %.1f s, mean v_y %.4f m/s\n", spinup, prep.time(), seconds(t0),
-                prep.mean_downslope_velocity());
+    std::printf("spin-up: %lld steps (%.3f s of flow) in %.1f s, mean v_y %.4f m/s, checksum=%016llx\n", spinup,
+                prep.time(), seconds(t0), prep.mean_downslope_velocity(),
+                static_cast<unsigned long long>(state_checksum(prep.particles())));
   } else {
     load_lammps_data(prep, read_lammps_data(from_data));
     prep.set_gravity(slope_gravity(paper.gravity, paper.theta));

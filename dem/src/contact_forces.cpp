@@ -1105,8 +1105,15 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     if (run_here) {
       // This thread owns the particles [lo, hi) and writes only their forces and sums.
       Sweep sw;
-      sw.lo = nm * static_cast<std::size_t>(t) / team;
-      sw.hi = nm * static_cast<std::size_t>(t + 1) / team;
+      // Ranges of about equal numbers of listed pairs (any split gives the same bits).
+      auto split = [&](int u) -> std::size_t {
+        if (u <= 0) return 0;
+        if (u >= team) return nm;
+        const std::int64_t want = static_cast<std::int64_t>(np * static_cast<std::size_t>(u) / team);
+        return static_cast<std::size_t>(std::lower_bound(P.OFF, P.OFF + nm, want) - P.OFF);
+      };
+      sw.lo = split(t);
+      sw.hi = split(t + 1);
       sw.dummy = nm + static_cast<std::size_t>(t);
 #if GRANRT_DEM_AVX512
 #ifdef GRANRT_DEM_PROFILE
