@@ -317,7 +317,7 @@ void scalar_thread(const Pass& P, Sweep& sw) {
 //     shift, test r^2 < (R_i + R_j)^2; separated pairs with a non-zero spring get it
 //     zeroed (masked store), touching ones are compacted into a small batch with their
 //     geometry and spring;
-// (B) when the batch holds >= 64 contacts: the contact law on it, eight per step;
+// (B) when the batch holds >= 128 contacts: the contact law on it, eight per step;
 // (C) the sums in list order (scalar; the reference order of scalar_thread).
 // Springs are updated in place, except those of pairs whose second particle belongs to
 // a later thread (that thread evaluates the pair too, from the old spring): they are
@@ -356,7 +356,7 @@ thread_local bool kprof_on = false;
 #endif
 
 struct alignas(64) Batch {
-  static constexpr int kFlush = 64, kCap = kFlush + 8;
+  static constexpr int kFlush = 128, kCap = kFlush + 8;
   // inputs (from A)
   double dx[kCap], dy[kCap], dz[kCap], r2[kCap], ri[kCap], rj[kCap], h0[kCap], h1[kCap], h2[kCap];
   // outputs (from B): force on the first particle, the torques on both, overlap, spring (h*)
