@@ -22,8 +22,10 @@
 // negated force, see contact_forces.cpp), then the owned pairs pushed on in list order;
 // since first < second, particle i's sums are complete when the scan reaches i. This is
 // the single-thread order for any thread count, without per-pair stores, a second
-// reduction pass or a barrier. The springs are read from ContactHistory and the advanced
-// ones written to a second buffer that is swapped in at the end.
+// reduction pass or a barrier. The portable kernel reads the springs from ContactHistory
+// and writes the advanced ones to a second buffer swapped in at the end; the AVX-512
+// kernel (contact_forces.cpp; chosen at run time, bit-identical) updates them in place
+// and defers only those of pairs shared with a later thread to after the pass.
 #include <array>
 #include <cstdint>
 #include <functional>
