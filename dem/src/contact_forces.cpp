@@ -1014,8 +1014,6 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
       hnz_.resize(np);
     }
   }
-  pf_sparse_ = vec;
-  pf_pairs_ = np;
   flx_.resize(nm);
   fly_.resize(nm);
   flz_.resize(nm);
@@ -1091,6 +1089,7 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   total = ForceStats{};
   std::vector<ForceStats> per(nt);
   bool go = true;
+  int team_used = nt;
 
 #pragma omp parallel num_threads(nt)
   {
@@ -1101,7 +1100,10 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
 #endif
     // The prologue ends with a barrier and returns the same decision on every thread.
     const bool run_here = prologue == nullptr || (*prologue)(t, team);
-    if (t == 0) go = run_here;
+    if (t == 0) {
+      go = run_here;
+      team_used = team;
+    }
     if (run_here) {
       // This thread owns the particles [lo, hi) and writes only their forces and sums.
       Sweep sw;
@@ -1135,6 +1137,15 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     }
   }
   if (!go) return false;
+  // Pair forces of this pass: dense (portable) or in the first team_used thread lists.
+  pf_sparse_ = vec;
+  pf_pairs_ = np;
+  if (vec)
+    for (std::size_t t = static_cast<std::size_t>(team_used); t < scratch_.size(); ++t) {
+      scratch_[t].np = 0;  // threads of an earlier, larger team: nothing from this pass
+      scratch_[t].dk.clear();
+      scratch_[t].dh.clear();
+    }
   if constexpr (update) {
     if (vec) {  // the springs of pairs evaluated by two threads, deferred by the first
       for (int t = 0; t < nt; ++t) {
