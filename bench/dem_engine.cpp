@@ -14,9 +14,11 @@
 //
 //   bench_dem_engine [--steps N] [--repeats R] [--spinup S] [--export DIR] [--lammps-steps M]
 //                    [--skin-d S] [--neighbor bin|multi] [--granrt-skin-d S] [--from-data FILE]
+//                    [--threads 1|2|1,2]
 // --from-data starts from a data file written by an earlier --export (no preparation, no
 // spin-up; springs start at zero), for quick timing experiments.
 // --granrt-skin-d sets granrt's Verlet skin (default: the case default dem.skin).
+// --threads: the thread counts timed (default 1,2).
 // Machine-readable lines start with "granrt threads=" and "export moving=".
 #include <algorithm>
 #include <chrono>
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
   int repeats = 3;
   std::string export_dir, neighbor = kLammpsNeighborStyle, from_data;
   double granrt_skin_d = 0;
+  std::vector<int> thread_counts = {1, 2};
   double skin_d = kLammpsSkinOverD;
   for (int a = 1; a < argc; ++a) {
     auto val = [&]() -> const char* {
@@ -78,6 +81,12 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--neighbor")) neighbor = val();
     else if (!std::strcmp(argv[a], "--granrt-skin-d")) granrt_skin_d = std::atof(val());
     else if (!std::strcmp(argv[a], "--from-data")) from_data = val();
+    else if (!std::strcmp(argv[a], "--threads")) {
+      const std::string v = val();
+      thread_counts.clear();
+      for (char ch : v)
+        if (ch >= '1' && ch <= '9') thread_counts.push_back(ch - '0');
+    }
     else {
       std::fprintf(stderr, "bench_dem_engine: unknown argument %s\n", argv[a]);
       return 2;
@@ -100,12 +109,14 @@ int main(int argc, char** argv) {
   Engine prep(paper);
   if (from_data.empty()) {
     prep.prepare();
-    std::printf("prepared %zu moving + %zu base particles in %.1f s (%lld settling steps)\n", prep.n_moving(),
-                prep.n_base(), seconds(t0), prep.counters().prep_steps);
+    std::printf("prepared %zu moving + %zu base particles in %.1f s (%lld settling steps), checksum=%016llx\n",
+                prep.n_moving(), prep.n_base(), seconds(t0), prep.counters().prep_steps,
+                static_cast<unsigned long long>(state_checksum(prep.particles())));
     t0 = std::chrono::steady_clock::now();
     prep.step(spinup);
-    std::printf("spin-up: %lld steps (%.3f s of flow) in %.1f s, mean v_y %.4f m/s\n", spinup, prep.time(), seconds(t0),
-                prep.mean_downslope_velocity());
+    std::printf("spin-up: %lld steps (%.3f s of flow) in %.1f s, mean v_y %.4f m/s, checksum=%016llx\n", spinup,
+                prep.time(), seconds(t0), prep.mean_downslope_velocity(),
+                static_cast<unsigned long long>(state_checksum(prep.particles())));
   } else {
     load_lammps_data(prep, read_lammps_data(from_data));
     prep.set_gravity(slope_gravity(paper.gravity, paper.theta));
@@ -127,7 +138,8 @@ int main(int argc, char** argv) {
                 lammps_steps, export_dir.c_str(), skin_d, neighbor.c_str());
   }
 
-  for (int threads : {1, 2}) {
+  std::printf("force kernel: %s\n", ContactForces::vector_kernel() ? "avx512" : "scalar");
+  for (int threads : thread_counts) {
     if (repeats <= 0) break;  // --repeats 0: prepare and export only
     DemParameters p = paper;
     p.threads = threads;
