@@ -14,7 +14,10 @@
 // 2. No lateral structure without a density contrast to drive it: cases/self_induced_H20_R1.toml
 //    (R_rho = 1, noise 1e-3) on 64 x 16 cells. The depth-averaged lateral rms of c starts at the noise
 //    level; diffusion and vertical segregation can only damp or keep it (no buoyant instability), so it
-//    must never exceed its initial value by more than 10% (and decays by the end).
+//    must never exceed its initial value by more than 10% (and decays by the end). With the literature
+//    closures (calibration/default.toml, packing mix_excess 0.01): the study calibration's measured
+//    mix_excess = 0.05 makes a mixture ~9 % denser than its pure phases, a density contrast even at
+//    R_rho = 1 (the lateral rms then ends 8 % above its initial value by t = 90 s; docs/calibration.md §6).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -89,7 +92,7 @@ TEST(ContinuumSymmetry, NoLateralStructureWithoutDensityContrast) {
   const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/cases/self_induced_H20_R1.toml";
   ASSERT_EQ(run_granrt("'" + case_file + "' --out '" + run.string() +
                        "' --set continuum.nx=64 --set continuum.nz=16 --set run.t_end=90 --set run.output_interval=2 "
-                       "--set run.progress_interval_s=0 --set run.checkpoint_wall_s=0"),
+                       "--set run.progress_interval_s=0 --set run.checkpoint_wall_s=0 --set continuum.calibration=default"),
             0);
   const auto s = read_series(run);
   const auto A = s.column("lateral_rms"), si = s.column("si"), t = s.column("t");
