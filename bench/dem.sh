@@ -29,7 +29,7 @@ BUILD=${BUILD:-build}
 REPEATS=${REPEATS:-3}
 GRANRT_STEPS=${GRANRT_STEPS:-5000}
 LAMMPS_STEPS=${LAMMPS_STEPS:-2000}
-export OMP_WAIT_POLICY=PASSIVE
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}  # ACTIVE (spin) is faster on an idle machine, far slower on a loaded one
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 
 if [[ ! -f "$BUILD/CMakeCache.txt" ]]; then
