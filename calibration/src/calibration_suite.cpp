@@ -11,6 +11,7 @@
 
 #include "granrt/atomic_file.hpp"
 #include "granrt/calibration/calibrate_runs.hpp"
+#include "granrt/checkpoint.hpp"
 #include "granrt/errors.hpp"
 
 namespace fs = std::filesystem;
@@ -28,8 +29,10 @@ std::string fmt(double v) {
 // The physics of a DEM run: its resolved case without names, execution settings and the
 // continuum/stability keys (which a DEM run does not read).
 std::string physics_hash(const Case& c) {
-  return c.hash({"title", "description", "dem.threads", "run.progress_interval_s", "run.checkpoint_interval", "continuum.",
-                 "stability.", "map."});
+  std::vector<std::string> ignore = {"title", "description", "dem.threads", "run.progress_interval_s",
+                                     "run.checkpoint_interval"};
+  for (const auto& p : keys_unread_by("dem")) ignore.push_back(p);
+  return c.hash(ignore);
 }
 
 std::string shell_quote(const std::string& s) {

@@ -69,10 +69,18 @@ std::string Checkpointer::write(double t, long long step, const std::function<vo
   return path;
 }
 
-bool restart_may_change(const std::string& key) {
+const std::vector<std::string>& keys_unread_by(const std::string& solver) {
+  static const std::vector<std::string> dem = {"continuum.", "stability.", "map."};
+  static const std::vector<std::string> none;
+  return solver == "dem" ? dem : none;
+}
+
+bool restart_may_change(const std::string& key, const std::string& solver) {
   static const char* allowed[] = {"run.", "dem.snapshot_interval", "title", "description", "dem.threads"};
   for (const char* a : allowed)
     if (key.rfind(a, 0) == 0) return true;
+  for (const auto& p : keys_unread_by(solver))
+    if (key.rfind(p, 0) == 0) return true;
   return false;
 }
 
@@ -96,7 +104,7 @@ H5File open_checkpoint(const std::string& path, const Case& current, const std::
   const Case old = parse_case_text(f.read_string_attribute("/", "resolved_toml"), path);
   std::string bad;
   for (const auto& k : old.differing_keys(current))
-    if (!restart_may_change(k)) bad += (bad.empty() ? "" : ", ") + k;
+    if (!restart_may_change(k, solver)) bad += (bad.empty() ? "" : ", ") + k;
   if (!bad.empty())
     throw InputError("--restart '" + path + "': the case differs from the checkpoint's in " + bad +
                      " (a restart may only change run.* settings)");

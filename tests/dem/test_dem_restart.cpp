@@ -15,6 +15,7 @@
 #include <filesystem>
 
 #include "dem_cli_support.hpp"
+#include "granrt/checkpoint.hpp"
 #include "granrt/h5_file.hpp"
 
 namespace fs = std::filesystem;
@@ -112,4 +113,22 @@ TEST(DemRestart, ChangedPhysicsIsRefusedBeforeWriting) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("geometry.theta_deg"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "rest"));
+}
+
+// The DEM never reads continuum.*, stability.* or map.* (granrt::keys_unread_by): a restart may
+// change them (e.g. a case that later switched to continuum.calibration = "study"), while a
+// continuum restart must still refuse the same change.
+TEST(DemRestart, KeysTheDemDoesNotReadMayChange) {
+  EXPECT_TRUE(granrt::restart_may_change("continuum.calibration", "dem"));
+  EXPECT_TRUE(granrt::restart_may_change("stability.modes", "dem"));
+  EXPECT_FALSE(granrt::restart_may_change("continuum.calibration", "continuum"));
+  EXPECT_FALSE(granrt::restart_may_change("dem.contact_time", "dem"));
+  TempDir tmp;
+  spit(tmp / "half.toml", tiny_case(kOut, kOut));
+  ASSERT_EQ(run_granrt(tmp.path(), {"dem", "half.toml", "--out", "half", "--quiet"}).status, 0);
+  const std::string ck = newest_checkpoint(tmp / "half");
+  const auto r = run_granrt(tmp.path(), {"dem", "half.toml", "--set", "continuum.calibration=study", "--set",
+                                         "run.t_end=0.006", "--restart", ck, "--out", "rest", "--quiet"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(fs::path(tmp / "rest") / "summary.json"));
 }

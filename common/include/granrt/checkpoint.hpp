@@ -40,8 +40,13 @@ class Checkpointer {
   std::vector<std::string> written_;
 };
 
-/// Keys a restart may change.
-bool restart_may_change(const std::string& key);
+/// Key prefixes a solver never reads (the DEM ignores continuum.*, stability.*, map.*). A restart
+/// may change them, and the calibration suite's physics hash ignores them: one rule for both.
+const std::vector<std::string>& keys_unread_by(const std::string& solver);
+
+/// Keys a restart of `solver` may change: run.* settings, names, threads, snapshot cadence, and
+/// the keys that solver does not read.
+bool restart_may_change(const std::string& key, const std::string& solver);
 
 /// Open a checkpoint for restart and check it against the current case and solver.
 /// Throws InputError (missing/damaged file, other solver, differing keys).
