@@ -21,7 +21,9 @@
 //  3. The final concentration profile c(z) in the core (2d above the base to 2d below the
 //     surface): rms difference.
 // R_rho = 1 is required to pass; R_rho = 1.5 is reported (no lateral instability in this
-// narrow box, so the column comparison applies up to the wide case's onset).
+// narrow box, so the column comparison applies up to the wide case's onset). Both DEM references
+// are at the paper stiffness t_c = 1e-4 s (R1_tc1e-4, R1.5_tc1e-4); the t_c = 3e-4 s runs
+// (R1_tc3e-4, R1.5_tc3e-4) stay in the repository as the stiffness comparison, unused here.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -226,6 +228,6 @@ TEST(ClosureColumn, DensityRatioOneMatchesDem) {
 }
 
 TEST(ClosureColumn, DensityRatioOnePointFiveBeforeOnsetIsReported) {
-  const ClosureResult r = closure("R1.5_tc3e-4", "cases/closure/column_H20_R1.5.toml");
+  const ClosureResult r = closure("R1.5_tc1e-4", "cases/closure/column_H20_R1.5.toml");
   check_well_defined(r);
 }
