@@ -7,24 +7,18 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <limits>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(GRANRT_DEM_NO_AVX512)
-#define GRANRT_DEM_AVX512 1
-// GCC 12 reports the intrinsics' _mm512_undefined_*() sources as maybe-uninitialized.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include <immintrin.h>
-#ifdef GRANRT_DEM_PROFILE
+#include "avx512.hpp"
+#if GRANRT_DEM_AVX512 && defined(GRANRT_DEM_PROFILE)
 #include <x86intrin.h>
 
 #include <cstdio>
-#endif
-#else
-#define GRANRT_DEM_AVX512 0
 #endif
 
 #include "granrt/dem/integrator.hpp"
@@ -35,6 +29,9 @@
 namespace granrt::dem {
 
 namespace {
+
+// Near-list margin s_near over the smallest particle diameter (see avx512_thread).
+constexpr double kNearOverD = 0.1;
 struct CoefTable {
   double kn[kNumSpecies * kNumSpecies], gn[kNumSpecies * kNumSpecies], kt[kNumSpecies * kNumSpecies],
       ikt[kNumSpecies * kNumSpecies], gt[kNumSpecies * kNumSpecies], mu[kNumSpecies * kNumSpecies];
@@ -121,7 +118,10 @@ struct Pass {
   double dt, g[3];
   bool floor;
   std::size_t nm, n_all;     // moving, all particles
-  std::uint64_t generation;  // of the pair list
+  double* NRX;  // positions when the near lists were made (vector pass; written by the
+  double* NRY;  // owner of each range when it records, base and lid by thread 0)
+  double* NRZ;
+  double s_near;  // m, near-list margin
 };
 
 // One thread's running state: its range [lo, hi), the first-particle sums of the
@@ -329,25 +329,36 @@ void scalar_thread(const Pass& P, Sweep& sw) {
 // exit; thread 0's TSC cycles, i.e. wall-clock). "law" and "sums" are parts of
 // "boundary" and "sweep".
 #ifdef GRANRT_DEM_PROFILE
-struct KernelProfile {
-  unsigned long long collect = 0, boundary = 0, sweep = 0, finish = 0, law = 0, sums = 0, calls = 0, rebuilds = 0;
-  ~KernelProfile() {
-    if (calls == 0) return;
-    const double c = 1e3 * static_cast<double>(calls);
-    std::fprintf(stderr,
-                 "kernel profile, kcycles per call (%llu calls, %llu near-list builds): collect %.1f, boundary %.1f, sweep %.1f, finish %.1f;"
-                 " of boundary + sweep: law %.1f, sums %.1f, pair test %.1f\n",
-                 calls, rebuilds, collect / c, boundary / c, sweep / c, finish / c, law / c, sums / c,
-                 (boundary + sweep - law - sums) / c);
+// Per thread (one cache line apart): TSC cycles of each phase and the contacts batched.
+struct alignas(64) KernelProfile {
+  unsigned long long drift = 0, wait = 0, collect = 0, boundary = 0, sweep = 0, finish = 0, law = 0, sums = 0,
+                     contacts = 0, calls = 0, rebuilds = 0;
+  unsigned long long cpu_ns = 0;  // thread CPU time in the kernel (unaffected by preemption)
+};
+struct KernelProfiles {
+  KernelProfile t[8];
+  ~KernelProfiles() {
+    for (int u = 0; u < 8; ++u) {
+      const KernelProfile& k = t[u];
+      if (k.calls == 0) continue;
+      const double c = 1e3 * static_cast<double>(k.calls);
+      std::fprintf(stderr,
+                   "kernel profile thread %d, kcycles per call (%llu calls, %llu near-list builds): drift %.1f, wait %.1f,"
+                   " collect %.1f, boundary %.1f, sweep %.1f, finish %.1f; of boundary + sweep: law %.1f, sums %.1f,"
+                   " pair test %.1f; contacts %.0f; kernel CPU %.1f us\n",
+                   u, k.calls, k.rebuilds, k.drift / c, k.wait / c, k.collect / c, k.boundary / c, k.sweep / c,
+                   k.finish / c, k.law / c, k.sums / c, (k.boundary + k.sweep - k.law - k.sums) / c,
+                   1e3 * static_cast<double>(k.contacts) / c, static_cast<double>(k.cpu_ns) / c);
+    }
   }
 };
-KernelProfile kprof;
-thread_local bool kprof_on = false;
+KernelProfiles kprofs;
+thread_local KernelProfile* kprof = nullptr;
 #define GRANRT_PROF_START(t) unsigned long long t = __rdtsc()
 #define GRANRT_PROF_ADD(field, t)                \
   do {                                           \
     const unsigned long long now_ = __rdtsc();   \
-    if (kprof_on) kprof.field += now_ - t;       \
+    if (kprof) kprof->field += now_ - t;         \
     t = now_;                                    \
   } while (0)
 #else
@@ -687,6 +698,9 @@ GRANRT_AVX512_FN void finish_range(const Pass& P, Sweep& sw) {
 template <bool update, bool owned>
 GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw, Scratch& sc) {
   GRANRT_PROF_START(t0);
+#ifdef GRANRT_DEM_PROFILE
+  if (kprof) kprof->contacts += static_cast<unsigned long long>(b.n);
+#endif
   batch_law<update, owned, !owned>(P, T, b);
   GRANRT_PROF_ADD(law, t0);
   if constexpr (owned) batch_sums<update>(P, b, sw, sc);
@@ -818,17 +832,18 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
 }
 
 // Largest squared displacement of any particle since the near lists were made.
-GRANRT_AVX512_FN double max_shift2(const Pass& P, const Scratch& sc) {
+// Largest squared displacement of the particles [lo, hi) since the near lists were made
+// (a NaN counts as infinite). Each thread checks its own range, thread 0 also the base
+// (and lid), so no core reads positions another core has just written.
+GRANRT_AVX512_FN double near_shift2(const Pass& P, std::size_t lo, std::size_t hi) {
   __m512d mx = _mm512_setzero_pd();
-  const std::size_t n = P.n_all;
-  for (std::size_t i = 0; i < n; i += 8) {
-    const std::size_t left = n - i;
+  for (std::size_t i = lo; i < hi; i += 8) {
+    const std::size_t left = hi - i;
     const __mmask8 lm = left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
-    const __m512d ex = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.X + i), _mm512_maskz_loadu_pd(lm, sc.rx.data() + i));
-    const __m512d ey = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Y + i), _mm512_maskz_loadu_pd(lm, sc.ry.data() + i));
-    const __m512d ez = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Z + i), _mm512_maskz_loadu_pd(lm, sc.rz.data() + i));
+    const __m512d ex = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.X + i), _mm512_maskz_loadu_pd(lm, P.NRX + i));
+    const __m512d ey = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Y + i), _mm512_maskz_loadu_pd(lm, P.NRY + i));
+    const __m512d ez = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Z + i), _mm512_maskz_loadu_pd(lm, P.NRZ + i));
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ex, ex), _mm512_mul_pd(ey, ey)), _mm512_mul_pd(ez, ez));
-    // a NaN displacement must not pass: count it as infinite
     mx = _mm512_max_pd(mx, _mm512_mask_blend_pd(_mm512_cmp_pd_mask(d2, d2, _CMP_UNORD_Q), d2,
                                                 _mm512_set1_pd(__builtin_inf())));
   }
@@ -842,11 +857,11 @@ GRANRT_AVX512_FN double max_shift2(const Pass& P, const Scratch& sc) {
 // so sweeping the near lists gives the same contacts, in the same order, and the same
 // bits as sweeping the whole list. s_near = 0.1 d_min (d_min: smallest particle
 // diameter). Only a pass that advances the springs (and so zeroes the separated ones)
-// makes near lists; each thread decides for its own lists.
-constexpr double kNearOverD = 0.1;
+// makes near lists. All threads make them in the same pass and use them while no
+// particle anywhere has moved too far (one decision, taken after the drift barrier).
 
 template <bool update>
-GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
+GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool near_ok) {
   VecCoef T;
   T.kn = table9(P.C->kn);
   T.gn = table9(P.C->gn);
@@ -865,9 +880,6 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
   sc.np = 0;
   sc.dk.clear();
   sc.dh.clear();
-  const bool near_ok = sc.near_valid && sc.near_generation == P.generation && sc.near_lo == lo && sc.near_hi == hi &&
-                       sc.near_n == P.n_all && sc.near_shx == P.shx[0] && sc.near_shy == P.shy[0] &&
-                       max_shift2(P, sc) < sc.near_limit2;
   GRANRT_PROF_ADD(collect, t0);
   if (near_ok) {
     if (sc.near_bnd.n > 0)
@@ -882,10 +894,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
     GRANRT_PROF_ADD(sweep, t0);
   } else {
     // The whole list (recording the near lists and the reference positions if update).
-    double rmin = __builtin_inf();
-    for (std::size_t i = 0; i < P.n_all; ++i) rmin = std::min(rmin, P.R[i]);
-    const double s_near = kNearOverD * 2.0 * rmin;
-    sc.near_valid = false;
+    const double s_near = P.s_near;
     sc.near_own.n = sc.near_bnd.n = 0;
     // (1) The pairs from earlier ranges (scalar_thread (1)): the first entries of each
     // owned j's transposed index.
@@ -917,21 +926,16 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
     sweep_pairs<update, true>(P, T, P.F + k0, P.J + k0, P.CODE + k0, P.SP + k0, nullptr, k0, k1 - k0, b, sw, sc,
                               update ? &sc.near_own : nullptr, s_near);
     GRANRT_PROF_ADD(sweep, t0);
-    if constexpr (update) {
-      sc.rx.assign(P.X, P.X + P.n_all);
-      sc.ry.assign(P.Y, P.Y + P.n_all);
-      sc.rz.assign(P.Z, P.Z + P.n_all);
-      const double lim = 0.45 * s_near;
-      sc.near_limit2 = lim * lim;
-      sc.near_valid = std::isfinite(s_near) && s_near > 0;
-      sc.near_generation = P.generation;
-      sc.near_lo = lo;
-      sc.near_hi = hi;
-      sc.near_n = P.n_all;
-      sc.near_shx = P.shx[0];
-      sc.near_shy = P.shy[0];
+    if constexpr (update) {  // the reference positions of the owned range (and base, lid)
+      auto keep = [&](std::size_t a, std::size_t e) {
+        std::copy(P.X + a, P.X + e, P.NRX + a);
+        std::copy(P.Y + a, P.Y + e, P.NRY + a);
+        std::copy(P.Z + a, P.Z + e, P.NRZ + a);
+      };
+      keep(lo, hi);
+      if (sw.dummy == P.nm) keep(P.nm, P.n_all);  // thread 0
 #ifdef GRANRT_DEM_PROFILE
-      if (kprof_on) ++kprof.rebuilds;
+      if (kprof) ++kprof->rebuilds;
 #endif
     }
   }
@@ -989,16 +993,65 @@ ForceStats ContactForces::compute(Particles& p, const NeighborList& list, Contac
   return out;
 }
 
-bool ContactForces::step_after(const Prologue& prologue, ForceStats& out, Particles& p, const NeighborList& list,
+bool ContactForces::step_after(const StepHooks& hooks, ForceStats& out, Particles& p, const NeighborList& list,
                                ContactHistory& hist, const PeriodicBox& box, const PairCoefficients& coef,
                                const std::array<double, 3>& g, double dt, bool floor, int threads) {
-  return run<true>(p, list, hist, box, coef, g, dt, floor, threads, &prologue, out);
+  return run<true>(p, list, hist, box, coef, g, dt, floor, threads, &hooks, out);
+}
+
+// Cost model of one thread's pass, in units of one near-pair test (TSC cycles measured
+// with GRANRT_DEM_PROFILE on the benchmark bed, AMD Zen 5, one thread: pair test 103k
+// cycles for 17k near pairs, law and sums 126k for 4.7k contacts, drift, finish and set-up
+// 57k for 5k particles). The vector kernel sweeps the near lists, so a particle costs
+// kParticleCost plus its near pairs plus kContactCost per contact among them; the portable
+// kernel tests every listed pair. Balancing listed pairs instead left thread 0 (the dense
+// bottom of a chute) with 3/4 of the vector work; balancing near pairs alone, with 59 % of
+// the contacts.
+constexpr double kContactCost = 4.5, kParticleCost = 1.9;
+
+void ContactForces::balance(const Particles& p, const NeighborList& list, const PeriodicBox& box, int team, bool vec) {
+  const std::size_t nm = p.n_moving;
+  const std::int64_t* off = list.offset().data();
+  double rmin = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) rmin = std::min(rmin, p.radius[i]);
+  s_near_ = kNearOverD * 2.0 * rmin;
+  std::vector<double> cum(nm + 1, 0.0);  // cumulative work of the particles [0, i)
+  if (vec) {
+    const auto shx = box.shift_x(), shy = box.shift_y();
+    const std::int32_t* J = list.second().data();
+    const std::uint8_t* code = list.shift_code().data();
+    for (std::size_t i = 0; i < nm; ++i) {
+      std::size_t near = 0, touching = 0;
+      for (std::int64_t k = off[i]; k < off[i + 1]; ++k) {
+        const std::size_t j = static_cast<std::size_t>(J[k]);
+        const double dx = p.x[i] - p.x[j] + shx[code[k]], dy = p.y[i] - p.y[j] + shy[code[k]], dz = p.z[i] - p.z[j];
+        const double r2 = dx * dx + dy * dy + dz * dz, rsum = p.radius[i] + p.radius[j], reach = rsum + s_near_;
+        near += r2 < reach * reach;
+        touching += r2 < rsum * rsum;
+      }
+      cum[i + 1] = cum[i] + static_cast<double>(near) + kContactCost * static_cast<double>(touching) + kParticleCost;
+    }
+  } else {
+    for (std::size_t i = 0; i < nm; ++i) cum[i + 1] = static_cast<double>(off[i + 1]);
+  }
+  bounds_.assign(static_cast<std::size_t>(team) + 1, nm);
+  bounds_[0] = 0;
+  for (int u = 1; u < team; ++u)
+    bounds_[static_cast<std::size_t>(u)] = static_cast<std::size_t>(
+        std::lower_bound(cum.begin(), cum.end(), cum[nm] * u / team) - cum.begin());
+  for (int u = 1; u <= team; ++u)  // nondecreasing, and within [0, nm]
+    bounds_[static_cast<std::size_t>(u)] = std::min(nm, std::max(bounds_[static_cast<std::size_t>(u)], bounds_[static_cast<std::size_t>(u - 1)]));
+  bounds_[static_cast<std::size_t>(team)] = nm;
+  bounds_generation_ = list.generation();
+  bounds_n_ = p.size();
+  bounds_vec_ = vec;
+  near_valid_ = false;  // the near lists belong to the old ranges
 }
 
 template <bool update>
 bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
                         const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor,
-                        int threads, const Prologue* prologue, ForceStats& total) {
+                        int threads, const StepHooks* hooks, ForceStats& total) {
   const CoefTable C(coef);
   const std::size_t nm = p.n_moving;
   const std::size_t np = list.pairs();
@@ -1084,11 +1137,23 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   P.floor = floor;
   P.nm = nm;
   P.n_all = p.size();
-  P.generation = list.generation();
+
+  if (bounds_generation_ != list.generation() || bounds_.size() != static_cast<std::size_t>(nt) + 1 ||
+      bounds_n_ != p.size() || bounds_vec_ != vec)
+    balance(p, list, box, nt, vec);
+  for (std::vector<double>* v : {&near_x_, &near_y_, &near_z_}) v->resize(p.size());
+  P.NRX = near_x_.data();
+  P.NRY = near_y_.data();
+  P.NRZ = near_z_.data();
+  P.s_near = s_near_;
+  shift2_.assign(8 * static_cast<std::size_t>(nt), 0.0);
+  // The near lists may serve this pass if nothing but the positions changed since they
+  // were made; the displacements are checked inside the region, after the drift.
+  const bool near_candidate = vec && near_valid_ && near_shx_ == shx[0] && near_shy_ == shy[0];
 
   total = ForceStats{};
   std::vector<ForceStats> per(nt);
-  bool go = true;
+  bool go = true, near_used = false;
   int team_used = nt;
 
 #pragma omp parallel num_threads(nt)
@@ -1098,32 +1163,64 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     t = omp_get_thread_num();
     team = omp_get_num_threads();
 #endif
-    // The prologue ends with a barrier and returns the same decision on every thread.
-    const bool run_here = prologue == nullptr || (*prologue)(t, team);
+    // This thread owns the particles [lo, hi): it drifts them, then writes only their
+    // forces and sums. The split of an unexpectedly smaller team falls back to equal
+    // numbers of listed pairs (any split gives the same bits).
+    Sweep sw;
+    const bool planned = team == nt;
+    auto split = [&](int u) -> std::size_t {
+      if (planned) return bounds_[static_cast<std::size_t>(u)];
+      if (u <= 0) return 0;
+      if (u >= team) return nm;
+      const std::int64_t want = static_cast<std::int64_t>(np * static_cast<std::size_t>(u) / team);
+      return static_cast<std::size_t>(std::lower_bound(P.OFF, P.OFF + nm, want) - P.OFF);
+    };
+    sw.lo = split(t);
+    sw.hi = split(t + 1);
+#ifdef GRANRT_DEM_PROFILE
+    kprof = t < 8 ? &kprofs.t[t] : nullptr;
+    GRANRT_PROF_START(tp);
+#endif
+    if (hooks) hooks->drift(t, sw.lo, sw.hi);
+#ifdef GRANRT_DEM_PROFILE
+    GRANRT_PROF_ADD(drift, tp);
+#endif
+    if (near_candidate && planned) {
+#if GRANRT_DEM_AVX512
+      double s2 = near_shift2(P, sw.lo, sw.hi);
+      if (t == 0) s2 = std::max(s2, near_shift2(P, nm, P.n_all));
+      shift2_[8 * static_cast<std::size_t>(t)] = s2;
+#endif
+    }
+    if (hooks || (near_candidate && planned)) {
+#pragma omp barrier
+    }
+#ifdef GRANRT_DEM_PROFILE
+    GRANRT_PROF_ADD(wait, tp);
+#endif
+    const bool run_here = hooks == nullptr || hooks->proceed(t, team);
+    bool near_ok = near_candidate && planned;
+    for (int u = 0; u < team && near_ok; ++u) near_ok = shift2_[8 * static_cast<std::size_t>(u)] < near_limit2_;
+
     if (t == 0) {
       go = run_here;
       team_used = team;
+      near_used = near_ok;
     }
     if (run_here) {
-      // This thread owns the particles [lo, hi) and writes only their forces and sums.
-      Sweep sw;
-      // Ranges of about equal numbers of listed pairs (any split gives the same bits).
-      auto split = [&](int u) -> std::size_t {
-        if (u <= 0) return 0;
-        if (u >= team) return nm;
-        const std::int64_t want = static_cast<std::int64_t>(np * static_cast<std::size_t>(u) / team);
-        return static_cast<std::size_t>(std::lower_bound(P.OFF, P.OFF + nm, want) - P.OFF);
-      };
-      sw.lo = split(t);
-      sw.hi = split(t + 1);
       sw.dummy = nm + static_cast<std::size_t>(t);
 #if GRANRT_DEM_AVX512
 #ifdef GRANRT_DEM_PROFILE
-      kprof_on = t == 0;
-      if (t == 0) ++kprof.calls;
+      if (kprof) ++kprof->calls;
+      timespec tk0, tk1;  // thread CPU time: the balance without the preemption of a loaded machine
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &tk0);
 #endif
-      if (vec) avx512_thread<update>(P, sw, scratch_[static_cast<std::size_t>(t)]);
+      if (vec) avx512_thread<update>(P, sw, scratch_[static_cast<std::size_t>(t)], near_ok);
       else scalar_thread<update>(P, sw);
+#ifdef GRANRT_DEM_PROFILE
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &tk1);
+      if (kprof) kprof->cpu_ns += static_cast<unsigned long long>((tk1.tv_sec - tk0.tv_sec) * 1000000000LL + (tk1.tv_nsec - tk0.tv_nsec));
+#endif
 #else
       scalar_thread<update>(P, sw);
 #endif
@@ -1137,6 +1234,13 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     }
   }
   if (!go) return false;
+  if (vec && !near_used) {  // every thread swept its whole list; it recorded near lists if update
+    near_valid_ = update && team_used == nt && std::isfinite(s_near_) && s_near_ > 0;  // recorded for bounds_
+    const double lim = 0.45 * s_near_;
+    near_limit2_ = lim * lim;
+    near_shx_ = shx[0];
+    near_shy_ = shy[0];
+  }
   // Pair forces of this pass: dense (portable) or in the first team_used thread lists.
   pf_sparse_ = vec;
   pf_pairs_ = np;

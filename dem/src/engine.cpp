@@ -148,8 +148,9 @@ void Engine::step(long long n) {
   // Each step runs in one parallel region (the force pass's): every thread applies the
   // previous step's closing half kick (deferred to here: the force pass reads the
   // neighbours' velocities, so it cannot kick in place), the opening half kick and the
-  // drift to its share, then all agree after a barrier whether a guard or a list rebuild
-  // comes first; if so the force pass is left to the path below.
+  // drift to its share (the particles whose forces it computes next), then all agree
+  // after a barrier whether a guard or a list rebuild comes first; if so the force pass
+  // is left to the path below.
   bool pending_kick = false;  // the closing half kick of the previous step is due
   double t_drift = 0;
   DriftResult drift_all;
@@ -158,19 +159,21 @@ void Engine::step(long long n) {
     const double s = std::sqrt(dr.max_displacement2) + lid_.displacement();
     return s * s > half_skin2;
   };
-  const ContactForces::Prologue drift = [&](int t, int team) {
-    const auto t0 = Clock::now();
-    const std::size_t nm = p_.n_moving;
-    part[t] = VelocityVerlet::kick_drift_range(p_, par_.dt, nm * t / team, nm * (t + 1) / team, pending_kick);
+  Clock::time_point t_start;
+  ContactForces::StepHooks hooks;
+  hooks.drift = [&](int t, std::size_t lo, std::size_t hi) {
+    if (t == 0) t_start = Clock::now();
+    part[static_cast<std::size_t>(t)] = VelocityVerlet::kick_drift_range(p_, par_.dt, lo, hi, pending_kick);
     if (t == 0 && lid_.active()) {  // opening half kick and drift of the lid (its closing kick follows the forces)
       lid_.kick(0.5 * par_.dt);
       lid_.drift(p_, par_.dt);
     }
-#pragma omp barrier
+  };
+  hooks.proceed = [&](int t, int team) {
     DriftResult dr = part[0];
-    for (int u = 1; u < team; ++u) dr = VelocityVerlet::combine(dr, part[u]);
+    for (int u = 1; u < team; ++u) dr = VelocityVerlet::combine(dr, part[static_cast<std::size_t>(u)]);
     if (t == 0) {
-      t_drift = seconds_since(t0);
+      t_drift = seconds_since(t_start);
       drift_all = dr;
     }
     return dr.finite && !(par_.floor && dr.min_z < 0.0) && !needs_rebuild(dr);
@@ -184,7 +187,7 @@ void Engine::step(long long n) {
   for (long long k = 0; k < n; ++k) {
     const auto t0 = Clock::now();
     ForceStats st;
-    const bool fused = forces_.step_after(drift, st, p_, list_, hist_, box_, par_.coefficients, gravity_, par_.dt,
+    const bool fused = forces_.step_after(hooks, st, p_, list_, hist_, box_, par_.coefficients, gravity_, par_.dt,
                                           par_.floor, threads);
     pending_kick = false;  // applied by the prologue
     if (fused) {

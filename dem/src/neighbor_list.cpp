@@ -12,14 +12,7 @@
 #include <omp.h>
 #endif
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(GRANRT_DEM_NO_AVX512)
-#define GRANRT_DEM_AVX512 1
-// GCC 12 reports the intrinsics' _mm512_undefined_*() sources as maybe-uninitialized.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#else
-#define GRANRT_DEM_AVX512 0
-#endif
+#include "avx512.hpp"
 
 #include "granrt/dem/contact_forces.hpp"
 #include "granrt/dem/species.hpp"

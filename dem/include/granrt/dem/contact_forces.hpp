@@ -56,17 +56,26 @@ class ContactForces {
                      const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor,
                      bool update_history, int threads);
 
-  /// Run inside the force pass's parallel region before the passes: called once per
-  /// thread with (thread, team size); must end with `#pragma omp barrier` and return the
-  /// same value on every thread (false: compute nothing).
-  using Prologue = std::function<bool(int thread, int threads)>;
-  /// One time step's force pass (springs advanced) preceded by `prologue` in the same
-  /// parallel region: the engine runs the half kicks and the drift there, which makes one
-  /// fork/join per step. Returns false, computing nothing, when the
-  /// prologue returned false (a list rebuild or a guard is due first).
-  bool step_after(const Prologue& prologue, ForceStats& out, Particles& p, const NeighborList& list,
+  /// The engine's part of a fused time step, run inside the force pass's parallel region
+  /// (one fork/join per step). Every thread calls `drift(thread, lo, hi)` for its own
+  /// particle range (the same range whose forces it computes next, so the arrays stay in
+  /// that core's cache), then, after one barrier, `proceed(thread, threads)`, which must return
+  /// the same value on every thread (false: compute nothing, a list rebuild or a guard
+  /// is due first).
+  struct StepHooks {
+    std::function<void(int thread, std::size_t lo, std::size_t hi)> drift;
+    std::function<bool(int thread, int threads)> proceed;
+  };
+  /// One time step's force pass (springs advanced) preceded by the hooks. Returns false,
+  /// computing nothing, when `proceed` returned false.
+  bool step_after(const StepHooks& hooks, ForceStats& out, Particles& p, const NeighborList& list,
                   ContactHistory& hist, const PeriodicBox& box, const PairCoefficients& coef,
                   const std::array<double, 3>& g, double dt, bool floor, int threads);
+
+  /// The particle ranges of the threads ([bounds[t], bounds[t + 1]) for thread t) of the
+  /// last pass: about equal work (near pairs for the vector kernel, listed pairs for the
+  /// portable one), recomputed when the pair list changes. Any split gives the same bits.
+  const std::vector<std::size_t>& thread_bounds() const { return bounds_; }
 
   /// Force on the first particle of each pair (N), from the last compute() (the vector
   /// kernel keeps them per contact; the per-pair arrays are filled on first access).
@@ -119,18 +128,14 @@ class ContactForces {
       }
     };
     PairSet near_own, near_bnd;
-    std::vector<double> rx, ry, rz;  // positions when the near lists were made
-    bool near_valid = false;
-    std::uint64_t near_generation = 0;
-    std::size_t near_lo = 0, near_hi = 0, near_n = 0;
-    double near_shx = 0, near_shy = 0, near_limit2 = 0;
   };
 
  private:
   template <bool update>
   bool run(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
            const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor, int threads,
-           const Prologue* prologue, ForceStats& out);
+           const StepHooks* hooks, ForceStats& out);
+  void balance(const Particles& p, const NeighborList& list, const PeriodicBox& box, int team, bool vec);
   void dense_pair_forces() const;
   mutable std::vector<double> pfx_, pfy_, pfz_;
   mutable bool pf_sparse_ = false;  ///< pair forces only in scratch_ (vector kernel)
@@ -139,6 +144,17 @@ class ContactForces {
   std::vector<double> sx_, sy_, sz_, ux_, uy_, uz_;  ///< second-particle force / torque sums
   std::vector<double> hnx_, hny_, hnz_;             ///< advanced springs (swapped into ContactHistory)
   std::vector<ThreadScratch> scratch_;
+  // Thread split (balance()) and the near lists' shared state (vector kernel).
+  std::vector<std::size_t> bounds_;
+  std::uint64_t bounds_generation_ = ~std::uint64_t{0};
+  std::size_t bounds_n_ = 0;
+  bool bounds_vec_ = false;
+  double s_near_ = 0;                 ///< m, near-list margin (kNearOverD x smallest diameter)
+  bool near_valid_ = false;           ///< every thread's near lists match bounds_ and the list
+  double near_limit2_ = 0;            ///< m^2, largest displacement squared they stay valid for
+  double near_shx_ = 0, near_shy_ = 0;
+  std::vector<double> near_x_, near_y_, near_z_;  ///< positions when the near lists were made
+  std::vector<double> shift2_;        ///< per-thread largest displacement^2 (64-byte slots)
 };
 
 }  // namespace granrt::dem
