@@ -29,7 +29,10 @@ BUILD=${BUILD:-build}
 REPEATS=${REPEATS:-3}
 GRANRT_STEPS=${GRANRT_STEPS:-5000}
 LAMMPS_STEPS=${LAMMPS_STEPS:-2000}
-export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}  # ACTIVE (spin) is faster on an idle machine, far slower on a loaded one
+# OpenMP waiting: the library default (what `granrt dem` runs with; libgomp spins a while,
+# then sleeps), unless OMP_WAIT_POLICY is set: PASSIVE (sleep at once) suits a loaded
+# machine, ACTIVE (spin) an idle one.
+omp_policy=${OMP_WAIT_POLICY:-default}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 
 if [[ ! -f "$BUILD/CMakeCache.txt" ]]; then
@@ -42,7 +45,7 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/granrt-bench-dem.XXXXXX")
 [[ "${KEEP:-0}" == 1 ]] || trap 'rm -rf "$work"' EXIT
 deck="$work/deck"
 
-echo "# machine: $(nproc) cores; load before: $(uptime | sed 's/.*load average: //')"
+echo "# machine: $(nproc) cores; load before: $(uptime | sed 's/.*load average: //'); OMP_WAIT_POLICY=$omp_policy"
 "$BENCH" --repeats 0 --export "$deck" --lammps-steps "$LAMMPS_STEPS" | tee "$work/prep.txt"
 moving=$(sed -n 's/^export moving=\([0-9]*\).*/\1/p' "$work/prep.txt")
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -124,11 +125,17 @@ struct Pass {
   double s_near;  // m, near-list margin
 };
 
+// Thread t's slot for the sums of partners it does not own, in the S*, U* arrays after
+// the nm moving particles: eight doubles (64 bytes) apart from them and from each other,
+// so no two threads' slots share a cache line. Thread 0 writes its slot for every base
+// and boundary contact; a shared line made every other thread's sums wait for it.
+constexpr std::size_t dummy_slot(std::size_t nm, int t) { return nm + 8 + 8 * static_cast<std::size_t>(t); }
+
 // One thread's running state: its range [lo, hi), the first-particle sums of the
 // particle being swept, and the statistics.
 struct Sweep {
   std::size_t lo = 0, hi = 0;
-  std::size_t dummy = 0;  // this thread's slot after the moving particles in S*, U*
+  std::size_t dummy = 0;  // this thread's slot after the moving particles in S*, U* (dummy_slot)
   std::size_t cur = 0;  // next particle to finish
   double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
   ForceStats st;
@@ -933,7 +940,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
         std::copy(P.Z + a, P.Z + e, P.NRZ + a);
       };
       keep(lo, hi);
-      if (sw.dummy == P.nm) keep(P.nm, P.n_all);  // thread 0
+      if (sw.dummy == dummy_slot(P.nm, 0)) keep(P.nm, P.n_all);  // thread 0
 #ifdef GRANRT_DEM_PROFILE
       if (kprof) ++kprof->rebuilds;
 #endif
@@ -1034,6 +1041,35 @@ void ContactForces::balance(const Particles& p, const NeighborList& list, const 
   } else {
     for (std::size_t i = 0; i < nm; ++i) cum[i + 1] = static_cast<double>(off[i + 1]);
   }
+  const std::vector<double> unscaled = cum;
+  // Feedback: where the model under- or over-estimated a range's cost in the passes since
+  // the last balance (cache traffic with the neighbouring range, the floor and the base
+  // at the bottom), scale the work of the same index range by the measured time per
+  // model unit (clamped to a factor 2 either way against a noisy machine).
+  if (busy_passes_ >= 50 && bounds_.size() == static_cast<std::size_t>(team) + 1 && bounds_vec_ == vec &&
+      bounds_n_ == p.size()) {
+    std::vector<double> rate(static_cast<std::size_t>(team), 0.0);
+    double total_busy = 0, total_work = 0;
+    for (int u = 0; u < team; ++u) {
+      total_busy += busy_s_[8 * static_cast<std::size_t>(u)];
+      total_work += model_work_[static_cast<std::size_t>(u)];
+    }
+    bool ok = total_busy > 0 && total_work > 0;
+    for (int u = 0; u < team && ok; ++u) {
+      const double w = model_work_[static_cast<std::size_t>(u)];
+      rate[static_cast<std::size_t>(u)] =
+          w > 0 ? std::clamp(busy_s_[8 * static_cast<std::size_t>(u)] / w / (total_busy / total_work), 0.5, 2.0) : 1.0;
+    }
+    if (ok) {
+      std::vector<double> scaled(nm + 1, 0.0);
+      for (int u = 0; u < team; ++u)
+        for (std::size_t i = std::min(bounds_[static_cast<std::size_t>(u)], nm);
+             i < std::min(bounds_[static_cast<std::size_t>(u) + 1], nm); ++i)
+          scaled[i + 1] = (cum[i + 1] - cum[i]) * rate[static_cast<std::size_t>(u)];
+      for (std::size_t i = 0; i < nm; ++i) scaled[i + 1] += scaled[i];
+      cum.swap(scaled);
+    }
+  }
   bounds_.assign(static_cast<std::size_t>(team) + 1, nm);
   bounds_[0] = 0;
   for (int u = 1; u < team; ++u)
@@ -1042,6 +1078,13 @@ void ContactForces::balance(const Particles& p, const NeighborList& list, const 
   for (int u = 1; u <= team; ++u)  // nondecreasing, and within [0, nm]
     bounds_[static_cast<std::size_t>(u)] = std::min(nm, std::max(bounds_[static_cast<std::size_t>(u)], bounds_[static_cast<std::size_t>(u - 1)]));
   bounds_[static_cast<std::size_t>(team)] = nm;
+  // The unscaled model work of the new ranges, against which the next balance compares.
+  model_work_.assign(static_cast<std::size_t>(team), 0.0);
+  for (int u = 0; u < team; ++u)
+    model_work_[static_cast<std::size_t>(u)] =
+        unscaled[bounds_[static_cast<std::size_t>(u) + 1]] - unscaled[bounds_[static_cast<std::size_t>(u)]];
+  busy_s_.assign(8 * static_cast<std::size_t>(team), 0.0);
+  busy_passes_ = 0;
   bounds_generation_ = list.generation();
   bounds_n_ = p.size();
   bounds_vec_ = vec;
@@ -1071,7 +1114,7 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   fly_.resize(nm);
   flz_.resize(nm);
   // Second-particle sums, plus one dummy slot per thread (vector pass).
-  for (std::vector<double>* v : {&sx_, &sy_, &sz_, &ux_, &uy_, &uz_}) v->resize(nm + static_cast<std::size_t>(nt));
+  for (std::vector<double>* v : {&sx_, &sy_, &sz_, &ux_, &uy_, &uz_}) v->resize(dummy_slot(nm, nt));
   if (scratch_.size() < static_cast<std::size_t>(nt)) scratch_.resize(static_cast<std::size_t>(nt));
   const auto shx = box.shift_x(), shy = box.shift_y();
   Pass P;
@@ -1152,7 +1195,10 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   const bool near_candidate = vec && near_valid_ && near_shx_ == shx[0] && near_shy_ == shy[0];
 
   total = ForceStats{};
-  std::vector<ForceStats> per(nt);
+  struct alignas(64) PerThread {  // one cache line per thread
+    ForceStats s;
+  };
+  std::vector<PerThread> per(static_cast<std::size_t>(nt));
   bool go = true, near_used = false;
   int team_used = nt;
 
@@ -1181,7 +1227,10 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     kprof = t < 8 ? &kprofs.t[t] : nullptr;
     GRANRT_PROF_START(tp);
 #endif
+    using BusyClock = std::chrono::steady_clock;
+    const auto b0 = BusyClock::now();
     if (hooks) hooks->drift(t, sw.lo, sw.hi);
+    double busy = std::chrono::duration<double>(BusyClock::now() - b0).count();
 #ifdef GRANRT_DEM_PROFILE
     GRANRT_PROF_ADD(drift, tp);
 #endif
@@ -1208,7 +1257,8 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
       near_used = near_ok;
     }
     if (run_here) {
-      sw.dummy = nm + static_cast<std::size_t>(t);
+      const auto b1 = BusyClock::now();
+      sw.dummy = dummy_slot(nm, t);
 #if GRANRT_DEM_AVX512
 #ifdef GRANRT_DEM_PROFILE
       if (kprof) ++kprof->calls;
@@ -1230,10 +1280,13 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
         st.max_floor = sw.floor_arg;
         st.max_pair = -1;
       }
-      per[t] = st;
+      per[static_cast<std::size_t>(t)].s = st;
+      busy += std::chrono::duration<double>(BusyClock::now() - b1).count();
+      if (planned) busy_s_[8 * static_cast<std::size_t>(t)] += busy;
     }
   }
   if (!go) return false;
+  if (team_used == nt) ++busy_passes_;
   if (vec && !near_used) {  // every thread swept its whole list; it recorded near lists if update
     near_valid_ = update && team_used == nt && std::isfinite(s_near_) && s_near_ > 0;  // recorded for bounds_
     const double lim = 0.45 * s_near_;
@@ -1267,7 +1320,7 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     }
   }
   for (int t = 0; t < nt; ++t) {
-    const ForceStats& s = per[t];
+    const ForceStats& s = per[static_cast<std::size_t>(t)].s;
     total.contacts += s.contacts;
     total.floor_contacts += s.floor_contacts;
     // Deterministic max: largest overlap; pairs before the floor; ties by index.

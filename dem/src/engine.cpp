@@ -144,7 +144,10 @@ void Engine::step(long long n) {
   if (n <= 0) return;
   const double half_skin2 = 0.25 * par_.skin * par_.skin;
   const int threads = active_threads();
-  std::vector<DriftResult> part(static_cast<std::size_t>(threads));
+  struct alignas(64) Part {  // one cache line per thread
+    DriftResult r;
+  };
+  std::vector<Part> part(static_cast<std::size_t>(threads));
   // Each step runs in one parallel region (the force pass's): every thread applies the
   // previous step's closing half kick (deferred to here: the force pass reads the
   // neighbours' velocities, so it cannot kick in place), the opening half kick and the
@@ -163,15 +166,15 @@ void Engine::step(long long n) {
   ContactForces::StepHooks hooks;
   hooks.drift = [&](int t, std::size_t lo, std::size_t hi) {
     if (t == 0) t_start = Clock::now();
-    part[static_cast<std::size_t>(t)] = VelocityVerlet::kick_drift_range(p_, par_.dt, lo, hi, pending_kick);
+    part[static_cast<std::size_t>(t)].r = VelocityVerlet::kick_drift_range(p_, par_.dt, lo, hi, pending_kick);
     if (t == 0 && lid_.active()) {  // opening half kick and drift of the lid (its closing kick follows the forces)
       lid_.kick(0.5 * par_.dt);
       lid_.drift(p_, par_.dt);
     }
   };
   hooks.proceed = [&](int t, int team) {
-    DriftResult dr = part[0];
-    for (int u = 1; u < team; ++u) dr = VelocityVerlet::combine(dr, part[static_cast<std::size_t>(u)]);
+    DriftResult dr = part[0].r;
+    for (int u = 1; u < team; ++u) dr = VelocityVerlet::combine(dr, part[static_cast<std::size_t>(u)].r);
     if (t == 0) {
       t_drift = seconds_since(t_start);
       drift_all = dr;

@@ -149,6 +149,12 @@ class ContactForces {
   std::uint64_t bounds_generation_ = ~std::uint64_t{0};
   std::size_t bounds_n_ = 0;
   bool bounds_vec_ = false;
+  // Measured balance: each thread's busy time (drift and sweep, not the waits) over the
+  // passes with the current bounds, and the model's work of its range; the next
+  // balance() scales the model by their ratio, per range (64-byte slots).
+  std::vector<double> busy_s_;
+  std::vector<double> model_work_;
+  long long busy_passes_ = 0;
   double s_near_ = 0;                 ///< m, near-list margin (kNearOverD x smallest diameter)
   bool near_valid_ = false;           ///< every thread's near lists match bounds_ and the list
   double near_limit2_ = 0;            ///< m^2, largest displacement squared they stay valid for
