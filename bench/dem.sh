@@ -81,10 +81,12 @@ fi
 
 declare -A lrate lcpu
 : >"$work/granrt.txt"
+: >"$work/probe.txt"
 : >"$work/lammps.1"
 : >"$work/lammps.2"
 for r in $(seq 1 "$REPEATS"); do
-  "$BENCH" --from-data "$deck/data.granrt" --steps "$GRANRT_STEPS" --repeats 1 | grep '^granrt threads=' | tee -a "$work/granrt.txt"
+  "$BENCH" --from-data "$deck/data.granrt" --steps "$GRANRT_STEPS" --repeats 1 | tee "$work/run.txt" | grep '^granrt threads=' | tee -a "$work/granrt.txt"
+  sed -n 's/^core_to_core_round_trip_us=\([0-9.]*\).*/\1/p' "$work/run.txt" >>"$work/probe.txt"
   for np in 1 2; do
     lammps_run "$np" "log.np$np.$r" | tee -a "$work/lammps.$np" | awk -v np="$np" '{ printf "lammps np=%s rate=%s loop=%s cpu=%s\n", np, $1, $2, $9 }'
   done
@@ -119,4 +121,7 @@ printf "%-22s %14.4e %14.4e\n" "granrt per CPU-s" "$gc1" "$gc2"
 printf "%-22s %14.4e %14.4e\n" "LAMMPS per CPU-s" "${lcpu[1]}" "${lcpu[2]}"
 printf "%-22s %14.2f %14.2f\n" "granrt / LAMMPS (wall)" "$(awk -v a="$g1" -v b="${lrate[1]}" 'BEGIN { print a / b }')" \
   "$(awk -v a="$g2" -v b="${lrate[2]}" 'BEGIN { print a / b }')"
+# The 2-thread figures follow how fast the two cores exchange a cache line (see
+# bench/dem_engine.cpp); print it so that runs on different days can be compared.
+echo "core-to-core round trip (us), $(wc -l <"$work/probe.txt") probes: median $(median <"$work/probe.txt"), range $(sort -g "$work/probe.txt" | head -1)-$(sort -g "$work/probe.txt" | tail -1)"
 echo "ratio_2cores=$(awk -v a="$g2" -v b="${lrate[2]}" 'BEGIN { printf "%.3f", a / b }')"

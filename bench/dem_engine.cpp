@@ -19,8 +19,16 @@
 // spin-up; springs start at zero), for quick timing experiments.
 // --granrt-skin-d sets granrt's Verlet skin (default: the case default dem.skin).
 // --threads: the thread counts timed (default 1,2).
-// Machine-readable lines start with "granrt threads=" and "export moving=".
+// --probe: only print the core-to-core round trip (below) and exit.
+// Machine-readable lines start with "granrt threads=", "export moving=" and "core_to_core".
+//
+// core_to_core_round_trip_us: two OpenMP threads hand a flag back and forth through one
+// cache line; the mean time of a round trip. On this 2-vCPU VM it was 0.1 us at some
+// times and 0.4-1 us at others (where the host runs the two vCPUs), and the 2-thread
+// rate of granrt (and, less, of LAMMPS np 2) follows it: the threads share the cache
+// lines of the particles near their range boundary every step.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -29,6 +37,10 @@
 #include <ctime>
 #include <string>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "granrt/case.hpp"
 #include "granrt/dem/engine.hpp"
@@ -54,6 +66,33 @@ std::uint64_t state_checksum(const Particles& p) {
 }
 double seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+}
+
+// Mean round trip (us) of a flag passed between two threads (see the header).
+double core_to_core_round_trip_us() {
+#ifdef _OPENMP
+  constexpr int kTrips = 20000;
+  alignas(64) std::atomic<int> flag{0};
+  double us = 0;
+#pragma omp parallel num_threads(2)
+  {
+    const int t = omp_get_thread_num();
+    if (omp_get_num_threads() == 2) {
+#pragma omp barrier
+      const auto a = std::chrono::steady_clock::now();
+      for (int s = 0; s < kTrips; ++s) {
+        const int want = 2 * s + t;
+        while (flag.load(std::memory_order_acquire) != want) {
+        }
+        flag.store(want + 1, std::memory_order_release);
+      }
+      if (t == 0) us = 1e6 * seconds(a) / kTrips;
+    }
+  }
+  return us;
+#else
+  return 0;
+#endif
 }
 }  // namespace
 
@@ -81,6 +120,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--neighbor")) neighbor = val();
     else if (!std::strcmp(argv[a], "--granrt-skin-d")) granrt_skin_d = std::atof(val());
     else if (!std::strcmp(argv[a], "--from-data")) from_data = val();
+    else if (!std::strcmp(argv[a], "--probe")) {
+      std::printf("core_to_core_round_trip_us=%.3f\n", core_to_core_round_trip_us());
+      return 0;
+    }
     else if (!std::strcmp(argv[a], "--threads")) {
       const std::string v = val();
       thread_counts.clear();
@@ -139,6 +182,7 @@ int main(int argc, char** argv) {
   }
 
   std::printf("force kernel: %s\n", ContactForces::vector_kernel() ? "avx512" : "scalar");
+  if (repeats > 0) std::printf("core_to_core_round_trip_us=%.3f (before the timed runs)\n", core_to_core_round_trip_us());
   for (int threads : thread_counts) {
     if (repeats <= 0) break;  // --repeats 0: prepare and export only
     DemParameters p = paper;
@@ -179,5 +223,6 @@ int main(int argc, char** argv) {
                 static_cast<long long>(m.k.list_builds), m.k.listed_pairs, static_cast<long long>(m.k.contacts), m.vy,
                 static_cast<unsigned long long>(m.sum));
   }
+  if (repeats > 0) std::printf("core_to_core_round_trip_us=%.3f (after the timed runs)\n", core_to_core_round_trip_us());
   return 0;
 }

@@ -380,6 +380,7 @@ struct alignas(64) Batch {
   // outputs (from B): force on the first particle, the torques on both, overlap, spring (h*)
   double f0[kCap], f1[kCap], f2[kCap], ti0[kCap], ti1[kCap], ti2[kCap], tj0[kCap], tj1[kCap], tj2[kCap], del[kCap];
   std::int32_t i[kCap], j[kCap], k[kCap], c[kCap];
+  std::int32_t q[kCap];  // boundary contacts: position in the boundary near list (private spring)
   int n = 0;
 };
 
@@ -439,8 +440,8 @@ GRANRT_AVX512_FN inline __m512d load_run(const RunLoad& r, const double* base) {
 GRANRT_AVX512_FN inline __m512d neg(__m512d a) { return _mm512_xor_pd(a, _mm512_set1_pd(-0.0)); }
 
 // (B) The contact law on b[0, n): pair_kernel, lane by lane. `sorted`: b.i nondecreasing
-// (owned pairs); `load_h`: the springs are read here (boundary pairs), else by (A).
-template <bool update, bool sorted, bool load_h>
+// (owned pairs). The springs come in b.h* (read by (A)) and leave there advanced.
+template <bool update, bool sorted>
 GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b) {
   const int n = b.n;
   for (int q = n; q < ((n + 7) & ~7); ++q) {  // pad the last group with copies of the last contact
@@ -454,11 +455,9 @@ GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b) {
     b.r2[q] = b.r2[n - 1];
     b.ri[q] = b.ri[n - 1];
     b.rj[q] = b.rj[n - 1];
-    if constexpr (!load_h) {
-      b.h0[q] = b.h0[n - 1];
-      b.h1[q] = b.h1[n - 1];
-      b.h2[q] = b.h2[n - 1];
-    }
+    b.h0[q] = b.h0[n - 1];
+    b.h1[q] = b.h1[n - 1];
+    b.h2[q] = b.h2[n - 1];
   }
   const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vdt = _mm512_set1_pd(P.dt),
                 half = _mm512_set1_pd(0.5);
@@ -492,16 +491,7 @@ GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b) {
     const __m512d vt2 = _mm512_sub_pd(_mm512_sub_pd(vr2, _mm512_mul_pd(vn, n2)),
                                       _mm512_sub_pd(_mm512_mul_pd(wrx, n1), _mm512_mul_pd(wry, n0)));
     // Tangential law (TangentialContactLaw::apply).
-    __m512d h0, h1, h2;
-    if constexpr (load_h) {
-      h0 = gather8(P.HX, b.k + g);
-      h1 = gather8(P.HY, b.k + g);
-      h2 = gather8(P.HZ, b.k + g);
-    } else {
-      h0 = _mm512_load_pd(b.h0 + g);
-      h1 = _mm512_load_pd(b.h1 + g);
-      h2 = _mm512_load_pd(b.h2 + g);
-    }
+    __m512d h0 = _mm512_load_pd(b.h0 + g), h1 = _mm512_load_pd(b.h1 + g), h2 = _mm512_load_pd(b.h2 + g);
     if constexpr (update) {
       const __m512d old2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, h0), _mm512_mul_pd(h1, h1)), _mm512_mul_pd(h2, h2));
       const __m512d xn = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, n0), _mm512_mul_pd(h1, n1)), _mm512_mul_pd(h2, n2));
@@ -638,7 +628,15 @@ GRANRT_AVX512_FN void batch_sums(const Pass& P, Batch& b, Sweep& sw, Scratch& sc
 // (C) for the pairs whose first particle belongs to an earlier thread: only the second
 // particle's sums (minus the first particle's force; the second particle's torque), in
 // the order of j's transposed index.
-inline void batch_second_sums(const Pass& P, const Batch& b) {
+template <bool update>
+inline void batch_second_sums(const Pass& P, const Batch& b, Scratch::PairSet& bnd) {
+  if constexpr (update)
+    for (int q = 0; q < b.n; ++q) {
+      const std::size_t at = static_cast<std::size_t>(b.q[q]);
+      bnd.h0[at] = b.h0[q];
+      bnd.h1[at] = b.h1[q];
+      bnd.h2[at] = b.h2[q];
+    }
   for (int q = 0; q < b.n; ++q) {
     const std::size_t j = static_cast<std::size_t>(b.j[q]);
     P.SX[j] -= b.f0[q];
@@ -708,10 +706,10 @@ GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw
 #ifdef GRANRT_DEM_PROFILE
   if (kprof) kprof->contacts += static_cast<unsigned long long>(b.n);
 #endif
-  batch_law<update, owned, !owned>(P, T, b);
+  batch_law<update, owned>(P, T, b);
   GRANRT_PROF_ADD(law, t0);
   if constexpr (owned) batch_sums<update>(P, b, sw, sc);
-  else batch_second_sums(P, b);
+  else batch_second_sums<update>(P, b, sc.near_bnd);
   GRANRT_PROF_ADD(sums, t0);
   b.n = 0;
 }
@@ -725,7 +723,7 @@ template <bool update, bool owned>
 GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::int32_t* I, const std::int32_t* Jp,
                                   const std::uint8_t* CD, const std::uint8_t* SPp, const std::int32_t* K,
                                   std::int64_t k0, std::int64_t count, Batch& b, Sweep& sw, Scratch& sc,
-                                  Scratch::PairSet* rec, double s_near) {
+                                  Scratch::PairSet* rec, double s_near, bool private_springs = false) {
   const Table9 tsx = table9(P.shx), tsy = table9(P.shy);
   const __m512d zero = _mm512_setzero_pd(), vnear = _mm512_set1_pd(s_near);
   const __m256i iota = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
@@ -765,10 +763,22 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
     const __mmask8 m = _mm512_mask_cmp_pd_mask(lm, r2, _mm512_mul_pd(rsum, rsum), _CMP_NGE_UQ);
     const __m256i vk = K ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kk))
                          : _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(k0 + t)), iota);
+    alignas(32) std::int32_t qpos[8] = {};  // boundary: each lane's position in the boundary near list
     if (rec) {  // near pairs (touching ones included; NaN distances too)
       const __m512d rn = _mm512_add_pd(rsum, vnear);
       const __mmask8 near = static_cast<__mmask8>(m | _mm512_mask_cmp_pd_mask(lm, r2, _mm512_mul_pd(rn, rn), _CMP_NGE_UQ));
       const std::size_t at = rec->n;
+      if constexpr (!owned) {  // the new entries' private springs: zero, the touching ones set after the law
+        std::int32_t next = static_cast<std::int32_t>(at);
+        for (int l = 0; l < 8; ++l) {
+          qpos[l] = next;
+          next += (near >> l) & 1;
+        }
+        const __mmask8 fresh = static_cast<__mmask8>((1u << __builtin_popcount(near)) - 1u);
+        _mm512_mask_storeu_pd(rec->h0.data() + at, fresh, zero);
+        _mm512_mask_storeu_pd(rec->h1.data() + at, fresh, zero);
+        _mm512_mask_storeu_pd(rec->h2.data() + at, fresh, zero);
+      }
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(rec->i.data() + at),
                           _mm256_maskz_compress_epi32(near, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ii))));
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(rec->j.data() + at),
@@ -782,6 +792,28 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
       rec->n = at + static_cast<std::size_t>(__builtin_popcount(near));
     }
     __m512d h0 = zero, h1 = zero, h2 = zero;
+    if constexpr (!owned) {
+      // The spring of a touching boundary pair: this thread's copy while it sweeps its
+      // near list (positions t + lane), else the shared one (the owner defers writing it).
+      Scratch::PairSet& bnd = sc.near_bnd;
+      if (private_springs) {
+        _mm256_store_si256(reinterpret_cast<__m256i*>(qpos),
+                           _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(t)), iota));
+        h0 = _mm512_maskz_loadu_pd(m, bnd.h0.data() + t);
+        h1 = _mm512_maskz_loadu_pd(m, bnd.h1.data() + t);
+        h2 = _mm512_maskz_loadu_pd(m, bnd.h2.data() + t);
+        if constexpr (update) {  // separated: the copy becomes +0, as the shared spring does
+          const __mmask8 sep = static_cast<__mmask8>(lm & ~m);
+          _mm512_mask_storeu_pd(bnd.h0.data() + t, sep, zero);
+          _mm512_mask_storeu_pd(bnd.h1.data() + t, sep, zero);
+          _mm512_mask_storeu_pd(bnd.h2.data() + t, sep, zero);
+        }
+      } else if (m) {
+        h0 = gather8(P.HX, kk);
+        h1 = gather8(P.HY, kk);
+        h2 = gather8(P.HZ, kk);
+      }
+    }
     if constexpr (owned) {
       if (K) {
         h0 = gather8(P.HX, kk);
@@ -820,11 +852,12 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
     _mm512_storeu_pd(b.r2 + at, _mm512_maskz_compress_pd(m, r2));
     _mm512_storeu_pd(b.ri + at, _mm512_maskz_compress_pd(m, ri));
     _mm512_storeu_pd(b.rj + at, _mm512_maskz_compress_pd(m, rj));
-    if constexpr (owned) {
-      _mm512_storeu_pd(b.h0 + at, _mm512_maskz_compress_pd(m, h0));
-      _mm512_storeu_pd(b.h1 + at, _mm512_maskz_compress_pd(m, h1));
-      _mm512_storeu_pd(b.h2 + at, _mm512_maskz_compress_pd(m, h2));
-    }
+    _mm512_storeu_pd(b.h0 + at, _mm512_maskz_compress_pd(m, h0));
+    _mm512_storeu_pd(b.h1 + at, _mm512_maskz_compress_pd(m, h1));
+    _mm512_storeu_pd(b.h2 + at, _mm512_maskz_compress_pd(m, h2));
+    if constexpr (!owned)
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.q + at),
+                          _mm256_maskz_compress_epi32(m, _mm256_load_si256(reinterpret_cast<const __m256i*>(qpos))));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + at),
                         _mm256_maskz_compress_epi32(m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ii))));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + at),
@@ -838,7 +871,6 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
   if (b.n > 0) flush<update, owned>(P, T, b, sw, sc);
 }
 
-// Largest squared displacement of any particle since the near lists were made.
 // Largest squared displacement of the particles [lo, hi) since the near lists were made
 // (a NaN counts as infinite). Each thread checks its own range, thread 0 also the base
 // (and lid), so no core reads positions another core has just written.
@@ -892,7 +924,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
     if (sc.near_bnd.n > 0)
       sweep_pairs<update, false>(P, T, sc.near_bnd.i.data(), sc.near_bnd.j.data(), sc.near_bnd.code.data(),
                                  sc.near_bnd.sp.data(), sc.near_bnd.k.data(), 0,
-                                 static_cast<std::int64_t>(sc.near_bnd.n), b, sw, sc, nullptr, 0.0);
+                                 static_cast<std::int64_t>(sc.near_bnd.n), b, sw, sc, nullptr, 0.0, true);
     GRANRT_PROF_ADD(boundary, t0);
     if (sc.near_own.n > 0)
       sweep_pairs<update, true>(P, T, sc.near_own.i.data(), sc.near_own.j.data(), sc.near_own.code.data(),

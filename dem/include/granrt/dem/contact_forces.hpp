@@ -119,12 +119,17 @@ class ContactForces {
     struct PairSet {
       std::vector<std::int32_t> i, j, k;
       std::vector<std::uint8_t> code, sp;
+      // The boundary set's own copy of its pairs' springs: the thread advances it exactly
+      // as the owner of the first particle advances the shared one (same inputs, same
+      // arithmetic), so it never reads the cache lines that owner writes every step.
+      std::vector<double> h0, h1, h2;
       std::size_t n = 0;
       void reserve(std::size_t m) {
         if (i.size() >= m) return;
         for (auto* v : {&i, &j, &k}) v->resize(m);
         code.resize(m);
         sp.resize(m);
+        for (auto* v : {&h0, &h1, &h2}) v->resize(m);
       }
     };
     PairSet near_own, near_bnd;
