@@ -4,27 +4,22 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <limits>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(GRANRT_DEM_NO_AVX512)
-#define GRANRT_DEM_AVX512 1
-// GCC 12 reports the intrinsics' _mm512_undefined_*() sources as maybe-uninitialized.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#include <immintrin.h>
-#ifdef GRANRT_DEM_PROFILE
+#include "avx512.hpp"
+#if GRANRT_DEM_AVX512 && defined(GRANRT_DEM_PROFILE)
 #include <x86intrin.h>
 
 #include <cstdio>
-#endif
-#else
-#define GRANRT_DEM_AVX512 0
 #endif
 
 #include "granrt/dem/integrator.hpp"
@@ -35,6 +30,9 @@
 namespace granrt::dem {
 
 namespace {
+
+// Near-list margin s_near over the smallest particle diameter (see avx512_thread).
+constexpr double kNearOverD = 0.1;
 struct CoefTable {
   double kn[kNumSpecies * kNumSpecies], gn[kNumSpecies * kNumSpecies], kt[kNumSpecies * kNumSpecies],
       ikt[kNumSpecies * kNumSpecies], gt[kNumSpecies * kNumSpecies], mu[kNumSpecies * kNumSpecies];
@@ -121,14 +119,23 @@ struct Pass {
   double dt, g[3];
   bool floor;
   std::size_t nm, n_all;     // moving, all particles
-  std::uint64_t generation;  // of the pair list
+  double* NRX;  // positions when the near lists were made (vector pass; written by the
+  double* NRY;  // owner of each range when it records, base and lid by thread 0)
+  double* NRZ;
+  double s_near;  // m, near-list margin
 };
+
+// Thread t's slot for the sums of partners it does not own, in the S*, U* arrays after
+// the nm moving particles: eight doubles (64 bytes) apart from them and from each other,
+// so no two threads' slots share a cache line. Thread 0 writes its slot for every base
+// and boundary contact; a shared line made every other thread's sums wait for it.
+constexpr std::size_t dummy_slot(std::size_t nm, int t) { return nm + 8 + 8 * static_cast<std::size_t>(t); }
 
 // One thread's running state: its range [lo, hi), the first-particle sums of the
 // particle being swept, and the statistics.
 struct Sweep {
   std::size_t lo = 0, hi = 0;
-  std::size_t dummy = 0;  // this thread's slot after the moving particles in S*, U*
+  std::size_t dummy = 0;  // this thread's slot after the moving particles in S*, U* (dummy_slot)
   std::size_t cur = 0;  // next particle to finish
   double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
   ForceStats st;
@@ -329,25 +336,36 @@ void scalar_thread(const Pass& P, Sweep& sw) {
 // exit; thread 0's TSC cycles, i.e. wall-clock). "law" and "sums" are parts of
 // "boundary" and "sweep".
 #ifdef GRANRT_DEM_PROFILE
-struct KernelProfile {
-  unsigned long long collect = 0, boundary = 0, sweep = 0, finish = 0, law = 0, sums = 0, calls = 0, rebuilds = 0;
-  ~KernelProfile() {
-    if (calls == 0) return;
-    const double c = 1e3 * static_cast<double>(calls);
-    std::fprintf(stderr,
-                 "kernel profile, kcycles per call (%llu calls, %llu near-list builds): collect %.1f, boundary %.1f, sweep %.1f, finish %.1f;"
-                 " of boundary + sweep: law %.1f, sums %.1f, pair test %.1f\n",
-                 calls, rebuilds, collect / c, boundary / c, sweep / c, finish / c, law / c, sums / c,
-                 (boundary + sweep - law - sums) / c);
+// Per thread (one cache line apart): TSC cycles of each phase and the contacts batched.
+struct alignas(64) KernelProfile {
+  unsigned long long drift = 0, wait = 0, collect = 0, boundary = 0, sweep = 0, finish = 0, law = 0, sums = 0,
+                     contacts = 0, calls = 0, rebuilds = 0;
+  unsigned long long cpu_ns = 0;  // thread CPU time in the kernel (unaffected by preemption)
+};
+struct KernelProfiles {
+  KernelProfile t[8];
+  ~KernelProfiles() {
+    for (int u = 0; u < 8; ++u) {
+      const KernelProfile& k = t[u];
+      if (k.calls == 0) continue;
+      const double c = 1e3 * static_cast<double>(k.calls);
+      std::fprintf(stderr,
+                   "kernel profile thread %d, kcycles per call (%llu calls, %llu near-list builds): drift %.1f, wait %.1f,"
+                   " collect %.1f, boundary %.1f, sweep %.1f, finish %.1f; of boundary + sweep: law %.1f, sums %.1f,"
+                   " pair test %.1f; contacts %.0f; kernel CPU %.1f us\n",
+                   u, k.calls, k.rebuilds, k.drift / c, k.wait / c, k.collect / c, k.boundary / c, k.sweep / c,
+                   k.finish / c, k.law / c, k.sums / c, (k.boundary + k.sweep - k.law - k.sums) / c,
+                   1e3 * static_cast<double>(k.contacts) / c, static_cast<double>(k.cpu_ns) / c);
+    }
   }
 };
-KernelProfile kprof;
-thread_local bool kprof_on = false;
+KernelProfiles kprofs;
+thread_local KernelProfile* kprof = nullptr;
 #define GRANRT_PROF_START(t) unsigned long long t = __rdtsc()
 #define GRANRT_PROF_ADD(field, t)                \
   do {                                           \
     const unsigned long long now_ = __rdtsc();   \
-    if (kprof_on) kprof.field += now_ - t;       \
+    if (kprof) kprof->field += now_ - t;         \
     t = now_;                                    \
   } while (0)
 #else
@@ -362,6 +380,7 @@ struct alignas(64) Batch {
   // outputs (from B): force on the first particle, the torques on both, overlap, spring (h*)
   double f0[kCap], f1[kCap], f2[kCap], ti0[kCap], ti1[kCap], ti2[kCap], tj0[kCap], tj1[kCap], tj2[kCap], del[kCap];
   std::int32_t i[kCap], j[kCap], k[kCap], c[kCap];
+  std::int32_t q[kCap];  // boundary contacts: position in the boundary near list (private spring)
   int n = 0;
 };
 
@@ -421,8 +440,8 @@ GRANRT_AVX512_FN inline __m512d load_run(const RunLoad& r, const double* base) {
 GRANRT_AVX512_FN inline __m512d neg(__m512d a) { return _mm512_xor_pd(a, _mm512_set1_pd(-0.0)); }
 
 // (B) The contact law on b[0, n): pair_kernel, lane by lane. `sorted`: b.i nondecreasing
-// (owned pairs); `load_h`: the springs are read here (boundary pairs), else by (A).
-template <bool update, bool sorted, bool load_h>
+// (owned pairs). The springs come in b.h* (read by (A)) and leave there advanced.
+template <bool update, bool sorted>
 GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b) {
   const int n = b.n;
   for (int q = n; q < ((n + 7) & ~7); ++q) {  // pad the last group with copies of the last contact
@@ -436,11 +455,9 @@ GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b) {
     b.r2[q] = b.r2[n - 1];
     b.ri[q] = b.ri[n - 1];
     b.rj[q] = b.rj[n - 1];
-    if constexpr (!load_h) {
-      b.h0[q] = b.h0[n - 1];
-      b.h1[q] = b.h1[n - 1];
-      b.h2[q] = b.h2[n - 1];
-    }
+    b.h0[q] = b.h0[n - 1];
+    b.h1[q] = b.h1[n - 1];
+    b.h2[q] = b.h2[n - 1];
   }
   const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vdt = _mm512_set1_pd(P.dt),
                 half = _mm512_set1_pd(0.5);
@@ -474,16 +491,7 @@ GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b) {
     const __m512d vt2 = _mm512_sub_pd(_mm512_sub_pd(vr2, _mm512_mul_pd(vn, n2)),
                                       _mm512_sub_pd(_mm512_mul_pd(wrx, n1), _mm512_mul_pd(wry, n0)));
     // Tangential law (TangentialContactLaw::apply).
-    __m512d h0, h1, h2;
-    if constexpr (load_h) {
-      h0 = gather8(P.HX, b.k + g);
-      h1 = gather8(P.HY, b.k + g);
-      h2 = gather8(P.HZ, b.k + g);
-    } else {
-      h0 = _mm512_load_pd(b.h0 + g);
-      h1 = _mm512_load_pd(b.h1 + g);
-      h2 = _mm512_load_pd(b.h2 + g);
-    }
+    __m512d h0 = _mm512_load_pd(b.h0 + g), h1 = _mm512_load_pd(b.h1 + g), h2 = _mm512_load_pd(b.h2 + g);
     if constexpr (update) {
       const __m512d old2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, h0), _mm512_mul_pd(h1, h1)), _mm512_mul_pd(h2, h2));
       const __m512d xn = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, n0), _mm512_mul_pd(h1, n1)), _mm512_mul_pd(h2, n2));
@@ -620,7 +628,15 @@ GRANRT_AVX512_FN void batch_sums(const Pass& P, Batch& b, Sweep& sw, Scratch& sc
 // (C) for the pairs whose first particle belongs to an earlier thread: only the second
 // particle's sums (minus the first particle's force; the second particle's torque), in
 // the order of j's transposed index.
-inline void batch_second_sums(const Pass& P, const Batch& b) {
+template <bool update>
+inline void batch_second_sums(const Pass& P, const Batch& b, Scratch::PairSet& bnd) {
+  if constexpr (update)
+    for (int q = 0; q < b.n; ++q) {
+      const std::size_t at = static_cast<std::size_t>(b.q[q]);
+      bnd.h0[at] = b.h0[q];
+      bnd.h1[at] = b.h1[q];
+      bnd.h2[at] = b.h2[q];
+    }
   for (int q = 0; q < b.n; ++q) {
     const std::size_t j = static_cast<std::size_t>(b.j[q]);
     P.SX[j] -= b.f0[q];
@@ -687,10 +703,13 @@ GRANRT_AVX512_FN void finish_range(const Pass& P, Sweep& sw) {
 template <bool update, bool owned>
 GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw, Scratch& sc) {
   GRANRT_PROF_START(t0);
-  batch_law<update, owned, !owned>(P, T, b);
+#ifdef GRANRT_DEM_PROFILE
+  if (kprof) kprof->contacts += static_cast<unsigned long long>(b.n);
+#endif
+  batch_law<update, owned>(P, T, b);
   GRANRT_PROF_ADD(law, t0);
   if constexpr (owned) batch_sums<update>(P, b, sw, sc);
-  else batch_second_sums(P, b);
+  else batch_second_sums<update>(P, b, sc.near_bnd);
   GRANRT_PROF_ADD(sums, t0);
   b.n = 0;
 }
@@ -704,7 +723,7 @@ template <bool update, bool owned>
 GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::int32_t* I, const std::int32_t* Jp,
                                   const std::uint8_t* CD, const std::uint8_t* SPp, const std::int32_t* K,
                                   std::int64_t k0, std::int64_t count, Batch& b, Sweep& sw, Scratch& sc,
-                                  Scratch::PairSet* rec, double s_near) {
+                                  Scratch::PairSet* rec, double s_near, bool private_springs = false) {
   const Table9 tsx = table9(P.shx), tsy = table9(P.shy);
   const __m512d zero = _mm512_setzero_pd(), vnear = _mm512_set1_pd(s_near);
   const __m256i iota = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
@@ -744,10 +763,22 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
     const __mmask8 m = _mm512_mask_cmp_pd_mask(lm, r2, _mm512_mul_pd(rsum, rsum), _CMP_NGE_UQ);
     const __m256i vk = K ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kk))
                          : _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(k0 + t)), iota);
+    alignas(32) std::int32_t qpos[8] = {};  // boundary: each lane's position in the boundary near list
     if (rec) {  // near pairs (touching ones included; NaN distances too)
       const __m512d rn = _mm512_add_pd(rsum, vnear);
       const __mmask8 near = static_cast<__mmask8>(m | _mm512_mask_cmp_pd_mask(lm, r2, _mm512_mul_pd(rn, rn), _CMP_NGE_UQ));
       const std::size_t at = rec->n;
+      if constexpr (!owned) {  // the new entries' private springs: zero, the touching ones set after the law
+        std::int32_t next = static_cast<std::int32_t>(at);
+        for (int l = 0; l < 8; ++l) {
+          qpos[l] = next;
+          next += (near >> l) & 1;
+        }
+        const __mmask8 fresh = static_cast<__mmask8>((1u << __builtin_popcount(near)) - 1u);
+        _mm512_mask_storeu_pd(rec->h0.data() + at, fresh, zero);
+        _mm512_mask_storeu_pd(rec->h1.data() + at, fresh, zero);
+        _mm512_mask_storeu_pd(rec->h2.data() + at, fresh, zero);
+      }
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(rec->i.data() + at),
                           _mm256_maskz_compress_epi32(near, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ii))));
       _mm256_storeu_si256(reinterpret_cast<__m256i*>(rec->j.data() + at),
@@ -761,6 +792,28 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
       rec->n = at + static_cast<std::size_t>(__builtin_popcount(near));
     }
     __m512d h0 = zero, h1 = zero, h2 = zero;
+    if constexpr (!owned) {
+      // The spring of a touching boundary pair: this thread's copy while it sweeps its
+      // near list (positions t + lane), else the shared one (the owner defers writing it).
+      Scratch::PairSet& bnd = sc.near_bnd;
+      if (private_springs) {
+        _mm256_store_si256(reinterpret_cast<__m256i*>(qpos),
+                           _mm256_add_epi32(_mm256_set1_epi32(static_cast<std::int32_t>(t)), iota));
+        h0 = _mm512_maskz_loadu_pd(m, bnd.h0.data() + t);
+        h1 = _mm512_maskz_loadu_pd(m, bnd.h1.data() + t);
+        h2 = _mm512_maskz_loadu_pd(m, bnd.h2.data() + t);
+        if constexpr (update) {  // separated: the copy becomes +0, as the shared spring does
+          const __mmask8 sep = static_cast<__mmask8>(lm & ~m);
+          _mm512_mask_storeu_pd(bnd.h0.data() + t, sep, zero);
+          _mm512_mask_storeu_pd(bnd.h1.data() + t, sep, zero);
+          _mm512_mask_storeu_pd(bnd.h2.data() + t, sep, zero);
+        }
+      } else if (m) {
+        h0 = gather8(P.HX, kk);
+        h1 = gather8(P.HY, kk);
+        h2 = gather8(P.HZ, kk);
+      }
+    }
     if constexpr (owned) {
       if (K) {
         h0 = gather8(P.HX, kk);
@@ -799,11 +852,12 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
     _mm512_storeu_pd(b.r2 + at, _mm512_maskz_compress_pd(m, r2));
     _mm512_storeu_pd(b.ri + at, _mm512_maskz_compress_pd(m, ri));
     _mm512_storeu_pd(b.rj + at, _mm512_maskz_compress_pd(m, rj));
-    if constexpr (owned) {
-      _mm512_storeu_pd(b.h0 + at, _mm512_maskz_compress_pd(m, h0));
-      _mm512_storeu_pd(b.h1 + at, _mm512_maskz_compress_pd(m, h1));
-      _mm512_storeu_pd(b.h2 + at, _mm512_maskz_compress_pd(m, h2));
-    }
+    _mm512_storeu_pd(b.h0 + at, _mm512_maskz_compress_pd(m, h0));
+    _mm512_storeu_pd(b.h1 + at, _mm512_maskz_compress_pd(m, h1));
+    _mm512_storeu_pd(b.h2 + at, _mm512_maskz_compress_pd(m, h2));
+    if constexpr (!owned)
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.q + at),
+                          _mm256_maskz_compress_epi32(m, _mm256_load_si256(reinterpret_cast<const __m256i*>(qpos))));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + at),
                         _mm256_maskz_compress_epi32(m, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ii))));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + at),
@@ -817,18 +871,18 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
   if (b.n > 0) flush<update, owned>(P, T, b, sw, sc);
 }
 
-// Largest squared displacement of any particle since the near lists were made.
-GRANRT_AVX512_FN double max_shift2(const Pass& P, const Scratch& sc) {
+// Largest squared displacement of the particles [lo, hi) since the near lists were made
+// (a NaN counts as infinite). Each thread checks its own range, thread 0 also the base
+// (and lid), so no core reads positions another core has just written.
+GRANRT_AVX512_FN double near_shift2(const Pass& P, std::size_t lo, std::size_t hi) {
   __m512d mx = _mm512_setzero_pd();
-  const std::size_t n = P.n_all;
-  for (std::size_t i = 0; i < n; i += 8) {
-    const std::size_t left = n - i;
+  for (std::size_t i = lo; i < hi; i += 8) {
+    const std::size_t left = hi - i;
     const __mmask8 lm = left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
-    const __m512d ex = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.X + i), _mm512_maskz_loadu_pd(lm, sc.rx.data() + i));
-    const __m512d ey = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Y + i), _mm512_maskz_loadu_pd(lm, sc.ry.data() + i));
-    const __m512d ez = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Z + i), _mm512_maskz_loadu_pd(lm, sc.rz.data() + i));
+    const __m512d ex = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.X + i), _mm512_maskz_loadu_pd(lm, P.NRX + i));
+    const __m512d ey = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Y + i), _mm512_maskz_loadu_pd(lm, P.NRY + i));
+    const __m512d ez = _mm512_sub_pd(_mm512_maskz_loadu_pd(lm, P.Z + i), _mm512_maskz_loadu_pd(lm, P.NRZ + i));
     const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ex, ex), _mm512_mul_pd(ey, ey)), _mm512_mul_pd(ez, ez));
-    // a NaN displacement must not pass: count it as infinite
     mx = _mm512_max_pd(mx, _mm512_mask_blend_pd(_mm512_cmp_pd_mask(d2, d2, _CMP_UNORD_Q), d2,
                                                 _mm512_set1_pd(__builtin_inf())));
   }
@@ -842,11 +896,11 @@ GRANRT_AVX512_FN double max_shift2(const Pass& P, const Scratch& sc) {
 // so sweeping the near lists gives the same contacts, in the same order, and the same
 // bits as sweeping the whole list. s_near = 0.1 d_min (d_min: smallest particle
 // diameter). Only a pass that advances the springs (and so zeroes the separated ones)
-// makes near lists; each thread decides for its own lists.
-constexpr double kNearOverD = 0.1;
+// makes near lists. All threads make them in the same pass and use them while no
+// particle anywhere has moved too far (one decision, taken after the drift barrier).
 
 template <bool update>
-GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
+GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool near_ok) {
   VecCoef T;
   T.kn = table9(P.C->kn);
   T.gn = table9(P.C->gn);
@@ -865,15 +919,12 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
   sc.np = 0;
   sc.dk.clear();
   sc.dh.clear();
-  const bool near_ok = sc.near_valid && sc.near_generation == P.generation && sc.near_lo == lo && sc.near_hi == hi &&
-                       sc.near_n == P.n_all && sc.near_shx == P.shx[0] && sc.near_shy == P.shy[0] &&
-                       max_shift2(P, sc) < sc.near_limit2;
   GRANRT_PROF_ADD(collect, t0);
   if (near_ok) {
     if (sc.near_bnd.n > 0)
       sweep_pairs<update, false>(P, T, sc.near_bnd.i.data(), sc.near_bnd.j.data(), sc.near_bnd.code.data(),
                                  sc.near_bnd.sp.data(), sc.near_bnd.k.data(), 0,
-                                 static_cast<std::int64_t>(sc.near_bnd.n), b, sw, sc, nullptr, 0.0);
+                                 static_cast<std::int64_t>(sc.near_bnd.n), b, sw, sc, nullptr, 0.0, true);
     GRANRT_PROF_ADD(boundary, t0);
     if (sc.near_own.n > 0)
       sweep_pairs<update, true>(P, T, sc.near_own.i.data(), sc.near_own.j.data(), sc.near_own.code.data(),
@@ -882,10 +933,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
     GRANRT_PROF_ADD(sweep, t0);
   } else {
     // The whole list (recording the near lists and the reference positions if update).
-    double rmin = __builtin_inf();
-    for (std::size_t i = 0; i < P.n_all; ++i) rmin = std::min(rmin, P.R[i]);
-    const double s_near = kNearOverD * 2.0 * rmin;
-    sc.near_valid = false;
+    const double s_near = P.s_near;
     sc.near_own.n = sc.near_bnd.n = 0;
     // (1) The pairs from earlier ranges (scalar_thread (1)): the first entries of each
     // owned j's transposed index.
@@ -917,21 +965,16 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc) {
     sweep_pairs<update, true>(P, T, P.F + k0, P.J + k0, P.CODE + k0, P.SP + k0, nullptr, k0, k1 - k0, b, sw, sc,
                               update ? &sc.near_own : nullptr, s_near);
     GRANRT_PROF_ADD(sweep, t0);
-    if constexpr (update) {
-      sc.rx.assign(P.X, P.X + P.n_all);
-      sc.ry.assign(P.Y, P.Y + P.n_all);
-      sc.rz.assign(P.Z, P.Z + P.n_all);
-      const double lim = 0.45 * s_near;
-      sc.near_limit2 = lim * lim;
-      sc.near_valid = std::isfinite(s_near) && s_near > 0;
-      sc.near_generation = P.generation;
-      sc.near_lo = lo;
-      sc.near_hi = hi;
-      sc.near_n = P.n_all;
-      sc.near_shx = P.shx[0];
-      sc.near_shy = P.shy[0];
+    if constexpr (update) {  // the reference positions of the owned range (and base, lid)
+      auto keep = [&](std::size_t a, std::size_t e) {
+        std::copy(P.X + a, P.X + e, P.NRX + a);
+        std::copy(P.Y + a, P.Y + e, P.NRY + a);
+        std::copy(P.Z + a, P.Z + e, P.NRZ + a);
+      };
+      keep(lo, hi);
+      if (sw.dummy == dummy_slot(P.nm, 0)) keep(P.nm, P.n_all);  // thread 0
 #ifdef GRANRT_DEM_PROFILE
-      if (kprof_on) ++kprof.rebuilds;
+      if (kprof) ++kprof->rebuilds;
 #endif
     }
   }
@@ -989,16 +1032,101 @@ ForceStats ContactForces::compute(Particles& p, const NeighborList& list, Contac
   return out;
 }
 
-bool ContactForces::step_after(const Prologue& prologue, ForceStats& out, Particles& p, const NeighborList& list,
+bool ContactForces::step_after(const StepHooks& hooks, ForceStats& out, Particles& p, const NeighborList& list,
                                ContactHistory& hist, const PeriodicBox& box, const PairCoefficients& coef,
                                const std::array<double, 3>& g, double dt, bool floor, int threads) {
-  return run<true>(p, list, hist, box, coef, g, dt, floor, threads, &prologue, out);
+  return run<true>(p, list, hist, box, coef, g, dt, floor, threads, &hooks, out);
+}
+
+// Cost model of one thread's pass, in units of one near-pair test (TSC cycles measured
+// with GRANRT_DEM_PROFILE on the benchmark bed, AMD Zen 5, one thread: pair test 103k
+// cycles for 17k near pairs, law and sums 126k for 4.7k contacts, drift, finish and set-up
+// 57k for 5k particles). The vector kernel sweeps the near lists, so a particle costs
+// kParticleCost plus its near pairs plus kContactCost per contact among them; the portable
+// kernel tests every listed pair. Balancing listed pairs instead left thread 0 (the dense
+// bottom of a chute) with 3/4 of the vector work; balancing near pairs alone, with 59 % of
+// the contacts.
+constexpr double kContactCost = 4.5, kParticleCost = 1.9;
+
+void ContactForces::balance(const Particles& p, const NeighborList& list, const PeriodicBox& box, int team, bool vec) {
+  const std::size_t nm = p.n_moving;
+  const std::int64_t* off = list.offset().data();
+  double rmin = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) rmin = std::min(rmin, p.radius[i]);
+  s_near_ = kNearOverD * 2.0 * rmin;
+  std::vector<double> cum(nm + 1, 0.0);  // cumulative work of the particles [0, i)
+  if (vec) {
+    const auto shx = box.shift_x(), shy = box.shift_y();
+    const std::int32_t* J = list.second().data();
+    const std::uint8_t* code = list.shift_code().data();
+    for (std::size_t i = 0; i < nm; ++i) {
+      std::size_t near = 0, touching = 0;
+      for (std::int64_t k = off[i]; k < off[i + 1]; ++k) {
+        const std::size_t j = static_cast<std::size_t>(J[k]);
+        const double dx = p.x[i] - p.x[j] + shx[code[k]], dy = p.y[i] - p.y[j] + shy[code[k]], dz = p.z[i] - p.z[j];
+        const double r2 = dx * dx + dy * dy + dz * dz, rsum = p.radius[i] + p.radius[j], reach = rsum + s_near_;
+        near += r2 < reach * reach;
+        touching += r2 < rsum * rsum;
+      }
+      cum[i + 1] = cum[i] + static_cast<double>(near) + kContactCost * static_cast<double>(touching) + kParticleCost;
+    }
+  } else {
+    for (std::size_t i = 0; i < nm; ++i) cum[i + 1] = static_cast<double>(off[i + 1]);
+  }
+  const std::vector<double> unscaled = cum;
+  // Feedback: where the model under- or over-estimated a range's cost in the passes since
+  // the last balance (cache traffic with the neighbouring range, the floor and the base
+  // at the bottom), scale the work of the same index range by the measured time per
+  // model unit (clamped to a factor 2 either way against a noisy machine).
+  if (busy_passes_ >= 50 && bounds_.size() == static_cast<std::size_t>(team) + 1 && bounds_vec_ == vec &&
+      bounds_n_ == p.size()) {
+    std::vector<double> rate(static_cast<std::size_t>(team), 0.0);
+    double total_busy = 0, total_work = 0;
+    for (int u = 0; u < team; ++u) {
+      total_busy += busy_s_[8 * static_cast<std::size_t>(u)];
+      total_work += model_work_[static_cast<std::size_t>(u)];
+    }
+    bool ok = total_busy > 0 && total_work > 0;
+    for (int u = 0; u < team && ok; ++u) {
+      const double w = model_work_[static_cast<std::size_t>(u)];
+      rate[static_cast<std::size_t>(u)] =
+          w > 0 ? std::clamp(busy_s_[8 * static_cast<std::size_t>(u)] / w / (total_busy / total_work), 0.5, 2.0) : 1.0;
+    }
+    if (ok) {
+      std::vector<double> scaled(nm + 1, 0.0);
+      for (int u = 0; u < team; ++u)
+        for (std::size_t i = std::min(bounds_[static_cast<std::size_t>(u)], nm);
+             i < std::min(bounds_[static_cast<std::size_t>(u) + 1], nm); ++i)
+          scaled[i + 1] = (cum[i + 1] - cum[i]) * rate[static_cast<std::size_t>(u)];
+      for (std::size_t i = 0; i < nm; ++i) scaled[i + 1] += scaled[i];
+      cum.swap(scaled);
+    }
+  }
+  bounds_.assign(static_cast<std::size_t>(team) + 1, nm);
+  bounds_[0] = 0;
+  for (int u = 1; u < team; ++u)
+    bounds_[static_cast<std::size_t>(u)] = static_cast<std::size_t>(
+        std::lower_bound(cum.begin(), cum.end(), cum[nm] * u / team) - cum.begin());
+  for (int u = 1; u <= team; ++u)  // nondecreasing, and within [0, nm]
+    bounds_[static_cast<std::size_t>(u)] = std::min(nm, std::max(bounds_[static_cast<std::size_t>(u)], bounds_[static_cast<std::size_t>(u - 1)]));
+  bounds_[static_cast<std::size_t>(team)] = nm;
+  // The unscaled model work of the new ranges, against which the next balance compares.
+  model_work_.assign(static_cast<std::size_t>(team), 0.0);
+  for (int u = 0; u < team; ++u)
+    model_work_[static_cast<std::size_t>(u)] =
+        unscaled[bounds_[static_cast<std::size_t>(u) + 1]] - unscaled[bounds_[static_cast<std::size_t>(u)]];
+  busy_s_.assign(8 * static_cast<std::size_t>(team), 0.0);
+  busy_passes_ = 0;
+  bounds_generation_ = list.generation();
+  bounds_n_ = p.size();
+  bounds_vec_ = vec;
+  near_valid_ = false;  // the near lists belong to the old ranges
 }
 
 template <bool update>
 bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
                         const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor,
-                        int threads, const Prologue* prologue, ForceStats& total) {
+                        int threads, const StepHooks* hooks, ForceStats& total) {
   const CoefTable C(coef);
   const std::size_t nm = p.n_moving;
   const std::size_t np = list.pairs();
@@ -1018,7 +1146,7 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   fly_.resize(nm);
   flz_.resize(nm);
   // Second-particle sums, plus one dummy slot per thread (vector pass).
-  for (std::vector<double>* v : {&sx_, &sy_, &sz_, &ux_, &uy_, &uz_}) v->resize(nm + static_cast<std::size_t>(nt));
+  for (std::vector<double>* v : {&sx_, &sy_, &sz_, &ux_, &uy_, &uz_}) v->resize(dummy_slot(nm, nt));
   if (scratch_.size() < static_cast<std::size_t>(nt)) scratch_.resize(static_cast<std::size_t>(nt));
   const auto shx = box.shift_x(), shy = box.shift_y();
   Pass P;
@@ -1084,11 +1212,26 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   P.floor = floor;
   P.nm = nm;
   P.n_all = p.size();
-  P.generation = list.generation();
+
+  if (bounds_generation_ != list.generation() || bounds_.size() != static_cast<std::size_t>(nt) + 1 ||
+      bounds_n_ != p.size() || bounds_vec_ != vec)
+    balance(p, list, box, nt, vec);
+  for (std::vector<double>* v : {&near_x_, &near_y_, &near_z_}) v->resize(p.size());
+  P.NRX = near_x_.data();
+  P.NRY = near_y_.data();
+  P.NRZ = near_z_.data();
+  P.s_near = s_near_;
+  shift2_.assign(8 * static_cast<std::size_t>(nt), 0.0);
+  // The near lists may serve this pass if nothing but the positions changed since they
+  // were made; the displacements are checked inside the region, after the drift.
+  const bool near_candidate = vec && near_valid_ && near_shx_ == shx[0] && near_shy_ == shy[0];
 
   total = ForceStats{};
-  std::vector<ForceStats> per(nt);
-  bool go = true;
+  struct alignas(64) PerThread {  // one cache line per thread
+    ForceStats s;
+  };
+  std::vector<PerThread> per(static_cast<std::size_t>(nt));
+  bool go = true, near_used = false;
   int team_used = nt;
 
 #pragma omp parallel num_threads(nt)
@@ -1098,32 +1241,68 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     t = omp_get_thread_num();
     team = omp_get_num_threads();
 #endif
-    // The prologue ends with a barrier and returns the same decision on every thread.
-    const bool run_here = prologue == nullptr || (*prologue)(t, team);
+    // This thread owns the particles [lo, hi): it drifts them, then writes only their
+    // forces and sums. The split of an unexpectedly smaller team falls back to equal
+    // numbers of listed pairs (any split gives the same bits).
+    Sweep sw;
+    const bool planned = team == nt;
+    auto split = [&](int u) -> std::size_t {
+      if (planned) return bounds_[static_cast<std::size_t>(u)];
+      if (u <= 0) return 0;
+      if (u >= team) return nm;
+      const std::int64_t want = static_cast<std::int64_t>(np * static_cast<std::size_t>(u) / team);
+      return static_cast<std::size_t>(std::lower_bound(P.OFF, P.OFF + nm, want) - P.OFF);
+    };
+    sw.lo = split(t);
+    sw.hi = split(t + 1);
+#ifdef GRANRT_DEM_PROFILE
+    kprof = t < 8 ? &kprofs.t[t] : nullptr;
+    GRANRT_PROF_START(tp);
+#endif
+    using BusyClock = std::chrono::steady_clock;
+    const auto b0 = BusyClock::now();
+    if (hooks) hooks->drift(t, sw.lo, sw.hi);
+    double busy = std::chrono::duration<double>(BusyClock::now() - b0).count();
+#ifdef GRANRT_DEM_PROFILE
+    GRANRT_PROF_ADD(drift, tp);
+#endif
+    if (near_candidate && planned) {
+#if GRANRT_DEM_AVX512
+      double s2 = near_shift2(P, sw.lo, sw.hi);
+      if (t == 0) s2 = std::max(s2, near_shift2(P, nm, P.n_all));
+      shift2_[8 * static_cast<std::size_t>(t)] = s2;
+#endif
+    }
+    if (hooks || (near_candidate && planned)) {
+#pragma omp barrier
+    }
+#ifdef GRANRT_DEM_PROFILE
+    GRANRT_PROF_ADD(wait, tp);
+#endif
+    const bool run_here = hooks == nullptr || hooks->proceed(t, team);
+    bool near_ok = near_candidate && planned;
+    for (int u = 0; u < team && near_ok; ++u) near_ok = shift2_[8 * static_cast<std::size_t>(u)] < near_limit2_;
+
     if (t == 0) {
       go = run_here;
       team_used = team;
+      near_used = near_ok;
     }
     if (run_here) {
-      // This thread owns the particles [lo, hi) and writes only their forces and sums.
-      Sweep sw;
-      // Ranges of about equal numbers of listed pairs (any split gives the same bits).
-      auto split = [&](int u) -> std::size_t {
-        if (u <= 0) return 0;
-        if (u >= team) return nm;
-        const std::int64_t want = static_cast<std::int64_t>(np * static_cast<std::size_t>(u) / team);
-        return static_cast<std::size_t>(std::lower_bound(P.OFF, P.OFF + nm, want) - P.OFF);
-      };
-      sw.lo = split(t);
-      sw.hi = split(t + 1);
-      sw.dummy = nm + static_cast<std::size_t>(t);
+      const auto b1 = BusyClock::now();
+      sw.dummy = dummy_slot(nm, t);
 #if GRANRT_DEM_AVX512
 #ifdef GRANRT_DEM_PROFILE
-      kprof_on = t == 0;
-      if (t == 0) ++kprof.calls;
+      if (kprof) ++kprof->calls;
+      timespec tk0, tk1;  // thread CPU time: the balance without the preemption of a loaded machine
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &tk0);
 #endif
-      if (vec) avx512_thread<update>(P, sw, scratch_[static_cast<std::size_t>(t)]);
+      if (vec) avx512_thread<update>(P, sw, scratch_[static_cast<std::size_t>(t)], near_ok);
       else scalar_thread<update>(P, sw);
+#ifdef GRANRT_DEM_PROFILE
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &tk1);
+      if (kprof) kprof->cpu_ns += static_cast<unsigned long long>((tk1.tv_sec - tk0.tv_sec) * 1000000000LL + (tk1.tv_nsec - tk0.tv_nsec));
+#endif
 #else
       scalar_thread<update>(P, sw);
 #endif
@@ -1133,10 +1312,20 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
         st.max_floor = sw.floor_arg;
         st.max_pair = -1;
       }
-      per[t] = st;
+      per[static_cast<std::size_t>(t)].s = st;
+      busy += std::chrono::duration<double>(BusyClock::now() - b1).count();
+      if (planned) busy_s_[8 * static_cast<std::size_t>(t)] += busy;
     }
   }
   if (!go) return false;
+  if (team_used == nt) ++busy_passes_;
+  if (vec && !near_used) {  // every thread swept its whole list; it recorded near lists if update
+    near_valid_ = update && team_used == nt && std::isfinite(s_near_) && s_near_ > 0;  // recorded for bounds_
+    const double lim = 0.45 * s_near_;
+    near_limit2_ = lim * lim;
+    near_shx_ = shx[0];
+    near_shy_ = shy[0];
+  }
   // Pair forces of this pass: dense (portable) or in the first team_used thread lists.
   pf_sparse_ = vec;
   pf_pairs_ = np;
@@ -1163,7 +1352,7 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     }
   }
   for (int t = 0; t < nt; ++t) {
-    const ForceStats& s = per[t];
+    const ForceStats& s = per[static_cast<std::size_t>(t)].s;
     total.contacts += s.contacts;
     total.floor_contacts += s.floor_contacts;
     // Deterministic max: largest overlap; pairs before the floor; ties by index.
