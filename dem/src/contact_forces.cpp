@@ -995,6 +995,25 @@ bool avx512_usable() {
 #endif  // GRANRT_DEM_AVX512
 }  // namespace
 
+double ContactForces::second_particle_force_z(const NeighborList& list, std::int32_t begin, std::int32_t end) const {
+  const auto& second = list.second();
+  double f = 0;
+  if (!pf_sparse_) {
+    if (pfz_.size() != second.size()) return 0.0;
+    for (std::size_t k = 0; k < second.size(); ++k)
+      if (second[k] >= begin && second[k] < end) f -= pfz_[k];
+    return f;
+  }
+  // The threads' contact lists in thread order are in pair order (each thread's owned
+  // pairs in list order, the ranges ascending); the pairs not listed have zero force.
+  for (const ThreadScratch& sc : scratch_)
+    for (std::size_t q = 0; q < sc.np; ++q) {
+      const std::int32_t j = second[static_cast<std::size_t>(sc.pk[q])];
+      if (j >= begin && j < end) f -= sc.pf2[q];
+    }
+  return f;
+}
+
 void ContactForces::dense_pair_forces() const {
   if (!pf_sparse_) return;
   pfx_.assign(pf_pairs_, 0.0);

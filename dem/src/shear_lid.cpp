@@ -62,14 +62,7 @@ double apply_ceiling(ShearLid& lid, Particles& p, const PairCoefficients& coef) 
 
 double lid_contact_force_z(const ShearLid& lid, const NeighborList& list, const ContactForces& forces) {
   if (!lid.active()) return 0.0;
-  const auto& second = list.second();
-  const auto& fz = forces.pair_fz();
-  if (fz.size() != second.size()) return 0.0;
-  const auto b = static_cast<std::int32_t>(lid.begin), e = static_cast<std::int32_t>(lid.end);
-  double f = 0;
-  for (std::size_t k = 0; k < second.size(); ++k)
-    if (second[k] >= b && second[k] < e) f -= fz[k];
-  return f;
+  return forces.second_particle_force_z(list, static_cast<std::int32_t>(lid.begin), static_cast<std::int32_t>(lid.end));
 }
 
 }  // namespace granrt::dem

@@ -91,6 +91,12 @@ class ContactForces {
     dense_pair_forces();
     return pfz_;
   }
+  /// Sum over the last pass's contacts whose second particle lies in [begin, end) of
+  /// minus the force on the first particle, z component (N): the z force those particles
+  /// receive from their pairs (the shear cell's lid). In pair order, the order a sum over
+  /// pair_fz() would take, without expanding the per-pair arrays (O(contacts)).
+  double second_particle_force_z(const NeighborList& list, std::int32_t begin, std::int32_t end) const;
+
   /// Floor force on each moving particle (N), zero without floor contact.
   const std::vector<double>& floor_fx() const { return flx_; }
   const std::vector<double>& floor_fy() const { return fly_; }
