@@ -68,31 +68,44 @@ double seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
 
-// Mean round trip (us) of a flag passed between two threads (see the header).
+// Mean round trip (us) of a flag passed between two threads (see the header); negative
+// when it cannot be measured: no second thread, or the threads share one core (a loaded
+// machine), detected as the 20000 trips taking more than 0.5 s.
 double core_to_core_round_trip_us() {
 #ifdef _OPENMP
   constexpr int kTrips = 20000;
   alignas(64) std::atomic<int> flag{0};
-  double us = 0;
+  alignas(64) std::atomic<bool> give_up{false};
+  double us = -1;
 #pragma omp parallel num_threads(2)
   {
     const int t = omp_get_thread_num();
     if (omp_get_num_threads() == 2) {
 #pragma omp barrier
       const auto a = std::chrono::steady_clock::now();
-      for (int s = 0; s < kTrips; ++s) {
+      for (int s = 0; s < kTrips && !give_up.load(std::memory_order_relaxed); ++s) {
         const int want = 2 * s + t;
-        while (flag.load(std::memory_order_acquire) != want) {
-        }
+        for (long spin = 0; flag.load(std::memory_order_acquire) != want; ++spin)
+          if ((spin & 4095) == 4095 && (give_up.load(std::memory_order_relaxed) || seconds(a) > 0.5)) {
+            give_up.store(true, std::memory_order_relaxed);
+            break;
+          }
+        if (give_up.load(std::memory_order_relaxed)) break;
         flag.store(want + 1, std::memory_order_release);
       }
-      if (t == 0) us = 1e6 * seconds(a) / kTrips;
+      if (t == 0 && !give_up.load()) us = 1e6 * seconds(a) / kTrips;
     }
   }
   return us;
 #else
-  return 0;
+  return -1;
 #endif
+}
+
+void print_probe(const char* when) {
+  const double us = core_to_core_round_trip_us();
+  if (us > 0) std::printf("core_to_core_round_trip_us=%.3f%s\n", us, when);
+  else std::printf("core-to-core round trip: not measurable (one thread, or both on one core)\n");
 }
 }  // namespace
 
@@ -121,7 +134,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--granrt-skin-d")) granrt_skin_d = std::atof(val());
     else if (!std::strcmp(argv[a], "--from-data")) from_data = val();
     else if (!std::strcmp(argv[a], "--probe")) {
-      std::printf("core_to_core_round_trip_us=%.3f\n", core_to_core_round_trip_us());
+      print_probe("");
       return 0;
     }
     else if (!std::strcmp(argv[a], "--threads")) {
@@ -182,7 +195,7 @@ int main(int argc, char** argv) {
   }
 
   std::printf("force kernel: %s\n", ContactForces::vector_kernel() ? "avx512" : "scalar");
-  if (repeats > 0) std::printf("core_to_core_round_trip_us=%.3f (before the timed runs)\n", core_to_core_round_trip_us());
+  if (repeats > 0) print_probe(" (before the timed runs)");
   for (int threads : thread_counts) {
     if (repeats <= 0) break;  // --repeats 0: prepare and export only
     DemParameters p = paper;
@@ -223,6 +236,6 @@ int main(int argc, char** argv) {
                 static_cast<long long>(m.k.list_builds), m.k.listed_pairs, static_cast<long long>(m.k.contacts), m.vy,
                 static_cast<unsigned long long>(m.sum));
   }
-  if (repeats > 0) std::printf("core_to_core_round_trip_us=%.3f (after the timed runs)\n", core_to_core_round_trip_us());
+  if (repeats > 0) print_probe(" (after the timed runs)");
   return 0;
 }

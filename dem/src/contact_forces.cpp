@@ -326,15 +326,17 @@ void scalar_thread(const Pass& P, Sweep& sw) {
 //     geometry and spring;
 // (B) when the batch holds >= 128 contacts: the contact law on it, eight per step;
 // (C) the sums in list order (scalar; the reference order of scalar_thread).
-// Springs are updated in place, except those of pairs whose second particle belongs to
-// a later thread (that thread evaluates the pair too, from the old spring): they are
-// written after the parallel region. Pair forces are kept as a compact per-thread list
-// (pair index, force), expanded to the dense per-pair arrays only when read.
+// Springs are updated in place, except those of touching pairs whose second particle
+// belongs to a later thread (that thread evaluates the pair too, from the old spring):
+// they are written after the parallel region. (The later thread reads a shared spring
+// only for a touching pair, and only in a full sweep; in near-list passes it advances its
+// own copy, PairSet::h*.) Pair forces are kept as a compact per-thread list (pair index,
+// force), expanded to the dense per-pair arrays only when read.
 #define GRANRT_AVX512_FN __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq")))
 
-// Optional cycle profile of the vector pass (build with -DGRANRT_DEM_PROFILE; printed at
-// exit; thread 0's TSC cycles, i.e. wall-clock). "law" and "sums" are parts of
-// "boundary" and "sweep".
+// Optional cycle profile of the pass (build with -DGRANRT_DEM_PROFILE; printed at exit;
+// per thread, TSC cycles, i.e. wall-clock, and the kernel's thread CPU time). "law" and
+// "sums" are parts of "boundary" and "sweep".
 #ifdef GRANRT_DEM_PROFILE
 // Per thread (one cache line apart): TSC cycles of each phase and the contacts batched.
 struct alignas(64) KernelProfile {
@@ -409,6 +411,16 @@ GRANRT_AVX512_FN inline __m512d gather8(const double* base, const std::int32_t* 
   const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(a), b, 1);
   const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(c), d, 1);
   return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+}
+
+// base[idx[l]] for the lanes in m, zero elsewhere (the other addresses are not read).
+GRANRT_AVX512_FN inline __m512d gather8_masked(const double* base, const std::int32_t* idx, __mmask8 m) {
+  alignas(64) double v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (unsigned f = m; f != 0; f &= f - 1) {
+    const int l = __builtin_ctz(f);
+    v[l] = base[idx[l]];
+  }
+  return _mm512_load_pd(v);
 }
 
 // Loads of base[idx[l]] for nondecreasing idx (a first-particle run): when the eight
@@ -728,7 +740,7 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
   const __m512d zero = _mm512_setzero_pd(), vnear = _mm512_set1_pd(s_near);
   const __m256i iota = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
   alignas(32) std::int32_t ti[8], tj[8], tk[8];
-  if (rec) rec->reserve(rec->n + static_cast<std::size_t>(count) + 8);
+  if (rec) rec->reserve(rec->n + static_cast<std::size_t>(count) + 8, !owned);
   for (std::int64_t t = 0; t < count; t += 8) {
     const std::int64_t left = count - t;
     const __mmask8 lm = left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
@@ -808,10 +820,10 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
           _mm512_mask_storeu_pd(bnd.h1.data() + t, sep, zero);
           _mm512_mask_storeu_pd(bnd.h2.data() + t, sep, zero);
         }
-      } else if (m) {
-        h0 = gather8(P.HX, kk);
-        h1 = gather8(P.HY, kk);
-        h2 = gather8(P.HZ, kk);
+      } else if (m) {  // only the touching lanes: the owner zeroes the others' springs meanwhile
+        h0 = gather8_masked(P.HX, kk, m);
+        h1 = gather8_masked(P.HY, kk, m);
+        h2 = gather8_masked(P.HZ, kk, m);
       }
     }
     if constexpr (owned) {
@@ -997,6 +1009,7 @@ bool avx512_usable() {
 
 double ContactForces::second_particle_force_z(const NeighborList& list, std::int32_t begin, std::int32_t end) const {
   const auto& second = list.second();
+  if (second.size() != pf_pairs_) return 0.0;  // not the list of the last pass
   double f = 0;
   if (!pf_sparse_) {
     if (pfz_.size() != second.size()) return 0.0;

@@ -108,7 +108,7 @@ void Engine::after_force_pass() {
 
 // A separate pass after the force kernel (fused or not): the kernel stays untouched, and it
 // costs nothing when the forcing is off. The forces are final here; the closing half kick
-// that uses them comes later (next step's prologue or close_step).
+// that uses them comes later (the next step's drift hook or close_step).
 void Engine::apply_transverse_forcing() {
   if (forcing_A_ == 0) return;
   for (std::size_t i = 0; i < p_.n_moving; ++i)
@@ -192,7 +192,7 @@ void Engine::step(long long n) {
     ForceStats st;
     const bool fused = forces_.step_after(hooks, st, p_, list_, hist_, box_, par_.coefficients, gravity_, par_.dt,
                                           par_.floor, threads);
-    pending_kick = false;  // applied by the prologue
+    pending_kick = false;  // applied by the drift hook
     if (fused) {
       const double total = seconds_since(t0);
       cnt_.wall_integrate_s += t_drift;

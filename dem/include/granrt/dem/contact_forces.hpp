@@ -72,9 +72,11 @@ class ContactForces {
                   ContactHistory& hist, const PeriodicBox& box, const PairCoefficients& coef,
                   const std::array<double, 3>& g, double dt, bool floor, int threads);
 
-  /// The particle ranges of the threads ([bounds[t], bounds[t + 1]) for thread t) of the
-  /// last pass: about equal work (near pairs for the vector kernel, listed pairs for the
-  /// portable one), recomputed when the pair list changes. Any split gives the same bits.
+  /// The planned particle ranges of the threads ([bounds[t], bounds[t + 1]) for thread t):
+  /// about equal work by a cost model (vector kernel: near pairs, contacts and particles,
+  /// scaled by each range's measured time; portable kernel: listed pairs), recomputed
+  /// when the pair list changes. A team smaller than planned splits by listed pairs
+  /// instead. Any split gives the same bits.
   const std::vector<std::size_t>& thread_bounds() const { return bounds_; }
 
   /// Force on the first particle of each pair (N), from the last compute() (the vector
@@ -125,17 +127,19 @@ class ContactForces {
     struct PairSet {
       std::vector<std::int32_t> i, j, k;
       std::vector<std::uint8_t> code, sp;
-      // The boundary set's own copy of its pairs' springs: the thread advances it exactly
-      // as the owner of the first particle advances the shared one (same inputs, same
-      // arithmetic), so it never reads the cache lines that owner writes every step.
+      // The boundary set's own copy of its pairs' springs (near_bnd only): in near-list
+      // passes the thread advances it exactly as the owner of the first particle advances
+      // the shared one (same inputs, same arithmetic), instead of reading the cache lines
+      // that owner writes every step.
       std::vector<double> h0, h1, h2;
       std::size_t n = 0;
-      void reserve(std::size_t m) {
+      void reserve(std::size_t m, bool springs) {
+        if (springs && h0.size() < m)
+          for (auto* v : {&h0, &h1, &h2}) v->resize(m);
         if (i.size() >= m) return;
         for (auto* v : {&i, &j, &k}) v->resize(m);
         code.resize(m);
         sp.resize(m);
-        for (auto* v : {&h0, &h1, &h2}) v->resize(m);
       }
     };
     PairSet near_own, near_bnd;
