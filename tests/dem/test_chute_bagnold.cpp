@@ -27,17 +27,28 @@
 // slip and layering region, where phi(z) oscillates by > 0.1 with the layer spacing) and
 // zeta >= 0.5 d (the dilute surface layer, ~1 d of depth, excluded).
 //
-// Checks:
-//  1. steady: the least-squares drift of the mean velocity over the averaging window changes
-//     it by less than 5% across the window (the window means of this 538-grain flow fluctuate
-//     by ~2% rms at steady state), and the acceleration there is below 5% of the first
-//     second's;
-//  2. v(z) increases monotonically over the core;
-//  3. |alpha - 3/2| <= 3 u, with u = sqrt(se^2 + sys^2) the combined standard uncertainty of the
-//     exponent: se the standard error of the block exponents (statistical), sys half the spread
-//     of alpha over the neighbouring fit windows z >= {3, 4} d x zeta >= {0.5, 1} d (the result
-//     depends on where "core" ends: a systematic of the fit, not noise); and u <= 0.08 so the
-//     check can fail (the thin pile's alpha ~ 1.08 would be > 5 u away).
+// Ensemble. One 538-grain column is one chaotic realisation, and its speed is not a property of
+// the model alone: the steady speed differs between seeds by ~15% (1.15-1.37 m/s) and a single
+// seed's speed still drifts by up to 8% across (10, 14] s. So the test runs kSeeds independent
+// seeds (initial.seed = 1..kSeeds) and judges ensemble means, with standard errors from the
+// seed-to-seed spread. Measured on seeds 1-6 (fast version below): exponents 1.527 1.550 1.520
+// 1.554 1.412 1.438 (mean 1.500, sd 0.058); drift across (10, 14] s -1.3 -1.0 +7.8 +8.4 +2.0
+// +2.7% (mean +3.1%, sd 4.1%): a finding - at 10 s (~2.5 relaxation times) the ensemble is still
+// accelerating by ~0.8%/s; the single-seed 5% bound used before sat inside that spread (seeds 3
+// and 4 fail it; seed 1, the only one run before, passes).
+//
+// Checks (ensemble of kSeeds):
+//  1. quasi-steady: the ensemble-mean drift of the mean velocity across the averaging window is
+//     below 10% (measured residual +3.1% plus 3 standard errors of a 4-seed mean, ~2%), and the
+//     ensemble-mean acceleration there is below 10% of the first second's (measured 2.9%);
+//     a pile still accelerating as in its first seconds changes its speed by ~100% in 4 s;
+//  2. v(z) increases monotonically over the core, for every seed;
+//  3. |alpha - 3/2| <= 3 u, alpha the mean of the per-seed exponents (each from its own 4 s
+//     average) and u = sqrt(se^2 + sys^2) the combined standard uncertainty: se the standard
+//     error of the per-seed exponents (independent realisations), sys the seeds' mean of half the
+//     spread of alpha over the neighbouring fit windows z >= {3, 4} d x zeta >= {0.5, 1} d (the
+//     result depends on where "core" ends: a systematic of the fit, not noise); and u <= 0.08 so
+//     the check can fail (the thin pile's alpha ~ 1.08 would be > 5 u away).
 //
 // Measured while choosing the set-up (seed 1, 2 s blocks, window z >= 4 d, zeta >= 0.5 d):
 // polydispersity 0.15, 20 s: v = 1.36 m/s steady from ~10 s (2 s means within +-2%), block
@@ -175,20 +186,32 @@ BagnoldResult run_chute(double t_spin, double t_avg, int blocks, long long seed)
 
 }  // namespace
 
-// Fast version (CTest): 10 s of spin-up (~2.5 relaxation times), then 4 s averaged in four
-// 1 s blocks. 14 s of flow = 7e5 steps x 538 grains = 3.8e8 particle-steps, ~45 CPU-s on one
-// idle core (several minutes of wall time on the loaded 2-core machine). Measured (seed 1):
-// alpha = 1.527 (windows 1.574 1.628 1.527 1.582, sys 0.050), blocks 1.595 1.477 1.448 1.623 ->
-// se 0.043, u = 0.066, so |alpha - 3/2| = 0.03 <= 3u = 0.20; drift -1.3% across the window
-// (v = 1.367 m/s), acceleration -0.005 vs 0.43 m/s^2 in the first second; max overlap 6.6% d;
-// 54 CPU-s, 215 s wall at load ~6.
-TEST(ChuteBagnold, ThickPileDeficitGrowsAsOverburdenToThreeHalves) {
-  const BagnoldResult r = run_chute(10.0, 4.0, 4, 1);
-  EXPECT_LT(std::fabs(r.drift_rel), 0.05);
-  EXPECT_LT(std::fabs(r.accel_late), 0.05 * r.accel_early);
-  EXPECT_TRUE(r.monotone);
-  EXPECT_LE(r.u(), 0.08);
-  EXPECT_LE(std::fabs(r.alpha - 1.5), 3.0 * r.u());
+// Fast version (CTest): per seed, 10 s of spin-up (~2.5 relaxation times), then 4 s averaged in
+// four 1 s blocks. 14 s of flow = 7e5 steps x 538 grains = 3.8e8 particle-steps per seed,
+// ~35-45 CPU-s on one idle core; kSeeds = 4 (standard error of the ensemble exponent ~0.03 at
+// the measured spread). Single-seed numbers are printed per seed.
+TEST(ChuteBagnold, EnsembleThickPileDeficitGrowsAsOverburdenToThreeHalves) {
+  constexpr int kSeeds = 4;
+  double drift = 0, early = 0, late = 0, s1 = 0, s2 = 0, sys = 0;
+  for (long long seed = 1; seed <= kSeeds; ++seed) {
+    const BagnoldResult r = run_chute(10.0, 4.0, 4, seed);
+    EXPECT_TRUE(r.monotone) << "seed " << seed;
+    drift += r.drift_rel / kSeeds;
+    early += r.accel_early / kSeeds;
+    late += r.accel_late / kSeeds;
+    s1 += r.alpha;
+    s2 += r.alpha * r.alpha;
+    sys += r.alpha_sys / kSeeds;
+  }
+  const double alpha = s1 / kSeeds, se = std::sqrt(std::max(0.0, s2 - kSeeds * alpha * alpha) / (kSeeds - 1) / kSeeds);
+  const double u = std::sqrt(se * se + sys * sys);
+  std::printf("[bagnold] ensemble of %d seeds: alpha = %.3f +- %.3f (standard error), systematic %.3f, u = %.3f; drift across the "
+              "window %.1f%%; acceleration first second %.3f, window %.4f m/s^2\n",
+              kSeeds, alpha, se, sys, u, 100 * drift, early, late);
+  EXPECT_LT(std::fabs(drift), 0.10);
+  EXPECT_LT(std::fabs(late), 0.10 * early);
+  EXPECT_LE(u, 0.08);
+  EXPECT_LE(std::fabs(alpha - 1.5), 3.0 * u);
 }
 
 // Long version (scripts/chute_bagnold_long.sh, results in docs/dem-chute.md): 14 s of spin-up,

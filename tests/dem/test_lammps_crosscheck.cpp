@@ -19,13 +19,29 @@
 //    The measured maxima are printed (typically 1e-2..1e-1 of these bounds).
 // 2. Statistical agreement over kStatTime of flow (both engines tilted from rest):
 //    LAMMPS differs from granrt by round-off, which chaos amplifies; so LAMMPS must lie
-//    within the spread of granrt runs whose initial positions differ by round-off (every
-//    moving coordinate moved by one ulp, seeded). Criterion, at every output time, for
+//    within the spread of granrt runs that differ from the reference by round-off only.
+//    Two kinds of replica, because round-off enters two ways: (a) the initial positions
+//    differ (every moving coordinate moved by one ulp, seeded), a single kick at t = 0;
+//    (b) the order of the floating-point operations differs every step (the particles never
+//    re-sorted in memory, or another Verlet skin, so each particle's contact forces are
+//    summed in another order) - which is how LAMMPS differs from granrt: it sums in its own
+//    neighbour-list order from the first step, a few ulps per step that the chaos amplifies
+//    from the start. (Measured, 2026-12-12: the two kinds give spreads of the same order; the
+//    one-ulp kick dominates the first 0.01 s.)
+//    Number of replicas: if LAMMPS is one more round-off realisation (exchangeable with the
+//    replicas), the chance that it lies beyond 3x the largest of R replica deviations at one
+//    output time is 1.8% for R = 3 (the earlier set: ~20% over the 13 outputs, counting them as
+//    independent) and 9e-5 for R = 12 (Monte Carlo with Gaussian deviations): 12 replicas keep
+//    a false failure below ~0.2% for the whole test (2 quantities x 13 outputs). With the 3
+//    one-ulp replicas alone, a finer particle sort in granrt (another realisation of the same
+//    test) put LAMMPS's SI at 3.75x their spread at t = 0.06 s, i.e. 1.25x the bound; with these
+//    12 the largest ratio is 1.26 (1.15 with the current sort), against the bound's 3.
+//    Criterion, at every output time, for
 //    Q = mean downslope velocity and SI (both from diag::analyze_frame, the same code for
 //    both engines): |Q_lammps - Q_granrt| <= 3 max_r |Q_r - Q_granrt| + 1e-9 |Q_granrt| + 1e-12,
 //    the last terms covering the first outputs, where all differences are still round-off.
 // 3. export_lammps writes the contract files and refuses a non-empty directory (no lmp needed).
-// 1 and 2 are skipped (with a message) when `lmp` is not on PATH. About 30 s on 2 cores.
+// 1 and 2 are skipped (with a message) when `lmp` is not on PATH. About 30 s on 2 cores (13 granrt runs of the statistical check: ~4 s).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -58,7 +74,19 @@ namespace {
 constexpr long long kTraceSteps = 500;
 constexpr double kStatTime = 0.06;       // s of flow for the statistical comparison
 constexpr double kStatInterval = 0.005;  // s between compared outputs
-constexpr int kReplicas = 3;
+/// Round-off replicas of the reference granrt run (header, item 2).
+struct Replica {
+  int ulp_seed;             ///< > 0: one ulp up or down in every moving coordinate (seeded)
+  long long sort_interval;  ///< >= 0: override dem.sort_interval (0 = never re-sort)
+  double skin_d;            ///< > 0: override dem.skin (d_small)
+  const char* what;
+};
+constexpr Replica kReplicas[] = {
+    {1, -1, -1, "one ulp, seed 1"}, {2, -1, -1, "one ulp, seed 2"},    {3, -1, -1, "one ulp, seed 3"},
+    {4, -1, -1, "one ulp, seed 4"}, {5, -1, -1, "one ulp, seed 5"},    {6, -1, -1, "one ulp, seed 6"},
+    {0, 0, -1, "never re-sorted"},  {0, 500, -1, "re-sorted every 500 steps"}, {0, -1, 0.05, "skin 0.05 d"},
+    {0, -1, 0.17, "skin 0.17 d"},   {0, -1, 0.4, "skin 0.4 d"},        {0, -1, 0.5, "skin 0.5 d"}};
+constexpr int kNumReplicas = sizeof(kReplicas) / sizeof(kReplicas[0]);
 
 bool on_path(const std::string& exe) {
   const char* path = std::getenv("PATH");
@@ -177,15 +205,17 @@ class LammpsCrosscheck : public ::testing::Test {
     ASSERT_EQ(lmp_status_, 0) << "lmp failed in " << dir_ << " (see log.lammps there)";
   }
 
-  /// granrt engine started from the exported data file (resolved case from the directory).
-  /// perturb > 0: every moving coordinate moved by one ulp up or down (seeded by perturb).
-  static std::unique_ptr<Engine> engine_from_export(int perturb = 0) {
+  /// granrt engine started from the exported data file (resolved case from the directory);
+  /// a replica (kReplicas) when given.
+  static std::unique_ptr<Engine> engine_from_export(const Replica* replica = nullptr) {
     const std::string toml = (fs::path(dir_) / "case.resolved.toml").string();
-    const granrt::Case c = granrt::parse_case_text(granrt::read_file(toml), toml);
+    granrt::Case c = granrt::parse_case_text(granrt::read_file(toml), toml);
+    if (replica && replica->sort_interval >= 0) c.set("dem.sort_interval", replica->sort_interval);
+    if (replica && replica->skin_d > 0) c.set("dem.skin", replica->skin_d);
     auto e = std::make_unique<Engine>(c);
     LammpsData d = read_lammps_data((fs::path(dir_) / "data.granrt").string());
-    if (perturb > 0) {
-      std::mt19937_64 gen(1000 + perturb);
+    if (replica && replica->ulp_seed > 0) {
+      std::mt19937_64 gen(1000 + replica->ulp_seed);
       for (LammpsAtom& a : d.atoms)
         if (a.type != 3)
           for (double& x : a.x) x = std::nextafter(x, (gen() & 1) ? 1e300 : -1e300);
@@ -286,10 +316,10 @@ TEST_F(LammpsCrosscheck, MeanVelocityAndSegregationIndexAgreeStatistically) {
   ASSERT_EQ(dumps.size(), static_cast<std::size_t>(total / every + 1));
 
   // Reference granrt run and round-off-perturbed replicas, observed at the dump steps.
-  std::vector<std::vector<Observables>> runs(kReplicas + 1);
+  std::vector<std::vector<Observables>> runs(kNumReplicas + 1);
   DemParameters par;
-  for (int r = 0; r <= kReplicas; ++r) {
-    auto e = engine_from_export(r);  // r > 0: one ulp in every moving coordinate
+  for (int r = 0; r <= kNumReplicas; ++r) {
+    auto e = engine_from_export(r > 0 ? &kReplicas[r - 1] : nullptr);
     par = e->parameters();
     for (const auto& d : dumps) {
       e->step(d.first - e->steps());
@@ -297,22 +327,30 @@ TEST_F(LammpsCrosscheck, MeanVelocityAndSegregationIndexAgreeStatistically) {
     }
   }
   bool ok = true;
-  std::printf("   t (s)   v_granrt   v_lammps  |dv|/spread     SI_granrt    SI_lammps  |dSI|/spread\n");
+  std::printf("Replicas:");
+  for (const Replica& r : kReplicas) std::printf(" [%s]", r.what);
+  std::printf("\nspread = max over replicas of |Q_replica - Q_granrt|; in brackets: over the one-ulp replicas only, "
+              "over the operation-order replicas only\n");
+  std::printf("   t (s)   v_granrt   v_lammps  |dv|/spread (ulp, order)     SI_granrt    SI_lammps  |dSI|/spread (ulp, order)\n");
   for (std::size_t k = 0; k < dumps.size(); ++k) {
     auto frames = read_lammps_dump(dumps[k].second, dt);
     ASSERT_EQ(frames.size(), 1u);
     frames[0].density_small = par.species[kSmall].density;
     frames[0].density_large = par.species[kLarge].density;
     const Observables L = observe(frames[0], par), G = runs[0][k];
-    double sv = 0, ss = 0;
-    for (int r = 1; r <= kReplicas; ++r) {
-      sv = std::max(sv, std::fabs(runs[r][k].v - G.v));
-      ss = std::max(ss, std::fabs(runs[r][k].si - G.si));
+    double sv[2] = {0, 0}, ss[2] = {0, 0};  // [0] one-ulp replicas, [1] operation-order replicas
+    for (int r = 1; r <= kNumReplicas; ++r) {
+      const int kind = kReplicas[r - 1].ulp_seed > 0 ? 0 : 1;
+      sv[kind] = std::max(sv[kind], std::fabs(runs[r][k].v - G.v));
+      ss[kind] = std::max(ss[kind], std::fabs(runs[r][k].si - G.si));
     }
-    const double tv = 3.0 * sv + 1e-9 * std::fabs(G.v) + 1e-12, ts = 3.0 * ss + 1e-9 * std::fabs(G.si) + 1e-12;
+    const double sv_all = std::max(sv[0], sv[1]), ss_all = std::max(ss[0], ss[1]);
+    const double tv = 3.0 * sv_all + 1e-9 * std::fabs(G.v) + 1e-12, ts = 3.0 * ss_all + 1e-9 * std::fabs(G.si) + 1e-12;
     const double dv = std::fabs(L.v - G.v), ds = std::fabs(L.si - G.si);
-    std::printf("%8.4f %10.6f %10.6f %10.3g %12.6f %12.6f %10.3g\n", dumps[k].first * dt, G.v, L.v,
-                sv > 0 ? dv / sv : 0.0, G.si, L.si, ss > 0 ? ds / ss : 0.0);
+    auto ratio = [](double a, double b) { return b > 0 ? a / b : 0.0; };
+    std::printf("%8.4f %10.6f %10.6f %8.3g (%8.3g %8.3g) %12.6f %12.6f %8.3g (%8.3g %8.3g)\n", dumps[k].first * dt, G.v, L.v,
+                ratio(dv, sv_all), ratio(dv, sv[0]), ratio(dv, sv[1]), G.si, L.si, ratio(ds, ss_all), ratio(ds, ss[0]),
+                ratio(ds, ss[1]));
     if (dv > tv || ds > ts) ok = false;
     EXPECT_LE(dv, tv) << "mean downslope velocity at t = " << dumps[k].first * dt;
     EXPECT_LE(ds, ts) << "SI at t = " << dumps[k].first * dt;
