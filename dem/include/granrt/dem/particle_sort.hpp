@@ -1,8 +1,9 @@
 #pragma once
 // Periodic spatial re-sort of the moving particles in memory (cache locality of the
-// pair kernel): moving particles are ordered by their cell (x fastest, then y, then z),
-// stably, so the order is a deterministic function of the positions. Identities,
-// springs (contact history is carried by identity) and every per-particle field move along.
+// pair kernel): moving particles are ordered by x cell fastest, then y cell, then z in
+// quarter-cell sub-layers (particle_sort.cpp says why), stably, so the order is a
+// deterministic function of the positions. Identities, springs (contact history is carried
+// by identity) and every per-particle field move along.
 #include <cstddef>
 #include <vector>
 
