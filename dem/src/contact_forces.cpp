@@ -141,6 +141,11 @@ struct Sweep {
   ForceStats st;
   double floor_max = 0;
   std::int64_t floor_arg = -1;
+  // Springs of pairs shared with a later thread's range: in a full sweep that thread reads
+  // them (the old value) while this one advances them, so the new values wait in the scratch
+  // until after the pass (ThreadScratch::dk, dh); in a near-list pass it reads its private
+  // copies instead (near_bnd), so they are written in place, by this thread, at once.
+  bool defer_shared_springs = true;
 };
 
 // Particle i's pairs as first particle are summed in (s.fx ...), its pairs as second
@@ -598,7 +603,7 @@ GRANRT_AVX512_FN void batch_sums(const Pass& P, Batch& b, Sweep& sw, Scratch& sc
       const std::int64_t k = b.k[q];
       if (b.j[q] == dummy) {
         const std::size_t j = static_cast<std::size_t>(P.J[k]);
-        if (j < nm) {  // owned by a later thread, which reads the old spring: write it later
+        if (j < nm && sw.defer_shared_springs) {  // owned by a later thread, which reads the old spring: write it later
           sc.dk.push_back(static_cast<std::int32_t>(k));
           sc.dh.push_back(b.h0[q]);
           sc.dh.push_back(b.h1[q]);
@@ -931,6 +936,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
   sc.np = 0;
   sc.dk.clear();
   sc.dh.clear();
+  sw.defer_shared_springs = !near_ok;
   GRANRT_PROF_ADD(collect, t0);
   if (near_ok) {
     if (sc.near_bnd.n > 0)
