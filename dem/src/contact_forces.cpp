@@ -1297,10 +1297,11 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
     kprof = t < 8 ? &kprofs.t[t] : nullptr;
     GRANRT_PROF_START(tp);
 #endif
+    // The measured balance (busy_s_) times the force pass only: the drift ends at the
+    // barrier below, so the step takes the slowest drift plus the slowest force pass, and
+    // balancing their sum instead left the range with the faster drift the longer force pass.
     using BusyClock = std::chrono::steady_clock;
-    const auto b0 = BusyClock::now();
     if (hooks) hooks->drift(t, sw.lo, sw.hi);
-    double busy = std::chrono::duration<double>(BusyClock::now() - b0).count();
 #ifdef GRANRT_DEM_PROFILE
     GRANRT_PROF_ADD(drift, tp);
 #endif
@@ -1351,8 +1352,7 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
         st.max_pair = -1;
       }
       per[static_cast<std::size_t>(t)].s = st;
-      busy += std::chrono::duration<double>(BusyClock::now() - b1).count();
-      if (planned) busy_s_[8 * static_cast<std::size_t>(t)] += busy;
+      if (planned) busy_s_[8 * static_cast<std::size_t>(t)] += std::chrono::duration<double>(BusyClock::now() - b1).count();
     }
   }
   if (!go) return false;

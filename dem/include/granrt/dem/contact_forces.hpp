@@ -164,7 +164,7 @@ class ContactForces {
   std::uint64_t bounds_generation_ = ~std::uint64_t{0};
   std::size_t bounds_n_ = 0;
   bool bounds_vec_ = false;
-  // Measured balance: each thread's busy time (drift and sweep, not the waits) over the
+  // Measured balance: each thread's busy time in the force pass (not the drift, not the waits) over the
   // passes with the current bounds, and the model's work of its range; the next
   // balance() scales the model by their ratio, per range (64-byte slots).
   std::vector<double> busy_s_;
