@@ -123,6 +123,8 @@ struct Pass {
   double* NRY;  // owner of each range when it records, base and lid by thread 0)
   double* NRZ;
   double s_near;  // m, near-list margin
+  const std::size_t* B;  // thread ranges: thread u owns [B[u], B[u + 1]) (team + 1 entries)
+  int team;
 };
 
 // Thread t's slot for the sums of partners it does not own, in the S*, U* arrays after
@@ -338,6 +340,9 @@ void scalar_thread(const Pass& P, Sweep& sw) {
 // own copy, PairSet::h*.) Pair forces are kept as a compact per-thread list (pair index,
 // force), expanded to the dense per-pair arrays only when read.
 #define GRANRT_AVX512_FN __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq")))
+// Small load helpers: always inlined (GCC stopped inlining gather8 once the ghost paths
+// grew the callers; as a call it cost ~9 % of the run).
+#define GRANRT_AVX512_INLINE GRANRT_AVX512_FN inline __attribute__((always_inline))
 
 // Optional cycle profile of the pass (build with -DGRANRT_DEM_PROFILE; printed at exit;
 // per thread, TSC cycles, i.e. wall-clock, and the kernel's thread CPU time). "law" and
@@ -345,8 +350,8 @@ void scalar_thread(const Pass& P, Sweep& sw) {
 #ifdef GRANRT_DEM_PROFILE
 // Per thread (one cache line apart): TSC cycles of each phase and the contacts batched.
 struct alignas(64) KernelProfile {
-  unsigned long long drift = 0, wait = 0, collect = 0, boundary = 0, sweep = 0, finish = 0, law = 0, sums = 0,
-                     contacts = 0, calls = 0, rebuilds = 0;
+  unsigned long long drift = 0, pack = 0, wait = 0, collect = 0, boundary = 0, sweep = 0, finish = 0, law = 0, sums = 0,
+                     contacts = 0, calls = 0, rebuilds = 0, ghost_slots = 0;
   unsigned long long cpu_ns = 0;  // thread CPU time in the kernel (unaffected by preemption)
 };
 struct KernelProfiles {
@@ -357,12 +362,14 @@ struct KernelProfiles {
       if (k.calls == 0) continue;
       const double c = 1e3 * static_cast<double>(k.calls);
       std::fprintf(stderr,
-                   "kernel profile thread %d, kcycles per call (%llu calls, %llu near-list builds): drift %.1f, wait %.1f,"
-                   " collect %.1f, boundary %.1f, sweep %.1f, finish %.1f; of boundary + sweep: law %.1f, sums %.1f,"
-                   " pair test %.1f; contacts %.0f; kernel CPU %.1f us\n",
-                   u, k.calls, k.rebuilds, k.drift / c, k.wait / c, k.collect / c, k.boundary / c, k.sweep / c,
-                   k.finish / c, k.law / c, k.sums / c, (k.boundary + k.sweep - k.law - k.sums) / c,
-                   1e3 * static_cast<double>(k.contacts) / c, static_cast<double>(k.cpu_ns) / c);
+                   "kernel profile thread %d, kcycles per call (%llu calls, %llu near-list builds): drift %.1f, pack %.1f,"
+                   " wait %.1f, collect %.1f, boundary %.1f, sweep %.1f, finish %.1f; of boundary + sweep: law %.1f,"
+                   " sums %.1f, pair test %.1f; contacts %.0f; ghost slots read %.0f; kernel CPU %.1f us\n",
+                   u, k.calls, k.rebuilds, k.drift / c, k.pack / c, k.wait / c, k.collect / c, k.boundary / c,
+                   k.sweep / c, k.finish / c, k.law / c, k.sums / c, (k.boundary + k.sweep - k.law - k.sums) / c,
+                   1e3 * static_cast<double>(k.contacts) / c,
+                   k.rebuilds ? static_cast<double>(k.ghost_slots) / static_cast<double>(k.rebuilds) : 0.0,
+                   static_cast<double>(k.cpu_ns) / c);
     }
   }
 };
@@ -397,10 +404,10 @@ using Scratch = ContactForces::ThreadScratch;
 struct Table9 {
   __m512d lo, hi;
 };
-GRANRT_AVX512_FN inline Table9 table9(const double* v) {
+GRANRT_AVX512_INLINE Table9 table9(const double* v) {
   return {_mm512_loadu_pd(v), _mm512_set_pd(0, 0, 0, 0, 0, 0, 0, v[8])};
 }
-GRANRT_AVX512_FN inline __m512d lookup(const Table9& t, __m512i idx) { return _mm512_permutex2var_pd(t.lo, idx, t.hi); }
+GRANRT_AVX512_INLINE __m512d lookup(const Table9& t, __m512i idx) { return _mm512_permutex2var_pd(t.lo, idx, t.hi); }
 
 struct VecCoef {
   Table9 kn, gn, kt, ikt, gt, mu;
@@ -408,7 +415,7 @@ struct VecCoef {
 
 // Eight doubles base[idx[0..7]]: scalar loads and inserts, three times faster than
 // vgatherdpd on the CPU measured (AMD Zen 5: 16 ns for four 8-lane gathers, 5 ns so).
-GRANRT_AVX512_FN inline __m512d gather8(const double* base, const std::int32_t* idx) {
+GRANRT_AVX512_INLINE __m512d gather8(const double* base, const std::int32_t* idx) {
   const __m128d a = _mm_loadh_pd(_mm_load_sd(base + idx[0]), base + idx[1]);
   const __m128d b = _mm_loadh_pd(_mm_load_sd(base + idx[2]), base + idx[3]);
   const __m128d c = _mm_loadh_pd(_mm_load_sd(base + idx[4]), base + idx[5]);
@@ -419,13 +426,55 @@ GRANRT_AVX512_FN inline __m512d gather8(const double* base, const std::int32_t* 
 }
 
 // base[idx[l]] for the lanes in m, zero elsewhere (the other addresses are not read).
-GRANRT_AVX512_FN inline __m512d gather8_masked(const double* base, const std::int32_t* idx, __mmask8 m) {
+GRANRT_AVX512_INLINE __m512d gather8_masked(const double* base, const std::int32_t* idx, __mmask8 m) {
   alignas(64) double v[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   for (unsigned f = m; f != 0; f &= f - 1) {
     const int l = __builtin_ctz(f);
     v[l] = base[idx[l]];
   }
   return _mm512_load_pd(v);
+}
+
+// Boundary ghosts (near-list passes with several threads). A thread reads the other
+// ranges' particles from its own ghost arrays (Scratch::ghost_field), which their owners
+// fill right after their drift (pack_ghosts). So the owner's state arrays stay in its core,
+// and what crosses is the ~250 particles actually read, packed into whole lines, instead
+// of the ~500 indices they are spread over in each of 9 arrays. The owner writes them with
+// non-temporal stores: the lines go out to memory without being first taken back from the
+// reader, which still holds them from the previous step (performance-dem.md, Round 5).
+// The values read are the same, so are the bits. In the near lists, a boundary pair's
+// first particle is its ghost slot; an owned pair's remote second particle is
+// kGhostBit | slot.
+constexpr std::int32_t kGhostBit = std::numeric_limits<std::int32_t>::min();
+struct GhostView {
+  const double *X, *Y, *Z, *VX, *VY, *VZ, *WX, *WY, *WZ, *R;
+};
+
+// base[idx[l]], or ghost[idx[l] & ~kGhostBit] for the lanes whose index has kGhostBit:
+// gather8 with a per-lane source (no round trip through memory, which stalls on the
+// store-to-load forwarding of eight scalar stores into one vector load).
+GRANRT_AVX512_INLINE const double* lane_source(const double* base, const double* ghost, std::int32_t s) {
+  return (s < 0 ? ghost : base) + (s & ~kGhostBit);
+}
+GRANRT_AVX512_INLINE __m512d gather8_split(const double* base, const double* ghost, const std::int32_t* idx) {
+  const __m128d a = _mm_loadh_pd(_mm_load_sd(lane_source(base, ghost, idx[0])), lane_source(base, ghost, idx[1]));
+  const __m128d b = _mm_loadh_pd(_mm_load_sd(lane_source(base, ghost, idx[2])), lane_source(base, ghost, idx[3]));
+  const __m128d c = _mm_loadh_pd(_mm_load_sd(lane_source(base, ghost, idx[4])), lane_source(base, ghost, idx[5]));
+  const __m128d d = _mm_loadh_pd(_mm_load_sd(lane_source(base, ghost, idx[6])), lane_source(base, ghost, idx[7]));
+  const __m256d lo = _mm256_insertf128_pd(_mm256_castpd128_pd256(a), b, 1);
+  const __m256d hi = _mm256_insertf128_pd(_mm256_castpd128_pd256(c), d, 1);
+  return _mm512_insertf64x4(_mm512_castpd256_pd512(lo), hi, 1);
+}
+
+// A second particle's field: plain gather unless some lane (bits rm) reads a ghost.
+GRANRT_AVX512_INLINE __m512d load_second(const double* base, const double* ghost, const std::int32_t* idx,
+                                            __mmask8 rm) {
+  return rm ? gather8_split(base, ghost, idx) : gather8(base, idx);
+}
+
+// The lanes of idx that read a ghost (kGhostBit set).
+GRANRT_AVX512_INLINE __mmask8 ghost_lanes(const std::int32_t* idx) {
+  return _mm256_cmplt_epi32_mask(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), _mm256_setzero_si256());
 }
 
 // Loads of base[idx[l]] for nondecreasing idx (a first-particle run): when the eight
@@ -436,7 +485,7 @@ struct RunLoad {
   __m512i rel;
   const std::int32_t* idx;
 };
-GRANRT_AVX512_FN inline RunLoad run_load(const std::int32_t* idx, std::size_t n_all) {
+GRANRT_AVX512_INLINE RunLoad run_load(const std::int32_t* idx, std::size_t n_all) {
   RunLoad r;
   r.idx = idx;
   r.i0 = idx[0];
@@ -448,18 +497,24 @@ GRANRT_AVX512_FN inline RunLoad run_load(const std::int32_t* idx, std::size_t n_
                                                                _mm256_set1_epi32(r.i0)));
   return r;
 }
-GRANRT_AVX512_FN inline __m512d load_run(const RunLoad& r, const double* base) {
+GRANRT_AVX512_INLINE __m512d load_run(const RunLoad& r, const double* base) {
   if (r.mode == 0) return _mm512_permutexvar_pd(r.rel, _mm512_loadu_pd(base + r.i0));
   if (r.mode == 1) return _mm512_permutex2var_pd(_mm512_loadu_pd(base + r.i0), r.rel, _mm512_loadu_pd(base + r.i0 + 8));
   return gather8(base, r.idx);
 }
+// A first particle's field: from the ghosts (boundary pairs in a near-list pass) or a run.
+GRANRT_AVX512_INLINE __m512d load_first(const RunLoad& r, const double* base, const double* ghost) {
+  return ghost ? gather8(ghost, r.idx) : load_run(r, base);
+}
 
-GRANRT_AVX512_FN inline __m512d neg(__m512d a) { return _mm512_xor_pd(a, _mm512_set1_pd(-0.0)); }
+GRANRT_AVX512_INLINE __m512d neg(__m512d a) { return _mm512_xor_pd(a, _mm512_set1_pd(-0.0)); }
 
 // (B) The contact law on b[0, n): pair_kernel, lane by lane. `sorted`: b.i nondecreasing
 // (owned pairs). The springs come in b.h* (read by (A)) and leave there advanced.
-template <bool update, bool sorted>
-GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b) {
+// `ghosts`: a near-list pass with the thread's ghosts gh (b.i of boundary pairs are ghost
+// slots, b.j of owned pairs may carry kGhostBit).
+template <bool update, bool sorted, bool ghosts>
+GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b, const GhostView* gh) {
   const int n = b.n;
   for (int q = n; q < ((n + 7) & ~7); ++q) {  // pad the last group with copies of the last contact
     b.i[q] = b.i[n - 1];
@@ -489,18 +544,24 @@ GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b) {
       li.idx = b.i + g;
     }
     const std::int32_t* jx = b.j + g;
+    const GhostView* gi = !sorted && ghosts ? gh : nullptr;  // first particles from the ghosts
+    const __mmask8 rm = sorted && ghosts ? ghost_lanes(jx) : 0;  // second particles from the ghosts
     const __m512d dist = _mm512_sqrt_pd(r2);
     const __m512d inv = _mm512_div_pd(one, dist);
     const __m512d n0 = _mm512_mul_pd(dx, inv), n1 = _mm512_mul_pd(dy, inv), n2 = _mm512_mul_pd(dz, inv);
     const __m512d delta = _mm512_sub_pd(_mm512_add_pd(ri, rj), dist);
-    const __m512d vr0 = _mm512_sub_pd(load_run(li, P.VX), gather8(P.VX, jx));
-    const __m512d vr1 = _mm512_sub_pd(load_run(li, P.VY), gather8(P.VY, jx));
-    const __m512d vr2 = _mm512_sub_pd(load_run(li, P.VZ), gather8(P.VZ, jx));
+#define GRANRT_FIRST(F) load_first(li, P.F, gi ? gi->F : nullptr)
+#define GRANRT_SECOND(F) load_second(P.F, gh ? gh->F : nullptr, jx, rm)
+    const __m512d vr0 = _mm512_sub_pd(GRANRT_FIRST(VX), GRANRT_SECOND(VX));
+    const __m512d vr1 = _mm512_sub_pd(GRANRT_FIRST(VY), GRANRT_SECOND(VY));
+    const __m512d vr2 = _mm512_sub_pd(GRANRT_FIRST(VZ), GRANRT_SECOND(VZ));
     const __m512d vn = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vr0, n0), _mm512_mul_pd(vr1, n1)), _mm512_mul_pd(vr2, n2));
     const __m512d fn = _mm512_sub_pd(_mm512_mul_pd(lookup(T.kn, vc), delta), _mm512_mul_pd(lookup(T.gn, vc), vn));
-    const __m512d wrx = _mm512_add_pd(_mm512_mul_pd(ri, load_run(li, P.WX)), _mm512_mul_pd(rj, gather8(P.WX, jx)));
-    const __m512d wry = _mm512_add_pd(_mm512_mul_pd(ri, load_run(li, P.WY)), _mm512_mul_pd(rj, gather8(P.WY, jx)));
-    const __m512d wrz = _mm512_add_pd(_mm512_mul_pd(ri, load_run(li, P.WZ)), _mm512_mul_pd(rj, gather8(P.WZ, jx)));
+    const __m512d wrx = _mm512_add_pd(_mm512_mul_pd(ri, GRANRT_FIRST(WX)), _mm512_mul_pd(rj, GRANRT_SECOND(WX)));
+    const __m512d wry = _mm512_add_pd(_mm512_mul_pd(ri, GRANRT_FIRST(WY)), _mm512_mul_pd(rj, GRANRT_SECOND(WY)));
+    const __m512d wrz = _mm512_add_pd(_mm512_mul_pd(ri, GRANRT_FIRST(WZ)), _mm512_mul_pd(rj, GRANRT_SECOND(WZ)));
+#undef GRANRT_FIRST
+#undef GRANRT_SECOND
     const __m512d vt0 = _mm512_sub_pd(_mm512_sub_pd(vr0, _mm512_mul_pd(vn, n0)),
                                       _mm512_sub_pd(_mm512_mul_pd(wry, n2), _mm512_mul_pd(wrz, n1)));
     const __m512d vt1 = _mm512_sub_pd(_mm512_sub_pd(vr1, _mm512_mul_pd(vn, n1)),
@@ -578,7 +639,7 @@ GRANRT_AVX512_FN void batch_sums(const Pass& P, Batch& b, Sweep& sw, Scratch& sc
   // Redirect the second particles not owned (vector compare and blend).
   for (int g = 0; g < n; g += 8) {
     const __m256i vj = _mm256_load_si256(reinterpret_cast<const __m256i*>(b.j + g));
-    const __mmask8 own = _mm256_cmplt_epi32_mask(vj, vhi);
+    const __mmask8 own = _mm256_cmplt_epu32_mask(vj, vhi);  // unsigned: a ghost index (kGhostBit) is not owned
     _mm256_store_si256(reinterpret_cast<__m256i*>(b.j + g), _mm256_mask_blend_epi32(own, _mm256_set1_epi32(dummy), vj));
   }
   for (int q = 0; q < n; ++q) {
@@ -717,13 +778,13 @@ GRANRT_AVX512_FN void finish_range(const Pass& P, Sweep& sw) {
 }
 
 // (B) and (C) on the batch, then empty it.
-template <bool update, bool owned>
-GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw, Scratch& sc) {
+template <bool update, bool owned, bool ghosts>
+GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw, Scratch& sc, const GhostView* gh) {
   GRANRT_PROF_START(t0);
 #ifdef GRANRT_DEM_PROFILE
   if (kprof) kprof->contacts += static_cast<unsigned long long>(b.n);
 #endif
-  batch_law<update, owned>(P, T, b);
+  batch_law<update, owned, ghosts>(P, T, b, gh);
   GRANRT_PROF_ADD(law, t0);
   if constexpr (owned) batch_sums<update>(P, b, sw, sc);
   else batch_second_sums<update>(P, b, sc.near_bnd);
@@ -735,12 +796,14 @@ GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw
 // SPp: species pair; K: pair index, or nullptr for pair index k0 + t). `owned`: the
 // thread's own pairs (nondecreasing I; springs read here and zeroed when separated).
 // With `rec`, the pairs closer than R_i + R_j + s_near are also appended to *rec (the
-// near list that later steps sweep instead, see avx512_thread).
-template <bool update, bool owned>
+// near list that later steps sweep instead, see avx512_thread). `ghosts`: the other ranges'
+// particles are read from gh (near-list passes with several threads).
+template <bool update, bool owned, bool ghosts>
 GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::int32_t* I, const std::int32_t* Jp,
                                   const std::uint8_t* CD, const std::uint8_t* SPp, const std::int32_t* K,
                                   std::int64_t k0, std::int64_t count, Batch& b, Sweep& sw, Scratch& sc,
-                                  Scratch::PairSet* rec, double s_near, bool private_springs = false) {
+                                  Scratch::PairSet* rec, double s_near, bool private_springs = false,
+                                  const GhostView* gh = nullptr) {
   const Table9 tsx = table9(P.shx), tsy = table9(P.shy);
   const __m512d zero = _mm512_setzero_pd(), vnear = _mm512_set1_pd(s_near);
   const __m256i iota = _mm256_set_epi32(7, 6, 5, 4, 3, 2, 1, 0);
@@ -767,10 +830,16 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
       li.mode = 2;
       li.idx = ii;
     }
-    const __m512d xi = load_run(li, P.X), xj = gather8(P.X, jj);
-    const __m512d yi = load_run(li, P.Y), yj = gather8(P.Y, jj);
-    const __m512d zi = load_run(li, P.Z), zj = gather8(P.Z, jj);
-    const __m512d ri = load_run(li, P.R), rj = gather8(P.R, jj);
+    const GhostView* gi = !owned && ghosts ? gh : nullptr;  // first particles from the ghosts
+    const __mmask8 rm = owned && ghosts ? ghost_lanes(jj) : 0;  // second particles from the ghosts
+#define GRANRT_FIRST(F) load_first(li, P.F, gi ? gi->F : nullptr)
+#define GRANRT_SECOND(F) load_second(P.F, gh ? gh->F : nullptr, jj, rm)
+    const __m512d xi = GRANRT_FIRST(X), xj = GRANRT_SECOND(X);
+    const __m512d yi = GRANRT_FIRST(Y), yj = GRANRT_SECOND(Y);
+    const __m512d zi = GRANRT_FIRST(Z), zj = GRANRT_SECOND(Z);
+    const __m512d ri = GRANRT_FIRST(R), rj = GRANRT_SECOND(R);
+#undef GRANRT_FIRST
+#undef GRANRT_SECOND
     const __m512d dx = _mm512_add_pd(_mm512_sub_pd(xi, xj), lookup(tsx, code));
     const __m512d dy = _mm512_add_pd(_mm512_sub_pd(yi, yj), lookup(tsy, code));
     const __m512d dz = _mm512_sub_pd(zi, zj);
@@ -883,9 +952,9 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.c + at), _mm256_maskz_compress_epi32(m, sp));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.k + at), _mm256_maskz_compress_epi32(m, vk));
     b.n = at + __builtin_popcount(m);
-    if (b.n >= Batch::kFlush) flush<update, owned>(P, T, b, sw, sc);
+    if (b.n >= Batch::kFlush) flush<update, owned, ghosts>(P, T, b, sw, sc, gh);
   }
-  if (b.n > 0) flush<update, owned>(P, T, b, sw, sc);
+  if (b.n > 0) flush<update, owned, ghosts>(P, T, b, sw, sc, gh);
 }
 
 // Largest squared displacement of the particles [lo, hi) since the near lists were made
@@ -904,6 +973,84 @@ GRANRT_AVX512_FN double near_shift2(const Pass& P, std::size_t lo, std::size_t h
                                                 _mm512_set1_pd(__builtin_inf())));
   }
   return _mm512_reduce_max_pd(mx);
+}
+
+// Boundary ghosts, made with the near lists: the other ranges' particles this thread's
+// near lists read (the remote second particles of near_own, the first particles of
+// near_bnd), one block per owner, ascending; the radius is copied now, the state by the
+// owner in each later pass (pack_ghosts). The near lists then point to the slots.
+void build_ghosts(const Pass& P, const Sweep& sw, Scratch& sc) {
+  const int team = P.team;
+  const std::size_t* B = P.B;
+  auto owner = [&](std::int32_t a) {
+    return static_cast<int>(std::upper_bound(B, B + team + 1, static_cast<std::size_t>(a)) - B) - 1;
+  };
+  Scratch::PairSet &own = sc.near_own, &bnd = sc.near_bnd;
+  // (In a pass with an unplanned, smaller team, B is not the split used; those near lists
+  // and ghosts are never used: near_valid_ stays false.)
+  auto remote = [&](std::int32_t j) {
+    return static_cast<std::size_t>(j) >= sw.hi && static_cast<std::size_t>(j) < P.nm;
+  };
+  std::vector<std::vector<std::int32_t>> in(static_cast<std::size_t>(team));
+  for (std::size_t q = 0; q < own.n; ++q)
+    if (remote(own.j[q])) in[static_cast<std::size_t>(owner(own.j[q]))].push_back(own.j[q]);
+  for (std::size_t q = 0; q < bnd.n; ++q) in[static_cast<std::size_t>(owner(bnd.i[q]))].push_back(bnd.i[q]);
+  sc.gin_off.assign(static_cast<std::size_t>(team) + 1, 0);
+  sc.gin_cnt.assign(static_cast<std::size_t>(team), 0);
+  std::size_t slots = 0;
+  for (int u = 0; u < team; ++u) {  // blocks start on a cache line: two owners never write one line
+    auto& v = in[static_cast<std::size_t>(u)];
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    sc.gin_off[static_cast<std::size_t>(u)] = static_cast<std::int32_t>(slots);
+    sc.gin_cnt[static_cast<std::size_t>(u)] = static_cast<std::int32_t>(v.size());
+    slots += (v.size() + 7) & ~std::size_t{7};
+  }
+  sc.gin_off[static_cast<std::size_t>(team)] = static_cast<std::int32_t>(slots);
+  sc.gcap = std::max<std::size_t>(slots, 8);
+  sc.ghost.assign(Scratch::kGhostFields * sc.gcap + 8, 0.0);
+  sc.gin_src.assign(sc.gcap, 0);
+  double* gr = sc.ghost_field(9);
+  for (int u = 0; u < team; ++u) {
+    const auto& v = in[static_cast<std::size_t>(u)];
+    const std::size_t o = static_cast<std::size_t>(sc.gin_off[static_cast<std::size_t>(u)]);
+    for (std::size_t q = 0; q < v.size(); ++q) {
+      sc.gin_src[o + q] = v[q];
+      gr[o + q] = P.R[v[q]];
+    }
+  }
+  auto slot = [&](std::int32_t a) {
+    const auto& v = in[static_cast<std::size_t>(owner(a))];
+    return sc.gin_off[static_cast<std::size_t>(owner(a))] +
+           static_cast<std::int32_t>(std::lower_bound(v.begin(), v.end(), a) - v.begin());
+  };
+  for (std::size_t q = 0; q < own.n; ++q)
+    if (remote(own.j[q])) own.j[q] = kGhostBit | slot(own.j[q]);
+  for (std::size_t q = 0; q < bnd.n; ++q) bnd.i[q] = slot(bnd.i[q]);
+#ifdef GRANRT_DEM_PROFILE
+  if (kprof)
+    for (int u = 0; u < team; ++u) kprof->ghost_slots += static_cast<unsigned long long>(sc.gin_cnt[static_cast<std::size_t>(u)]);
+#endif
+}
+
+// Owner t, after its drift: the state of its particles into every other thread's ghosts,
+// eight slots (one cache line of each field) at a time, with non-temporal stores (a plain
+// store first takes the line back from the reader: 3-4x the cost in the slow VM state).
+// The fence orders them before the barrier that lets the readers in.
+GRANRT_AVX512_FN void pack_ghosts(const Pass& P, std::vector<Scratch>& all, int t) {
+  const double* field[9] = {P.X, P.Y, P.Z, P.VX, P.VY, P.VZ, P.WX, P.WY, P.WZ};
+  for (std::size_t r = 0; r < static_cast<std::size_t>(P.team); ++r) {
+    Scratch& rd = all[r];
+    if (static_cast<int>(r) == t || rd.gin_cnt.size() != static_cast<std::size_t>(P.team)) continue;
+    const std::size_t o = static_cast<std::size_t>(rd.gin_off[static_cast<std::size_t>(t)]);
+    const std::size_t n = static_cast<std::size_t>(rd.gin_cnt[static_cast<std::size_t>(t)]);
+    const std::int32_t* src = rd.gin_src.data() + o;  // padded to whole lines (with particle 0)
+    double* dst[9];
+    for (std::size_t f = 0; f < 9; ++f) dst[f] = rd.ghost_field(f) + o;
+    for (std::size_t q = 0; q < n; q += 8)
+      for (std::size_t f = 0; f < 9; ++f) _mm512_stream_pd(dst[f] + q, gather8(field[f], src + q));
+  }
+  _mm_sfence();
 }
 
 // Near lists: each thread keeps the pairs of its sweep (owned and boundary) closer than
@@ -928,6 +1075,15 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
   Batch b;
   const std::size_t lo = sw.lo, hi = sw.hi;
   GRANRT_PROF_START(t0);
+  // The ghosts arrive from the other cores while this thread zeroes its sums (the boundary
+  // pairs, which come first, read them at once).
+  if (near_ok && P.team > 1 && sc.gin_off.size() == static_cast<std::size_t>(P.team) + 1) {
+    const std::size_t slots = static_cast<std::size_t>(sc.gin_off[static_cast<std::size_t>(P.team)]);
+    for (std::size_t f = 0; f < 9; ++f) {
+      const double* g = sc.ghost_field(f);
+      for (std::size_t q = 0; q < slots; q += 8) _mm_prefetch(reinterpret_cast<const char*>(g + q), _MM_HINT_T0);
+    }
+  }
   // Sums start at zero: first-particle sums in F*, T*, second-particle sums in S*, U*
   // (and this thread's dummy slot).
   for (double* a : {P.FX, P.FY, P.FZ, P.TX, P.TY, P.TZ, P.SX, P.SY, P.SZ, P.UX, P.UY, P.UZ})
@@ -939,15 +1095,29 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
   sw.defer_shared_springs = !near_ok;
   GRANRT_PROF_ADD(collect, t0);
   if (near_ok) {
-    if (sc.near_bnd.n > 0)
-      sweep_pairs<update, false>(P, T, sc.near_bnd.i.data(), sc.near_bnd.j.data(), sc.near_bnd.code.data(),
-                                 sc.near_bnd.sp.data(), sc.near_bnd.k.data(), 0,
-                                 static_cast<std::int64_t>(sc.near_bnd.n), b, sw, sc, nullptr, 0.0, true);
+    GhostView gv{};
+    const GhostView* gh = nullptr;
+    if (P.team > 1) {
+      const double* f[Scratch::kGhostFields];
+      for (std::size_t q = 0; q < Scratch::kGhostFields; ++q) f[q] = sc.ghost_field(q);
+      gv = {f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9]};
+      gh = &gv;
+    }
+    auto& nb = sc.near_bnd;
+    if (nb.n > 0 && gh)
+      sweep_pairs<update, false, true>(P, T, nb.i.data(), nb.j.data(), nb.code.data(), nb.sp.data(), nb.k.data(), 0,
+                                       static_cast<std::int64_t>(nb.n), b, sw, sc, nullptr, 0.0, true, gh);
+    else if (nb.n > 0)
+      sweep_pairs<update, false, false>(P, T, nb.i.data(), nb.j.data(), nb.code.data(), nb.sp.data(), nb.k.data(), 0,
+                                        static_cast<std::int64_t>(nb.n), b, sw, sc, nullptr, 0.0, true);
     GRANRT_PROF_ADD(boundary, t0);
-    if (sc.near_own.n > 0)
-      sweep_pairs<update, true>(P, T, sc.near_own.i.data(), sc.near_own.j.data(), sc.near_own.code.data(),
-                                sc.near_own.sp.data(), sc.near_own.k.data(), 0, static_cast<std::int64_t>(sc.near_own.n),
-                                b, sw, sc, nullptr, 0.0);
+    auto& no = sc.near_own;
+    if (no.n > 0 && gh)
+      sweep_pairs<update, true, true>(P, T, no.i.data(), no.j.data(), no.code.data(), no.sp.data(), no.k.data(), 0,
+                                      static_cast<std::int64_t>(no.n), b, sw, sc, nullptr, 0.0, false, gh);
+    else if (no.n > 0)
+      sweep_pairs<update, true, false>(P, T, no.i.data(), no.j.data(), no.code.data(), no.sp.data(), no.k.data(), 0,
+                                       static_cast<std::int64_t>(no.n), b, sw, sc, nullptr, 0.0);
     GRANRT_PROF_ADD(sweep, t0);
   } else {
     // The whole list (recording the near lists and the reference positions if update).
@@ -974,13 +1144,13 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
         }
     GRANRT_PROF_ADD(collect, t0);
     if (!sc.i.empty())
-      sweep_pairs<update, false>(P, T, sc.i.data(), sc.j.data(), sc.code.data(), sc.sp.data(), sc.k.data(), 0,
+      sweep_pairs<update, false, false>(P, T, sc.i.data(), sc.j.data(), sc.code.data(), sc.sp.data(), sc.k.data(), 0,
                                  static_cast<std::int64_t>(sc.i.size()), b, sw, sc, update ? &sc.near_bnd : nullptr,
                                  s_near);
     GRANRT_PROF_ADD(boundary, t0);
     // (2) The owned pairs in list order.
     const std::int64_t k0 = P.OFF[lo], k1 = P.OFF[hi];
-    sweep_pairs<update, true>(P, T, P.F + k0, P.J + k0, P.CODE + k0, P.SP + k0, nullptr, k0, k1 - k0, b, sw, sc,
+    sweep_pairs<update, true, false>(P, T, P.F + k0, P.J + k0, P.CODE + k0, P.SP + k0, nullptr, k0, k1 - k0, b, sw, sc,
                               update ? &sc.near_own : nullptr, s_near);
     GRANRT_PROF_ADD(sweep, t0);
     if constexpr (update) {  // the reference positions of the owned range (and base, lid)
@@ -991,6 +1161,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
       };
       keep(lo, hi);
       if (sw.dummy == dummy_slot(P.nm, 0)) keep(P.nm, P.n_all);  // thread 0
+      if (P.team > 1) build_ghosts(P, sw, sc);
 #ifdef GRANRT_DEM_PROFILE
       if (kprof) ++kprof->rebuilds;
 #endif
@@ -1259,6 +1430,8 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   P.NRY = near_y_.data();
   P.NRZ = near_z_.data();
   P.s_near = s_near_;
+  P.B = bounds_.data();
+  P.team = nt;
   shift2_.assign(8 * static_cast<std::size_t>(nt), 0.0);
   // The near lists may serve this pass if nothing but the positions changed since they
   // were made; the displacements are checked inside the region, after the drift.
@@ -1307,6 +1480,10 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
 #endif
     if (near_candidate && planned) {
 #if GRANRT_DEM_AVX512
+      if (nt > 1) pack_ghosts(P, scratch_, t);
+#ifdef GRANRT_DEM_PROFILE
+      GRANRT_PROF_ADD(pack, tp);
+#endif
       double s2 = near_shift2(P, sw.lo, sw.hi);
       if (t == 0) s2 = std::max(s2, near_shift2(P, nm, P.n_all));
       shift2_[8 * static_cast<std::size_t>(t)] = s2;

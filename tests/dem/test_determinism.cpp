@@ -4,8 +4,9 @@
 //    random placement, settling, tilt) and after a stretch of chute flow; another seed
 //    gives a different bed.
 // 2. The force sums run in a fixed order (per particle: its pairs as first particle in list
-//    order, then as second particle in list order; no atomics), so 1 and 2 OpenMP threads
-//    give bit-identical states.
+//    order, then as second particle in list order; no atomics), so 1, 2 and 3 OpenMP
+//    threads give bit-identical states. (3 threads: the middle range reads ghosts of both
+//    neighbours and fills ghosts for both, see contact_forces.cpp.)
 // 3. An engine restored from state() at step n and run n more steps ends bit-identical to
 //    the uninterrupted 2n-step run (the pair list is saved as built, so the summation order
 //    and rebuild schedule continue unchanged).
@@ -64,21 +65,24 @@ bool identical(const Particles& a, const Particles& b, std::string* what) {
 }  // namespace
 
 TEST(Determinism, SameSeedSameBedAndFlowAcrossThreadCounts) {
-  Engine a(small_chute(1, 42)), b(small_chute(1, 42)), c(small_chute(2, 42));
+  Engine a(small_chute(1, 42)), b(small_chute(1, 42)), c(small_chute(2, 42)), e(small_chute(3, 42));
   a.prepare();
   b.prepare();
   c.prepare();
+  e.prepare();
   std::string what;
   EXPECT_TRUE(identical(a.particles(), b.particles(), &what)) << "after prepare, same seed: " << what;
   EXPECT_TRUE(identical(a.particles(), c.particles(), &what)) << "after prepare, 1 vs 2 threads: " << what;
   a.step(3000);
   b.step(3000);
   c.step(3000);
+  e.step(3000);
   std::printf("[determinism] %zu moving + %zu base particles, %lld settling steps, %lld list builds, %lld sorts\n",
               a.n_moving(), a.n_base(), a.counters().prep_steps, static_cast<long long>(a.counters().list_builds),
               static_cast<long long>(a.counters().sorts));
   EXPECT_TRUE(identical(a.particles(), b.particles(), &what)) << "after flow, same seed: " << what;
   EXPECT_TRUE(identical(a.particles(), c.particles(), &what)) << "after flow, 1 vs 2 threads: " << what;
+  EXPECT_TRUE(identical(a.particles(), e.particles(), &what)) << "after flow, 1 vs 3 threads: " << what;
   EXPECT_GT(a.counters().sorts, 1);
   EXPECT_GT(a.mean_downslope_velocity(), 0.0);
 

@@ -25,7 +25,10 @@
 // reduction pass or a barrier. The portable kernel reads the springs from ContactHistory
 // and writes the advanced ones to a second buffer swapped in at the end; the AVX-512
 // kernel (contact_forces.cpp; chosen at run time, bit-identical) updates them in place
-// and defers only those of pairs shared with a later thread to after the pass.
+// and defers only those of pairs shared with a later thread to after the pass. In its
+// near-list passes with several threads, a thread reads the other ranges' particles from
+// ghost copies that their owners write right after their drift (ThreadScratch::ghost;
+// "Boundary ghosts" in contact_forces.cpp): the same values, so the same bits.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -143,6 +146,20 @@ class ContactForces {
       }
     };
     PairSet near_own, near_bnd;
+    // Boundary ghosts (near-list passes with several threads; see contact_forces.cpp): the
+    // state of the other ranges' particles this thread reads, copied there by their owners
+    // right after their drift, in kGhostFields arrays of gcap entries (x, y, z, v, omega;
+    // the radius, which never changes, is filled once by this thread).
+    static constexpr std::size_t kGhostFields = 10;
+    std::vector<double> ghost;          // kGhostFields * gcap doubles, plus room to align to 64 bytes
+    std::size_t gcap = 0;
+    std::vector<std::int32_t> gin_off;  // owner u's block: slots [gin_off[u], gin_off[u] + gin_cnt[u])
+    std::vector<std::int32_t> gin_cnt;
+    std::vector<std::int32_t> gin_src;  // the particle in each slot (ascending within a block)
+    double* ghost_field(std::size_t f) {
+      auto a = reinterpret_cast<std::uintptr_t>(ghost.data());
+      return reinterpret_cast<double*>((a + 63) & ~std::uintptr_t{63}) + f * gcap;
+    }
   };
 
  private:
