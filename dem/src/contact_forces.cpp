@@ -125,6 +125,8 @@ struct Pass {
   double s_near;  // m, near-list margin
   const std::size_t* B;  // thread ranges: thread u owns [B[u], B[u + 1]) (team + 1 entries)
   int team;
+  bool ghosts_used;    // the near lists point to ghost slots: owners pack, near-list passes read them
+  bool ghosts_record;  // a pass that makes near lists makes ghosts with them
 };
 
 // Thread t's slot for the sums of partners it does not own, in the S*, U* arrays after
@@ -444,7 +446,8 @@ GRANRT_AVX512_INLINE __m512d gather8_masked(const double* base, const std::int32
 // reader, which still holds them from the previous step (performance-dem.md, Round 5).
 // The values read are the same, so are the bits. In the near lists, a boundary pair's
 // first particle is its ghost slot; an owned pair's remote second particle is
-// kGhostBit | slot.
+// kGhostBit | slot. When the cores pass lines fast the ghosts are pure overhead (-5 %), so
+// each set of near lists is made with or without them by measurement (choose_ghosts).
 constexpr std::int32_t kGhostBit = std::numeric_limits<std::int32_t>::min();
 struct GhostView {
   const double *X, *Y, *Z, *VX, *VY, *VZ, *WX, *WY, *WZ, *R;
@@ -1077,7 +1080,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
   GRANRT_PROF_START(t0);
   // The ghosts arrive from the other cores while this thread zeroes its sums (the boundary
   // pairs, which come first, read them at once).
-  if (near_ok && P.team > 1 && sc.gin_off.size() == static_cast<std::size_t>(P.team) + 1) {
+  if (near_ok && P.ghosts_used && sc.gin_off.size() == static_cast<std::size_t>(P.team) + 1) {
     const std::size_t slots = static_cast<std::size_t>(sc.gin_off[static_cast<std::size_t>(P.team)]);
     for (std::size_t f = 0; f < 9; ++f) {
       const double* g = sc.ghost_field(f);
@@ -1097,7 +1100,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
   if (near_ok) {
     GhostView gv{};
     const GhostView* gh = nullptr;
-    if (P.team > 1) {
+    if (P.ghosts_used) {
       const double* f[Scratch::kGhostFields];
       for (std::size_t q = 0; q < Scratch::kGhostFields; ++q) f[q] = sc.ghost_field(q);
       gv = {f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9]};
@@ -1161,7 +1164,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
       };
       keep(lo, hi);
       if (sw.dummy == dummy_slot(P.nm, 0)) keep(P.nm, P.n_all);  // thread 0
-      if (P.team > 1) build_ghosts(P, sw, sc);
+      if (P.ghosts_record) build_ghosts(P, sw, sc);
 #ifdef GRANRT_DEM_PROFILE
       if (kprof) ++kprof->rebuilds;
 #endif
@@ -1231,6 +1234,46 @@ bool ContactForces::vector_kernel() {
 }
 
 void ContactForces::set_vector_kernel(bool allowed) { vector_allowed.store(allowed, std::memory_order_relaxed); }
+
+namespace {
+std::atomic<int> ghost_mode{static_cast<int>(ContactForces::GhostMode::kAuto)};
+constexpr long long kGhostProbeEvery = 16;
+// A choice's pass time: the fastest pass of each of its epochs (preemption and other
+// programs only ever add time), smoothed over its epochs. m = 0: not measured yet.
+double smoothed_pass_time(double m, double epoch_min) { return m > 0 ? 0.75 * m + 0.25 * epoch_min : epoch_min; }
+}  // namespace
+
+void ContactForces::set_ghost_mode(GhostMode mode) { ghost_mode.store(static_cast<int>(mode), std::memory_order_relaxed); }
+
+// Ghosts for the next near lists? Measured: with them first, then without, then the faster
+// of the two, except every kGhostProbeEvery-th epoch (the VM may have changed).
+// Ghosts gain ~11 % when a cache line takes ~0.4 us between the cores and lose ~5 % at
+// ~0.1 us (performance-dem.md, Round 5).
+bool ContactForces::choose_ghosts(int team) const {
+  if (team < 2) return false;
+  // GRANRT_DEM_GHOSTS=on|off forces the choice (benchmarks); set_ghost_mode() overrides it.
+  static const GhostMode env = [] {
+    const char* e = std::getenv("GRANRT_DEM_GHOSTS");
+    if (e && std::strcmp(e, "on") == 0) return GhostMode::kOn;
+    if (e && std::strcmp(e, "off") == 0) return GhostMode::kOff;
+    return GhostMode::kAuto;
+  }();
+  auto mode = static_cast<GhostMode>(ghost_mode.load(std::memory_order_relaxed));
+  if (mode == GhostMode::kAuto) mode = env;
+  if (mode != GhostMode::kAuto) return mode == GhostMode::kOn;
+  // The means as they will be when the running epoch ends (if this pass ends it).
+  double s[2] = {ghost_pass_s_[0], ghost_pass_s_[1]};
+  long long epochs = epochs_;
+  if (epoch_passes_ > 0) {
+    double& m = s[near_ghosts_ ? 1 : 0];
+    m = smoothed_pass_time(m, epoch_s_);
+    ++epochs;
+  }
+  if (s[1] <= 0) return true;
+  if (s[0] <= 0) return false;
+  const bool faster = s[1] < s[0];
+  return (epochs % kGhostProbeEvery == kGhostProbeEvery - 1) ? !faster : faster;
+}
 
 ForceStats ContactForces::compute(Particles& p, const NeighborList& list, ContactHistory& hist, const PeriodicBox& box,
                                   const PairCoefficients& coef, const std::array<double, 3>& g, double dt, bool floor,
@@ -1432,6 +1475,8 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   P.s_near = s_near_;
   P.B = bounds_.data();
   P.team = nt;
+  P.ghosts_used = vec && near_valid_ && near_ghosts_ && nt > 1;
+  P.ghosts_record = vec && update && nt > 1 && choose_ghosts(nt);
   shift2_.assign(8 * static_cast<std::size_t>(nt), 0.0);
   // The near lists may serve this pass if nothing but the positions changed since they
   // were made; the displacements are checked inside the region, after the drift.
@@ -1443,6 +1488,7 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   };
   std::vector<PerThread> per(static_cast<std::size_t>(nt));
   bool go = true, near_used = false;
+  const auto region_start = std::chrono::steady_clock::now();
   int team_used = nt;
 
 #pragma omp parallel num_threads(nt)
@@ -1480,7 +1526,7 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
 #endif
     if (near_candidate && planned) {
 #if GRANRT_DEM_AVX512
-      if (nt > 1) pack_ghosts(P, scratch_, t);
+      if (P.ghosts_used) pack_ghosts(P, scratch_, t);
 #ifdef GRANRT_DEM_PROFILE
       GRANRT_PROF_ADD(pack, tp);
 #endif
@@ -1534,7 +1580,20 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
   }
   if (!go) return false;
   if (team_used == nt) ++busy_passes_;
+  if (vec && near_used) {
+    const double d = std::chrono::duration<double>(std::chrono::steady_clock::now() - region_start).count();
+    epoch_s_ = epoch_passes_ == 0 ? d : std::min(epoch_s_, d);
+    ++epoch_passes_;
+  }
   if (vec && !near_used) {  // every thread swept its whole list; it recorded near lists if update
+    if (epoch_passes_ > 0) {  // the last near lists' epoch ends: its mean pass time
+      double& m = ghost_pass_s_[near_ghosts_ ? 1 : 0];
+      m = smoothed_pass_time(m, epoch_s_);
+      ++epochs_;
+    }
+    epoch_s_ = 0;
+    epoch_passes_ = 0;
+    near_ghosts_ = P.ghosts_record;
     near_valid_ = update && team_used == nt && std::isfinite(s_near_) && s_near_ > 0;  // recorded for bounds_
     const double lim = 0.45 * s_near_;
     near_limit2_ = lim * lim;

@@ -5,8 +5,9 @@
 //    gives a different bed.
 // 2. The force sums run in a fixed order (per particle: its pairs as first particle in list
 //    order, then as second particle in list order; no atomics), so 1, 2 and 3 OpenMP
-//    threads give bit-identical states. (3 threads: the middle range reads ghosts of both
-//    neighbours and fills ghosts for both, see contact_forces.cpp.)
+//    threads give bit-identical states, with the boundary ghosts chosen by timing, forced on
+//    and forced off. (3 threads: the middle range reads ghosts of both neighbours and fills
+//    ghosts for both, see contact_forces.cpp.)
 // 3. An engine restored from state() at step n and run n more steps ends bit-identical to
 //    the uninterrupted 2n-step run (the pair list is saved as built, so the summation order
 //    and rebuild schedule continue unchanged).
@@ -85,6 +86,18 @@ TEST(Determinism, SameSeedSameBedAndFlowAcrossThreadCounts) {
   EXPECT_TRUE(identical(a.particles(), e.particles(), &what)) << "after flow, 1 vs 3 threads: " << what;
   EXPECT_GT(a.counters().sorts, 1);
   EXPECT_GT(a.mean_downslope_velocity(), 0.0);
+
+  // The boundary ghosts, forced on and off (the default chooses by timing): same bits.
+  for (const auto mode : {ContactForces::GhostMode::kOn, ContactForces::GhostMode::kOff}) {
+    ContactForces::set_ghost_mode(mode);
+    Engine g(small_chute(2, 42));
+    g.prepare();
+    g.step(3000);
+    ContactForces::set_ghost_mode(ContactForces::GhostMode::kAuto);
+    EXPECT_TRUE(identical(a.particles(), g.particles(), &what))
+        << "after flow, 1 vs 2 threads, ghosts " << (mode == ContactForces::GhostMode::kOn ? "on" : "off") << ": "
+        << what;
+  }
 
   Engine d(small_chute(1, 43));
   d.prepare();

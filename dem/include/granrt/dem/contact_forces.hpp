@@ -113,6 +113,11 @@ class ContactForces {
   /// Allow (default) or forbid the vector kernel for the whole process (tests compare the
   /// two kernels bit for bit).
   static void set_vector_kernel(bool allowed);
+  /// Boundary ghosts in near-list passes with several threads (contact_forces.cpp): chosen
+  /// by measurement (kAuto, default), or forced for the whole process (tests run both).
+  /// Every choice gives the same bits.
+  enum class GhostMode { kAuto, kOn, kOff };
+  static void set_ghost_mode(GhostMode mode);
 
   /// Per-thread scratch of the vector kernel.
   struct ThreadScratch {
@@ -193,6 +198,16 @@ class ContactForces {
   double near_shx_ = 0, near_shy_ = 0;
   std::vector<double> near_x_, near_y_, near_z_;  ///< positions when the near lists were made
   std::vector<double> shift2_;        ///< per-thread largest displacement^2 (64-byte slots)
+  // Ghost choice (kAuto): which is faster depends on how fast the two cores pass cache lines,
+  // and that changes while a VM runs. Each set of near lists (an epoch) is made with or
+  // without ghosts; the wall time of its fastest pass is kept per choice, and the next epoch
+  // takes the faster one (the other one every 16th epoch, to re-measure it).
+  bool near_ghosts_ = false;          ///< the current near lists point to ghost slots
+  double ghost_pass_s_[2] = {0, 0};   ///< s, near-list pass without [0] / with [1] ghosts (0: not measured)
+  double epoch_s_ = 0;                ///< s, fastest near-list pass of the current epoch
+  long long epoch_passes_ = 0;
+  long long epochs_ = 0;
+  bool choose_ghosts(int team) const;
 };
 
 }  // namespace granrt::dem
