@@ -1261,7 +1261,7 @@ bool ContactForces::choose_ghosts(int team) const {
   auto mode = static_cast<GhostMode>(ghost_mode.load(std::memory_order_relaxed));
   if (mode == GhostMode::kAuto) mode = env;
   if (mode != GhostMode::kAuto) return mode == GhostMode::kOn;
-  // The means as they will be when the running epoch ends (if this pass ends it).
+  // The smoothed times as they will be when the running epoch ends (if this pass ends it).
   double s[2] = {ghost_pass_s_[0], ghost_pass_s_[1]};
   long long epochs = epochs_;
   if (epoch_passes_ > 0) {
