@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 namespace granrt::continuum {
 
@@ -19,61 +20,79 @@ double tanh_cell_average(double z0, double z1, double zi, double w) {
   };
   return (F(z1) - F(z0)) / (z1 - z0);
 }
+
+// Seeded uniform numbers in [-1, 1] with their mean removed (one per entry).
+std::vector<double> mean_free_uniform(std::size_t n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> r(n);
+  double mean = 0;
+  for (auto& x : r) {
+    x = U(rng);
+    mean += x;
+  }
+  mean /= static_cast<double>(n);
+  for (auto& x : r) x -= mean;
+  return r;
+}
+
+// Homogeneous start: c += noise r per cell, scaled per cell so that c stays in [0, 1]
+// (amplitude noise * min(1, headroom / noise)); the residual mean is removed
+// proportionally to the available headroom, so the amount of large grains is the case's.
+void add_concentration_noise(diag::Field& f, double noise, uint64_t seed) {
+  const auto r = mean_free_uniform(f.v.size(), seed);
+  double added = 0, room_sum = 0;
+  for (size_t j = 0; j < r.size(); ++j) {
+    const double cj = f.v[j];
+    const double room = std::min(cj, 1.0 - cj);
+    const double d = r[j] * std::min(noise, room);
+    f.v[j] = cj + d;
+    added += d;
+    room_sum += std::min(f.v[j], 1.0 - f.v[j]);
+  }
+  if (room_sum > 0 && added != 0) {
+    // Remove the net change where there is room (keeps bounds: |added| << room_sum).
+    for (auto& x : f.v) {
+      const double room = std::min(x, 1.0 - x);
+      x -= added * room / room_sum;
+    }
+  }
+}
 }  // namespace
 
 diag::Field initial_concentration(const Case& c, const diag::Grid& g) {
   diag::Field f(g);
   const double H = g.H;
   const double unit = c.length_unit_m();
+  const double noise = c.real("initial.noise");
+  const auto seed = static_cast<uint64_t>(c.integer("initial.seed"));
   if (c.str("initial.kind") == "homogeneous") {
     std::fill(f.v.begin(), f.v.end(), c.real("initial.large_fraction"));
-  } else {
-    const double h0 = c.real("initial.interface_height");
-    const double amp = c.real("initial.perturbation_amplitude");
-    const double lam = c.real("initial.perturbation_wavelength") * unit;
-    const double w = c.real("initial.smoothing_width") * unit;
-    for (int i = 0; i < g.nx; ++i) {
-      const double x = g.x(i);
-      const double zi = H * (h0 + (lam > 0 ? amp * std::cos(2 * std::numbers::pi * x / lam) : 0.0));
-      for (int k = 0; k < g.nz; ++k) {
-        const double z0 = k * g.dz(), z1 = z0 + g.dz();
-        if (w > 0) {
-          f(i, k) = tanh_cell_average(z0, z1, zi, w);
-        } else {
-          // Sharp interface: the cell's volume fraction above z_i.
-          f(i, k) = std::clamp((z1 - std::max(z0, zi)) / g.dz(), 0.0, 1.0);
-        }
-      }
-    }
+    if (noise > 0) add_concentration_noise(f, noise, seed);
+    return f;
   }
-  const double noise = c.real("initial.noise");
-  if (noise > 0) {
-    std::mt19937_64 rng(static_cast<uint64_t>(c.integer("initial.seed")));
-    std::uniform_real_distribution<double> U(-1.0, 1.0);
-    std::vector<double> r(f.v.size());
-    double mean = 0;
-    for (auto& x : r) {
-      x = U(rng);
-      mean += x;
-    }
-    mean /= static_cast<double>(r.size());
-    // Scale per cell so that the perturbation never leaves [0, 1]: amplitude
-    // noise * min(1, headroom / noise). Mean-free up to that local scaling;
-    // the residual mean is removed proportionally to the available headroom.
-    double added = 0, room_sum = 0;
-    for (size_t j = 0; j < r.size(); ++j) {
-      const double cj = f.v[j];
-      const double room = std::min(cj, 1.0 - cj);
-      const double d = (r[j] - mean) * std::min(noise, room);
-      f.v[j] = cj + d;
-      added += d;
-      room_sum += std::min(f.v[j], 1.0 - f.v[j]);
-    }
-    if (room_sum > 0 && added != 0) {
-      // Remove the net change where there is room (keeps bounds: |added| << room_sum).
-      for (auto& x : f.v) {
-        const double room = std::min(x, 1.0 - x);
-        x -= added * room / room_sum;
+  // Two layers: the noise displaces the interface (a c-noise would be clipped away where
+  // c = 0 or 1 and leave the sharp interface unperturbed). Column i's interface moves by
+  // noise H r_i, r_i mean-free uniform in [-1, 1]: the depth average c_bar(x) gets
+  // lateral rms noise / sqrt(3), the seed the linear stability's noise_amplitude stands for,
+  // and the amount of large grains is unchanged (c_bar is linear in z_i).
+  const double h0 = c.real("initial.interface_height");
+  const double amp = c.real("initial.perturbation_amplitude");
+  const double lam = c.real("initial.perturbation_wavelength") * unit;
+  const double w = c.real("initial.smoothing_width") * unit;
+  const auto r = noise > 0 ? mean_free_uniform(static_cast<std::size_t>(g.nx), seed)
+                           : std::vector<double>(static_cast<std::size_t>(g.nx), 0.0);
+  for (int i = 0; i < g.nx; ++i) {
+    const double x = g.x(i);
+    const double zi = H * (h0 + (lam > 0 ? amp * std::cos(2 * std::numbers::pi * x / lam) : 0.0) +
+                           noise * r[static_cast<std::size_t>(i)]);
+    for (int k = 0; k < g.nz; ++k) {
+      const double z0 = k * g.dz(), z1 = z0 + g.dz();
+      if (w > 0) {
+        f(i, k) = tanh_cell_average(z0, z1, zi, w);
+      } else {
+        // Sharp interface: the cell's volume fraction above z_i.
+        f(i, k) = std::clamp((z1 - std::max(z0, zi)) / g.dz(), 0.0, 1.0);
       }
     }
   }

@@ -18,7 +18,7 @@ void add_initial_keys(Schema& s) {
   s.real("initial.perturbation_wavelength", 0.0, "length_unit",
          "Wavelength of the sinusoidal interface perturbation (0 = no sinusoid)", 0.0, 1e6);
   s.real("initial.smoothing_width", 0.0, "length_unit", "Width of the tanh interface (0 = sharp)", 0.0, 1e6);
-  s.real("initial.noise", 1e-3, "-", "Amplitude of the seeded random perturbation of c", 0.0, 0.5);
+  s.real("initial.noise", 1e-3, "-", "Seeded random perturbation: of c per cell (homogeneous), of the interface height per column as a fraction of H (two_layer)", 0.0, 0.5);
   s.integer("initial.seed", 1, "-", "Seed of every random number used by the case (logged)", 0,
             9007199254740991LL);
 }

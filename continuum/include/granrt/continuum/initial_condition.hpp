@@ -6,9 +6,12 @@
 //                z_i(x) = H (interface_height + perturbation_amplitude cos(2 pi x / perturbation_wavelength))
 //                and a tanh profile of width smoothing_width when > 0:
 //                c = (1 + tanh((z - z_i(x)) / smoothing_width)) / 2, averaged over each cell.
-// Noise: seeded uniform perturbation of amplitude `noise`, made mean-free and
-// bounded so that 0 <= c <= 1 and the total amount of large particles is the
-// one of the noise-free field (mass is set by the case, not by the seed).
+// Noise (seeded by initial.seed, mean-free, so the amount of large particles is the one of the
+// noise-free field: mass is set by the case, not by the seed):
+//   homogeneous: a uniform perturbation of c of amplitude `noise` per cell, bounded so that
+//                0 <= c <= 1;
+//   two_layer:   a displacement of the interface by noise H r(x) per column (r uniform in
+//                [-1, 1]): a perturbation of c itself would be clipped away where c = 0 or 1.
 #include "granrt/case.hpp"
 #include "granrt/diagnostics/field.hpp"
 
