@@ -28,9 +28,9 @@ const std::vector<CommandSpec>& commands() {
       {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
        "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
        {"--out", "--suite", "--plan", "--force", "--quiet"}, 0, -1},
-      {"compare", "granrt compare RUN_DIR RUN_DIR... [--out DIR] [--force]",
-       "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table and overlay figures.",
-       {"--out", "--force"}, 2, -1},
+      {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--out DIR] [--force]",
+       "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table with differences, figures.",
+       {"--allow-different", "--time", "--out", "--force"}, 2, -1},
       {"analyze", "granrt analyze RUN_DIR",
        "Recompute summary.json and figures of a run directory from its stored data.",
        {"--quiet"}, 1, 1},
@@ -72,6 +72,8 @@ std::string command_help(const CommandSpec& c) {
   if (has("--method")) os << "  --method M           linear (stability analysis per point) or nonlinear (continuum per point)\n";
   if (has("--suite")) os << "  --suite CASE.toml    run the DEM calibration suite for the materials of CASE, then fit\n";
   if (has("--plan")) os << "  --plan               with --suite: print the planned runs as granrt dem command lines and exit\n";
+  if (has("--allow-different")) os << "  --allow-different    compare runs of different physical cases (named keys differ) anyway\n";
+  if (has("--time")) os << "  --time t|strain      time axis of the figures: t (s) or the accumulated base strain (mean downslope speed / H)\n";
   if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
   if (has("--quiet")) os << "  --quiet              no progress lines\n";
   if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";
@@ -186,6 +188,12 @@ Args parse(int argc, char** argv) {
       else if (s == "--suite") a.suite = need_value(s);
       else if (s == "--plan") a.plan_only = true;
       else if (s == "--markdown") markdown = true;
+      else if (s == "--allow-different") a.allow_different = true;
+      else if (s == "--time") {
+        a.time_axis = need_value(s);
+        if (a.time_axis != "t" && a.time_axis != "strain")
+          throw InputError("--time '" + a.time_axis + "': allowed values are t | strain");
+      }
       else if (s == "--method") {
         a.method = need_value(s);
         if (a.method != "linear" && a.method != "nonlinear")

@@ -23,6 +23,8 @@ struct Args {
   std::string method = "linear";        ///< map: linear | nonlinear
   std::string suite;                    ///< calibrate --suite CASE.toml
   bool plan_only = false;               ///< calibrate --suite ... --plan
+  bool allow_different = false;         ///< compare: runs of different physical cases
+  std::string time_axis = "t";          ///< compare: figure time axis, t | strain
   bool help = false;
   RunOptions run;
 };

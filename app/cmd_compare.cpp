@@ -1,71 +1,229 @@
-// granrt compare RUN_DIR...: the same diagnostics side by side (table + overlay figures).
+// granrt compare RUN_DIR...: the same diagnostics of several runs side by side.
+//
+// Step 1. Read every run (any mix of DEM, LAMMPS import, continuum, stability) with the shared
+//         diagnostics (run_record.hpp); a missing or damaged file, a run written by another
+//         granrt format (data.h5 without granrt_version, or another major.minor version) is bad
+//         input naming the directory (exit 2).
+// Step 2. "The same case" means the same physics: the resolved cases may differ only in keys
+//         that do not change the physical problem (solver settings, run length, seed, title).
+//         Other differences are refused, naming the keys, unless --allow-different.
+// Step 3. The output directory (--out; non-empty only with --force).
+// Step 4. An unfinished run (last output before run.t_end) is compared up to its last output and
+//         marked incomplete in every table.
+// Step 5. Tables: compare.csv (one row per run), compare.md and compare.json (one row per
+//         quantity; for every run after the first its value, the absolute and the relative
+//         difference to the first run, the reference).
+// Step 6. Figures (scripts/plot_compare.py): SI(t) and A(t) overlaid, space-time diagrams side
+//         by side on one colour scale, c(x, z) with transverse velocity at matched times (onset,
+//         SI peak, end), horizontally averaged c(z) and rho*(z); --time strain puts the
+//         accumulated base strain on the time axes.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
+#include "granrt/h5_file.hpp"
 #include "granrt/run_directory.hpp"
 #include "granrt/run_output.hpp"
 #include "granrt/run_record.hpp"
+#include "granrt/version.hpp"
 
 namespace fs = std::filesystem;
 
 namespace granrt::cmd {
 
-int compare(const cli::Args& a) {
-  std::vector<RunRecord> runs;
-  for (const auto& d : a.positional) runs.push_back(load_run(d));
-  // "The same case" means the same physics: warn when the case hashes differ.
-  const std::vector<std::string> ignore = {"run.", "title", "description", "continuum.", "dem.", "stability.", "diagnostics."};
-  for (size_t j = 1; j < runs.size(); ++j) {
-    if (runs[j].the_case.hash(ignore) != runs[0].the_case.hash(ignore)) {
-      std::string keys;
-      for (const auto& k : runs[0].the_case.differing_keys(runs[j].the_case)) {
-        bool skip = false;
-        for (const auto& p : ignore) skip |= k.rfind(p, 0) == 0;
-        if (!skip) keys += " " + k;
-      }
-      std::cerr << "granrt compare: warning: " << runs[j].dir << " is not the same physical case as " << runs[0].dir
-                << " (differs in:" << keys << ")\n";
-    }
+namespace {
+
+// Keys that do not change the physical case: how it is solved, for how long, with which seed.
+const std::vector<std::string> kNotPhysics = {"run.",         "title",      "description",   "continuum.",
+                                              "dem.",         "stability.", "diagnostics.",  "map.",
+                                              "initial.seed", "initial.noise"};
+
+// The compared quantities (summary.json keys), in table order.
+struct Quantity {
+  const char* key;
+  const char* label;
+};
+const std::vector<Quantity> kQuantities = {
+    {"onset_time_s", "onset time (s)"},
+    {"wavelength_over_H", "wavelength at onset / H"},
+    {"final_wavelength_over_H", "final wavelength / H"},
+    {"si.max", "SI peak"},
+    {"si.t_max_s", "time of SI peak (s)"},
+    {"si.final", "final SI"},
+    {"max_transverse_speed_over_mean_downslope", "max transverse / mean downslope speed"},
+    {"mean_downslope_speed_m_s", "mean downslope speed (m/s)"},
+};
+
+std::string major_minor(const std::string& v) {
+  const auto a = v.find('.');
+  if (a == std::string::npos) return v;
+  const auto b = v.find('.', a + 1);
+  return v.substr(0, b);
+}
+
+std::string granrt_version_of(const std::string& dir) {
+  H5File h5((fs::path(dir) / "data.h5").string(), H5File::Mode::Read);
+  try {
+    return h5.read_string_attribute("/", "granrt_version");
+  } catch (const std::exception&) {
+    throw InputError("run directory '" + dir +
+                     "': data.h5 has no granrt_version attribute (written by an incompatible granrt); rerun or "
+                     "`granrt analyze` it with this granrt");
   }
+}
+
+bool physics_key(const std::string& k) {
+  for (const auto& p : kNotPhysics)
+    if (k.rfind(p, 0) == 0) return false;
+  return true;
+}
+
+std::string fmt_number(std::optional<double> v) {
+  if (!v) return "—";
+  std::ostringstream os;
+  os << std::setprecision(4) << *v;
+  return os.str();
+}
+
+}  // namespace
+
+int compare(const cli::Args& a) {
+  // 1. Read.
+  std::vector<RunRecord> runs;
+  std::vector<std::string> versions;
+  const std::string ours = major_minor(kVersionString);
+  for (const auto& d : a.positional) {
+    runs.push_back(load_run(d));
+    versions.push_back(granrt_version_of(d));
+    if (major_minor(versions.back()) != ours)
+      throw InputError("run directory '" + d + "' was written by granrt " + versions.back() +
+                       ", whose output format is not this granrt's (" + std::string(kVersionString) +
+                       "); rerun the case or `granrt analyze` it with this granrt");
+  }
+  // 2. Same physical case.
+  for (size_t j = 1; j < runs.size(); ++j) {
+    std::string keys;
+    for (const auto& k : runs[0].the_case.differing_keys(runs[j].the_case))
+      if (physics_key(k)) keys += " " + k;
+    if (keys.empty()) continue;
+    const std::string msg = runs[j].dir + " is not the same physical case as " + runs[0].dir + " (differs in:" + keys + ")";
+    if (!a.allow_different) throw InputError("granrt compare: " + msg + "; --allow-different compares them anyway");
+    std::cerr << "granrt compare: warning: " << msg << "\n";
+  }
+  // 3. The output directory, checked before anything is said about the runs.
   std::string out = a.run.out_dir;
   if (out.empty()) {
     out = "runs/compare";
     for (const auto& r : runs) out += "-" + fs::path(r.dir).filename().string();
   }
   RunDirectory dir(out, a.run.force);
+  // 4. Completeness.
+  std::vector<bool> complete;
+  std::vector<double> t_last;
+  for (const auto& r : runs) {
+    const double t_end = r.the_case.real("run.t_end");
+    const double tl = r.series.rows() ? r.series.column("t").back() : 0.0;
+    t_last.push_back(tl);
+    complete.push_back(tl >= t_end - 1e-6 * std::max(1.0, t_end));
+    if (!complete.back())
+      std::cerr << "granrt compare: " << r.dir << " is unfinished (last output t = " << tl << " s of run.t_end = " << t_end
+                << " s): compared up to its last output and marked incomplete\n";
+  }
+  // 5. Tables.
+  std::vector<Json> summaries;
+  for (const auto& r : runs) summaries.push_back(summarize(r));
+
   std::ostringstream csv;
-  csv << "run,solver,case,t_end_s,si_initial,si_max,si_final,unstable,onset_time_s,wavelength_over_H,"
-         "final_wavelength_over_H,mean_downslope_speed_m_s,max_transverse_speed_over_mean_downslope\n";
+  csv << "run,solver,case,complete,t_last_s,t_end_s,si_initial,si_max,si_t_max_s,si_final,unstable,onset_time_s,"
+         "wavelength_over_H,final_wavelength_over_H,mean_downslope_speed_m_s,max_transverse_speed_over_mean_downslope\n";
+  auto csv_value = [](const Json& s, const char* k) {
+    const auto v = s.number(k);
+    if (!v) return std::string();
+    std::ostringstream os;
+    os << std::setprecision(15) << *v;
+    return os.str();
+  };
   Json all = Json::object();
   Json list = Json::array();
-  auto num = [](Json& j, const char* k) { return j[k].dump(0).substr(0, j[k].dump(0).size() - 1); };
-  for (const auto& r : runs) {
-    Json s = summarize(r);
-    s["run_dir"] = r.dir;
-    csv << r.dir << "," << r.solver << "," << r.the_case.name;
-    for (const char* k : {"t_end_s", "si.initial", "si.max", "si.final", "unstable", "onset_time_s", "wavelength_over_H",
-                          "final_wavelength_over_H", "mean_downslope_speed_m_s", "max_transverse_speed_over_mean_downslope"})
-      csv << "," << num(s, k);
+  for (size_t j = 0; j < runs.size(); ++j) {
+    Json s = summaries[j];
+    csv << runs[j].dir << "," << runs[j].solver << "," << runs[j].the_case.name << "," << (complete[j] ? "true" : "false")
+        << ",";
+    {
+      std::ostringstream os;
+      os << std::setprecision(15) << t_last[j];
+      csv << os.str();
+    }
+    for (const char* k : {"t_end_s", "si.initial", "si.max", "si.t_max_s", "si.final"}) csv << "," << csv_value(s, k);
+    csv << "," << (s.number("unstable").value_or(0) > 0.5 ? "true" : "false");
+    for (const char* k : {"onset_time_s", "wavelength_over_H", "final_wavelength_over_H", "mean_downslope_speed_m_s",
+                          "max_transverse_speed_over_mean_downslope"})
+      csv << "," << csv_value(s, k);
     csv << "\n";
+    s["run_dir"] = runs[j].dir;
+    s["complete"] = static_cast<bool>(complete[j]);
+    s["t_last_s"] = t_last[j];
+    s["granrt_version_of_run"] = versions[j];
     list.push_back(s);
   }
+  all["reference"] = runs[0].dir;
   all["runs"] = list;
+
+  // Differences to the reference (the first run).
+  std::ostringstream md;
+  md << "# granrt compare\n\nReference (Δ against it): `" << runs[0].dir << "`"
+     << (complete[0] ? "" : " (incomplete)") << ".\n\n| quantity |";
+  for (size_t j = 0; j < runs.size(); ++j)
+    md << " " << fs::path(runs[j].dir).filename().string() << " (" << runs[j].solver << (complete[j] ? "" : ", incomplete")
+       << ") |" << (j ? " Δ | Δ rel |" : "");
+  md << "\n|---|";
+  for (size_t j = 0; j < runs.size(); ++j) md << (j ? "---:|---:|---:|" : "---:|");
+  md << "\n";
+  Json diffs = Json::array();
+  for (const auto& q : kQuantities) {
+    const auto ref = summaries[0].number(q.key);
+    md << "| " << q.label << " | " << fmt_number(ref) << " |";
+    for (size_t j = 1; j < runs.size(); ++j) {
+      const auto v = summaries[j].number(q.key);
+      std::optional<double> d, rel;
+      if (v && ref) d = *v - *ref;
+      if (d && *ref != 0) rel = *d / std::abs(*ref);
+      md << " " << fmt_number(v) << " | " << fmt_number(d) << " | "
+         << (rel ? fmt_number(100.0 * *rel) + " %" : std::string("—")) << " |";
+      Json e = Json::object();
+      e["quantity"] = q.key;
+      e["run"] = runs[j].dir;
+      e["reference_value"] = Json::opt(ref);
+      e["value"] = Json::opt(v);
+      e["difference"] = Json::opt(d);
+      e["relative_difference"] = Json::opt(rel);
+      diffs.push_back(e);
+    }
+    md << "\n";
+  }
+  all["differences"] = diffs;
+  all["time_axis"] = a.time_axis;
   dir.write_text("compare.csv", csv.str());
+  dir.write_text("compare.md", md.str());
   dir.write_text("compare.json", all.dump());
   std::string listfile;
   for (const auto& r : runs) listfile += fs::absolute(r.dir).string() + "\n";
   dir.write_text("runs.txt", listfile);
-  // Overlay figures (SI(t), A(t)) through the same plotting script.
+
+  // 6. Figures through the plotting script.
   std::string py = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string script = std::string(GRANRT_SOURCE_DIR) + "/scripts/plot_compare.py";
-  std::string cmd = py + " '" + script + "' '" + dir.path() + "' > '" + dir.path() + "/figures/plot.log' 2>&1";
+  std::string cmd = py + " '" + script + "' '" + dir.path() + "' --time " + a.time_axis + " > '" + dir.path() +
+                    "/figures/plot.log' 2>&1";
   if (std::system(cmd.c_str()) != 0) std::cerr << "granrt compare: figures failed; see " << dir.path() << "/figures/plot.log\n";
-  std::cout << csv.str() << "granrt compare: table in " << dir.path() << "/compare.csv\n";
+  std::cout << md.str() << "\ngranrt compare: tables in " << dir.path() << "/compare.{md,csv,json}, figures in "
+            << dir.path() << "/figures/\n";
   return 0;
 }
 

@@ -1,43 +1,177 @@
 #!/usr/bin/env python3
-"""Overlay figures for `granrt compare`: SI(t) and lateral rms A(t) of several runs.
+"""Figures for `granrt compare`: several runs of one case side by side.
 
-usage: plot_compare.py COMPARE_DIR   (reads COMPARE_DIR/runs.txt: one run directory per line)
-Writes COMPARE_DIR/figures/compare_si.png.
+usage: plot_compare.py COMPARE_DIR [--time t|strain]
+Reads COMPARE_DIR/runs.txt (one run directory per line; the first is the reference) and
+COMPARE_DIR/compare.json (the summaries). Writes into COMPARE_DIR/figures/:
+
+  compare_si.png         SI(t) and lateral rms A(t) overlaid (incomplete runs dashed)
+  compare_spacetime.png  space-time diagrams c_bar(x, t) side by side, one colour scale
+  compare_fields.png     c(x, z) with transverse velocity (u, w) arrows at matched times: the
+                         reference run's onset, SI peak and end (each run's nearest snapshot)
+  compare_profiles.png   horizontally averaged c(z) and rho*(z) at the same times
+
+--time strain: the time axes show the accumulated base strain gamma(t) = int_0^t U(t')/H dt'
+(U the mean downslope speed, H the flow depth): stiffness and rheology errors change the clock
+of a run, not its sequence, and strain compares the sequence.
 """
+import glob
+import json
 import os
 import sys
 
+import numpy as np
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import h5py  # noqa: E402
 
 
-def main(out):
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def load(run):
+    r = {"dir": run, "name": os.path.basename(os.path.normpath(run))}
+    with h5py.File(os.path.join(run, "data.h5"), "r") as h:
+        r["solver"] = text(h.attrs.get("solver", "?"))
+        ts = h["timeseries"]
+        r["t"] = ts["t"][()]
+        r["si"] = ts["si"][()]
+        # A stability run predicts A(t) as the seeded amplitude grown by the linear growth.
+        r["A"] = ts["lateral_rms"][()] if "lateral_rms" in ts else ts["linear_amplitude"][()]
+        r["U"] = ts["mean_downslope_speed"][()] if "mean_downslope_speed" in ts else None
+        r["H"] = float(h["grid"].attrs["H"])
+        r["W"] = float(h["grid"].attrs["W"])
+        if "spacetime" in h:
+            r["st_t"] = h["spacetime/t"][()]
+            r["st_c"] = h["spacetime/c_bar"][()]
+    r["fields"] = []
+    for fp in sorted(glob.glob(os.path.join(run, "fields", "*.h5"))):
+        with h5py.File(fp, "r") as f:
+            r["fields"].append((float(f.attrs["time"]), fp))
+    return r
+
+
+def strain_of(r):
+    """Accumulated base strain at the run's output times (trapezoid rule)."""
+    if r["U"] is None:
+        return None
+    g = np.concatenate([[0.0], np.cumsum(0.5 * (r["U"][1:] + r["U"][:-1]) * np.diff(r["t"]))]) / r["H"]
+    return g
+
+
+def axis(r, t, mode):
+    if mode != "strain":
+        return np.asarray(t)
+    g = strain_of(r)
+    if g is None:
+        return np.asarray(t)
+    return np.interp(t, r["t"], g)
+
+
+def save(fig, out, name):
+    p = os.path.join(out, "figures", name)
+    fig.savefig(p + ".tmp.png", dpi=110, bbox_inches="tight")
+    os.replace(p + ".tmp.png", p)
+    plt.close(fig)
+
+
+def main(out, mode):
     with open(os.path.join(out, "runs.txt")) as f:
-        runs = [l.strip() for l in f if l.strip()]
+        runs = [load(l.strip()) for l in f if l.strip()]
+    summ = json.load(open(os.path.join(out, "compare.json")))["runs"]
+    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
+    xlabel = "accumulated base strain (-)" if mode == "strain" else "t (s)"
+
+    # SI(t), A(t)
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
-    for r in runs:
-        with h5py.File(os.path.join(r, "data.h5"), "r") as h:
-            solver = h.attrs.get("solver", "?")
-            solver = solver.decode() if isinstance(solver, bytes) else solver
-            t = h["timeseries/t"][()]
-            a1.plot(t, h["timeseries/si"][()], label=f"{os.path.basename(r)} ({solver})")
-            a2.plot(t, h["timeseries/lateral_rms"][()])
+    for r, s in zip(runs, summ):
+        ls = "-" if s.get("complete", True) else "--"
+        lab = "%s (%s%s)" % (r["name"], r["solver"], "" if s.get("complete", True) else ", incomplete")
+        x = axis(r, r["t"], mode)
+        a1.plot(x, r["si"], ls, label=lab)
+        a2.semilogy(x, np.maximum(r["A"], 1e-8), ls)
     a1.set_ylabel("SI (-)")
     a2.set_ylabel("lateral rms A (-)")
-    a2.set_xlabel("t (s)")
+    a2.set_xlabel(xlabel)
     a1.legend(fontsize=8)
-    a1.set_title("Comparison of runs")
     for a in (a1, a2):
         a.grid(alpha=0.3)
-    os.makedirs(os.path.join(out, "figures"), exist_ok=True)
-    p = os.path.join(out, "figures", "compare_si.png")
-    fig.savefig(p + ".tmp.png", dpi=120, bbox_inches="tight")
-    os.replace(p + ".tmp.png", p)
+    save(fig, out, "compare_si.png")
+
+    # Space-time diagrams on one colour scale
+    have = [r for r in runs if "st_c" in r and len(r["st_t"])]
+    if have:
+        lo = min(float(np.min(r["st_c"])) for r in have)
+        hi = max(float(np.max(r["st_c"])) for r in have)
+        fig, axs = plt.subplots(1, len(have), figsize=(4 * len(have), 4), squeeze=False, sharey=True)
+        for a, r in zip(axs[0], have):
+            x = (np.arange(r["st_c"].shape[1]) + 0.5) / r["st_c"].shape[1] * r["W"] / r["H"]
+            y = axis(r, r["st_t"], mode)
+            im = a.pcolormesh(x, y, r["st_c"], vmin=lo, vmax=hi, cmap="viridis", shading="auto")
+            a.set_title("%s (%s)" % (r["name"], r["solver"]), fontsize=9)
+            a.set_xlabel("x / H")
+        axs[0][0].set_ylabel(xlabel)
+        fig.colorbar(im, ax=axs[0].tolist(), label="depth-averaged c")
+        save(fig, out, "compare_spacetime.png")
+
+    # Matched times: the reference's onset, SI peak and end.
+    ref = summ[0]
+    times = []
+    for key, lab in (("onset_time_s", "onset"), ("si.t_max_s", "SI peak"), ("t_last_s", "end")):
+        v = ref
+        for k in key.split("."):
+            v = v.get(k) if isinstance(v, dict) else None
+        if v is not None:
+            times.append((lab, float(v)))
+    with_fields = [r for r in runs if r["fields"]]
+    if times and with_fields:
+        fig, axs = plt.subplots(len(with_fields), len(times), figsize=(4.2 * len(times), 2.2 * len(with_fields) + 0.6),
+                                squeeze=False)
+        pfig, paxs = plt.subplots(1, 2, figsize=(9, 4))
+        for i, r in enumerate(with_fields):
+            for j, (lab, t) in enumerate(times):
+                tf, fp = min(r["fields"], key=lambda e: abs(e[0] - t))
+                with h5py.File(fp, "r") as f:
+                    c = f["c"][()]
+                    u = f["u"][()] if "u" in f else None
+                    w = f["w"][()] if "w" in f else None
+                    rho = f["rho_star"][()] if "rho_star" in f else None
+                nz, nx = c.shape
+                a = axs[i][j]
+                a.imshow(c, origin="lower", extent=[0, r["W"] / r["H"], 0, 1], vmin=0, vmax=1, cmap="viridis",
+                         aspect="auto")
+                if u is not None and w is not None:
+                    sx, sz = max(1, nx // 24), max(1, nz // 8)
+                    X, Z = np.meshgrid((np.arange(nx) + 0.5) / nx * r["W"] / r["H"], (np.arange(nz) + 0.5) / nz)
+                    a.quiver(X[::sz, ::sx], Z[::sz, ::sx], u[::sz, ::sx], w[::sz, ::sx], color="w", width=0.003)
+                a.set_title("%s, %s: t = %.1f s" % (r["name"], lab, tf), fontsize=8)
+                if j == 0:
+                    a.set_ylabel("z / H")
+                if lab == "end":
+                    z = (np.arange(nz) + 0.5) / nz
+                    paxs[0].plot(np.mean(c, axis=1), z, label="%s t = %.1f s" % (r["name"], tf))
+                    if rho is not None:
+                        paxs[1].plot(np.mean(rho, axis=1), z, label=r["name"])
+        save(fig, out, "compare_fields.png")
+        paxs[0].set_xlabel("horizontally averaged c")
+        paxs[1].set_xlabel("rho* (horizontal mean)")
+        for a in paxs:
+            a.set_ylabel("z / H")
+            a.grid(alpha=0.3)
+            a.legend(fontsize=7)
+        pfig.suptitle("profiles at the end of each run's matched time", fontsize=9)
+        save(pfig, out, "compare_profiles.png")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    args = sys.argv[1:]
+    mode = "t"
+    if "--time" in args:
+        i = args.index("--time")
+        mode = args[i + 1]
+        del args[i:i + 2]
+    if len(args) != 1 or mode not in ("t", "strain"):
         sys.exit(__doc__)
-    main(sys.argv[1])
+    main(args[0], mode)

@@ -19,6 +19,21 @@ Json& Json::operator[](const std::string& key) {
   return *obj->back().second;
 }
 
+std::optional<double> Json::number(const std::string& key) const {
+  const auto dot = key.find('.');
+  const std::string head = key.substr(0, dot);
+  const auto* obj = std::get_if<Object>(&v_);
+  if (!obj) return std::nullopt;
+  for (const auto& [k, v] : *obj) {
+    if (k != head) continue;
+    if (dot != std::string::npos) return v->number(key.substr(dot + 1));
+    if (const auto* d = std::get_if<double>(&v->v_)) return *d;
+    if (const auto* b = std::get_if<bool>(&v->v_)) return *b ? 1.0 : 0.0;
+    return std::nullopt;
+  }
+  return std::nullopt;
+}
+
 void Json::push_back(Json j) {
   if (std::holds_alternative<std::nullptr_t>(v_)) v_ = Array{};
   auto* arr = std::get_if<Array>(&v_);

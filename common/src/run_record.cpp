@@ -26,6 +26,21 @@ RunRecord load_run(const std::string& dir) {
   r.solver = h5.read_string_attribute("/", "solver");
   r.the_case.name = h5.read_string_attribute("/", "case_name");
   r.series = TimeSeries::from_csv(read_file((fs::path(dir) / "timeseries.csv").string()));
+  if (r.solver == "stability" && !r.series.has("lateral_rms") && r.series.has("linear_amplitude")) {
+    // The linear prediction of A(t): the seeded amplitude grown by the accumulated growth
+    // (stability_run.hpp). Stored as lateral_rms so the shared onset diagnostic reads it.
+    auto cols = r.series.columns();
+    cols.push_back("lateral_rms");
+    TimeSeries ts(cols);
+    const auto A = r.series.column("linear_amplitude");
+    for (size_t j = 0; j < r.series.rows(); ++j) {
+      std::vector<double> row;
+      for (const auto& c : r.series.columns()) row.push_back(r.series.column(c)[j]);
+      row.push_back(A[j]);
+      ts.add_row(row);
+    }
+    r.series = ts;
+  }
   for (const char* col : {"t", "si", "lateral_rms"})
     if (!r.series.has(col)) throw InputError("run directory '" + dir + "': timeseries.csv has no column '" + col + "'");
   r.spacetime = diag::SpaceTime(h5.read_double_attribute("/grid", "W"));
@@ -49,7 +64,19 @@ Json summarize(const RunRecord& r) {
   in.series = &r.series;
   in.spacetime = &r.spacetime;
   in.wall_time_s = r.wall_time_s;
-  return diag::build_summary(in);
+  Json s = diag::build_summary(in);
+  if (r.solver == "stability" && r.series.has("lambda_max_over_H") && r.series.rows() > 0) {
+    // No space-time diagram: the wavelength is the fastest-growing one at onset / at the end.
+    const auto t = r.series.column("t");
+    const auto lam = r.series.column("lambda_max_over_H");
+    if (const auto onset = s.number("onset_time_s")) {
+      size_t j = 0;
+      while (j + 1 < t.size() && t[j] < *onset) ++j;
+      s["wavelength_over_H"] = lam[j];
+    }
+    s["final_wavelength_over_H"] = lam.back();
+  }
+  return s;
 }
 
 }  // namespace granrt

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -340,9 +341,9 @@ TEST_F(Cli, CompareWritesTable) {
     while (std::getline(is, l)) lines.push_back(l);
   }
   ASSERT_EQ(lines.size(), 3u) << csv;
-  EXPECT_EQ(lines[0].rfind("run,solver,case,t_end_s,si_initial,si_max,si_final,unstable,onset_time_s", 0), 0u);
-  EXPECT_EQ(lines[1].rfind("runA,continuum,same,", 0), 0u) << lines[1];
-  EXPECT_EQ(lines[2].rfind("runB,continuum,same,", 0), 0u) << lines[2];
+  EXPECT_EQ(lines[0].rfind("run,solver,case,complete,t_last_s,t_end_s,si_initial,si_max,si_t_max_s,si_final,unstable,onset_time_s", 0), 0u);
+  EXPECT_EQ(lines[1].rfind("runA,continuum,same,true,10,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[2].rfind("runB,continuum,same,true,10,", 0), 0u) << lines[2];
   EXPECT_TRUE(contains(lines[1], ",true,")) << lines[1];  // unstable
   // same number of fields in every line
   auto fields = [](const std::string& l) { return std::count(l.begin(), l.end(), ',') + 1; };
@@ -357,11 +358,72 @@ TEST_F(Cli, CompareWritesTable) {
   EXPECT_EQ(again.status, 0) << again.err;
 }
 
-TEST_F(Cli, CompareWarnsWhenCasesDiffer) {
+TEST_F(Cli, CompareRefusesDifferentCasesUnlessAllowed) {
   testsupport::write_synthetic_run(tmp / "runA", "a");
   testsupport::write_synthetic_run(tmp / "runB", "b", {"geometry.theta_deg=25"});
   const Result r = granrt({"compare", "runA", "runB", "--out", "cmp"});
+  expect_bad_input(r, {"not the same physical case", "geometry.theta_deg", "--allow-different"});
+  EXPECT_FALSE(fs::exists(tmp / "cmp/compare.csv"));
+  const Result ok = granrt({"compare", "runA", "runB", "--allow-different", "--out", "cmp2"});
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_TRUE(contains(ok.err, "not the same physical case")) << ok.err;
+  EXPECT_TRUE(contains(ok.err, "geometry.theta_deg")) << ok.err;
+  // Solver settings, run length and seed do not make another physical case.
+  testsupport::write_synthetic_run(tmp / "runC", "c", {"continuum.nx=64", "initial.seed=7", "dem.contact_time=3e-4"});
+  const Result same = granrt({"compare", "runA", "runC", "--out", "cmp3"});
+  ASSERT_EQ(same.status, 0) << same.err;
+  EXPECT_FALSE(contains(same.err, "not the same physical case")) << same.err;
+}
+
+// Run B is run A with its clock stretched by 1.5: every time scales by 1.5, every value is
+// unchanged. The table must say exactly that.
+TEST_F(Cli, CompareReportsKnownDifferencesExactly) {
+  testsupport::write_synthetic_run(tmp / "runA", "same");
+  testsupport::write_synthetic_run(tmp / "runB", "same", {"run.t_end=15"}, 1.5);
+  const Result r = granrt({"compare", "runA", "runB", "--out", "cmp"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_TRUE(contains(r.err, "not the same physical case")) << r.err;
-  EXPECT_TRUE(contains(r.err, "geometry.theta_deg")) << r.err;
+  const MiniJson j = MiniJson::parse(slurp(tmp / "cmp/compare.json"));
+  EXPECT_EQ(j.at("reference").str, "runA");
+  std::map<std::string, const MiniJson*> d;
+  for (const auto& e : j.at("differences").arr) d[e.at("quantity").str] = &e;
+  ASSERT_TRUE(d.count("onset_time_s"));
+  EXPECT_NEAR(d["onset_time_s"]->at("reference_value").num, SyntheticRun::kOnset, 1e-8);
+  EXPECT_NEAR(d["onset_time_s"]->at("value").num, 1.5 * SyntheticRun::kOnset, 1e-8);
+  EXPECT_NEAR(d["onset_time_s"]->at("difference").num, 0.5 * SyntheticRun::kOnset, 1e-8);
+  EXPECT_NEAR(d["onset_time_s"]->at("relative_difference").num, 0.5, 1e-9);
+  EXPECT_NEAR(d["si.t_max_s"]->at("difference").num, 0.5 * SyntheticRun::kSiTMax, 1e-9);
+  for (const char* k : {"si.max", "si.final", "wavelength_over_H", "final_wavelength_over_H", "mean_downslope_speed_m_s",
+                        "max_transverse_speed_over_mean_downslope"}) {
+    ASSERT_TRUE(d.count(k)) << k;
+    EXPECT_NEAR(d[k]->at("difference").num, 0.0, 1e-9) << k;
+    EXPECT_NEAR(d[k]->at("relative_difference").num, 0.0, 1e-9) << k;
+  }
+  const std::string md = slurp(tmp / "cmp/compare.md");
+  EXPECT_TRUE(contains(md, "| onset time (s) | 7.333 | 11 | 3.667 | 50 % |")) << md;
+  EXPECT_TRUE(contains(r.out, "onset time (s)")) << r.out;
+  for (const char* f : {"compare.csv", "compare.md", "compare.json", "runs.txt"})
+    EXPECT_TRUE(fs::exists(tmp / (std::string("cmp/") + f))) << f;
+}
+
+TEST_F(Cli, CompareMarksAnUnfinishedRun) {
+  testsupport::write_synthetic_run(tmp / "runA", "same");
+  testsupport::write_synthetic_run(tmp / "runB", "same", {"run.t_end=20"});  // outputs end at 10 s
+  const Result r = granrt({"compare", "runA", "runB", "--out", "cmp"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "runB is unfinished")) << r.err;
+  const MiniJson j = MiniJson::parse(slurp(tmp / "cmp/compare.json"));
+  EXPECT_TRUE(j.at("runs").arr[0].at("complete").b);
+  EXPECT_FALSE(j.at("runs").arr[1].at("complete").b);
+  EXPECT_NEAR(j.at("runs").arr[1].at("t_last_s").num, 10.0, 1e-12);
+  EXPECT_TRUE(contains(slurp(tmp / "cmp/compare.md"), "incomplete"));
+  EXPECT_TRUE(contains(slurp(tmp / "cmp/compare.csv"), "runB,continuum,same,false,10,"));
+}
+
+TEST_F(Cli, CompareRefusesADamagedRunDirectory) {
+  testsupport::write_synthetic_run(tmp / "runA", "same");
+  testsupport::write_synthetic_run(tmp / "runB", "same");
+  fs::remove(tmp / "runB/timeseries.csv");
+  expect_bad_input(granrt({"compare", "runA", "runB", "--out", "cmp"}), {"runB", "timeseries.csv"});
+  expect_bad_input(granrt({"compare", "runA", "nowhere", "--out", "cmp"}), {"nowhere", "does not exist"});
+  expect_bad_input(granrt({"compare", "runA", "runA", "--time", "days", "--out", "cmp"}), {"--time", "t | strain"});
 }

@@ -282,11 +282,13 @@ struct SyntheticRun {
   static std::vector<std::string> columns() {
     return {"t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "wall_s"};
   }
-  static granrt::TimeSeries series() {
+  /// `time_scale` s stretches the clock: row j is at s t_j with the values of t_j, so every
+  /// time (onset, SI peak) scales by s and every value (SI, wavelengths, speeds) is unchanged.
+  static granrt::TimeSeries series(double time_scale = 1.0) {
     granrt::TimeSeries ts(columns());
     for (int j = 0; j < kRows; ++j) {
       const double t = kDt * j;
-      ts.add_row({t, si(t), A(t), 0.01, 0.05 + 0.001 * t, 0.4 + 0.01 * t, 0.5 * t});
+      ts.add_row({time_scale * t, si(t), A(t), 0.01, 0.05 + 0.001 * t, 0.4 + 0.01 * t, 0.5 * t});
     }
     return ts;
   }
@@ -298,19 +300,21 @@ struct SyntheticRun {
     g.H = c.length_m("geometry.H");
     return g;
   }
-  static granrt::diag::SpaceTime spacetime(const granrt::diag::Grid& g) {
+  static granrt::diag::SpaceTime spacetime(const granrt::diag::Grid& g, double time_scale = 1.0) {
     granrt::diag::SpaceTime st(g.W);
-    for (int j = 0; j < kRows; ++j) st.add(kDt * j, c_bar(kDt * j, g));
+    for (int j = 0; j < kRows; ++j) st.add(time_scale * kDt * j, c_bar(kDt * j, g));
     return st;
   }
 };
 
 /// Write a complete synthetic run directory at `dir` (must not exist or be empty):
 /// case.resolved.toml, 3 field snapshots, timeseries.csv, data.h5, data.xdmf, summary.json.
-/// `overrides` are --set assignments applied to the default case.
+/// `overrides` are --set assignments applied to the default case; `time_scale` as in
+/// SyntheticRun::series().
 inline granrt::Case write_synthetic_run(const std::string& dir, const std::string& name = "synthetic",
-                                        const std::vector<std::string>& overrides = {}) {
+                                        const std::vector<std::string>& overrides = {}, double time_scale = 1.0) {
   granrt::Case c;
+  c.set_from_string("run.t_end=" + std::to_string(10.0 * time_scale));  // the series' last output: a finished run
   for (const auto& o : overrides) c.set_from_string(o);
   c.resolve();
   c.name = name;
@@ -318,8 +322,8 @@ inline granrt::Case write_synthetic_run(const std::string& dir, const std::strin
   rd.write_case(c);
   const auto g = SyntheticRun::grid(c);
   granrt::RunOutput out(rd, c, g, "continuum");
-  const auto series = SyntheticRun::series();
-  const auto st = SyntheticRun::spacetime(g);
+  const auto series = SyntheticRun::series(time_scale);
+  const auto st = SyntheticRun::spacetime(g, time_scale);
   for (int s = 0; s < 3; ++s) {
     granrt::diag::Field cf(g), u(g), w(g);
     for (int k = 0; k < g.nz; ++k)

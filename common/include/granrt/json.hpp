@@ -27,6 +27,9 @@ class Json {
   /// Object member (created on first use, insertion order kept). Dotted names nest.
   Json& operator[](const std::string& key);
   void push_back(Json j);
+  /// The number at a (dotted) member path; nullopt when absent, null or not a number
+  /// (booleans read as 0 / 1). Reads without creating members.
+  std::optional<double> number(const std::string& key) const;
   std::string dump(int indent = 2) const;
   /// Throws std::logic_error naming the path of any NaN/Inf value.
   void check_finite(const std::string& path = "") const;
