@@ -23,6 +23,8 @@ struct Args {
   std::string method = "linear";        ///< map: linear | nonlinear
   std::string suite;                    ///< calibrate --suite CASE.toml
   bool plan_only = false;               ///< calibrate --suite ... --plan
+  std::string fit_list;                 ///< calibrate --fit rheology,diffusion,segregation
+  std::string base_calibration;         ///< calibrate --base CALIBRATION
   bool allow_different = false;         ///< compare: runs of different physical cases
   std::string time_axis = "t";          ///< compare: figure time axis, t | strain
   bool help = false;

@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "granrt/calibration/calibrate_runs.hpp"
 #include "granrt/calibration/calibration_suite.hpp"
+#include "granrt/continuum/calibration_file.hpp"
 #include "granrt/case.hpp"
 #include "granrt/continuum/continuum_run.hpp"
 #include "granrt/continuum/instability_map.hpp"
@@ -93,7 +94,11 @@ int calibrate(const cli::Args& a) {
     }
     return calibration::run_calibration_suite(a.suite, a.run.out_dir, a.run.force, dem::run_dem);
   }
-  return calibration::run_calibrate(a.positional, a.run.out_dir, a.run.force);
+  calibration::CalibrationOptions opt;
+  if (!a.fit_list.empty()) opt.fit = calibration::parse_fit_list(a.fit_list);
+  opt.base = a.base_calibration;
+  if (!opt.base.empty()) (void)continuum::load_calibration(opt.base);  // a bad base: exit 2 before reading runs
+  return calibration::run_calibrate(a.positional, a.run.out_dir, a.run.force, opt);
 }
 
 }  // namespace granrt::cmd

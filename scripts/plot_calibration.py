@@ -172,10 +172,15 @@ def main():
     out = sys.argv[1]
     with open(os.path.join(out, "fits.json")) as f:
         d = json.load(f)
-    plot_mu(d, out)
-    plot_packing(d, out)
-    plot_diffusion(d, out)
-    plot_segregation(d, out)
+    # A calibration with --fit has only the closures it fitted.
+    if "mu_of_i" in d:
+        plot_mu(d, out)
+    if "packing" in d:
+        plot_packing(d, out)
+    if "kappa_z" in d:
+        plot_diffusion(d, out)
+    if "segregation" in d:
+        plot_segregation(d, out)
     plot_viscosity(d, out)
 
 

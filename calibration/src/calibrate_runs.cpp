@@ -50,9 +50,26 @@ Json vec(const std::vector<double>& v) {
 
 }  // namespace
 
+std::set<std::string> parse_fit_list(const std::string& list) {
+  std::set<std::string> out;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (item != "rheology" && item != "diffusion" && item != "segregation")
+      throw InputError("granrt calibrate --fit: unknown closure '" + item + "' (allowed: rheology, diffusion, segregation)");
+    out.insert(item);
+  }
+  if (out.empty()) throw InputError("granrt calibrate --fit: empty list (allowed: rheology, diffusion, segregation)");
+  return out;
+}
+
 CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const CalibrationOptions& opt) {
   if (dirs.empty()) throw InputError("granrt calibrate: no DEM run directory given");
+  const bool do_rheology = opt.fit.count("rheology") > 0, do_diffusion = opt.fit.count("diffusion") > 0,
+             do_segregation = opt.fit.count("segregation") > 0;
+  if (opt.fit.size() < 3 && opt.base.empty())
+    throw InputError("granrt calibrate: --fit without every closure needs --base CALIBRATION for the others");
   CalibrationReport rep;
+  rep.fitted = opt.fit;
   std::vector<DemRunData> runs;
   for (const auto& d : dirs) runs.push_back(load_dem_run(d));
   std::vector<double> large_diameters;
@@ -106,6 +123,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   const std::string prov = rep.provenance.summary();
 
   // Fits: every rejection propagates (nothing is written).
+  if (do_rheology) {
   rep.mu_of_i = fit_mu_of_i(rep.rheology, opt.lsq);
   try {
     rep.phi_of_i = fit_phi_of_i(rep.rheology, opt.lsq);
@@ -131,17 +149,21 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     }
     rep.notes_I_ref = os.str();
   }
-  rep.kappa_x = fit_kappa("x", rep.disp_x, OffsetMode::automatic, opt.lsq);
-  rep.kappa_z = fit_kappa("z", rep.disp_z, OffsetMode::automatic, opt.lsq);
-  if (rep.segregation.empty())
+  }
+  if (do_diffusion) {
+    rep.kappa_x = fit_kappa("x", rep.disp_x, OffsetMode::automatic, opt.lsq);
+    rep.kappa_z = fit_kappa("z", rep.disp_z, OffsetMode::automatic, opt.lsq);
+  }
+  if (do_segregation && rep.segregation.empty())
     throw FitRejected("fit 'segregation' rejected: no segregation samples (the runs need both species, R_d or R_rho != 1, "
                       "and layers with " + std::to_string(opt.samples.c_min) + " < c < " +
                       std::to_string(1 - opt.samples.c_min) + ")");
-  rep.segregation_fit = fit_segregation(rep.segregation, all_segregation_candidates(), opt.lsq);
+  if (do_segregation) rep.segregation_fit = fit_segregation(rep.segregation, all_segregation_candidates(), opt.lsq);
 
   // Results.
   CalibrationResults& res = rep.results;
   const auto& mf = rep.mu_of_i.fit;
+  if (do_rheology) {
   const std::string I_range = range_text("I", rep.mu_of_i.I_min, rep.mu_of_i.I_max) + " (" +
                               std::to_string(mf.n_points) + " core layers)";
   for (const char* p : {"mu_s", "mu_2", "I_0"}) res.entries[std::string("rheology.") + p] = measured(mf, p, I_range, prov);
@@ -157,6 +179,8 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       res.entries[std::string("packing.") + p] = e;
     }
   }
+  }
+  if (do_diffusion)
   for (const KappaFit* k : {&rep.kappa_x, &rep.kappa_z}) {
     std::string fr = range_text("gammadot tau", k->min_strain, k->max_strain) + ", " +
                      std::to_string(k->distinct_lags) + " lag(s)" +
@@ -164,6 +188,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
                      std::to_string(k->dropped_ballistic) + " ballistic samples (gammadot tau < 1) dropped";
     res.entries["diffusion.kappa_" + k->direction] = measured(k->fit, "kappa", fr, prov);
   }
+  if (do_segregation) {
   const auto& ch = rep.segregation_fit.chosen();
   res.segregation_law = continuum::to_string(ch.candidate.law);
   res.segregation_length = continuum::to_string(ch.candidate.length);
@@ -193,6 +218,35 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     ls << "granrt DEM calibration: " << ch.candidate.label() << " has the smallest AICc of "
        << rep.segregation_fit.candidates.size() << " candidate laws";
     res.law_source = ls.str();
+  }
+  }
+  // Closures not fitted here: copied from the base calibration, value, stderr and provenance.
+  if (!opt.base.empty() && opt.fit.size() < 3) {
+    const continuum::CalibrationFile base = continuum::load_calibration(opt.base);
+    auto copy = [&](const std::string& prefix) {
+      for (const auto& [name, e] : base.entries)
+        if (name.rfind(prefix, 0) == 0) {
+          continuum::CalibrationEntry c = e;
+          c.provenance = "from " + base.describe() + ": " + e.provenance;
+          res.entries[name] = c;
+        }
+    };
+    if (!do_rheology) {
+      copy("rheology.");
+      copy("packing.");
+    }
+    if (!do_diffusion) copy("diffusion.");
+    if (!do_segregation) {
+      copy("segregation.");
+      res.segregation_law = base.settings.at("segregation.law");
+      res.segregation_length = base.settings.at("segregation.length_scale");
+      res.pressure_weakening = base.settings.at("segregation.pressure_weakening") == "true";
+      res.law_source = "from " + base.describe();
+    }
+    std::string kept;
+    for (const char* c : {"rheology", "diffusion", "segregation"})
+      if (!opt.fit.count(c)) kept += std::string(kept.empty() ? "" : ", ") + c + (std::string(c) == "rheology" ? " (with packing)" : "");
+    res.notes.push_back(kept + ": not fitted here; copied from " + base.describe());
   }
   // Transverse viscosity: measured when forced runs were given, else the literature default.
   const continuum::CalibrationFile def = continuum::load_calibration("default");
@@ -225,16 +279,18 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   res.viscosity_law = def.settings.at("viscosity.law");
   // Fit statistics.
   auto stat = [&](const FitResult& f) { return describe(f); };
-  res.fit_statistics["mu_of_i"] = stat(mf);
-  res.fit_statistics["packing"] = stat(rep.packing_fit.fit);
-  {
+  if (do_rheology) {
+    res.fit_statistics["mu_of_i"] = stat(mf);
+    res.fit_statistics["packing"] = stat(rep.packing_fit.fit);
     std::ostringstream os;
     os.precision(4);
     os << rep.packing_fit.rho_star_rms_residual;
     res.fit_statistics["packing.rho_star_rms_residual"] = os.str();
   }
-  res.fit_statistics["kappa_x"] = stat(rep.kappa_x.fit);
-  res.fit_statistics["kappa_z"] = stat(rep.kappa_z.fit);
+  if (do_diffusion) {
+    res.fit_statistics["kappa_x"] = stat(rep.kappa_x.fit);
+    res.fit_statistics["kappa_z"] = stat(rep.kappa_z.fit);
+  }
   for (const auto& g : rep.phi_of_i) res.fit_statistics["phi_of_i." + g.fit.what.substr(g.fit.what.find("c = "))] = stat(g.fit);
   for (const auto& cf : rep.segregation_fit.candidates) {
     std::ostringstream os;
@@ -263,7 +319,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
 
 Json CalibrationReport::figures_json() const {
   Json j = Json::object();
-  {
+  if (fitted.count("rheology")) {
     Json m = Json::object();
     std::vector<double> I, mu, err, cc, shear;
     for (const auto& p : rheology) {
@@ -290,7 +346,7 @@ Json CalibrationReport::figures_json() const {
     m["label"] = describe(mu_of_i.fit);
     j["mu_of_i"] = m;
   }
-  {
+  if (fitted.count("rheology")) {
     Json pk = Json::object();
     std::vector<double> c, phi, err, rs, rr;
     for (const auto& p : packing) {
@@ -331,6 +387,7 @@ Json CalibrationReport::figures_json() const {
     pk["phi_I"] = Json(packing_fit.dilatancy ? packing_fit.fit.value("phi_I") : 0.0);
     j["packing"] = pk;
   }
+  if (fitted.count("diffusion"))
   for (const KappaFit* k : {&kappa_x, &kappa_z}) {
     const auto& ds = k->direction == "x" ? disp_x : disp_z;
     Json d = Json::object();
@@ -349,7 +406,7 @@ Json CalibrationReport::figures_json() const {
     d["label"] = describe(k->fit);
     j["kappa_" + k->direction] = d;
   }
-  {
+  if (fitted.count("segregation")) {
     Json s = Json::object();
     const auto& ch = segregation_fit.chosen();
     const continuum::SegregationVelocity sv = ch.closure();
@@ -426,11 +483,13 @@ Json CalibrationReport::figures_json() const {
 std::string CalibrationReport::text() const {
   std::ostringstream os;
   os << "calibration from " << runs.size() << " DEM run(s)\n";
-  os << "  " << describe(mu_of_i.fit) << "\n    I range [" << mu_of_i.I_min << ", " << mu_of_i.I_max << "]\n";
-  for (const auto& g : phi_of_i) os << "  " << describe(g.fit) << "\n";
-  os << "  " << describe(packing_fit.fit) << "\n";
-  os << "  " << describe(kappa_x.fit) << "\n  " << describe(kappa_z.fit) << "\n";
-  os << "  segregation laws (AICc, smaller is better):\n";
+  if (fitted.count("rheology")) {
+    os << "  " << describe(mu_of_i.fit) << "\n    I range [" << mu_of_i.I_min << ", " << mu_of_i.I_max << "]\n";
+    for (const auto& g : phi_of_i) os << "  " << describe(g.fit) << "\n";
+    os << "  " << describe(packing_fit.fit) << "\n";
+  }
+  if (fitted.count("diffusion")) os << "  " << describe(kappa_x.fit) << "\n  " << describe(kappa_z.fit) << "\n";
+  if (fitted.count("segregation")) os << "  segregation laws (AICc, smaller is better):\n";
   for (size_t i = 0; i < segregation_fit.candidates.size(); ++i) {
     const auto& cf = segregation_fit.candidates[i];
     os << "    " << (static_cast<int>(i) == segregation_fit.best ? "* " : "  ") << cf.candidate.label() << ": ";

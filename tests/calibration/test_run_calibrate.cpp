@@ -281,3 +281,37 @@ TEST_F(RunCalibrate, OneSlopeCannotDetermineMuOfI) {
   }
   EXPECT_FALSE(fs::exists(out));
 }
+
+// --fit segregation,diffusion --base default: only the segregation runs (one slope: mu(I) could
+// not be fitted from them) give segregation and diffusion; rheology and packing are the base's,
+// value and stderr unchanged, and say where they came from.
+TEST_F(RunCalibrate, FitSubsetKeepsTheOtherClosuresFromTheBase) {
+  std::vector<std::string> seg_runs;
+  for (const auto& d : dirs_)
+    if (fs::path(d).filename().string().rfind("seg_", 0) == 0) seg_runs.push_back(d);
+  ASSERT_EQ(seg_runs.size(), 2u);
+  const std::string out = (root_ / "subset.toml").string();
+  CalibrationOptions opt;
+  opt.fit = parse_fit_list("segregation,diffusion");
+  EXPECT_THROW(run_calibrate(seg_runs, out, false, opt), granrt::InputError);  // no --base
+  EXPECT_FALSE(fs::exists(out));
+  opt.base = "default";
+  ASSERT_EQ(run_calibrate(seg_runs, out, false, opt), 0);
+  const auto cal = granrt::continuum::load_calibration(out);
+  const auto def = granrt::continuum::load_calibration("default");
+  for (const char* k : {"rheology.mu_s", "rheology.mu_2", "rheology.I_0", "packing.phi_small", "packing.phi_large",
+                        "packing.mix_excess"}) {
+    EXPECT_EQ(cal.entries.at(k).value, def.entries.at(k).value) << k;
+    EXPECT_EQ(cal.entries.at(k).std_error, def.entries.at(k).std_error) << k;
+    EXPECT_NE(cal.entries.at(k).provenance.find("from calibration 'default'"), std::string::npos)
+        << k << ": " << cal.entries.at(k).provenance;
+  }
+  for (const char* k : {"diffusion.kappa_z", "segregation.C_size", "segregation.C_dens"}) {
+    EXPECT_EQ(cal.entries.at(k).source, "granrt DEM calibration") << k;
+    EXPECT_NE(cal.entries.at(k).provenance.find("seed"), std::string::npos) << k;
+  }
+  EXPECT_LT(std::abs(cal.entries.at("diffusion.kappa_z").value - truth_.kappa_z),
+            4 * cal.entries.at("diffusion.kappa_z").std_error);
+  EXPECT_THROW(parse_fit_list("segregation,viscosity"), granrt::InputError);
+  EXPECT_THROW(parse_fit_list(""), granrt::InputError);
+}

@@ -427,3 +427,13 @@ TEST_F(Cli, CompareRefusesADamagedRunDirectory) {
   expect_bad_input(granrt({"compare", "runA", "nowhere", "--out", "cmp"}), {"nowhere", "does not exist"});
   expect_bad_input(granrt({"compare", "runA", "runA", "--time", "days", "--out", "cmp"}), {"--time", "t | strain"});
 }
+
+TEST_F(Cli, CalibrateFitAndBaseOptionsAreChecked) {
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--base", "default"}), {"--base needs --fit"});
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--fit", "segregation,viscosity", "--base", "default"}),
+                   {"--fit", "viscosity", "rheology, diffusion, segregation"});
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--fit", "segregation", "--base", "nowhere.toml"}),
+                   {"nowhere.toml"});
+  expect_bad_input(granrt({"calibrate", "--suite", "s.toml", "--out", "x.toml", "--fit", "segregation"}), {"--suite"});
+  EXPECT_FALSE(fs::exists(tmp / "x.toml"));
+}

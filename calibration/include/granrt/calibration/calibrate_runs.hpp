@@ -23,6 +23,7 @@
 // their diameter equals d_l of a mixture run of the set, otherwise as the pure small
 // phase (c = 0).
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -44,7 +45,17 @@ struct CalibrationOptions {
   /// Slope of the flows the continuum will model: the packing is written at
   /// I_ref = I(tan theta_ref) of the fitted mu(I) (the study's 23 deg).
   double reference_slope_deg = 23.0;
+  /// Closures fitted from the runs: "rheology" (mu(I) and the packing phi(c) at I_ref),
+  /// "diffusion" (kappa_x, kappa_z), "segregation" (law and coefficients). The others are
+  /// copied, with their value, stderr and provenance, from `base` (so that closures measured in
+  /// segregating columns can replace the segregation and diffusion of a calibration whose
+  /// rheology came from chutes and shear cells).
+  std::set<std::string> fit = {"rheology", "diffusion", "segregation"};
+  std::string base;  ///< calibration ("default", "study" or a path) for the closures not fitted
 };
+
+/// Parse the --fit list ("segregation,diffusion"): InputError naming an unknown closure.
+std::set<std::string> parse_fit_list(const std::string& list);
 
 struct CalibrationReport {
   std::vector<RunSamples> runs;
@@ -64,6 +75,7 @@ struct CalibrationReport {
   CalibrationResults results;
   CalibrationProvenance provenance;
   std::vector<std::string> notes;
+  std::set<std::string> fitted;  ///< the closures fitted here (CalibrationOptions::fit)
   /// Data and fitted curves for the plots (FILE-figures/fits.json).
   Json figures_json() const;
   /// Human-readable summary (printed by run_calibrate).
