@@ -94,9 +94,11 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
                           (s.segregation.empty() ? std::string("excluded from every fit")
                                                  : std::string("segregation samples only")) +
                           " (" + s.excluded_reason + ")");
-    rep.provenance.run_dirs.push_back(fs::absolute(r.dir).lexically_normal().string());
+    rep.provenance.run_dirs.push_back(repository_relative(r.dir));
     rep.provenance.case_names.push_back(r.the_case.name);
     rep.provenance.seeds.push_back(r.seed);
+    rep.provenance.case_hashes.push_back(r.the_case.hash());
+    rep.provenance.run_versions.push_back(r.granrt_version);
     versions.insert(r.granrt_version);
     // A transversely forced run measures the transverse viscosity only: its extra cross-slope
     // shear would bias the other fits (|gammadot|, kappa_x).

@@ -1,6 +1,7 @@
 // Calibration file writer (see calibration_writer.hpp).
 #include "granrt/calibration/calibration_writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -56,13 +57,27 @@ const char* section_comment(const std::string& section) {
 
 std::string CalibrationProvenance::summary() const {
   std::ostringstream os;
-  os << "DEM runs: ";
-  for (size_t i = 0; i < run_dirs.size(); ++i) {
-    os << (i ? ", " : "") << run_dirs[i];
-    if (i < seeds.size()) os << " (seed " << seeds[i] << ")";
+  std::vector<std::string> distinct;
+  for (const auto& c : case_names)
+    if (std::find(distinct.begin(), distinct.end(), c) == distinct.end()) distinct.push_back(c);
+  os << run_dirs.size() << " DEM run" << (run_dirs.size() == 1 ? "" : "s");
+  if (!distinct.empty()) {
+    os << " of " << distinct.size() << " case" << (distinct.size() == 1 ? "" : "s") << " (";
+    for (size_t i = 0; i < distinct.size() && i < 6; ++i) os << (i ? ", " : "") << distinct[i];
+    if (distinct.size() > 6) os << ", ...";
+    os << ")";
   }
-  os << "; granrt " << granrt_version << "; " << date;
+  os << ", listed in [provenance]; granrt " << granrt_version << "; " << date;
   return os.str();
+}
+
+std::string repository_relative(const std::string& dir) {
+  std::error_code ec;
+  const fs::path abs = fs::absolute(dir, ec).lexically_normal();
+  const fs::path repo = fs::path(GRANRT_SOURCE_DIR).lexically_normal();
+  const fs::path rel = abs.lexically_relative(repo);
+  if (ec || rel.empty() || *rel.begin() == "..") return abs.string();
+  return rel.string();
 }
 
 std::string utc_now_iso8601() {
@@ -121,13 +136,26 @@ std::string calibration_text(const CalibrationResults& r, const CalibrationProve
     os << "\n";
   }
   os << "# ---------------------------------------------------------------- provenance (not read by granrt continuum)\n"
+     << "# One row per DEM run: directory (relative to the repository when inside it), case, seed,\n"
+     << "# case hash, granrt version of the run.\n"
      << "[provenance]\nruns = [";
-  for (size_t i = 0; i < prov.run_dirs.size(); ++i) os << (i ? ", " : "") << quote(prov.run_dirs[i]);
+  for (size_t i = 0; i < prov.run_dirs.size(); ++i) os << (i ? ",\n  " : "\n  ") << quote(prov.run_dirs[i]);
   os << "]\ncases = [";
   for (size_t i = 0; i < prov.case_names.size(); ++i) os << (i ? ", " : "") << quote(prov.case_names[i]);
   os << "]\nseeds = [";
   for (size_t i = 0; i < prov.seeds.size(); ++i) os << (i ? ", " : "") << prov.seeds[i];
-  os << "]\ngranrt_version = " << quote(prov.granrt_version) << "\ndate = " << quote(prov.date) << "\n";
+  os << "]\n";
+  if (!prov.case_hashes.empty()) {
+    os << "case_hashes = [";
+    for (size_t i = 0; i < prov.case_hashes.size(); ++i) os << (i ? ", " : "") << quote(prov.case_hashes[i]);
+    os << "]\n";
+  }
+  if (!prov.run_versions.empty()) {
+    os << "run_versions = [";
+    for (size_t i = 0; i < prov.run_versions.size(); ++i) os << (i ? ", " : "") << quote(prov.run_versions[i]);
+    os << "]\n";
+  }
+  os << "granrt_version = " << quote(prov.granrt_version) << "\ndate = " << quote(prov.date) << "\n";
   if (!r.fit_statistics.empty()) {
     os << "\n[fit]\n";
     for (const auto& [k, v] : r.fit_statistics) os << quote(k) << " = " << quote(v) << "\n";

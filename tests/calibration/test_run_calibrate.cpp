@@ -87,7 +87,7 @@ TEST_F(RunCalibrate, RecoversTheSyntheticClosuresAndWritesALoadableFile) {
                                                           << ", true " << truth;
     EXPECT_EQ(e.source, "granrt DEM calibration") << name;
     EXPECT_FALSE(e.fit_range.empty()) << name;
-    EXPECT_NE(e.provenance.find("seed 100"), std::string::npos) << name;
+    EXPECT_NE(e.provenance.find("listed in [provenance]"), std::string::npos) << name << ": " << e.provenance;
   };
   near("rheology.mu_s", truth_.mu_of_i.mu_s);
   near("rheology.mu_2", truth_.mu_of_i.mu_2);
@@ -112,7 +112,14 @@ TEST_F(RunCalibrate, RecoversTheSyntheticClosuresAndWritesALoadableFile) {
   EXPECT_NE(fr.find("I in ["), std::string::npos) << fr;
   // Provenance table and figures.
   const std::string text = granrt::read_file(out);
-  for (const auto& d : dirs_) EXPECT_NE(text.find(fs::absolute(d).lexically_normal().string()), std::string::npos) << d;
+  // Provenance once per file: one row per run in [provenance], not repeated under every entry.
+  for (const auto& d : dirs_) EXPECT_NE(text.find(repository_relative(d)), std::string::npos) << d;
+  const std::string first_run = repository_relative(dirs_.front());
+  size_t count = 0;
+  for (size_t pos = text.find(first_run); pos != std::string::npos; pos = text.find(first_run, pos + 1)) ++count;
+  EXPECT_EQ(count, 1u) << "the run list is repeated";
+  EXPECT_NE(text.find("case_hashes = ["), std::string::npos);
+  EXPECT_NE(text.find("seeds = [100, 101"), std::string::npos);
   const fs::path fig = root_ / "cal" / "synthetic-figures";
   EXPECT_TRUE(fs::exists(fig / "fits.json"));
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
@@ -308,7 +315,7 @@ TEST_F(RunCalibrate, FitSubsetKeepsTheOtherClosuresFromTheBase) {
   }
   for (const char* k : {"diffusion.kappa_z", "segregation.C_size", "segregation.C_dens"}) {
     EXPECT_EQ(cal.entries.at(k).source, "granrt DEM calibration") << k;
-    EXPECT_NE(cal.entries.at(k).provenance.find("seed"), std::string::npos) << k;
+    EXPECT_NE(cal.entries.at(k).provenance.find("listed in [provenance]"), std::string::npos) << k;
   }
   EXPECT_LT(std::abs(cal.entries.at("diffusion.kappa_z").value - truth_.kappa_z),
             4 * cal.entries.at("diffusion.kappa_z").std_error);

@@ -22,17 +22,25 @@ namespace granrt::calibration {
 /// Source string of every measured entry.
 inline constexpr const char* kDemCalibrationSource = "granrt DEM calibration";
 
+// Provenance is written once per file, in the [provenance] table: one row per run (directory
+// relative to the repository when it lies inside it, case name, seed, case hash, granrt
+// version). Each measured entry refers to it with summary().
 struct CalibrationProvenance {
   std::string name = "dem";         ///< calibration name (file key `name`)
   std::string description;
   std::vector<std::string> run_dirs;
   std::vector<std::string> case_names;
   std::vector<long long> seeds;
+  std::vector<std::string> case_hashes;     ///< per run (may be empty for older callers)
+  std::vector<std::string> run_versions;    ///< granrt version of each run (may be empty)
   std::string granrt_version;
   std::string date;                 ///< ISO 8601 (UTC)
-  /// One line: "DEM runs: a (seed 1), b (seed 2); granrt X; 2026-...".
+  /// One line: "N DEM runs (cases a, b, ...; table [provenance]); granrt X; 2026-...".
   std::string summary() const;
 };
+
+/// `dir` relative to the repository (GRANRT_SOURCE_DIR) when inside it, else as given.
+std::string repository_relative(const std::string& dir);
 
 struct CalibrationResults {
   std::map<std::string, continuum::CalibrationEntry> entries;  ///< by dotted spec name; units filled from the spec
