@@ -16,7 +16,8 @@ namespace {
 constexpr int kGroups = 3;  // small, large, all
 const char* const kGroupNames[kGroups] = {"small", "large", "all"};
 
-// Accumulators of one group in one layer.
+// Accumulators of one group in one layer (vol, vol_large: overlap volumes of the grains with
+// the layer; every other sum bins a grain by its centre).
 struct Acc {
   double count = 0, vol = 0, vol_large = 0, mass = 0;
   std::array<double, 3> mv{0, 0, 0};
@@ -25,6 +26,14 @@ struct Acc {
   double nd = 0, dx = 0, dz = 0, dx2 = 0, dz2 = 0;
 };
 }  // namespace
+
+double sphere_slab_volume(double zc, double r, double a, double b) {
+  const double lo = std::max(a, zc - r), hi = std::min(b, zc + r);
+  if (!(hi > lo)) return 0.0;
+  // pi * integral_lo^hi (r^2 - (z - zc)^2) dz
+  const double u = hi - zc, l = lo - zc;
+  return std::numbers::pi * (r * r * (hi - lo) - (u * u * u - l * l * l) / 3.0);
+}
 
 const std::vector<std::string>& LayerStatistics::groups() {
   static const std::vector<std::string> g(kGroupNames, kGroupNames + kGroups);
@@ -96,6 +105,22 @@ void LayerStatistics::record(double t, const Engine& e, const std::vector<double
         }
       }
     }
+    if (moving) {
+      // Solid volume: the exact overlap of the sphere with each layer it intersects, so that a
+      // layered packing of large grains (d_l = 2 h) does not alternate full and empty layers.
+      const double r = p.radius[i];
+      const long k_lo = std::max(0L, static_cast<long>(std::floor((p.z[i] - r) / h_)));
+      const long k_hi = std::min(static_cast<long>(n_) - 1, static_cast<long>(std::floor((p.z[i] + r) / h_)));
+      for (long kk = k_lo; kk <= k_hi; ++kk) {
+        const double V = sphere_slab_volume(p.z[i], r, kk * h_, (kk + 1) * h_);
+        for (int g : gs) {
+          if (g < 0) continue;
+          Acc& a = acc[static_cast<std::size_t>(kk)][static_cast<std::size_t>(g)];
+          a.vol += V;
+          if (s == kLarge) a.vol_large += V;
+        }
+      }
+    }
     if (k < 0) continue;
     const double wv[4] = {sym(i, 0, 0), sym(i, 1, 1), sym(i, 2, 2), sym(i, 1, 2)};
     for (int g : gs) {
@@ -103,12 +128,9 @@ void LayerStatistics::record(double t, const Engine& e, const std::vector<double
       Acc& a = acc[static_cast<std::size_t>(k)][static_cast<std::size_t>(g)];
       for (int c = 0; c < 4; ++c) a.w[c] += wv[c];
       if (!moving) continue;
-      const double V = 4.0 / 3.0 * std::numbers::pi * p.radius[i] * p.radius[i] * p.radius[i];
       const double m = p.mass[i];
       const double v[3] = {p.vx[i], p.vy[i], p.vz[i]};
       a.count += 1;
-      a.vol += V;
-      if (s == kLarge) a.vol_large += V;
       a.mass += m;
       for (int c = 0; c < 3; ++c) a.mv[c] += m * v[c];
       a.mvv[0] += m * v[0] * v[0];

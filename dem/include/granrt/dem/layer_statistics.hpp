@@ -4,12 +4,16 @@
 //
 // Layers: n_layers slabs of equal thickness h = z_top / n_layers (~ d_small) covering
 // 0 <= z < z_top (the field grid's height), averaged over x and y; layer volume
-// V = W L h. A particle belongs to the layer holding its centre (top-hat binning).
+// V = W L h. A particle belongs to the layer holding its centre (top-hat binning), except for
+// the solid volume (phi, c): each grain adds its exact sphere-slab overlap volume to every layer
+// it intersects, so that grains of d_l = 2 h do not make a layered packing look like alternating
+// dense and empty layers (centre binning gave phi 0.49-0.61 and c 0.25-0.41 in alternate layers
+// of the 20 d closure column).
 // Species groups: "small", "large" and "all" (the flowing mixture). At each output t_k:
 //
 //   count          particles in the layer
-//   phi            solid volume of the group / V
-//   c              (all only) large-particle solid volume / solid volume of the layer
+//   phi            solid volume of the group inside the layer / V (overlap volumes)
+//   c              (all only) large-particle solid volume / solid volume inside the layer
 //   vx, vy, vz     mass-weighted mean velocity of the group (m/s)
 //   dx_mean, dz_mean, msd_x, msd_z
 //                  mean and mean-square displacement (m, m^2) of the group's particles
@@ -50,6 +54,9 @@ class H5File;
 namespace granrt::dem {
 
 class Engine;
+
+/// Volume of the sphere of centre height zc and radius r between the planes z = a and z = b (> a).
+double sphere_slab_volume(double zc, double r, double a, double b);
 
 class LayerStatistics {
  public:
