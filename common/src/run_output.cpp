@@ -174,6 +174,8 @@ bool make_figures(const std::string& run_dir) {
               << " lacks matplotlib/h5py (install python3-matplotlib python3-h5py)\n";
     return false;
   }
+  std::error_code ec;
+  fs::create_directories(fs::path(run_dir) / "figures", ec);  // a kept run directory may have none
   const std::string cmd = py + " '" + script + "' '" + run_dir + "' > '" + run_dir + "/figures/plot.log' 2>&1";
   if (std::system(cmd.c_str()) != 0) {
     std::cerr << "granrt: figures failed; see " << run_dir << "/figures/plot.log\n";
