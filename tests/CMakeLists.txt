@@ -14,8 +14,17 @@ foreach(area ${GRANRT_TEST_AREAS})
       target_compile_definitions(${target} PRIVATE
         GRANRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANRT_BINARY="$<TARGET_FILE:granrt>")
       add_dependencies(${target} granrt)
+      # One ENVIRONMENT entry: gtest_discover_tests splits a list value into separate properties
+      # (mpirun as root is allowed by the Makefile's exports, which ctest inherits).
+      # A benchmark the model does not meet yet (test_*_known_failing.cpp): its assertions fail,
+      # CTest expects that (WILL_FAIL) and labels it, so its numbers show on every run and an
+      # unexpected pass turns CI red until the file is renamed.
+      set(expectation "")
+      if(name MATCHES "_known_failing$")
+        set(expectation WILL_FAIL TRUE LABELS known-failing)
+      endif()
       gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
-                           PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+                           PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" ${expectation})
     endforeach()
   endif()
 endforeach()

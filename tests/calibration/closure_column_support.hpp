@@ -1,0 +1,193 @@
+#pragma once
+// The closure comparison (DEM column reference against the continuum column), shared by
+// test_closure_column.cpp (the comparison is well defined) and
+// test_closure_column_known_failing.cpp (the closure criteria). See test_closure_column.cpp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "granrt/case.hpp"
+#include "granrt/continuum/stability/base_state.hpp"
+#include "granrt/continuum/stability/column_model.hpp"
+
+namespace fs = std::filesystem;
+namespace st = granrt::continuum::stability;
+
+namespace {
+
+const fs::path kSource = GRANRT_SOURCE_DIR;
+
+struct Table {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& n) const {
+    const auto it = std::find(names.begin(), names.end(), n);
+    if (it == names.end()) throw std::runtime_error("no column " + n);
+    return static_cast<int>(it - names.begin());
+  }
+};
+
+Table read_csv(const fs::path& p) {
+  std::ifstream f(p);
+  if (!f) throw std::runtime_error("cannot read " + p.string());
+  Table t;
+  std::string line;
+  std::getline(f, line);
+  std::stringstream hs(line);
+  for (std::string s; std::getline(hs, s, ',');) t.names.push_back(s);
+  while (std::getline(f, line)) {
+    if (line.empty()) continue;
+    std::stringstream ls(line);
+    std::vector<double> r;
+    for (std::string s; std::getline(ls, s, ',');) r.push_back(std::stod(s));
+    t.rows.push_back(r);
+  }
+  return t;
+}
+
+struct ColumnRun {
+  double mean_c0 = 0, mean_c1 = 0;  // column mean of c at t = 0 and at the end (volume conservation)
+  std::vector<double> si;      // at the DEM times
+  std::vector<double> c_final; // cell values at the last DEM time, bottom first
+  double dz = 0;
+};
+
+// The continuum column on the DEM times; `tweak` perturbs the calibration (envelope runs).
+template <class Tweak>
+ColumnRun run_column(const granrt::Case& c, const std::vector<double>& times, int nz, Tweak tweak) {
+  st::ColumnModel model = st::ColumnModel::from_case(c);
+  tweak(model);
+  st::BaseColumn col(c, model, nz);
+  ColumnRun r;
+  auto mean = [](const std::vector<double>& v) {
+    double m = 0;
+    for (double x : v) m += x / static_cast<double>(v.size());
+    return m;
+  };
+  r.mean_c0 = mean(col.c());
+  for (double t : times) {
+    if (t > col.time()) col.advance(t);
+    r.si.push_back(col.segregation_index());
+  }
+  r.c_final = col.c();
+  r.mean_c1 = mean(r.c_final);
+  r.dz = col.grid().dz();
+  return r;
+}
+
+double half_time(const std::vector<double>& t, const std::vector<double>& si, double final_si) {
+  const double target = 0.5 * (si.front() + final_si);
+  for (size_t i = 1; i < t.size(); ++i)
+    if (si[i] >= target) return t[i - 1] + (t[i] - t[i - 1]) * (target - si[i - 1]) / (si[i] - si[i - 1]);
+  return NAN;
+}
+
+struct ClosureResult {
+  double max_excess = 0;    // max over t of the DEM's distance outside the band (<= 0: inside)
+  double max_abs_diff = 0;  // max |SI_dem - SI_cont| (central)
+  double t_half_dem = 0, t_half_cont = 0;
+  double profile_rms = 0;
+  double offset = 0, noise = 0;
+  ColumnRun central;
+};
+
+ClosureResult closure(const std::string& name, const std::string& case_file) {
+  const fs::path ref = kSource / "cases/closure/reference" / name;
+  const Table si = read_csv(ref / "si.csv"), prof = read_csv(ref / "profile.csv");
+  const granrt::Case c = granrt::load_case((kSource / case_file).string(),
+                                           {"continuum.calibration=" + (kSource / "calibration/study.toml").string()});
+  std::vector<double> t, si_d;
+  for (const auto& r : si.rows) {
+    t.push_back(r[si.col("t")]);
+    si_d.push_back(r[si.col("si")]);
+  }
+  const int nz = 200;
+  const ColumnRun central = run_column(c, t, nz, [](st::ColumnModel&) {});
+  // Calibration-uncertainty band: every coefficient that sets the segregation rate and the
+  // final profile, one at a time at +-2 stderr (the fits' covariances are not in the file).
+  std::vector<ColumnRun> band;
+  const st::ColumnModel m0 = st::ColumnModel::from_case(c);
+  auto se = [&](const char* k) {
+    const auto it = m0.calibration.entries.find(k);
+    return it == m0.calibration.entries.end() ? 0.0 : it->second.std_error;
+  };
+  for (double s : {-2.0, 2.0}) {
+    band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.segregation.C_size += s * se("segregation.C_size"); }));
+    if (c.real("material.density_ratio") != 1.0)
+      band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.segregation.C_dens += s * se("segregation.C_dens"); }));
+    band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.diffusivity.kappa_z += s * se("diffusion.kappa_z"); }));
+  }
+  ClosureResult r;
+  r.central = central;
+  r.offset = si_d.front();
+  // DEM sample noise: rms of successive differences / sqrt 2 over the last third (slow drift).
+  {
+    double s2 = 0;
+    int n = 0;
+    for (size_t i = 2 * t.size() / 3 + 1; i < t.size(); ++i, ++n) s2 += std::pow(si_d[i] - si_d[i - 1], 2);
+    r.noise = n ? std::sqrt(s2 / n / 2) : 0;
+  }
+  std::printf("[closure %s] %zu DEM times to %.1f s; offset SI_dem(0) = %.4f, DEM noise %.4f\n", name.c_str(), t.size(),
+              t.back(), r.offset, r.noise);
+  std::printf("[closure %s]     t_s  SI_dem  SI_cont  band_lo  band_hi\n", name.c_str());
+  for (size_t i = 0; i < t.size(); ++i) {
+    double lo = central.si[i], hi = central.si[i];
+    for (const auto& b : band) lo = std::min(lo, b.si[i]), hi = std::max(hi, b.si[i]);
+    const double tol = r.offset + 3 * r.noise;
+    r.max_excess = std::max(r.max_excess, std::max(si_d[i] - (hi + tol), (lo - tol) - si_d[i]));
+    r.max_abs_diff = std::max(r.max_abs_diff, std::fabs(si_d[i] - central.si[i]));
+    if (i % std::max<size_t>(1, t.size() / 15) == 0 || i + 1 == t.size())
+      std::printf("[closure %s] %7.2f  %6.4f  %7.4f  %7.4f  %7.4f\n", name.c_str(), t[i], si_d[i], central.si[i], lo, hi);
+  }
+  const size_t n_last = std::max<size_t>(1, t.size() / 5);
+  double fd = 0, fc = 0;
+  for (size_t i = t.size() - n_last; i < t.size(); ++i) fd += si_d[i] / n_last, fc += central.si[i] / n_last;
+  r.t_half_dem = half_time(t, si_d, fd);
+  r.t_half_cont = half_time(t, central.si, fc);
+  // Final profile, core only: DEM c(z) (coarse-grained, horizontally averaged) vs the column.
+  const double d = c.real("material.d_small"), H = c.length_m("geometry.H");
+  double s2 = 0;
+  int n = 0;
+  for (const auto& row : prof.rows) {
+    const double z = row[prof.col("z_over_d")] * d;
+    if (z < 2 * d || z > H - 2 * d) continue;
+    const int k = std::clamp(static_cast<int>(z / central.dz), 0, nz - 1);
+    s2 += std::pow(row[prof.col("c")] - central.c_final[k], 2);
+    ++n;
+  }
+  r.profile_rms = n ? std::sqrt(s2 / n) : NAN;
+  std::printf("[closure %s] final SI (last 20%%): DEM %.4f, continuum %.4f; t_1/2: DEM %.2f s, continuum %.2f s (%+.1f%%)\n",
+              name.c_str(), fd, fc, r.t_half_dem, r.t_half_cont, 100 * (r.t_half_cont / r.t_half_dem - 1));
+  std::printf("[closure %s] max |SI_dem - SI_cont| = %.4f; DEM outside the band by at most %.4f (<= 0: inside); "
+              "core profile rms difference %.4f (%d bins)\n",
+              name.c_str(), r.max_abs_diff, r.max_excess, r.profile_rms, n);
+  return r;
+}
+
+}  // namespace
+
+// The comparison is well defined: finite, the continuum column conserves the large-grain volume,
+// its SI rises monotonically to a plateau inside [0, 1].
+inline void check_well_defined(const ClosureResult& r) {
+  EXPECT_TRUE(std::isfinite(r.max_abs_diff));
+  EXPECT_TRUE(std::isfinite(r.t_half_dem));
+  EXPECT_TRUE(std::isfinite(r.t_half_cont));
+  EXPECT_TRUE(std::isfinite(r.profile_rms));
+  EXPECT_GT(r.t_half_cont, 0.0);
+  EXPECT_NEAR(r.central.mean_c1, r.central.mean_c0, 1e-9);
+  for (size_t i = 0; i < r.central.si.size(); ++i) {
+    EXPECT_GE(r.central.si[i], 0.0);
+    EXPECT_LE(r.central.si[i], 1.0);
+    if (i > 0) {
+      EXPECT_GE(r.central.si[i], r.central.si[i - 1] - 1e-6) << "SI of the continuum column falls at sample " << i;
+    }
+  }
+}
+

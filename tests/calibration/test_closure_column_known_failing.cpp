@@ -1,0 +1,27 @@
+// Closure criteria (cases/closure/README.md): the calibrated continuum column against the DEM
+// column at R_rho = 1 and 1.5 (H = 20 d, paper stiffness): SI inside the calibration band
+// (widened by the DEM's offset and 3x its noise), t_1/2 within 25 %, core c(z) rms <= 0.1.
+//
+// KNOWN-FAILING: with calibration/study.toml the continuum segregates far more completely than the
+// DEM (docs/calibration.md §6; the layer-by-layer reason in §7: w_s 5-10x too strong in the deep,
+// small-rich layers). CTest runs this executable with WILL_FAIL and the label known-failing
+// (tests/CMakeLists.txt: files named *_known_failing.cpp), so CI stays green while the claim is
+// not met, prints the numbers every run, and turns red the day the criteria pass (then remove the
+// suffix).
+#include "closure_column_support.hpp"
+
+namespace {
+void expect_criteria(const ClosureResult& r) {
+  EXPECT_LE(r.max_excess, 0.0) << "SI_dem outside the calibration band";
+  EXPECT_LE(std::fabs(r.t_half_cont / r.t_half_dem - 1.0), 0.25) << "t_1/2 continuum/DEM = " << r.t_half_cont / r.t_half_dem;
+  EXPECT_LE(r.profile_rms, 0.1) << "core profile rms difference";
+}
+}  // namespace
+
+TEST(ClosureColumnKnownFailing, DensityRatioOneMeetsTheCriteria) {
+  expect_criteria(closure("R1_tc1e-4", "cases/closure/column_H20_R1.toml"));
+}
+
+TEST(ClosureColumnKnownFailing, DensityRatioOnePointFiveMeetsTheCriteria) {
+  expect_criteria(closure("R1.5_tc1e-4", "cases/closure/column_H20_R1.5.toml"));
+}
