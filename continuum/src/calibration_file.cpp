@@ -1,6 +1,7 @@
 // Calibration file parser and validator (see calibration_file.hpp).
 #include "granrt/continuum/calibration_file.hpp"
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdio>
@@ -80,6 +81,39 @@ const std::vector<CalibrationEntrySpec>& calibration_entry_specs() {
 
 std::string CalibrationFile::describe() const {
   return "calibration '" + name + "' (" + path + ", fnv1a " + content_hash + ")";
+}
+
+std::vector<std::string> extrapolation_warnings(const CalibrationFile& cal, double density_ratio, double base_pressure_pa) {
+  std::vector<std::string> out;
+  const auto it = cal.entries.find("segregation.C_size");
+  if (it == cal.entries.end()) return out;
+  const std::string& fr = it->second.fit_range;
+  if (const auto a = fr.find("R_rho in {"); a != std::string::npos) {
+    const auto b = fr.find('}', a);
+    std::stringstream ss(fr.substr(a + 10, b - a - 10));
+    double lo = 1e300, hi = -1e300;
+    for (std::string v; std::getline(ss, v, ',');) {
+      const double x = std::strtod(v.c_str(), nullptr);
+      lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    if (lo <= hi && (density_ratio < lo * (1 - 1e-9) || density_ratio > hi * (1 + 1e-9))) {
+      std::ostringstream os;
+      os << "extrapolation: density ratio " << density_ratio << " outside the segregation fit's R_rho range [" << lo
+         << ", " << hi << "] (" << cal.describe() << ")";
+      out.push_back(os.str());
+    }
+  }
+  if (const auto a = fr.find("p in ["); a != std::string::npos) {
+    const auto comma = fr.find(',', a);
+    const double hi = std::strtod(fr.c_str() + comma + 1, nullptr);
+    if (hi > 0 && base_pressure_pa > hi) {
+      std::ostringstream os;
+      os << "extrapolation: base pressure " << base_pressure_pa << " Pa above the segregation fit's largest p = " << hi
+         << " Pa (" << cal.describe() << ")";
+      out.push_back(os.str());
+    }
+  }
+  return out;
 }
 
 CalibrationFile parse_calibration_text(const std::string& text, const std::string& origin) {

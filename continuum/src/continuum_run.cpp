@@ -96,6 +96,14 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   dir.log("calibration: " + cal.describe());
   if (!opt.quiet) std::cout << "[continuum] case " << c.name << ", grid " << g.nx << " x " << g.nz << ", calibration "
                             << cal.describe() << "\n";
+  // Lithostatic pressure at the base of the initial state: phi(c_mean) rho_p(c_mean) g cos(theta) H.
+  const double c_mean = c.real("initial.large_fraction");
+  const double p_base = cal.packing.phi(c_mean) * mat.rho_p(c_mean) * mat.g_normal() * g.H;
+  const std::vector<std::string> extrapolation = extrapolation_warnings(cal, mat.density_ratio, p_base);
+  for (const auto& w : extrapolation) {
+    dir.log("warning: " + w);
+    std::cerr << "granrt continuum: warning: " << w << "\n";
+  }
   PetscSession::ensure_initialized();
 
   // 2. Initial state ------------------------------------------------------------
@@ -286,6 +294,11 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), interrupted};
   Json s = diag::build_summary(si);
   s["calibration"] = cal.describe();
+  {
+    Json w = Json::array();
+    for (const auto& x : extrapolation) w.push_back(x);
+    s["calibration_extrapolation"] = w;
+  }
   s["grid.nx"] = g.nx;
   s["grid.nz"] = g.nz;
   s["coupling"] = c.str("continuum.coupling");

@@ -102,3 +102,18 @@ TEST(CalibrationFile, UnreadableAndInvalidFilesAreInputErrors) {
   EXPECT_THROW(load_calibration("/nonexistent/cal.toml"), granrt::InputError);
   EXPECT_THROW(parse_calibration_text("format = \"granrt-calibration\"\nversion = [", "bad.toml"), granrt::InputError);
 }
+
+// A case outside the segregation fit's measured range is named (the continuum logs it and writes
+// it to summary.json); literature values carry no measured range and warn about nothing.
+TEST(CalibrationFile, ExtrapolationBeyondTheFittedRangeIsNamed) {
+  const auto study = granrt::continuum::load_calibration("study");  // R_rho in {1, 1.5, 2}, p up to 2141 Pa
+  EXPECT_TRUE(granrt::continuum::extrapolation_warnings(study, 1.5, 1000.0).empty());
+  const auto w = granrt::continuum::extrapolation_warnings(study, 2.5, 3000.0);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_NE(w[0].find("density ratio 2.5"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("[1, 2]"), std::string::npos) << w[0];
+  EXPECT_NE(w[1].find("3000 Pa"), std::string::npos) << w[1];
+  EXPECT_EQ(granrt::continuum::extrapolation_warnings(study, 0.9, 100.0).size(), 1u);
+  const auto def = granrt::continuum::load_calibration("default");
+  EXPECT_TRUE(granrt::continuum::extrapolation_warnings(def, 5.0, 1e6).empty());
+}

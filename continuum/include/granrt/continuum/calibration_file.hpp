@@ -60,6 +60,12 @@ struct CalibrationFile {
   std::string describe() const;
 };
 
+/// Where a case lies outside what the calibration's segregation fit measured: its density ratio
+/// outside the fitted R_rho values, or a base pressure above the largest fitted p (the
+/// fit_range of segregation.C_size: "... p in [lo, hi] Pa, R_rho in {a, b, ...}"). One message per
+/// extrapolation; empty when inside, or when the entry has no such range (literature values).
+std::vector<std::string> extrapolation_warnings(const CalibrationFile& cal, double density_ratio, double base_pressure_pa);
+
 /// Load and validate a calibration file: a path, or a shipped name ("default", "study").
 CalibrationFile load_calibration(const std::string& path_or_default);
 /// Parse calibration text (tests); `origin` names it in error messages.
