@@ -39,8 +39,9 @@ case "$cmd" in
     [ -n "$ck" ] && args+=(--restart "$ck")
     echo "$(date -Is) start $seg ${ck:+from $ck}" >> "$root/segments.log"
     if [ -n "${FOREGROUND:-}" ]; then  # a queue of runs (one after another) sets FOREGROUND=1
-      echo "$$" > "$root/pid"
-      OMP_NUM_THREADS=1 nice -n 19 "$root/bin/granrt" "${args[@]}" > "$seg.stdout" 2>&1
+      OMP_NUM_THREADS=1 nice -n 19 "$root/bin/granrt" "${args[@]}" > "$seg.stdout" 2>&1 &
+      echo "$!" > "$root/pid"
+      wait "$!" || true
     else
       OMP_NUM_THREADS=1 nohup nice -n 19 "$root/bin/granrt" "${args[@]}" > "$seg.stdout" 2>&1 &
       echo "$!" > "$root/pid"
