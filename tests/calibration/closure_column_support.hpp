@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -101,8 +102,11 @@ struct ClosureResult {
 ClosureResult closure(const std::string& name, const std::string& case_file) {
   const fs::path ref = kSource / "cases/closure/reference" / name;
   const Table si = read_csv(ref / "si.csv"), prof = read_csv(ref / "profile.csv");
-  const granrt::Case c = granrt::load_case((kSource / case_file).string(),
-                                           {"continuum.calibration=" + (kSource / "calibration/study.toml").string()});
+  // The study calibration; GRANRT_CLOSURE_CALIBRATION=FILE evaluates another one (a candidate).
+  const char* other = std::getenv("GRANRT_CLOSURE_CALIBRATION");
+  const std::string cal = other ? std::string(other) : (kSource / "calibration/study.toml").string();
+  const granrt::Case c = granrt::load_case((kSource / case_file).string(), {"continuum.calibration=" + cal});
+  std::printf("[closure %s] calibration %s\n", name.c_str(), cal.c_str());
   std::vector<double> t, si_d;
   for (const auto& r : si.rows) {
     t.push_back(r[si.col("t")]);
