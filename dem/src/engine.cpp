@@ -221,8 +221,8 @@ void Engine::step(long long n) {
   close_step();
 }
 
-void Engine::prepare() {
-  if (prepared_) throw RunError("dem: prepare() called twice");
+void Engine::place() {
+  if (prepared_ || placed_) throw RunError("dem: place() after place() or prepare()");
   if (par_.rough_base && n_base() == 0) build_rough_base();
   double r_base = 0;
   for (std::size_t i = p_.n_moving; i < p_.size(); ++i) r_base = std::max(r_base, p_.radius[i]);
@@ -231,6 +231,12 @@ void Engine::prepare() {
   for (const PlacedGrain& g : random_placement(par_, rng_, z_bottom))
     add_particle(static_cast<Species>(g.species), g.r, {g.x, g.y, g.z});
   set_gravity({0.0, 0.0, -par_.gravity});
+  placed_ = true;
+}
+
+void Engine::prepare() {
+  if (prepared_) throw RunError("dem: prepare() called twice");
+  if (!placed_) place();
   // Particles start at rest: the kinetic energy is below any threshold at first. Settling
   // can only be complete after the highest grain has had time to fall to the base.
   double z_top = 0;
@@ -350,6 +356,7 @@ void Engine::restore(const EngineState& s) {
   step_ = s.step;
   prep_steps_ = s.prep_steps;
   prepared_ = s.prepared;
+  placed_ = s.prepared;
   gravity_ = s.gravity;
   rng_.set_state(s.rng_state);
   next_id_ = s.next_id;

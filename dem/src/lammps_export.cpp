@@ -12,6 +12,7 @@
 #include "granrt/case.hpp"
 #include "granrt/dem/engine.hpp"
 #include "granrt/dem/lammps_data.hpp"
+#include "granrt/dem/preparation.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/version.hpp"
 
@@ -83,7 +84,11 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
   const long long every = std::max(1LL, steps_of(o.output_interval, dt));
   const long long thermo = o.thermo_interval > 0 ? o.thermo_interval : every;
   const double skin = o.skin > 0 ? o.skin : kLammpsSkinOverD * p.species[kSmall].diameter;
-  const std::array<double, 3> g = e.gravity();
+  if (o.settle_steps < 0) throw InputError("LAMMPS export: settle_steps must be >= 0");
+  const bool settle = o.settle_steps > 0;
+  // The flow's gravity: the engine's (a prepared engine), or the slope's (a placed engine,
+  // settled by the deck first).
+  const std::array<double, 3> g = settle ? slope_gravity(p.gravity, p.theta) : e.gravity();
   const double gmag = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
   if (!(gmag > 0)) throw InputError("LAMMPS export: the engine has no gravity set (call prepare() first)");
   const LammpsBox box = export_box(e);
@@ -92,10 +97,16 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
   Text d;
   d("# granrt %s -> LAMMPS (29 Sep 2021, GRANULAR package): case '%s', seed %lld\n", granrt::kVersionString,
     c.name.c_str(), static_cast<long long>(p.seed));
-  d("# Exported at granrt t = %.17g s (step %lld after tilting); %zu moving + %zu base particles.\n", e.time(),
-    e.steps(), e.n_moving(), e.n_base());
+  if (settle)
+    d("# Exported: granrt's random placement at rest (no contacts, so no tangential springs); the deck\n"
+      "# settles it for granrt's %lld settling steps under untilted gravity, then tilts gravity: t = 0.\n"
+      "# %zu moving + %zu base particles.\n",
+      o.settle_steps, e.n_moving(), e.n_base());
+  else
+    d("# Exported at granrt t = %.17g s (step %lld after tilting); %zu moving + %zu base particles.\n"
+      "# Tangential springs start at zero (a data file carries no pair history).\n",
+      e.time(), e.steps(), e.n_moving(), e.n_base());
   d("# Coordinates are granrt's: x across, y downslope, z normal to the bed (base centres at z = 0).\n");
-  d("# Tangential springs start at zero (a data file carries no pair history).\n");
   d("# Run from this directory: lmp -in in.granrt   or   mpirun -np 2 lmp -in in.granrt\n\n");
   d("units si\natom_style sphere\ndimension 3\nboundary p p m\nnewton on\n");
   d("processors * * 1  # the box is tall and mostly empty: decompose in x and y only\n");
@@ -119,8 +130,6 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
         granular_model(q).c_str(), (a == kBase && b == kBase) ? "  # excluded" : "");
     }
   d("\ntimestep %.17g\n", dt);
-  d("# Gravity tilted by theta = %.6g deg in the y-z plane; the base feels none.\n", p.theta * 180.0 / std::numbers::pi);
-  d("fix gravity flow gravity %.17g vector %.17g %.17g %.17g\n", gmag, g[0] / gmag, g[1] / gmag, g[2] / gmag);
   if (p.floor) {
     d("# Flat frictional floor at the base's centre plane, felt by moving particles only.\n");
     d("fix floor_small small wall/gran granular %s zplane 0.0 NULL\n",
@@ -129,8 +138,15 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
       granular_model(p.coefficients(kLarge, kBase)).c_str());
   }
   d("fix integrate flow nve/sphere  # the base is never integrated: frozen\n\n");
-  d("reset_timestep 0  # t = 0: the instant granrt tilted gravity\n");
   d("thermo_style custom step time atoms ke cpu\nthermo_modify norm no\nthermo %lld\n", thermo);
+  if (settle) {
+    d("# Settling, as granrt's preparation: untilted gravity on the moving particles (the base feels none)\n");
+    d("fix gravity flow gravity %.17g vector 0 0 -1\n", gmag);
+    d("run %lld  # granrt's settling steps\nunfix gravity\n\n", o.settle_steps);
+  }
+  d("# Gravity tilted by theta = %.6g deg in the y-z plane; the base feels none.\n", p.theta * 180.0 / std::numbers::pi);
+  d("fix gravity flow gravity %.17g vector %.17g %.17g %.17g\n", gmag, g[0] / gmag, g[1] / gmag, g[2] / gmag);
+  d("reset_timestep 0  # t = 0: the instant granrt tilted gravity\n");
   if (o.dumps) {
     d("dump granrt all custom %lld dump.granrt.* id type radius x y z vx vy vz\n", every);
     d("dump_modify granrt format float %%.17g sort id\n");
@@ -163,8 +179,16 @@ void export_lammps(const Case& c, const std::string& dir, bool force) {
     if (!fs::is_empty(dir, ec) && !force)
       throw InputError("--export-lammps '" + dir + "' is not empty; refusing to overwrite it (use --force)");
   }
+  // The placement at rest is exported; a second engine from the same case (same seed, so the
+  // same base and placement) runs granrt's preparation to count its settling steps.
   Engine e(c);
-  e.prepare();
+  e.place();
+  LammpsDeckOptions o = lammps_deck_options(c);
+  {
+    Engine settled(c);
+    settled.prepare();
+    o.settle_steps = std::max(1LL, settled.counters().prep_steps);
+  }
   fs::create_directories(dir, ec);
   if (ec) throw InputError("--export-lammps '" + dir + "': cannot create directory: " + ec.message());
   // Stale LAMMPS output would be mixed into `granrt analyze DIR`.
@@ -172,7 +196,7 @@ void export_lammps(const Case& c, const std::string& dir, bool force) {
     const std::string n = f.path().filename().string();
     if (n.rfind("dump.granrt.", 0) == 0 || n == "dump.trace" || n == "log.lammps") fs::remove(f.path());
   }
-  write_lammps_deck(e, c, dir, lammps_deck_options(c));
+  write_lammps_deck(e, c, dir, o);
 }
 
 }  // namespace granrt::dem

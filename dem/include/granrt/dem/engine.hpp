@@ -82,6 +82,11 @@ class Engine {
   /// shear_wall_speed() under shear_pressure: time() = 0 from here. Throws RunError if settling
   /// takes longer than settle_max_time.
   void prepare();
+  /// The first part of prepare(): the rough base (if enabled and not built yet) and the
+  /// random non-overlapping placement at rest, gravity untilted; nothing is stepped. prepare()
+  /// after place() settles and tilts, exactly as prepare() alone (the LAMMPS export writes this
+  /// state, from which the deck settles and tilts as granrt does).
+  void place();
 
   // --- Time stepping ------------------------------------------------------------------
   void step(long long n = 1);
@@ -143,6 +148,7 @@ class Engine {
   bool dirty_ = true;            ///< particles added: list and forces must be rebuilt
   bool forces_stale_ = false;    ///< gravity changed: forces recomputed before the next step
   bool prepared_ = false;
+  bool placed_ = false;          ///< place() done (prepare() then only settles and tilts)
   std::vector<ContactHistory::Entry> pending_;  ///< springs saved before particles were added
 };
 
