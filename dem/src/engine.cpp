@@ -234,16 +234,24 @@ void Engine::place() {
   placed_ = true;
 }
 
+// Particles start at rest: the kinetic energy is below any threshold at first. Settling
+// can only be complete after the highest grain has had time to fall to the base.
+long long Engine::settle_min_steps() const {
+  double z_top = 0;
+  for (std::size_t i = 0; i < p_.n_moving; ++i) z_top = std::max(z_top, p_.z[i]);
+  return static_cast<long long>(std::ceil(std::sqrt(2.0 * z_top / par_.gravity) / par_.dt));
+}
+
+long long Engine::settle_max_steps() const {
+  return static_cast<long long>(std::ceil(par_.settle_max_time / par_.dt));
+}
+
 void Engine::prepare() {
   if (prepared_) throw RunError("dem: prepare() called twice");
   if (!placed_) place();
-  // Particles start at rest: the kinetic energy is below any threshold at first. Settling
-  // can only be complete after the highest grain has had time to fall to the base.
-  double z_top = 0;
-  for (std::size_t i = 0; i < p_.n_moving; ++i) z_top = std::max(z_top, p_.z[i]);
-  const long long min_steps = static_cast<long long>(std::ceil(std::sqrt(2.0 * z_top / par_.gravity) / par_.dt));
-  const long long check = 200;
-  const long long max_steps = static_cast<long long>(std::ceil(par_.settle_max_time / par_.dt));
+  const long long min_steps = settle_min_steps();
+  const long long check = kSettleCheckSteps;
+  const long long max_steps = settle_max_steps();
   const double n = static_cast<double>(std::max<std::size_t>(1, p_.n_moving));
   while (true) {
     step(check);

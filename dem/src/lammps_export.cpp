@@ -84,8 +84,7 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
   const long long every = std::max(1LL, steps_of(o.output_interval, dt));
   const long long thermo = o.thermo_interval > 0 ? o.thermo_interval : every;
   const double skin = o.skin > 0 ? o.skin : kLammpsSkinOverD * p.species[kSmall].diameter;
-  if (o.settle_steps < 0) throw InputError("LAMMPS export: settle_steps must be >= 0");
-  const bool settle = o.settle_steps > 0;
+  const bool settle = o.settle;
   // The flow's gravity: the engine's (a prepared engine), or the slope's (a placed engine,
   // settled by the deck first).
   const std::array<double, 3> g = settle ? slope_gravity(p.gravity, p.theta) : e.gravity();
@@ -99,9 +98,9 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
     c.name.c_str(), static_cast<long long>(p.seed));
   if (settle)
     d("# Exported: granrt's random placement at rest (no contacts, so no tangential springs); the deck\n"
-      "# settles it for granrt's %lld settling steps under untilted gravity, then tilts gravity: t = 0.\n"
+      "# settles it as granrt's preparation does, then tilts gravity: t = 0.\n"
       "# %zu moving + %zu base particles.\n",
-      o.settle_steps, e.n_moving(), e.n_base());
+      e.n_moving(), e.n_base());
   else
     d("# Exported at granrt t = %.17g s (step %lld after tilting); %zu moving + %zu base particles.\n"
       "# Tangential springs start at zero (a data file carries no pair history).\n",
@@ -140,9 +139,19 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
   d("fix integrate flow nve/sphere  # the base is never integrated: frozen\n\n");
   d("thermo_style custom step time atoms ke cpu\nthermo_modify norm no\nthermo %lld\n", thermo);
   if (settle) {
-    d("# Settling, as granrt's preparation: untilted gravity on the moving particles (the base feels none)\n");
+    const long long check = Engine::kSettleCheckSteps, lo = e.settle_min_steps(), hi = e.settle_max_steps();
+    d("# Settling, as granrt's preparation: untilted gravity on the moving particles (the base feels none),\n");
+    d("# stopped at the first multiple of %lld steps from %lld on (the highest grain's free fall) where the\n", check, lo);
+    d("# kinetic energy per moving particle (translation + rotation) is below %.17g J; at most %lld steps\n",
+      p.settle_ke_threshold, hi);
+    d("# (granrt fails beyond: compare the step count printed below).\n");
     d("fix gravity flow gravity %.17g vector 0 0 -1\n", gmag);
-    d("run %lld  # granrt's settling steps\nunfix gravity\n\n", o.settle_steps);
+    d("compute settle_ket flow ke\ncompute settle_ker flow erotate/sphere\n");
+    d("variable settled equal \"(step >= %lld) && ((c_settle_ket + c_settle_ker) / count(flow) < %.17g)\"\n", lo,
+      p.settle_ke_threshold);
+    d("fix settle all halt %lld v_settled == 1 error continue\n", check);
+    d("run %lld\nunfix settle\nunfix gravity\n", hi);
+    d("print \"granrt-settling-steps $(step)\"\n\n");
   }
   d("# Gravity tilted by theta = %.6g deg in the y-z plane; the base feels none.\n", p.theta * 180.0 / std::numbers::pi);
   d("fix gravity flow gravity %.17g vector %.17g %.17g %.17g\n", gmag, g[0] / gmag, g[1] / gmag, g[2] / gmag);
@@ -179,16 +188,11 @@ void export_lammps(const Case& c, const std::string& dir, bool force) {
     if (!fs::is_empty(dir, ec) && !force)
       throw InputError("--export-lammps '" + dir + "' is not empty; refusing to overwrite it (use --force)");
   }
-  // The placement at rest is exported; a second engine from the same case (same seed, so the
-  // same base and placement) runs granrt's preparation to count its settling steps.
+  // The placement at rest is exported; the deck settles and tilts it (header).
   Engine e(c);
   e.place();
   LammpsDeckOptions o = lammps_deck_options(c);
-  {
-    Engine settled(c);
-    settled.prepare();
-    o.settle_steps = std::max(1LL, settled.counters().prep_steps);
-  }
+  o.settle = true;
   fs::create_directories(dir, ec);
   if (ec) throw InputError("--export-lammps '" + dir + "': cannot create directory: " + ec.message());
   // Stale LAMMPS output would be mixed into `granrt analyze DIR`.

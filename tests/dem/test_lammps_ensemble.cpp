@@ -1,13 +1,13 @@
 // Ensemble agreement of granrt and LAMMPS at soft contacts and coarse steps: a small chute
 // (H = 10 d, W = L = 8 d, R_d = 2, R_rho = 1.5, theta = 27 deg, homogeneous start), contact
-// time t_c = 3e-4 s, at dt = t_c/20 and dt = t_c/50. For each seed granrt prepares the bed
-// (base, placement, settling, tilt), exports it (lammps_export.hpp), runs on itself exactly as
-// `granrt dem` does (its settled springs carried on), and `lmp` runs the deck (springs start
-// at zero: a data file has no pair history).
+// time t_c = 3e-4 s, at dt = t_c/20 and dt = t_c/50. For each seed granrt places the grains
+// (base, random placement at rest), exports that state as export_lammps does (the deck settles
+// it as granrt's preparation does, then tilts gravity: lammps_export.hpp), and then prepares and
+// runs the same engine exactly as `granrt dem` does; `lmp` runs the deck.
 //
-// The flow is chaotic: the two engines differ by round-off and by the springs at t = 0, so one
-// seed's two runs are two realisations of the same random process once the chaos has spread the
-// difference (~0.03 s, test_lammps_crosscheck.cpp). What must agree is the ensemble: for
+// The flow is chaotic: the two engines differ by round-off, so one seed's two runs are two
+// realisations of the same random process once the chaos has spread the difference (during
+// the settling already). What must agree is the ensemble: for
 // Q = mean downslope speed and SI (diag::analyze_frame, the same code for both engines), the
 // run's time average over the window kWindow, the seed means of the two engines must agree
 // within their standard errors:
@@ -17,8 +17,10 @@
 // comparisons (2 quantities x 2 steps) fail by chance with probability ~3%; the per-seed values
 // are printed, so a failure can be judged. What the test can resolve: the seed-to-seed spread of
 // the window-mean speed is ~5-10 % here, so a systematic speed difference of ~20 % or more fails.
-// A model difference between the engines that grows with dt (the symptom this test guards
-// against: a tangential-spring or integrator mismatch) shows at dt = t_c/20 first.
+// Measured before the export repeated the settling (the settled, tilted bed exported, so LAMMPS
+// started with every tangential spring at zero while granrt kept its settled springs): see
+// docs/dem-stiffness.md; a model difference that grows with dt (a tangential-spring or
+// integrator mismatch) would show at dt = t_c/20 first.
 //
 // Skipped (with a message) when `lmp` is not on PATH. CPU: ~2.5 min on one core
 // (4 seeds x 2 steps x 2 engines, each run 1.2 s of flow).
@@ -116,14 +118,18 @@ struct Run {
   std::vector<Observables> g, l;  // one per output, t = 0, kInterval, ..., kTEnd
 };
 
-// One seed: prepare, export, run LAMMPS on the deck and granrt on itself.
+// One seed: place, export (the deck settles and tilts), run LAMMPS on the deck; prepare and run
+// granrt.
 Run run_seed(double dt_over_tc, long long seed, const std::string& dir) {
   const granrt::Case c = soft_case(dt_over_tc, seed);
   Engine e(c);
-  e.prepare();
+  e.place();
   fs::remove_all(dir);
   fs::create_directories(dir);
-  write_lammps_deck(e, c, dir, lammps_deck_options(c));
+  LammpsDeckOptions o = lammps_deck_options(c);
+  o.settle = true;
+  write_lammps_deck(e, c, dir, o);
+  e.prepare();
   const std::string cmd = "cd '" + dir + "' && lmp -in in.granrt -log log.lammps -screen none > /dev/null";
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(status, 0) << "lmp failed in " << dir;

@@ -87,6 +87,13 @@ class Engine {
   /// after place() settles and tilts, exactly as prepare() alone (the LAMMPS export writes this
   /// state, from which the deck settles and tilts as granrt does).
   void place();
+  /// Settling (prepare()): steps in chunks of kSettleCheckSteps until, after at least
+  /// settle_min_steps() (the free-fall time of the highest placed grain) steps, the kinetic
+  /// energy per moving particle (translation + rotation) is below settle_ke_threshold; fails
+  /// after settle_max_steps(). The minimum is taken from the current (placed) state.
+  static constexpr long long kSettleCheckSteps = 200;
+  long long settle_min_steps() const;
+  long long settle_max_steps() const;
 
   // --- Time stepping ------------------------------------------------------------------
   void step(long long n = 1);

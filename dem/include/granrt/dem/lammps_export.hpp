@@ -24,14 +24,15 @@
 // exported state with every tangential spring at zero. export_lammps therefore exports the
 // one state of granrt's run that has no springs, the random placement at rest (no contacts),
 // and the deck repeats granrt's preparation from there: it settles under untilted gravity
-// for exactly granrt's number of settling steps, then tilts gravity (t = 0). Both engines
+// until granrt's settling criterion holds, then tilts gravity (t = 0). Both engines
 // then integrate the same model from the same state. Exporting the settled, tilted bed
 // instead (write_lammps_deck on a prepared engine) drops the springs that hold the settled
 // bed: LAMMPS starts from another state than `granrt dem` (measured: it segregates faster).
 //
 // Differences to granrt that remain (documented in docs/performance-dem.md):
 //   - the settled beds differ by chaos-amplified round-off (as two round-off replicas of a
-//     granrt run do): the same seed gives two realisations of the same settling;
+//     granrt run do): the same seed gives two realisations of the same settling, which may
+//     end at another multiple of the check interval;
 //   - LAMMPS skips the projection of the spring onto the contact plane when
 //     |xi . n| k_t < 1e-10 mu |F_n| (granrt always projects): a round-off-level difference;
 //   - summation order, masses (4/3 pi r^3 rho evaluated in a different order) and
@@ -56,10 +57,12 @@ struct LammpsDeckOptions {
   long long trace_steps = 0;
   bool dumps = true;            ///< false: no dump.granrt.* (benchmark runs)
   long long thermo_interval = 0;  ///< steps between thermo lines (0: every output interval)
-  /// > 0: the exported state is granrt's placement at rest (Engine::place()); the deck first
-  /// settles it for this many steps under untilted gravity (granrt's settling, whose length
-  /// prepare() measured), then tilts gravity by theta: t = 0 of the run and of the dumps.
-  long long settle_steps = 0;
+  /// true: the exported state is granrt's placement at rest (Engine::place()); the deck first
+  /// settles it as Engine::prepare() does (untilted gravity, stopped at the first multiple of
+  /// Engine::kSettleCheckSteps steps, after settle_min_steps(), where the kinetic energy per
+  /// moving particle, translation + rotation, is below dem.settle_ke_threshold; fix halt), then
+  /// tilts gravity by theta: t = 0 of the run and of the dumps.
+  bool settle = false;
 };
 
 /// The neighbour setting found fastest for LAMMPS on the benchmark case (bench/dem.sh
@@ -75,8 +78,7 @@ LammpsDeckOptions lammps_deck_options(const Case& c);
 void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, const LammpsDeckOptions& o);
 
 /// Build the engine from the case, place() it (base, random placement at rest) and write
-/// that state and a deck that settles it for granrt's number of settling steps (found by
-/// prepare() on a second engine from the same case) and then tilts gravity, into DIR. Refuses a non-empty DIR unless `force`
+/// that state and a deck that settles it as prepare() does and then tilts gravity, into DIR. Refuses a non-empty DIR unless `force`
 /// (InputError); with force, stale dump.granrt.* / dump.trace.* / log.lammps files go.
 void export_lammps(const Case& c, const std::string& dir, bool force);
 
