@@ -8,15 +8,20 @@
 // The flow is chaotic: the two engines differ by round-off, so one seed's two runs are two
 // realisations of the same random process once the chaos has spread the difference (during
 // the settling already). What must agree is the ensemble: for
-// Q = mean downslope speed and SI (diag::analyze_frame, the same code for both engines), the
-// run's time average over the window kWindow, the seed means of the two engines must agree
-// within their standard errors:
+// Q = mean downslope speed and SI rise SI(t) - SI(0) (diag::analyze_frame, the same code for
+// both engines; the rise, because SI(0) varies between seeds more than the rise does), each
+// run's time average over the window (kWindowStart, kTEnd], the seed means of the two engines
+// must agree within their standard errors:
 //   |<Q>_granrt - <Q>_lammps| <= k sqrt(se_granrt^2 + se_lammps^2),  se = sd / sqrt(n),
 // with n = kSeeds per engine and k = 4.0. For two samples of 4 (Welch: ~6 degrees of freedom)
 // |t| > 4.0 has probability 0.7% if both engines sample the same distribution, so the four
 // comparisons (2 quantities x 2 steps) fail by chance with probability ~3%; the per-seed values
-// are printed, so a failure can be judged. What the test can resolve: the seed-to-seed spread of
-// the window-mean speed is ~5-10 % here, so a systematic speed difference of ~20 % or more fails.
+// are printed, so a failure can be judged. What the test can resolve (measured, 12 seeds of this
+// case): the seed-to-seed spread of the window-mean speed is ~25 % and of the SI rise ~15 %, so
+// with 4 seeds it fails a systematic speed difference of ~70 % and an SI-rise difference of
+// ~40 %: it catches a broken model, not a 10 % effect (docs/dem-stiffness.md).
+// GRANRT_LAMMPS_ENSEMBLE_EXPORT=settled exports the settled, tilted bed instead (the springs
+// dropped, the export before it repeated the settling), to reproduce the measurement there.
 // Measured before the export repeated the settling (the settled, tilted bed exported, so LAMMPS
 // started with every tangential spring at zero while granrt kept its settled springs): see
 // docs/dem-stiffness.md; a model difference that grows with dt (a tangential-spring or
@@ -122,14 +127,21 @@ struct Run {
 // granrt.
 Run run_seed(double dt_over_tc, long long seed, const std::string& dir) {
   const granrt::Case c = soft_case(dt_over_tc, seed);
+  const char* mode = std::getenv("GRANRT_LAMMPS_ENSEMBLE_EXPORT");
+  const bool export_settled = mode != nullptr && std::string(mode) == "settled";
   Engine e(c);
-  e.place();
   fs::remove_all(dir);
   fs::create_directories(dir);
   LammpsDeckOptions o = lammps_deck_options(c);
-  o.settle = true;
-  write_lammps_deck(e, c, dir, o);
-  e.prepare();
+  if (export_settled) {
+    e.prepare();
+    write_lammps_deck(e, c, dir, o);
+  } else {
+    e.place();
+    o.settle = true;
+    write_lammps_deck(e, c, dir, o);
+    e.prepare();
+  }
   const std::string cmd = "cd '" + dir + "' && lmp -in in.granrt -log log.lammps -screen none > /dev/null";
   const int status = std::system(cmd.c_str());
   EXPECT_EQ(status, 0) << "lmp failed in " << dir;
@@ -187,14 +199,14 @@ void check_ensemble(double dt_over_tc) {
   const std::string base = (fs::temp_directory_path() / ("granrt_lammps_ensemble_" + std::to_string(getpid()))).string();
   std::vector<double> vg, vl, sg, sl;
   std::printf("dt = t_c / %.0f, window (%.2f, %.2f] s\n", 1.0 / dt_over_tc, kWindowStart, kTEnd);
-  std::printf("seed   v_granrt   v_lammps   SI_granrt  SI_lammps   (window means)\n");
+  std::printf("seed   v_granrt   v_lammps  rise_granrt rise_lammps  (window means; rise = SI - SI(0))\n");
   for (int s = 1; s <= kSeeds; ++s) {
     const Run r = run_seed(dt_over_tc, s, base + "_" + std::to_string(s));
     ASSERT_EQ(r.g.size(), r.l.size());
     vg.push_back(window_mean(r.g, &Observables::v));
     vl.push_back(window_mean(r.l, &Observables::v));
-    sg.push_back(window_mean(r.g, &Observables::si));
-    sl.push_back(window_mean(r.l, &Observables::si));
+    sg.push_back(window_mean(r.g, &Observables::si) - r.g[0].si);
+    sl.push_back(window_mean(r.l, &Observables::si) - r.l[0].si);
     std::printf("%4d %10.4f %10.4f %11.4f %10.4f\n", s, vg.back(), vl.back(), sg.back(), sl.back());
     std::printf("      SI(t) granrt:");
     for (std::size_t k = 0; k < r.g.size(); k += 4) std::printf(" %.3f", r.g[k].si);
@@ -211,7 +223,7 @@ void check_ensemble(double dt_over_tc) {
     EXPECT_GT(se, 0) << what << ": no spread between seeds";
   };
   compare("mean downslope speed (m/s)", vg, vl);
-  compare("SI", sg, sl);
+  compare("SI rise", sg, sl);
   // The window must hold a flowing layer, or the comparison says nothing about the contact law.
   EXPECT_GT(stat_of(vg).mean, 0.1) << "the layer does not flow at this slope";
 }
