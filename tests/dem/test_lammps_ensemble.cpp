@@ -27,7 +27,7 @@
 // docs/dem-stiffness.md; a model difference that grows with dt (a tangential-spring or
 // integrator mismatch) would show at dt = t_c/20 first.
 //
-// Skipped (with a message) when `lmp` is not on PATH. CPU: ~2.5 min on one core
+// Skipped (with a message) when `lmp` is not on PATH. CPU: ~110 s on one core (measured)
 // (4 seeds x 2 steps x 2 engines, each run 1.2 s of flow).
 #include <gtest/gtest.h>
 
