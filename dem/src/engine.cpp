@@ -221,8 +221,8 @@ void Engine::step(long long n) {
   close_step();
 }
 
-void Engine::prepare() {
-  if (prepared_) throw RunError("dem: prepare() called twice");
+void Engine::place() {
+  if (prepared_ || placed_) throw RunError("dem: place() after place() or prepare()");
   if (par_.rough_base && n_base() == 0) build_rough_base();
   double r_base = 0;
   for (std::size_t i = p_.n_moving; i < p_.size(); ++i) r_base = std::max(r_base, p_.radius[i]);
@@ -231,13 +231,27 @@ void Engine::prepare() {
   for (const PlacedGrain& g : random_placement(par_, rng_, z_bottom))
     add_particle(static_cast<Species>(g.species), g.r, {g.x, g.y, g.z});
   set_gravity({0.0, 0.0, -par_.gravity});
-  // Particles start at rest: the kinetic energy is below any threshold at first. Settling
-  // can only be complete after the highest grain has had time to fall to the base.
+  placed_ = true;
+}
+
+// Particles start at rest: the kinetic energy is below any threshold at first. Settling
+// can only be complete after the highest grain has had time to fall to the base.
+long long Engine::settle_min_steps() const {
   double z_top = 0;
   for (std::size_t i = 0; i < p_.n_moving; ++i) z_top = std::max(z_top, p_.z[i]);
-  const long long min_steps = static_cast<long long>(std::ceil(std::sqrt(2.0 * z_top / par_.gravity) / par_.dt));
-  const long long check = 200;
-  const long long max_steps = static_cast<long long>(std::ceil(par_.settle_max_time / par_.dt));
+  return static_cast<long long>(std::ceil(std::sqrt(2.0 * z_top / par_.gravity) / par_.dt));
+}
+
+long long Engine::settle_max_steps() const {
+  return static_cast<long long>(std::ceil(par_.settle_max_time / par_.dt));
+}
+
+void Engine::prepare() {
+  if (prepared_) throw RunError("dem: prepare() called twice");
+  if (!placed_) place();
+  const long long min_steps = settle_min_steps();
+  const long long check = kSettleCheckSteps;
+  const long long max_steps = settle_max_steps();
   const double n = static_cast<double>(std::max<std::size_t>(1, p_.n_moving));
   while (true) {
     step(check);
@@ -350,6 +364,7 @@ void Engine::restore(const EngineState& s) {
   step_ = s.step;
   prep_steps_ = s.prep_steps;
   prepared_ = s.prepared;
+  placed_ = s.prepared;
   gravity_ = s.gravity;
   rng_.set_state(s.rng_state);
   next_id_ = s.next_id;

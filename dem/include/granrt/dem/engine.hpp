@@ -82,6 +82,18 @@ class Engine {
   /// shear_wall_speed() under shear_pressure: time() = 0 from here. Throws RunError if settling
   /// takes longer than settle_max_time.
   void prepare();
+  /// The first part of prepare(): the rough base (if enabled and not built yet) and the
+  /// random non-overlapping placement at rest, gravity untilted; nothing is stepped. prepare()
+  /// after place() settles and tilts, exactly as prepare() alone (the LAMMPS export writes this
+  /// state, from which the deck settles and tilts as granrt does).
+  void place();
+  /// Settling (prepare()): steps in chunks of kSettleCheckSteps until, after at least
+  /// settle_min_steps() (the free-fall time of the highest placed grain) steps, the kinetic
+  /// energy per moving particle (translation + rotation) is below settle_ke_threshold; fails
+  /// after settle_max_steps(). The minimum is taken from the current (placed) state.
+  static constexpr long long kSettleCheckSteps = 200;
+  long long settle_min_steps() const;
+  long long settle_max_steps() const;
 
   // --- Time stepping ------------------------------------------------------------------
   void step(long long n = 1);
@@ -143,6 +155,7 @@ class Engine {
   bool dirty_ = true;            ///< particles added: list and forces must be rebuilt
   bool forces_stale_ = false;    ///< gravity changed: forces recomputed before the next step
   bool prepared_ = false;
+  bool placed_ = false;          ///< place() done (prepare() then only settles and tilts)
   std::vector<ContactHistory::Entry> pending_;  ///< springs saved before particles were added
 };
 
