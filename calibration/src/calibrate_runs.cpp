@@ -70,6 +70,8 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     throw InputError("granrt calibrate: --fit without every closure needs --base CALIBRATION for the others");
   CalibrationReport rep;
   rep.fitted = opt.fit;
+  SampleOptions sample_opt = opt.samples;
+  if (!do_rheology) sample_opt.require_steady = false;  // only local samples are fitted
   std::vector<DemRunData> runs;
   for (const auto& d : dirs) runs.push_back(load_dem_run(d));
   std::vector<double> large_diameters;
@@ -81,7 +83,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     if (r.single_species())
       for (double dl : large_diameters)
         if (std::abs(r.material.d_small - dl) <= 1e-6 * dl) phase = 1.0;
-    RunSamples s = extract_samples(r, phase, opt.samples);
+    RunSamples s = extract_samples(r, phase, sample_opt);
     // A plane-shear cell has no gravity, so nothing drives the segregation laws of
     // model.md §4 (their w_s is gravity-driven percolation/buoyancy): its drifts are not used.
     if (r.the_case.str("dem.cell") == "shear") {
@@ -158,7 +160,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   }
   if (do_segregation && rep.segregation.empty())
     throw FitRejected("fit 'segregation' rejected: no segregation samples (the runs need both species, R_d or R_rho != 1, "
-                      "and layers with " + std::to_string(opt.samples.c_min) + " < c < " +
+                      "and layers with " + std::to_string(sample_opt.c_min) + " < c < " +
                       std::to_string(1 - opt.samples.c_min) + ")");
   if (do_segregation) rep.segregation_fit = fit_segregation(rep.segregation, all_segregation_candidates(), opt.lsq);
 

@@ -126,7 +126,7 @@ SteadyWindow find_steady_window(const DemRunData& run, const SampleOptions& opt)
   const double slope_se = nw > 2 && sxx > 0 ? std::sqrt(ss / static_cast<double>(nw - 2) / sxx) : 0.0;
   w.drift_significance = slope_se > 0 ? std::abs(slope) / slope_se : (slope != 0 ? 1e300 : 0.0);
   const bool within_noise = w.drift_significance < 2.0;
-  if (w.relative_drift > opt.max_relative_drift && !within_noise) {
+  if (opt.require_steady && w.relative_drift > opt.max_relative_drift && !within_noise) {
     why << "the flow never became steady: mean downslope speed " << (slope > 0 ? "grows" : "falls") << " by "
         << 100.0 * w.relative_drift << "% over the averaging window t in [" << w.t_begin << ", " << w.t_end
         << "] s (mean " << mu << " m/s; tolerance " << 100.0 * opt.max_relative_drift << "%, and the trend is "

@@ -55,6 +55,12 @@ struct SampleOptions {
   /// a stopped run then gives no samples. false = reject the run (InputError), the default
   /// for runs the user names explicitly.
   bool unsteady_segregation_only = false;
+  /// false: a flow whose speed still drifts slowly is accepted for the local samples (diffusion
+  /// per output interval at the layer's shear rate, segregation per interval): the steadiness
+  /// guards mu(I) and the packing, so a calibration that does not fit them (--fit without
+  /// rheology: a segregating column's speed changes with its composition) need not require it.
+  /// A stopped flow is still rejected.
+  bool require_steady = true;
 };
 
 struct DemRunData {
