@@ -227,11 +227,13 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   // Closures not fitted here: copied from the base calibration, value, stderr and provenance.
   if (!opt.base.empty() && opt.fit.size() < 3) {
     const continuum::CalibrationFile base = continuum::load_calibration(opt.base);
+    const std::string from = "calibration '" + base.name + "' (" + repository_relative(base.path) + ", fnv1a " +
+                             base.content_hash + ")";
     auto copy = [&](const std::string& prefix) {
       for (const auto& [name, e] : base.entries)
         if (name.rfind(prefix, 0) == 0) {
           continuum::CalibrationEntry c = e;
-          c.provenance = "from " + base.describe() + ": " + e.provenance;
+          c.provenance = "from " + from + "; its provenance there";
           res.entries[name] = c;
         }
     };
@@ -245,12 +247,12 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       res.segregation_law = base.settings.at("segregation.law");
       res.segregation_length = base.settings.at("segregation.length_scale");
       res.pressure_weakening = base.settings.at("segregation.pressure_weakening") == "true";
-      res.law_source = "from " + base.describe();
+      res.law_source = "from " + from;
     }
     std::string kept;
     for (const char* c : {"rheology", "diffusion", "segregation"})
       if (!opt.fit.count(c)) kept += std::string(kept.empty() ? "" : ", ") + c + (std::string(c) == "rheology" ? " (with packing)" : "");
-    res.notes.push_back(kept + ": not fitted here; copied from " + base.describe());
+    res.notes.push_back(kept + ": not fitted here; copied from " + from);
   }
   // Transverse viscosity: measured when forced runs were given, else the literature default.
   const continuum::CalibrationFile def = continuum::load_calibration("default");
