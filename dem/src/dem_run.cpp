@@ -65,30 +65,6 @@ diag::Grid field_grid(const Case& c, const DemParameters& p) {
   return g;
 }
 
-diag::ParticleFrame make_frame(const Engine& e, double t) {
-  const Particles& p = e.particles();
-  const DemParameters& par = e.parameters();
-  diag::ParticleFrame f;
-  f.t = t;
-  f.L = par.L;
-  f.density_small = par.species[kSmall].density;
-  f.density_large = par.species[kLarge].density;
-  const std::size_t n = p.size();
-  f.x.resize(n);
-  f.y.resize(n);
-  f.z = p.z;
-  f.vx = p.vx;
-  f.vy = p.vy;
-  f.vz = p.vz;
-  f.radius = p.radius;
-  f.species.assign(p.species.begin(), p.species.end());
-  for (std::size_t i = 0; i < n; ++i) {
-    f.x[i] = p.x[i] - par.W * std::floor(p.x[i] / par.W);
-    f.y[i] = p.y[i] - par.L * std::floor(p.y[i] / par.L);
-  }
-  return f;
-}
-
 ParticleSnapshot make_snapshot(const diag::ParticleFrame& f) {
   ParticleSnapshot s;
   const std::size_t n = f.x.size();
@@ -121,6 +97,31 @@ Counts count_species(const Particles& p) {
 }
 
 }  // namespace
+
+diag::ParticleFrame particle_frame(const Engine& e, double t) {
+  const Particles& p = e.particles();
+  const DemParameters& par = e.parameters();
+  diag::ParticleFrame f;
+  f.t = t;
+  f.L = par.L;
+  f.density_small = par.species[kSmall].density;
+  f.density_large = par.species[kLarge].density;
+  const std::size_t n = p.size();
+  f.x.resize(n);
+  f.y.resize(n);
+  f.z = p.z;
+  f.vx = p.vx;
+  f.vy = p.vy;
+  f.vz = p.vz;
+  f.radius = p.radius;
+  f.species.assign(p.species.begin(), p.species.end());
+  for (std::size_t i = 0; i < n; ++i) {
+    f.x[i] = p.x[i] - par.W * std::floor(p.x[i] / par.W);
+    f.y[i] = p.y[i] - par.L * std::floor(p.y[i] / par.L);
+  }
+  return f;
+}
+
 
 int run_dem(const Case& c, const RunOptions& opt) {
   const auto wall0 = Clock::now();
@@ -256,7 +257,7 @@ int run_dem(const Case& c, const RunOptions& opt) {
   auto record = [&](bool particle_snapshot) {
     const auto tw = Clock::now();
     const double t = engine.time();
-    const diag::ParticleFrame frame = make_frame(engine, t);
+    const diag::ParticleFrame frame = particle_frame(engine, t);
     const diag::FrameDiagnostics fd = diag::analyze_frame(frame, grid, par.H, sigma);
     const std::vector<double> moments = engine.contact_moments();
     const StressFields st = coarse_grain_stress(engine.particles(), moments, grid, sigma, par.L);

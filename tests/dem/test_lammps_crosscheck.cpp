@@ -44,6 +44,9 @@
 // 1 and 2 are skipped (with a message) when `lmp` is not on PATH. About 30 s on 2 cores (13 granrt runs of the statistical check: ~4 s).
 #include <gtest/gtest.h>
 
+#include "dem_test_support.hpp"
+#include "granrt/dem/dem_run.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -68,6 +71,9 @@
 
 namespace fs = std::filesystem;
 using namespace granrt::dem;
+using granrt::dem::test::Observables;
+using granrt::dem::test::observe;
+using granrt::dem::test::on_path;
 
 namespace {
 
@@ -87,17 +93,6 @@ constexpr Replica kReplicas[] = {
     {0, 0, -1, "never re-sorted"},  {0, 500, -1, "re-sorted every 500 steps"}, {0, -1, 0.05, "skin 0.05 d"},
     {0, -1, 0.17, "skin 0.17 d"},   {0, -1, 0.4, "skin 0.4 d"},        {0, -1, 0.5, "skin 0.5 d"}};
 constexpr int kNumReplicas = sizeof(kReplicas) / sizeof(kReplicas[0]);
-
-bool on_path(const std::string& exe) {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::stringstream ss(path);
-  for (std::string dir; std::getline(ss, dir, ':');) {
-    const fs::path p = fs::path(dir.empty() ? "." : dir) / exe;
-    if (access(p.c_str(), X_OK) == 0) return true;
-  }
-  return false;
-}
 
 granrt::Case tiny_case() {
   granrt::Case c;
@@ -152,31 +147,7 @@ double pdiff(double a, double b, double period) {
   return d;
 }
 
-granrt::diag::ParticleFrame frame_of(const Engine& e, double t) {
-  granrt::diag::ParticleFrame f;
-  const Particles& p = e.particles();
-  f.t = t;
-  f.L = e.parameters().L;
-  f.density_small = e.parameters().species[kSmall].density;
-  f.density_large = e.parameters().species[kLarge].density;
-  Particles q = p;
-  wrap_positions(q, e.box());
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    f.x.push_back(q.x[i]);
-    f.y.push_back(q.y[i]);
-    f.z.push_back(q.z[i]);
-    f.vx.push_back(q.vx[i]);
-    f.vy.push_back(q.vy[i]);
-    f.vz.push_back(q.vz[i]);
-    f.radius.push_back(q.radius[i]);
-    f.species.push_back(q.species[i]);
-  }
-  return f;
-}
-
-struct Observables {
-  double si, v;
-};
+granrt::diag::ParticleFrame frame_of(const Engine& e, double t) { return particle_frame(e, t); }
 
 class LammpsCrosscheck : public ::testing::Test {
  protected:
@@ -225,15 +196,6 @@ class LammpsCrosscheck : public ::testing::Test {
     return e;
   }
 
-  static Observables observe(const granrt::diag::ParticleFrame& f, const DemParameters& p) {
-    granrt::diag::Grid g;
-    g.W = p.W;
-    g.H = 1.25 * p.H;
-    g.nx = 8;
-    g.nz = 8;
-    const auto d = granrt::diag::analyze_frame(f, g, p.H, p.species[kSmall].diameter);
-    return {d.si, d.mean_downslope_speed};
-  }
 
   static inline std::string dir_;
   static inline granrt::Case* case_ = nullptr;

@@ -31,6 +31,9 @@
 // (4 seeds x 2 steps x 2 engines, each run 1.2 s of flow).
 #include <gtest/gtest.h>
 
+#include "dem_test_support.hpp"
+#include "granrt/dem/dem_run.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -48,6 +51,9 @@
 
 namespace fs = std::filesystem;
 using namespace granrt::dem;
+using granrt::dem::test::Observables;
+using granrt::dem::test::observe;
+using granrt::dem::test::on_path;
 
 namespace {
 
@@ -56,17 +62,6 @@ constexpr double kTEnd = 1.2;        // s of flow after the tilt
 constexpr double kInterval = 0.05;   // s between compared outputs
 constexpr double kWindowStart = 0.6; // s: the window (kWindowStart, kTEnd] is averaged
 constexpr double kK = 4.0;           // standard errors allowed (header)
-
-bool on_path(const std::string& exe) {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::stringstream ss(path);
-  for (std::string dir; std::getline(ss, dir, ':');) {
-    const fs::path p = fs::path(dir.empty() ? "." : dir) / exe;
-    if (access(p.c_str(), X_OK) == 0) return true;
-  }
-  return false;
-}
 
 granrt::Case soft_case(double dt_over_tc, long long seed) {
   granrt::Case c;
@@ -84,40 +79,7 @@ granrt::Case soft_case(double dt_over_tc, long long seed) {
   return c;
 }
 
-struct Observables {
-  double si, v;
-};
-
-Observables observe(const granrt::diag::ParticleFrame& f, const DemParameters& p) {
-  granrt::diag::Grid g;
-  g.W = p.W;
-  g.H = 1.25 * p.H;
-  g.nx = 8;
-  g.nz = 8;
-  const auto d = granrt::diag::analyze_frame(f, g, p.H, p.species[kSmall].diameter);
-  return {d.si, d.mean_downslope_speed};
-}
-
-granrt::diag::ParticleFrame frame_of(const Engine& e) {
-  granrt::diag::ParticleFrame f;
-  Particles q = e.particles();
-  wrap_positions(q, e.box());
-  f.t = e.time();
-  f.L = e.parameters().L;
-  f.density_small = e.parameters().species[kSmall].density;
-  f.density_large = e.parameters().species[kLarge].density;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    f.x.push_back(q.x[i]);
-    f.y.push_back(q.y[i]);
-    f.z.push_back(q.z[i]);
-    f.vx.push_back(q.vx[i]);
-    f.vy.push_back(q.vy[i]);
-    f.vz.push_back(q.vz[i]);
-    f.radius.push_back(q.radius[i]);
-    f.species.push_back(q.species[i]);
-  }
-  return f;
-}
+granrt::diag::ParticleFrame frame_of(const Engine& e) { return particle_frame(e, e.time()); }
 
 struct Run {
   std::vector<Observables> g, l;  // one per output, t = 0, kInterval, ..., kTEnd

@@ -57,9 +57,12 @@
 //
 // Run: granrt dem cases/dem_small_H10_R1.5.toml [--out DIR] [--force] [--restart CKPT]
 #include "granrt/case.hpp"
+#include "granrt/diagnostics/particle_frame.hpp"
 #include "granrt/run_options.hpp"
 
 namespace granrt::dem {
+
+class Engine;
 
 /// Columns of the DEM timeseries.csv, in order (the wall-clock ones are the last two).
 /// The shear cell (dem.cell = "shear") adds lid_height (m, the lid grains' centre plane
@@ -67,6 +70,10 @@ namespace granrt::dem {
 /// mean over the output interval; equals dem.shear_pressure on average in steady shear)
 /// before them.
 const std::vector<std::string>& dem_timeseries_columns(bool shear_cell = false);
+
+/// The engine's particles as the shared diagnostics see them (diagnostics/particle_frame.hpp):
+/// positions wrapped into the periodic box, velocities, radii, species; time t.
+diag::ParticleFrame particle_frame(const Engine& e, double t);
 
 /// Run the DEM case `c` end to end (steps above). Returns 0, or 1 when interrupted;
 /// throws InputError (exit 2) for bad input before writing, RunError (exit 1) on failure.
