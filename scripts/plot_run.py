@@ -117,6 +117,8 @@ def main(run):
         profiles = []
         for i in picks:
             p = os.path.join(run, "fields", f"{i:06d}.h5")
+            if not os.path.exists(p):  # a run directory kept without its field snapshots
+                continue
             with h5py.File(p, "r") as f:
                 if "rho_star" in f:
                     profiles.append((float(f.attrs["time"]), f["rho_star"][()].mean(axis=1)))
