@@ -30,8 +30,10 @@ if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake --preset asan -B "$BUILD" > "$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 1; }
 fi
 # Long physics runs that exercise no code the shorter tests of their area do not (the thick-pile
-# Bagnold chute: ~50 CPU-s in Release, 2-3x that under ASan) are left to the Release ctest.
-SKIP="${SANITIZE_SKIP:-dem_test_chute_bagnold}"
+# Bagnold chute: ~50 CPU-s in Release, 2-3x that under ASan; the LAMMPS seed ensembles: ~110 CPU-s,
+# the engine and the export that dem_test_lammps_crosscheck runs under ASan too) are left to the
+# Release ctest.
+SKIP="${SANITIZE_SKIP:-dem_test_chute_bagnold dem_test_lammps_ensemble}"
 targets=(granrt)
 for area in $AREAS; do
   for src in tests/"$area"/test_*.cpp; do
