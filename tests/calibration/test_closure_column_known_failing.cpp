@@ -2,6 +2,9 @@
 // column at R_rho = 1 and 1.5 (H = 20 d, paper stiffness): SI inside the calibration band
 // (widened by the DEM's offset and 3x its noise), t_1/2 within 25 %, core c(z) rms <= 0.1.
 //
+// Prediction: a column that no calibration was fitted to (R_rho = 1.25, between the fitted 1, 1.5
+// and 2), the same criteria.
+//
 // KNOWN-FAILING: with calibration/study.toml the continuum segregates far more completely than the
 // DEM (docs/calibration.md §6; the layer-by-layer reason in §7: w_s 5-10x too strong in the deep,
 // small-rich layers). CTest runs this executable with WILL_FAIL and the label known-failing
@@ -24,4 +27,8 @@ TEST(ClosureColumnKnownFailing, DensityRatioOneMeetsTheCriteria) {
 
 TEST(ClosureColumnKnownFailing, DensityRatioOnePointFiveMeetsTheCriteria) {
   expect_criteria(closure("R1.5_tc1e-4", "cases/closure/column_H20_R1.5.toml"));
+}
+
+TEST(ClosureColumnKnownFailing, IntermediateDensityRatioIsPredicted) {
+  expect_criteria(closure("column_H20_R1.25", "cases/closure/column_H20_R1.25.toml"));
 }
