@@ -47,6 +47,7 @@ const char* section_comment(const std::string& section) {
     return "# Flux F_seg = w_s c (1 - c) along +z (w_s > 0 lifts the large grains).\n"
            "# fan : w_s = gammadot l (C_size ln R_d - C_dens ln R_rho)\n"
            "# duan: w_s = gammadot l [(C_size ln R_d - C_dens ln R_rho) + c (C_size_c ln R_d - C_dens_c ln R_rho)]\n"
+           "# asymmetric: w_s = gammadot l [C_size ln R_d e^(beta_size (c - 1/2)) - C_dens ln R_rho e^(beta_dens (c - 1/2))]\n"
            "# pressure_weakening: w_s / (1 + p / (C_p rho_p g d_bar))";
   if (section == "diffusion") return "# D_x = kappa_x gammadot d_bar^2, D_z = kappa_z gammadot d_bar^2";
   if (section == "viscosity") return "# eta_t = factor * mu(I) p / gammadot (secant), regularised over surface_layer d_bar";
@@ -102,9 +103,7 @@ std::string calibration_text(const CalibrationResults& r, const CalibrationProve
      << "\n";
   std::string current;
   auto entry_needed = [&](const std::string& name) {
-    if (name == "segregation.C_size_c" || name == "segregation.C_dens_c") return r.segregation_law == "duan";
-    if (name == "segregation.C_p") return r.pressure_weakening;
-    return true;
+    return continuum::calibration_entry_used(name, r.segregation_law, r.pressure_weakening);
   };
   for (const auto& spec : continuum::calibration_entry_specs()) {
     const std::string section = spec.name.substr(0, spec.name.find('.'));

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -25,6 +26,10 @@ static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
     n.push_back("C_size_c");
     n.push_back("C_dens_c");
   }
+  if (c.law == SegregationLaw::asymmetric) {
+    n.push_back("beta_size");
+    n.push_back("beta_dens");
+  }
   if (c.pressure_weakening) n.push_back("C_p");
   return n;
 }
@@ -43,6 +48,10 @@ static SegregationVelocity make_closure(const SegregationCandidate& c, const Eig
   } else {
     s.C_size_c = s.C_dens_c = 0;
   }
+  if (c.law == SegregationLaw::asymmetric) {
+    s.beta_size = q[j++];
+    s.beta_dens = q[j++];
+  }
   s.C_p = c.pressure_weakening ? q[j] : 1.0;
   return s;
 }
@@ -51,7 +60,7 @@ SegregationVelocity SegregationCandidateFit::closure() const { return make_closu
 
 std::vector<SegregationCandidate> all_segregation_candidates() {
   std::vector<SegregationCandidate> out;
-  for (auto law : {SegregationLaw::fan, SegregationLaw::duan})
+  for (auto law : {SegregationLaw::fan, SegregationLaw::duan, SegregationLaw::asymmetric})
     for (bool pw : {false, true})
       for (auto len : {SegregationLength::d_small, SegregationLength::d_bar}) out.push_back({law, len, pw});
   return out;
@@ -96,18 +105,26 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
       };
       // Start: literature coefficients; C_p at the geometric middle of the pressure range
       // in units of rho_p g d (weakening matters only if the data span p ~ p_ref).
+      // Asymmetry exponents from 0 (fan) and from a convex start.
       std::vector<Eigen::VectorXd> starts;
       for (double cp : {0.3, 3.0, 30.0}) {
-        Eigen::VectorXd p0(static_cast<int>(names.size()));
-        p0[0] = 0.26;
-        p0[1] = 0.081;
-        int j = 2;
-        if (cand.law == SegregationLaw::duan) {
-          p0[j++] = 0.0;
-          p0[j++] = 0.0;
+        for (double beta : {0.0, 2.0}) {
+          Eigen::VectorXd p0(static_cast<int>(names.size()));
+          p0[0] = 0.26;
+          p0[1] = 0.081;
+          int j = 2;
+          if (cand.law == SegregationLaw::duan) {
+            p0[j++] = 0.0;
+            p0[j++] = 0.0;
+          }
+          if (cand.law == SegregationLaw::asymmetric) {
+            p0[j++] = beta;
+            p0[j++] = beta;
+          }
+          if (cand.pressure_weakening) p0[j] = cp;
+          starts.push_back(p0);
+          if (cand.law != SegregationLaw::asymmetric) break;
         }
-        if (cand.pressure_weakening) p0[j] = cp;
-        starts.push_back(p0);
         if (!cand.pressure_weakening) break;
       }
       std::vector<bool> positive(names.size(), false);
@@ -172,14 +189,29 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
     sc.size_ratio = key.first;
     sc.density_ratio = key.second;
     const continuum::Material& m = list.front()->material;
-    // Predicted: S(c) = a + b c = 0 (duan); the length scale and weakening are positive factors.
+    // Predicted: the first root of S(c) in (0, 1) (the length scale and the weakening are
+    // positive factors), by a scan and bisection; fan has none unless S = 0 identically.
     auto c_star_of = [&](const Eigen::VectorXd& q) {
       const SegregationVelocity sv = make_closure(ch.candidate, q);
-      const double a = sv.S(0.0, m), b = sv.S(1.0, m) - a;
-      return b != 0.0 ? -a / b : std::numeric_limits<double>::quiet_NaN();
+      constexpr int scan = 200;
+      double a = 0.0, fa = sv.S(a, m);
+      for (int k = 1; k <= scan; ++k) {
+        const double b = static_cast<double>(k) / scan, fb = sv.S(b, m);
+        if ((fa < 0) != (fb < 0) && fa != 0.0) {
+          double lo = a, hi = b, flo = fa;
+          for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (lo + hi), fm = sv.S(mid, m);
+            if ((fm < 0) == (flo < 0)) lo = mid, flo = fm;
+            else hi = mid;
+          }
+          return 0.5 * (lo + hi);
+        }
+        a = b, fa = fb;
+      }
+      return std::numeric_limits<double>::quiet_NaN();
     };
     const double cs = c_star_of(ch.fit.values);
-    if (ch.candidate.law == SegregationLaw::duan && cs > 0.0 && cs < 1.0) {
+    if (ch.candidate.law != SegregationLaw::fan && cs > 0.0 && cs < 1.0) {
       sc.predicted = true;
       sc.c_star = cs;
       Eigen::VectorXd g(ch.fit.values.size());

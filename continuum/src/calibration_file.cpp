@@ -58,6 +58,13 @@ double as_number(const toml::value& v) {
 }
 }  // namespace
 
+bool calibration_entry_used(const std::string& name, const std::string& segregation_law, bool pressure_weakening) {
+  if (name == "segregation.C_size_c" || name == "segregation.C_dens_c") return segregation_law == "duan";
+  if (name == "segregation.beta_size" || name == "segregation.beta_dens") return segregation_law == "asymmetric";
+  if (name == "segregation.C_p") return pressure_weakening;
+  return true;
+}
+
 const std::vector<CalibrationEntrySpec>& calibration_entry_specs() {
   static const std::vector<CalibrationEntrySpec> specs = {
       {"rheology.mu_s", "-", 0.0, 2.0, false, false, "static friction coefficient of mu(I)"},
@@ -70,6 +77,8 @@ const std::vector<CalibrationEntrySpec>& calibration_entry_specs() {
       {"segregation.C_dens", "-", 0.0, 5.0, true, true, "density-segregation coefficient: S_dens = C_dens l ln R_rho"},
       {"segregation.C_size_c", "-", -10.0, 10.0, true, true, "duan law: c-slope of the size coefficient"},
       {"segregation.C_dens_c", "-", -10.0, 10.0, true, true, "duan law: c-slope of the density coefficient"},
+      {"segregation.beta_size", "-", -10.0, 10.0, true, true, "asymmetric law: c-exponent of the size term"},
+      {"segregation.beta_dens", "-", -10.0, 10.0, true, true, "asymmetric law: c-exponent of the density term"},
       {"segregation.C_p", "-", 0.0, 1e6, false, true, "pressure-weakening scale p_ref = C_p rho_p g d_bar"},
       {"diffusion.kappa_x", "-", 0.0, 10.0, true, true, "diffusivity coefficient across the flow: D_x = kappa_x gammadot d_bar^2"},
       {"diffusion.kappa_z", "-", 0.0, 10.0, true, true, "diffusivity coefficient normal to the bed: D_z = kappa_z gammadot d_bar^2"},
@@ -165,7 +174,7 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   if (const toml::value* d = find_path(root, "description"); d && d->is_string()) cal.description = d->as_string().str;
 
   // Switches first: they decide which numeric entries are required.
-  const std::string law = get_string("segregation.law", {"fan", "duan"});
+  const std::string law = get_string("segregation.law", {"fan", "duan", "asymmetric"});
   const std::string len = get_string("segregation.length_scale", {"d_small", "d_bar"});
   const bool weak = get_bool("segregation.pressure_weakening");
   const std::string visc = get_string("viscosity.law", {"secant"});
@@ -175,8 +184,7 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   cal.settings["viscosity.law"] = visc;
 
   for (const auto& spec : calibration_entry_specs()) {
-    const bool needed = !((spec.name == "segregation.C_size_c" || spec.name == "segregation.C_dens_c") && law != "duan") &&
-                        !(spec.name == "segregation.C_p" && !weak);
+    const bool needed = calibration_entry_used(spec.name, law, weak);
     const toml::value* t = find_path(root, spec.name);
     if (!t) {
       if (needed) fail(spec.name, "missing (" + spec.doc + ")");
@@ -229,12 +237,14 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   cal.packing = {val("packing.phi_small", 0), val("packing.phi_large", 0), val("packing.mix_excess", 0)};
   cal.packing.validate("calibration file '" + origin + "', entry 'packing.mix_excess'");
   SegregationVelocity& s = cal.segregation;
-  s.law = law == "fan" ? SegregationLaw::fan : SegregationLaw::duan;
+  s.law = law == "fan" ? SegregationLaw::fan : law == "duan" ? SegregationLaw::duan : SegregationLaw::asymmetric;
   s.length = len == "d_small" ? SegregationLength::d_small : SegregationLength::d_bar;
   s.C_size = val("segregation.C_size", 0);
   s.C_dens = val("segregation.C_dens", 0);
   s.C_size_c = val("segregation.C_size_c", 0);
   s.C_dens_c = val("segregation.C_dens_c", 0);
+  s.beta_size = val("segregation.beta_size", 0);
+  s.beta_dens = val("segregation.beta_dens", 0);
   s.pressure_weakening = weak;
   s.C_p = val("segregation.C_p", 1.0);
   cal.diffusivity = {val("diffusion.kappa_x", 0), val("diffusion.kappa_z", 0)};

@@ -124,7 +124,7 @@ struct ImexIntegrator::Impl {
       *hstab = std::numeric_limits<double>::max();
       return 0;
     }
-    const double h = s.op_.explicit_stable_dt(s.uw_, im->coef_e.ws, 1.0);
+    const double h = s.op_.explicit_stable_dt(s.uw_, im->coef_e.segregation_rate(), 1.0);
     *hstab = std::isfinite(h) ? h : std::numeric_limits<double>::max();
     if (s.opt_.cfl * h < s.opt_.min_dt) {
       std::ostringstream os;
@@ -232,7 +232,7 @@ void ImexIntegrator::initialize(double t0, const std::vector<double>& c0) {
       ++im.velocity_evals;
       im.velocity_valid = true;
     }
-    double h0 = std::min(opt_.max_dt, op_.explicit_stable_dt(uw_, im.coef_e.ws, opt_.cfl));
+    double h0 = std::min(opt_.max_dt, op_.explicit_stable_dt(uw_, im.coef_e.segregation_rate(), opt_.cfl));
     if (opt_.initial_dt > 0.0) h0 = std::min(h0, opt_.initial_dt);
     if (std::isfinite(h0) && (opt_.initial_dt > 0.0 || h0 < opt_.max_dt))
       check_flag(ARKStepSetInitStep(im.mem, std::max(h0, opt_.min_dt)), "ARKStepSetInitStep");

@@ -9,9 +9,29 @@ namespace granrt::continuum {
 
 double SegregationVelocity::S(double c, const Material& m) const {
   const double lnRd = std::log(m.size_ratio), lnRr = std::log(m.density_ratio);
-  double s = C_size * lnRd - C_dens * lnRr;  // size lifts, density sinks the large grains
-  if (law == SegregationLaw::duan) s += c * (C_size_c * lnRd - C_dens_c * lnRr);
-  return s;
+  switch (law) {  // size lifts, density sinks the large grains
+    case SegregationLaw::fan:
+      return C_size * lnRd - C_dens * lnRr;
+    case SegregationLaw::duan:
+      return C_size * lnRd - C_dens * lnRr + c * (C_size_c * lnRd - C_dens_c * lnRr);
+    case SegregationLaw::asymmetric:
+      return C_size * lnRd * std::exp(beta_size * (c - 0.5)) - C_dens * lnRr * std::exp(beta_dens * (c - 0.5));
+  }
+  return 0.0;
+}
+
+double SegregationVelocity::dS_dc(double c, const Material& m) const {
+  const double lnRd = std::log(m.size_ratio), lnRr = std::log(m.density_ratio);
+  switch (law) {
+    case SegregationLaw::fan:
+      return 0.0;
+    case SegregationLaw::duan:
+      return C_size_c * lnRd - C_dens_c * lnRr;
+    case SegregationLaw::asymmetric:
+      return beta_size * C_size * lnRd * std::exp(beta_size * (c - 0.5)) -
+             beta_dens * C_dens * lnRr * std::exp(beta_dens * (c - 0.5));
+  }
+  return 0.0;
 }
 
 static double length_scale(SegregationLength len, double c, const Material& m) {
@@ -30,11 +50,10 @@ double SegregationVelocity::w_s(double c, double gammadot, double p, const Mater
 
 double SegregationVelocity::dws_dc(double c, double gammadot, double p, const Material& m) const {
   // Analytic derivative of the product gammadot l(c) S(c) f_p(c).
-  const double lnRd = std::log(m.size_ratio), lnRr = std::log(m.density_ratio);
   const double l = length_scale(length, c, m);
   const double dl = length == SegregationLength::d_small ? 0.0 : m.d_large() - m.d_small;
   const double s = S(c, m);
-  const double ds = law == SegregationLaw::duan ? C_size_c * lnRd - C_dens_c * lnRr : 0.0;
+  const double ds = dS_dc(c, m);
   double f = 1.0, df = 0.0;
   if (pressure_weakening) {
     const double p_ref = C_p * m.rho_p(c) * m.gravity * m.d_bar(c);
@@ -46,7 +65,14 @@ double SegregationVelocity::dws_dc(double c, double gammadot, double p, const Ma
   return gammadot * (dl * s * f + l * ds * f + l * s * df);
 }
 
-const char* to_string(SegregationLaw law) { return law == SegregationLaw::fan ? "fan" : "duan"; }
+const char* to_string(SegregationLaw law) {
+  switch (law) {
+    case SegregationLaw::fan: return "fan";
+    case SegregationLaw::duan: return "duan";
+    case SegregationLaw::asymmetric: return "asymmetric";
+  }
+  return "?";
+}
 const char* to_string(SegregationLength len) { return len == SegregationLength::d_small ? "d_small" : "d_bar"; }
 
 }  // namespace granrt::continuum

@@ -1,6 +1,7 @@
 // Face coefficients of the concentration equation (see transport_coefficients.hpp).
 #include "granrt/continuum/transport_coefficients.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "granrt/case.hpp"
@@ -11,6 +12,7 @@ void TransportCoefficients::resize(const diag::Grid& g) {
   ws.assign(g.size() + g.nx, 0.0);
   Dx.assign(g.size(), 0.0);
   Dz.assign(g.size() + g.nx, 0.0);
+  ws_rate.clear();
 }
 
 CoefficientFn constant_coefficients(const diag::Grid& g, double ws, double Dx, double Dz) {
@@ -63,12 +65,18 @@ void ClosureCoefficients::operator()(const std::vector<double>& c, double, Trans
   const int nx = g_.nx, nz = g_.nz;
   const bool need_shear = sw_.segregation || (sw_.diffusion && !sw_.diffusivity_value);
   if (need_shear) base_->compute(c, state_);
+  const bool c_dependent_ws = sw_.segregation && seg_.law != SegregationLaw::fan;
+  if (c_dependent_ws) out.ws_rate.assign(out.ws.size(), 0.0);
+  else out.ws_rate.clear();
   // z-faces (interior only; the walls carry no flux).
   for (int k = 1; k < nz; ++k)
     for (int i = 0; i < nx; ++i) {
       const size_t f = i + static_cast<size_t>(nx) * k;
       const double cf = 0.5 * (c[g_.index(i, k - 1)] + c[g_.index(i, k)]);
       if (sw_.segregation) out.ws[f] = seg_.w_s(cf, state_.gammadot_face[f], state_.p_face[f], m_);
+      if (c_dependent_ws)
+        out.ws_rate[f] =
+            std::fabs(out.ws[f]) + 0.25 * std::fabs(seg_.dws_dc(cf, state_.gammadot_face[f], state_.p_face[f], m_));
       if (sw_.diffusion)
         out.Dz[f] = sw_.diffusivity_value ? *sw_.diffusivity_value : diff_.D_z(cf, state_.gammadot_face[f], m_);
     }

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "granrt/atomic_file.hpp"
@@ -40,11 +41,17 @@ CalibrationResults results(const std::string& law, bool weak) {
   r.segregation_length = "d_bar";
   r.pressure_weakening = weak;
   r.law_source = "test \"quoted\" law source";
-  const double values[] = {0.371, 0.612, 0.287, 0.591, 0.583, 0.0123, 0.244, 0.09, -0.11, 0.05, 3.5, 0.031, 0.047, 1.0, 0.5};
+  const std::map<std::string, double> values = {
+      {"rheology.mu_s", 0.371},        {"rheology.mu_2", 0.612},         {"rheology.I_0", 0.287},
+      {"packing.phi_small", 0.591},    {"packing.phi_large", 0.583},     {"packing.mix_excess", 0.0123},
+      {"segregation.C_size", 0.244},   {"segregation.C_dens", 0.09},     {"segregation.C_size_c", -0.11},
+      {"segregation.C_dens_c", 0.05},  {"segregation.beta_size", 2.1},   {"segregation.beta_dens", 0.7},
+      {"segregation.C_p", 3.5},        {"diffusion.kappa_x", 0.031},     {"diffusion.kappa_z", 0.047},
+      {"viscosity.factor", 1.0},       {"viscosity.surface_layer", 0.5}};
   size_t i = 0;
   for (const auto& spec : granrt::continuum::calibration_entry_specs()) {
     granrt::continuum::CalibrationEntry e;
-    e.value = values[i];
+    e.value = values.at(spec.name);
     e.std_error = 0.001 * static_cast<double>(i + 1);
     e.source = kDemCalibrationSource;
     e.provenance = prov().summary();

@@ -59,6 +59,10 @@ void expect_recovered(const FitResult& f, const SegregationVelocity& t) {
     EXPECT_LT(std::abs(f.value("C_size_c") - t.C_size_c), 4 * f.std_error("C_size_c"));
     EXPECT_LT(std::abs(f.value("C_dens_c") - t.C_dens_c), 4 * f.std_error("C_dens_c"));
   }
+  if (t.law == SegregationLaw::asymmetric) {
+    EXPECT_LT(std::abs(f.value("beta_size") - t.beta_size), 4 * f.std_error("beta_size"));
+    EXPECT_LT(std::abs(f.value("beta_dens") - t.beta_dens), 4 * f.std_error("beta_dens"));
+  }
 }
 
 }  // namespace
@@ -91,6 +95,33 @@ TEST(SegregationFit, DuanTruthIsChosenAndRecoveredWithItsSignChange) {
     }
   }
   EXPECT_TRUE(seen);
+}
+
+// The convex asymmetry the segregating DEM columns show (docs/calibration.md §7): slow large
+// grains among many small ones, fast small grains among many large ones, with pressure weakening.
+TEST(SegregationFit, AsymmetricTruthIsChosenAndRecovered) {
+  std::mt19937_64 rng(5);
+  SegregationVelocity t;
+  t.law = SegregationLaw::asymmetric;
+  t.length = SegregationLength::d_bar;
+  t.C_size = 0.12;
+  t.C_dens = 0.05;
+  t.beta_size = 2.5;
+  t.beta_dens = 1.0;
+  t.pressure_weakening = true;
+  t.C_p = 2.0;
+  const SegregationFit f = fit_segregation(samples(t, rng));
+  const auto& ch = f.chosen();
+  EXPECT_EQ(ch.candidate.label(), "asymmetric/d_bar/pressure");
+  expect_recovered(ch.fit, t);
+  EXPECT_LT(std::abs(ch.fit.value("C_p") - t.C_p), 4 * ch.fit.std_error("C_p"));
+  // Neither the c-independent law nor the linear one follows an exponential asymmetry.
+  for (const auto& cf : f.candidates)
+    if (cf.ok && cf.candidate.law == SegregationLaw::fan && cf.candidate.pressure_weakening) {
+      EXPECT_GT(cf.fit.aicc(), ch.fit.aicc() + 10) << cf.candidate.label();
+    }
+  // S > 0 at every c for every material here: no sign change predicted.
+  for (const auto& sc : f.sign_changes) EXPECT_FALSE(sc.predicted) << sc.density_ratio;
 }
 
 TEST(SegregationFit, DuanStandardErrorsMatchMonteCarloSpread) {

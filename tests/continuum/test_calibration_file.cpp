@@ -93,6 +93,13 @@ TEST(CalibrationFile, LawSwitchesDecideTheRequiredEntries) {
   t.replace(t.find("law = \"fan\""), 11, "law = \"duan\"");
   t = std::regex_replace(t, std::regex(R"(\[segregation\.C_dens_c\][^\[]*)"), "");
   EXPECT_NE(error_of(t).find("segregation.C_dens_c"), std::string::npos);
+  // asymmetric needs its exponents, and fan does not read them.
+  std::string a = default_text();
+  a.replace(a.find("law = \"fan\""), 11, "law = \"asymmetric\"");
+  a = std::regex_replace(a, std::regex(R"(\[segregation\.beta_dens\][^\[]*)"), "");
+  EXPECT_NE(error_of(a).find("segregation.beta_dens"), std::string::npos);
+  std::string f = std::regex_replace(default_text(), std::regex(R"(\[segregation\.beta_(size|dens)\][^\[]*)"), "");
+  EXPECT_EQ(error_of(f), "");
   std::string u = default_text();
   u.replace(u.find("law = \"fan\""), 11, "law = \"gray\"");
   EXPECT_NE(error_of(u).find("segregation.law"), std::string::npos);

@@ -96,6 +96,37 @@ TEST(SegregationVelocity, DuanLawChangesSignWithConcentration) {
   EXPECT_NEAR(s.dws_dc(0.4, 3.0, 0.0, m), (s.w_s(0.41, 3.0, 0.0, m) - s.w_s(0.39, 3.0, 0.0, m)) / 0.02, 1e-12);
 }
 
+TEST(SegregationVelocity, AsymmetricLawIsConvexAndReducesToFan) {
+  Material m;  // R_d = 2, R_rho = 1.5
+  SegregationVelocity fan, s;
+  s.law = SegregationLaw::asymmetric;
+  // beta = 0: the fan law at every c.
+  for (double c : {0.0, 0.3, 0.8, 1.0}) EXPECT_DOUBLE_EQ(s.w_s(c, 4.0, 0.0, m), fan.w_s(c, 4.0, 0.0, m));
+  // C_size, C_dens are the coefficients at c = 1/2 whatever beta.
+  s.beta_size = 2.5;
+  s.beta_dens = -1.0;
+  EXPECT_NEAR(s.w_s(0.5, 4.0, 0.0, m), fan.w_s(0.5, 4.0, 0.0, m), 1e-15);
+  // Size only (R_rho = 1): w_s(c) / w_s(1/2) = exp(beta_size (c - 1/2)), positive and convex.
+  Material size_only = m;
+  size_only.density_ratio = 1.0;
+  const double w_half = s.w_s(0.5, 4.0, 0.0, size_only);
+  for (double c : {0.1, 0.9})
+    EXPECT_NEAR(s.w_s(c, 4.0, 0.0, size_only) / w_half, std::exp(2.5 * (c - 0.5)), 1e-13);
+  const double h = 1e-3;
+  EXPECT_GT(s.w_s(0.3 + h, 4.0, 0.0, size_only) + s.w_s(0.3 - h, 4.0, 0.0, size_only),
+            2 * s.w_s(0.3, 4.0, 0.0, size_only));
+  // dS/dc and dws/dc (with d_bar and pressure weakening) against central differences.
+  s.length = SegregationLength::d_bar;
+  s.pressure_weakening = true;
+  s.C_p = 0.8;
+  for (double c : {0.05, 0.4, 0.93}) {
+    const double e = 1e-6;
+    EXPECT_NEAR(s.dS_dc(c, m), (s.S(c + e, m) - s.S(c - e, m)) / (2 * e), 1e-8);
+    const double fd = (s.w_s(c + e, 6.0, 450.0, m) - s.w_s(c - e, 6.0, 450.0, m)) / (2 * e);
+    EXPECT_NEAR(s.dws_dc(c, 6.0, 450.0, m), fd, 1e-7 * std::fabs(fd) + 1e-12) << "c = " << c;
+  }
+}
+
 TEST(SegregationVelocity, PressureWeakeningHalvesAtTheReferencePressure) {
   Material m;
   SegregationVelocity s;

@@ -1,5 +1,5 @@
 #pragma once
-// Segregation velocity laws fitted to DEM segregation transients (issue 5, item 3).
+// Segregation velocity laws fitted to DEM segregation transients.
 //
 // Convention (segregation_velocity.hpp): flux F = w_s c (1 - c); the large grains move
 // relative to the mixture (volume-weighted) with
@@ -15,6 +15,8 @@
 //   fan :  w_s = gammadot l (C_size ln R_d - C_dens ln R_rho)                    (Fan 2014)
 //   duan:  w_s = gammadot l [(C_size ln R_d - C_dens ln R_rho)
 //                            + c (C_size_c ln R_d - C_dens_c ln R_rho)]           (Duan 2021)
+//   asymmetric: w_s = gammadot l [C_size ln R_d e^{beta_size (c - 1/2)}
+//                                 - C_dens ln R_rho e^{beta_dens (c - 1/2)}]   (convex in c)
 //   + pressure weakening (Trewhela, Ancey & Gray 2021 form):
 //          w_s -> w_s / (1 + p / (C_p rho_p g d_bar))
 //   l = d_small or d_bar.
@@ -63,7 +65,7 @@ struct SegregationCandidateFit {
   SegregationCandidate candidate;
   bool ok = false;
   std::string rejected;  ///< reason when !ok
-  FitResult fit;         ///< parameters C_size, C_dens [, C_size_c, C_dens_c] [, C_p]
+  FitResult fit;         ///< parameters C_size, C_dens [, C_size_c, C_dens_c | beta_size, beta_dens] [, C_p]
   continuum::SegregationVelocity closure() const;  ///< the fitted closure
 };
 
@@ -82,7 +84,7 @@ struct SegregationFit {
   const SegregationCandidateFit& chosen() const { return candidates.at(static_cast<size_t>(best)); }
 };
 
-/// All 8 candidates by default.
+/// All 12 candidates (3 laws x weakening x length scale) by default.
 std::vector<SegregationCandidate> all_segregation_candidates();
 
 /// Fit the candidates; FitRejected if every one is rejected (reasons joined).

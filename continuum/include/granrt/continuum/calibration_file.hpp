@@ -1,6 +1,6 @@
 #pragma once
 // The calibration file: every closure coefficient of the continuum model, with
-// value, standard error, units and provenance (issue 5 contract).
+// value, standard error, units and provenance.
 //
 //   format  = "granrt-calibration"
 //   version = 1
@@ -82,7 +82,7 @@ std::string named_calibration_path(const std::string& name);
 bool is_shipped_calibration_name(const std::string& s);
 
 /// Specification of every numeric entry (name, units, range): used by the
-/// validator and by the calibration writer (issue 5).
+/// validator and by the calibration writer.
 struct CalibrationEntrySpec {
   std::string name;
   std::string units;
@@ -91,5 +91,8 @@ struct CalibrationEntrySpec {
   std::string doc;
 };
 const std::vector<CalibrationEntrySpec>& calibration_entry_specs();
+/// Whether entry `name` is read (and required) for a segregation law ("fan", "duan",
+/// "asymmetric") with or without pressure weakening: the law's own coefficients only.
+bool calibration_entry_used(const std::string& name, const std::string& segregation_law, bool pressure_weakening);
 
 }  // namespace granrt::continuum

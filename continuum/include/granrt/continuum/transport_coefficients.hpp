@@ -32,6 +32,11 @@ struct TransportCoefficients {
   std::vector<double> ws;  ///< z-faces, size nx (nz + 1), m/s
   std::vector<double> Dx;  ///< x-faces, size nx nz, m^2/s
   std::vector<double> Dz;  ///< z-faces, size nx (nz + 1), m^2/s
+  /// z-faces: |w_s| + |dw_s/dc|/4, the Lipschitz bound of F_seg = w_s c (1 - c), when w_s
+  /// depends on c (duan, asymmetric laws); empty when |w_s| is the bound.
+  std::vector<double> ws_rate;
+  /// What bounds the explicit step (transport_operator.hpp): ws_rate if set, else ws.
+  const std::vector<double>& segregation_rate() const { return ws_rate.empty() ? ws : ws_rate; }
   void resize(const diag::Grid& g);
 };
 

@@ -29,7 +29,8 @@
 // psi <= 2 and psi/r <= 2 (the update is then a convex combination of neighbours);
 // in 2D the directional rates add. |ws| bounds both Lipschitz constants of the
 // segregation flux (|dF/dc-| = |ws| (1 - c+), |dF/dc+| = |ws| c-); for a c-dependent
-// w_s (duan law) add max|dws/dc|/4. explicit_stable_dt() returns cfl / rate.
+// w_s (duan, asymmetric laws) |dF/dc| <= |ws| + |dws/dc|/4, which the closure coefficients
+// pass as ws_rate (transport_coefficients.hpp). explicit_stable_dt() returns cfl / rate.
 #include <vector>
 
 #include "granrt/continuum/face_velocity.hpp"
@@ -55,6 +56,7 @@ class TransportOperator {
                      std::vector<double>& dcdt) const;
   /// cfl / max_cells(rate) (s), rate as in the condition above; cfl = 1/2 is the forward-Euler
   /// bound limit, smaller values leave a margin. +inf with no motion.
+  /// ws: the per-face segregation rate bound (TransportCoefficients::segregation_rate()).
   double explicit_stable_dt(const FaceVelocity& uw, const std::vector<double>& ws, double cfl = 0.5) const;
 
   /// Segregation face flux (m/s) for w_s and the reconstructed states c- (below) and c+ (above).

@@ -18,6 +18,14 @@
 //          -> w_l = w_s (1 - c) is quadratic in c and changes sign at c* where w_s = 0
 //          (the form of Duan, Umbanhowar, Ottino & Lueptow 2021, JFM 918: linear in
 //          gammadot, quadratic in c, combined size and density).
+//   asymmetric: w_s = gammadot l [C_size ln R_d e^{beta_size (c - 1/2)}
+//                                 - C_dens ln R_rho e^{beta_dens (c - 1/2)}]
+//          -> each term is convex and positive in c: beta > 0 makes a few large grains
+//          among many small ones rise slowly and a few small grains among many large
+//          ones sink fast (the asymmetry of Gajjar & Gray 2014, JFM 757, and van der
+//          Vaart et al. 2015, PRL 114, with a convex rather than linear c dependence:
+//          the segregating DEM columns, docs/calibration.md §7). beta = 0 is fan;
+//          C_size, C_dens are the coefficients at c = 1/2.
 //   optional pressure-aware weakening (form of Trewhela, Ancey & Gray 2021, JFM 916;
 //          overburden weakening, Fry et al. 2019):
 //          w_s -> w_s / (1 + p / (C_p rho_p g d_bar))
@@ -30,7 +38,7 @@ namespace granrt::continuum {
 
 struct Material;
 
-enum class SegregationLaw { fan, duan };
+enum class SegregationLaw { fan, duan, asymmetric };
 enum class SegregationLength { d_small, d_bar };
 
 struct SegregationVelocity {
@@ -40,6 +48,8 @@ struct SegregationVelocity {
   double C_dens = 0.081;   ///< density coefficient, S_dens = C_dens l ln R_rho, -
   double C_size_c = 0.0;   ///< duan: c-slope of the size coefficient, -
   double C_dens_c = 0.0;   ///< duan: c-slope of the density coefficient, -
+  double beta_size = 0.0;  ///< asymmetric: c-exponent of the size term, -
+  double beta_dens = 0.0;  ///< asymmetric: c-exponent of the density term, -
   bool pressure_weakening = false;
   double C_p = 1.0;        ///< pressure scale p_ref = C_p rho_p g d_bar, -
 
@@ -53,6 +63,8 @@ struct SegregationVelocity {
   double dws_dc(double c, double gammadot, double p, const Material& m) const;
   /// The dimensionless S(c) = w_s / (gammadot l) without pressure weakening.
   double S(double c, const Material& m) const;
+  /// dS/dc.
+  double dS_dc(double c, const Material& m) const;
 };
 
 const char* to_string(SegregationLaw law);
