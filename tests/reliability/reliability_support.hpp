@@ -2,16 +2,20 @@
 // Helpers for the reliability tests (header only; not a test executable):
 //   - run_granrt(): fork/exec the granrt binary with stdout/stderr on pipes (so a
 //     file-size limit in the child does not touch them), optional RLIMIT_FSIZE
-//     (disk full), optional uid drop (unreadable files when the tests run as root),
+//     (disk full), optional uid drop (unreadable files when the tests run as root; the
+//     binary is then run through a descriptor opened as root, so `nobody` needs no access
+//     to the directories above the build tree),
 //     a watchdog (a hang is reported, not waited for) and an address-space cap
 //     (a runaway allocation fails inside the child instead of taking the machine);
 //   - start_granrt()/wait_granrt(): the same, asynchronously, to send signals;
 //   - tree snapshots (to prove that nothing outside a run directory changed);
 //   - check_run_files(): every file under its final name is complete.
 #include <fcntl.h>
+#include <grp.h>
 #include <poll.h>
 #include <pwd.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -88,6 +92,40 @@ inline uid_t nobody_uid() {
   return pw ? pw->pw_uid : 65534;
 }
 
+/// A descriptor of the granrt binary that `nobody` can execute, opened while still root.
+/// A clone under a mode-0700 directory (`mktemp -d`) is out of `nobody`'s reach by path, but
+/// exec through a descriptor checks only the file itself. If the binary is not executable by
+/// others (a build under umask 077), an in-memory copy (mode 0777) is executed instead.
+/// Returns -1 (and the child then reports exec failure, exit 127) if neither works.
+inline int exec_fd_for_nobody(const char* path) {
+  const int fd = ::open(path, O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return -1;
+  struct stat st {};
+  if (::fstat(fd, &st) == 0 && (st.st_mode & S_IXOTH)) return fd;
+#ifdef MFD_EXEC
+  const unsigned flags = MFD_CLOEXEC | MFD_EXEC;
+#else
+  const unsigned flags = MFD_CLOEXEC;
+#endif
+  const int mem = ::memfd_create("granrt", flags);
+  if (mem < 0) {
+    ::close(fd);
+    return -1;
+  }
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n == 0) break;
+    if (n < 0 || ::write(mem, buf, static_cast<size_t>(n)) != n) {
+      ::close(mem);
+      ::close(fd);
+      return -1;
+    }
+  }
+  ::close(fd);
+  return mem;
+}
+
 inline Child start_granrt(const RunSpec& spec) {
   int out[2], err[2];
   if (::pipe2(out, O_CLOEXEC) != 0 || ::pipe2(err, O_CLOEXEC) != 0) throw std::runtime_error("pipe failed");
@@ -106,12 +144,17 @@ inline Child start_granrt(const RunSpec& spec) {
   for (auto& e : env_s) envp.push_back(e.data());
   envp.push_back(nullptr);
   const uid_t nobody = nobody_uid();
+  const bool drop = spec.drop_privileges && ::geteuid() == 0;
+  const int exec_fd = drop ? exec_fd_for_nobody(GRANRT_BINARY) : -1;
 
   Child c;
   c.started = std::chrono::steady_clock::now();
   c.timeout_s = spec.timeout_s;
   c.pid = ::fork();
-  if (c.pid < 0) throw std::runtime_error("fork failed");
+  if (c.pid < 0) {
+    if (exec_fd >= 0) ::close(exec_fd);
+    throw std::runtime_error("fork failed");
+  }
   if (c.pid == 0) {
     // child: only async-signal-safe calls from here on
     ::setpgid(0, 0);
@@ -129,12 +172,19 @@ inline Child start_granrt(const RunSpec& spec) {
       struct rlimit fs_lim {*spec.fsize_limit, *spec.fsize_limit};
       ::setrlimit(RLIMIT_FSIZE, &fs_lim);
     }
-    if (spec.drop_privileges && ::geteuid() == 0) {
-      if (::setgid(65534) != 0 || ::setuid(nobody) != 0) ::_exit(125);
+    if (drop) {
+      // The working directory was entered above as root; from here on `nobody` needs only
+      // search permission on it, not on the directories above it.
+      if (::setgroups(0, nullptr) != 0 || ::setgid(65534) != 0 || ::setuid(nobody) != 0) ::_exit(125);
+      if (exec_fd >= 0) ::fexecve(exec_fd, argv.data(), envp.data());
+      static const char msg[] = "reliability test: cannot execute granrt as nobody\n";
+      [[maybe_unused]] const ssize_t w = ::write(2, msg, sizeof msg - 1);
+      ::_exit(127);
     }
     ::execve(argv[0], argv.data(), envp.data());
     ::_exit(127);
   }
+  if (exec_fd >= 0) ::close(exec_fd);
   ::close(out[1]);
   ::close(err[1]);
   c.out_fd = out[0];

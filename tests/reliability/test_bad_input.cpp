@@ -374,7 +374,9 @@ TEST_P(BadInputTable, RejectedCleanly) {
   if (b.setup) b.setup(tmp.path());
   if (b.unreadable) {
     if (::geteuid() == 0) {
-      // root reads mode-000 files: drop to `nobody`, who must still reach the directory
+      // root reads mode-000 files: the run drops to `nobody`. It enters the scratch directory
+      // and opens the binary as root (run_granrt), so `nobody` needs search permission on the
+      // scratch directory only, whatever the modes of the directories above it and the build tree.
       fs::permissions(tmp.path(), fs::perms::owner_all | fs::perms::group_exec | fs::perms::others_exec);
     } else if (std::ifstream(tmp / "locked.toml")) {
       GTEST_SKIP() << "cannot make a file unreadable here";
