@@ -27,20 +27,27 @@ std::string Progress::format_duration(double s) {
   return buf;
 }
 
+std::string Progress::format(double t, double el, double rate, const std::string& extra) const {
+  // Percent of the whole run; ETA from this segment's progress over this segment's wall time.
+  const double run_frac = t1_ > run0_ ? std::clamp((t - run0_) / (t1_ - run0_), 0.0, 1.0) : 1.0;
+  const double seg_frac = t1_ > t0_ ? std::clamp((t - t0_) / (t1_ - t0_), 0.0, 1.0) : 1.0;
+  const double eta = seg_frac > 0 ? el * (1 - seg_frac) / seg_frac : NAN;
+  char q[128], buf[320];
+  std::snprintf(q, sizeof q, quantity_.c_str(), t, t1_);
+  std::snprintf(buf, sizeof buf, "[%s] %s (%.1f%%)  ETA %s  %.3g %s", label_.c_str(), q, 100 * run_frac,
+                format_duration(eta).c_str(), rate, unit_.c_str());
+  std::string line = buf;
+  if (!extra.empty()) line += "  " + extra;
+  return line;
+}
+
 std::string Progress::update(double t, double work, const std::string& extra) {
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
   if (since < interval_ && t < t1_) return "";
   const double el = std::chrono::duration<double>(now - start_).count();
-  const double frac = t1_ > t0_ ? std::clamp((t - t0_) / (t1_ - t0_), 0.0, 1.0) : 1.0;
-  const double eta = frac > 0 ? el * (1 - frac) / frac : NAN;
   const double rate = since > 0 ? (work - last_work_) / since : 0.0;
-  char q[128], buf[320];
-  std::snprintf(q, sizeof q, quantity_.c_str(), t, t1_);
-  std::snprintf(buf, sizeof buf, "[%s] %s (%.1f%%)  ETA %s  %.3g %s", label_.c_str(), q, 100 * frac,
-                format_duration(eta).c_str(), rate, unit_.c_str());
-  std::string line = buf;
-  if (!extra.empty()) line += "  " + extra;
+  const std::string line = format(t, el, rate, extra);
   if (!quiet_) std::cout << line << std::endl;
   last_ = now;
   last_work_ = work;

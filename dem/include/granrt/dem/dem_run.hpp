@@ -29,7 +29,8 @@
 //      output_interval), 0 = every output). Grid: nx = diagnostics.field_nx (0: W/d),
 //      height 1.25 H (room for the dilated flow), nz = diagnostics.field_nz (0: 1.25 H/d);
 //      kernel width dem.coarse_grain_width x d; one layer per cell row of thickness ~d.
-//      Progress line every run.progress_interval_s of wall time.
+//      Progress line every run.progress_interval_s of wall time (percent of the whole
+//      run, also after --restart; ETA from this segment's progress: progress.hpp).
 //   5. Checkpoints (checkpoints/ckpt_<step>.h5) every run.checkpoint_interval of simulated
 //      time and run.checkpoint_wall_s of wall time (checked every chunk of steps), and at
 //      the end: EngineState (engine_checkpoint.hpp), /series/csv (text), /spacetime,
