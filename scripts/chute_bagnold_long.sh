@@ -1,5 +1,5 @@
 #!/bin/sh
-# Long version of the thick-pile Bagnold check (issue 4 verification 6; tests/dem/test_chute_bagnold.cpp,
+# Long version of the thick-pile Bagnold check (docs/dem-chute.md; tests/dem/test_chute_bagnold.cpp,
 # DISABLED_LongThickPileThreeSeeds): 538 grains, H = 20d, W = L = 5d, 24 deg, t_c = 1e-3 s, 30 s of flow
 # (14 s spin-up, 16 s averaged in eight 2 s blocks) for seeds 1-3. Cost: 3 x 1.5e6 steps x 538 grains =
 # 2.4e9 particle-steps, ~5 CPU-minutes on one core (single-threaded, nice -n 10).

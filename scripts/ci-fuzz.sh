@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Bounded libFuzzer runs of the parsers (issue 7): builds the `fuzz` preset
+# Bounded libFuzzer runs of the parsers (docs/reliability.md, Fuzzing): builds the `fuzz` preset
 # (clang, ASan + UBSan + libFuzzer, build-fuzz/) and runs each harness from its
 # seed corpus for FUZZ_SECONDS (default 60) with -rss_limit_mb=2048 -timeout=10.
 # Fails on any crash, sanitizer report, leak, out-of-memory or hang (libFuzzer

@@ -26,7 +26,8 @@ OUT_DIR/layers_steady.csv, one row per layer, averaged over the steady window (d
                   zero mean displacement), so at steady state ws_drift = ws_balance if the
                   continuum's flux w_s c (1 - c) - D dc/dz, with D the self-diffusivity, is right
   lambda_closure_d  the same ratio implied by the calibration file's laws, S(c) l / (kappa_z d_bar^2)
-                  (fan/duan with the file's length scale and pressure weakening), * d_small
+                  (fan/duan/asymmetric as continuum/closures/segregation_velocity.hpp, with the file's
+                  length scale and pressure weakening), * d_small
   ratio           lambda_d / lambda_closure_d (1 = the closure reproduces the DEM's steady profile)
 
 Two independent estimates of w_s per layer: ws_balance needs only the profile and D_z, ws_drift
@@ -63,8 +64,13 @@ def closure_lambda(cal, c, p, size_ratio, density_ratio, d_small, rho_small, g):
     seg, dif = cal["segregation"], cal["diffusion"]
     val = lambda e, d=0.0: float(seg[e]["value"]) if e in seg else d
     lnRd, lnRr = math.log(size_ratio), math.log(density_ratio)
-    S = val("C_size") * lnRd - val("C_dens") * lnRr
-    if seg.get("law", "fan") == "duan":
+    law = seg.get("law", "fan")
+    if law == "asymmetric":
+        S = (val("C_size") * lnRd * math.exp(val("beta_size") * (c - 0.5))
+             - val("C_dens") * lnRr * math.exp(val("beta_dens") * (c - 0.5)))
+    else:
+        S = val("C_size") * lnRd - val("C_dens") * lnRr
+    if law == "duan":
         S += c * (val("C_size_c") * lnRd - val("C_dens_c") * lnRr)
     d_l = size_ratio * d_small
     d_bar = c * d_l + (1 - c) * d_small

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Extract the DEM side of the closure test (issue 5) from a `granrt dem` run directory.
+"""Extract the DEM side of the closure test (docs/calibration.md) from a `granrt dem` run directory.
 
     scripts/closure_reference.py DEM_RUN_DIR OUT_DIR [--window T0 T1]
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""DEM stiffness study (issue 4, docs/dem-stiffness.md): the homogeneous H = 20d mixture
+"""DEM stiffness study (docs/dem-stiffness.md): the homogeneous H = 20d mixture
 (R_d = 2, R_rho = 1.5) of cases/stiffness/homogeneous_H20_W8_L8.toml at t_c = 1e-4 (paper),
 3e-4 and 1e-3 s, e = 0.87 and dt = t_c/50 fixed, the same 10 s window; seeds 1 (all), 2 (3e-4,
 1e-3) and 3 (1e-3) for the run-to-run noise.

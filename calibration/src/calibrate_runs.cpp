@@ -197,6 +197,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   res.segregation_law = continuum::to_string(ch.candidate.law);
   res.segregation_length = continuum::to_string(ch.candidate.length);
   res.pressure_weakening = ch.candidate.pressure_weakening;
+  res.inertial_dependence = ch.candidate.inertial_dependence;
   {
     double cl = 1, chh = 0, gl = 1e300, gh = 0, pl = 1e300, ph = 0;
     std::set<double> rr;
@@ -247,6 +248,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       res.segregation_law = base.settings.at("segregation.law");
       res.segregation_length = base.settings.at("segregation.length_scale");
       res.pressure_weakening = base.settings.at("segregation.pressure_weakening") == "true";
+      res.inertial_dependence = base.settings.at("segregation.inertial_dependence") == "true";
       res.law_source = "from " + from;
     }
     std::string kept;

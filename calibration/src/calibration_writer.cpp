@@ -48,7 +48,8 @@ const char* section_comment(const std::string& section) {
            "# fan : w_s = gammadot l (C_size ln R_d - C_dens ln R_rho)\n"
            "# duan: w_s = gammadot l [(C_size ln R_d - C_dens ln R_rho) + c (C_size_c ln R_d - C_dens_c ln R_rho)]\n"
            "# asymmetric: w_s = gammadot l [C_size ln R_d e^(beta_size (c - 1/2)) - C_dens ln R_rho e^(beta_dens (c - 1/2))]\n"
-           "# pressure_weakening: w_s / (1 + p / (C_p rho_p g d_bar))";
+           "# pressure_weakening: w_s / (1 + p / (C_p rho_p g d_bar))\n"
+           "# inertial_dependence: w_s (I / 0.1)^(-n_I), I = gammadot d_bar / sqrt(p / rho_p) in [1e-3, 10]";
   if (section == "diffusion") return "# D_x = kappa_x gammadot d_bar^2, D_z = kappa_z gammadot d_bar^2";
   if (section == "viscosity") return "# eta_t = factor * mu(I) p / gammadot (secant), regularised over surface_layer d_bar";
   return "";
@@ -103,7 +104,7 @@ std::string calibration_text(const CalibrationResults& r, const CalibrationProve
      << "\n";
   std::string current;
   auto entry_needed = [&](const std::string& name) {
-    return continuum::calibration_entry_used(name, r.segregation_law, r.pressure_weakening);
+    return continuum::calibration_entry_used(name, r.segregation_law, r.pressure_weakening, r.inertial_dependence);
   };
   for (const auto& spec : continuum::calibration_entry_specs()) {
     const std::string section = spec.name.substr(0, spec.name.find('.'));
@@ -113,7 +114,8 @@ std::string calibration_text(const CalibrationResults& r, const CalibrationProve
          << section_comment(section) << "\n";
       if (section == "segregation") {
         os << "[segregation]\nlaw = " << quote(r.segregation_law) << "\nlength_scale = " << quote(r.segregation_length)
-           << "\npressure_weakening = " << (r.pressure_weakening ? "true" : "false") << "\n";
+           << "\npressure_weakening = " << (r.pressure_weakening ? "true" : "false")
+           << "\ninertial_dependence = " << (r.inertial_dependence ? "true" : "false") << "\n";
         if (!r.law_source.empty()) os << "law_source = " << quote(r.law_source) << "\n";
         os << "\n";
       }

@@ -17,7 +17,7 @@ using continuum::SegregationVelocity;
 
 std::string SegregationCandidate::label() const {
   return std::string(continuum::to_string(law)) + "/" + continuum::to_string(length) +
-         (pressure_weakening ? "/pressure" : "");
+         (pressure_weakening ? "/pressure" : "") + (inertial_dependence ? "/inertial" : "");
 }
 
 static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
@@ -31,6 +31,7 @@ static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
     n.push_back("beta_dens");
   }
   if (c.pressure_weakening) n.push_back("C_p");
+  if (c.inertial_dependence) n.push_back("n_I");
   return n;
 }
 
@@ -52,7 +53,9 @@ static SegregationVelocity make_closure(const SegregationCandidate& c, const Eig
     s.beta_size = q[j++];
     s.beta_dens = q[j++];
   }
-  s.C_p = c.pressure_weakening ? q[j] : 1.0;
+  s.C_p = c.pressure_weakening ? q[j++] : 1.0;
+  s.inertial_dependence = c.inertial_dependence;
+  s.n_I = c.inertial_dependence ? q[j++] : 0.0;
   return s;
 }
 
@@ -62,7 +65,8 @@ std::vector<SegregationCandidate> all_segregation_candidates() {
   std::vector<SegregationCandidate> out;
   for (auto law : {SegregationLaw::fan, SegregationLaw::duan, SegregationLaw::asymmetric})
     for (bool pw : {false, true})
-      for (auto len : {SegregationLength::d_small, SegregationLength::d_bar}) out.push_back({law, len, pw});
+      for (auto len : {SegregationLength::d_small, SegregationLength::d_bar})
+        for (bool inertial : {false, true}) out.push_back({law, len, pw, inertial});
   return out;
 }
 
@@ -121,14 +125,15 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
             p0[j++] = beta;
             p0[j++] = beta;
           }
-          if (cand.pressure_weakening) p0[j] = cp;
+          if (cand.pressure_weakening) p0[j++] = cp;
+          if (cand.inertial_dependence) p0[j++] = 0.0;
           starts.push_back(p0);
           if (cand.law != SegregationLaw::asymmetric) break;
         }
         if (!cand.pressure_weakening) break;
       }
       std::vector<bool> positive(names.size(), false);
-      if (cand.pressure_weakening) positive.back() = true;
+      if (cand.pressure_weakening) positive[cand.inertial_dependence ? names.size() - 2 : names.size() - 1] = true;
       cf.fit = weighted_least_squares_multistart(what, names, y, s, model, starts, positive, opt);
       // A law whose coefficients the calibration file cannot hold is not a usable result.
       std::string outside;

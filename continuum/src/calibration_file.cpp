@@ -58,7 +58,9 @@ double as_number(const toml::value& v) {
 }
 }  // namespace
 
-bool calibration_entry_used(const std::string& name, const std::string& segregation_law, bool pressure_weakening) {
+bool calibration_entry_used(const std::string& name, const std::string& segregation_law, bool pressure_weakening,
+                            bool inertial_dependence) {
+  if (name == "segregation.n_I") return inertial_dependence;
   if (name == "segregation.C_size_c" || name == "segregation.C_dens_c") return segregation_law == "duan";
   if (name == "segregation.beta_size" || name == "segregation.beta_dens") return segregation_law == "asymmetric";
   if (name == "segregation.C_p") return pressure_weakening;
@@ -80,6 +82,7 @@ const std::vector<CalibrationEntrySpec>& calibration_entry_specs() {
       {"segregation.beta_size", "-", -10.0, 10.0, true, true, "asymmetric law: c-exponent of the size term"},
       {"segregation.beta_dens", "-", -10.0, 10.0, true, true, "asymmetric law: c-exponent of the density term"},
       {"segregation.C_p", "-", 0.0, 1e6, false, true, "pressure-weakening scale p_ref = C_p rho_p g d_bar"},
+      {"segregation.n_I", "-", -5.0, 5.0, true, true, "inertial-number exponent: w_s ∝ (I / 0.1)^(-n_I)"},
       {"diffusion.kappa_x", "-", 0.0, 10.0, true, true, "diffusivity coefficient across the flow: D_x = kappa_x gammadot d_bar^2"},
       {"diffusion.kappa_z", "-", 0.0, 10.0, true, true, "diffusivity coefficient normal to the bed: D_z = kappa_z gammadot d_bar^2"},
       {"viscosity.factor", "-", 0.0, 1e6, false, true, "transverse viscosity over the secant mu(I) viscosity"},
@@ -160,6 +163,9 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
     if (!v->is_boolean()) fail(key, "must be true or false");
     return v->as_boolean();
   };
+  auto get_bool_or = [&](const std::string& key, bool def) -> bool {  // optional switch
+    return find_path(root, key) ? get_bool(key) : def;
+  };
 
   CalibrationFile cal;
   cal.path = origin;
@@ -177,14 +183,16 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   const std::string law = get_string("segregation.law", {"fan", "duan", "asymmetric"});
   const std::string len = get_string("segregation.length_scale", {"d_small", "d_bar"});
   const bool weak = get_bool("segregation.pressure_weakening");
+  const bool inertial = get_bool_or("segregation.inertial_dependence", false);
   const std::string visc = get_string("viscosity.law", {"secant"});
   cal.settings["segregation.law"] = law;
   cal.settings["segregation.length_scale"] = len;
   cal.settings["segregation.pressure_weakening"] = weak ? "true" : "false";
+  cal.settings["segregation.inertial_dependence"] = inertial ? "true" : "false";
   cal.settings["viscosity.law"] = visc;
 
   for (const auto& spec : calibration_entry_specs()) {
-    const bool needed = calibration_entry_used(spec.name, law, weak);
+    const bool needed = calibration_entry_used(spec.name, law, weak, inertial);
     const toml::value* t = find_path(root, spec.name);
     if (!t) {
       if (needed) fail(spec.name, "missing (" + spec.doc + ")");
@@ -247,6 +255,8 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   s.beta_dens = val("segregation.beta_dens", 0);
   s.pressure_weakening = weak;
   s.C_p = val("segregation.C_p", 1.0);
+  s.inertial_dependence = inertial;
+  s.n_I = val("segregation.n_I", 0.0);
   cal.diffusivity = {val("diffusion.kappa_x", 0), val("diffusion.kappa_z", 0)};
   cal.viscosity = {val("viscosity.factor", 1.0), val("viscosity.surface_layer", 0.5)};
   return cal;

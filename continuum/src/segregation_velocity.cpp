@@ -1,6 +1,7 @@
 // Segregation velocity laws (see closures/segregation_velocity.hpp).
 #include "granrt/continuum/closures/segregation_velocity.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "granrt/continuum/material.hpp"
@@ -44,8 +45,28 @@ static double weakening(const SegregationVelocity& s, double c, double p, const 
   return 1.0 / (1.0 + p / p_ref);
 }
 
+// (I / I_ref)^(-n_I) and its c-derivative at fixed gammadot, p (through d_bar(c), rho_p(c)).
+static void inertial_factor(const SegregationVelocity& s, double c, double gammadot, double p, const Material& m,
+                            double& f, double& df) {
+  f = 1.0, df = 0.0;
+  if (!s.inertial_dependence || s.n_I == 0.0) return;
+  if (!(p > 0.0) || !(gammadot > 0.0)) {  // free surface / no shear: the clamp's end
+    f = std::pow((p > 0.0 ? SegregationVelocity::I_min : SegregationVelocity::I_max) / SegregationVelocity::I_ref, -s.n_I);
+    return;
+  }
+  const double I = gammadot * m.d_bar(c) / std::sqrt(p / m.rho_p(c));
+  const double Ic = std::clamp(I, SegregationVelocity::I_min, SegregationVelocity::I_max);
+  f = std::pow(Ic / SegregationVelocity::I_ref, -s.n_I);
+  if (Ic != I) return;
+  // dI/dc = I (d_bar'/d_bar + rho_p'/(2 rho_p))
+  const double dI = I * ((m.d_large() - m.d_small) / m.d_bar(c) + 0.5 * (m.rho_large() - m.rho_small) / m.rho_p(c));
+  df = -s.n_I * f * dI / I;
+}
+
 double SegregationVelocity::w_s(double c, double gammadot, double p, const Material& m) const {
-  return gammadot * length_scale(length, c, m) * S(c, m) * weakening(*this, c, p, m);
+  double fi, dfi;
+  inertial_factor(*this, c, gammadot, p, m, fi, dfi);
+  return gammadot * length_scale(length, c, m) * S(c, m) * weakening(*this, c, p, m) * fi;
 }
 
 double SegregationVelocity::dws_dc(double c, double gammadot, double p, const Material& m) const {
@@ -62,7 +83,9 @@ double SegregationVelocity::dws_dc(double c, double gammadot, double p, const Ma
     f = 1.0 / (1.0 + p / p_ref);
     df = f * f * p * dp_ref / (p_ref * p_ref);
   }
-  return gammadot * (dl * s * f + l * ds * f + l * s * df);
+  double fi, dfi;
+  inertial_factor(*this, c, gammadot, p, m, fi, dfi);
+  return gammadot * ((dl * s * f + l * ds * f + l * s * df) * fi + l * s * f * dfi);
 }
 
 const char* to_string(SegregationLaw law) {

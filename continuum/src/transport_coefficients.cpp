@@ -65,7 +65,7 @@ void ClosureCoefficients::operator()(const std::vector<double>& c, double, Trans
   const int nx = g_.nx, nz = g_.nz;
   const bool need_shear = sw_.segregation || (sw_.diffusion && !sw_.diffusivity_value);
   if (need_shear) base_->compute(c, state_);
-  const bool c_dependent_ws = sw_.segregation && seg_.law != SegregationLaw::fan;
+  const bool c_dependent_ws = sw_.segregation && (seg_.law != SegregationLaw::fan || seg_.inertial_dependence);
   if (c_dependent_ws) out.ws_rate.assign(out.ws.size(), 0.0);
   else out.ws_rate.clear();
   // z-faces (interior only; the walls carry no flux).

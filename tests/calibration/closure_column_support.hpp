@@ -127,6 +127,17 @@ ClosureResult closure(const std::string& name, const std::string& case_file) {
     if (c.real("material.density_ratio") != 1.0)
       band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.segregation.C_dens += s * se("segregation.C_dens"); }));
     band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.diffusivity.kappa_z += s * se("diffusion.kappa_z"); }));
+    // The law's shape coefficients, where the law has them (asymmetry exponents, pressure scale).
+    const auto& sv = m0.calibration.segregation;
+    if (sv.law == granrt::continuum::SegregationLaw::asymmetric) {
+      band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.segregation.beta_size += s * se("segregation.beta_size"); }));
+      if (c.real("material.density_ratio") != 1.0)
+        band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.segregation.beta_dens += s * se("segregation.beta_dens"); }));
+    }
+    if (sv.pressure_weakening)
+      band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) {
+        m.calibration.segregation.C_p = std::max(1e-6, m.calibration.segregation.C_p + s * se("segregation.C_p"));
+      }));
   }
   ClosureResult r;
   r.central = central;

@@ -46,7 +46,7 @@ CalibrationResults results(const std::string& law, bool weak) {
       {"packing.phi_small", 0.591},    {"packing.phi_large", 0.583},     {"packing.mix_excess", 0.0123},
       {"segregation.C_size", 0.244},   {"segregation.C_dens", 0.09},     {"segregation.C_size_c", -0.11},
       {"segregation.C_dens_c", 0.05},  {"segregation.beta_size", 2.1},   {"segregation.beta_dens", 0.7},
-      {"segregation.C_p", 3.5},        {"diffusion.kappa_x", 0.031},     {"diffusion.kappa_z", 0.047},
+      {"segregation.C_p", 3.5},        {"segregation.n_I", 0.4},        {"diffusion.kappa_x", 0.031},     {"diffusion.kappa_z", 0.047},
       {"viscosity.factor", 1.0},       {"viscosity.surface_layer", 0.5}};
   size_t i = 0;
   for (const auto& spec : granrt::continuum::calibration_entry_specs()) {

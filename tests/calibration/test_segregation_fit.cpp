@@ -124,6 +124,20 @@ TEST(SegregationFit, AsymmetricTruthIsChosenAndRecovered) {
   for (const auto& sc : f.sign_changes) EXPECT_FALSE(sc.predicted) << sc.density_ratio;
 }
 
+TEST(SegregationFit, InertialNumberExponentIsRecovered) {
+  std::mt19937_64 rng(11);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  t.inertial_dependence = true;
+  t.n_I = 0.8;
+  const SegregationFit f = fit_segregation(samples(t, rng));
+  const auto& ch = f.chosen();
+  EXPECT_TRUE(ch.candidate.inertial_dependence) << ch.candidate.label();
+  EXPECT_LT(std::abs(ch.fit.value("n_I") - t.n_I), 4 * ch.fit.std_error("n_I")) << ch.candidate.label();
+  if (ch.candidate.label() == "fan/d_small/inertial") expect_recovered(ch.fit, t);
+}
+
 TEST(SegregationFit, DuanStandardErrorsMatchMonteCarloSpread) {
   std::mt19937_64 rng(33);
   const SegregationVelocity t = duan_truth();

@@ -127,6 +127,33 @@ TEST(SegregationVelocity, AsymmetricLawIsConvexAndReducesToFan) {
   }
 }
 
+TEST(SegregationVelocity, InertialNumberDependenceIsAPowerOfIAndClamped) {
+  Material m;
+  SegregationVelocity plain, s;
+  s.inertial_dependence = true;
+  s.n_I = 1.5;
+  const double c = 0.3, p = 400.0, I_ref = SegregationVelocity::I_ref;
+  // The shear rate where I = I_ref: no change there; w_s ∝ gammadot^(1 - n_I) at fixed p.
+  const double gd_ref = I_ref * std::sqrt(p / m.rho_p(c)) / m.d_bar(c);
+  EXPECT_NEAR(s.w_s(c, gd_ref, p, m), plain.w_s(c, gd_ref, p, m), 1e-15);
+  EXPECT_NEAR(s.w_s(c, 4 * gd_ref, p, m) / s.w_s(c, gd_ref, p, m), std::pow(4.0, 1.0 - 1.5), 1e-12);
+  // p -> 0 (free surface): I is clamped at I_max, the factor stays finite.
+  const double at_surface = s.w_s(c, gd_ref, 0.0, m);
+  EXPECT_TRUE(std::isfinite(at_surface));
+  EXPECT_NEAR(at_surface / plain.w_s(c, gd_ref, 0.0, m), std::pow(SegregationVelocity::I_max / I_ref, -1.5), 1e-12);
+  // dws/dc (d_bar and rho_p move I with c) against a central difference, with the other laws on.
+  s.law = SegregationLaw::asymmetric;
+  s.beta_size = 2.0;
+  s.beta_dens = 1.0;
+  s.length = SegregationLength::d_bar;
+  s.pressure_weakening = true;
+  for (double cc : {0.1, 0.5, 0.85}) {
+    const double e = 1e-6;
+    const double fd = (s.w_s(cc + e, 7.0, p, m) - s.w_s(cc - e, 7.0, p, m)) / (2 * e);
+    EXPECT_NEAR(s.dws_dc(cc, 7.0, p, m), fd, 1e-7 * std::fabs(fd) + 1e-12) << "c = " << cc;
+  }
+}
+
 TEST(SegregationVelocity, PressureWeakeningHalvesAtTheReferencePressure) {
   Material m;
   SegregationVelocity s;

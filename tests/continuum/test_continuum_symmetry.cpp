@@ -1,4 +1,4 @@
-// Symmetry of the continuum driver (issue 3, verification 6).
+// Symmetry of the continuum driver (docs/verification.md, Symmetry).
 //
 // 1. Mirror symmetry. cases/verification/symmetry_two_layer_R1.5.toml: the full granular model
 //    (mu(I) viscosity, segregation, diffusion, calibrated density) from a two-layer start whose

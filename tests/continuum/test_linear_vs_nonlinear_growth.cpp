@@ -1,5 +1,6 @@
 // The nonlinear continuum solver's early exponential growth against the linear stability code's
-// sigma(k), on the same base state and wavenumber (issue 6, verification item 2; tolerance 3%).
+// sigma(k), on the same base state and wavenumber (docs/stability.md, Nonlinear continuum vs
+// sigma(k); tolerance 3%).
 //
 // The continuum is assembled from the same library pieces, in the same way, as `granrt continuum`
 // (continuum_run.cpp steps 1 and 3–5: make_base_flow, ClosureCoefficients, TransverseFlow with the

@@ -8,7 +8,7 @@
 //
 // Expected order: second-order fluxes; the TVD limiter clips the slope to zero at the
 // extrema of c (lines in 2D), first-order there, which costs O(h) in O(1/h) of the
-// O(1/h^2) cells: L1 order -> 2 (asserted >= 1.7 on the finest pair, the threshold
+// O(1/h^2) cells: L1 order -> 2 (asserted >= 1.7 on the finest pair, the required order
 // for smooth fields), L_inf order ~ 1 or better.
 #include <gtest/gtest.h>
 

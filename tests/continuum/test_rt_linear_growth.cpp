@@ -1,4 +1,4 @@
-// Linear Rayleigh–Taylor growth in the full nonlinear continuum solver (issue 3, verification 3).
+// Linear Rayleigh–Taylor growth in the full nonlinear continuum solver (docs/verification.md).
 //
 // `granrt continuum cases/verification/rt_linear_equal_viscosity.toml`: the plain two-fluid mode of
 // the solver (viscosity constant, segregation and diffusion off, density linear, theta = 0,

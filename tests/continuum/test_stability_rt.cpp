@@ -1,7 +1,8 @@
 // Linear Rayleigh–Taylor of two superposed equal-viscosity layers: the collocation operator
 // (variable-viscosity Stokes + linearised concentration, W eliminated) against the analytic
 // layered-Stokes result (granrt/continuum/rt_analytic.hpp, the 8x8 interface system) for all wall
-// pairs, within 0.5% (the verification tolerance of issue 6).
+// pairs, within 0.5% (the required accuracy; the measured errors are in docs/stability.md,
+// Verification).
 //
 // Why the numbers must agree: with segregation and diffusion off, sigma c^ = -W dc0/dz, and a
 // density step smoothed as tanh((z - z_i)/delta) differs from the sharp interface by

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers for the chute-flow tests (issue 4 verification 6): time-averaged downslope velocity
+// Helpers for the chute-flow tests (docs/dem-chute.md): time-averaged downslope velocity
 // and solid-volume profiles in z bins, the overburden depth, and the fit of the velocity deficit
 // to a power of the depth, v(z) = v0 - A zeta(z)^alpha.
 //

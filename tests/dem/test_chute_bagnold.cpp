@@ -1,4 +1,5 @@
-// Thick-pile steady chute flow: the Bagnold profile (issue 4 verification 6).
+// Thick-pile steady chute flow: the Bagnold profile (docs/dem-chute.md; docs/model.md §6, DEM
+// verification: steady chute flow profile).
 //
 // Set-up: one species (small grains, diameters uniform in [0.85, 1.15] d), H = 20 d of
 // solid-fraction-0.58 material (538 grains) on the rough base, periodic W = L = 5 d (the cell-list minimum for

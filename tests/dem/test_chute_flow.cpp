@@ -1,4 +1,4 @@
-// A small steady chute flow (issue 4 verification 6), judged on an ensemble of seeds.
+// A small steady chute flow (docs/dem-chute.md), judged on an ensemble of seeds.
 //
 // 316 small grains (polydisperse 0.95–1.05 d) in a periodic 6 d x 6 d cell, depth 8 d on
 // the rough base, slope 26 deg, from the full preparation (base, random placement, settle,

@@ -1,7 +1,7 @@
-// Head-on binary collisions (issue 4 verification 1). A linear spring-dashpot pair with
-// k_n = m_eff (pi^2 + ln^2 e)/t_c^2 and gamma_n = -2 m_eff ln e / t_c is a damped
-// oscillator of damped frequency pi/t_c: the contact lasts exactly t_c and the normal
-// speed ratio is exactly e (at nominal size).
+// Head-on binary collisions (docs/model.md §6: a head-on collision gives e and t_c).
+// A linear spring-dashpot pair with k_n = m_eff (pi^2 + ln^2 e)/t_c^2 and
+// gamma_n = -2 m_eff ln e / t_c is a damped oscillator of damped frequency pi/t_c: the
+// contact lasts exactly t_c and the normal speed ratio is exactly e (at nominal size).
 //
 // Discretisation (theory, velocity Verlet at dt = t_c/50, as LAMMPS): the dashpot force
 // jumps at the start (to +gamma_n |v_in|) and at the end (from -gamma_n v_out) of a
@@ -10,9 +10,9 @@
 //   |de/e| <= gamma_n dt / m_eff = 2 |ln e| dt / t_c = 0.557%   (plus the O((w dt)^2/24)
 // = 0.016% Verlet phase error), depending on where the contact starts within a step;
 // averaged over entry phases it cancels. Finding: a single collision can therefore miss the
-// issue's 0.5% (measured worst case +0.51%, for ~10% of phases); the phase average is
+// 0.5% tolerance on e (measured worst case +0.51%, for ~10% of phases); the phase average is
 // within 0.05%. The test checks: the average over 20 uniformly spaced entry phases within
-// the issue's 0.5% (e) and 1% (t_c), and every single collision within the theoretical
+// the 0.5% tolerance (e) and 1% (t_c), and every single collision within the theoretical
 // bound 0.557% + 0.016% (e) and 1% (t_c).
 //
 // Measurement: the surface gap s(t) = |r_i - r_j| - (R_i + R_j) is linear in time in free

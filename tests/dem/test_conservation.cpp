@@ -1,4 +1,4 @@
-// Conservation (issue 4 verification 3).
+// Conservation (docs/model.md §6: energy conservation with no damping, momentum conservation).
 //
 // Energy: 512 polydisperse spheres on a cubic lattice of spacing 1.1 d filling the
 // periodic 8.8 d x 8.8 d box (solid fraction 0.39, random velocities up to 0.2 m/s, no
@@ -10,8 +10,8 @@
 //   (a) over the same span (50 t_c) at dt = t_c/50, /100, /200, /400: the error falls
 //       with every halving of dt (the fitted order is printed; single chaotic trajectories
 //       scatter too much for a sharper order criterion);
-//   (b) the issue's 1e-6 over 10^4 steps at dt = t_c/400, where theory puts the error at
-//       (pi/400)^2/4 x (elastic fraction ~1.5%) ~ 2e-7;
+//   (b) a relative error below 1e-6 over 10^4 steps at dt = t_c/400, where theory puts
+//       the error at (pi/400)^2/4 x (elastic fraction ~1.5%) ~ 2e-7;
 //   (c) over 10^4 steps at the paper's dt = t_c/50 the same 1e-6 scaled by the second-order
 //       factor (400/50)^2 = 64.
 // Finding: at the production dt = t_c/50 the packing conserves energy to ~1e-5 – 3e-5 over

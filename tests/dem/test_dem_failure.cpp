@@ -1,4 +1,4 @@
-// A DEM run that fails reports it (issue 7 numerical guards): on the tiny case with an
+// A DEM run that fails reports it (numerical guards, docs/reliability.md): on the tiny case with an
 // overlap limit far below the static overlap of the settled bed (1e-5 d_small; the weight
 // of a few grains on contacts with t_c = 3e-4 s gives ~1e-4 d_small), the overlap guard
 // fires during settling. `granrt dem` must exit 1 (not 2, not a crash) with one error
@@ -34,7 +34,7 @@ TEST(DemFailure, OverlapGuardGivesExitOneAndFailedSummary) {
   EXPECT_EQ(s.at("solver").str, "dem");
 }
 
-// Issue 4, bad input: a slope above the angle where mu(I) has no steady flow (atan mu_2 =
+// Questionable input: a slope above the angle where mu(I) has no steady flow (atan mu_2 =
 // 32.7 deg) is allowed (accelerating flows are legitimate runs) but warned about, on stderr
 // and in the run log; a slope below it gives no warning.
 TEST(DemFailure, RunawaySlopeWarnsButRuns) {

@@ -1,4 +1,4 @@
-// Exact restart of `granrt dem` (issue 7, DEM part): on the tiny case (dem_cli_support.hpp,
+// Exact restart of `granrt dem` (checkpoints, dem_run.hpp step 5): on the tiny case (dem_cli_support.hpp,
 // dt = 6e-6 s), a run to 2T = 0.018 s (3000 steps, re-sorts every 500 steps, list rebuilds
 // and periodic wraps in between) and a run to T = 0.009 s followed by `--restart` from its
 // final checkpoint to 2T (into a new run directory) must end bit-identical:

@@ -1,4 +1,5 @@
-// The run-directory contract of `granrt dem` (issue 2 outputs, issue 4 DEM outputs) on the
+// The run-directory contract of `granrt dem` (README.md, "Outputs: the run directory", and the
+// DEM's particle snapshots and stress fields) on the
 // tiny case (dem_cli_support.hpp), run to t = 0.006 s with outputs every 0.003 s:
 //   - every contract file exists: case.resolved.toml, summary.json, timeseries.csv,
 //     data.h5, data.xdmf, log.txt, fields/NNNNNN.h5, particles/NNNNNN.h5, a checkpoint;

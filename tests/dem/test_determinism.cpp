@@ -1,4 +1,5 @@
-// Reproducibility (issue 4 verification 5, and the exact-restart design of issue 7).
+// Reproducibility (same case and seed, same particles; the basis of the exact restart of
+// dem_run.hpp).
 //
 // 1. The same case and seed give bit-identical particles after preparation (rough base,
 //    random placement, settling, tilt) and after a stretch of chute flow; another seed

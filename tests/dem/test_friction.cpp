@@ -1,4 +1,4 @@
-// Friction (issue 4 verification 2): the Cundall–Strack tangential law with Coulomb limit.
+// Friction (docs/model.md §6: the Coulomb limit): the Cundall–Strack tangential law with Coulomb limit.
 //
 // 1. Coulomb limit per step: |F_t| <= mu |F_n| at every step of oblique impacts (pair and
 //    floor), with equality while the contact slides.

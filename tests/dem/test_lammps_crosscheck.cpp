@@ -1,4 +1,4 @@
-// LAMMPS cross-check (issue 4, verification 7): a tiny chute (W = L = 8 d, H = 6 d,
+// LAMMPS cross-check (docs/performance-dem.md, Cross-check test): a tiny chute (W = L = 8 d, H = 6 d,
 // paper contacts t_c = 1e-4 s, dt = t_c/50, theta = 23 deg) is prepared by granrt,
 // exported (lammps_export.hpp), run by `lmp`, and run by granrt's engine from the same
 // data file (so both start from bit-identical particles with zero springs).

@@ -1,4 +1,4 @@
-// Periodic images and the frozen base (issue 4 verification 4).
+// Periodic images and the frozen base (docs/model.md §6: periodic images; the base never moves).
 //
 // 1. A contact across the x boundary, the y boundary or the corner gives the same forces
 //    and torques as the same pair translated into the interior: the image shift only

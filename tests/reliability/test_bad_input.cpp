@@ -1,4 +1,4 @@
-// Bad input everywhere (issue 7): a table of bad command lines, case files,
+// Bad input everywhere (docs/reliability.md, Bad input): a table of bad command lines, case files,
 // calibration files, output directories and a simulated full disk, across every
 // subcommand. Each must give exit 2 (bad input) or 1 (run-time I/O failure), a
 // one-line "granrt: error: ..." / "granrt: run failed: ..." message naming the

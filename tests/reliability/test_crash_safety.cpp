@@ -1,4 +1,4 @@
-// Crash safety of the continuum driver (issue 7):
+// Crash safety of the continuum driver (docs/reliability.md, Crash safety):
 //   - SIGKILL at seeded random moments, and at moments when a file is being written
 //     (a temporary ".NAME.tmp-PID-N" is present in the run directory): afterwards every
 //     file under its final name is complete (HDF5 full read, timeseries.csv parses,

@@ -44,9 +44,10 @@ std::string repository_relative(const std::string& dir);
 
 struct CalibrationResults {
   std::map<std::string, continuum::CalibrationEntry> entries;  ///< by dotted spec name; units filled from the spec
-  std::string segregation_law = "fan";            ///< "fan" | "duan"
+  std::string segregation_law = "fan";            ///< "fan" | "duan" | "asymmetric"
   std::string segregation_length = "d_small";     ///< "d_small" | "d_bar"
   bool pressure_weakening = false;
+  bool inertial_dependence = false;
   std::string law_source;                         ///< why this law (model selection)
   std::string viscosity_law = "secant";
   std::vector<std::string> notes;                 ///< comment lines at the top

@@ -19,6 +19,7 @@
 //                                 - C_dens ln R_rho e^{beta_dens (c - 1/2)}]   (convex in c)
 //   + pressure weakening (Trewhela, Ancey & Gray 2021 form):
 //          w_s -> w_s / (1 + p / (C_p rho_p g d_bar))
+//   + inertial-number dependence: w_s -> w_s (I / 0.1)^(-n_I)
 //   l = d_small or d_bar.
 //
 // Every candidate (law x weakening x length scale) is fitted by weighted least squares
@@ -58,14 +59,15 @@ struct SegregationCandidate {
   continuum::SegregationLaw law = continuum::SegregationLaw::fan;
   continuum::SegregationLength length = continuum::SegregationLength::d_small;
   bool pressure_weakening = false;
-  std::string label() const;  ///< e.g. "duan/d_bar/pressure"
+  bool inertial_dependence = false;
+  std::string label() const;  ///< e.g. "duan/d_bar/pressure", "asymmetric/d_small/pressure/inertial"
 };
 
 struct SegregationCandidateFit {
   SegregationCandidate candidate;
   bool ok = false;
   std::string rejected;  ///< reason when !ok
-  FitResult fit;         ///< parameters C_size, C_dens [, C_size_c, C_dens_c | beta_size, beta_dens] [, C_p]
+  FitResult fit;         ///< parameters C_size, C_dens [, C_size_c, C_dens_c | beta_size, beta_dens] [, C_p] [, n_I]
   continuum::SegregationVelocity closure() const;  ///< the fitted closure
 };
 
@@ -84,7 +86,7 @@ struct SegregationFit {
   const SegregationCandidateFit& chosen() const { return candidates.at(static_cast<size_t>(best)); }
 };
 
-/// All 12 candidates (3 laws x weakening x length scale) by default.
+/// All 24 candidates (3 laws x length scale x pressure weakening x inertial dependence) by default.
 std::vector<SegregationCandidate> all_segregation_candidates();
 
 /// Fit the candidates; FitRejected if every one is rejected (reasons joined).

@@ -92,7 +92,9 @@ struct CalibrationEntrySpec {
 };
 const std::vector<CalibrationEntrySpec>& calibration_entry_specs();
 /// Whether entry `name` is read (and required) for a segregation law ("fan", "duan",
-/// "asymmetric") with or without pressure weakening: the law's own coefficients only.
-bool calibration_entry_used(const std::string& name, const std::string& segregation_law, bool pressure_weakening);
+/// "asymmetric") with or without pressure weakening and inertial-number dependence: the law's
+/// own coefficients only.
+bool calibration_entry_used(const std::string& name, const std::string& segregation_law, bool pressure_weakening,
+                            bool inertial_dependence = false);
 
 }  // namespace granrt::continuum

@@ -30,6 +30,12 @@
 //          overburden weakening, Fry et al. 2019):
 //          w_s -> w_s / (1 + p / (C_p rho_p g d_bar))
 //
+//   optional inertial-number dependence (w_s not proportional to gammadot at fixed p; the
+//          form of Fry, Umbanhowar, Ottino & Lueptow 2018, PRFluids 3, where shear rate and
+//          pressure enter separately; exponent measured, docs/calibration.md §7):
+//          w_s -> w_s (I / I_ref)^(-n_I),  I = gammadot d_bar / sqrt(p / rho_p), I_ref = 0.1,
+//          I clamped to [1e-3, 10] (the free surface, p -> 0, stays finite)
+//
 // The length scale l is d (small diameter, as in Schlick 2015 / Xiao 2016) or
 // d_bar (as model.md §4 writes it); selectable because the DEM decides.
 #include <string>
@@ -52,6 +58,9 @@ struct SegregationVelocity {
   double beta_dens = 0.0;  ///< asymmetric: c-exponent of the density term, -
   bool pressure_weakening = false;
   double C_p = 1.0;        ///< pressure scale p_ref = C_p rho_p g d_bar, -
+  bool inertial_dependence = false;
+  double n_I = 0.0;        ///< inertial-number exponent: w_s ∝ (I / I_ref)^(-n_I), -
+  static constexpr double I_ref = 0.1, I_min = 1e-3, I_max = 10.0;
 
   /// w_s (m/s) at concentration c, shear rate gammadot (1/s), pressure p (Pa). F_seg = w_s c (1 - c).
   double w_s(double c, double gammadot, double p, const Material& m) const;
