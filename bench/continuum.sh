@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Continuum performance figures (issue 3, Performance). Run from the repository root:
+# Continuum performance figures (docs/performance-continuum.md). Run from the repository root:
 #   bench/continuum.sh [BUILD_DIR]
 # 1. the demo case (cases/self_induced_H20_R1.5.toml, default resolution, to t_end) -> demo_wall_s
 # 2. the demo case at 3 resolutions to t = T_SHORT s (default 10 s; full runs at 256x64 take too long

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# DEM performance benchmark (issue 4): granrt vs LAMMPS on the same particles.
+# DEM performance benchmark (docs/performance-dem.md): granrt vs LAMMPS on the same particles.
 #
 #   bench/dem.sh            # from the repository root; builds bench_dem_engine if needed
 #   bench/dem.sh --scan     # also scan LAMMPS neighbour settings (skin x bin/multi, np 2, once)

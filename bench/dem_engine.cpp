@@ -1,7 +1,8 @@
 // DEM engine benchmark (prints figures; never part of ctest). Driven by bench/dem.sh.
 //
-// The issue-4 performance case: homogeneous, H = 20 d, W = 40 d, L = 10 d, R_d = 2,
-// R_rho = 1.5, theta = 23 deg, paper contacts (t_c = 1e-4 s, dt = t_c/50). The bed is
+// The DEM performance case (docs/performance-dem.md, Benchmark): homogeneous, H = 20 d,
+// W = 40 d, L = 10 d, R_d = 2, R_rho = 1.5, theta = 23 deg, paper contacts
+// (t_c = 1e-4 s, dt = t_c/50). The bed is
 // prepared with the paper contacts and a loose settling threshold (1e-6 J per grain),
 // tilted, and spun up (default 10^4 steps = 0.02 s, the flow has started); that state is
 // exported for LAMMPS (--export DIR, no dumps: a pure timing deck) and then timed in

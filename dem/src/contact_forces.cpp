@@ -443,7 +443,7 @@ GRANRT_AVX512_INLINE __m512d gather8_masked(const double* base, const std::int32
 // and what crosses is the ~250 particles actually read, packed into whole lines, instead
 // of the ~500 indices they are spread over in each of 9 arrays. The owner writes them with
 // non-temporal stores: the lines go out to memory without being first taken back from the
-// reader, which still holds them from the previous step (performance-dem.md, Round 5).
+// reader, which still holds them from the previous step (docs/performance-dem.md, boundary ghosts).
 // The values read are the same, so are the bits. In the near lists, a boundary pair's
 // first particle is its ghost slot; an owned pair's remote second particle is
 // kGhostBit | slot. When the cores pass lines fast the ghosts are pure overhead (-5 %), so
@@ -1248,7 +1248,7 @@ void ContactForces::set_ghost_mode(GhostMode mode) { ghost_mode.store(static_cas
 // Ghosts for the next near lists? Measured: with them first, then without, then the faster
 // of the two, except every kGhostProbeEvery-th epoch (the VM may have changed).
 // Ghosts gain ~11 % when a cache line takes ~0.4 us between the cores and lose ~5 % at
-// ~0.1 us (performance-dem.md, Round 5).
+// ~0.1 us (docs/performance-dem.md, boundary ghosts: chosen by timing).
 bool ContactForces::choose_ghosts(int team) const {
   if (team < 2) return false;
   // GRANRT_DEM_GHOSTS=on|off forces the choice (benchmarks); set_ghost_mode() overrides it.

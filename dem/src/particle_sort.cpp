@@ -5,7 +5,7 @@
 // particles between threads by index ranges, i.e. by height; the particles one thread reads
 // from the other's range are those within one cutoff of the split, and with whole-cell
 // layers they are spread over a full layer of indices. Sub-layers make them contiguous, so
-// fewer cache lines cross between cores every step (docs/performance-dem.md, Round 4).
+// fewer cache lines cross between cores every step (docs/performance-dem.md, the finer sort).
 #include "granrt/dem/particle_sort.hpp"
 
 #include <algorithm>

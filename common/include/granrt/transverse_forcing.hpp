@@ -1,6 +1,6 @@
 #pragma once
 // Weak transverse body forcing used to measure the viscosity the transverse (Stokes) flow sees
-// (issue 5, item 2; calibration/viscosity_fit.hpp):
+// (docs/calibration.md, transverse viscosity; calibration/viscosity_fit.hpp):
 //
 //   a_x(z) = A sin(pi/2 min(z / H, 1))     (m/s^2; A = dem.transverse_forcing, H = geometry.H)
 //

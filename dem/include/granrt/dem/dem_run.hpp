@@ -1,6 +1,7 @@
 #pragma once
 // `granrt dem CASE.toml`: the DEM run driver, from a case file to a complete run
-// directory (issue 4 outputs, issue 7 checkpoints/restart, issue 2 contract).
+// directory (README.md, "Outputs: the run directory"; DEM fields and particle snapshots;
+// checkpoints and exact restart).
 //
 // Physics: soft spheres on a rough incline (model.md §2), velocity Verlet with
 // linear spring-dashpot normal and Cundall–Strack tangential contacts (engine.hpp).

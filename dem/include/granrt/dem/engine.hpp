@@ -1,5 +1,5 @@
 #pragma once
-// The granrt soft-sphere DEM engine (model.md §2, issue 4).
+// The granrt soft-sphere DEM engine (docs/model.md §2, the reference DEM setup).
 //
 //   granrt::dem::Engine e(the_case);   // parameters from the case (SI units inside)
 //   e.prepare();                       // rough base, random placement, settle, tilt: t = 0

@@ -1,5 +1,5 @@
 #pragma once
-// EngineState <-> HDF5 (issue 7 DEM checkpoints). Everything the engine needs to
+// EngineState <-> HDF5 (DEM checkpoints). Everything the engine needs to
 // continue bit-identically, under one group (default "/state"):
 //   particles/<field>   every Particles array (doubles as written, no conversion:
 //                       x y z vx vy vz wx wy wz fx fy fz tx ty tz radius mass inv_mass

@@ -1,5 +1,5 @@
 #pragma once
-// Everything a DEM run needs to continue bit-identically (issue 7 checkpoints): the
+// Everything a DEM run needs to continue bit-identically from a checkpoint: the
 // particle arrays (including the forces of the current step, the floor springs and the
 // positions at the last list build), the pair list exactly as built (its order fixes
 // the force summation order), the contact springs, counters, gravity, the RNG state and the shear-cell lid.

@@ -1,8 +1,9 @@
 #pragma once
-// Export of a granrt DEM case to LAMMPS (issue 4, item 7): the same particles, base,
-// box, gravity, contact law and coefficients, run by `lmp -in in.granrt` (or under
-// `mpirun -np N lmp -in in.granrt`) from DIR. The output follows the import contract
-// of lammps_import.hpp, so `granrt analyze DIR` turns it into a run directory.
+// Export of a granrt DEM case to LAMMPS (the cross-check of docs/performance-dem.md):
+// the same particles, base, box, gravity, contact law and coefficients, run by
+// `lmp -in in.granrt` (or under `mpirun -np N lmp -in in.granrt`) from DIR. The output
+// follows the import contract of lammps_import.hpp, so `granrt analyze DIR` turns it
+// into a run directory.
 //
 //   DIR/case.resolved.toml  the case (with its seed)
 //   DIR/data.granrt         particles at t = 0 (lammps_data.hpp)

@@ -1,6 +1,6 @@
 #pragma once
 // Per-species statistics in horizontal layers, for the calibration of the continuum
-// closures (issue 5: segregation velocity, diffusivities, mu(I), phi(c)).
+// closures (segregation velocity, diffusivities, mu(I), phi(c); docs/calibration.md).
 //
 // Layers: n_layers slabs of equal thickness h = z_top / n_layers (~ d_small) covering
 // 0 <= z < z_top (the field grid's height), averaged over x and y; layer volume

@@ -43,7 +43,7 @@ struct DemParameters {
   std::size_t min_particles_per_thread = 1000;
   /// The engine has one force path, the fixed-order (thread-count independent) one, so
   /// results are deterministic either way; the flag is kept for a future non-fixed-order
-  /// fast path and for the checkpoint/restart contract (issue 7).
+  /// fast path and for the bit-identical checkpoint/restart contract (docs/reliability.md).
   bool deterministic = true;
 
   // Base, floor and guards

@@ -1,6 +1,6 @@
 #pragma once
 // Coarse-grained stress tensor of a DEM frame on the x–z grid, averaged over y
-// (issue 4 outputs), with the same Gaussian kernel K as the other fields
+// (a DEM field output, next to c, u, w, v, phi), with the same Gaussian kernel K as the other fields
 // (diag::coarse_grain: width sigma, periodic in x, mirrored at z = 0 and z = grid.H,
 // mass-conserving):
 //
