@@ -198,6 +198,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   res.segregation_length = continuum::to_string(ch.candidate.length);
   res.pressure_weakening = ch.candidate.pressure_weakening;
   res.inertial_dependence = ch.candidate.inertial_dependence;
+  res.weaken_size_only = ch.candidate.weaken_size_only;
   {
     double cl = 1, chh = 0, gl = 1e300, gh = 0, pl = 1e300, ph = 0;
     std::set<double> rr;
@@ -249,6 +250,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       res.segregation_length = base.settings.at("segregation.length_scale");
       res.pressure_weakening = base.settings.at("segregation.pressure_weakening") == "true";
       res.inertial_dependence = base.settings.at("segregation.inertial_dependence") == "true";
+      res.weaken_size_only = base.settings.at("segregation.pressure_weakens") == "size";
       res.law_source = "from " + from;
     }
     std::string kept;

@@ -49,6 +49,7 @@ const char* section_comment(const std::string& section) {
            "# duan: w_s = gammadot l [(C_size ln R_d - C_dens ln R_rho) + c (C_size_c ln R_d - C_dens_c ln R_rho)]\n"
            "# asymmetric: w_s = gammadot l [C_size ln R_d e^(beta_size (c - 1/2)) - C_dens ln R_rho e^(beta_dens (c - 1/2))]\n"
            "# pressure_weakening: w_s / (1 + p / (C_p rho_p g d_bar))\n"
+           "# pressure_weakens = \"size\": the size term alone is weakened (the density term is not)\n"
            "# inertial_dependence: w_s (I / 0.1)^(-n_I), I = gammadot d_bar / sqrt(p / rho_p) in [1e-3, 10]";
   if (section == "diffusion") return "# D_x = kappa_x gammadot d_bar^2, D_z = kappa_z gammadot d_bar^2";
   if (section == "viscosity") return "# eta_t = factor * mu(I) p / gammadot (secant), regularised over surface_layer d_bar";
@@ -115,6 +116,7 @@ std::string calibration_text(const CalibrationResults& r, const CalibrationProve
       if (section == "segregation") {
         os << "[segregation]\nlaw = " << quote(r.segregation_law) << "\nlength_scale = " << quote(r.segregation_length)
            << "\npressure_weakening = " << (r.pressure_weakening ? "true" : "false")
+           << "\npressure_weakens = " << quote(r.weaken_size_only ? "size" : "both")
            << "\ninertial_dependence = " << (r.inertial_dependence ? "true" : "false") << "\n";
         if (!r.law_source.empty()) os << "law_source = " << quote(r.law_source) << "\n";
         os << "\n";

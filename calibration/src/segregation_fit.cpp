@@ -17,7 +17,8 @@ using continuum::SegregationVelocity;
 
 std::string SegregationCandidate::label() const {
   return std::string(continuum::to_string(law)) + "/" + continuum::to_string(length) +
-         (pressure_weakening ? "/pressure" : "") + (inertial_dependence ? "/inertial" : "");
+         (pressure_weakening ? (weaken_size_only ? "/pressure_size" : "/pressure") : "") +
+         (inertial_dependence ? "/inertial" : "");
 }
 
 static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
@@ -40,6 +41,7 @@ static SegregationVelocity make_closure(const SegregationCandidate& c, const Eig
   s.law = c.law;
   s.length = c.length;
   s.pressure_weakening = c.pressure_weakening;
+  s.weaken_size_only = c.pressure_weakening && c.weaken_size_only;
   s.C_size = q[0];
   s.C_dens = q[1];
   int j = 2;
@@ -64,9 +66,9 @@ SegregationVelocity SegregationCandidateFit::closure() const { return make_closu
 std::vector<SegregationCandidate> all_segregation_candidates() {
   std::vector<SegregationCandidate> out;
   for (auto law : {SegregationLaw::fan, SegregationLaw::duan, SegregationLaw::asymmetric})
-    for (bool pw : {false, true})
+    for (int pw = 0; pw < 3; ++pw)  // none, both terms, size term only
       for (auto len : {SegregationLength::d_small, SegregationLength::d_bar})
-        for (bool inertial : {false, true}) out.push_back({law, len, pw, inertial});
+        for (bool inertial : {false, true}) out.push_back({law, len, pw > 0, inertial, pw == 2});
   return out;
 }
 

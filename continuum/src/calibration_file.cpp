@@ -184,11 +184,14 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   const std::string len = get_string("segregation.length_scale", {"d_small", "d_bar"});
   const bool weak = get_bool("segregation.pressure_weakening");
   const bool inertial = get_bool_or("segregation.inertial_dependence", false);
+  const std::string weakens =
+      find_path(root, "segregation.pressure_weakens") ? get_string("segregation.pressure_weakens", {"both", "size"}) : "both";
   const std::string visc = get_string("viscosity.law", {"secant"});
   cal.settings["segregation.law"] = law;
   cal.settings["segregation.length_scale"] = len;
   cal.settings["segregation.pressure_weakening"] = weak ? "true" : "false";
   cal.settings["segregation.inertial_dependence"] = inertial ? "true" : "false";
+  cal.settings["segregation.pressure_weakens"] = weakens;
   cal.settings["viscosity.law"] = visc;
 
   for (const auto& spec : calibration_entry_specs()) {
@@ -256,6 +259,7 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   s.pressure_weakening = weak;
   s.C_p = val("segregation.C_p", 1.0);
   s.inertial_dependence = inertial;
+  s.weaken_size_only = weakens == "size";
   s.n_I = val("segregation.n_I", 0.0);
   cal.diffusivity = {val("diffusion.kappa_x", 0), val("diffusion.kappa_z", 0)};
   cal.viscosity = {val("viscosity.factor", 1.0), val("viscosity.surface_layer", 0.5)};

@@ -1,4 +1,9 @@
 // Segregation velocity laws (see closures/segregation_velocity.hpp).
+//
+//   w_s = gammadot l [S_size(c) f_p - S_dens(c) f_p^dens] f_I
+//
+// with f_p the pressure weakening (1 when off), f_p^dens = f_p, or 1 when only the size
+// term is weakened, and f_I the inertial-number factor (1 when off).
 #include "granrt/continuum/closures/segregation_velocity.hpp"
 
 #include <algorithm>
@@ -8,84 +13,98 @@
 
 namespace granrt::continuum {
 
-double SegregationVelocity::S(double c, const Material& m) const {
-  const double lnRd = std::log(m.size_ratio), lnRr = std::log(m.density_ratio);
-  switch (law) {  // size lifts, density sinks the large grains
-    case SegregationLaw::fan:
-      return C_size * lnRd - C_dens * lnRr;
-    case SegregationLaw::duan:
-      return C_size * lnRd - C_dens * lnRr + c * (C_size_c * lnRd - C_dens_c * lnRr);
-    case SegregationLaw::asymmetric:
-      return C_size * lnRd * std::exp(beta_size * (c - 0.5)) - C_dens * lnRr * std::exp(beta_dens * (c - 0.5));
+namespace {
+
+struct Term {
+  double v = 0, dv = 0;  // value and c-derivative
+};
+
+// The size term (lifts the large grains) and the density term (sinks them), each with its
+// concentration dependence.
+Term size_term(const SegregationVelocity& s, double c, const Material& m) {
+  const double lnRd = std::log(m.size_ratio);
+  switch (s.law) {
+    case SegregationLaw::fan: return {s.C_size * lnRd, 0.0};
+    case SegregationLaw::duan: return {(s.C_size + c * s.C_size_c) * lnRd, s.C_size_c * lnRd};
+    case SegregationLaw::asymmetric: {
+      const double v = s.C_size * lnRd * std::exp(s.beta_size * (c - 0.5));
+      return {v, s.beta_size * v};
+    }
   }
-  return 0.0;
+  return {};
 }
 
-double SegregationVelocity::dS_dc(double c, const Material& m) const {
-  const double lnRd = std::log(m.size_ratio), lnRr = std::log(m.density_ratio);
-  switch (law) {
-    case SegregationLaw::fan:
-      return 0.0;
-    case SegregationLaw::duan:
-      return C_size_c * lnRd - C_dens_c * lnRr;
-    case SegregationLaw::asymmetric:
-      return beta_size * C_size * lnRd * std::exp(beta_size * (c - 0.5)) -
-             beta_dens * C_dens * lnRr * std::exp(beta_dens * (c - 0.5));
+Term density_term(const SegregationVelocity& s, double c, const Material& m) {
+  const double lnRr = std::log(m.density_ratio);
+  switch (s.law) {
+    case SegregationLaw::fan: return {s.C_dens * lnRr, 0.0};
+    case SegregationLaw::duan: return {(s.C_dens + c * s.C_dens_c) * lnRr, s.C_dens_c * lnRr};
+    case SegregationLaw::asymmetric: {
+      const double v = s.C_dens * lnRr * std::exp(s.beta_dens * (c - 0.5));
+      return {v, s.beta_dens * v};
+    }
   }
-  return 0.0;
+  return {};
 }
 
-static double length_scale(SegregationLength len, double c, const Material& m) {
+double length_scale(SegregationLength len, double c, const Material& m) {
   return len == SegregationLength::d_small ? m.d_small : m.d_bar(c);
 }
 
-static double weakening(const SegregationVelocity& s, double c, double p, const Material& m) {
-  if (!s.pressure_weakening) return 1.0;
+// 1 / (1 + p / p_ref), p_ref = C_p rho_p(c) g d_bar(c), and its c-derivative at fixed p.
+Term pressure_factor(const SegregationVelocity& s, double c, double p, const Material& m) {
+  if (!s.pressure_weakening) return {1.0, 0.0};
   const double p_ref = s.C_p * m.rho_p(c) * m.gravity * m.d_bar(c);  // Pa
-  return 1.0 / (1.0 + p / p_ref);
+  const double dp_ref =
+      s.C_p * m.gravity * ((m.rho_large() - m.rho_small) * m.d_bar(c) + m.rho_p(c) * (m.d_large() - m.d_small));
+  const double f = 1.0 / (1.0 + p / p_ref);
+  return {f, f * f * p * dp_ref / (p_ref * p_ref)};
 }
 
-// (I / I_ref)^(-n_I) and its c-derivative at fixed gammadot, p (through d_bar(c), rho_p(c)).
-static void inertial_factor(const SegregationVelocity& s, double c, double gammadot, double p, const Material& m,
-                            double& f, double& df) {
-  f = 1.0, df = 0.0;
-  if (!s.inertial_dependence || s.n_I == 0.0) return;
-  if (!(p > 0.0) || !(gammadot > 0.0)) {  // free surface / no shear: the clamp's end
-    f = std::pow((p > 0.0 ? SegregationVelocity::I_min : SegregationVelocity::I_max) / SegregationVelocity::I_ref, -s.n_I);
-    return;
-  }
+// (I / I_ref)^(-n_I), I = gammadot d_bar(c) / sqrt(p / rho_p(c)) clamped, and its c-derivative
+// at fixed gammadot and p.
+Term inertial_factor(const SegregationVelocity& s, double c, double gammadot, double p, const Material& m) {
+  using SV = SegregationVelocity;
+  if (!s.inertial_dependence || s.n_I == 0.0) return {1.0, 0.0};
+  if (!(p > 0.0) || !(gammadot > 0.0))  // free surface / no shear: the clamp's end
+    return {std::pow((p > 0.0 ? SV::I_min : SV::I_max) / SV::I_ref, -s.n_I), 0.0};
   const double I = gammadot * m.d_bar(c) / std::sqrt(p / m.rho_p(c));
-  const double Ic = std::clamp(I, SegregationVelocity::I_min, SegregationVelocity::I_max);
-  f = std::pow(Ic / SegregationVelocity::I_ref, -s.n_I);
-  if (Ic != I) return;
+  const double Ic = std::clamp(I, SV::I_min, SV::I_max);
+  const double f = std::pow(Ic / SV::I_ref, -s.n_I);
+  if (Ic != I) return {f, 0.0};
   // dI/dc = I (d_bar'/d_bar + rho_p'/(2 rho_p))
-  const double dI = I * ((m.d_large() - m.d_small) / m.d_bar(c) + 0.5 * (m.rho_large() - m.rho_small) / m.rho_p(c));
-  df = -s.n_I * f * dI / I;
+  const double dlnI = (m.d_large() - m.d_small) / m.d_bar(c) + 0.5 * (m.rho_large() - m.rho_small) / m.rho_p(c);
+  return {f, -s.n_I * f * dlnI};
+}
+
+}  // namespace
+
+double SegregationVelocity::S(double c, const Material& m) const {
+  return size_term(*this, c, m).v - density_term(*this, c, m).v;
+}
+
+double SegregationVelocity::dS_dc(double c, const Material& m) const {
+  return size_term(*this, c, m).dv - density_term(*this, c, m).dv;
 }
 
 double SegregationVelocity::w_s(double c, double gammadot, double p, const Material& m) const {
-  double fi, dfi;
-  inertial_factor(*this, c, gammadot, p, m, fi, dfi);
-  return gammadot * length_scale(length, c, m) * S(c, m) * weakening(*this, c, p, m) * fi;
+  const Term fp = pressure_factor(*this, c, p, m);
+  const Term fd = weaken_size_only ? Term{1.0, 0.0} : fp;
+  const double bracket = size_term(*this, c, m).v * fp.v - density_term(*this, c, m).v * fd.v;
+  return gammadot * length_scale(length, c, m) * bracket * inertial_factor(*this, c, gammadot, p, m).v;
 }
 
 double SegregationVelocity::dws_dc(double c, double gammadot, double p, const Material& m) const {
-  // Analytic derivative of the product gammadot l(c) S(c) f_p(c).
+  // Analytic derivative of the product gammadot l(c) [S_size f_p - S_dens f_p^dens] f_I.
   const double l = length_scale(length, c, m);
   const double dl = length == SegregationLength::d_small ? 0.0 : m.d_large() - m.d_small;
-  const double s = S(c, m);
-  const double ds = dS_dc(c, m);
-  double f = 1.0, df = 0.0;
-  if (pressure_weakening) {
-    const double p_ref = C_p * m.rho_p(c) * m.gravity * m.d_bar(c);
-    const double dp_ref = C_p * m.gravity *
-                          ((m.rho_large() - m.rho_small) * m.d_bar(c) + m.rho_p(c) * (m.d_large() - m.d_small));
-    f = 1.0 / (1.0 + p / p_ref);
-    df = f * f * p * dp_ref / (p_ref * p_ref);
-  }
-  double fi, dfi;
-  inertial_factor(*this, c, gammadot, p, m, fi, dfi);
-  return gammadot * ((dl * s * f + l * ds * f + l * s * df) * fi + l * s * f * dfi);
+  const Term a = size_term(*this, c, m), b = density_term(*this, c, m);
+  const Term fp = pressure_factor(*this, c, p, m);
+  const Term fd = weaken_size_only ? Term{1.0, 0.0} : fp;
+  const Term fi = inertial_factor(*this, c, gammadot, p, m);
+  const double bracket = a.v * fp.v - b.v * fd.v;
+  const double dbracket = a.dv * fp.v + a.v * fp.dv - b.dv * fd.v - b.v * fd.dv;
+  return gammadot * ((dl * bracket + l * dbracket) * fi.v + l * bracket * fi.dv);
 }
 
 const char* to_string(SegregationLaw law) {

@@ -154,6 +154,36 @@ TEST(SegregationVelocity, InertialNumberDependenceIsAPowerOfIAndClamped) {
   }
 }
 
+TEST(SegregationVelocity, SizeOnlyWeakeningLetsTheDensityTermWinAtDepth) {
+  Material m;  // R_d = 2, R_rho = 1.5: size wins at p = 0
+  SegregationVelocity s;
+  s.pressure_weakening = true;
+  s.weaken_size_only = true;
+  s.C_p = 1.0;
+  const double c = 0.4, gd = 5.0, l = m.d_small;
+  const double p_ref = m.rho_p(c) * m.gravity * m.d_bar(c);
+  const double size = 0.26 * std::log(2.0), dens = 0.081 * std::log(1.5);
+  EXPECT_NEAR(s.w_s(c, gd, 0.0, m), gd * l * (size - dens), 1e-15);
+  // At p = p_ref the size term is halved, the density term is not.
+  EXPECT_NEAR(s.w_s(c, gd, p_ref, m), gd * l * (0.5 * size - dens), 1e-15);
+  // Deep enough, the dense large grains sink: w_s changes sign at p* = p_ref (size/dens - 1).
+  const double p_star = p_ref * (size / dens - 1.0);
+  EXPECT_GT(s.w_s(c, gd, 0.9 * p_star, m), 0.0);
+  EXPECT_LT(s.w_s(c, gd, 1.1 * p_star, m), 0.0);
+  // Exact derivative with every option on.
+  s.law = SegregationLaw::asymmetric;
+  s.beta_size = 1.5;
+  s.beta_dens = 2.5;
+  s.length = SegregationLength::d_bar;
+  s.inertial_dependence = true;
+  s.n_I = 0.7;
+  for (double cc : {0.15, 0.5, 0.9}) {
+    const double e = 1e-6;
+    const double fd = (s.w_s(cc + e, gd, 350.0, m) - s.w_s(cc - e, gd, 350.0, m)) / (2 * e);
+    EXPECT_NEAR(s.dws_dc(cc, gd, 350.0, m), fd, 1e-7 * std::fabs(fd) + 1e-12) << "c = " << cc;
+  }
+}
+
 TEST(SegregationVelocity, PressureWeakeningHalvesAtTheReferencePressure) {
   Material m;
   SegregationVelocity s;

@@ -48,6 +48,7 @@ struct CalibrationResults {
   std::string segregation_length = "d_small";     ///< "d_small" | "d_bar"
   bool pressure_weakening = false;
   bool inertial_dependence = false;
+  bool weaken_size_only = false;  ///< pressure_weakens = "size" (else "both")
   std::string law_source;                         ///< why this law (model selection)
   std::string viscosity_law = "secant";
   std::vector<std::string> notes;                 ///< comment lines at the top

@@ -19,6 +19,7 @@
 //                                 - C_dens ln R_rho e^{beta_dens (c - 1/2)}]   (convex in c)
 //   + pressure weakening (Trewhela, Ancey & Gray 2021 form):
 //          w_s -> w_s / (1 + p / (C_p rho_p g d_bar))
+//     or of the size term alone ("/pressure_size"): the density term wins at depth
 //   + inertial-number dependence: w_s -> w_s (I / 0.1)^(-n_I)
 //   l = d_small or d_bar.
 //
@@ -60,6 +61,7 @@ struct SegregationCandidate {
   continuum::SegregationLength length = continuum::SegregationLength::d_small;
   bool pressure_weakening = false;
   bool inertial_dependence = false;
+  bool weaken_size_only = false;  ///< with pressure_weakening: the size term alone ("/pressure_size")
   std::string label() const;  ///< e.g. "duan/d_bar/pressure", "asymmetric/d_small/pressure/inertial"
 };
 
@@ -86,7 +88,8 @@ struct SegregationFit {
   const SegregationCandidateFit& chosen() const { return candidates.at(static_cast<size_t>(best)); }
 };
 
-/// All 24 candidates (3 laws x length scale x pressure weakening x inertial dependence) by default.
+/// All 36 candidates (3 laws x length scale x {no, both-term, size-term} pressure weakening x
+/// inertial dependence) by default.
 std::vector<SegregationCandidate> all_segregation_candidates();
 
 /// Fit the candidates; FitRejected if every one is rejected (reasons joined).

@@ -29,6 +29,10 @@
 //   optional pressure-aware weakening (form of Trewhela, Ancey & Gray 2021, JFM 916;
 //          overburden weakening, Fry et al. 2019):
 //          w_s -> w_s / (1 + p / (C_p rho_p g d_bar))
+//          or, with weaken_size_only, the size term alone: overburden suppresses the
+//          kinetic sieving of small grains through the gaps (Fry et al. 2019), not the
+//          buoyancy of the dense ones, so the density term wins at depth and w_s may
+//          change sign with pressure. S(c) below is then the value at p = 0.
 //
 //   optional inertial-number dependence (w_s not proportional to gammadot at fixed p; the
 //          form of Fry, Umbanhowar, Ottino & Lueptow 2018, PRFluids 3, where shear rate and
@@ -58,6 +62,7 @@ struct SegregationVelocity {
   double beta_dens = 0.0;  ///< asymmetric: c-exponent of the density term, -
   bool pressure_weakening = false;
   double C_p = 1.0;        ///< pressure scale p_ref = C_p rho_p g d_bar, -
+  bool weaken_size_only = false;  ///< pressure weakens the size term only (density term unweakened)
   bool inertial_dependence = false;
   double n_I = 0.0;        ///< inertial-number exponent: w_s ∝ (I / I_ref)^(-n_I), -
   static constexpr double I_ref = 0.1, I_min = 1e-3, I_max = 10.0;
