@@ -59,27 +59,34 @@ def case_value(text, section, key):
     raise KeyError(section + "." + key)
 
 
-def closure_lambda(cal, c, p, size_ratio, density_ratio, d_small, rho_small, g):
-    """w_s / D of the calibration's segregation and diffusion laws (continuum/closures/)."""
+def closure_lambda(cal, c, p, gammadot, size_ratio, density_ratio, d_small, rho_small, g):
+    """w_s / D of the calibration's segregation and diffusion laws, transcribed from
+    continuum/closures/segregation_velocity.hpp (keep the two in step):
+    w_s = gammadot l [S_size(c) f_p - S_dens(c) f_p^dens] f_I, D = kappa_z gammadot d_bar^2."""
     seg, dif = cal["segregation"], cal["diffusion"]
     val = lambda e, d=0.0: float(seg[e]["value"]) if e in seg else d
     lnRd, lnRr = math.log(size_ratio), math.log(density_ratio)
     law = seg.get("law", "fan")
+    size, dens = val("C_size") * lnRd, val("C_dens") * lnRr
     if law == "asymmetric":
-        S = (val("C_size") * lnRd * math.exp(val("beta_size") * (c - 0.5))
-             - val("C_dens") * lnRr * math.exp(val("beta_dens") * (c - 0.5)))
-    else:
-        S = val("C_size") * lnRd - val("C_dens") * lnRr
-    if law == "duan":
-        S += c * (val("C_size_c") * lnRd - val("C_dens_c") * lnRr)
+        size *= math.exp(val("beta_size") * (c - 0.5))
+        dens *= math.exp(val("beta_dens") * (c - 0.5))
+    elif law == "duan":
+        size += c * val("C_size_c") * lnRd
+        dens += c * val("C_dens_c") * lnRr
     d_l = size_ratio * d_small
     d_bar = c * d_l + (1 - c) * d_small
+    rho_p = rho_small * (1 - c + density_ratio * c)
     l = d_small if seg.get("length_scale", "d_small") == "d_small" else d_bar
-    weak = 1.0
+    f_p = f_d = 1.0
     if seg.get("pressure_weakening", False):
-        rho_p = rho_small * (1 - c + density_ratio * c)
-        weak = 1.0 / (1.0 + p / (val("C_p", 1.0) * rho_p * g * d_bar))
-    return S * l * weak / (float(dif["kappa_z"]["value"]) * d_bar * d_bar)
+        f_p = 1.0 / (1.0 + p / (val("C_p", 1.0) * rho_p * g * d_bar))
+        f_d = 1.0 if seg.get("pressure_weakens", "both") == "size" else f_p
+    f_i = 1.0
+    if seg.get("inertial_dependence", False):
+        I = gammadot * d_bar / math.sqrt(p / rho_p) if p > 0 and gammadot > 0 else (1e-3 if p > 0 else 10.0)
+        f_i = (min(max(I, 1e-3), 10.0) / 0.1) ** (-val("n_I"))
+    return (size * f_p - dens * f_d) * f_i * l / (float(dif["kappa_z"]["value"]) * d_bar * d_bar)
 
 
 def main():
@@ -150,7 +157,7 @@ def main():
             d_bar = c[j] * Rd * d + (1 - c[j]) * d
             cc = min(max(c[j], 1e-9), 1 - 1e-9)
             lam = dcdz[j] / (cc * (1 - cc))
-            lam_c = closure_lambda(cal, c[j], p[j], Rd, Rr, d, rho_s, g) if cal else float("nan")
+            lam_c = closure_lambda(cal, c[j], p[j], gd[j], Rd, Rr, d, rho_s, g) if cal else float("nan")
             kap = Dz[j] / (gd[j] * d_bar * d_bar) if gd[j] > 0 else float("nan")
             w.writerow(["%.3f" % (z[j] / d), "%.5f" % c[j], "%.5f" % phi[j], "%.4g" % p[j], "%.4g" % gd[j],
                         "%.4g" % I[j], "%.4g" % Dz[j], "%.4g" % kap, "%.4g" % drift[j], "%.4g" % (dcdz[j] * d),
