@@ -55,7 +55,9 @@ TEST(CalibrationSuite, PlanCoversSpeciesMixturesSlopesAndDensityRatios) {
   EXPECT_DOUBLE_EQ(plan.runs.front().steps, 8e6);
   int shear = 0;
   for (const auto& r : plan.runs) {
-    if (r.name.rfind("seg_", 0) == 0) EXPECT_DOUBLE_EQ(r.steps, 2e6) << r.name;
+    if (r.name.rfind("seg_", 0) == 0) {
+      EXPECT_DOUBLE_EQ(r.steps, 2e6) << r.name;
+    }
     if (r.name.rfind("shear_", 0) != 0) continue;
     // A shear cell: its strain (target rate x t_end) and one output per unit strain.
     ++shear;
@@ -72,7 +74,7 @@ TEST(CalibrationSuite, PlanCoversSpeciesMixturesSlopesAndDensityRatios) {
     EXPECT_NEAR(rate * c.real("run.output_interval"), opt.shear_strain_per_output, 1e-4) << r.name;
   }
   EXPECT_EQ(shear, 20);
-  // The budget: the whole suite within an hour on 2 cores (at the measured rate).
+  // The budget: the whole suite within an hour on 2 cores (at the measured rate).
   std::cout << plan.text();
   EXPECT_LT(plan.wall_seconds, 3600.0);
   // The pure large phase is the case's large species as a one-species material.

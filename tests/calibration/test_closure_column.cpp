@@ -1,4 +1,4 @@
-// Closure test (issue 5, Verification): the calibrated continuum column reproduces the DEM.
+// Closure test (cases/closure/README.md): the calibrated continuum column reproduces the DEM.
 //
 // DEM side (cases/closure/README.md): `granrt dem cases/closure/column_H20_R*.toml` — a narrow
 // periodic column (H = 20d, W = L = 8d, R_d = 2) that segregates without lateral structure —

@@ -13,7 +13,7 @@
 //        segregation    segregation_fit.hpp   -> [segregation] law, length_scale,
 //                       pressure_weakening and C_size, C_dens (+ C_size_c, C_dens_c, C_p)
 //      Not measured here (kept from calibration/default.toml with its source and a note):
-//      viscosity.factor (needs the transverse-forcing runs, issue 5 item 2) and
+//      viscosity.factor (needs the transverse-forcing runs) and
 //      viscosity.surface_layer (a regularisation choice).
 //   3. Write FILE.toml (calibration_writer.hpp: validated, atomic), then FILE-figures/:
 //      fits.json (the data with error bars and the fitted curves) and the PNGs of

@@ -1,5 +1,5 @@
 #pragma once
-// Shear-induced diffusivity D = kappa gammadot d_bar^2 (issue 5, item 4).
+// Shear-induced diffusivity D = kappa gammadot d_bar^2.
 //
 // The spreading of displacements over a lag tau (short windows, away from boundaries)
 // grows diffusively, var(tau) = <dx^2> - <dx>^2 = 2 D tau, once tau gammadot >~ 1 (shorter

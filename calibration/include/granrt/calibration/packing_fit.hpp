@@ -1,5 +1,5 @@
 #pragma once
-// Packing and density of the flowing mixture (issue 5, item 5).
+// Packing and density of the flowing mixture.
 //
 //   phi(c, I) = phi_s (1 - c) + phi_l c + 4 Delta c (1 - c) + phi_I I      (fitted)
 //   phi(c)    = phi(c, I_ref)  written to the calibration file (packing.hpp has no I):

@@ -1,5 +1,5 @@
 #pragma once
-// Rheology from steady uniform chute flows (issue 5, item 1).
+// Rheology from steady uniform chute flows.
 //
 // mu(I):  mu(I) = mu_s + (mu_2 - mu_s) / (I_0 / I + 1)       (Jop, Forterre & Pouliquen 2006)
 //   data: one point per core layer (away from base and free surface) of each steady run,

@@ -1,5 +1,5 @@
 #pragma once
-// Effective viscosity of the transverse flow from a weak transverse forcing (issue 5, item 2).
+// Effective viscosity of the transverse flow from a weak transverse forcing.
 //
 // The continuum's Stokes problem uses eta_t = factor * eta_secant, eta_secant = mu(I) p / gammadot
 // (closures/transverse_viscosity.hpp). `factor` is what this fit measures. A steady DEM chute

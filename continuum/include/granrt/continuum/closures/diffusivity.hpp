@@ -5,7 +5,7 @@
 //   d_bar = c d_l + (1 - c) d
 //
 // kappa_x (across the flow) and kappa_z (normal to the bed) may differ; the DEM
-// measures both (issue 5). Default kappa = 0.04 for both.
+// measures both (docs/calibration.md). Default kappa = 0.04 for both.
 namespace granrt::continuum {
 
 struct Material;

@@ -9,7 +9,7 @@
 // packing is denser than either pure phase because small grains fill the
 // voids between large ones (binary random packings, e.g. Yerazunis, Cornell &
 // Wintner 1965, Nature 207, 835: a few per cent at R_d ~ 2); model.md §4 asks
-// that rho(c) carry phi(c). The DEM measures phi(c) (issue 5).
+// that rho(c) carry phi(c). The DEM measures phi(c) (docs/calibration.md).
 #include <string>
 
 namespace granrt::continuum {

@@ -5,7 +5,7 @@
 //
 // eta_secant is computed by the base flow (base_flow.hpp), regularised near the
 // free surface over `surface_layer` grain diameters. `factor` = 1 is the plain
-// secant viscosity; a DEM transverse-forcing measurement (issue 5, item 2) may set
+// secant viscosity; a DEM transverse-forcing measurement (docs/calibration.md) may set
 // another value.
 namespace granrt::continuum {
 
