@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "granrt/case.hpp"
+#include "granrt/h5_file.hpp"
 #include "granrt/continuum/stability/base_state.hpp"
 #include "granrt/continuum/stability/column_model.hpp"
 
@@ -183,6 +184,78 @@ ClosureResult closure(const std::string& name, const std::string& case_file) {
   std::printf("[closure %s] max |SI_dem - SI_cont| = %.4f; DEM outside the band by at most %.4f (<= 0: inside); "
               "core profile rms difference %.4f (%d bins)\n",
               name.c_str(), r.max_abs_diff, r.max_excess, r.profile_rms, n);
+  return r;
+}
+
+// The continuum column restarted from the DEM column's state at t0, after the DEM's spin-up from
+// rest (the continuum column starts in steady flow, the DEM column at rest: docs/calibration.md
+// §7). Compares the approach to the plateau from there on, P(t) = (SI(t) - SI(t0)) / (SI_end -
+// SI(t0)) for each model on its own SI, so the DEM's excluded-volume offset drops out.
+struct RestartResult {
+  double t0 = 0;
+  double p_half_dem = 0, p_half_cont = 0;  // time after t0 at which P = 1/2
+  double si_end_dem = 0, si_end_cont = 0;
+  double mean_c_mapped = 0, mean_c_case = 0;
+};
+
+RestartResult closure_from_dem_state(const std::string& column, const std::string& case_file, double t0) {
+  const fs::path ref = kSource / "cases/closure/reference" / column;
+  const char* other = std::getenv("GRANRT_CLOSURE_CALIBRATION");
+  const std::string cal = other ? std::string(other) : (kSource / "calibration/study.toml").string();
+  const granrt::Case c = granrt::load_case((kSource / case_file).string(), {"continuum.calibration=" + cal});
+  // DEM layers at t0: concentration and solid fraction per d-thick layer (overlap volumes).
+  granrt::H5File h5((ref / "run/data.h5").string(), granrt::H5File::Mode::Read);
+  std::vector<size_t> dims;
+  const std::vector<double> lt = h5.read("layers/t"), cl = h5.read("layers/all/c", &dims), ph = h5.read("layers/all/phi");
+  const size_t nl = dims.at(1);
+  size_t k0 = 0;
+  for (size_t k = 0; k < lt.size(); ++k)
+    if (std::fabs(lt[k] - t0) < std::fabs(lt[k0] - t0)) k0 = k;
+  // Map by cumulative solid volume: continuum height fraction f <-> the DEM height holding the
+  // fraction f of the column's grains (the DEM bed is dilated and has a rough base).
+  std::vector<double> cum(nl + 1, 0.0);
+  for (size_t j = 0; j < nl; ++j) cum[j + 1] = cum[j] + ph[k0 * nl + j];
+  const int nz = 200;
+  st::ColumnModel model = st::ColumnModel::from_case(c);
+  st::BaseColumn col(c, model, nz);
+  std::vector<double> c0(nz);
+  for (int i = 0; i < nz; ++i) {
+    const double target = (i + 0.5) / nz * cum[nl];
+    size_t j = 0;
+    while (j + 1 < nl && cum[j + 1] < target) ++j;
+    c0[i] = cl[k0 * nl + j];
+  }
+  RestartResult r;
+  r.t0 = lt[k0];
+  for (double x : col.c()) r.mean_c_case += x / nz;
+  for (double x : c0) r.mean_c_mapped += x / nz;
+  // Conserve the case's large-grain volume: spread the mapping's small excess over mixed cells.
+  double w = 0;
+  for (double x : c0) w += x * (1 - x);
+  for (double& x : c0) x = std::clamp(x + (r.mean_c_case - r.mean_c_mapped) * nz * x * (1 - x) / w, 0.0, 1.0);
+  col.restart(r.t0, c0);
+  const Table si = read_csv(ref / "si.csv");
+  std::vector<double> t, sd, sc;
+  for (const auto& row : si.rows) {
+    if (row[si.col("t")] < r.t0 - 1e-9) continue;
+    t.push_back(row[si.col("t")]);
+    sd.push_back(row[si.col("si")]);
+    if (t.back() > col.time()) col.advance(t.back());
+    sc.push_back(col.segregation_index());
+  }
+  const size_t n_last = std::max<size_t>(1, t.size() / 5);
+  for (size_t i = t.size() - n_last; i < t.size(); ++i) r.si_end_dem += sd[i] / n_last, r.si_end_cont += sc[i] / n_last;
+  r.p_half_dem = half_time(t, sd, r.si_end_dem) - r.t0;
+  r.p_half_cont = half_time(t, sc, r.si_end_cont) - r.t0;
+  std::printf("[restart %s] from the DEM state at t0 = %.1f s (mean c mapped %.4f, case %.4f)\n", column.c_str(), r.t0,
+              r.mean_c_mapped, r.mean_c_case);
+  std::printf("[restart %s]     t_s  SI_dem  SI_cont\n", column.c_str());
+  for (size_t i = 0; i < t.size(); i += std::max<size_t>(1, t.size() / 10))
+    std::printf("[restart %s] %7.2f  %6.4f  %7.4f\n", column.c_str(), t[i], sd[i], sc[i]);
+  std::printf("[restart %s] SI at t0: DEM %.4f, continuum %.4f; plateau: DEM %.4f, continuum %.4f; half of the remaining "
+              "approach after %.2f s (DEM) and %.2f s (continuum): ratio %.2f\n",
+              column.c_str(), sd.front(), sc.front(), r.si_end_dem, r.si_end_cont, r.p_half_dem, r.p_half_cont,
+              r.p_half_cont / r.p_half_dem);
   return r;
 }
 

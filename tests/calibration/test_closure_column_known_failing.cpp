@@ -5,6 +5,9 @@
 // Prediction: a column that no calibration was fitted to (R_rho = 1.25, between the fitted 1, 1.5
 // and 2), the same criteria.
 //
+// Restart: the continuum column from the DEM state at t0 = 15 s (after the DEM spin-up), the
+// approach to the plateau on the same clock.
+//
 // KNOWN-FAILING: with calibration/study.toml the continuum segregates far more completely than the
 // DEM (docs/calibration.md §6; the layer-by-layer reason in §7: w_s 5-10x too strong in the deep,
 // small-rich layers). CTest runs this executable with WILL_FAIL and the label known-failing
@@ -31,4 +34,13 @@ TEST(ClosureColumnKnownFailing, DensityRatioOnePointFiveMeetsTheCriteria) {
 
 TEST(ClosureColumnKnownFailing, IntermediateDensityRatioIsPredicted) {
   expect_criteria(closure("column_H20_R1.25", "cases/closure/column_H20_R1.25.toml"));
+}
+
+// From the DEM's state after its spin-up (t0 = 15 s: the core shear rate has reached ~90 % of its
+// steady value), the continuum column should approach the DEM's plateau on the DEM's clock.
+TEST(ClosureColumnKnownFailing, FromTheSpunUpDemStateTheClockAgrees) {
+  for (const char* col : {"column_H20_R1", "column_H20_R1.5"}) {
+    const RestartResult r = closure_from_dem_state(col, std::string("cases/closure/") + col + ".toml", 15.0);
+    EXPECT_LE(std::fabs(r.p_half_cont / r.p_half_dem - 1.0), 0.25) << col;
+  }
 }
