@@ -6,6 +6,7 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "parallel_launch.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/version.hpp"
 
@@ -28,6 +29,7 @@ static int dispatch(int argc, char** argv) {
     std::cout << cli::command_help(*cli::find_command(a.command));
     return kExitOk;
   }
+  cli::refuse_parallel_launch(a.command);
   if (a.command == "continuum") return cmd::continuum(a);
   if (a.command == "dem") return cmd::dem(a);
   if (a.command == "stability") return cmd::stability(a);

@@ -53,9 +53,9 @@ std::string quote(const std::string& s) {
 }
 
 // Run `granrt ARGS...` in directory `cwd`; stdout/stderr captured to files there.
-Result run(const std::string& cwd, const std::vector<std::string>& args) {
+Result run(const std::string& cwd, const std::vector<std::string>& args, const std::string& env = "") {
   const std::string out = (fs::path(cwd) / ".stdout").string(), err = (fs::path(cwd) / ".stderr").string();
-  std::string cmd = "cd " + quote(cwd) + " && GRANRT_PLOT_SCRIPT=/nonexistent/plot_run.py " + quote(GRANRT_BINARY);
+  std::string cmd = "cd " + quote(cwd) + " && " + env + " GRANRT_PLOT_SCRIPT=/nonexistent/plot_run.py " + quote(GRANRT_BINARY);
   for (const auto& a : args) cmd += " " + quote(a);
   cmd += " > " + quote(out) + " 2> " + quote(err) + " < /dev/null";
   const int st = std::system(cmd.c_str());
@@ -140,6 +140,23 @@ TEST_F(Cli, SubcommandHelp) {
 TEST_F(Cli, NoSubcommand) {
   const Result r = granrt({});
   expect_bad_input(r, {"no subcommand"}, /*one_line=*/false);  // followed by the main help
+}
+
+// Under an MPI launcher only `map` uses the ranks; the others refuse instead of running the case
+// once per rank into the same directory (what mpirun -n 2 granrt continuum did before).
+TEST_F(Cli, SingleProcessCommandsRefuseAnMpiLaunch) {
+  const std::string two_ranks = "OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=";
+  for (const char* cmd : {"continuum", "dem", "stability"}) {
+    const Result r0 = run(tmp.path(), {cmd, "ok.toml", "--out", "r"}, two_ranks + "0");
+    expect_bad_input(r0, {std::string("granrt ") + cmd, "2 MPI ranks", "granrt map"});
+    const Result r1 = run(tmp.path(), {cmd, "ok.toml", "--out", "r"}, two_ranks + "1");
+    EXPECT_EQ(r1.status, 2);
+    EXPECT_EQ(r1.err, "") << "rank 1 must stay silent: " << r1.err;
+    EXPECT_FALSE(fs::exists(tmp / "r")) << cmd << ": nothing is written";
+  }
+  // MPICH / Slurm PMI variables too; a launch on one rank is an ordinary run.
+  expect_bad_input(run(tmp.path(), {"continuum", "ok.toml", "--out", "r"}, "PMI_SIZE=4 PMI_RANK=0"), {"4 MPI ranks"});
+  EXPECT_EQ(run(tmp.path(), {"keys"}, "OMPI_COMM_WORLD_SIZE=1 OMPI_COMM_WORLD_RANK=0").status, 0);
 }
 
 TEST_F(Cli, UnknownSubcommand) { expect_bad_input(granrt({"continuun", "ok.toml"}), {"'continuun'", "continuum"}); }
