@@ -25,9 +25,9 @@ const std::vector<CommandSpec>& commands() {
       {"map", "granrt map CASE.toml --vary KEY=START:STOP:N [--vary ...] [--method linear|nonlinear] [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
        "Parametric instability map over one or two case keys.",
        {"--vary", "--method", "--set", "--out", "--force", "--quiet"}, 1, 1},
-      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
+      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
        "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
-       {"--out", "--suite", "--plan", "--fit", "--base", "--force", "--quiet"}, 0, -1},
+       {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--force", "--quiet"}, 0, -1},
       {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--out DIR] [--force]",
        "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table with differences, figures.",
        {"--allow-different", "--time", "--out", "--force"}, 2, -1},
@@ -76,6 +76,7 @@ std::string command_help(const CommandSpec& c) {
   if (has("--time")) os << "  --time t|strain      time axis of the figures: t (s) or the accumulated base strain (mean downslope speed / H)\n";
   if (has("--fit")) os << "  --fit LIST           closures to fit from these runs: rheology,diffusion,segregation (default all)\n";
   if (has("--base")) os << "  --base CALIBRATION   with --fit: the calibration (default, study or a file) the other closures come from\n";
+  if (has("--law")) os << "  --law LABEL          write this segregation law (e.g. fan/d_bar/inertial) instead of the AICc choice\n";
   if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
   if (has("--quiet")) os << "  --quiet              no progress lines\n";
   if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";
@@ -193,6 +194,7 @@ Args parse(int argc, char** argv) {
       else if (s == "--allow-different") a.allow_different = true;
       else if (s == "--fit") a.fit_list = need_value(s);
       else if (s == "--base") a.base_calibration = need_value(s);
+      else if (s == "--law") a.segregation_law = need_value(s);
       else if (s == "--time") {
         a.time_axis = need_value(s);
         if (a.time_axis != "t" && a.time_axis != "strain")
@@ -216,8 +218,8 @@ Args parse(int argc, char** argv) {
     if (!a.suite.empty() && np > 0) throw InputError("granrt calibrate: --suite and run directories are exclusive");
     if (a.plan_only && a.suite.empty()) throw InputError("granrt calibrate: --plan needs --suite CASE.toml");
     if (a.run.out_dir.empty()) throw InputError("granrt calibrate: --out FILE.toml is required");
-    if (!a.suite.empty() && (!a.fit_list.empty() || !a.base_calibration.empty()))
-      throw InputError("granrt calibrate: --fit and --base go with run directories, not with --suite");
+    if (!a.suite.empty() && (!a.fit_list.empty() || !a.base_calibration.empty() || !a.segregation_law.empty()))
+      throw InputError("granrt calibrate: --fit, --base and --law go with run directories, not with --suite");
     if (!a.base_calibration.empty() && a.fit_list.empty())
       throw InputError("granrt calibrate: --base needs --fit (the closures to fit; the others come from the base)");
   } else {

@@ -25,6 +25,7 @@ struct Args {
   bool plan_only = false;               ///< calibrate --suite ... --plan
   std::string fit_list;                 ///< calibrate --fit rheology,diffusion,segregation
   std::string base_calibration;         ///< calibrate --base CALIBRATION
+  std::string segregation_law;          ///< calibrate --law LABEL
   bool allow_different = false;         ///< compare: runs of different physical cases
   std::string time_axis = "t";          ///< compare: figure time axis, t | strain
   bool help = false;

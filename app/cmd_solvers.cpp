@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "granrt/calibration/calibrate_runs.hpp"
 #include "granrt/calibration/calibration_suite.hpp"
+#include "granrt/calibration/segregation_fit.hpp"
 #include "granrt/continuum/calibration_file.hpp"
 #include "granrt/case.hpp"
 #include "granrt/continuum/continuum_run.hpp"
@@ -97,6 +98,17 @@ int calibrate(const cli::Args& a) {
   calibration::CalibrationOptions opt;
   if (!a.fit_list.empty()) opt.fit = calibration::parse_fit_list(a.fit_list);
   opt.base = a.base_calibration;
+  opt.segregation_law = a.segregation_law;
+  if (!opt.segregation_law.empty()) {  // a bad label: exit 2 before reading runs
+    std::string labels;
+    bool known = false;
+    for (const auto& c : calibration::all_segregation_candidates()) {
+      labels += (labels.empty() ? "" : ", ") + c.label();
+      known = known || c.label() == opt.segregation_law;
+    }
+    if (!known) throw InputError("granrt calibrate: --law '" + opt.segregation_law + "' is not a candidate law (" + labels + ")");
+    if (opt.fit.count("segregation") == 0) throw InputError("granrt calibrate: --law needs segregation among the fitted closures (--fit)");
+  }
   if (!opt.base.empty()) (void)continuum::load_calibration(opt.base);  // a bad base: exit 2 before reading runs
   return calibration::run_calibrate(a.positional, a.run.out_dir, a.run.force, opt);
 }

@@ -163,6 +163,20 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
                       "and layers with " + std::to_string(sample_opt.c_min) + " < c < " +
                       std::to_string(1 - opt.samples.c_min) + ")");
   if (do_segregation) rep.segregation_fit = fit_segregation(rep.segregation, all_segregation_candidates(), opt.lsq);
+  const int aicc_best = do_segregation ? rep.segregation_fit.best : -1;
+  if (do_segregation && !opt.segregation_law.empty()) {
+    auto& f = rep.segregation_fit;
+    std::string labels;
+    int found = -1;
+    for (size_t i = 0; i < f.candidates.size(); ++i) {
+      labels += (labels.empty() ? "" : ", ") + f.candidates[i].candidate.label();
+      if (f.candidates[i].candidate.label() == opt.segregation_law) found = static_cast<int>(i);
+    }
+    if (found < 0) throw InputError("granrt calibrate: --law '" + opt.segregation_law + "' is not a candidate law (" + labels + ")");
+    if (!f.candidates[static_cast<size_t>(found)].ok)
+      throw FitRejected("--law '" + opt.segregation_law + "': " + f.candidates[static_cast<size_t>(found)].rejected);
+    f.best = found;
+  }
 
   // Results.
   CalibrationResults& res = rep.results;
@@ -221,8 +235,13 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     for (const auto& n : ch.fit.names) res.entries["segregation." + n] = measured(ch.fit, n, fr.str(), prov);
     std::ostringstream ls;
     ls.precision(5);
-    ls << "granrt DEM calibration: " << ch.candidate.label() << " has the smallest AICc of "
-       << rep.segregation_fit.candidates.size() << " candidate laws";
+    if (rep.segregation_fit.best == aicc_best)
+      ls << "granrt DEM calibration: " << ch.candidate.label() << " has the smallest AICc of "
+         << rep.segregation_fit.candidates.size() << " candidate laws";
+    else
+      ls << "granrt DEM calibration: " << ch.candidate.label() << " chosen by the user (--law), AICc "
+         << ch.fit.aicc() << " against " << rep.segregation_fit.candidates[static_cast<size_t>(aicc_best)].fit.aicc()
+         << " for the AICc choice " << rep.segregation_fit.candidates[static_cast<size_t>(aicc_best)].candidate.label();
     res.law_source = ls.str();
   }
   }

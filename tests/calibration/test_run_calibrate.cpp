@@ -131,6 +131,31 @@ TEST_F(RunCalibrate, RecoversTheSyntheticClosuresAndWritesALoadableFile) {
   EXPECT_EQ(run_calibrate(dirs_, out, true), 0);
 }
 
+// --law writes the named candidate instead of the AICc choice, and says so.
+TEST_F(RunCalibrate, ANamedLawReplacesTheAiccChoice) {
+  const std::string out = (root_ / "cal" / "named.toml").string();
+  CalibrationOptions opt;
+  opt.segregation_law = "fan/d_bar";
+  ASSERT_EQ(run_calibrate(dirs_, out, false, opt), 0);
+  const auto cal = granrt::continuum::load_calibration(out);
+  EXPECT_EQ(cal.settings.at("segregation.law"), "fan");
+  EXPECT_EQ(cal.settings.at("segregation.length_scale"), "d_bar");
+  EXPECT_EQ(cal.settings.at("segregation.pressure_weakening"), "false");
+  const std::string text = granrt::read_file(out);
+  EXPECT_NE(text.find("chosen by the user (--law)"), std::string::npos);
+  EXPECT_NE(text.find("for the AICc choice fan/d_small"), std::string::npos) << "the synthetic truth is fan/d_small";
+  // A law the data reject is refused with the fit's reason, and nothing is written.
+  opt.segregation_law = "fan/d_bar/pressure";
+  const std::string out2 = (root_ / "cal" / "rejected.toml").string();
+  try {
+    run_calibrate(dirs_, out2, false, opt);
+    FAIL() << "a rejected law was written";
+  } catch (const FitRejected& e) {
+    EXPECT_NE(std::string(e.what()).find("no pressure weakening in the data"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out2));
+}
+
 TEST_F(RunCalibrate, FlowThatNeverBecameSteadyIsRejectedAndNothingWritten) {
   SyntheticRunSpec s;
   s.overrides = base_overrides();

@@ -452,5 +452,9 @@ TEST_F(Cli, CalibrateFitAndBaseOptionsAreChecked) {
   expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--fit", "segregation", "--base", "nowhere.toml"}),
                    {"nowhere.toml"});
   expect_bad_input(granrt({"calibrate", "--suite", "s.toml", "--out", "x.toml", "--fit", "segregation"}), {"--suite"});
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--law", "gray/d_bar"}),
+                   {"--law", "gray/d_bar", "fan/d_small", "asymmetric/d_bar/pressure/inertial"});
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--fit", "diffusion", "--base", "default", "--law", "fan/d_bar"}),
+                   {"--law needs segregation"});
   EXPECT_FALSE(fs::exists(tmp / "x.toml"));
 }

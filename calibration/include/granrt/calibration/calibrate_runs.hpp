@@ -52,6 +52,9 @@ struct CalibrationOptions {
   /// rheology came from chutes and shear cells).
   std::set<std::string> fit = {"rheology", "diffusion", "segregation"};
   std::string base;  ///< calibration ("default", "study" or a path) for the closures not fitted
+  /// A segregation law label (e.g. "fan/d_bar/inertial") to write instead of the AICc choice,
+  /// to evaluate an alternative; the [fit] table still lists every candidate's AICc.
+  std::string segregation_law;
 };
 
 /// Parse the --fit list ("segregation,diffusion"): InputError naming an unknown closure.
