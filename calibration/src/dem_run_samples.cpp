@@ -183,8 +183,17 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
   for (size_t j : s.core_layers) {
     if (local_only) break;  // rheology, packing and diffusion need the steady window
     const std::string origin = run.dir + " layer " + std::to_string(j);
-    const auto [I, I_se] = block_mean(series("all/inertial_number", j));
-    const auto [mu, mu_se] = block_mean(series("all/mu", j));
+    // mu and I with the pressure the continuum uses (SampleOptions::normal_stress_pressure).
+    std::vector<double> I_series = series("all/inertial_number", j), mu_series = series("all/mu", j);
+    if (opt.normal_stress_pressure)
+      for (size_t k = k0, i = 0; k < k1; ++k, ++i) {
+        // I = gammadot d / sqrt(p / rho): the same grain scale, another pressure.
+        const double szz = L.at("all/szz", k, j), p = L.at("all/p", k, j);
+        mu_series[i] = szz > 0 ? L.at("all/tau", k, j) / szz : 0.0;
+        I_series[i] = szz > 0 && p > 0 ? I_series[i] * std::sqrt(p / szz) : 0.0;
+      }
+    const auto [I, I_se] = block_mean(I_series);
+    const auto [mu, mu_se] = block_mean(mu_series);
     const auto [phi, phi_se] = block_mean(series("all/phi", j));
     auto [c, c_se] = block_mean(series("all/c", j));
     if (single) c = pure_phase_c;
@@ -192,7 +201,8 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
     (void)c_se;
     if (!(mu > 0)) {
       std::ostringstream os;
-      os << "DEM run '" << run.dir << "' rejected: mu = tau / p = " << mu << " <= 0 in core layer " << j
+      os << "DEM run '" << run.dir << "' rejected: mu = tau / " << (opt.normal_stress_pressure ? "sigma_zz" : "p") << " = " << mu
+         << " <= 0 in core layer " << j
          << " (z = " << L.z[j] << " m): the shear stress must resist the downslope flow (tau = -syz > 0); "
          << "/layers written with the earlier sign convention of granrt dem? rerun the DEM case";
       throw InputError(os.str());
@@ -287,7 +297,8 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
         SegregationSample a;
         a.c = c;
         a.gammadot = 0.5 * (std::abs(L.at("all/shear_rate", k - 1, j)) + std::abs(L.at("all/shear_rate", k, j)));
-        a.p = 0.5 * (L.at("all/p", k - 1, j) + L.at("all/p", k, j));
+        const char* pq = opt.normal_stress_pressure ? "all/szz" : "all/p";
+        a.p = 0.5 * (L.at(pq, k - 1, j) + L.at(pq, k, j));
         a.w_rel = (1.0 - c) * (ml - ms) / dt;
         a.w_err = (1.0 - c) * std::sqrt(vl / nl_ + vs / ns) / dt;
         if (!(a.w_err > 0) || !(a.gammadot > 0)) continue;

@@ -12,7 +12,7 @@ const std::vector<std::string>& required_layer_datasets() {
     for (const char* g : {"small", "large", "all"})
       for (const char* q : {"count", "phi", "dx_mean", "dz_mean", "msd_x", "msd_z", "p", "tau", "shear_rate"})
         r.push_back(std::string(g) + "/" + q);
-    for (const char* q : {"c", "mu", "inertial_number"}) r.push_back(std::string("all/") + q);
+    for (const char* q : {"c", "mu", "inertial_number", "szz"}) r.push_back(std::string("all/") + q);
     return r;
   }();
   return v;

@@ -57,6 +57,8 @@ struct SyntheticRunSpec {
   /// vx_noise x the surface speed per layer and output.
   double viscosity_factor = 1.0;
   double vx_noise = 0.01;
+  /// sigma_zz / p of the layers (an anisotropic stress: the DEM columns have ~1.07).
+  double szz_over_p = 1.0;
 };
 
 inline void write_synthetic_run(const std::string& dir, Case cs, const SyntheticRunSpec& spec,
@@ -111,6 +113,7 @@ inline void write_synthetic_run(const std::string& dir, Case cs, const Synthetic
       L["large/phi"][idx] = phi * c;
       L["small/phi"][idx] = phi * (1 - c);
       L["all/p"][idx] = p;
+      L["all/szz"][idx] = spec.szz_over_p * p;  // 1: an isotropic stress, p = sigma_zz
       L["all/tau"][idx] = mu * p;
       L["all/mu"][idx] = mu;
       L["all/shear_rate"][idx] = gd;

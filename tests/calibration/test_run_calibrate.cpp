@@ -32,7 +32,8 @@ std::vector<std::string> base_overrides() { return {"geometry.H=10", "geometry.W
 
 // The suite's layout: pure small, pure large and three mixtures at every slope, plus
 // segregation runs at R_rho = 1 and 2.
-std::vector<std::string> make_set(const fs::path& root, const SyntheticTruth& truth, const std::vector<double>& slopes) {
+std::vector<std::string> make_set(const fs::path& root, const SyntheticTruth& truth, const std::vector<double>& slopes,
+                                  double szz_over_p = 1.0) {
   std::vector<std::string> dirs;
   unsigned seed = 100;
   auto add = [&](const std::string& name, std::vector<std::string> ov, double c_slope, double pure_c) {
@@ -42,6 +43,7 @@ std::vector<std::string> make_set(const fs::path& root, const SyntheticTruth& tr
     s.overrides.push_back("initial.seed=" + std::to_string(seed));
     s.c_slope = c_slope;
     s.pure_c = pure_c;
+    s.szz_over_p = szz_over_p;
     s.seed = seed++;
     const std::string d = (root / name).string();
     write_synthetic_run(d, s, truth);
@@ -154,6 +156,30 @@ TEST_F(RunCalibrate, ANamedLawReplacesTheAiccChoice) {
     EXPECT_NE(std::string(e.what()).find("no pressure weakening in the data"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(out2));
+}
+
+// mu(I) is fitted as the ratio the continuum imposes, tau / sigma_zz, with I from sigma_zz: for
+// layers with sigma_zz = 1.1 p and tau = mu_true(I_p) p the fit returns mu_s / 1.1, mu_2 / 1.1
+// and I_0 / sqrt(1.1); with normal_stress_pressure = false it returns the tau / p truth.
+TEST_F(RunCalibrate, MuOfIIsTheRatioTheContinuumImposes) {
+  const double k = 1.1;
+  const auto dirs = make_set(root_ / "aniso", truth_, kSlopes, k);
+  const std::string out = (root_ / "cal" / "aniso.toml").string();
+  ASSERT_EQ(run_calibrate(dirs, out, false), 0);
+  const auto cal = granrt::continuum::load_calibration(out);
+  auto near = [&](const std::string& name, double want) {
+    const auto& e = cal.entries.at(name);
+    EXPECT_LT(std::abs(e.value - want), 4 * e.std_error) << name << " = " << e.value << " +- " << e.std_error << ", want " << want;
+  };
+  near("rheology.mu_s", truth_.mu_of_i.mu_s / k);
+  near("rheology.mu_2", truth_.mu_of_i.mu_2 / k);
+  near("rheology.I_0", truth_.mu_of_i.I_0 / std::sqrt(k));
+  CalibrationOptions opt;
+  opt.samples.normal_stress_pressure = false;
+  ASSERT_EQ(run_calibrate(dirs, (root_ / "cal" / "aniso_p.toml").string(), false, opt), 0);
+  const auto cal_p = granrt::continuum::load_calibration((root_ / "cal" / "aniso_p.toml").string());
+  const auto& ms = cal_p.entries.at("rheology.mu_s");
+  EXPECT_LT(std::abs(ms.value - truth_.mu_of_i.mu_s), 4 * ms.std_error) << ms.value;
 }
 
 TEST_F(RunCalibrate, FlowThatNeverBecameSteadyIsRejectedAndNothingWritten) {

@@ -61,6 +61,12 @@ struct SampleOptions {
   /// rheology: a segregating column's speed changes with its composition) need not require it.
   /// A stopped flow is still rejected.
   bool require_steady = true;
+  /// The pressure of the samples. true (default): the bed-normal stress sigma_zz, which is what
+  /// the continuum imposes (its p is the lithostatic overburden and its base flow sets
+  /// tau / sigma_zz = tan theta): mu = tau / sigma_zz, I = gammadot d_bar / sqrt(sigma_zz / rho_p)
+  /// and the segregation samples' p = sigma_zz. false: p = trace / 3, mu = tau / p and I as the
+  /// DEM layers record them (sigma_zz / p ~ 1.07 in the segregating columns).
+  bool normal_stress_pressure = true;
 };
 
 struct DemRunData {
