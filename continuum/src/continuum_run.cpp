@@ -7,6 +7,9 @@
 #include <iostream>
 #include <memory>
 #include <numeric>
+#include <optional>
+#include <stdexcept>
+#include <utility>
 #include <sstream>
 
 #include "granrt/checkpoint.hpp"
@@ -19,7 +22,9 @@
 #include "granrt/continuum/petsc_session.hpp"
 #include "granrt/continuum/transport_coefficients.hpp"
 #include "granrt/continuum/transverse_flow.hpp"
+#include "granrt/diagnostics/bands.hpp"
 #include "granrt/diagnostics/profiles.hpp"
+#include "granrt/diagnostics/rolls.hpp"
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
@@ -34,7 +39,74 @@ namespace {
 
 const std::vector<std::string> kColumns = {
     "t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "c_min", "c_max",
-    "large_volume_rel_error", "surface_deflection_rms", "dt", "steps", "stokes_solves", "stokes_iterations", "wall_s"};
+    "large_volume_rel_error", "surface_deflection_rms", "roll_count", "roll_strength_max_m2_s", "band_count", "dt",
+    "steps", "stokes_solves", "stokes_iterations", "wall_s"};
+
+// A row by column name, written in the order of the series' own columns: a series restored from
+// an older checkpoint (without the newer columns) keeps its columns and stays consistent.
+void add_named_row(TimeSeries& series, const std::vector<std::pair<std::string, double>>& values) {
+  std::vector<double> row;
+  row.reserve(series.columns().size());
+  for (const auto& col : series.columns()) {
+    auto it = std::find_if(values.begin(), values.end(), [&](const auto& v) { return v.first == col; });
+    if (it == values.end()) throw std::logic_error("continuum time series: no value for column '" + col + "'");
+    row.push_back(it->second);
+  }
+  series.add_row(row);
+}
+
+// Large-rich bands of c_bar, counted from the first time the lateral rms A reaches the onset
+// threshold on (before the onset the bands are those of the initial noise; a later dip of A
+// below the threshold does not erase them).
+std::vector<diag::Band> counted_bands(const std::vector<double>& c_bar, double W, double threshold, bool& onset_seen) {
+  onset_seen = onset_seen || diag::lateral_rms(c_bar) >= threshold;
+  if (!onset_seen) return {};
+  return diag::large_rich_bands(c_bar, W);
+}
+
+// Summary entries of the convective state: the rolls of the last recorded flow and the bands
+// over the space-time diagram (replayed from its rows, so a restarted run reports the whole
+// history): merge events of the large-rich bands, with SI from the time series.
+void add_convection_summary(Json& s, const std::optional<diag::RollReport>& rolls, const diag::SpaceTime& st,
+                            const TimeSeries& series, double threshold) {
+  s["rolls.final_count"] = rolls ? Json(rolls->count()) : Json(nullptr);
+  s["rolls.final_alternating"] = rolls ? Json(rolls->alternating) : Json(nullptr);
+  s["rolls.final_strength_max_m2_s"] = rolls ? Json(rolls->max_strength_m2_s) : Json(nullptr);
+  s["rolls.final_streamfunction_residual"] = rolls ? Json(rolls->residual) : Json(nullptr);
+  const auto t = series.column("t"), si = series.column("si");
+  auto si_at = [&](double tt) -> std::optional<double> {
+    for (size_t j = 0; j < t.size(); ++j)
+      if (std::abs(t[j] - tt) <= 1e-9 * std::max(1.0, std::abs(tt))) return si[j];
+    return std::nullopt;
+  };
+  diag::BandTracker tracker(st.W());
+  bool onset_seen = false;
+  std::vector<diag::Band> final_bands;
+  for (size_t r = 0; r < st.rows().size(); ++r) {
+    final_bands = counted_bands(st.rows()[r], st.W(), threshold, onset_seen);
+    if (onset_seen) tracker.add(st.times()[r], st.rows()[r], si_at(st.times()[r]));
+  }
+  s["bands.final_count"] = static_cast<double>(final_bands.size());
+  s["bands.final_wavelength_m"] = final_bands.empty() ? Json(nullptr) : Json(diag::band_wavelength(final_bands, st.W()));
+  s["bands.merge_count"] = static_cast<double>(tracker.merges().size());
+  s["bands.births"] = static_cast<double>(tracker.births());
+  s["bands.deaths"] = static_cast<double>(tracker.deaths());
+  Json times = Json::array(), events = Json::array();
+  for (const auto& e : tracker.merges()) {
+    times.push_back(e.time_s);
+    Json ev = Json::object();
+    ev["time_s"] = e.time_s;
+    ev["previous_time_s"] = e.previous_time_s;
+    ev["merged"] = static_cast<double>(e.merged_ids.size());
+    ev["count_before"] = e.count_before;
+    ev["count_after"] = e.count_after;
+    ev["si_before"] = Json::opt(e.si_before);
+    ev["si_after"] = Json::opt(e.si_after);
+    events.push_back(ev);
+  }
+  s["bands.merge_times_s"] = times;
+  s["bands.merges"] = events;
+}
 
 // Memory guard: the direct Stokes solve of N = 3 nx nz unknowns needs O(N^1.5) fill;
 // refuse grids whose fields alone would not fit (clear error instead of an OOM kill).
@@ -174,6 +246,10 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   const double fraction = c.real("diagnostics.final_window");
   double surf_corr_sum = 0, surf_amp_sum = 0;
   int surf_n = 0;
+  const double onset_threshold = c.real("diagnostics.onset_threshold");
+  std::optional<diag::RollReport> last_rolls;  // of the last recorded flow, for the summary
+  bool bands_onset_seen = false;                // see counted_bands (a restart rebuilds it from the diagram)
+  for (const auto& row : spacetime.rows()) bands_onset_seen = bands_onset_seen || diag::lateral_rms(row) >= onset_threshold;
 
   auto write_checkpoint = [&](double tc, const std::vector<double>& cc, double dt_last) {
     const std::string path = ckpt.write(tc, steps_done, [&](H5File& f) {
@@ -218,6 +294,8 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     const auto c_bar = diag::depth_average(cf, &phi);
     const double A = diag::lateral_rms(c_bar);
     const auto ts = diag::transverse_stats(uc, wc);
+    last_rolls = diag::find_rolls(uc, wc);
+    const auto bands = counted_bands(c_bar, g.W, onset_threshold, bands_onset_seen);
     // Surface deflection: from the lid's normal stress; its correlation with c_bar tells
     // whether the surface dips over large-particle bands (negative correlation).
     double rho_top = 0;
@@ -237,9 +315,24 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     const double vol = integ->transport().large_volume(cc);
     const auto [cmin, cmax] = std::minmax_element(cc.begin(), cc.end());
     const auto st = integ->stats();
-    series.add_row({tr, si, A, ts.vrms, ts.max_speed, mean_v, *cmin, *cmax, (vol - volume0) / volume0, h_rms,
-                    st.last_dt, static_cast<double>(steps_done), static_cast<double>(solves_before + flow.stats().solves),
-                    static_cast<double>(iters_before + flow.stats().iterations), wall()});
+    add_named_row(series, {{"t", tr},
+                           {"si", si},
+                           {"lateral_rms", A},
+                           {"vrms", ts.vrms},
+                           {"max_transverse_speed", ts.max_speed},
+                           {"mean_downslope_speed", mean_v},
+                           {"c_min", *cmin},
+                           {"c_max", *cmax},
+                           {"large_volume_rel_error", (vol - volume0) / volume0},
+                           {"surface_deflection_rms", h_rms},
+                           {"roll_count", static_cast<double>(last_rolls->count())},
+                           {"roll_strength_max_m2_s", last_rolls->max_strength_m2_s},
+                           {"band_count", static_cast<double>(bands.size())},
+                           {"dt", st.last_dt},
+                           {"steps", static_cast<double>(steps_done)},
+                           {"stokes_solves", static_cast<double>(solves_before + flow.stats().solves)},
+                           {"stokes_iterations", static_cast<double>(iters_before + flow.stats().iterations)},
+                           {"wall_s", wall()}});
     spacetime.add(tr, c_bar);
     if (snapshot)
       out.write_fields(tr, {{"c", &cf}, {"phi", &phi}, {"rho_star", &rho_star}, {"u", &uc}, {"w", &wc}, {"v", &vf},
@@ -326,6 +419,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   }
   s["surface_deflection.rms_final_m"] = surf_n ? Json(surf_amp_sum / surf_n) : Json(nullptr);
   s["surface_deflection.corr_with_c_bar"] = surf_n ? Json(surf_corr_sum / surf_n) : Json(nullptr);
+  add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
   out.finish(s);
   dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");
   if (!opt.quiet) {
