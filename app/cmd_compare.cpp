@@ -13,6 +13,10 @@
 // Step 5. Tables: compare.csv (one row per run), compare.md and compare.json (one row per
 //         quantity; for every run after the first its value, the absolute and the relative
 //         difference to the first run, the reference).
+//         Mode growth (diagnostics/mode_growth.hpp): the amplitudes A_m(t) of the lateral modes
+//         m = 1..6 of c_bar(x, t) of every run (modes.csv), and for each run its dominant mode at
+//         its last output with the exponential growth rate fitted between twice its initial
+//         amplitude (at least 1e-4) and the onset threshold (compare.md, compare.json).
 // Step 6. Figures (scripts/plot_compare.py): SI(t) and A(t) overlaid, space-time diagrams side
 //         by side on one colour scale, c(x, z) with transverse velocity at matched times (onset,
 //         SI peak, end), horizontally averaged c(z) and rho*(z); --time strain puts the
@@ -25,6 +29,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "granrt/diagnostics/mode_growth.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/h5_file.hpp"
@@ -209,6 +214,54 @@ int compare(const cli::Args& a) {
   }
   all["differences"] = diffs;
   all["time_axis"] = a.time_axis;
+
+  // Mode growth of the lateral modes of c_bar(x, t).
+  constexpr int kModes = 6;
+  std::ostringstream modes_csv;
+  modes_csv << "run,m,lambda_over_H,t_s,amplitude\n";
+  md << "\n## Lateral modes of c_bar(x, t)\n\n| run | dominant mode at the last output | λ/H | amplitude | growth rate σ "
+        "(1/s) | fitted window (s) |\n|---|---:|---:|---:|---:|---|\n";
+  Json growth = Json::array();
+  for (size_t j = 0; j < runs.size(); ++j) {
+    const auto& r = runs[j];
+    const double H = r.the_case.length_m("geometry.H");
+    const auto ms = diag::mode_series(r.spacetime, kModes);
+    if (ms.empty() || ms.front().t.empty()) {
+      md << "| " << fs::path(r.dir).filename().string() << " | — (no space-time diagram) | | | | |\n";
+      continue;
+    }
+    for (const auto& s : ms)
+      for (size_t k = 0; k < s.t.size(); ++k)
+        modes_csv << r.dir << "," << s.m << "," << std::setprecision(6) << s.wavelength / H << "," << s.t[k] << ","
+                  << std::setprecision(8) << s.amplitude[k] << "\n";
+    size_t best = 0;
+    for (size_t i = 1; i < ms.size(); ++i)
+      if (ms[i].amplitude.back() > ms[best].amplitude.back()) best = i;
+    const auto& s = ms[best];
+    const double a_hi = r.the_case.real("diagnostics.onset_threshold");
+    const diag::GrowthFit g = diag::exponential_growth(s.t, s.amplitude, std::max(2.0 * s.amplitude.front(), 1e-4), a_hi);
+    md << "| " << fs::path(r.dir).filename().string() << (complete[j] ? "" : " (incomplete)") << " | " << s.m << " | "
+       << fmt_number(s.wavelength / H) << " | " << fmt_number(s.amplitude.back()) << " | "
+       << (g.ok ? fmt_number(g.rate) + " ± " + fmt_number(g.rate_err) : std::string("— (no growth window)")) << " | "
+       << (g.ok ? fmt_number(g.t_begin) + "–" + fmt_number(g.t_end) + " (" + std::to_string(g.points) + " outputs)" : "")
+       << " |\n";
+    Json e = Json::object();
+    e["run"] = r.dir;
+    e["dominant_mode"] = s.m;
+    e["wavelength_over_H"] = s.wavelength / H;
+    e["amplitude_last"] = s.amplitude.back();
+    e["growth_rate_per_s"] = Json::opt(g.ok ? std::optional<double>(g.rate) : std::nullopt);
+    e["growth_rate_err_per_s"] = Json::opt(g.ok ? std::optional<double>(g.rate_err) : std::nullopt);
+    Json window = Json::array();
+    if (g.ok) {
+      window.push_back(g.t_begin);
+      window.push_back(g.t_end);
+    }
+    e["growth_window_s"] = window;
+    growth.push_back(e);
+  }
+  all["mode_growth"] = growth;
+  dir.write_text("modes.csv", modes_csv.str());
   dir.write_text("compare.csv", csv.str());
   dir.write_text("compare.md", md.str());
   dir.write_text("compare.json", all.dump());

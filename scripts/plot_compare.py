@@ -7,6 +7,8 @@ COMPARE_DIR/compare.json (the summaries). Writes into COMPARE_DIR/figures/:
 
   compare_si.png         SI(t) and lateral rms A(t) overlaid (incomplete runs dashed)
   compare_spacetime.png  space-time diagrams c_bar(x, t) side by side, one colour scale
+  compare_modes.png      amplitudes A_m(t) of the lateral modes of c_bar(x, t) (log scale):
+                         each run's dominant mode solid, the next strongest dashed (modes.csv)
   compare_fields.png     c(x, z) with transverse velocity (u, w) arrows at matched times: the
                          reference run's onset, SI peak and end (each run's nearest snapshot)
   compare_profiles.png   horizontally averaged c(z) and rho*(z) at the same times
@@ -115,6 +117,32 @@ def main(out, mode):
         axs[0][0].set_ylabel(xlabel)
         fig.colorbar(im, ax=axs[0].tolist(), label="depth-averaged c")
         save(fig, out, "compare_spacetime.png")
+
+    # Lateral mode amplitudes (modes.csv, written by granrt compare)
+    mpath = os.path.join(out, "modes.csv")
+    if os.path.exists(mpath):
+        import csv
+        rows = list(csv.DictReader(open(mpath)))
+        fig, a = plt.subplots(figsize=(7, 4.5))
+        for k, (r, s_) in enumerate(zip(runs, summ)):
+            mine = [w for w in rows if w["run"] == s_["run_dir"]]
+            if not mine:
+                continue
+            by = {}
+            for w in mine:
+                by.setdefault(int(w["m"]), []).append((float(w["t_s"]), float(w["amplitude"])))
+            last = sorted(by, key=lambda m: by[m][-1][1], reverse=True)[:2]
+            col = "C%d" % k
+            for style, m in zip(("-", "--"), last):
+                tt, aa = np.array(by[m]).T
+                lam = float(next(w["lambda_over_H"] for w in mine if int(w["m"]) == m))
+                a.semilogy(axis(r, tt, mode), np.maximum(aa, 1e-8), style, color=col,
+                           label="%s (%s): m = %d, λ = %.2f H" % (r["name"], r["solver"], m, lam))
+        a.set_xlabel(xlabel)
+        a.set_ylabel("mode amplitude of c_bar (-)")
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7)
+        save(fig, out, "compare_modes.png")
 
     # Matched times: the reference's onset, SI peak and end.
     ref = summ[0]

@@ -418,8 +418,20 @@ TEST_F(Cli, CompareReportsKnownDifferencesExactly) {
   const std::string md = slurp(tmp / "cmp/compare.md");
   EXPECT_TRUE(contains(md, "| onset time (s) | 7.333 | 11 | 3.667 | 50 % |")) << md;
   EXPECT_TRUE(contains(r.out, "onset time (s)")) << r.out;
-  for (const char* f : {"compare.csv", "compare.md", "compare.json", "runs.txt"})
+  for (const char* f : {"compare.csv", "compare.md", "compare.json", "runs.txt", "modes.csv"})
     EXPECT_TRUE(fs::exists(tmp / (std::string("cmp/") + f))) << f;
+  // Lateral modes: the synthetic c_bar ends in mode 2 at amplitude 0.3 in both runs (a time
+  // stretch changes neither the mode nor its amplitude), which jumps past the onset threshold,
+  // so neither run has an exponential-growth window.
+  ASSERT_EQ(j.at("mode_growth").arr.size(), 2u);
+  for (const auto& e : j.at("mode_growth").arr) {
+    EXPECT_EQ(e.at("dominant_mode").num, 2);
+    EXPECT_NEAR(e.at("amplitude_last").num, 0.3, 1e-9);
+    EXPECT_EQ(e.at("growth_rate_per_s").kind, MiniJson::Null);
+  }
+  EXPECT_TRUE(contains(md, "## Lateral modes of c_bar(x, t)")) << md;
+  const std::string modes = slurp(tmp / "cmp/modes.csv");
+  EXPECT_EQ(modes.rfind("run,m,lambda_over_H,t_s,amplitude\n", 0), 0u);
 }
 
 TEST_F(Cli, CompareMarksAnUnfinishedRun) {
