@@ -162,7 +162,9 @@ class LammpsCrosscheck : public ::testing::Test {
     LammpsDeckOptions o = lammps_deck_options(*case_);
     o.trace_steps = kTraceSteps;
     write_lammps_deck(e, *case_, dir_, o);
-    const std::string cmd = "cd '" + dir_ + "' && lmp -in in.granrt -log log.lammps -screen none";
+    // GRANRT_LMP_COMMAND runs the deck another way, e.g. "mpirun -np 2 lmp" (the ranks decompose x, y).
+    const char* lmp = std::getenv("GRANRT_LMP_COMMAND");
+    const std::string cmd = "cd '" + dir_ + "' && " + (lmp ? lmp : "lmp") + " -in in.granrt -log log.lammps -screen none";
     lmp_status_ = std::system(cmd.c_str());
   }
   static void TearDownTestSuite() {
