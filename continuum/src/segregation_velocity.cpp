@@ -20,9 +20,8 @@ struct Term {
 };
 
 // The size term (lifts the large grains) and the density term (sinks them), each with its
-// concentration dependence.
-Term size_term(const SegregationVelocity& s, double c, const Material& m) {
-  const double lnRd = std::log(m.size_ratio);
+// concentration dependence. ln R is passed in: w_s is evaluated at every face and RHS call.
+Term size_term(const SegregationVelocity& s, double c, double lnRd) {
   switch (s.law) {
     case SegregationLaw::fan: return {s.C_size * lnRd, 0.0};
     case SegregationLaw::duan: return {(s.C_size + c * s.C_size_c) * lnRd, s.C_size_c * lnRd};
@@ -34,8 +33,7 @@ Term size_term(const SegregationVelocity& s, double c, const Material& m) {
   return {};
 }
 
-Term density_term(const SegregationVelocity& s, double c, const Material& m) {
-  const double lnRr = std::log(m.density_ratio);
+Term density_term(const SegregationVelocity& s, double c, double lnRr) {
   switch (s.law) {
     case SegregationLaw::fan: return {s.C_dens * lnRr, 0.0};
     case SegregationLaw::duan: return {(s.C_dens + c * s.C_dens_c) * lnRr, s.C_dens_c * lnRr};
@@ -80,25 +78,30 @@ Term inertial_factor(const SegregationVelocity& s, double c, double gammadot, do
 }  // namespace
 
 double SegregationVelocity::S(double c, const Material& m) const {
-  return size_term(*this, c, m).v - density_term(*this, c, m).v;
+  return size_term(*this, c, std::log(m.size_ratio)).v - density_term(*this, c, std::log(m.density_ratio)).v;
 }
 
 double SegregationVelocity::dS_dc(double c, const Material& m) const {
-  return size_term(*this, c, m).dv - density_term(*this, c, m).dv;
+  return size_term(*this, c, std::log(m.size_ratio)).dv - density_term(*this, c, std::log(m.density_ratio)).dv;
 }
 
 double SegregationVelocity::w_s(double c, double gammadot, double p, const Material& m) const {
-  const Term fp = pressure_factor(*this, c, p, m);
-  const Term fd = weaken_size_only ? Term{1.0, 0.0} : fp;
-  const double bracket = size_term(*this, c, m).v * fp.v - density_term(*this, c, m).v * fd.v;
-  return gammadot * length_scale(length, c, m) * bracket * inertial_factor(*this, c, gammadot, p, m).v;
+  const double size = size_term(*this, c, std::log(m.size_ratio)).v;
+  const double dens = density_term(*this, c, std::log(m.density_ratio)).v;
+  double bracket = size - dens;
+  if (pressure_weakening) {
+    const double f = 1.0 / (1.0 + p / (C_p * m.rho_p(c) * m.gravity * m.d_bar(c)));
+    bracket = weaken_size_only ? size * f - dens : bracket * f;
+  }
+  const double w = gammadot * length_scale(length, c, m) * bracket;
+  return inertial_dependence ? w * inertial_factor(*this, c, gammadot, p, m).v : w;
 }
 
 double SegregationVelocity::dws_dc(double c, double gammadot, double p, const Material& m) const {
   // Analytic derivative of the product gammadot l(c) [S_size f_p - S_dens f_p^dens] f_I.
   const double l = length_scale(length, c, m);
   const double dl = length == SegregationLength::d_small ? 0.0 : m.d_large() - m.d_small;
-  const Term a = size_term(*this, c, m), b = density_term(*this, c, m);
+  const Term a = size_term(*this, c, std::log(m.size_ratio)), b = density_term(*this, c, std::log(m.density_ratio));
   const Term fp = pressure_factor(*this, c, p, m);
   const Term fd = weaken_size_only ? Term{1.0, 0.0} : fp;
   const Term fi = inertial_factor(*this, c, gammadot, p, m);
