@@ -27,14 +27,7 @@ using testsupport::SyntheticRun;
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-Grid make_grid(int nx, int nz, double W, double H) {
-  Grid g;
-  g.nx = nx;
-  g.nz = nz;
-  g.W = W;
-  g.H = H;
-  return g;
-}
+using testsupport::make_grid;
 
 // c = 1 in the top `n_large` cells (k >= nz - n_large), 0 below; optional partial cell.
 Field layered(const Grid& g, int n_large, double partial = -1, int partial_k = -1) {

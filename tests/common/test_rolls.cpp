@@ -6,20 +6,14 @@
 #include <random>
 
 #include "granrt/diagnostics/rolls.hpp"
+#include "test_support.hpp"
 
 using namespace granrt::diag;
 
 namespace {
 constexpr double kPi = std::numbers::pi;
 
-Grid make_grid(int nx, int nz, double W, double H) {
-  Grid g;
-  g.nx = nx;
-  g.nz = nz;
-  g.W = W;
-  g.H = H;
-  return g;
-}
+using testsupport::make_grid;
 
 // psi = A sin(k (x - x0)) sin(pi z / H), k = 2 pi n / W: u = dpsi/dz, w = -dpsi/dx at the cell centres.
 struct Cellular {

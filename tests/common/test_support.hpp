@@ -28,6 +28,16 @@
 
 namespace testsupport {
 
+/// A diagnostics grid of nx x nz cells over W x H (m).
+inline granrt::diag::Grid make_grid(int nx, int nz, double W, double H) {
+  granrt::diag::Grid g;
+  g.nx = nx;
+  g.nz = nz;
+  g.W = W;
+  g.H = H;
+  return g;
+}
+
 namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------------------
