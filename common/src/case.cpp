@@ -100,6 +100,11 @@ void Case::resolve() {
                        ": W / perturbation_wavelength = " + std::to_string(ratio) +
                        " must be an integer (the box is periodic in x)");
   }
+  if ((str("initial.kind") == "fields") != !str("initial.fields_file").empty())
+    throw InputError(str("initial.kind") == "fields"
+                         ? "key 'initial.kind' = \"fields\" needs initial.fields_file (a RUN/fields/NNNNNN.h5 snapshot)"
+                         : "key 'initial.fields_file' is set but initial.kind = \"" + str("initial.kind") +
+                               "\" (allowed: only with initial.kind = \"fields\")");
   (void)H;
   if (name.empty()) name = str("title");
 }

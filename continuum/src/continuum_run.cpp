@@ -179,8 +179,21 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   PetscSession::ensure_initialized();
 
   // 2. Initial state ------------------------------------------------------------
-  double t = 0.0, dt_hint = 0.0;
-  std::vector<double> c0 = initial_concentration(c, g).v;
+  const InitialState start = initial_state(c, g);
+  dir.log("initial state: " + start.source);
+  {
+    // The base flow and the pressure scale use initial.large_fraction: it should be the start's.
+    double m = 0;
+    for (double x : start.c.v) m += x / static_cast<double>(start.c.v.size());
+    if (std::fabs(m - c.real("initial.large_fraction")) > 0.01) {
+      const std::string w = "the initial state's mean c = " + std::to_string(m) + " differs from initial.large_fraction = " +
+                            std::to_string(c.real("initial.large_fraction")) + " (used by the base flow)";
+      dir.log("warning: " + w);
+      std::cerr << "granrt continuum: warning: " << w << "\n";
+    }
+  }
+  double t = start.t0, dt_hint = 0.0;
+  std::vector<double> c0 = start.c.v;
   TimeSeries series(kColumns);
   diag::SpaceTime spacetime(g.W);
   long steps_before = 0, solves_before = 0, iters_before = 0;
@@ -231,7 +244,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     return integ;
   };
   auto integ = make_integrator(t, c0, dt_hint);
-  const double volume0 = integ->transport().large_volume(initial_concentration(c, g).v);
+  const double volume0 = integ->transport().large_volume(start.c.v);
 
   // 6. Output loop ----------------------------------------------------------------
   RunOutput out(dir, c, g, "continuum");

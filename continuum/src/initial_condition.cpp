@@ -3,9 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <vector>
+
+#include "granrt/diagnostics/solid_volume_map.hpp"
+#include "granrt/errors.hpp"
+#include "granrt/h5_file.hpp"
 
 namespace granrt::continuum {
 
@@ -58,9 +64,73 @@ void add_concentration_noise(diag::Field& f, double noise, uint64_t seed) {
     }
   }
 }
+
+// The state of another run: its field snapshot (c, phi on the run's lab-frame grid) mapped by
+// solid volume; the width comes from the run's data.h5 (/grid/x), which must match the case's.
+InitialState state_from_snapshot(const Case& c, const diag::Grid& g) {
+  namespace fs = std::filesystem;
+  const std::string path = c.str("initial.fields_file");
+  const std::string key = "initial.fields_file = '" + path + "'";
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(key + ": no such file");
+  const fs::path run_data = fs::path(path).parent_path().parent_path() / "data.h5";
+  if (!fs::is_regular_file(run_data, ec))
+    throw InputError(key + ": not a RUN/fields/NNNNNN.h5 snapshot (no " + run_data.string() + " beside it)");
+  try {
+    H5File snap(path, H5File::Mode::Read);
+    for (const char* d : {"/c", "/phi"})
+      if (!snap.exists(d)) throw InputError(key + ": the snapshot has no dataset " + std::string(d));
+    std::vector<size_t> dims, dims_phi;
+    const std::vector<double> cv = snap.read("/c", &dims), pv = snap.read("/phi", &dims_phi);
+    if (dims.size() != 2 || dims != dims_phi) throw InputError(key + ": c and phi are not (nz x nx) fields of one grid");
+    H5File run(run_data.string(), H5File::Mode::Read);
+    const std::vector<double> xs = run.read("/grid/x"), zs = run.read("/grid/z");
+    if (xs.size() != dims[1] || zs.size() != dims[0])
+      throw InputError(key + ": its grid (" + std::to_string(dims[1]) + " x " + std::to_string(dims[0]) +
+                       ") is not the grid of " + run_data.string());
+    diag::Grid src;
+    src.nx = static_cast<int>(dims[1]);
+    src.nz = static_cast<int>(dims[0]);
+    src.W = xs.size() > 1 ? (xs[1] - xs[0]) * static_cast<double>(xs.size()) : 2 * xs[0];
+    src.H = zs.size() > 1 ? (zs[1] - zs[0]) * static_cast<double>(zs.size()) : 2 * zs[0];
+    if (std::fabs(src.W - g.W) > 1e-6 * g.W)
+      throw InputError(key + ": the run is " + std::to_string(src.W) + " m wide, the case " + std::to_string(g.W) +
+                       " m (geometry.W)");
+    // A continuum run's z is already the flow depth (its cells are not dilated): its cells are
+    // carried by volume, not by the solids of its packing law phi(c).
+    const bool flow_depth_grid = run.read_string_attribute("/", "solver") == "continuum";
+    diag::Field cf(src), pf(src, 1.0);
+    cf.v = cv;
+    if (!flow_depth_grid) pf.v = pv;
+    InitialState s;
+    s.c = diag::map_by_solid_volume(cf, pf, g);
+    s.t0 = snap.read_double_attribute("/", "time");
+    if (!std::isfinite(s.t0) || s.t0 < 0) throw InputError(key + ": the snapshot's time is not a time");
+    s.source = "the state of " + path + " at t = " + std::to_string(s.t0) + " s (" + std::to_string(src.nx) + " x " +
+               std::to_string(src.nz) + " cells, large fraction of the solids " +
+               std::to_string(diag::solid_large_fraction(cf, pf)) + ") mapped by " +
+               (flow_depth_grid ? "cell volume (a continuum run)" : "solid volume");
+    return s;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(key + ": " + e.what());
+  } catch (const std::exception& e) {
+    throw InputError(key + ": cannot be read (" + std::string(e.what()) + ")");
+  }
+}
 }  // namespace
 
+InitialState initial_state(const Case& c, const diag::Grid& g) {
+  if (c.str("initial.kind") == "fields") return state_from_snapshot(c, g);
+  InitialState s;
+  s.c = initial_concentration(c, g);
+  s.source = c.str("initial.kind") + " (seed " + std::to_string(c.integer("initial.seed")) + ")";
+  return s;
+}
+
 diag::Field initial_concentration(const Case& c, const diag::Grid& g) {
+  if (c.str("initial.kind") == "fields") return state_from_snapshot(c, g).c;
   diag::Field f(g);
   const double H = g.H;
   const double unit = c.length_unit_m();

@@ -55,6 +55,9 @@ DemParameters DemParameters::from_case(const Case& c) {
   p.shear_inertial_number = c.real("dem.shear_inertial_number");
   p.lid_compacity = c.real("dem.lid_compacity");
   p.initial_kind = c.str("initial.kind");
+  if (p.initial_kind == "fields")
+    throw InputError("key 'initial.kind' = \"fields\": the DEM cannot start from a field snapshot (a continuum start; "
+                     "the DEM restarts from its own checkpoints with --restart)");
   p.large_fraction = c.real("initial.large_fraction");
   p.interface_height = c.has("initial.interface_height") ? c.real("initial.interface_height") : 1.0 - p.large_fraction;
   p.placement_fraction = c.real("dem.placement_fraction");

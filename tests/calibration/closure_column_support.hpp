@@ -16,6 +16,7 @@
 
 #include "granrt/case.hpp"
 #include "granrt/h5_file.hpp"
+#include "granrt/diagnostics/solid_volume_map.hpp"
 #include "granrt/continuum/stability/base_state.hpp"
 #include "granrt/continuum/stability/column_model.hpp"
 
@@ -198,7 +199,7 @@ struct RestartResult {
   double mean_c_mapped = 0, mean_c_case = 0;
 };
 
-RestartResult closure_from_dem_state(const std::string& column, const std::string& case_file, double t0) {
+[[maybe_unused]] RestartResult closure_from_dem_state(const std::string& column, const std::string& case_file, double t0) {
   const fs::path ref = kSource / "cases/closure/reference" / column;
   const char* other = std::getenv("GRANRT_CLOSURE_CALIBRATION");
   const std::string cal = other ? std::string(other) : (kSource / "calibration/study.toml").string();
@@ -211,20 +212,15 @@ RestartResult closure_from_dem_state(const std::string& column, const std::strin
   size_t k0 = 0;
   for (size_t k = 0; k < lt.size(); ++k)
     if (std::fabs(lt[k] - t0) < std::fabs(lt[k0] - t0)) k0 = k;
-  // Map by cumulative solid volume: continuum height fraction f <-> the DEM height holding the
-  // fraction f of the column's grains (the DEM bed is dilated and has a rough base).
-  std::vector<double> cum(nl + 1, 0.0);
-  for (size_t j = 0; j < nl; ++j) cum[j + 1] = cum[j] + ph[k0 * nl + j];
+  // Map by cumulative solid volume (the DEM bed is dilated and has a rough base): the one
+  // mapping the continuum uses to start from a DEM state (diagnostics/solid_volume_map.hpp).
   const int nz = 200;
   st::ColumnModel model = st::ColumnModel::from_case(c);
   st::BaseColumn col(c, model, nz);
-  std::vector<double> c0(nz);
-  for (int i = 0; i < nz; ++i) {
-    const double target = (i + 0.5) / nz * cum[nl];
-    size_t j = 0;
-    while (j + 1 < nl && cum[j + 1] < target) ++j;
-    c0[i] = cl[k0 * nl + j];
-  }
+  granrt::diag::Grid layers_grid{1, static_cast<int>(nl), 1.0, static_cast<double>(nl)};
+  granrt::diag::Field cf(layers_grid), pf(layers_grid);
+  for (size_t j = 0; j < nl; ++j) cf.v[j] = cl[k0 * nl + j], pf.v[j] = ph[k0 * nl + j];
+  std::vector<double> c0 = granrt::diag::map_by_solid_volume(cf, pf, {1, nz, 1.0, 1.0}).v;
   RestartResult r;
   r.t0 = lt[k0];
   for (double x : col.c()) r.mean_c_case += x / nz;

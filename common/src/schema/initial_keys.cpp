@@ -3,8 +3,12 @@
 
 namespace granrt {
 void add_initial_keys(Schema& s) {
-  s.choice("initial.kind", "homogeneous", {"homogeneous", "two_layer"},
-           "Initial state: uniform mixture, or pure large (c = 1) above pure small (c = 0)");
+  s.choice("initial.kind", "homogeneous", {"homogeneous", "two_layer", "fields"},
+           "Initial state: uniform mixture, pure large (c = 1) above pure small (c = 0), or (continuum only) the "
+           "state of another run read from initial.fields_file");
+  s.string("initial.fields_file", "",
+           "kind = \"fields\": a field snapshot of a DEM, LAMMPS-imported or continuum run (RUN/fields/NNNNNN.h5, "
+           "datasets c and phi). The continuum starts at its time, c mapped by solid volume (diagnostics/solid_volume_map.hpp)");
   auto& f = s.real("initial.large_fraction", 0.5, "-",
                    "Solid-volume fraction of large particles in the whole column", 0.0, 1.0);
   f.min_inclusive = false;

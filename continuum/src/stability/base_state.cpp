@@ -10,6 +10,9 @@ namespace granrt::continuum::stability {
 
 BaseColumn::BaseColumn(const Case& c, const ColumnModel& model, int nz) : model_(model) {
   if (nz < 4) throw InputError("stability.base_nz = " + std::to_string(nz) + ": at least 4 cells are needed");
+  if (c.str("initial.kind") == "fields")
+    throw InputError("key 'initial.kind' = \"fields\": the linear stability and the column model start from the "
+                     "x-uniform homogeneous or two-layer column, not from a field snapshot");
   grid_.nx = 1;
   grid_.nz = nz;
   grid_.H = model.H;

@@ -12,11 +12,28 @@
 //                0 <= c <= 1;
 //   two_layer:   a displacement of the interface by noise H r(x) per column (r uniform in
 //                [-1, 1]): a perturbation of c itself would be clipped away where c = 0 or 1.
+//   fields:      the state of another run (a DEM, LAMMPS-imported or continuum field snapshot
+//                RUN/fields/NNNNNN.h5 with c and phi), mapped onto the grid by solid volume
+//                (diagnostics/solid_volume_map.hpp; a continuum snapshot, whose z is already the
+//                flow depth, by cell volume); the run starts at the snapshot's time. No
+//                noise is added: the source's own fluctuations are the seed. The snapshot's run
+//                directory (RUN/data.h5) must hold the same width W.
+#include <string>
+
 #include "granrt/case.hpp"
 #include "granrt/diagnostics/field.hpp"
 
 namespace granrt::continuum {
 
+struct InitialState {
+  diag::Field c;
+  double t0 = 0.0;     ///< s: 0, or the time of the snapshot the state was read from
+  std::string source;  ///< how it was made, for the run log
+};
+
+InitialState initial_state(const Case& c, const diag::Grid& g);
+
+/// initial_state(c, g).c
 diag::Field initial_concentration(const Case& c, const diag::Grid& g);
 
 }  // namespace granrt::continuum
