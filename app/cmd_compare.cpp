@@ -5,7 +5,8 @@
 //         granrt format (data.h5 without granrt_version, or another major.minor version) is bad
 //         input naming the directory (exit 2).
 // Step 2. "The same case" means the same physics: the resolved cases may differ only in keys
-//         that do not change the physical problem (solver settings, run length, seed, title).
+//         that do not change the physical problem (solver settings, run length, seed, title);
+//         a continuum run started from another run's state is compared through that run.
 //         Other differences are refused, naming the keys, unless --allow-different.
 // Step 3. The output directory (--out; non-empty only with --force).
 // Step 4. An unfinished run (last output before run.t_end) is compared up to its last output and
@@ -29,6 +30,8 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "granrt/atomic_file.hpp"
+#include "granrt/case.hpp"
 #include "granrt/diagnostics/mode_growth.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
@@ -89,6 +92,33 @@ bool physics_key(const std::string& k) {
   return true;
 }
 
+// The physical keys in which two cases differ. A continuum run started from another run's state
+// (initial.kind = "fields") has that run's initial state: its own initial.* keys only say where
+// it started, and the run it started from must be the same physical case instead.
+std::vector<std::string> physics_differences(const Case& a, const Case& b) {
+  const bool a_fields = a.str("initial.kind") == "fields", b_fields = b.str("initial.kind") == "fields";
+  std::vector<std::string> out;
+  for (const auto& k : a.differing_keys(b))
+    if (physics_key(k) && !((a_fields || b_fields) && k.rfind("initial.", 0) == 0)) out.push_back(k);
+  for (const Case* f : {&a, &b}) {
+    if (f->str("initial.kind") != "fields") continue;
+    const Case& other = f == &a ? b : a;
+    const std::string source_dir = fs::path(f->str("initial.fields_file")).parent_path().parent_path().string();
+    const std::string source_toml = (fs::path(source_dir) / "case.resolved.toml").string();
+    std::error_code ec;
+    if (!fs::is_regular_file(source_toml, ec)) {
+      out.push_back("initial.fields_file (its run " + source_dir + " is not readable)");
+      continue;
+    }
+    const Case source = parse_case_text(read_file(source_toml), source_toml);
+    const bool skip_initial = other.str("initial.kind") == "fields" || source.str("initial.kind") == "fields";
+    for (const auto& k : source.differing_keys(other))
+      if (physics_key(k) && !(skip_initial && k.rfind("initial.", 0) == 0))
+        out.push_back(k + " (of the run initial.fields_file started from)");
+  }
+  return out;
+}
+
 std::string fmt_number(std::optional<double> v) {
   if (!v) return "—";
   std::ostringstream os;
@@ -114,8 +144,7 @@ int compare(const cli::Args& a) {
   // 2. Same physical case.
   for (size_t j = 1; j < runs.size(); ++j) {
     std::string keys;
-    for (const auto& k : runs[0].the_case.differing_keys(runs[j].the_case))
-      if (physics_key(k)) keys += " " + k;
+    for (const auto& k : physics_differences(runs[0].the_case, runs[j].the_case)) keys += " " + k;
     if (keys.empty()) continue;
     const std::string msg = runs[j].dir + " is not the same physical case as " + runs[0].dir + " (differs in:" + keys + ")";
     if (!a.allow_different) throw InputError("granrt compare: " + msg + "; --allow-different compares them anyway");

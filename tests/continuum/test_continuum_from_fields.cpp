@@ -3,10 +3,13 @@
 // snapshot's time and continues the source run to the integrator's tolerance; on another grid
 // the amount of large grains is the source's; bad snapshots are refused with exit 2.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "granrt/h5_file.hpp"
@@ -79,6 +82,33 @@ TEST_F(ContinuumFromFields, ContinuesTheSourceRunFromItsSnapshot) {
   EXPECT_NEAR(column(b, last, "si"), column(a, 12, "si"), rtol * column(a, 12, "si"));
   EXPECT_NEAR(column(b, last, "lateral_rms"), column(a, 12, "lateral_rms"), rtol * column(a, 12, "lateral_rms"));
   EXPECT_GT(std::fabs(column(a, 12, "si") - column(a, 6, "si")), 0.05);
+}
+
+// `granrt compare` treats a run started from another run's state as that run's case: the
+// differing initial.* keys say where it started; a physical difference is still refused.
+TEST_F(ContinuumFromFields, CompareAcceptsTheStartAndRefusesAnotherCase) {
+  ASSERT_TRUE(source_ok_);
+  const fs::path snap = snapshot_at(base_ / "source", 6.0);
+  ASSERT_FALSE(snap.empty());
+  const std::string from = " --set continuum.nx=32 --set continuum.nz=16 --set initial.kind=fields --set initial.fields_file='" +
+                           snap.string() + "'" + kQuiet + " --set run.t_end=8";
+  ASSERT_EQ(run_granrt("'" + kCase + "'" + from + " --out '" + (base_ / "same").string() + "'"), 0);
+  ASSERT_EQ(run_granrt("'" + kCase + "'" + from + " --set material.density_ratio=1.25 --out '" +
+                       (base_ / "other").string() + "'"),
+            0);
+  auto compare = [&](const std::string& a, const std::string& b, const std::string& out) {
+    const std::string cmd = std::string("GRANRT_PLOT_SCRIPT=/nonexistent '") + GRANRT_BINARY + "' compare '" +
+                            (base_ / a).string() + "' '" + (base_ / b).string() + "' --out '" + (base_ / out).string() +
+                            "' > '" + (base_ / (out + ".log")).string() + "' 2>&1";
+    const int st = std::system(cmd.c_str());
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  };
+  EXPECT_EQ(compare("source", "same", "cmp_same"), 0);
+  EXPECT_EQ(compare("same", "source", "cmp_same_reversed"), 0);
+  EXPECT_EQ(compare("source", "other", "cmp_other"), 2);
+  std::ifstream log(base_ / "cmp_other.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("material.density_ratio"), std::string::npos) << text;
 }
 
 TEST_F(ContinuumFromFields, OnAFinerGridCarriesTheSourcesLargeGrains) {
