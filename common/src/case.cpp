@@ -105,6 +105,9 @@ void Case::resolve() {
                          ? "key 'initial.kind' = \"fields\" needs initial.fields_file (a RUN/fields/NNNNNN.h5 snapshot)"
                          : "key 'initial.fields_file' is set but initial.kind = \"" + str("initial.kind") +
                                "\" (allowed: only with initial.kind = \"fields\")");
+  if (str("initial.noise_kind") == "grains" && str("initial.kind") != "homogeneous")
+    throw InputError("key 'initial.noise_kind' = \"grains\" is for initial.kind = \"homogeneous\" (not \"" +
+                     str("initial.kind") + "\": a two-layer start is seeded by initial.noise, a fields start by its source)");
   (void)H;
   if (name.empty()) name = str("title");
 }

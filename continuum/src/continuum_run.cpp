@@ -179,7 +179,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   PetscSession::ensure_initialized();
 
   // 2. Initial state ------------------------------------------------------------
-  const InitialState start = initial_state(c, g);
+  const InitialState start = initial_state(c, g, cal.packing.phi(c.real("initial.large_fraction")));
   dir.log("initial state: " + start.source);
   {
     // The base flow and the pressure scale use initial.large_fraction: it should be the start's.

@@ -119,17 +119,58 @@ InitialState state_from_snapshot(const Case& c, const diag::Grid& g) {
     throw InputError(key + ": cannot be read (" + std::string(e.what()) + ")");
   }
 }
+
+// Composition noise of a bed of finite grains (homogeneous start, initial.noise_kind = "grains").
+// Grains of volumes v_s and v_l in independent (Poisson) numbers give the large fraction c of the
+// solids in a solid volume V the variance
+//     var c = c (1 - c) [(1 - c) v_l + c v_s] / V
+// (delta c = ((1 - c) delta V_l - c delta V_s) / V, var V_x = v_x V_x). A continuum cell holds
+// V = phi dx dz L, L = geometry.L the length along the flow its 2D state averages over. Drawn
+// independently per cell this is white noise whose spectrum at resolved scales does not depend
+// on the grid, e.g. the depth-averaged c_bar of mode k has the rms amplitude
+// sqrt(2 var_cell dx dz / (H W)) (per cos or sin component) whatever dx, dz are. Uniform
+// deviates of half-width sqrt(3 var). Where that does not fit in [0, 1] (fine grids), the noise is
+// drawn on blocks of b x b cells, variance var_cell / b^2 each: the same spectrum at scales
+// above the block. Mean-free, so the amount of large grains is the case's.
+void add_grain_noise(diag::Field& f, const Case& c, double solid_fraction, uint64_t seed) {
+  if (!(solid_fraction > 0 && solid_fraction < 1))
+    throw InputError("initial.noise_kind = \"grains\": needs the bed's solid fraction (the calibration's packing)");
+  const double d_s = c.real("material.d_small"), d_l = d_s * c.real("material.size_ratio");
+  const double v_s = std::numbers::pi / 6 * d_s * d_s * d_s, v_l = std::numbers::pi / 6 * d_l * d_l * d_l;
+  const double L = c.real("geometry.L") * c.length_unit_m();
+  const diag::Grid& g = f.grid;
+  const double c0 = c.real("initial.large_fraction");
+  const double var_cell = c0 * (1 - c0) * ((1 - c0) * v_l + c0 * v_s) / (solid_fraction * g.dx() * g.dz() * L);
+  const double room = std::min(c0, 1 - c0);
+  int b = 1;
+  while (std::sqrt(3 * var_cell) / b > room) ++b;
+  const int nbx = (g.nx + b - 1) / b, nbz = (g.nz + b - 1) / b;
+  const auto r = mean_free_uniform(static_cast<std::size_t>(nbx) * nbz, seed);
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      const int bi = i / b, bk = k / b;
+      const int cells = (std::min(g.nx, (bi + 1) * b) - bi * b) * (std::min(g.nz, (bk + 1) * b) - bk * b);
+      const double a = std::min(room, std::sqrt(3 * var_cell / cells));
+      f(i, k) = c0 + a * r[static_cast<std::size_t>(bi + nbx * bk)];
+    }
+  // Edge blocks of fewer cells break the exact mean-freeness; remove the residual.
+  double m = 0;
+  for (double x : f.v) m += x / static_cast<double>(f.v.size());
+  for (double& x : f.v) x = std::clamp(x - (m - c0), 0.0, 1.0);
+}
 }  // namespace
 
-InitialState initial_state(const Case& c, const diag::Grid& g) {
+InitialState initial_state(const Case& c, const diag::Grid& g, double solid_fraction) {
   if (c.str("initial.kind") == "fields") return state_from_snapshot(c, g);
   InitialState s;
-  s.c = initial_concentration(c, g);
-  s.source = c.str("initial.kind") + " (seed " + std::to_string(c.integer("initial.seed")) + ")";
+  s.c = initial_concentration(c, g, solid_fraction);
+  s.source = c.str("initial.kind") + " (seed " + std::to_string(c.integer("initial.seed")) + ", noise " +
+             (c.str("initial.noise_kind") == "grains" ? std::string("of the grains") : std::to_string(c.real("initial.noise"))) +
+             ")";
   return s;
 }
 
-diag::Field initial_concentration(const Case& c, const diag::Grid& g) {
+diag::Field initial_concentration(const Case& c, const diag::Grid& g, double solid_fraction) {
   if (c.str("initial.kind") == "fields") return state_from_snapshot(c, g).c;
   diag::Field f(g);
   const double H = g.H;
@@ -138,7 +179,8 @@ diag::Field initial_concentration(const Case& c, const diag::Grid& g) {
   const auto seed = static_cast<uint64_t>(c.integer("initial.seed"));
   if (c.str("initial.kind") == "homogeneous") {
     std::fill(f.v.begin(), f.v.end(), c.real("initial.large_fraction"));
-    if (noise > 0) add_concentration_noise(f, noise, seed);
+    if (c.str("initial.noise_kind") == "grains") add_grain_noise(f, c, solid_fraction, seed);
+    else if (noise > 0) add_concentration_noise(f, noise, seed);
     return f;
   }
   // Two layers: the noise displaces the interface (a c-noise would be clipped away where

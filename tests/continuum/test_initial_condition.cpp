@@ -11,11 +11,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "granrt/case.hpp"
 #include "granrt/continuum/initial_condition.hpp"
 #include "granrt/diagnostics/segregation.hpp"
+#include "granrt/errors.hpp"
 
 using granrt::diag::Grid;
 
@@ -73,4 +75,81 @@ TEST(InitialCondition, HomogeneousNoiseIsMeanFreeAndBounded) {
   // deviation 1/sqrt(3 * 1024) = 0.018, so 1.1 noise is 5.5 of them.
   EXPECT_LE(*std::max_element(f.v.begin(), f.v.end()), 0.5 + 1.1 * noise);
   EXPECT_GE(*std::min_element(f.v.begin(), f.v.end()), 0.5 - 1.1 * noise);
+}
+
+// 3. The composition noise of finite grains (noise_kind = "grains"): per cell
+//    var c = c (1 - c) [(1 - c) v_l + c v_s] / (phi dx dz L), so the spectrum of the depth
+//    average, var a_m = 2 var_cell dx dz / (W H) per Fourier component, does not depend on the
+//    grid; on grids so fine that the cell amplitude would leave [0, 1] the noise is drawn on
+//    blocks with the same spectrum at larger scales.
+namespace {
+granrt::Case grain_case(int seed) {
+  const std::string text = "[material]\nd_small = 0.006\nsize_ratio = 2.0\n[geometry]\nH = 20\nW = 80\nL = 10\n"
+                           "[initial]\nkind = \"homogeneous\"\nnoise_kind = \"grains\"\nseed = " +
+                           std::to_string(seed) + "\n";
+  return granrt::parse_case_text(text, "grain-noise-test");
+}
+// Mean of |a_m|^2 / 2 (the variance per cos or sin component) over modes 1..8 of c_bar(x)
+// (wavelengths W/8 = 10 d and longer: the scales of the instability, well above any block).
+double mode_variance(const granrt::diag::Field& f) {
+  const int nx = f.grid.nx, nz = f.grid.nz;
+  std::vector<double> cbar(nx, 0.0);
+  for (int i = 0; i < nx; ++i)
+    for (int k = 0; k < nz; ++k) cbar[i] += f(i, k) / nz;
+  double s = 0;
+  int n = 0;
+  for (int m = 1; m <= 8; ++m, ++n) {
+    double a = 0, b = 0;
+    for (int i = 0; i < nx; ++i) {
+      const double kx = 2 * M_PI * m * (i + 0.5) / nx;
+      a += 2.0 / nx * cbar[i] * std::cos(kx);
+      b += 2.0 / nx * cbar[i] * std::sin(kx);
+    }
+    s += (a * a + b * b) / 2;
+  }
+  return s / n;
+}
+}  // namespace
+
+TEST(InitialCondition, GrainNoiseHasTheGrainVarianceAndAGridIndependentSpectrum) {
+  const double d = 0.006, phi = 0.6, c0 = 0.5, W = 80 * d, H = 20 * d, L = 10 * d;
+  const double v_s = M_PI / 6 * d * d * d, v_l = 8 * v_s;
+  const double K = c0 * (1 - c0) * ((1 - c0) * v_l + c0 * v_s) / (phi * L);  // var_cell dx dz, m^2
+  const double expected_mode_var = 2 * K / (W * H);
+  for (auto [nx, nz] : {std::pair{64, 16}, std::pair{256, 64}}) {
+    const Grid g{nx, nz, W, H};
+    double mv = 0, cell_var = 0;
+    const int seeds = 200;
+    for (int s = 1; s <= seeds; ++s) {
+      const auto f = granrt::continuum::initial_concentration(grain_case(s), g, phi);
+      EXPECT_NEAR(mean(f.v), c0, 1e-12);
+      for (double x : f.v) {
+        ASSERT_GE(x, 0.0);
+        ASSERT_LE(x, 1.0);
+        cell_var += (x - c0) * (x - c0) / (f.v.size() * seeds);
+      }
+      mv += mode_variance(f) / seeds;
+    }
+    // 200 seeds x 8 modes x 2 components: the mode variance to 2.5 % (chi^2); 4 sigma. (Blocks
+    // of b cells lower mode m by sinc^2(pi m b / nx): 0.95 at m = 8 for the 4-cell blocks of
+    // the 256-cell grid, 0.98 on average: inside the tolerance, and the price of staying in [0, 1].)
+    const double n_samples = seeds * 8 * 2;
+    std::printf("grain noise %d x %d: mode variance %.4g (expected %.4g), cell variance %.4g\n", nx, nz, mv,
+                expected_mode_var, cell_var);
+    EXPECT_NEAR(mv, expected_mode_var, 4 * std::sqrt(2 / n_samples) * expected_mode_var) << nx << " x " << nz;
+    if (nx == 64) {
+      // Cells of 1.25 d x 1.25 d x 10 d fit the amplitude (no blocks): the per-cell variance itself.
+      EXPECT_NEAR(cell_var, K / (g.dx() * g.dz()), 0.05 * K / (g.dx() * g.dz()));
+    } else {
+      // Finer cells need blocks (4 x 4 here); the cell variance is then the block's, K / (b^2 dx dz).
+      EXPECT_LT(cell_var, K / (g.dx() * g.dz()));
+    }
+  }
+}
+
+TEST(InitialCondition, GrainNoiseIsForTheHomogeneousStart) {
+  EXPECT_THROW(granrt::parse_case_text("[initial]\nkind = \"two_layer\"\nnoise_kind = \"grains\"\n", "t"), granrt::InputError);
+  // Without the bed's packing the grain noise cannot be sized.
+  const Grid g{16, 8, 80 * 0.006, 20 * 0.006};
+  EXPECT_THROW(granrt::continuum::initial_concentration(grain_case(1), g), granrt::InputError);
 }

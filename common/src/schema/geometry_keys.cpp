@@ -9,7 +9,7 @@ void add_geometry_keys(Schema& s) {
   H.min_inclusive = false;
   auto& W = s.real("geometry.W", 80.0, "length_unit", "Width W across the slope (x, periodic)", 0.0, 1e6);
   W.min_inclusive = false;
-  auto& L = s.real("geometry.L", 10.0, "length_unit", "Length L along the flow (y, periodic; DEM only)", 0.0, 1e6);
+  auto& L = s.real("geometry.L", 10.0, "length_unit", "Length L along the flow (y, periodic): the DEM box; the length the continuum's 2D state averages over (its initial.noise_kind = \"grains\" seed)", 0.0, 1e6);
   L.min_inclusive = false;
   auto& th = s.real("geometry.theta_deg", 23.0, "deg", "Slope angle theta of the incline", 0.0, 90.0);
   th.max_inclusive = false;

@@ -20,6 +20,7 @@ BaseColumn::BaseColumn(const Case& c, const ColumnModel& model, int nz) : model_
   // The base state is the noise-free, x-uniform initial column.
   Case base = c;
   base.set("initial.noise", 0.0);
+  base.set("initial.noise_kind", std::string("uniform"));
   base.set("initial.perturbation_amplitude", 0.0);
   c_ = initial_concentration(base, grid_).v;
   const bool moves = model.switches.segregation || model.switches.diffusion;

@@ -9,7 +9,9 @@
 // Noise (seeded by initial.seed, mean-free, so the amount of large particles is the one of the
 // noise-free field: mass is set by the case, not by the seed):
 //   homogeneous: a uniform perturbation of c of amplitude `noise` per cell, bounded so that
-//                0 <= c <= 1;
+//                0 <= c <= 1; or (noise_kind = "grains") the composition noise of a bed of
+//                finite grains, var c = c (1 - c) [(1 - c) v_l + c v_s] / (phi dx dz L) per cell
+//                (the seed a DEM box of length L gives itself; initial_condition.cpp);
 //   two_layer:   a displacement of the interface by noise H r(x) per column (r uniform in
 //                [-1, 1]): a perturbation of c itself would be clipped away where c = 0 or 1.
 //   fields:      the state of another run (a DEM, LAMMPS-imported or continuum field snapshot
@@ -31,9 +33,11 @@ struct InitialState {
   std::string source;  ///< how it was made, for the run log
 };
 
-InitialState initial_state(const Case& c, const diag::Grid& g);
+/// `solid_fraction`: the bed's packing phi at initial.large_fraction, needed (only) by
+/// initial.noise_kind = "grains".
+InitialState initial_state(const Case& c, const diag::Grid& g, double solid_fraction = 0.0);
 
-/// initial_state(c, g).c
-diag::Field initial_concentration(const Case& c, const diag::Grid& g);
+/// initial_state(c, g, solid_fraction).c
+diag::Field initial_concentration(const Case& c, const diag::Grid& g, double solid_fraction = 0.0);
 
 }  // namespace granrt::continuum
