@@ -58,15 +58,20 @@ class ContinuumFromFields : public ::testing::Test {
 fs::path ContinuumFromFields::base_;
 bool ContinuumFromFields::source_ok_ = false;
 
+// `granrt continuum` started from the source's snapshot at 6 s: "GRID" settings, t_end, extra --set.
+int run_from_snapshot(const fs::path& snap, const std::string& grid, double t_end, const fs::path& out,
+                      const std::string& extra = "") {
+  return run_granrt("'" + kCase + "' " + grid + " --set initial.kind=fields --set initial.fields_file='" + snap.string() +
+                    "'" + kQuiet + " --set run.t_end=" + std::to_string(t_end) + extra + " --out '" + out.string() + "'");
+}
+const std::string kCoarse = "--set continuum.nx=32 --set continuum.nz=16";
+
 TEST_F(ContinuumFromFields, ContinuesTheSourceRunFromItsSnapshot) {
   ASSERT_TRUE(source_ok_);
   const fs::path snap = snapshot_at(base_ / "source", 6.0);
   ASSERT_FALSE(snap.empty());
   const fs::path out = base_ / "continued";
-  ASSERT_EQ(run_granrt("'" + kCase + "' --set continuum.nx=32 --set continuum.nz=16 --set initial.kind=fields" +
-                       " --set initial.fields_file='" + snap.string() + "'" + kQuiet + " --set run.t_end=12 --out '" +
-                       out.string() + "'"),
-            0);
+  ASSERT_EQ(run_from_snapshot(snap, kCoarse, 12, out), 0);
   const auto a = read_series(base_ / "source"), b = read_series(out);
   // The second run starts at the snapshot's time with the source's state (the same grid: the
   // map is the identity): SI and the lateral rms agree to round-off.
@@ -90,12 +95,8 @@ TEST_F(ContinuumFromFields, CompareAcceptsTheStartAndRefusesAnotherCase) {
   ASSERT_TRUE(source_ok_);
   const fs::path snap = snapshot_at(base_ / "source", 6.0);
   ASSERT_FALSE(snap.empty());
-  const std::string from = " --set continuum.nx=32 --set continuum.nz=16 --set initial.kind=fields --set initial.fields_file='" +
-                           snap.string() + "'" + kQuiet + " --set run.t_end=8";
-  ASSERT_EQ(run_granrt("'" + kCase + "'" + from + " --out '" + (base_ / "same").string() + "'"), 0);
-  ASSERT_EQ(run_granrt("'" + kCase + "'" + from + " --set material.density_ratio=1.25 --out '" +
-                       (base_ / "other").string() + "'"),
-            0);
+  ASSERT_EQ(run_from_snapshot(snap, kCoarse, 8, base_ / "same"), 0);
+  ASSERT_EQ(run_from_snapshot(snap, kCoarse, 8, base_ / "other", " --set material.density_ratio=1.25"), 0);
   auto compare = [&](const std::string& a, const std::string& b, const std::string& out) {
     const std::string cmd = std::string("GRANRT_PLOT_SCRIPT=/nonexistent '") + GRANRT_BINARY + "' compare '" +
                             (base_ / a).string() + "' '" + (base_ / b).string() + "' --out '" + (base_ / out).string() +
@@ -116,10 +117,7 @@ TEST_F(ContinuumFromFields, OnAFinerGridCarriesTheSourcesLargeGrains) {
   const fs::path snap = snapshot_at(base_ / "source", 6.0);
   ASSERT_FALSE(snap.empty());
   const fs::path out = base_ / "finer";
-  ASSERT_EQ(run_granrt("'" + kCase + "' --set continuum.nx=64 --set continuum.nz=32 --set initial.kind=fields" +
-                       " --set initial.fields_file='" + snap.string() + "'" + kQuiet + " --set run.t_end=7 --out '" +
-                       out.string() + "'"),
-            0);
+  ASSERT_EQ(run_from_snapshot(snap, "--set continuum.nx=64 --set continuum.nz=32", 7, out), 0);
   granrt::H5File src(snap.string(), granrt::H5File::Mode::Read);
   double mean_src = 0;
   for (double x : src.read("/c")) mean_src += x / (32.0 * 16.0);
