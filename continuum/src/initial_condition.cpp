@@ -133,14 +133,9 @@ InitialState state_from_snapshot(const Case& c, const diag::Grid& g) {
 // drawn on blocks of b x b cells, variance var_cell / b^2 each: the same spectrum at scales
 // above the block. Mean-free, so the amount of large grains is the case's.
 void add_grain_noise(diag::Field& f, const Case& c, double solid_fraction, uint64_t seed) {
-  if (!(solid_fraction > 0 && solid_fraction < 1))
-    throw InputError("initial.noise_kind = \"grains\": needs the bed's solid fraction (the calibration's packing)");
-  const double d_s = c.real("material.d_small"), d_l = d_s * c.real("material.size_ratio");
-  const double v_s = std::numbers::pi / 6 * d_s * d_s * d_s, v_l = std::numbers::pi / 6 * d_l * d_l * d_l;
-  const double L = c.real("geometry.L") * c.length_unit_m();
   const diag::Grid& g = f.grid;
   const double c0 = c.real("initial.large_fraction");
-  const double var_cell = c0 * (1 - c0) * ((1 - c0) * v_l + c0 * v_s) / (solid_fraction * g.dx() * g.dz() * L);
+  const double var_cell = grain_noise_strength(c, solid_fraction) / (g.dx() * g.dz());
   const double room = std::min(c0, 1 - c0);
   int b = 1;
   while (std::sqrt(3 * var_cell) / b > room) ++b;
@@ -159,6 +154,21 @@ void add_grain_noise(diag::Field& f, const Case& c, double solid_fraction, uint6
   for (double& x : f.v) x = std::clamp(x - (m - c0), 0.0, 1.0);
 }
 }  // namespace
+
+double grain_noise_strength(const Case& c, double solid_fraction) {
+  if (!(solid_fraction > 0 && solid_fraction < 1))
+    throw InputError("the grains' noise (initial.noise_kind or stability.seed = \"grains\") needs the bed's solid fraction "
+                     "in (0, 1) (the calibration's packing), not " + std::to_string(solid_fraction));
+  const double d_s = c.real("material.d_small"), d_l = d_s * c.real("material.size_ratio");
+  const double v_s = std::numbers::pi / 6 * d_s * d_s * d_s, v_l = std::numbers::pi / 6 * d_l * d_l * d_l;
+  const double L = c.length_m("geometry.L");
+  const double c0 = c.real("initial.large_fraction");
+  return c0 * (1 - c0) * ((1 - c0) * v_l + c0 * v_s) / (solid_fraction * L);
+}
+
+double grain_noise_mode_amplitude(const Case& c, double solid_fraction) {
+  return std::sqrt(2 * grain_noise_strength(c, solid_fraction) / (c.length_m("geometry.W") * c.length_m("geometry.H")));
+}
 
 InitialState initial_state(const Case& c, const diag::Grid& g, double solid_fraction) {
   if (c.str("initial.kind") == "fields") return state_from_snapshot(c, g);

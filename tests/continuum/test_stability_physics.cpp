@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -141,6 +142,33 @@ TEST(StabilityPhysics, OnsetIntegralExact) {
   auto t3 = st::onset_from_growth({0.0}, {0.25}, 100.0, L, false);
   ASSERT_TRUE(t3.has_value());
   EXPECT_NEAR(*t3, L / 0.25, 1e-12);
+}
+
+// stability.seed = "grains": A_noise is the lateral rms one Fourier mode of c_bar gets from the
+// grains' composition noise, sqrt(2 K / (W H)) with K = c(1-c)[(1-c) v_l + c v_s] / (phi L) —
+// by hand for the flagship case's grains (d = 6 mm, R_d = 2, c = 1/2) and box (W = 200 d, H = 20 d,
+// its L) and the default calibration's phi(1/2); it scales as L^(-1/2).
+TEST(StabilityPhysics, GrainSeedIsTheGrainsNoiseOfTheBox) {
+  const granrt::Case c = self_induced({"stability.seed=grains"});
+  const auto cal = granrt::continuum::load_calibration("default");
+  const double phi = cal.packing.phi(0.5), d = 0.006;
+  const double v_s = M_PI / 6 * d * d * d, v_l = 8 * v_s;
+  const double L = c.length_m("geometry.L");
+  const double K = 0.25 * (0.5 * v_l + 0.5 * v_s) / (phi * L);
+  const double expected = std::sqrt(2 * K / (c.length_m("geometry.W") * 20 * d));
+  const auto s = st::StabilitySettings::from_case(c);
+  EXPECT_NEAR(s.noise_amplitude, expected, 1e-12 * expected);
+  const granrt::Case longer =
+      self_induced({"stability.seed=grains", "geometry.L=" + std::to_string(4 * c.real("geometry.L"))});
+  EXPECT_NEAR(st::StabilitySettings::from_case(longer).noise_amplitude, expected / 2, 1e-12 * expected);
+  // The onset estimate is that of the same amplitude given explicitly.
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "stability.noise_amplitude=%.17g", expected);
+  const auto a = st::analyse_stability(c, s);
+  const granrt::Case explicit_case = self_induced({buf});
+  const auto b = st::analyse_stability(explicit_case, st::StabilitySettings::from_case(explicit_case));
+  ASSERT_TRUE(a.onset_time_s.has_value() && b.onset_time_s.has_value());
+  EXPECT_NEAR(*a.onset_time_s, *b.onset_time_s, 1e-9);
 }
 
 TEST(StabilityBadInput, WavelengthRangeInvalid) {

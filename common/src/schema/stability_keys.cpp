@@ -12,6 +12,10 @@ void add_stability_keys(Schema& s) {
   s.integer("stability.n_times", 40, "-", "Frozen times analysed between 0 and t_end", 1, 100000);
   auto& an = s.real("stability.noise_amplitude", 1e-3, "-", "Initial perturbation amplitude A_noise of c_bar", 0.0, 1.0);
   an.min_inclusive = false;
+  s.choice("stability.seed", "amplitude", {"amplitude", "grains"},
+           "Seed of the onset estimate: stability.noise_amplitude, or \"grains\": the lateral rms one Fourier mode of c_bar "
+           "gets from the composition noise of finite grains in a box of length geometry.L, sqrt(2 K / (W H)) "
+           "(initial.noise_kind = \"grains\" of the continuum; noise_amplitude unused)");
   // At most 4096: the frozen-profile response uses dense nz x nz Jacobians (134 MB at 4096).
   s.integer("stability.base_nz", 200, "-", "Finite-volume cells of the 1D base column c0(z, t) (same scheme as the continuum)",
             8, 4096);

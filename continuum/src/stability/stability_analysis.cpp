@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "granrt/case.hpp"
+#include "granrt/continuum/initial_condition.hpp"
 #include "granrt/continuum/stability/base_state.hpp"
 #include "granrt/continuum/stability/column_model.hpp"
 #include "granrt/errors.hpp"
@@ -21,7 +22,10 @@ StabilitySettings common_settings(const Case& c) {
   s.dispersion.refine = true;
   s.freeze.cluster = c.flag("stability.cluster");
   s.t_end = c.real("run.t_end");
-  s.noise_amplitude = c.real("stability.noise_amplitude");
+  s.noise_amplitude = c.str("stability.seed") == "grains"
+                          ? grain_noise_mode_amplitude(c, load_calibration(c.str("continuum.calibration"))
+                                                                .packing.phi(c.real("initial.large_fraction")))
+                          : c.real("stability.noise_amplitude");
   s.onset_threshold = c.real("diagnostics.onset_threshold");
   s.accumulate_positive = c.str("stability.accumulation") == "positive";
   s.steady_tolerance = c.real("stability.steady_tolerance");

@@ -37,6 +37,14 @@ struct InitialState {
 /// initial.noise_kind = "grains".
 InitialState initial_state(const Case& c, const diag::Grid& g, double solid_fraction = 0.0);
 
+/// The grains' composition noise as a white-noise strength K = var(c) x cell area (m^2):
+/// var c = K / (dx dz) per cell, K = c (1 - c) [(1 - c) v_l + c v_s] / (phi L) at
+/// c = initial.large_fraction, L = geometry.L (initial_condition.cpp).
+double grain_noise_strength(const Case& c, double solid_fraction);
+/// The lateral rms of c_bar(x) that one Fourier mode of that noise carries, sqrt(2 K / (W H)):
+/// the seed A_noise of the linear onset estimate for stability.seed = "grains".
+double grain_noise_mode_amplitude(const Case& c, double solid_fraction);
+
 /// initial_state(c, g, solid_fraction).c
 diag::Field initial_concentration(const Case& c, const diag::Grid& g, double solid_fraction = 0.0);
 
