@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "granrt/diagnostics/bands.hpp"
+#include "test_support.hpp"
 
 using namespace granrt::diag;
 
@@ -147,4 +148,36 @@ TEST(BandTracker, DriftingBandsAcrossTheSeamKeepTheirIds) {
   std::sort(ids.begin(), ids.end());
   std::sort(first_ids.begin(), first_ids.end());
   EXPECT_EQ(ids, first_ids);
+}
+
+// A noise floor: cells within it are neutral, so noise neither makes nor splits bands.
+TEST(Bands, NoiseFloorKeepsBandsAboveItAndDropsNoise) {
+  const double W = 0.48;
+  const int nx = 80;
+  testsupport::GaussianNoise noise(5);
+  // Two bands of amplitude 0.1 with noise of 0.01 per cell: the plain sign of d splits them
+  // near the zero crossings; a floor of 4 x 0.01 does not.
+  std::vector<double> c = cosine(nx, W, 2, 0.1);
+  for (auto& v : c) v += 0.01 * noise();
+  BandOptions floor;
+  floor.noise_floor = 0.04;
+  EXPECT_EQ(large_rich_bands(c, W, floor).size(), 2u);
+  EXPECT_EQ(find_bands(c, W, floor).size(), 4u);
+  // Pure noise below the floor: no bands at all; without it, many.
+  std::vector<double> flat(static_cast<size_t>(nx));
+  for (auto& v : flat) v = 0.5 + 0.01 * noise();
+  EXPECT_TRUE(find_bands(flat, W, floor).empty());
+  EXPECT_GT(large_rich_bands(flat, W).size(), 5u);
+  // One large-rich band above the floor on a flat noisy background: one band of each sense.
+  std::vector<double> one = flat;
+  for (int i = 0; i < nx; ++i) one[static_cast<size_t>(i)] += 0.2 * std::exp(-0.5 * std::pow((i - 40) / 3.0, 2));
+  const auto b = find_bands(one, W, floor);
+  ASSERT_EQ(b.size(), 2u);
+  const auto rich = large_rich_bands(one, W, floor);
+  ASSERT_EQ(rich.size(), 1u);
+  EXPECT_NEAR(rich[0].peak_m, 40.5 * W / nx, 2 * W / nx);
+  // A floor below the relative threshold changes nothing.
+  BandOptions tiny;
+  tiny.noise_floor = 1e-6;
+  EXPECT_EQ(find_bands(c, W, tiny).size(), find_bands(c, W).size());
 }

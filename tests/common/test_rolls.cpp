@@ -14,22 +14,9 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 using testsupport::make_grid;
+using Cellular = testsupport::CellularFlow;
 
-// psi = A sin(k (x - x0)) sin(pi z / H), k = 2 pi n / W: u = dpsi/dz, w = -dpsi/dx at the cell centres.
-struct Cellular {
-  Field u, w;
-};
-Cellular cellular(const Grid& g, double A, int n, double x0 = 0.0) {
-  Cellular f{Field(g), Field(g)};
-  const double k = 2 * kPi * n / g.W, m = kPi / g.H;
-  for (int kz = 0; kz < g.nz; ++kz)
-    for (int i = 0; i < g.nx; ++i) {
-      const double x = g.x(i) - x0, z = g.z(kz);
-      f.u(i, kz) = A * std::sin(k * x) * m * std::cos(m * z);
-      f.w(i, kz) = -A * k * std::cos(k * x) * std::sin(m * z);
-    }
-  return f;
-}
+Cellular cellular(const Grid& g, double A, int n, double x0 = 0.0) { return testsupport::cellular_flow(g, A, n, x0); }
 
 double periodic_gap(double a, double b, double W) {
   double d = std::fmod(std::fabs(a - b), W);

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +38,53 @@ inline granrt::diag::Grid make_grid(int nx, int nz, double W, double H) {
   g.H = H;
   return g;
 }
+
+/// Cellular rolls psi = A sin(k (x - x0)) sin(pi z / H), k = 2 pi n / W (2n rolls across W,
+/// contra-rotating; psi > 0 counter-clockwise): u = dpsi/dz, w = -dpsi/dx at the cell centres.
+struct CellularFlow {
+  granrt::diag::Field u, w;
+};
+inline CellularFlow cellular_flow(const granrt::diag::Grid& g, double A, int n, double x0 = 0.0) {
+  CellularFlow f{granrt::diag::Field(g), granrt::diag::Field(g)};
+  const double k = 2 * std::numbers::pi * n / g.W, m = std::numbers::pi / g.H;
+  for (int kz = 0; kz < g.nz; ++kz)
+    for (int i = 0; i < g.nx; ++i) {
+      const double x = g.x(i) - x0, z = g.z(kz);
+      f.u(i, kz) = A * std::sin(k * x) * m * std::cos(m * z);
+      f.w(i, kz) = -A * k * std::cos(k * x) * std::sin(m * z);
+    }
+  return f;
+}
+
+/// Seeded standard normal numbers (Box-Muller on splitmix64): the same sequence with every
+/// standard library, unlike std::normal_distribution.
+class GaussianNoise {
+ public:
+  explicit GaussianNoise(uint64_t seed) : state_(seed) {}
+  double operator()() {
+    if (have_spare_) {
+      have_spare_ = false;
+      return spare_;
+    }
+    const double u1 = (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53;
+    const double u2 = static_cast<double>(next() >> 11) * 0x1.0p-53;
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2 * std::numbers::pi * u2);
+    have_spare_ = true;
+    return r * std::cos(2 * std::numbers::pi * u2);
+  }
+
+ private:
+  uint64_t next() {
+    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  uint64_t state_;
+  double spare_ = 0;
+  bool have_spare_ = false;
+};
 
 namespace fs = std::filesystem;
 

@@ -38,7 +38,7 @@ std::vector<Band> find_bands(const std::vector<double>& c_bar, double W, const B
     d[static_cast<size_t>(i)] = c_bar[static_cast<size_t>(i)] - mean;
     dmax = std::max(dmax, std::fabs(d[static_cast<size_t>(i)]));
   }
-  if (!(dmax > opt.absolute_floor)) return out;
+  if (!(dmax > opt.absolute_floor) || !(dmax > opt.noise_floor)) return out;
   const double dx = W / n;
 
   auto label = [&](double thr) {
@@ -49,16 +49,25 @@ std::vector<Band> find_bands(const std::vector<double>& c_bar, double W, const B
     }
     return s;
   };
-  std::vector<int> s = label(opt.neutral_fraction * dmax);
+  const bool noise_sets_threshold = opt.noise_floor > opt.neutral_fraction * dmax;
+  std::vector<int> s = label(std::max(opt.neutral_fraction * dmax, opt.noise_floor));
   // Only one sign above the threshold (a narrow peak over a broad shallow dip): the neutral cells
-  // are the other band; label by the plain sign of d.
+  // are the other band; label by the plain sign of d, unless that sign is noise.
   {
-    bool pos = false, neg = false;
+    int pos = 0, neg = 0;
     for (int v : s) {
-      pos = pos || v > 0;
-      neg = neg || v < 0;
+      pos += v > 0;
+      neg += v < 0;
     }
-    if (!(pos && neg)) s = label(0.0);
+    if (!(pos && neg)) {
+      if (!noise_sets_threshold) {
+        s = label(0.0);
+      } else {
+        const int other = pos ? -1 : 1;
+        for (int& v : s)
+          if (v == 0) v = other;
+      }
+    }
   }
   std::vector<int> labelled;
   for (int i = 0; i < n; ++i)

@@ -13,6 +13,13 @@
 //   centre_m = the middle of the band's interval, in [0, W); width_m = its length (the widths of
 //   all bands add up to W); peak_m / amplitude = position and value of the largest |d| in it.
 //   No bands when max|d| <= absolute_floor (uniform c_bar).
+//   Measurement noise (noise_floor, e.g. k times the standard error of a time-averaged c_bar,
+//   windowed_bands.hpp): cells with |d| <= noise_floor are neutral too, so a band needs at least
+//   one cell where c_bar departs from its mean by more than the noise; no bands when
+//   max|d| <= noise_floor. When only one sign clears the threshold (a narrow peak over a broad
+//   shallow dip) the neutral cells are the other band: by the plain sign of d when the relative
+//   threshold set it, as one band of the other sense per neutral gap when the noise floor set it
+//   (the plain sign of d there is noise and would split it).
 // wavelength = W / (number of large-rich bands), 0 without bands.
 //
 // Tracking (BandTracker): the large-rich bands at successive times. A band at the previous time
@@ -31,6 +38,7 @@ namespace granrt::diag {
 struct BandOptions {
   double neutral_fraction = 0.05;  ///< |d| at or below this x max|d| is neutral (see above)
   double absolute_floor = 1e-12;   ///< max|d| at or below this: no bands
+  double noise_floor = 0;          ///< |d| at or below this is neutral; max|d| at or below it: no bands
 };
 
 struct Band {
