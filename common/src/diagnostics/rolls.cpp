@@ -151,8 +151,14 @@ RollReport find_rolls(const Field& u, const Field& w, const RollOptions& opt) {
   std::vector<Roll> kept;
   for (const auto& r : rep.rolls)
     if (std::fabs(r.strength_m2_s) > opt.min_strength_fraction * pmax) kept.push_back(r);
-  std::sort(kept.begin(), kept.end(), [](const Roll& a, const Roll& b) { return a.x_centre_m < b.x_centre_m; });
-  rep.rolls = std::move(kept);
+  return roll_report(std::move(kept), sf.residual);
+}
+
+RollReport roll_report(std::vector<Roll> rolls, double residual) {
+  RollReport rep;
+  rep.residual = residual;
+  std::sort(rolls.begin(), rolls.end(), [](const Roll& a, const Roll& b) { return a.x_centre_m < b.x_centre_m; });
+  rep.rolls = std::move(rolls);
   for (const auto& r : rep.rolls) rep.max_strength_m2_s = std::max(rep.max_strength_m2_s, std::fabs(r.strength_m2_s));
   const size_t n = rep.rolls.size();
   rep.alternating = n >= 2;

@@ -84,4 +84,7 @@ struct RollReport {
 /// The rolls of the flow (u, w): streamfunction, regions, centres, strengths, senses.
 RollReport find_rolls(const Field& u, const Field& w, const RollOptions& opt = {});
 
+/// A report of a selection of rolls: ordered by centre, max |strength|, alternation (as above).
+RollReport roll_report(std::vector<Roll> rolls, double residual);
+
 }  // namespace granrt::diag
