@@ -28,9 +28,9 @@ const std::vector<CommandSpec>& commands() {
       {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
        "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
        {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--force", "--quiet"}, 0, -1},
-      {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--out DIR] [--force]",
+      {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--window SECONDS] [--out DIR] [--force]",
        "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table with differences, figures.",
-       {"--allow-different", "--time", "--out", "--force"}, 2, -1},
+       {"--allow-different", "--time", "--window", "--out", "--force"}, 2, -1},
       {"analyze", "granrt analyze RUN_DIR",
        "Recompute summary.json and figures of a run directory from its stored data.",
        {"--quiet"}, 1, 1},
@@ -74,6 +74,7 @@ std::string command_help(const CommandSpec& c) {
   if (has("--plan")) os << "  --plan               with --suite: print the planned runs as granrt dem command lines and exit\n";
   if (has("--allow-different")) os << "  --allow-different    compare runs of different physical cases (named keys differ) anyway\n";
   if (has("--time")) os << "  --time t|strain      time axis of the figures: t (s) or the accumulated base strain (mean downslope speed / H)\n";
+  if (has("--window")) os << "  --window SECONDS     time window of the averaged rolls and bands (default 5 s)\n";
   if (has("--fit")) os << "  --fit LIST           closures to fit from these runs: rheology,diffusion,segregation (default all)\n";
   if (has("--base")) os << "  --base CALIBRATION   with --fit: the calibration (default, study or a file) the other closures come from\n";
   if (has("--law")) os << "  --law LABEL          write this segregation law (e.g. fan/d_bar/inertial) instead of the AICc choice\n";
@@ -199,6 +200,10 @@ Args parse(int argc, char** argv) {
         a.time_axis = need_value(s);
         if (a.time_axis != "t" && a.time_axis != "strain")
           throw InputError("--time '" + a.time_axis + "': allowed values are t | strain");
+      }
+      else if (s == "--window") {
+        a.window_s = parse_number("--window", need_value(s));
+        if (!(a.window_s > 0)) throw InputError("--window " + std::to_string(a.window_s) + ": must be > 0 (seconds)");
       }
       else if (s == "--method") {
         a.method = need_value(s);

@@ -28,6 +28,7 @@ struct Args {
   std::string segregation_law;          ///< calibrate --law LABEL
   bool allow_different = false;         ///< compare: runs of different physical cases
   std::string time_axis = "t";          ///< compare: figure time axis, t | strain
+  double window_s = 5.0;                ///< compare: window of the averaged rolls and bands (s)
   bool help = false;
   RunOptions run;
 };

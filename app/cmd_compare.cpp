@@ -17,18 +17,26 @@
 //         m = 1..6 of c_bar(x, t) of every run (modes.csv), and for each run its dominant mode at
 //         its last output with the exponential growth rate fitted between twice its initial
 //         amplitude (at least 1e-4) and the onset threshold (compare.md, compare.json).
+//         Convection (compare_convection.hpp): at the reference's onset, SI peak and end, the
+//         rolls of each run's transverse flow averaged over a window (--window, 5 s) of its field snapshots
+//         and counted above 5 times the noise of that average (windowed_rolls.hpp), with the
+//         bands of its windowed c_bar (windowed_bands.hpp): rows in the quantity table, the full
+//         reports under "convection" in compare.json, and rolls.csv along each run.
 // Step 6. Figures (scripts/plot_compare.py): SI(t) and A(t) overlaid, space-time diagrams side
 //         by side on one colour scale, c(x, z) with transverse velocity at matched times (onset,
-//         SI peak, end), horizontally averaged c(z) and rho*(z); --time strain puts the
+//         SI peak, end), horizontally averaged c(z) and rho*(z), windowed roll strength against
+//         its noise along each run (rolls.csv); --time strain puts the
 //         accumulated base strain on the time axes.
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
+#include "compare_convection.hpp"
 #include "granrt/diagnostics/mode_growth.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
@@ -93,6 +101,114 @@ std::string fmt_number(std::optional<double> v) {
   if (!v) return "—";
   std::ostringstream os;
   os << std::setprecision(4) << *v;
+  return os.str();
+}
+
+std::string fmt_time(double t) {
+  std::ostringstream os;
+  os << std::setprecision(4) << t;
+  return os.str();
+}
+
+// Rows of the convective state at each matched time: the same layout as the quantity rows
+// (value per run, difference and relative difference to the reference); alternation is yes/no.
+void add_convection_rows(std::ostringstream& md, Json& diffs, const std::vector<RunRecord>& runs,
+                         const std::vector<RunConvection>& conv, const diag::NoiseWindow& window) {
+  struct Row {
+    std::string key, label;
+    bool yes_no;
+    std::function<std::optional<double>(const ConvectionAt&)> value;
+  };
+  auto rolls_known = [](const ConvectionAt& c) { return c.rolls.noise_known; };
+  auto strongest = [](const ConvectionAt& c) -> const diag::Roll* {
+    const int s = c.rolls.strongest_candidate();
+    return s >= 0 ? &c.rolls.candidates[static_cast<size_t>(s)] : nullptr;
+  };
+  std::ostringstream k;
+  k << window.noise_factor;
+  const std::vector<Row> rows = {
+      {"count", "rolls above " + k.str() + "× noise", false,
+       [&](const ConvectionAt& c) { return rolls_known(c) ? std::optional<double>(c.rolls.rolls.count()) : std::nullopt; }},
+      {"max_strength_m2_s", "max |roll strength| (m²/s)", false,
+       [&](const ConvectionAt& c) { return rolls_known(c) ? std::optional<double>(c.rolls.rolls.max_strength_m2_s) : std::nullopt; }},
+      {"noise_m2_s", "psi noise at the strongest roll or candidate (m²/s)", false,
+       [&](const ConvectionAt& c) -> std::optional<double> {
+         if (!rolls_known(c)) return std::nullopt;
+         if (c.rolls.rolls.count()) return c.rolls.max_strength_noise_m2_s();
+         const int s = c.rolls.strongest_candidate();
+         if (s < 0) return std::nullopt;
+         return c.rolls.candidate_noise_m2_s[static_cast<size_t>(s)];
+       }},
+      {"strongest_over_noise", "strongest candidate |psi| / noise", false,
+       [&](const ConvectionAt& c) -> std::optional<double> {
+         const diag::Roll* r = strongest(c);
+         if (!rolls_known(c) || !r) return std::nullopt;
+         const double n = c.rolls.candidate_noise_m2_s[static_cast<size_t>(c.rolls.strongest_candidate())];
+         if (!(n > 0)) return std::nullopt;
+         return std::fabs(r->strength_m2_s) / n;
+       }},
+      {"alternating", "rolls alternate", true,
+       [&](const ConvectionAt& c) { return rolls_known(c) ? std::optional<double>(c.rolls.rolls.alternating) : std::nullopt; }},
+      {"band_count", "large-rich bands of mean c_bar", false,
+       [&](const ConvectionAt& c) {
+         return c.bands.noise_known ? std::optional<double>(static_cast<double>(c.bands.large_rich.size())) : std::nullopt;
+       }},
+      {"snapshots", "flow snapshots in the window", false,
+       [&](const ConvectionAt& c) { return std::optional<double>(c.rolls.snapshots); }},
+  };
+  // The snapshot count shows the window actually used (shifted inside a run near its ends).
+  auto show = [](const Row& row, std::optional<double> v, const ConvectionAt& c) {
+    if (!v) return std::string("—");
+    if (row.key == "snapshots" && c.rolls.snapshots > 0)
+      return fmt_number(v) + " (" + fmt_time(c.rolls.window.t_begin_s) + "–" + fmt_time(c.rolls.window.t_end_s) + " s)";
+    return row.yes_no ? std::string(*v > 0.5 ? "yes" : "no") : fmt_number(v);
+  };
+  for (size_t t = 0; t < conv[0].at.size(); ++t) {
+    const MatchedTime& when = conv[0].at[t].when;
+    for (const auto& row : rows) {
+      const std::string key = "convection." + when.key + "." + row.key;
+      const auto ref = row.value(conv[0].at[t]);
+      md << "| " << row.label << ", " << when.label << " (t = " << fmt_time(when.t_s) << " s, window " << fmt_time(window.width_s)
+         << " s) | " << show(row, ref, conv[0].at[t]) << " |";
+      for (size_t j = 1; j < runs.size(); ++j) {
+        const auto v = row.value(conv[j].at[t]);
+        std::optional<double> d, rel;
+        if (v && ref && !row.yes_no) d = *v - *ref;
+        if (d && *ref != 0) rel = *d / std::abs(*ref);
+        md << " " << show(row, v, conv[j].at[t]) << " | " << fmt_number(d) << " | "
+           << (rel ? fmt_number(100.0 * *rel) + " %" : std::string("—")) << " |";
+        Json e = Json::object();
+        e["quantity"] = key;
+        e["run"] = runs[j].dir;
+        e["t_s"] = when.t_s;
+        e["reference_value"] = row.yes_no && ref ? Json(*ref > 0.5) : Json::opt(ref);
+        e["value"] = row.yes_no && v ? Json(*v > 0.5) : Json::opt(v);
+        e["difference"] = Json::opt(d);
+        e["relative_difference"] = Json::opt(rel);
+        diffs.push_back(e);
+      }
+      md << "\n";
+    }
+  }
+}
+
+// rolls.csv: the windowed roll report along each run (windows every T/2), for the figures.
+std::string rolls_csv(const std::vector<RunRecord>& runs, const std::vector<RunConvection>& conv) {
+  std::ostringstream os;
+  os << "run,t_s,snapshots,roll_count,max_strength_m2_s,max_strength_noise_m2_s,strongest_candidate_m2_s,"
+        "strongest_candidate_noise_m2_s,flow_rms_m_s,flow_standard_error_m_s,band_count\n";
+  for (size_t j = 0; j < runs.size(); ++j)
+    for (size_t q = 0; q < conv[j].along.size(); ++q) {
+      const auto& r = conv[j].along[q];
+      const auto& b = conv[j].along_bands[q];
+      const int s = r.strongest_candidate();
+      os << runs[j].dir << "," << std::setprecision(8) << r.window.mean_time_s << "," << r.snapshots << ","
+         << (r.noise_known ? std::to_string(r.rolls.count()) : "") << "," << r.rolls.max_strength_m2_s << ","
+         << r.max_strength_noise_m2_s() << ","
+         << (s >= 0 ? std::fabs(r.candidates[static_cast<size_t>(s)].strength_m2_s) : 0.0) << ","
+         << (s >= 0 ? r.candidate_noise_m2_s[static_cast<size_t>(s)] : 0.0) << "," << r.flow_rms_m_s << ","
+         << r.flow_standard_error_m_s << "," << (b.noise_known ? std::to_string(b.large_rich.size()) : "") << "\n";
+    }
   return os.str();
 }
 
@@ -212,8 +328,24 @@ int compare(const cli::Args& a) {
     }
     md << "\n";
   }
+  // Rolls and bands at the matched times: window-averaged, counted above their noise.
+  diag::NoiseWindow window;
+  window.width_s = a.window_s;
+  const auto times = matched_times(summaries[0], t_last[0]);
+  std::vector<RunConvection> conv;
+  for (const auto& r : runs) conv.push_back(run_convection(r, times, window));
+  add_convection_rows(md, diffs, runs, conv, window);
   all["differences"] = diffs;
   all["time_axis"] = a.time_axis;
+  {
+    Json c = Json::array();
+    for (size_t j = 0; j < runs.size(); ++j) {
+      Json e = convection_json(conv[j], window);
+      e["run"] = runs[j].dir;
+      c.push_back(e);
+    }
+    all["convection"] = c;
+  }
 
   // Mode growth of the lateral modes of c_bar(x, t).
   constexpr int kModes = 6;
@@ -262,6 +394,7 @@ int compare(const cli::Args& a) {
   }
   all["mode_growth"] = growth;
   dir.write_text("modes.csv", modes_csv.str());
+  dir.write_text("rolls.csv", rolls_csv(runs, conv));
   dir.write_text("compare.csv", csv.str());
   dir.write_text("compare.md", md.str());
   dir.write_text("compare.json", all.dump());

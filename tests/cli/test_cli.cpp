@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -432,6 +433,83 @@ TEST_F(Cli, CompareReportsKnownDifferencesExactly) {
   EXPECT_TRUE(contains(md, "## Lateral modes of c_bar(x, t)")) << md;
   const std::string modes = slurp(tmp / "cmp/modes.csv");
   EXPECT_EQ(modes.rfind("run,m,lambda_over_H,t_s,amplitude\n", 0), 0u);
+}
+
+// Run A carries four contra-rotating rolls of strength 6e-4 m^2/s under grain-like noise of
+// 0.01 m/s per cell and snapshot, run B the same noise without rolls. The 5 s windows at the
+// matched times (onset 7.33 s, SI peak 5 s, end 10 s) hold 20-21 snapshots: the noise of psi is
+// ~7e-5 m^2/s at mid-depth, so A shows its four rolls at strength A, B none.
+TEST_F(Cli, CompareReportsWindowedRollsOfKnownFlows) {
+  const double A = 6e-4, sigma = 0.01;
+  const testsupport::SyntheticFlow rolls{A, 2, sigma, 1}, noise{0.0, 2, sigma, 2};
+  testsupport::write_synthetic_run(tmp / "runA", "same", {}, 1.0, &rolls);
+  testsupport::write_synthetic_run(tmp / "runB", "same", {}, 1.0, &noise);
+  const Result r = granrt({"compare", "runA", "runB", "--out", "cmp"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const MiniJson j = MiniJson::parse(slurp(tmp / "cmp/compare.json"));
+  const auto& conv = j.at("convection").arr;
+  ASSERT_EQ(conv.size(), 2u);
+  EXPECT_EQ(conv[0].at("run").str, "runA");
+  EXPECT_NEAR(conv[0].at("window_width_s").num, 5.0, 1e-12);
+  EXPECT_NEAR(conv[0].at("noise_factor").num, 5.0, 1e-12);
+  ASSERT_EQ(conv[0].at("at").arr.size(), 3u);
+  const std::vector<std::string> labels = {"onset", "SI peak", "end"};
+  const std::vector<double> times = {SyntheticRun::kOnset, SyntheticRun::kSiTMax, 10.0};
+  const std::vector<int> in_window = {20, 21, 21};  // outputs 0.25 s apart in [t - 2.5, t + 2.5], the end's [5, 10]
+  for (size_t t = 0; t < 3; ++t) {
+    const MiniJson& a = conv[0].at("at").arr[t];
+    const MiniJson& b = conv[1].at("at").arr[t];
+    EXPECT_EQ(a.at("label").str, labels[t]);
+    EXPECT_NEAR(a.at("t_s").num, times[t], 1e-8);
+    const MiniJson& ra = a.at("rolls");
+    EXPECT_EQ(ra.at("snapshots").num, in_window[t]) << labels[t];
+    ASSERT_EQ(ra.at("count").num, 4) << labels[t];
+    EXPECT_TRUE(ra.at("alternating").b);
+    const double noise_at = ra.at("max_strength_noise_m2_s").num;
+    EXPECT_GT(noise_at, 2e-5);
+    EXPECT_LT(noise_at, 1.5e-4);
+    EXPECT_NEAR(ra.at("max_strength_m2_s").num, A, 4 * noise_at + 0.05 * A) << labels[t];
+    for (const auto& roll : ra.at("rolls").arr) {
+      EXPECT_NEAR(std::fabs(roll.at("strength_m2_s").num), A, 5 * roll.at("noise_m2_s").num + 0.05 * A);
+      EXPECT_NEAR(roll.at("z_centre_m").num, 0.06, 0.015);  // mid-depth of H = 0.12 m
+    }
+    const MiniJson& rb = b.at("rolls");
+    EXPECT_EQ(rb.at("count").num, 0) << labels[t];
+    EXPECT_GT(rb.at("candidates").num, 0);  // noise has regions, none above 5 noise levels
+    EXPECT_LT(std::fabs(rb.at("strongest_candidate_m2_s").num), 5 * rb.at("strongest_candidate_noise_m2_s").num);
+  }
+  // Bands of the (noise-free) synthetic c_bar at the end: its two large-rich bands.
+  EXPECT_EQ(conv[0].at("at").arr[2].at("bands").at("count").num, 2);
+  // The quantity table: rows with the difference to the reference.
+  std::map<std::string, const MiniJson*> d;
+  for (const auto& e : j.at("differences").arr) d[e.at("quantity").str] = &e;
+  ASSERT_TRUE(d.count("convection.end.count"));
+  EXPECT_EQ(d["convection.end.count"]->at("reference_value").num, 4);
+  EXPECT_EQ(d["convection.end.count"]->at("value").num, 0);
+  EXPECT_EQ(d["convection.end.count"]->at("difference").num, -4);
+  EXPECT_TRUE(d["convection.end.alternating"]->at("reference_value").b);
+  EXPECT_FALSE(d["convection.end.alternating"]->at("value").b);
+  EXPECT_NEAR(d["convection.end.max_strength_m2_s"]->at("value").num, 0.0, 1e-30);
+  const std::string md = slurp(tmp / "cmp/compare.md");
+  EXPECT_TRUE(contains(md, "| rolls above 5× noise, end (t = 10 s, window 5 s) | 4 | 0 | -4 | -100 % |")) << md;
+  EXPECT_TRUE(contains(md, "| rolls alternate, end (t = 10 s, window 5 s) | yes | no | — | — |")) << md;
+  EXPECT_TRUE(contains(md, "| flow snapshots in the window, end (t = 10 s, window 5 s) | 21 (5–10 s) |")) << md;
+  // rolls.csv: windows every 2.5 s along each run, run A above its noise in every one.
+  const std::string csv = slurp(tmp / "cmp/rolls.csv");
+  EXPECT_EQ(csv.rfind("run,t_s,snapshots,roll_count,max_strength_m2_s,", 0), 0u) << csv;
+  EXPECT_TRUE(contains(csv, "\nrunA,5,21,4,")) << csv;
+  EXPECT_TRUE(contains(csv, "\nrunB,5,21,0,")) << csv;
+  // A longer window halves the noise of a run four times as long; here: --window 10 averages
+  // all 41 snapshots and the noise falls by sqrt(41/21).
+  const Result wide = granrt({"compare", "runA", "runB", "--window", "10", "--out", "cmp10"});
+  ASSERT_EQ(wide.status, 0) << wide.err;
+  const MiniJson j10 = MiniJson::parse(slurp(tmp / "cmp10/compare.json"));
+  const MiniJson& end10 = j10.at("convection").arr[0].at("at").arr[2].at("rolls");
+  EXPECT_EQ(end10.at("snapshots").num, 41);
+  EXPECT_NEAR(end10.at("max_strength_noise_m2_s").num,
+              conv[0].at("at").arr[2].at("rolls").at("max_strength_noise_m2_s").num * std::sqrt(21.0 / 41.0),
+              0.15 * end10.at("max_strength_noise_m2_s").num);
+  expect_bad_input(granrt({"compare", "runA", "runB", "--window", "0", "--out", "cmpx"}), {"--window", "> 0"});
 }
 
 TEST_F(Cli, CompareMarksAnUnfinishedRun) {

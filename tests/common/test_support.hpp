@@ -365,12 +365,24 @@ struct SyntheticRun {
   }
 };
 
+/// Field snapshots of a synthetic run with known rolls: at every output time (0.25 s apart),
+/// cellular rolls of strength A (m^2/s, n_pairs pairs, cellular_flow) plus independent Gaussian
+/// noise of standard deviation sigma (m/s) on every u and w value; c as in the default snapshots.
+struct SyntheticFlow {
+  double A = 0;
+  int n_pairs = 1;
+  double sigma = 0;
+  uint64_t seed = 1;
+};
+
 /// Write a complete synthetic run directory at `dir` (must not exist or be empty):
-/// case.resolved.toml, 3 field snapshots, timeseries.csv, data.h5, data.xdmf, summary.json.
+/// case.resolved.toml, field snapshots, timeseries.csv, data.h5, data.xdmf, summary.json.
 /// `overrides` are --set assignments applied to the default case; `time_scale` as in
-/// SyntheticRun::series().
+/// SyntheticRun::series(). Without `flow`: 3 snapshots at 0, 5, 10 s (times not scaled) of a
+/// sinusoidal u, w growing with time; with it: one snapshot per output of that flow.
 inline granrt::Case write_synthetic_run(const std::string& dir, const std::string& name = "synthetic",
-                                        const std::vector<std::string>& overrides = {}, double time_scale = 1.0) {
+                                        const std::vector<std::string>& overrides = {}, double time_scale = 1.0,
+                                        const SyntheticFlow* flow = nullptr) {
   granrt::Case c;
   c.set_from_string("run.t_end=" + std::to_string(10.0 * time_scale));  // the series' last output: a finished run
   for (const auto& o : overrides) c.set_from_string(o);
@@ -382,7 +394,20 @@ inline granrt::Case write_synthetic_run(const std::string& dir, const std::strin
   granrt::RunOutput out(rd, c, g, "continuum");
   const auto series = SyntheticRun::series(time_scale);
   const auto st = SyntheticRun::spacetime(g, time_scale);
-  for (int s = 0; s < 3; ++s) {
+  if (flow) {
+    GaussianNoise noise(flow->seed);
+    const CellularFlow rolls = cellular_flow(g, flow->A, flow->n_pairs);
+    granrt::diag::Field cf(g);
+    for (int k = 0; k < g.nz; ++k)
+      for (int i = 0; i < g.nx; ++i) cf(i, k) = (k >= g.nz / 2) ? 1.0 : 0.0;
+    for (int j = 0; j < SyntheticRun::kRows; ++j) {
+      granrt::diag::Field u = rolls.u, w = rolls.w;
+      for (auto& v : u.v) v += flow->sigma * noise();
+      for (auto& v : w.v) v += flow->sigma * noise();
+      out.write_fields(time_scale * SyntheticRun::kDt * j, {{"c", &cf}, {"u", &u}, {"w", &w}});
+    }
+  }
+  for (int s = 0; s < 3 && !flow; ++s) {
     granrt::diag::Field cf(g), u(g), w(g);
     for (int k = 0; k < g.nz; ++k)
       for (int i = 0; i < g.nx; ++i) {

@@ -1,0 +1,132 @@
+// Windowed rolls and bands of the compared runs (see compare_convection.hpp).
+#include "compare_convection.hpp"
+
+#include <cmath>
+
+#include "granrt/field_snapshots.hpp"
+
+namespace granrt::cmd {
+
+std::vector<MatchedTime> matched_times(const Json& s, double reference_t_last_s) {
+  std::vector<MatchedTime> out;
+  if (const auto t = s.number("onset_time_s")) out.push_back({"onset", "onset", *t});
+  if (const auto t = s.number("si.t_max_s")) out.push_back({"SI peak", "si_peak", *t});
+  out.push_back({"end", "end", reference_t_last_s});
+  return out;
+}
+
+RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime>& times, const diag::NoiseWindow& window) {
+  RunConvection c;
+  const auto snaps = read_field_snapshots(run.dir, {"u", "w"});
+  std::vector<const diag::Field*> u, w;
+  for (const auto& s : snaps) {
+    c.snapshot_times.push_back(s.t_s);
+    u.push_back(&s.fields.at("u"));
+    w.push_back(&s.fields.at("w"));
+  }
+  c.has_flow = !snaps.empty();
+  std::vector<const std::vector<double>*> rows;
+  for (const auto& r : run.spacetime.rows()) rows.push_back(&r);
+  diag::WindowedRollOptions ro;
+  ro.window = window;
+  diag::WindowedBandOptions bo;
+  bo.window = window;
+  auto bands_at = [&](double t) {
+    return rows.empty() ? diag::WindowedBandReport{}
+                        : diag::windowed_bands(run.spacetime.times(), rows, run.spacetime.W(), t, bo);
+  };
+  for (const auto& m : times) {
+    ConvectionAt a;
+    a.when = m;
+    if (c.has_flow) a.rolls = diag::windowed_rolls(c.snapshot_times, u, w, m.t_s, ro);
+    a.bands = bands_at(m.t_s);
+    c.at.push_back(std::move(a));
+  }
+  if (c.has_flow && window.width_s > 0) {
+    const double t0 = c.snapshot_times.front(), t1 = c.snapshot_times.back(), step = 0.5 * window.width_s;
+    for (int j = 0;; ++j) {
+      const double t = std::min(t1, t0 + 0.5 * window.width_s + j * step);
+      c.along.push_back(diag::windowed_rolls(c.snapshot_times, u, w, t, ro));
+      c.along_bands.push_back(bands_at(c.along.back().window.mean_time_s));
+      if (t >= t1 || t1 - t0 <= window.width_s) break;
+    }
+  }
+  return c;
+}
+
+namespace {
+
+Json rolls_json(const diag::WindowedRollReport& r) {
+  Json j = Json::object();
+  j["snapshots"] = r.snapshots;
+  Json win = Json::array();
+  if (r.snapshots > 0) {
+    win.push_back(r.window.t_begin_s);
+    win.push_back(r.window.t_end_s);
+  }
+  j["window_s"] = win;
+  j["mean_time_s"] = r.snapshots > 0 ? Json(r.window.mean_time_s) : Json(nullptr);
+  j["noise_known"] = r.noise_known;
+  const bool ok = r.noise_known;
+  j["count"] = ok ? Json(r.rolls.count()) : Json(nullptr);
+  j["max_strength_m2_s"] = ok ? Json(r.rolls.max_strength_m2_s) : Json(nullptr);
+  j["max_strength_noise_m2_s"] = ok && r.rolls.count() ? Json(r.max_strength_noise_m2_s()) : Json(nullptr);
+  j["alternating"] = ok ? Json(r.rolls.alternating) : Json(nullptr);
+  j["streamfunction_residual"] = r.snapshots > 0 ? Json(r.rolls.residual) : Json(nullptr);
+  j["flow_rms_m_s"] = r.snapshots > 0 ? Json(r.flow_rms_m_s) : Json(nullptr);
+  j["flow_standard_error_m_s"] = ok ? Json(r.flow_standard_error_m_s) : Json(nullptr);
+  Json rolls = Json::array();
+  for (size_t k = 0; k < r.rolls.rolls.size(); ++k) {
+    const auto& x = r.rolls.rolls[k];
+    Json e = Json::object();
+    e["x_centre_m"] = x.x_centre_m;
+    e["z_centre_m"] = x.z_centre_m;
+    e["strength_m2_s"] = x.strength_m2_s;
+    e["noise_m2_s"] = r.roll_noise_m2_s[k];
+    e["sense"] = x.sense;
+    rolls.push_back(e);
+  }
+  j["rolls"] = rolls;
+  j["candidates"] = static_cast<int>(r.candidates.size());
+  const int s = r.strongest_candidate();
+  j["strongest_candidate_m2_s"] = s >= 0 ? Json(r.candidates[static_cast<size_t>(s)].strength_m2_s) : Json(nullptr);
+  j["strongest_candidate_noise_m2_s"] =
+      s >= 0 && ok ? Json(r.candidate_noise_m2_s[static_cast<size_t>(s)]) : Json(nullptr);
+  return j;
+}
+
+Json bands_json(const diag::WindowedBandReport& b) {
+  Json j = Json::object();
+  j["rows"] = b.rows;
+  j["noise_known"] = b.noise_known;
+  j["count"] = b.noise_known ? Json(static_cast<int>(b.large_rich.size())) : Json(nullptr);
+  j["c_bar_noise"] = b.noise_known ? Json(b.noise) : Json(nullptr);
+  j["max_deviation"] = b.rows > 0 ? Json(b.max_deviation) : Json(nullptr);
+  Json centres = Json::array();
+  for (const auto& x : b.large_rich) centres.push_back(x.centre_m);
+  j["large_rich_centres_m"] = centres;
+  return j;
+}
+
+}  // namespace
+
+Json convection_json(const RunConvection& c, const diag::NoiseWindow& window) {
+  Json j = Json::object();
+  j["window_width_s"] = window.width_s;
+  j["noise_factor"] = window.noise_factor;
+  j["min_snapshots"] = window.min_snapshots;
+  j["flow_snapshots"] = static_cast<int>(c.snapshot_times.size());
+  Json at = Json::array();
+  for (const auto& a : c.at) {
+    Json e = Json::object();
+    e["label"] = a.when.label;
+    e["t_s"] = a.when.t_s;
+    e["rolls"] = rolls_json(a.rolls);
+    e["bands"] = bands_json(a.bands);
+    at.push_back(e);
+  }
+  j["at"] = at;
+  return j;
+}
+
+}  // namespace granrt::cmd

@@ -1,0 +1,63 @@
+// Reading fields/NNNNNN.h5 of a run directory (format in field_snapshots.hpp).
+#include "granrt/field_snapshots.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "granrt/errors.hpp"
+#include "granrt/h5_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace granrt {
+
+std::vector<FieldSnapshot> read_field_snapshots(const std::string& run_dir, const std::vector<std::string>& names) {
+  std::vector<FieldSnapshot> out;
+  const fs::path dir = fs::path(run_dir) / "fields";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return out;
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    // Only complete snapshots: H5File writes under a temporary name and renames on close.
+    if (e.path().extension() == ".h5" && n.find(".tmp") == std::string::npos) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) return out;
+  double W = 0, H = 0;
+  {
+    H5File h5((fs::path(run_dir) / "data.h5").string(), H5File::Mode::Read);
+    W = h5.read_double_attribute("/grid", "W");
+    H = h5.read_double_attribute("/grid", "H");
+  }
+  for (const auto& p : files) {
+    try {
+      H5File f(p.string(), H5File::Mode::Read);
+      if (!std::all_of(names.begin(), names.end(), [&](const std::string& n) { return f.exists("/" + n); })) continue;
+      FieldSnapshot s;
+      s.t_s = f.read_double_attribute("/", "time");
+      for (const auto& n : names) {
+        std::vector<size_t> dims;
+        std::vector<double> v = f.read("/" + n, &dims);
+        if (dims.size() != 2 || dims[0] * dims[1] != v.size())
+          throw InputError("field snapshot '" + p.string() + "': dataset " + n + " is not a 2D (nz x nx) field");
+        diag::Grid g;
+        g.nz = static_cast<int>(dims[0]);
+        g.nx = static_cast<int>(dims[1]);
+        g.W = W;
+        g.H = H;
+        diag::Field fld(g);
+        fld.v = std::move(v);
+        s.fields.emplace(n, std::move(fld));
+      }
+      out.push_back(std::move(s));
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw InputError("field snapshot '" + p.string() + "' cannot be read: " + e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace granrt
