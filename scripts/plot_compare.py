@@ -12,6 +12,9 @@ COMPARE_DIR/compare.json (the summaries). Writes into COMPARE_DIR/figures/:
   compare_fields.png     c(x, z) with transverse velocity (u, w) arrows at matched times: the
                          reference run's onset, SI peak and end (each run's nearest snapshot)
   compare_profiles.png   horizontally averaged c(z) and rho*(z) at the same times
+  compare_rolls.png      windowed roll strength along each run (rolls.csv, written by granrt
+                         compare): the strongest candidate roll of the window-averaged flow
+                         (filled where it counts as a roll) against 5 times its noise (dashed)
 
 --time strain: the time axes show the accumulated base strain gamma(t) = int_0^t U(t')/H dt'
 (U the mean downslope speed, H the flow depth): stiffness and rheology errors change the clock
@@ -143,6 +146,37 @@ def main(out, mode):
         a.grid(alpha=0.3)
         a.legend(fontsize=7)
         save(fig, out, "compare_modes.png")
+
+    # Windowed roll strength against its noise (rolls.csv; the numbers come from granrt compare).
+    rpath = os.path.join(out, "rolls.csv")
+    if os.path.exists(rpath):
+        import csv
+        rows = list(csv.DictReader(open(rpath)))
+        fig, a = plt.subplots(figsize=(7, 4.5))
+        k = float(json.load(open(os.path.join(out, "compare.json")))["convection"][0].get("noise_factor", 5))
+        drawn = False
+        for n, (r, s_) in enumerate(zip(runs, summ)):
+            mine = [w for w in rows if w["run"] == s_["run_dir"]]
+            if not mine:
+                continue
+            tt = np.array([float(w["t_s"]) for w in mine])
+            st = np.array([float(w["strongest_candidate_m2_s"]) for w in mine])
+            nz = np.array([float(w["strongest_candidate_noise_m2_s"]) for w in mine])
+            counted = np.array([w["roll_count"] not in ("", "0") for w in mine])
+            col = "C%d" % n
+            x = axis(r, tt, mode)
+            a.semilogy(x, np.maximum(st, 1e-12), ".-", color=col, label="%s (%s): strongest candidate" % (r["name"], r["solver"]))
+            a.semilogy(x, np.maximum(k * nz, 1e-12), "_--", color=col, label="%g x its noise" % k)
+            a.semilogy(x[counted], np.maximum(st[counted], 1e-12), "o", color=col, ms=4)
+            drawn = True
+        if drawn:
+            a.set_xlabel(xlabel)
+            a.set_ylabel("|psi| of the roll (m^2/s)")
+            a.grid(alpha=0.3)
+            a.legend(fontsize=7)
+            save(fig, out, "compare_rolls.png")
+        else:
+            plt.close(fig)
 
     # Matched times: the reference's onset, SI peak and end.
     ref = summ[0]
