@@ -129,7 +129,7 @@ void add_convection_rows(std::ostringstream& md, Json& diffs, const std::vector<
   const std::vector<Row> rows = {
       {"count", "rolls above " + k.str() + "× noise", false,
        [&](const ConvectionAt& c) { return rolls_known(c) ? std::optional<double>(c.rolls.rolls.count()) : std::nullopt; }},
-      {"max_strength_m2_s", "max |roll strength| (m²/s)", false,
+      {"max_strength_m2_s", "max roll strength, absolute (m²/s)", false,
        [&](const ConvectionAt& c) { return rolls_known(c) ? std::optional<double>(c.rolls.rolls.max_strength_m2_s) : std::nullopt; }},
       {"noise_m2_s", "psi noise at the strongest roll or candidate (m²/s)", false,
        [&](const ConvectionAt& c) -> std::optional<double> {
@@ -139,7 +139,7 @@ void add_convection_rows(std::ostringstream& md, Json& diffs, const std::vector<
          if (s < 0) return std::nullopt;
          return c.rolls.candidate_noise_m2_s[static_cast<size_t>(s)];
        }},
-      {"strongest_over_noise", "strongest candidate |psi| / noise", false,
+      {"strongest_over_noise", "strongest candidate: abs(psi) / noise", false,
        [&](const ConvectionAt& c) -> std::optional<double> {
          const diag::Roll* r = strongest(c);
          if (!rolls_known(c) || !r) return std::nullopt;

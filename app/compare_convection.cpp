@@ -46,8 +46,12 @@ RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime
     const double t0 = c.snapshot_times.front(), t1 = c.snapshot_times.back(), step = 0.5 * window.width_s;
     for (int j = 0;; ++j) {
       const double t = std::min(t1, t0 + 0.5 * window.width_s + j * step);
-      c.along.push_back(diag::windowed_rolls(c.snapshot_times, u, w, t, ro));
-      c.along_bands.push_back(bands_at(c.along.back().window.mean_time_s));
+      auto r = diag::windowed_rolls(c.snapshot_times, u, w, t, ro);
+      // The last windows are shifted inside the run and can repeat the one before.
+      if (c.along.empty() || r.window.members != c.along.back().window.members) {
+        c.along_bands.push_back(bands_at(r.window.mean_time_s));
+        c.along.push_back(std::move(r));
+      }
       if (t >= t1 || t1 - t0 <= window.width_s) break;
     }
   }
