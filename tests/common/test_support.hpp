@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -37,6 +38,53 @@ inline granrt::diag::Grid make_grid(int nx, int nz, double W, double H) {
   g.H = H;
   return g;
 }
+
+/// Cellular rolls psi = A sin(k (x - x0)) sin(pi z / H), k = 2 pi n / W (2n rolls across W,
+/// contra-rotating; psi > 0 counter-clockwise): u = dpsi/dz, w = -dpsi/dx at the cell centres.
+struct CellularFlow {
+  granrt::diag::Field u, w;
+};
+inline CellularFlow cellular_flow(const granrt::diag::Grid& g, double A, int n, double x0 = 0.0) {
+  CellularFlow f{granrt::diag::Field(g), granrt::diag::Field(g)};
+  const double k = 2 * std::numbers::pi * n / g.W, m = std::numbers::pi / g.H;
+  for (int kz = 0; kz < g.nz; ++kz)
+    for (int i = 0; i < g.nx; ++i) {
+      const double x = g.x(i) - x0, z = g.z(kz);
+      f.u(i, kz) = A * std::sin(k * x) * m * std::cos(m * z);
+      f.w(i, kz) = -A * k * std::cos(k * x) * std::sin(m * z);
+    }
+  return f;
+}
+
+/// Seeded standard normal numbers (Box-Muller on splitmix64): the same sequence with every
+/// standard library, unlike std::normal_distribution.
+class GaussianNoise {
+ public:
+  explicit GaussianNoise(uint64_t seed) : state_(seed) {}
+  double operator()() {
+    if (have_spare_) {
+      have_spare_ = false;
+      return spare_;
+    }
+    const double u1 = (static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53;
+    const double u2 = static_cast<double>(next() >> 11) * 0x1.0p-53;
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2 * std::numbers::pi * u2);
+    have_spare_ = true;
+    return r * std::cos(2 * std::numbers::pi * u2);
+  }
+
+ private:
+  uint64_t next() {
+    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  uint64_t state_;
+  double spare_ = 0;
+  bool have_spare_ = false;
+};
 
 namespace fs = std::filesystem;
 
@@ -317,12 +365,24 @@ struct SyntheticRun {
   }
 };
 
+/// Field snapshots of a synthetic run with known rolls: at every output time (0.25 s apart),
+/// cellular rolls of strength A (m^2/s, n_pairs pairs, cellular_flow) plus independent Gaussian
+/// noise of standard deviation sigma (m/s) on every u and w value; c as in the default snapshots.
+struct SyntheticFlow {
+  double A = 0;
+  int n_pairs = 1;
+  double sigma = 0;
+  uint64_t seed = 1;
+};
+
 /// Write a complete synthetic run directory at `dir` (must not exist or be empty):
-/// case.resolved.toml, 3 field snapshots, timeseries.csv, data.h5, data.xdmf, summary.json.
+/// case.resolved.toml, field snapshots, timeseries.csv, data.h5, data.xdmf, summary.json.
 /// `overrides` are --set assignments applied to the default case; `time_scale` as in
-/// SyntheticRun::series().
+/// SyntheticRun::series(). Without `flow`: 3 snapshots at 0, 5, 10 s (times not scaled) of a
+/// sinusoidal u, w growing with time; with it: one snapshot per output of that flow.
 inline granrt::Case write_synthetic_run(const std::string& dir, const std::string& name = "synthetic",
-                                        const std::vector<std::string>& overrides = {}, double time_scale = 1.0) {
+                                        const std::vector<std::string>& overrides = {}, double time_scale = 1.0,
+                                        const SyntheticFlow* flow = nullptr) {
   granrt::Case c;
   c.set_from_string("run.t_end=" + std::to_string(10.0 * time_scale));  // the series' last output: a finished run
   for (const auto& o : overrides) c.set_from_string(o);
@@ -334,7 +394,20 @@ inline granrt::Case write_synthetic_run(const std::string& dir, const std::strin
   granrt::RunOutput out(rd, c, g, "continuum");
   const auto series = SyntheticRun::series(time_scale);
   const auto st = SyntheticRun::spacetime(g, time_scale);
-  for (int s = 0; s < 3; ++s) {
+  if (flow) {
+    GaussianNoise noise(flow->seed);
+    const CellularFlow rolls = cellular_flow(g, flow->A, flow->n_pairs);
+    granrt::diag::Field cf(g);
+    for (int k = 0; k < g.nz; ++k)
+      for (int i = 0; i < g.nx; ++i) cf(i, k) = (k >= g.nz / 2) ? 1.0 : 0.0;
+    for (int j = 0; j < SyntheticRun::kRows; ++j) {
+      granrt::diag::Field u = rolls.u, w = rolls.w;
+      for (auto& v : u.v) v += flow->sigma * noise();
+      for (auto& v : w.v) v += flow->sigma * noise();
+      out.write_fields(time_scale * SyntheticRun::kDt * j, {{"c", &cf}, {"u", &u}, {"w", &w}});
+    }
+  }
+  for (int s = 0; s < 3 && !flow; ++s) {
     granrt::diag::Field cf(g), u(g), w(g);
     for (int k = 0; k < g.nz; ++k)
       for (int i = 0; i < g.nx; ++i) {
