@@ -380,15 +380,18 @@ int compare(const cli::Args& a) {
   constexpr int kModes = 6;
   std::ostringstream modes_csv;
   modes_csv << "run,m,lambda_over_H,t_s,amplitude\n";
-  md << "\n## Lateral modes of c_bar(x, t)\n\n| run | dominant mode at the last output | λ/H | amplitude | growth rate σ "
-        "(1/s) | fitted window (s) |\n|---|---:|---:|---:|---:|---|\n";
+  // The seed: the modes' amplitudes at the first output (the onset time of a run is set by this
+  // seed as much as by the growth rate; a DEM box seeds itself with its grains, docs/results.md §4).
+  md << "\n## Lateral modes of c_bar(x, t)\n\n| run | seed: mean A_m at the first output, m = 1–6 | dominant mode at "
+        "the last output | λ/H | its A_m at the first output | amplitude | growth rate σ "
+        "(1/s) | fitted window (s) |\n|---|---:|---:|---:|---:|---:|---:|---|\n";
   Json growth = Json::array();
   for (size_t j = 0; j < runs.size(); ++j) {
     const auto& r = runs[j];
     const double H = r.the_case.length_m("geometry.H");
     const auto ms = diag::mode_series(r.spacetime, kModes);
     if (ms.empty() || ms.front().t.empty()) {
-      md << "| " << fs::path(r.dir).filename().string() << " | — (no space-time diagram) | | | | |\n";
+      md << "| " << fs::path(r.dir).filename().string() << " | — (no space-time diagram) | | | | | | |\n";
       continue;
     }
     for (const auto& s : ms)
@@ -401,8 +404,11 @@ int compare(const cli::Args& a) {
     const auto& s = ms[best];
     const double a_hi = r.the_case.real("diagnostics.onset_threshold");
     const diag::GrowthFit g = diag::exponential_growth(s.t, s.amplitude, std::max(2.0 * s.amplitude.front(), 1e-4), a_hi);
-    md << "| " << fs::path(r.dir).filename().string() << (complete[j] ? "" : " (incomplete)") << " | " << s.m << " | "
-       << fmt_number(s.wavelength / H) << " | " << fmt_number(s.amplitude.back()) << " | "
+    double seed = 0;
+    for (const auto& q : ms) seed += q.amplitude.front() / static_cast<double>(ms.size());
+    md << "| " << fs::path(r.dir).filename().string() << (complete[j] ? "" : " (incomplete)") << " | "
+       << fmt_number(seed) << " | " << s.m << " | " << fmt_number(s.wavelength / H) << " | "
+       << fmt_number(s.amplitude.front()) << " | " << fmt_number(s.amplitude.back()) << " | "
        << (g.ok ? fmt_number(g.rate) + " ± " + fmt_number(g.rate_err) : std::string("— (no growth window)")) << " | "
        << (g.ok ? fmt_number(g.t_begin) + "–" + fmt_number(g.t_end) + " (" + std::to_string(g.points) + " outputs)" : "")
        << " |\n";
@@ -411,6 +417,8 @@ int compare(const cli::Args& a) {
     e["dominant_mode"] = s.m;
     e["wavelength_over_H"] = s.wavelength / H;
     e["amplitude_last"] = s.amplitude.back();
+    e["amplitude_first"] = s.amplitude.front();
+    e["seed_mean_amplitude_first"] = seed;
     e["growth_rate_per_s"] = Json::opt(g.ok ? std::optional<double>(g.rate) : std::nullopt);
     e["growth_rate_err_per_s"] = Json::opt(g.ok ? std::optional<double>(g.rate_err) : std::nullopt);
     Json window = Json::array();

@@ -429,8 +429,12 @@ TEST_F(Cli, CompareReportsKnownDifferencesExactly) {
     EXPECT_EQ(e.at("dominant_mode").num, 2);
     EXPECT_NEAR(e.at("amplitude_last").num, 0.3, 1e-9);
     EXPECT_EQ(e.at("growth_rate_per_s").kind, MiniJson::Null);
+    // The seed: c_bar is uniform at t = 0 (A = 0 until 4 s), so every mode starts at zero.
+    EXPECT_NEAR(e.at("amplitude_first").num, 0.0, 1e-12);
+    EXPECT_NEAR(e.at("seed_mean_amplitude_first").num, 0.0, 1e-12);
   }
   EXPECT_TRUE(contains(md, "## Lateral modes of c_bar(x, t)")) << md;
+  EXPECT_TRUE(contains(md, "seed: mean A_m at the first output")) << md;
   const std::string modes = slurp(tmp / "cmp/modes.csv");
   EXPECT_EQ(modes.rfind("run,m,lambda_over_H,t_s,amplitude\n", 0), 0u);
 }
