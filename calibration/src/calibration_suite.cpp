@@ -13,6 +13,7 @@
 #include "granrt/calibration/calibrate_runs.hpp"
 #include "granrt/checkpoint.hpp"
 #include "granrt/errors.hpp"
+#include "granrt/mixture.hpp"
 
 namespace fs = std::filesystem;
 
@@ -62,8 +63,7 @@ std::string hms(double s) {
 
 SuitePlan plan_calibration_suite(const Case& base, const SuiteOptions& opt) {
   SuitePlan plan;
-  const double d = base.real("material.d_small"), rho = base.real("material.rho_small");
-  const double Rd = base.real("material.size_ratio"), Rr = base.real("material.density_ratio");
+  const Mixture mix = Mixture::from_case(base);
   const long long seed0 = base.integer("initial.seed");
   const std::vector<std::string> common = {
       "geometry.length_unit=d_small", "geometry.H=" + fmt(opt.H), "geometry.W=" + fmt(opt.W),
@@ -80,11 +80,10 @@ SuitePlan plan_calibration_suite(const Case& base, const SuiteOptions& opt) {
     for (const auto& o : r.overrides) c.set_from_string(o);  // schema validation of every override
     c.resolve();
     // Cost (lengths in d_small of the run's own material).
-    const double dd = c.real("material.d_small"), rd = c.real("material.size_ratio");
+    const Mixture m = Mixture::from_case(c);
     const double cl = c.real("initial.large_fraction");
     const double V = c.length_m("geometry.H") * c.length_m("geometry.W") * c.length_m("geometry.L");
-    const double vs = std::numbers::pi / 6 * dd * dd * dd, vl = vs * rd * rd * rd;
-    r.particles = c.real("dem.solid_fraction") * V * ((1 - cl) / vs + cl / vl);
+    r.particles = c.real("dem.solid_fraction") * V * ((1 - cl) / m.grain_volume_small() + cl / m.grain_volume_large());
     r.steps = t_end / (c.real("dem.dt_over_contact_time") * c.real("dem.contact_time"));
     r.core_seconds = r.particles * r.steps / opt.particle_steps_per_core_s;
     plan.particle_steps += r.particles * r.steps;
@@ -95,8 +94,8 @@ SuitePlan plan_calibration_suite(const Case& base, const SuiteOptions& opt) {
     add("rheo_small_th" + tag(th), "pure small phase: mu(I), phi, kappa",
         {ts, "material.size_ratio=1", "material.density_ratio=1"}, opt.t_end_steady);
     add("rheo_large_th" + tag(th), "pure large phase: mu(I), phi_large, kappa",
-        {ts, "material.d_small=" + fmt(d * Rd), "material.rho_small=" + fmt(rho * Rr), "material.size_ratio=1",
-         "material.density_ratio=1"},
+        {ts, "material.d_small=" + fmt(mix.d_large()), "material.rho_small=" + fmt(mix.rho_large()),
+         "material.size_ratio=1", "material.density_ratio=1"},
         opt.t_end_steady);
   }
   for (double R : opt.segregation_density_ratios)
@@ -113,14 +112,13 @@ SuitePlan plan_calibration_suite(const Case& base, const SuiteOptions& opt) {
     double d_bar, rho_bar;
   };
   std::vector<Phase> phases = {
-      {"small", {"material.size_ratio=1", "material.density_ratio=1"}, d, rho},
+      {"small", {"material.size_ratio=1", "material.density_ratio=1"}, mix.d_small, mix.rho_small},
       {"large",
-       {"material.d_small=" + fmt(d * Rd), "material.rho_small=" + fmt(rho * Rr), "material.size_ratio=1",
+       {"material.d_small=" + fmt(mix.d_large()), "material.rho_small=" + fmt(mix.rho_large()), "material.size_ratio=1",
         "material.density_ratio=1"},
-       d * Rd, rho * Rr}};
+       mix.d_large(), mix.rho_large()}};
   for (double c : opt.mixtures)
-    phases.push_back({"c" + tag(c), {"initial.large_fraction=" + fmt(c)}, c * d * Rd + (1 - c) * d,
-                      c * rho * Rr + (1 - c) * rho});
+    phases.push_back({"c" + tag(c), {"initial.large_fraction=" + fmt(c)}, mix.d_bar(c), mix.rho_p(c)});
   for (const Phase& ph : phases)
     for (double I : opt.shear_inertial_numbers) {
       const double rate = I * std::sqrt(opt.shear_pressure / ph.rho_bar) / ph.d_bar;  // 1/s

@@ -225,7 +225,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
     pp.I = I;
     const double ps = block_mean(series("small/phi", j)).first, pl = block_mean(series("large/phi", j)).first;
     pp.density_ratio = m.density_ratio;
-    pp.rho_star = single ? 0.0 : ps + m.density_ratio * pl;  // single species: no reference density here
+    pp.rho_star = single ? 0.0 : m.bulk_density(ps, pl) / m.rho_small;  // single species: no reference density here
     pp.origin = origin;
     s.packing.push_back(pp);
     // Diffusion: one sample per steady output.

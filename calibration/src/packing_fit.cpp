@@ -1,5 +1,6 @@
 // phi(c, I) fit (see packing_fit.hpp).
 #include "granrt/calibration/packing_fit.hpp"
+#include "granrt/mixture.hpp"
 
 #include <cmath>
 
@@ -17,7 +18,7 @@ continuum::Packing PackingFit::packing(double I) const {
 }
 
 double PackingFit::rho_star(double c, double density_ratio, double I) const {
-  return packing(I).phi(c) * (1.0 - c + density_ratio * c);
+  return Mixture::reduced_density(c, packing(I).phi(c), density_ratio);
 }
 
 PackingFit fit_packing(const std::vector<PackingPoint>& points, const LeastSquaresOptions& opt) {

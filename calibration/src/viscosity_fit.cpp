@@ -19,7 +19,6 @@ std::vector<ViscositySample> viscosity_samples(const DemRunData& run, const RunS
                      "which the transverse viscosity fit needs; rerun the forced case with this granrt");
   const size_t k0 = s.window.k_begin, k1 = s.window.k_end, nl = L.n_layers;
   const double h = L.thickness, H = run.the_case.length_m("geometry.H");
-  const double rho_s = run.material.rho_small, rho_l = run.material.rho_large();
   auto series = [&](const std::string& gq, size_t j) {
     std::vector<double> v;
     for (size_t k = k0; k < k1; ++k) v.push_back(L.at(gq, k, j));
@@ -28,7 +27,7 @@ std::vector<ViscositySample> viscosity_samples(const DemRunData& run, const RunS
   // Time-averaged profiles over the steady window.
   std::vector<double> rho(nl), vx(nl), vx_se(nl);
   for (size_t j = 0; j < nl; ++j) {
-    rho[j] = rho_s * block_mean(series("small/phi", j)).first + rho_l * block_mean(series("large/phi", j)).first;
+    rho[j] = run.material.bulk_density(block_mean(series("small/phi", j)).first, block_mean(series("large/phi", j)).first);
     std::tie(vx[j], vx_se[j]) = block_mean(series("all/vx", j));
   }
   // tau_xz at layer centres: the forcing on the mass above (half of the own layer).

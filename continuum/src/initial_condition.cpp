@@ -12,6 +12,7 @@
 #include "granrt/diagnostics/solid_volume_map.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/h5_file.hpp"
+#include "granrt/mixture.hpp"
 
 namespace granrt::continuum {
 
@@ -159,8 +160,8 @@ double grain_noise_strength(const Case& c, double solid_fraction) {
   if (!(solid_fraction > 0 && solid_fraction < 1))
     throw InputError("the grains' noise (initial.noise_kind or stability.seed = \"grains\") needs the bed's solid fraction "
                      "in (0, 1) (the calibration's packing), not " + std::to_string(solid_fraction));
-  const double d_s = c.real("material.d_small"), d_l = d_s * c.real("material.size_ratio");
-  const double v_s = std::numbers::pi / 6 * d_s * d_s * d_s, v_l = std::numbers::pi / 6 * d_l * d_l * d_l;
+  const Mixture m = Mixture::from_case(c);
+  const double v_s = m.grain_volume_small(), v_l = m.grain_volume_large();
   const double L = c.length_m("geometry.L");
   const double c0 = c.real("initial.large_fraction");
   return c0 * (1 - c0) * ((1 - c0) * v_l + c0 * v_s) / (solid_fraction * L);

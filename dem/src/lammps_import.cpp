@@ -16,6 +16,7 @@
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
 #include "granrt/run_output.hpp"
+#include "granrt/mixture.hpp"
 
 namespace fs = std::filesystem;
 
@@ -128,10 +129,11 @@ void import_lammps_run(const std::string& dir, bool quiet) {
   RunOutput out(rd, c, g, "lammps");
   TimeSeries ts({"t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "kinetic_energy"});
   diag::SpaceTime st(W);
+  const Mixture mixture = Mixture::from_case(c);
   for (const auto& [step, path] : dumps) {
     for (auto& f : read_lammps_dump(path, dt)) {
-      f.density_small = c.real("material.rho_small");
-      f.density_large = f.density_small * c.real("material.density_ratio");
+      f.density_small = mixture.rho_small;
+      f.density_large = mixture.rho_large();
       const auto fd = diag::analyze_frame(f, g, H, sigma);
       ts.add_row({f.t, fd.si, fd.lateral_rms, fd.vrms, fd.max_transverse_speed, fd.mean_downslope_speed, fd.kinetic_energy});
       st.add(f.t, fd.c_bar);

@@ -186,16 +186,9 @@ void LayerStatistics::record(double t, const Engine& e, const std::vector<double
       else if (lo) gd = (vy[k] - vy[k - 1]) / h_;
       r["shear_rate"][k] = gd;
       const double p_all = row[2]["p"][k];
-      double d, rho;
-      if (g < 2) {
-        d = par_.species[g].diameter;
-        rho = par_.species[g].density;
-      } else {
-        const double c = row[2]["c"][k];
-        d = c * par_.species[kLarge].diameter + (1 - c) * par_.species[kSmall].diameter;
-        rho = c * par_.species[kLarge].density + (1 - c) * par_.species[kSmall].density;
-      }
-      r["inertial_number"][k] = p_all > 0 ? std::abs(gd) * d / std::sqrt(p_all / rho) : 0.0;
+      // A species group: its own grains (c = 0 or 1); the mixture: its local c.
+      const double c = g == kSmall ? 0.0 : g == kLarge ? 1.0 : row[2]["c"][k];
+      r["inertial_number"][k] = par_.mixture.inertial_number(gd, p_all, c);
     }
   }
   for (int g = 0; g < kGroups; ++g)

@@ -15,11 +15,11 @@ namespace granrt::dem {
 
 DemParameters DemParameters::from_case(const Case& c) {
   DemParameters p;
-  const double d = c.real("material.d_small");
-  const double rho = c.real("material.rho_small");
+  p.mixture = Mixture::from_case(c);
+  const double d = p.mixture.d_small;
   const double poly = c.real("material.polydispersity");
-  p.species[kSmall] = {d, rho, poly};
-  p.species[kLarge] = {d * c.real("material.size_ratio"), rho * c.real("material.density_ratio"), poly};
+  p.species[kSmall] = {d, p.mixture.rho_small, poly};
+  p.species[kLarge] = {p.mixture.d_large(), p.mixture.rho_large(), poly};
   p.species[kBase] = p.species[kSmall];
   p.restitution = c.real("material.restitution");
   p.friction = c.real("material.friction");
@@ -78,9 +78,7 @@ double DemParameters::max_radius() const {
 double DemParameters::shear_wall_speed() const {
   // Mixture means of the initial composition, as the layer statistics' "all" group.
   const double c = large_fraction;
-  const double d_bar = c * species[kLarge].diameter + (1 - c) * species[kSmall].diameter;
-  const double rho_bar = c * species[kLarge].density + (1 - c) * species[kSmall].density;
-  return shear_inertial_number * std::sqrt(shear_pressure / rho_bar) * H / d_bar;
+  return shear_inertial_number * std::sqrt(shear_pressure / mixture.rho_p(c)) * H / mixture.d_bar(c);
 }
 
 double DemParameters::max_cutoff() const { return 2.0 * max_radius() + skin; }

@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "granrt/mixture.hpp"
+
 namespace granrt::diag {
 
 Field reduced_density(const Field& c, const Field& phi, double density_ratio) {
   Field r(c.grid);
-  for (size_t j = 0; j < r.v.size(); ++j) r.v[j] = phi.v[j] * (1.0 - c.v[j] + density_ratio * c.v[j]);
+  for (size_t j = 0; j < r.v.size(); ++j) r.v[j] = Mixture::reduced_density(c.v[j], phi.v[j], density_ratio);
   return r;
 }
 

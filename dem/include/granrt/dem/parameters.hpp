@@ -11,6 +11,7 @@
 
 #include "granrt/dem/pair_coefficients.hpp"
 #include "granrt/dem/species.hpp"
+#include "granrt/mixture.hpp"
 
 namespace granrt {
 class Case;
@@ -20,7 +21,8 @@ namespace granrt::dem {
 
 struct DemParameters {
   // Materials
-  std::array<SpeciesProperties, kNumSpecies> species{};  ///< small, large, base (= small)
+  Mixture mixture;  ///< the two species' nominal diameters and densities, the slope (granrt/mixture.hpp)
+  std::array<SpeciesProperties, kNumSpecies> species{};  ///< small, large, base (= small); from `mixture`
   double restitution = 0.87;
   double friction = 0.7;
   PairCoefficients coefficients;

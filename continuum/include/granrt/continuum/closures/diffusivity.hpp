@@ -6,9 +6,9 @@
 //
 // kappa_x (across the flow) and kappa_z (normal to the bed) may differ; the DEM
 // measures both (docs/calibration.md). Default kappa = 0.04 for both.
-namespace granrt::continuum {
+#include "granrt/continuum/material.hpp"
 
-struct Material;
+namespace granrt::continuum {
 
 struct Diffusivity {
   double kappa_x = 0.04;  ///< -

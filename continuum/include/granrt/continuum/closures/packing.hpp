@@ -12,9 +12,9 @@
 // that rho(c) carry phi(c). The DEM measures phi(c) (docs/calibration.md).
 #include <string>
 
-namespace granrt::continuum {
+#include "granrt/continuum/material.hpp"
 
-struct Material;
+namespace granrt::continuum {
 
 struct Packing {
   double phi_small = 0.60;  ///< solid fraction of the pure small phase in flow, -

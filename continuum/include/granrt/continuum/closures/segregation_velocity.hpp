@@ -44,9 +44,9 @@
 // d_bar (as model.md §4 writes it); selectable because the DEM decides.
 #include <string>
 
-namespace granrt::continuum {
+#include "granrt/continuum/material.hpp"
 
-struct Material;
+namespace granrt::continuum {
 
 enum class SegregationLaw { fan, duan, asymmetric };
 enum class SegregationLength { d_small, d_bar };
