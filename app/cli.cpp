@@ -16,9 +16,12 @@ const std::vector<CommandSpec>& commands() {
       {"continuum", "granrt continuum CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--quiet] [-- PETSC_OPTIONS]",
        "Run the 2D x-z continuum model (segregation-diffusion-advection + variable-viscosity Stokes).",
        {"--set", "--out", "--force", "--restart", "--quiet", "--"}, 1, 1},
-      {"dem", "granrt dem CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--export-lammps DIR] [--quiet]",
-       "Run the soft-sphere DEM chute flow (or export it as a LAMMPS deck).",
-       {"--set", "--out", "--force", "--restart", "--export-lammps", "--quiet"}, 1, 1},
+      {"dem", "granrt dem CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--export-lammps DIR] "
+              "[--engine builtin|lammps [--np N] [--launcher CMD] [--prepare-only]] [--quiet]",
+       "Run the soft-sphere DEM chute flow with the built-in DEM or LAMMPS (or export it as a LAMMPS deck).",
+       {"--set", "--out", "--force", "--restart", "--export-lammps", "--engine", "--np", "--launcher", "--prepare-only",
+        "--quiet"},
+       1, 1},
       {"stability", "granrt stability CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
        "Linear stability of the segregating base state: sigma(k, t), fastest wavelength, onset estimate.",
        {"--set", "--out", "--force", "--quiet"}, 1, 1},
@@ -68,6 +71,12 @@ std::string command_help(const CommandSpec& c) {
   if (has("--force")) os << "  --force              allow writing into a non-empty run directory\n";
   if (has("--restart")) os << "  --restart CHECKPOINT continue a run from a checkpoint file\n";
   if (has("--export-lammps")) os << "  --export-lammps DIR  write DIR/in.granrt + data file at t = 0 (after settling) and stop\n";
+  if (has("--engine"))
+    os << "  --engine builtin|lammps  the built-in DEM (default) or LAMMPS on the exported deck: writes the deck and a\n"
+          "                       SLURM job script into --out, runs `lmp` there and turns its dumps into the run directory\n"
+          "  --np N               MPI ranks of lmp (--engine lammps; launched with `mpirun -np N` unless --launcher)\n"
+          "  --launcher CMD       command prefix for lmp, e.g. \"mpirun -np 8\" or \"srun\" (--engine lammps)\n"
+          "  --prepare-only       write the deck and job script, do not run (--engine lammps)\n";
   if (has("--vary")) os << "  --vary KEY=A:B:N     vary a numeric case key over N values from A to B (repeat for 2D maps)\n";
   if (has("--method")) os << "  --method M           linear (stability analysis per point) or nonlinear (continuum per point)\n";
   if (has("--suite")) os << "  --suite CASE.toml    run the DEM calibration suite for the materials of CASE, then fit\n";
@@ -188,6 +197,18 @@ Args parse(int argc, char** argv) {
       else if (s == "--quiet") a.run.quiet = true;
       else if (s == "--restart") a.run.restart = need_value(s);
       else if (s == "--export-lammps") a.run.export_lammps = need_value(s);
+      else if (s == "--engine") {
+        a.engine = need_value(s);
+        if (a.engine != "builtin" && a.engine != "lammps")
+          throw InputError("--engine '" + a.engine + "': allowed values are builtin | lammps");
+      }
+      else if (s == "--np") {
+        const double n = parse_number("--np", need_value(s));
+        if (!(n >= 1 && n <= 1e6) || n != std::floor(n)) throw InputError("--np: a whole number of MPI ranks >= 1");
+        a.np = static_cast<int>(n);
+      }
+      else if (s == "--launcher") a.launcher = need_value(s);
+      else if (s == "--prepare-only") a.prepare_only = true;
       else if (s == "--vary") a.vary.push_back(parse_vary(need_value(s)));
       else if (s == "--suite") a.suite = need_value(s);
       else if (s == "--plan") a.plan_only = true;
@@ -246,6 +267,11 @@ Args parse(int argc, char** argv) {
   }
   if (!a.run.restart.empty() && !a.run.export_lammps.empty())
     throw InputError("granrt dem: --restart and --export-lammps are exclusive");
+  if (a.engine != "lammps" && (a.np != 1 || !a.launcher.empty() || a.prepare_only))
+    throw InputError("granrt dem: --np, --launcher and --prepare-only go with --engine lammps");
+  if (a.engine == "lammps" && (!a.run.restart.empty() || !a.run.export_lammps.empty()))
+    throw InputError("granrt dem --engine lammps: --restart and --export-lammps are for the built-in engine "
+                     "(--engine lammps --prepare-only writes the deck)");
   return a;
 }
 

@@ -29,6 +29,10 @@ struct Args {
   bool allow_different = false;         ///< compare: runs of different physical cases
   std::string time_axis = "t";          ///< compare: figure time axis, t | strain
   double window_s = 5.0;                ///< compare: window of the averaged rolls and bands (s)
+  std::string engine = "builtin";       ///< dem: builtin | lammps
+  int np = 1;                           ///< dem --engine lammps: MPI ranks of lmp
+  std::string launcher;                 ///< dem --engine lammps: command prefix (default "mpirun -np NP" when NP > 1)
+  bool prepare_only = false;            ///< dem --engine lammps: write the deck and job script, do not run
   bool help = false;
   RunOptions run;
 };

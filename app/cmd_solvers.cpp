@@ -23,6 +23,7 @@
 #include "granrt/dem/lammps_export.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
+#include "lammps_engine.hpp"
 
 namespace granrt::cmd {
 
@@ -35,6 +36,7 @@ int continuum(const cli::Args& a) {
 
 int dem(const cli::Args& a) {
   const Case c = load(a);
+  if (a.engine == "lammps") return dem_with_lammps(c, a);
   if (!a.run.export_lammps.empty()) {
     // The same particles at t = 0 (after granrt's own settling) as a LAMMPS deck.
     dem::export_lammps(c, a.run.export_lammps, a.run.force);

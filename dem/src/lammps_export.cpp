@@ -157,8 +157,16 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
   d("fix gravity flow gravity %.17g vector %.17g %.17g %.17g\n", gmag, g[0] / gmag, g[1] / gmag, g[2] / gmag);
   d("reset_timestep 0  # t = 0: the instant granrt tilted gravity\n");
   if (o.dumps) {
-    d("dump granrt all custom %lld dump.granrt.* id type radius x y z vx vy vz\n", every);
-    d("dump_modify granrt format float %%.17g sort id\n");
+    // The outputs of `granrt dem`: steps round(k T / dt), k = 1, 2, ..., and the last step (not
+    // every round(T / dt) steps, which drifts from them and can miss t_end): the next output
+    // after `step` is k = floor((step + 1/2) dt / T) + 1, capped at the last step.
+    const double r = dt / o.output_interval;
+    d("variable granrt_k equal \"round((floor((step + 0.5) * %.17g) + 1) / %.17g)\"\n", r, r);
+    d("variable granrt_next equal \"(step < %lld) * (v_granrt_k - (v_granrt_k > %lld) * (v_granrt_k - %lld)) + "
+      "(step >= %lld) * (step + 1000000000)\"\n",
+      nsteps, nsteps, nsteps, nsteps);
+    d("dump granrt all custom 1 dump.granrt.* id type radius x y z vx vy vz\n");
+    d("dump_modify granrt format float %%.17g sort id first yes every v_granrt_next\n");
   }
   if (o.trace_steps > 0) {
     d("# Per-step trace of the first %lld steps (cross-check)\n", o.trace_steps);

@@ -110,11 +110,15 @@ Run run_seed(double dt_over_tc, long long seed, const std::string& dir) {
 
   Run r;
   const DemParameters& p = e.parameters();
-  const long long every = std::llround(kInterval / p.dt), outputs = std::llround(kTEnd / kInterval);
+  // The outputs of `granrt dem` and of the deck: steps round(k T / dt).
+  const long long outputs = std::llround(kTEnd / kInterval);
+  long long done = 0;
   for (long long k = 0; k <= outputs; ++k) {
-    if (k > 0) e.step(every);
+    const long long target = std::llround(static_cast<double>(k) * kInterval / p.dt);
+    if (target > done) e.step(target - done);
+    done = target;
     r.g.push_back(observe(frame_of(e), p));
-    const std::string dump = (fs::path(dir) / ("dump.granrt." + std::to_string(k * every))).string();
+    const std::string dump = (fs::path(dir) / ("dump.granrt." + std::to_string(target))).string();
     if (!fs::exists(dump)) {
       ADD_FAILURE() << "missing " << dump;
       return r;

@@ -18,8 +18,9 @@
 //   excluded from the neighbour list; the flat floor z = 0 is a fix wall/gran granular
 //   per moving species (small and large) with the species-base coefficients;
 //   fix gravity g (0, sin theta, -cos theta) on the moving particles; fix nve/sphere;
-//   timestep = granrt's dt; reset_timestep 0 at t = 0; dump.granrt.* every output
-//   interval with `id type radius x y z vx vy vz`; run to t_end.
+//   timestep = granrt's dt; reset_timestep 0 at t = 0; dump.granrt.* at granrt's own output
+//   steps round(k T / dt) and the last step round(t_end / dt) (a dump_modify every variable)
+//   with `id type radius x y z vx vy vz`; run to t_end.
 //
 // What the deck starts from. A data file carries no pair history, so LAMMPS starts any
 // exported state with every tangential spring at zero. export_lammps therefore exports the

@@ -1,0 +1,90 @@
+// `granrt dem CASE --engine lammps` (app/lammps_engine.hpp): the deck and SLURM job script,
+// a LAMMPS run turned into the run-directory contract, and its failures (missing lmp or
+// launcher: exit 2 naming the Debian package; a failed run: exit 1 with its log tail).
+// Uses Debian's lmp on the tiny case of dem_cli_support.hpp (a few seconds).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "dem_cli_support.hpp"
+#include "granrt/h5_file.hpp"
+
+namespace fs = std::filesystem;
+using demtest::run_granrt;
+
+namespace {
+
+class LammpsEngine : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tmp = fs::temp_directory_path() / ("granrt_lammps_engine_" + std::to_string(::getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    std::ofstream(tmp / "tiny.toml") << demtest::tiny_case(0.02, 0.01);
+  }
+  void TearDown() override { fs::remove_all(tmp); }
+  fs::path tmp;
+};
+
+TEST_F(LammpsEngine, PrepareOnlyWritesTheDeckAndAJobScript) {
+  const auto r = run_granrt(tmp.string(), {"dem", "tiny.toml", "--engine", "lammps", "--np", "4", "--prepare-only",
+                                           "--out", "deck"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* f : {"in.granrt", "data.granrt", "case.resolved.toml", "job.slurm"})
+    EXPECT_TRUE(fs::exists(tmp / "deck" / f)) << f;
+  const std::string job = testsupport::slurp(tmp / "deck/job.slurm");
+  EXPECT_NE(job.find("#SBATCH --ntasks=4"), std::string::npos) << job;
+  EXPECT_NE(job.find("srun lmp -in in.granrt"), std::string::npos) << job;
+  EXPECT_NE(job.find("granrt analyze ."), std::string::npos) << job;
+  EXPECT_FALSE(fs::exists(tmp / "deck/log.lammps"));  // not run
+  EXPECT_FALSE(fs::exists(tmp / "deck/data.h5"));
+}
+
+TEST_F(LammpsEngine, RunsLammpsAndWritesTheRunDirectory) {
+  const auto r = run_granrt(tmp.string(), {"dem", "tiny.toml", "--engine", "lammps", "--out", "run", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  for (const char* f : {"summary.json", "timeseries.csv", "data.h5", "data.xdmf", "log.lammps", "job.slurm"})
+    EXPECT_TRUE(fs::exists(tmp / "run" / f)) << f;
+  granrt::H5File h5((tmp / "run/data.h5").string(), granrt::H5File::Mode::Read);
+  EXPECT_EQ(h5.read_string_attribute("/", "solver"), "lammps");
+  // The outputs are those of the built-in engine on the same case, step for step (t = 0, the
+  // step nearest 0.01 s and the last step, round(t_end / dt)).
+  const auto r2 = run_granrt(tmp.string(), {"dem", "tiny.toml", "--out", "builtin", "--quiet"});
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  const auto rows = demtest::csv_cells(testsupport::slurp(tmp / "run/timeseries.csv"));
+  const auto ref = demtest::csv_cells(testsupport::slurp(tmp / "builtin/timeseries.csv"));
+  ASSERT_EQ(rows.size(), 4u);  // header + 3 outputs
+  ASSERT_EQ(rows.size(), ref.size());
+  for (size_t i = 1; i < rows.size(); ++i) EXPECT_NEAR(std::stod(rows[i][0]), std::stod(ref[i][0]), 1e-12) << i;
+}
+
+TEST_F(LammpsEngine, MissingLammpsOrLauncherIsBadInput) {
+  // GRANRT_LMP names the binary: a missing one is refused before anything is written.
+  ::setenv("GRANRT_LMP", "/nonexistent/lmp", 1);
+  auto r = run_granrt(tmp.string(), {"dem", "tiny.toml", "--engine", "lammps", "--out", "a"});
+  ::unsetenv("GRANRT_LMP");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("Debian package lammps"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "a"));
+  r = run_granrt(tmp.string(), {"dem", "tiny.toml", "--engine", "lammps", "--launcher", "no-such-launcher -n 2", "--out", "b"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("no-such-launcher"), std::string::npos) << r.err;
+  // The LAMMPS options belong to --engine lammps.
+  r = run_granrt(tmp.string(), {"dem", "tiny.toml", "--np", "2", "--out", "c"});
+  EXPECT_EQ(r.status, 2) << r.err;
+}
+
+TEST_F(LammpsEngine, AFailedLammpsRunIsAFailedRunWithItsLog) {
+  // `false` as the launcher: the command exits 1 without running LAMMPS.
+  const auto r = run_granrt(tmp.string(), {"dem", "tiny.toml", "--engine", "lammps", "--launcher", "false", "--out", "f"});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("LAMMPS failed (exit 1)"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "f/summary.json"));
+}
+
+}  // namespace
