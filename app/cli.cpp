@@ -83,7 +83,7 @@ std::string command_help(const CommandSpec& c) {
   if (has("--plan")) os << "  --plan               with --suite: print the planned runs as granrt dem command lines and exit\n";
   if (has("--allow-different")) os << "  --allow-different    compare runs of different physical cases (named keys differ) anyway\n";
   if (has("--time")) os << "  --time t|strain      time axis of the figures: t (s) or the accumulated base strain (mean downslope speed / H)\n";
-  if (has("--window")) os << "  --window SECONDS     time window of the averaged rolls and bands (default 5 s)\n";
+  if (has("--window")) os << "  --window SECONDS     time window of the averaged rolls and bands and of the windowed growth rates (default 5 s)\n";
   if (has("--fit")) os << "  --fit LIST           closures to fit from these runs: rheology,diffusion,segregation (default all)\n";
   if (has("--base")) os << "  --base CALIBRATION   with --fit: the calibration (default, study or a file) the other closures come from\n";
   if (has("--law")) os << "  --law LABEL          write this segregation law (e.g. fan/d_bar/inertial) instead of the AICc choice\n";

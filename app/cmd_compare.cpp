@@ -430,6 +430,68 @@ int compare(const cli::Args& a) {
     growth.push_back(e);
   }
   all["mode_growth"] = growth;
+
+  // Growth rate along each run of the reference's dominant mode (least squares of ln A_m over
+  // windows of --window s centred every window/2 up to the reference's last output): the stage
+  // by stage rates, which a run that starts from another seed or state can still match.
+  {
+    const auto ms_ref = diag::mode_series(runs[0].spacetime, kModes);
+    if (!ms_ref.empty() && !ms_ref.front().t.empty()) {
+      size_t best = 0;
+      for (size_t i = 1; i < ms_ref.size(); ++i)
+        if (ms_ref[i].amplitude.back() > ms_ref[best].amplitude.back()) best = i;
+      const int m = ms_ref[best].m;
+      const double W = a.window_s;
+      std::vector<double> centres;
+      for (double tc = ms_ref[best].t.front() + W / 2; tc <= ms_ref[best].t.back() - W / 2 + 1e-9; tc += W / 2)
+        centres.push_back(tc);
+      md << "\n## Growth rate of mode m = " << m << " (the reference's dominant mode) in " << fmt_number(W)
+         << " s windows (1/s)\n\n| window centre (s) |";
+      std::vector<std::vector<diag::GrowthFit>> rates;
+      for (const auto& r : runs) {
+        md << " " << fs::path(r.dir).filename().string() << " |";
+        const auto ms = diag::mode_series(r.spacetime, kModes);
+        rates.push_back(static_cast<size_t>(m) <= ms.size()
+                            ? diag::windowed_growth(ms[static_cast<size_t>(m - 1)].t, ms[static_cast<size_t>(m - 1)].amplitude,
+                                                    centres, W)
+                            : std::vector<diag::GrowthFit>(centres.size()));
+      }
+      md << "\n|---:|";
+      for (size_t j = 0; j < runs.size(); ++j) md << "---:|";
+      md << "\n";
+      std::ostringstream gcsv;
+      gcsv << "run,m,t_centre_s,growth_rate_per_s,growth_rate_err_per_s,outputs\n";
+      Json jr = Json::array();
+      for (size_t k = 0; k < centres.size(); ++k) {
+        md << "| " << fmt_number(centres[k]) << " |";
+        for (size_t j = 0; j < runs.size(); ++j) {
+          const auto& g = rates[j][k];
+          md << " " << (g.ok ? fmt_number(g.rate) + " ± " + fmt_number(g.rate_err) : std::string("—")) << " |";
+          if (g.ok)
+            gcsv << runs[j].dir << "," << m << "," << centres[k] << "," << std::setprecision(8) << g.rate << ","
+                 << g.rate_err << "," << g.points << "\n";
+        }
+        md << "\n";
+      }
+      for (size_t j = 0; j < runs.size(); ++j) {
+        Json e = Json::object();
+        e["run"] = runs[j].dir;
+        e["m"] = m;
+        Json rows = Json::array();
+        for (size_t k = 0; k < centres.size(); ++k) {
+          Json q = Json::object();
+          q["t_centre_s"] = centres[k];
+          q["growth_rate_per_s"] = Json::opt(rates[j][k].ok ? std::optional<double>(rates[j][k].rate) : std::nullopt);
+          q["growth_rate_err_per_s"] = Json::opt(rates[j][k].ok ? std::optional<double>(rates[j][k].rate_err) : std::nullopt);
+          rows.push_back(q);
+        }
+        e["windows"] = rows;
+        jr.push_back(e);
+      }
+      all["windowed_growth"] = jr;
+      dir.write_text("growth_rates.csv", gcsv.str());
+    }
+  }
   dir.write_text("modes.csv", modes_csv.str());
   dir.write_text("rolls.csv", rolls_csv(runs, conv));
   dir.write_text("compare.csv", csv.str());

@@ -435,6 +435,17 @@ TEST_F(Cli, CompareReportsKnownDifferencesExactly) {
   }
   EXPECT_TRUE(contains(md, "## Lateral modes of c_bar(x, t)")) << md;
   EXPECT_TRUE(contains(md, "seed: mean A_m at the first output")) << md;
+  // Windowed growth of the reference's dominant mode (m = 2) in 5 s windows centred every 2.5 s
+  // within the reference's 10 s: at 2.5, 5 and 7.5 s, for both runs (the values are tested in
+  // test_mode_growth.cpp).
+  ASSERT_EQ(j.at("windowed_growth").arr.size(), 2u);
+  for (const auto& e : j.at("windowed_growth").arr) {
+    EXPECT_EQ(e.at("m").num, 2);
+    const auto& w = e.at("windows").arr;
+    ASSERT_EQ(w.size(), 3u);
+    for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(w[k].at("t_centre_s").num, 2.5 * (k + 1), 1e-12);
+  }
+  EXPECT_TRUE(fs::exists(tmp / "cmp/growth_rates.csv"));
   const std::string modes = slurp(tmp / "cmp/modes.csv");
   EXPECT_EQ(modes.rfind("run,m,lambda_over_H,t_s,amplitude\n", 0), 0u);
 }

@@ -65,3 +65,27 @@ TEST(ModeGrowth, NoisyGrowthHasAStandardError) {
   EXPECT_GT(g.rate_err, 0.0);
   EXPECT_EQ(g.points, 20);
 }
+
+// The windowed rate follows a rate that changes along the run: A = A0 e^{0.2 t} up to 10 s, then
+// e^{0.5 (t - 10)} more; 5 s windows inside each stage give 0.2 and 0.5 exactly (ln A is linear
+// there), a window across the kink lies between them, and too few outputs give no rate.
+TEST(ModeGrowth, WindowedRateFollowsEachStage) {
+  std::vector<double> t, a;
+  for (int k = 0; k <= 40; ++k) {
+    t.push_back(0.5 * k);
+    const double tt = t.back();
+    a.push_back(1e-3 * std::exp(0.2 * std::min(tt, 10.0) + 0.5 * std::max(tt - 10.0, 0.0)));
+  }
+  const auto g = windowed_growth(t, a, {5.0, 10.0, 15.0, 19.9}, 5.0);
+  ASSERT_EQ(g.size(), 4u);
+  ASSERT_TRUE(g[0].ok && g[1].ok && g[2].ok);
+  EXPECT_NEAR(g[0].rate, 0.2, 1e-12);
+  EXPECT_NEAR(g[0].rate_err, 0.0, 1e-9);
+  EXPECT_EQ(g[0].points, 11);
+  EXPECT_GT(g[1].rate, 0.2);
+  EXPECT_LT(g[1].rate, 0.5);
+  EXPECT_NEAR(g[2].rate, 0.5, 1e-12);
+  EXPECT_TRUE(g[3].ok);  // [17.4, 22.4] holds the 6 outputs 17.5 ... 20
+  EXPECT_EQ(g[3].points, 6);
+  EXPECT_FALSE(windowed_growth(t, a, {0.0}, 0.9)[0].ok);  // [-0.45, 0.45]: one output
+}

@@ -27,13 +27,10 @@ std::vector<ModeSeries> mode_series(const SpaceTime& st, int m_max) {
   return out;
 }
 
-GrowthFit exponential_growth(const std::vector<double>& t, const std::vector<double>& a, double a_lo, double a_hi) {
+namespace {
+// Least-squares fit of ln a = ln a0 + rate t over the outputs [i0, i1).
+GrowthFit fit_log_linear(const std::vector<double>& t, const std::vector<double>& a, size_t i0, size_t i1) {
   GrowthFit g;
-  const size_t n = std::min(t.size(), a.size());
-  size_t i0 = 0;
-  while (i0 < n && !(a[i0] >= a_lo)) ++i0;
-  size_t i1 = i0;
-  while (i1 < n && a[i1] <= a_hi && a[i1] > 0) ++i1;  // [i0, i1): the window
   const int np = static_cast<int>(i1 - i0);
   if (np < 2) return g;
   double st = 0, sy = 0;
@@ -56,6 +53,32 @@ GrowthFit exponential_growth(const std::vector<double>& t, const std::vector<dou
   g.t_end = t[i1 - 1];
   g.points = np;
   return g;
+}
+}  // namespace
+
+GrowthFit exponential_growth(const std::vector<double>& t, const std::vector<double>& a, double a_lo, double a_hi) {
+  const size_t n = std::min(t.size(), a.size());
+  size_t i0 = 0;
+  while (i0 < n && !(a[i0] >= a_lo)) ++i0;
+  size_t i1 = i0;
+  while (i1 < n && a[i1] <= a_hi && a[i1] > 0) ++i1;  // [i0, i1): the window
+  return fit_log_linear(t, a, i0, i1);
+}
+
+std::vector<GrowthFit> windowed_growth(const std::vector<double>& t, const std::vector<double>& a,
+                                       const std::vector<double>& centres, double window_s) {
+  const size_t n = std::min(t.size(), a.size());
+  std::vector<GrowthFit> out;
+  for (double tc : centres) {
+    size_t i0 = 0;
+    while (i0 < n && t[i0] < tc - 0.5 * window_s - 1e-9) ++i0;
+    size_t i1 = i0;
+    bool positive = true;
+    while (i1 < n && t[i1] <= tc + 0.5 * window_s + 1e-9) positive = positive && a[i1] > 0, ++i1;
+    GrowthFit g = i1 - i0 >= 3 && positive ? fit_log_linear(t, a, i0, i1) : GrowthFit{};
+    out.push_back(g);
+  }
+  return out;
 }
 
 }  // namespace granrt::diag

@@ -36,4 +36,11 @@ struct GrowthFit {
 GrowthFit exponential_growth(const std::vector<double>& t, const std::vector<double>& amplitude, double a_lo,
                              double a_hi);
 
+/// The growth rate along the run: the least-squares slope of ln A_m over the outputs within
+/// [t_c - T/2, t_c + T/2], at each centre t_c of `centres` (a window with fewer than 3 outputs
+/// or a non-positive amplitude gives ok = false). Where A_m sits at a noise floor (a DEM run's
+/// grain noise) the rate is ~0: compare runs where A_m stands above their seed.
+std::vector<GrowthFit> windowed_growth(const std::vector<double>& t, const std::vector<double>& amplitude,
+                                       const std::vector<double>& centres, double window_s);
+
 }  // namespace granrt::diag
