@@ -27,8 +27,8 @@ DemParameters DemParameters::from_case(const Case& c) {
   p.W = c.length_m("geometry.W");
   p.L = c.length_m("geometry.L");
   p.H = c.length_m("geometry.H");
-  p.theta = c.real("geometry.theta_deg") * std::numbers::pi / 180.0;
-  p.gravity = c.real("geometry.gravity");
+  p.theta = p.mixture.theta;
+  p.gravity = p.mixture.gravity;
 
   p.contact_time = c.real("dem.contact_time");
   p.dt = c.real("dem.dt_over_contact_time") * p.contact_time;
