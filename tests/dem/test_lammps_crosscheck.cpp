@@ -327,7 +327,7 @@ TEST_F(LammpsCrosscheck, MeanVelocityAndSegregationIndexAgreeStatistically) {
 namespace {
 
 // export_lammps itself (no LAMMPS needed): it writes the import contract's files, with the
-// deck's run length and dump interval from the case, and refuses a non-empty directory
+// deck's run length and output steps from the case, and refuses a non-empty directory
 // unless forced (bad input, nothing written).
 TEST(LammpsExport, WritesTheContractAndRefusesANonEmptyDirectory) {
   const fs::path dir = fs::temp_directory_path() / ("granrt_lammps_export_" + std::to_string(getpid()));
@@ -340,7 +340,10 @@ TEST(LammpsExport, WritesTheContractAndRefusesANonEmptyDirectory) {
   EXPECT_TRUE(is_lammps_dir(dir.string()));
   const std::string deck = granrt::read_file((dir / "in.granrt").string());
   EXPECT_NE(deck.find("\nrun 5000 "), std::string::npos) << "t_end 0.01 s at dt 2e-6 s";
-  EXPECT_NE(deck.find("dump granrt all custom 1000 dump.granrt.* id type radius x y z vx vy vz"), std::string::npos);
+  // Dumps at granrt's own output steps round(k T / dt) (every 1000 steps here) and the last one.
+  EXPECT_NE(deck.find("dump granrt all custom 1 dump.granrt.* id type radius x y z vx vy vz"), std::string::npos);
+  EXPECT_NE(deck.find("first yes every v_granrt_next"), std::string::npos);
+  EXPECT_NE(deck.find("variable granrt_next equal \"(step < 5000)"), std::string::npos) << deck;
   EXPECT_NE(deck.find("exclude type 3 3"), std::string::npos);
   EXPECT_NE(deck.find("processors * * 1"), std::string::npos);
   const LammpsData d = read_lammps_data((dir / "data.granrt").string());
