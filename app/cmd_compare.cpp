@@ -21,7 +21,8 @@
 //         Convection (compare_convection.hpp): at the reference's onset, SI peak and end, the
 //         rolls of each run's transverse flow averaged over a window (--window, 5 s) of its field snapshots
 //         and counted above 5 times the noise of that average (windowed_rolls.hpp), with the
-//         bands of its windowed c_bar (windowed_bands.hpp): rows in the quantity table, the full
+//         bands of its windowed c_bar (windowed_bands.hpp) and the free surface over the bands
+//         (free_surface.hpp: band dip and correlation with c_bar): rows in the quantity table, the full
 //         reports under "convection" in compare.json, and rolls.csv along each run.
 // Step 6. Figures (scripts/plot_compare.py): SI(t) and A(t) overlaid, space-time diagrams side
 //         by side on one colour scale, c(x, z) with transverse velocity at matched times (onset,
@@ -183,6 +184,18 @@ void add_convection_rows(std::ostringstream& md, Json& diffs, const std::vector<
        [&](const ConvectionAt& c) {
          return c.bands.noise_known ? std::optional<double>(static_cast<double>(c.bands.large_rich.size())) : std::nullopt;
        }},
+      {"surface_band_dip_m", "surface over large-rich bands minus over small-rich (m; < 0: dips)", false,
+       [&](const ConvectionAt& c) {
+         return c.surface.snapshots > 0 ? std::optional<double>(c.surface.band_dip_m) : std::nullopt;
+       }},
+      {"surface_band_dip_standard_error_m", "its standard error over the window's snapshots (m)", false,
+       [&](const ConvectionAt& c) {
+         return c.surface.noise_known ? std::optional<double>(c.surface.band_dip_standard_error_m) : std::nullopt;
+       }},
+      {"surface_correlation", "correlation of surface height with c_bar", false,
+       [&](const ConvectionAt& c) {
+         return c.surface.snapshots > 0 ? std::optional<double>(c.surface.correlation) : std::nullopt;
+       }},
       {"snapshots", "flow snapshots in the window", false,
        [&](const ConvectionAt& c) { return std::optional<double>(c.rolls.snapshots); }},
   };
@@ -226,7 +239,8 @@ void add_convection_rows(std::ostringstream& md, Json& diffs, const std::vector<
 std::string rolls_csv(const std::vector<RunRecord>& runs, const std::vector<RunConvection>& conv) {
   std::ostringstream os;
   os << "run,t_s,snapshots,roll_count,max_strength_m2_s,max_strength_noise_m2_s,strongest_candidate_m2_s,"
-        "strongest_candidate_noise_m2_s,flow_rms_m_s,flow_standard_error_m_s,band_count\n";
+        "strongest_candidate_noise_m2_s,flow_rms_m_s,flow_standard_error_m_s,band_count,surface_band_dip_m,"
+        "surface_band_dip_standard_error_m,surface_correlation\n";
   for (size_t j = 0; j < runs.size(); ++j)
     for (size_t q = 0; q < conv[j].along.size(); ++q) {
       const auto& r = conv[j].along[q];
@@ -237,7 +251,14 @@ std::string rolls_csv(const std::vector<RunRecord>& runs, const std::vector<RunC
          << r.max_strength_noise_m2_s() << ","
          << (s >= 0 ? std::fabs(r.candidates[static_cast<size_t>(s)].strength_m2_s) : 0.0) << ","
          << (s >= 0 ? r.candidate_noise_m2_s[static_cast<size_t>(s)] : 0.0) << "," << r.flow_rms_m_s << ","
-         << r.flow_standard_error_m_s << "," << (b.noise_known ? std::to_string(b.large_rich.size()) : "") << "\n";
+         << r.flow_standard_error_m_s << "," << (b.noise_known ? std::to_string(b.large_rich.size()) : "") << ",";
+      const auto& sf = conv[j].along_surface[q];
+      if (sf.snapshots > 0) os << sf.band_dip_m;
+      os << ",";
+      if (sf.noise_known) os << sf.band_dip_standard_error_m;
+      os << ",";
+      if (sf.snapshots > 0) os << sf.correlation;
+      os << "\n";
     }
   return os.str();
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "granrt/diagnostics/segregation.hpp"
 #include "granrt/field_snapshots.hpp"
 
 namespace granrt::cmd {
@@ -27,6 +28,28 @@ RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime
   c.has_flow = !snaps.empty();
   std::vector<const std::vector<double>*> rows;
   for (const auto& r : run.spacetime.rows()) rows.push_back(&r);
+  // The free surface: the snapshots' own /surface_height; DEM and LAMMPS snapshots written
+  // without it have their surface in phi.
+  std::vector<std::vector<double>> heights, c_bars;
+  {
+    const bool particles = run.solver == "dem" || run.solver == "lammps";
+    const double H = run.the_case.length_m("geometry.H");
+    for (const auto& s : read_field_snapshots(run.dir, {"c", "phi"}, {"surface_height"})) {
+      std::vector<double> h;
+      if (const auto it = s.profiles.find("surface_height"); it != s.profiles.end())
+        h = it->second;
+      else if (particles)
+        h = diag::free_surface_height(s.fields.at("phi"), H);
+      if (h.empty()) continue;
+      c.surface_times.push_back(s.t_s);
+      heights.push_back(std::move(h));
+      c_bars.push_back(diag::depth_average(s.fields.at("c"), &s.fields.at("phi")));
+    }
+  }
+  auto surface_at = [&](double t) {
+    return c.surface_times.empty() ? diag::WindowedSurface{}
+                                   : diag::windowed_surface(c.surface_times, heights, c_bars, t, window);
+  };
   diag::WindowedRollOptions ro;
   ro.window = window;
   diag::WindowedBandOptions bo;
@@ -40,6 +63,7 @@ RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime
     a.when = m;
     if (c.has_flow) a.rolls = diag::windowed_rolls(c.snapshot_times, u, w, m.t_s, ro);
     a.bands = bands_at(m.t_s);
+    a.surface = surface_at(m.t_s);
     c.at.push_back(std::move(a));
   }
   if (c.has_flow && window.width_s > 0) {
@@ -50,6 +74,7 @@ RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime
       // The last windows are shifted inside the run and can repeat the one before.
       if (c.along.empty() || r.window.members != c.along.back().window.members) {
         c.along_bands.push_back(bands_at(r.window.mean_time_s));
+        c.along_surface.push_back(surface_at(r.window.mean_time_s));
         c.along.push_back(std::move(r));
       }
       if (t >= t1 || t1 - t0 <= window.width_s) break;
@@ -99,6 +124,19 @@ Json rolls_json(const diag::WindowedRollReport& r) {
   return j;
 }
 
+Json surface_json(const diag::WindowedSurface& w) {
+  Json j = Json::object();
+  j["snapshots"] = w.snapshots;
+  j["noise_known"] = w.noise_known;
+  const bool any = w.snapshots > 0;
+  j["band_dip_m"] = any ? Json(w.band_dip_m) : Json(nullptr);
+  j["band_dip_standard_error_m"] = w.noise_known ? Json(w.band_dip_standard_error_m) : Json(nullptr);
+  j["correlation_with_c_bar"] = any ? Json(w.correlation) : Json(nullptr);
+  j["correlation_standard_error"] = w.noise_known ? Json(w.correlation_standard_error) : Json(nullptr);
+  j["height_rms_m"] = any ? Json(w.rms_m) : Json(nullptr);
+  return j;
+}
+
 Json bands_json(const diag::WindowedBandReport& b) {
   Json j = Json::object();
   j["rows"] = b.rows;
@@ -120,6 +158,7 @@ Json convection_json(const RunConvection& c, const diag::NoiseWindow& window) {
   j["noise_factor"] = window.noise_factor;
   j["min_snapshots"] = window.min_snapshots;
   j["flow_snapshots"] = static_cast<int>(c.snapshot_times.size());
+  j["surface_snapshots"] = static_cast<int>(c.surface_times.size());
   Json at = Json::array();
   for (const auto& a : c.at) {
     Json e = Json::object();
@@ -127,6 +166,7 @@ Json convection_json(const RunConvection& c, const diag::NoiseWindow& window) {
     e["t_s"] = a.when.t_s;
     e["rolls"] = rolls_json(a.rolls);
     e["bands"] = bands_json(a.bands);
+    e["surface"] = surface_json(a.surface);
     at.push_back(e);
   }
   j["at"] = at;

@@ -1,12 +1,15 @@
 #pragma once
 // The convective state of each compared run (granrt compare): rolls of the window-averaged
 // transverse flow and bands of the window-averaged c_bar with their noise (shared diagnostics
-// windowed_rolls.hpp, windowed_bands.hpp), at the times the comparison matches runs at (the
-// reference's onset, SI peak and end) and along the whole run for rolls.csv.
+// windowed_rolls.hpp, windowed_bands.hpp), and the free surface over the bands
+// (free_surface.hpp: the snapshots' /surface_height, or for DEM and LAMMPS snapshots written
+// without it the surface found from their phi), at the times the comparison matches runs at
+// (the reference's onset, SI peak and end) and along the whole run for rolls.csv.
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "granrt/diagnostics/free_surface.hpp"
 #include "granrt/diagnostics/windowed_bands.hpp"
 #include "granrt/diagnostics/windowed_rolls.hpp"
 #include "granrt/json.hpp"
@@ -27,6 +30,7 @@ struct ConvectionAt {
   MatchedTime when;
   diag::WindowedRollReport rolls;  ///< snapshots == 0 when the run has no flow snapshots there
   diag::WindowedBandReport bands;  ///< rows == 0 when the run has no c_bar rows there
+  diag::WindowedSurface surface;   ///< snapshots == 0 when the run has no surface there
 };
 
 struct RunConvection {
@@ -35,6 +39,8 @@ struct RunConvection {
   std::vector<ConvectionAt> at;        ///< one per matched time
   std::vector<diag::WindowedRollReport> along;  ///< windows centred every T/2 over the snapshots
   std::vector<diag::WindowedBandReport> along_bands;
+  std::vector<diag::WindowedSurface> along_surface;
+  std::vector<double> surface_times;  ///< s, snapshots with a surface height
 };
 
 RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime>& times, const diag::NoiseWindow& window);

@@ -11,7 +11,8 @@ namespace fs = std::filesystem;
 
 namespace granrt {
 
-std::vector<FieldSnapshot> read_field_snapshots(const std::string& run_dir, const std::vector<std::string>& names) {
+std::vector<FieldSnapshot> read_field_snapshots(const std::string& run_dir, const std::vector<std::string>& names,
+                                                const std::vector<std::string>& profile_names) {
   std::vector<FieldSnapshot> out;
   const fs::path dir = fs::path(run_dir) / "fields";
   std::error_code ec;
@@ -49,6 +50,14 @@ std::vector<FieldSnapshot> read_field_snapshots(const std::string& run_dir, cons
         diag::Field fld(g);
         fld.v = std::move(v);
         s.fields.emplace(n, std::move(fld));
+      }
+      for (const auto& n : profile_names) {
+        if (!f.exists("/" + n)) continue;
+        std::vector<size_t> dims;
+        std::vector<double> v = f.read("/" + n, &dims);
+        if (dims.size() != 1 || (!s.fields.empty() && v.size() != static_cast<size_t>(s.fields.begin()->second.grid.nx)))
+          throw InputError("field snapshot '" + p.string() + "': profile " + n + " is not along the field grid's x");
+        s.profiles.emplace(n, std::move(v));
       }
       out.push_back(std::move(s));
     } catch (const InputError&) {

@@ -32,7 +32,8 @@ RunOutput::RunOutput(RunDirectory& dir, const Case& c, const diag::Grid& grid, s
   fs::create_directories(dir_.file("particles"), ec);
 }
 
-void RunOutput::write_fields(double t, const std::map<std::string, const diag::Field*>& fields) {
+void RunOutput::write_fields(double t, const std::map<std::string, const diag::Field*>& fields,
+                             const std::map<std::string, const std::vector<double>*>& x_profiles) {
   const std::string name = snapshot_name("fields", field_times_.size());
   H5File f(dir_.file(name));
   std::vector<std::string> names;
@@ -44,6 +45,14 @@ void RunOutput::write_fields(double t, const std::map<std::string, const diag::F
         throw RunError("non-finite value in field '" + n + "' at t = " + std::to_string(t) + " s");
     f.write("/" + n, field->v, {static_cast<size_t>(grid_.nz), static_cast<size_t>(grid_.nx)});
     names.push_back(n);
+  }
+  for (const auto& [n, profile] : x_profiles) {
+    if (profile->empty()) continue;
+    if (profile->size() != static_cast<size_t>(grid_.nx))
+      throw std::logic_error("RunOutput::write_fields: profile '" + n + "' is not along the run grid's x");
+    for (double v : *profile)
+      if (!std::isfinite(v)) throw RunError("non-finite value in profile '" + n + "' at t = " + std::to_string(t) + " s");
+    f.write("/" + n, *profile, {static_cast<size_t>(grid_.nx)});
   }
   f.write_attribute("/", "time", t);
   f.close();

@@ -23,6 +23,7 @@
 #include "granrt/continuum/transport_coefficients.hpp"
 #include "granrt/continuum/transverse_flow.hpp"
 #include "granrt/diagnostics/bands.hpp"
+#include "granrt/diagnostics/free_surface.hpp"
 #include "granrt/diagnostics/profiles.hpp"
 #include "granrt/diagnostics/rolls.hpp"
 #include "granrt/diagnostics/segregation.hpp"
@@ -257,7 +258,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   std::vector<double> last_good = c0;
   double last_good_t = t;
   const double fraction = c.real("diagnostics.final_window");
-  double surf_corr_sum = 0, surf_amp_sum = 0;
+  double surf_corr_sum = 0, surf_amp_sum = 0, surf_dip_sum = 0;
   int surf_n = 0;
   const double onset_threshold = c.real("diagnostics.onset_threshold");
   std::optional<diag::RollReport> last_rolls;  // of the last recorded flow, for the summary
@@ -309,20 +310,19 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     const auto ts = diag::transverse_stats(uc, wc);
     last_rolls = diag::find_rolls(uc, wc);
     const auto bands = counted_bands(c_bar, g.W, onset_threshold, bands_onset_seen);
-    // Surface deflection: from the lid's normal stress; its correlation with c_bar tells
-    // whether the surface dips over large-particle bands (negative correlation).
+    // Surface deflection: from the lid's normal stress; its correlation with c_bar and the band
+    // dip (diagnostics/free_surface.hpp, the same measure as the DEM's free surface) tell whether
+    // the surface dips over large-particle bands (negative).
     double rho_top = 0;
     for (int i = 0; i < g.nx; ++i) rho_top += rho[g.index(i, g.nz - 1)] / g.nx;
-    const auto h = dynamic_topography(flow.last_flow(), flow.viscosity(), rho_top, mat.g_normal());
-    double h_rms = 0;
-    for (double x : h) h_rms += x * x;
-    h_rms = std::sqrt(h_rms / g.nx);
-    if (A > 0 && h_rms > 0 && tr >= t_end - fraction * t_end - 1e-12) {
-      const double cm = std::accumulate(c_bar.begin(), c_bar.end(), 0.0) / g.nx;
-      double cov = 0;
-      for (int i = 0; i < g.nx; ++i) cov += (c_bar[static_cast<size_t>(i)] - cm) * h[static_cast<size_t>(i)];
-      surf_corr_sum += cov / g.nx / (A * h_rms);
-      surf_amp_sum += h_rms;
+    std::vector<double> h = dynamic_topography(flow.last_flow(), flow.viscosity(), rho_top, mat.g_normal());
+    for (double& x : h) x += g.H;  // the height of the surface above the bed
+    const diag::SurfaceOverBands surf = diag::surface_over_bands(h, c_bar);
+    const double h_rms = surf.rms_m;
+    if (surf.defined && tr >= t_end - fraction * t_end - 1e-12) {
+      surf_corr_sum += surf.correlation;
+      surf_amp_sum += surf.rms_m;
+      surf_dip_sum += surf.band_dip_m;
       ++surf_n;
     }
     const double vol = integ->transport().large_volume(cc);
@@ -349,7 +349,8 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     spacetime.add(tr, c_bar);
     if (snapshot)
       out.write_fields(tr, {{"c", &cf}, {"phi", &phi}, {"rho_star", &rho_star}, {"u", &uc}, {"w", &wc}, {"v", &vf},
-                            {"eta", &eta}});
+                            {"eta", &eta}},
+                     {{"surface_height", &h}});
     out.update(series, spacetime);
   };
 
@@ -432,6 +433,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   }
   s["surface_deflection.rms_final_m"] = surf_n ? Json(surf_amp_sum / surf_n) : Json(nullptr);
   s["surface_deflection.corr_with_c_bar"] = surf_n ? Json(surf_corr_sum / surf_n) : Json(nullptr);
+  s["surface_deflection.band_dip_final_m"] = surf_n ? Json(surf_dip_sum / surf_n) : Json(nullptr);
   add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
   out.finish(s);
   dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");

@@ -304,7 +304,8 @@ int run_dem(const Case& c, const RunOptions& opt) {
     out.write_fields(t, {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v},
                          {"w", &fd.w}, {"sxx", &st.sxx}, {"syy", &st.syy}, {"szz", &st.szz}, {"sxy", &st.sxy},
                          {"sxz", &st.sxz}, {"syz", &st.syz}, {"p", &st.p}, {"p_kinetic", &st.p_kinetic},
-                         {"tau_yz", &st.tau_yz}});
+                         {"tau_yz", &st.tau_yz}},
+                    {{"surface_height", &fd.surface_height}});
     if (particle_snapshot) out.write_particles(t, make_snapshot(frame));
     out.update(series, spacetime, write_layers);
     ++output_index;

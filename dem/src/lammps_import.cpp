@@ -137,7 +137,8 @@ void import_lammps_run(const std::string& dir, bool quiet) {
       const auto fd = diag::analyze_frame(f, g, H, sigma);
       ts.add_row({f.t, fd.si, fd.lateral_rms, fd.vrms, fd.max_transverse_speed, fd.mean_downslope_speed, fd.kinetic_energy});
       st.add(f.t, fd.c_bar);
-      out.write_fields(f.t, {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v}, {"w", &fd.w}});
+      out.write_fields(f.t, {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v}, {"w", &fd.w}},
+                      {{"surface_height", &fd.surface_height}});
     }
   }
   rd.write_case(c);

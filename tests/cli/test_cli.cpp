@@ -527,6 +527,45 @@ TEST_F(Cli, CompareReportsWindowedRollsOfKnownFlows) {
   expect_bad_input(granrt({"compare", "runA", "runB", "--window", "0", "--out", "cmpx"}), {"--window", "> 0"});
 }
 
+// The free surface over the bands: run A's surface dips over its large-rich bands
+// (h = H - s (c_bar - 1/2)), run B's bulges (slope -s). From t = 8 s c_bar = 0.5 + 0.3 cos(4 pi x / W)
+// on 32 cells, 8 cell centres per half period, where the mean of |cos| is 1 / (8 sin(pi / 16)):
+// the band dip of A is -2 s 0.3 / (8 sin(pi / 16)), B's its opposite; the 2 s window at the end
+// holds the 9 snapshots 8-10 s, identical, so the standard error is 0.
+TEST_F(Cli, CompareReportsTheSurfaceOverBands) {
+  const double s = 0.004;
+  testsupport::SyntheticFlow a{0.0, 2, 0.0, 1, s}, b{0.0, 2, 0.0, 2, -s};
+  testsupport::write_synthetic_run(tmp / "runA", "same", {}, 1.0, &a);
+  testsupport::write_synthetic_run(tmp / "runB", "same", {}, 1.0, &b);
+  const Result r = granrt({"compare", "runA", "runB", "--window", "2", "--out", "cmp"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const MiniJson j = MiniJson::parse(slurp(tmp / "cmp/compare.json"));
+  const double dip = -2 * s * 0.3 / (8 * std::sin(std::numbers::pi / 16));
+  const MiniJson& end_a = j.at("convection").arr[0].at("at").arr[2].at("surface");
+  const MiniJson& end_b = j.at("convection").arr[1].at("at").arr[2].at("surface");
+  EXPECT_EQ(end_a.at("snapshots").num, 9);
+  EXPECT_NEAR(end_a.at("band_dip_m").num, dip, 1e-12);
+  EXPECT_NEAR(end_a.at("band_dip_standard_error_m").num, 0.0, 1e-15);
+  EXPECT_NEAR(end_a.at("correlation_with_c_bar").num, -1.0, 1e-12);
+  EXPECT_NEAR(end_b.at("band_dip_m").num, -dip, 1e-12);
+  EXPECT_NEAR(end_b.at("correlation_with_c_bar").num, 1.0, 1e-12);
+  std::map<std::string, const MiniJson*> d;
+  for (const auto& e : j.at("differences").arr) d[e.at("quantity").str] = &e;
+  ASSERT_TRUE(d.count("convection.end.surface_band_dip_m"));
+  EXPECT_NEAR(d["convection.end.surface_band_dip_m"]->at("difference").num, -2 * dip, 1e-12);
+  EXPECT_NEAR(d["convection.end.surface_band_dip_m"]->at("relative_difference").num, 2.0, 1e-9);  // -2 dip / abs(dip)
+  const std::string csv = slurp(tmp / "cmp/rolls.csv");
+  EXPECT_TRUE(contains(csv, "surface_band_dip_m,surface_band_dip_standard_error_m,surface_correlation\n")) << csv;
+  // Runs without a surface (no phi, no /surface_height) report none.
+  testsupport::SyntheticFlow none{0.0, 2, 0.0, 3};
+  testsupport::write_synthetic_run(tmp / "runC", "same", {}, 1.0, &none);
+  const Result rc = granrt({"compare", "runA", "runC", "--out", "cmpc"});
+  ASSERT_EQ(rc.status, 0) << rc.err;
+  const MiniJson jc = MiniJson::parse(slurp(tmp / "cmpc/compare.json"));
+  EXPECT_EQ(jc.at("convection").arr[1].at("at").arr[2].at("surface").at("snapshots").num, 0);
+  EXPECT_TRUE(jc.at("convection").arr[1].at("at").arr[2].at("surface").at("band_dip_m").is_null());
+}
+
 TEST_F(Cli, CompareMarksAnUnfinishedRun) {
   testsupport::write_synthetic_run(tmp / "runA", "same");
   testsupport::write_synthetic_run(tmp / "runB", "same", {"run.t_end=20"});  // outputs end at 10 s

@@ -368,11 +368,14 @@ struct SyntheticRun {
 /// Field snapshots of a synthetic run with known rolls: at every output time (0.25 s apart),
 /// cellular rolls of strength A (m^2/s, n_pairs pairs, cellular_flow) plus independent Gaussian
 /// noise of standard deviation sigma (m/s) on every u and w value; c as in the default snapshots.
+/// With `surface_slope` s != 0 every snapshot also holds phi = 1, c = c_bar(x, t) at every depth
+/// and the free surface /surface_height = H - s (c_bar - 1/2) (free_surface.hpp).
 struct SyntheticFlow {
   double A = 0;
   int n_pairs = 1;
   double sigma = 0;
   uint64_t seed = 1;
+  double surface_slope = 0;  ///< m per unit c_bar
 };
 
 /// Write a complete synthetic run directory at `dir` (must not exist or be empty):
@@ -404,7 +407,19 @@ inline granrt::Case write_synthetic_run(const std::string& dir, const std::strin
       granrt::diag::Field u = rolls.u, w = rolls.w;
       for (auto& v : u.v) v += flow->sigma * noise();
       for (auto& v : w.v) v += flow->sigma * noise();
-      out.write_fields(time_scale * SyntheticRun::kDt * j, {{"c", &cf}, {"u", &u}, {"w", &w}});
+      const double t = time_scale * SyntheticRun::kDt * j;
+      if (flow->surface_slope == 0) {
+        out.write_fields(t, {{"c", &cf}, {"u", &u}, {"w", &w}});
+        continue;
+      }
+      const auto row = SyntheticRun::c_bar(SyntheticRun::kDt * j, g);
+      granrt::diag::Field cb(g), phi(g, 1.0);
+      std::vector<double> h(row.size());
+      for (int i = 0; i < g.nx; ++i) {
+        for (int k = 0; k < g.nz; ++k) cb(i, k) = row[static_cast<size_t>(i)];
+        h[static_cast<size_t>(i)] = g.H - flow->surface_slope * (row[static_cast<size_t>(i)] - 0.5);
+      }
+      out.write_fields(t, {{"c", &cb}, {"phi", &phi}, {"u", &u}, {"w", &w}}, {{"surface_height", &h}});
     }
   }
   for (int s = 0; s < 3 && !flow; ++s) {

@@ -83,6 +83,23 @@ TEST(ContinuumConvectionOutput, ColumnsAndSummaryEntries) {
   for (const char* key : {"\"rolls\"", "\"final_count\"", "\"final_alternating\"", "\"final_strength_max_m2_s\"",
                           "\"bands\"", "\"merge_count\"", "\"merge_times_s\""})
     EXPECT_NE(summary.find(key), std::string::npos) << key;
+  EXPECT_NE(summary.find("\"band_dip_final_m\""), std::string::npos);
+  // Every field snapshot holds the free surface (free_surface.hpp): H + the dynamic topography,
+  // which conserves volume, so its mean is H (0.12 m) to round-off.
+  int snapshots = 0;
+  for (const auto& e : fs::directory_iterator(run / "fields")) {
+    if (e.path().extension() != ".h5") continue;
+    granrt::H5File f(e.path().string(), granrt::H5File::Mode::Read);
+    ASSERT_TRUE(f.exists("/surface_height")) << e.path();
+    std::vector<size_t> dims;
+    const auto h = f.read("/surface_height", &dims);
+    ASSERT_EQ(dims, std::vector<size_t>{32});
+    double mean = 0;
+    for (double x : h) mean += x / 32;
+    EXPECT_NEAR(mean, 0.12, 1e-12) << e.path();
+    ++snapshots;
+  }
+  EXPECT_GT(snapshots, 0);
   fs::remove_all(run);
 }
 

@@ -6,7 +6,8 @@
 //                  /timeseries/<column>        every timeseries.csv column
 //                  /spacetime/t, /spacetime/c_bar  (n_t x nx) depth-averaged c
 //                  /snapshots/t                times of the field snapshots
-//   fields/NNNNNN.h5   one snapshot: /c, /u, /w, /v, /phi, /rho_star, ... (nz x nx), attr time
+//   fields/NNNNNN.h5   one snapshot: /c, /u, /w, /v, /phi, /rho_star, ... (nz x nx), attr time;
+//                      profiles along x (nx): /surface_height (m, diagnostics/free_surface.hpp)
 //   particles/NNNNNN.h5 (DEM) /position (n x 3), /radius, /species, /velocity (n x 3)
 //   data.xdmf      temporal collection over the snapshots (ParaView opens it)
 //   timeseries.csv first row: column names
@@ -40,8 +41,10 @@ class RunOutput {
  public:
   RunOutput(RunDirectory& dir, const Case& c, const diag::Grid& grid, std::string solver);
 
-  /// Write one field snapshot (all fields on `grid`, nz x nx) at time t.
-  void write_fields(double t, const std::map<std::string, const diag::Field*>& fields);
+  /// Write one field snapshot (all fields on `grid`, nz x nx) at time t, with profiles along x
+  /// (size nx each; an empty profile is not written).
+  void write_fields(double t, const std::map<std::string, const diag::Field*>& fields,
+                    const std::map<std::string, const std::vector<double>*>& x_profiles = {});
   /// Write one particle snapshot at time t (DEM).
   void write_particles(double t, const ParticleSnapshot& p);
   /// Rewrite data.h5, timeseries.csv and data.xdmf from the current series. `extra`, if

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "granrt/diagnostics/coarse_grain.hpp"
+#include "granrt/diagnostics/free_surface.hpp"
 #include "granrt/diagnostics/profiles.hpp"
 #include "granrt/diagnostics/segregation.hpp"
 
@@ -71,6 +72,7 @@ FrameDiagnostics analyze_frame(const ParticleFrame& f, const Grid& grid, double 
   d.rho_star = reduced_density(d.c, d.phi, f.density_small > 0 ? f.density_large / f.density_small : 1.0);
   d.c_bar = depth_average(d.c, &d.phi);
   d.lateral_rms = lateral_rms(d.c_bar);
+  d.surface_height = free_surface_height(d.phi, H_nominal);
   return d;
 }
 

@@ -7,7 +7,8 @@
 //   the x–z grid averaged over y (Gaussian kernel, mass-conserving):
 //   phi, c, rho* = phi (1 - c + R_rho c), mass-weighted velocities u, v, w;
 //   c_bar(x) depth average (solid-volume weighted), lateral rms A,
-//   transverse-velocity statistics, mean downslope speed.
+//   transverse-velocity statistics, mean downslope speed, and the free-surface height
+//   h(x) from phi (free_surface.hpp).
 #include <cstdint>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct FrameDiagnostics {
   long n_flowing = 0;
   Field phi, c, rho_star, u, v, w;
   std::vector<double> c_bar;
+  std::vector<double> surface_height;  ///< h(x), m (free_surface.hpp); empty when the grid does not hold the flow
 };
 
 /// `grid`: the x–z grid for the fields (its H may exceed the nominal depth to hold a dilated flow);
