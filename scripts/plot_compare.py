@@ -15,6 +15,10 @@ COMPARE_DIR/compare.json (the summaries). Writes into COMPARE_DIR/figures/:
   compare_rolls.png      windowed roll strength along each run (rolls.csv, written by granrt
                          compare): the strongest candidate roll of the window-averaged flow
                          (filled where it counts as a roll) against 5 times its noise (dashed)
+  compare_surface.png    the free surface over the bands (rolls.csv, free_surface.hpp): the band
+                         dip (surface over large-rich minus over small-rich columns) along each run
+                         with twice its standard error; and h(x) - <h> beside c_bar(x) - <c_bar>
+                         at the reference's end (snapshots holding /surface_height)
 
 --time strain: the time axes show the accumulated base strain gamma(t) = int_0^t U(t')/H dt'
 (U the mean downslope speed, H the flow depth): stiffness and rheology errors change the clock
@@ -175,6 +179,55 @@ def main(out, mode):
             a.grid(alpha=0.3)
             a.legend(fontsize=7)
             save(fig, out, "compare_rolls.png")
+        else:
+            plt.close(fig)
+
+    # The free surface over the bands (band dip from rolls.csv; profiles from the snapshots).
+    if os.path.exists(rpath):
+        rows = list(csv.DictReader(open(rpath)))
+        fig, (a, b) = plt.subplots(1, 2, figsize=(11, 4))
+        drawn = False
+        for n, (r, s_) in enumerate(zip(runs, summ)):
+            mine = [w for w in rows if w["run"] == s_["run_dir"] and w.get("surface_band_dip_m", "") != ""]
+            if not mine:
+                continue
+            tt = np.array([float(w["t_s"]) for w in mine])
+            dip = np.array([float(w["surface_band_dip_m"]) for w in mine])
+            se = np.array([float(w["surface_band_dip_standard_error_m"] or 0) for w in mine])
+            a.errorbar(axis(r, tt, mode), 1e3 * dip, yerr=2e3 * se, fmt=".-", color="C%d" % n, capsize=2,
+                       label="%s (%s)" % (r["name"], r["solver"]))
+            drawn = True
+        t_end = summ[0].get("t_last_s")
+        b2 = None
+        for n, r in enumerate(runs):
+            snaps = r["fields"]
+            if t_end is None or not snaps:
+                continue
+            tf, fp = min(snaps, key=lambda e: abs(e[0] - float(t_end)))
+            with h5py.File(fp, "r") as f:
+                if "surface_height" not in f or "phi" not in f:
+                    continue
+                h = f["surface_height"][()]
+                c, phi = f["c"][()], f["phi"][()]
+            cb = (c * phi).sum(axis=0) / np.maximum(phi.sum(axis=0), 1e-30)
+            x = (np.arange(h.size) + 0.5) / h.size
+            b.plot(x, 1e3 * (h - h.mean()), color="C%d" % n, label="%s h - <h> (t = %.3g s)" % (r["name"], tf))
+            b2 = b2 or b.twinx()
+            b2.plot(x, cb - cb.mean(), ":", color="C%d" % n)
+            drawn = True
+        if drawn:
+            a.axhline(0, color="k", lw=0.5)
+            a.set_xlabel(xlabel)
+            a.set_ylabel("band dip (mm; < 0: dips over large bands)")
+            a.grid(alpha=0.3)
+            a.legend(fontsize=7)
+            b.set_xlabel("x / W")
+            b.set_ylabel("surface height - mean (mm), solid")
+            if b2 is not None:
+                b2.set_ylabel("c_bar - mean (dotted)")
+            b.grid(alpha=0.3)
+            b.legend(fontsize=7)
+            save(fig, out, "compare_surface.png")
         else:
             plt.close(fig)
 
