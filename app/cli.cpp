@@ -28,9 +28,9 @@ const std::vector<CommandSpec>& commands() {
       {"map", "granrt map CASE.toml --vary KEY=START:STOP:N [--vary ...] [--method linear|nonlinear] [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
        "Parametric instability map over one or two case keys.",
        {"--vary", "--method", "--set", "--out", "--force", "--quiet"}, 1, 1},
-      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
+      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] [--until SECONDS] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
        "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
-       {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--force", "--quiet"}, 0, -1},
+       {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--until", "--force", "--quiet"}, 0, -1},
       {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--window SECONDS] [--out DIR] [--force]",
        "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table with differences, figures.",
        {"--allow-different", "--time", "--window", "--out", "--force"}, 2, -1},
@@ -87,6 +87,8 @@ std::string command_help(const CommandSpec& c) {
   if (has("--fit")) os << "  --fit LIST           closures to fit from these runs: rheology,diffusion,segregation (default all)\n";
   if (has("--base")) os << "  --base CALIBRATION   with --fit: the calibration (default, study or a file) the other closures come from\n";
   if (has("--law")) os << "  --law LABEL          write this segregation law (e.g. fan/d_bar/inertial) instead of the AICc choice\n";
+  if (has("--until"))
+    os << "  --until SECONDS      only the outputs at t <= SECONDS of every run (an instability run before its bands form)\n";
   if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
   if (has("--quiet")) os << "  --quiet              no progress lines\n";
   if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";
@@ -217,6 +219,10 @@ Args parse(int argc, char** argv) {
       else if (s == "--fit") a.fit_list = need_value(s);
       else if (s == "--base") a.base_calibration = need_value(s);
       else if (s == "--law") a.segregation_law = need_value(s);
+      else if (s == "--until") {
+        a.until_s = parse_number("--until", need_value(s));
+        if (!(a.until_s > 0) || !std::isfinite(a.until_s)) throw InputError("--until: a time > 0 (s)");
+      }
       else if (s == "--time") {
         a.time_axis = need_value(s);
         if (a.time_axis != "t" && a.time_axis != "strain")
@@ -244,8 +250,8 @@ Args parse(int argc, char** argv) {
     if (!a.suite.empty() && np > 0) throw InputError("granrt calibrate: --suite and run directories are exclusive");
     if (a.plan_only && a.suite.empty()) throw InputError("granrt calibrate: --plan needs --suite CASE.toml");
     if (a.run.out_dir.empty()) throw InputError("granrt calibrate: --out FILE.toml is required");
-    if (!a.suite.empty() && (!a.fit_list.empty() || !a.base_calibration.empty() || !a.segregation_law.empty()))
-      throw InputError("granrt calibrate: --fit, --base and --law go with run directories, not with --suite");
+    if (!a.suite.empty() && (!a.fit_list.empty() || !a.base_calibration.empty() || !a.segregation_law.empty() || a.until_s > 0))
+      throw InputError("granrt calibrate: --fit, --base, --law and --until go with run directories, not with --suite");
     if (!a.base_calibration.empty() && a.fit_list.empty())
       throw InputError("granrt calibrate: --base needs --fit (the closures to fit; the others come from the base)");
   } else {

@@ -26,6 +26,7 @@ struct Args {
   std::string fit_list;                 ///< calibrate --fit rheology,diffusion,segregation
   std::string base_calibration;         ///< calibrate --base CALIBRATION
   std::string segregation_law;          ///< calibrate --law LABEL
+  double until_s = -1;                  ///< calibrate --until SECONDS (< 0: not given)
   bool allow_different = false;         ///< compare: runs of different physical cases
   std::string time_axis = "t";          ///< compare: figure time axis, t | strain
   double window_s = 5.0;                ///< compare: window of the averaged rolls and bands (s)

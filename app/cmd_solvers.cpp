@@ -101,6 +101,7 @@ int calibrate(const cli::Args& a) {
   if (!a.fit_list.empty()) opt.fit = calibration::parse_fit_list(a.fit_list);
   opt.base = a.base_calibration;
   opt.segregation_law = a.segregation_law;
+  if (a.until_s > 0) opt.until_s = a.until_s;
   if (!opt.segregation_law.empty()) {  // a bad label: exit 2 before reading runs
     std::string labels;
     bool known = false;

@@ -73,7 +73,15 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   SampleOptions sample_opt = opt.samples;
   if (!do_rheology) sample_opt.require_steady = false;  // only local samples are fitted
   std::vector<DemRunData> runs;
-  for (const auto& d : dirs) runs.push_back(load_dem_run(d));
+  for (const auto& d : dirs) {
+    runs.push_back(load_dem_run(d));
+    if (std::isfinite(opt.until_s)) {
+      runs.back() = up_to(runs.back(), opt.until_s);
+      std::ostringstream os;
+      os << "run " << d << ": outputs at t <= " << opt.until_s << " s only (--until)";
+      rep.notes.push_back(os.str());
+    }
+  }
   std::vector<double> large_diameters;
   for (const auto& r : runs)
     if (!r.single_species()) large_diameters.push_back(r.material.d_large());

@@ -44,6 +44,28 @@ DemRunData load_dem_run(const std::string& dir) {
   return r;
 }
 
+DemRunData up_to(const DemRunData& run, double t_max) {
+  DemRunData r = run;
+  LayerHistory& L = r.layers;
+  size_t n = 0;
+  while (n < L.n_out && L.t[n] <= t_max * (1 + 1e-12)) ++n;
+  if (n < 2) {
+    std::ostringstream os;
+    os << "run directory '" << run.dir << "': fewer than 2 layer outputs at t <= " << t_max << " s (--until)";
+    throw InputError(os.str());
+  }
+  L.t.resize(n);
+  L.interval.resize(n);
+  for (auto& [name, v] : L.data) v.resize(n * L.n_layers);
+  L.n_out = n;
+  TimeSeries ts(run.series.columns());
+  const auto t = run.series.column("t");
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] <= t_max * (1 + 1e-12)) ts.add_row(run.series.row(i));
+  r.series = ts;
+  return r;
+}
+
 std::pair<double, double> block_mean(const std::vector<double>& v) {
   const size_t n = v.size();
   if (n == 0) return {0.0, 0.0};

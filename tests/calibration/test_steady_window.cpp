@@ -21,6 +21,7 @@
 #include <random>
 
 #include "granrt/calibration/dem_run_samples.hpp"
+#include "granrt/errors.hpp"
 
 using namespace granrt::calibration;
 
@@ -80,4 +81,38 @@ TEST(SteadyWindow, StoppedFlowIsNotSteady) {
   const SteadyWindow w = find_steady_window(run_with_speed([](double, std::mt19937&) { return 1e-6; }));
   EXPECT_FALSE(w.steady);
   EXPECT_NE(w.reason.find("stopped"), std::string::npos) << w.reason;
+}
+
+// An instability run is steady only until its bands form: up_to(run, t) keeps the outputs at
+// times <= t (layers and time series alike), so the window is taken from those. Here the flow
+// is steady to 5 s and accelerates by 10 % per second after; the whole run is not steady, the run
+// up to 5 s is.
+TEST(SteadyWindow, UpToKeepsTheOutputsBeforeATime) {
+  DemRunData r = run_with_speed(
+      [](double t, std::mt19937& g) { return 0.4 * (1 + 0.01 * gauss(g)) * (1 + 0.1 * std::max(0.0, t - 5)); });
+  r.layers.n_layers = 2;
+  r.layers.interval.assign(r.layers.n_out, 0.5);
+  std::vector<double> c;
+  for (size_t k = 0; k < r.layers.n_out; ++k)
+    for (size_t j = 0; j < 2; ++j) c.push_back(static_cast<double>(10 * k + j));
+  r.layers.data["all/c"] = c;
+  EXPECT_FALSE(find_steady_window(r).steady);
+  const DemRunData early = up_to(r, 5.0);
+  EXPECT_EQ(early.layers.n_out, 11u);  // t = 0, 0.5, ..., 5
+  EXPECT_EQ(early.layers.t.back(), 5.0);
+  EXPECT_EQ(early.layers.interval.size(), 11u);
+  EXPECT_EQ(early.series.rows(), 11u);
+  EXPECT_EQ(early.layers.data.at("all/c").size(), 22u);
+  EXPECT_EQ(early.layers.at("all/c", 10, 1), 101.0);
+  const SteadyWindow w = find_steady_window(early);
+  EXPECT_TRUE(w.steady) << w.reason;
+  EXPECT_EQ(w.t_end, 5.0);
+  // Nothing left to measure: a clear error naming the run and the option.
+  try {
+    (void)up_to(r, 0.2);
+    FAIL() << "expected InputError";
+  } catch (const granrt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("synthetic"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--until"), std::string::npos) << e.what();
+  }
 }

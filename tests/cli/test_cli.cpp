@@ -600,5 +600,8 @@ TEST_F(Cli, CalibrateFitAndBaseOptionsAreChecked) {
                    {"--law", "gray/d_bar", "fan/d_small", "asymmetric/d_bar/pressure/inertial"});
   expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--fit", "diffusion", "--base", "default", "--law", "fan/d_bar"}),
                    {"--law needs segregation"});
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--until", "0"}), {"--until", "> 0"});
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--until", "soon"}), {"--until"});
+  expect_bad_input(granrt({"calibrate", "--suite", "s.toml", "--out", "x.toml", "--until", "10"}), {"--until", "--suite"});
   EXPECT_FALSE(fs::exists(tmp / "x.toml"));
 }

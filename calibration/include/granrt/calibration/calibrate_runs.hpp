@@ -22,6 +22,7 @@
 // Single-species runs (R_d = R_rho = 1) count as the pure large phase (c = 1) when
 // their diameter equals d_l of a mixture run of the set, otherwise as the pure small
 // phase (c = 0).
+#include <limits>
 #include <optional>
 #include <set>
 #include <string>
@@ -55,6 +56,9 @@ struct CalibrationOptions {
   /// A segregation law label (e.g. "fan/d_bar/inertial") to write instead of the AICc choice,
   /// to evaluate an alternative; the [fit] table still lists every candidate's AICc.
   std::string segregation_law;
+  /// Only the outputs at t <= until_s of every run (dem_run_samples.hpp up_to): the closures
+  /// measured in an instability run before its bands form. Infinite: every output.
+  double until_s = std::numeric_limits<double>::infinity();
 };
 
 /// Parse the --fit list ("segregation,diffusion"): InputError naming an unknown closure.

@@ -83,6 +83,11 @@ struct DemRunData {
 /// load_run() + /layers + the run's version attribute. InputError naming what is missing.
 DemRunData load_dem_run(const std::string& dir);
 
+/// The run up to time t_max (s): its layer history and time series without the later outputs.
+/// An instability run's layers average over x, so they measure 1D closures only until its
+/// bands form (granrt calibrate --until). InputError naming the run if fewer than 2 outputs remain.
+DemRunData up_to(const DemRunData& run, double t_max);
+
 struct SteadyWindow {
   bool steady = false;
   std::string reason;           ///< why not steady
