@@ -12,8 +12,9 @@
 namespace granrt::cmd {
 
 int analyze(const cli::Args& a) {
-  // A LAMMPS deck directory exported by `granrt dem --export-lammps` becomes a run directory.
-  if (dem::is_lammps_dir(a.positional.at(0)) && !std::filesystem::exists(a.positional.at(0) + "/data.h5")) {
+  // A LAMMPS deck directory exported by `granrt dem --export-lammps` becomes a run directory,
+  // and is imported again when LAMMPS has written dumps since (a run analysed while it goes on).
+  if (dem::is_lammps_dir(a.positional.at(0)) && dem::lammps_dumps_newer_than_import(a.positional.at(0))) {
     dem::import_lammps_run(a.positional.at(0), a.run.quiet);
     return 0;
   }

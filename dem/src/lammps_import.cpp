@@ -26,6 +26,17 @@ bool is_lammps_dir(const std::string& dir) {
   return fs::exists(fs::path(dir) / "in.granrt") && fs::exists(fs::path(dir) / "case.resolved.toml");
 }
 
+bool lammps_dumps_newer_than_import(const std::string& dir) {
+  std::error_code ec;
+  const fs::path data = fs::path(dir) / "data.h5";
+  if (!fs::exists(data, ec)) return true;
+  const auto imported = fs::last_write_time(data, ec);
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().filename().string().rfind("dump.granrt.", 0) == 0 && fs::last_write_time(e.path(), ec) > imported)
+      return true;
+  return false;
+}
+
 std::vector<diag::ParticleFrame> read_lammps_dump(const std::string& path, double dt) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot read LAMMPS dump '" + path + "'");
@@ -130,8 +141,22 @@ void import_lammps_run(const std::string& dir, bool quiet) {
   TimeSeries ts({"t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "kinetic_energy"});
   diag::SpaceTime st(W);
   const Mixture mixture = Mixture::from_case(c);
-  for (const auto& [step, path] : dumps) {
-    for (auto& f : read_lammps_dump(path, dt)) {
+  // One dump file per output, read one at a time (memory: one frame). The last file of a run
+  // that is still going or was killed may be half written: it is left out and the run is
+  // imported up to its last complete output, marked interrupted; a damaged earlier file is an error.
+  bool incomplete = false;
+  for (size_t q = 0; q < dumps.size(); ++q) {
+    const std::string& path = dumps[q].second;
+    std::vector<diag::ParticleFrame> frames;
+    try {
+      frames = read_lammps_dump(path, dt);
+    } catch (const InputError& e) {
+      if (q + 1 < dumps.size()) throw;
+      std::cerr << "granrt analyze: " << e.what() << ": the last dump is incomplete; imported up to the output before it\n";
+      incomplete = true;
+      break;
+    }
+    for (auto& f : frames) {
       f.density_small = mixture.rho_small;
       f.density_large = mixture.rho_large();
       const auto fd = diag::analyze_frame(f, g, H, sigma);
@@ -141,6 +166,7 @@ void import_lammps_run(const std::string& dir, bool quiet) {
                       {{"surface_height", &fd.surface_height}});
     }
   }
+  if (ts.rows() == 0) throw InputError("LAMMPS directory '" + dir + "': no complete dump to import");
   rd.write_case(c);
   out.update(ts, st);
   diag::SummaryInputs si;
@@ -148,6 +174,8 @@ void import_lammps_run(const std::string& dir, bool quiet) {
   si.the_case = &c;
   si.series = &ts;
   si.spacetime = &st;
+  const double t_end = c.real("run.t_end");
+  si.interrupted = incomplete || ts.column("t").back() < t_end - 1e-9 * std::max(1.0, t_end);
   out.finish(diag::build_summary(si));
   if (!quiet) std::cout << "granrt analyze: imported " << ts.rows() << " LAMMPS frames from " << dir << "\n";
 }

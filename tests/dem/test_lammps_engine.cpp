@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -88,3 +89,33 @@ TEST_F(LammpsEngine, AFailedLammpsRunIsAFailedRunWithItsLog) {
 }
 
 }  // namespace
+
+// A LAMMPS run that stopped while writing its last dump: `granrt analyze` imports it up to the
+// last complete output and marks it interrupted; a damaged dump before the last is bad input.
+TEST_F(LammpsEngine, AnUnfinishedRunIsImportedUpToItsLastCompleteDump) {
+  const auto r = run_granrt(tmp.string(), {"dem", "tiny.toml", "--engine", "lammps", "--out", "run", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  std::vector<fs::path> dumps;
+  for (const auto& e : fs::directory_iterator(tmp / "run"))
+    if (e.path().filename().string().rfind("dump.granrt.", 0) == 0) dumps.push_back(e.path());
+  ASSERT_EQ(dumps.size(), 3u);
+  std::sort(dumps.begin(), dumps.end(), [](const fs::path& a, const fs::path& b) {
+    return std::stoll(a.filename().string().substr(12)) < std::stoll(b.filename().string().substr(12));
+  });
+  // Cut the last dump in the middle of its atom lines.
+  const std::string last = testsupport::slurp(dumps[2]);
+  std::ofstream(dumps[2], std::ios::trunc) << last.substr(0, last.size() / 2);
+  const auto a = run_granrt(tmp.string(), {"analyze", "run"});
+  ASSERT_EQ(a.status, 0) << a.err;
+  EXPECT_NE(a.err.find("incomplete"), std::string::npos) << a.err;
+  const auto rows = demtest::csv_cells(testsupport::slurp(tmp / "run/timeseries.csv"));
+  EXPECT_EQ(rows.size(), 3u);  // header + the 2 complete outputs
+  const std::string summary = testsupport::slurp(tmp / "run/summary.json");
+  EXPECT_NE(summary.find("\"interrupted\": true"), std::string::npos) << summary;
+  // The same damage in the first dump: nothing to import from there, exit 2 naming the file.
+  const std::string first = testsupport::slurp(dumps[0]);
+  std::ofstream(dumps[0], std::ios::trunc) << first.substr(0, first.size() / 2);
+  const auto b = run_granrt(tmp.string(), {"analyze", "run"});
+  EXPECT_EQ(b.status, 2) << b.err;
+  EXPECT_NE(b.err.find(dumps[0].filename().string()), std::string::npos) << b.err;
+}

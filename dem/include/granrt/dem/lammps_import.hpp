@@ -9,7 +9,9 @@
 //   DIR/dump.granrt.<step>   `dump ... custom N dump.granrt.* id type radius x y z vx vy vz`
 //                            with type 1 = small, 2 = large, 3 = base (frozen)
 // `granrt analyze DIR` then writes summary.json, timeseries.csv, data.h5, data.xdmf,
-// fields/ and figures/ into DIR, with solver = "lammps".
+// fields/ and figures/ into DIR, with solver = "lammps". A run that has not reached run.t_end
+// (still going, or stopped) is imported up to its last complete dump and marked interrupted in
+// summary.json; a half-written last dump is left out.
 #include <string>
 #include <vector>
 
@@ -23,6 +25,9 @@ bool is_lammps_dir(const std::string& dir);
 /// Parse one LAMMPS text dump file (one or more snapshots). Times = step * dt.
 /// Throws InputError naming the file and line on malformed input.
 std::vector<diag::ParticleFrame> read_lammps_dump(const std::string& path, double dt);
+
+/// True when DIR has no imported data.h5 yet, or a dump.granrt.* file newer than it.
+bool lammps_dumps_newer_than_import(const std::string& dir);
 
 /// Convert DIR (see contract above) into a granrt run directory in place.
 void import_lammps_run(const std::string& dir, bool quiet);
