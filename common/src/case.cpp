@@ -1,6 +1,7 @@
 // Case: load, override, validate and serialise a case file (toml11).
 #include "granrt/case.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -108,6 +109,20 @@ void Case::resolve() {
   if (str("initial.noise_kind") == "grains" && str("initial.kind") != "homogeneous")
     throw InputError("key 'initial.noise_kind' = \"grains\" is for initial.kind = \"homogeneous\" (not \"" +
                      str("initial.kind") + "\": a two-layer start is seeded by initial.noise, a fields start by its source)");
+  if (str("initial.noise_kind") == "modes") {
+    if (str("initial.kind") != "two_layer")
+      throw InputError("key 'initial.noise_kind' = \"modes\" is for initial.kind = \"two_layer\" (not \"" +
+                       str("initial.kind") + "\")");
+    // Modes m = 1..M with W/m >= H/4 all at amplitude initial.noise: the interface moves by at
+    // most M noise H, which must stay inside the layer.
+    const double M = std::floor(4.0 * real("geometry.W") / real("geometry.H"));
+    const double h0 = real("initial.interface_height");
+    if (M * real("initial.noise") >= std::min(h0, 1.0 - h0))
+      throw InputError("key 'initial.noise' = " + std::to_string(real("initial.noise")) + " with noise_kind = \"modes\": " +
+                       std::to_string(static_cast<int>(M)) + " modes of that amplitude can move the interface by up to " +
+                       std::to_string(M * real("initial.noise")) + " H, out of the layer (interface_height " +
+                       std::to_string(h0) + ")");
+  }
   (void)H;
   if (name.empty()) name = str("title");
 }

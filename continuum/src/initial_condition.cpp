@@ -28,6 +28,25 @@ double tanh_cell_average(double z0, double z1, double zi, double w) {
   return (F(z1) - F(z0)) / (z1 - z0);
 }
 
+// Sum of the lateral modes m = 1..M, M = floor(4 W / H) (wavelengths >= H/4), each of unit
+// amplitude with a seeded random phase, at the cell centres: mean-free, and the same modes and
+// phases on every grid that resolves them (InputError naming continuum.nx otherwise).
+std::vector<double> random_phase_modes(const diag::Grid& g, uint64_t seed) {
+  const int M = static_cast<int>(std::floor(4.0 * g.W / g.H));
+  if (2 * M + 2 > g.nx)
+    throw InputError("initial.noise_kind = \"modes\" seeds the modes of wavelength >= H/4 (" + std::to_string(M) +
+                     " of them in W = " + std::to_string(g.W / g.H) + " H): key 'continuum.nx' = " + std::to_string(g.nx) +
+                     " resolves only " + std::to_string(g.nx / 2 - 1) + "; use at least " + std::to_string(2 * M + 2));
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 2 * std::numbers::pi);
+  std::vector<double> r(static_cast<std::size_t>(g.nx), 0.0);
+  for (int m = 1; m <= M; ++m) {
+    const double phase = U(rng);
+    for (int i = 0; i < g.nx; ++i) r[static_cast<std::size_t>(i)] += std::cos(2 * std::numbers::pi * m * g.x(i) / g.W + phase);
+  }
+  return r;
+}
+
 // Seeded uniform numbers in [-1, 1] with their mean removed (one per entry).
 std::vector<double> mean_free_uniform(std::size_t n, uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -176,7 +195,9 @@ InitialState initial_state(const Case& c, const diag::Grid& g, double solid_frac
   InitialState s;
   s.c = initial_concentration(c, g, solid_fraction);
   s.source = c.str("initial.kind") + " (seed " + std::to_string(c.integer("initial.seed")) + ", noise " +
-             (c.str("initial.noise_kind") == "grains" ? std::string("of the grains") : std::to_string(c.real("initial.noise"))) +
+             (c.str("initial.noise_kind") == "grains" ? std::string("of the grains")
+              : c.str("initial.noise_kind") == "modes" ? std::to_string(c.real("initial.noise")) + " in every mode of wavelength >= H/4"
+                                                         : std::to_string(c.real("initial.noise"))) +
              ")";
   return s;
 }
@@ -196,15 +217,18 @@ diag::Field initial_concentration(const Case& c, const diag::Grid& g, double sol
   }
   // Two layers: the noise displaces the interface (a c-noise would be clipped away where
   // c = 0 or 1 and leave the sharp interface unperturbed). Column i's interface moves by
-  // noise H r_i, r_i mean-free uniform in [-1, 1]: the depth average c_bar(x) gets
-  // lateral rms noise / sqrt(3), the seed the linear stability's noise_amplitude stands for,
-  // and the amount of large grains is unchanged (c_bar is linear in z_i).
+  // noise H r_i: "uniform", r_i mean-free uniform in [-1, 1], gives the depth average c_bar(x)
+  // a lateral rms noise / sqrt(3), the seed the linear stability's noise_amplitude stands for;
+  // "modes", r_i the sum of the random-phase modes of wavelength >= H/4, gives each of them
+  // the amplitude noise in c_bar = 1 - z_i/H on any grid. The amount of large grains is
+  // unchanged either way (c_bar is linear in z_i).
   const double h0 = c.real("initial.interface_height");
   const double amp = c.real("initial.perturbation_amplitude");
   const double lam = c.real("initial.perturbation_wavelength") * unit;
   const double w = c.real("initial.smoothing_width") * unit;
-  const auto r = noise > 0 ? mean_free_uniform(static_cast<std::size_t>(g.nx), seed)
-                           : std::vector<double>(static_cast<std::size_t>(g.nx), 0.0);
+  const auto r = noise <= 0 ? std::vector<double>(static_cast<std::size_t>(g.nx), 0.0)
+                 : c.str("initial.noise_kind") == "modes" ? random_phase_modes(g, seed)
+                                                          : mean_free_uniform(static_cast<std::size_t>(g.nx), seed);
   for (int i = 0; i < g.nx; ++i) {
     const double x = g.x(i);
     const double zi = H * (h0 + (lam > 0 ? amp * std::cos(2 * std::numbers::pi * x / lam) : 0.0) +

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <numeric>
 
 #include "granrt/case.hpp"
@@ -152,4 +153,49 @@ TEST(InitialCondition, GrainNoiseIsForTheHomogeneousStart) {
   // Without the bed's packing the grain noise cannot be sized.
   const Grid g{16, 8, 80 * 0.006, 20 * 0.006};
   EXPECT_THROW(granrt::continuum::initial_concentration(grain_case(1), g), granrt::InputError);
+}
+
+// 4. The two-layer start seeded in modes (noise_kind = "modes"): every lateral mode of c_bar with
+//    wavelength >= H/4 (m = 1..floor(4 W/H), 40 of them for W = 10 H) has amplitude exactly
+//    initial.noise, on a coarse and a fine grid alike, with the same phases; shorter modes are
+//    not seeded; the amount of large grains is unchanged; a grid that does not resolve the seeded
+//    modes, a too large amplitude or a homogeneous start is bad input.
+TEST(InitialCondition, TwoLayerModesSeedDoesNotDependOnTheGrid) {
+  const double noise = 2e-3;
+  const auto c = granrt::parse_case_text("[geometry]\nH = 20\nW = 200\n[initial]\nkind = \"two_layer\"\nnoise_kind = "
+                                         "\"modes\"\nnoise = 0.002\nseed = 3\n",
+                                         "modes-test");
+  const int M = 40;
+  std::vector<std::vector<double>> amplitude, phase;
+  for (int nx : {128, 512}) {
+    const Grid g{nx, 16, 200 * c.length_unit_m(), 20 * c.length_unit_m()};
+    const auto f = granrt::continuum::initial_concentration(c, g);
+    const auto cbar = granrt::diag::depth_average(f);
+    std::vector<double> a, p;
+    for (int m = 1; m < nx / 2; ++m) {
+      double re = 0, im = 0;
+      for (int i = 0; i < nx; ++i) {
+        re += cbar[static_cast<size_t>(i)] * std::cos(2 * std::numbers::pi * m * g.x(i) / g.W);
+        im += cbar[static_cast<size_t>(i)] * std::sin(2 * std::numbers::pi * m * g.x(i) / g.W);
+      }
+      a.push_back(2 * std::hypot(re, im) / nx);
+      p.push_back(std::atan2(im, re));
+    }
+    for (int m = 1; m <= M; ++m) EXPECT_NEAR(a[static_cast<size_t>(m - 1)], noise, 1e-12 * nx) << "nx " << nx << " m " << m;
+    for (int m = M + 1; m < nx / 2; ++m) EXPECT_LT(a[static_cast<size_t>(m - 1)], 1e-13 * nx) << "nx " << nx << " m " << m;
+    const auto f0 = granrt::continuum::initial_concentration(
+        granrt::parse_case_text("[geometry]\nH = 20\nW = 200\n[initial]\nkind = \"two_layer\"\nnoise = 0\n", "t"), g);
+    EXPECT_NEAR(mean(f.v), mean(f0.v), 1e-14);
+    amplitude.push_back(a);
+    phase.push_back(p);
+  }
+  for (int m = 1; m <= M; ++m) EXPECT_NEAR(phase[0][static_cast<size_t>(m - 1)], phase[1][static_cast<size_t>(m - 1)], 1e-9) << m;
+  const Grid coarse{64, 16, 200 * c.length_unit_m(), 20 * c.length_unit_m()};  // resolves m <= 31 only
+  EXPECT_THROW(granrt::continuum::initial_concentration(c, coarse), granrt::InputError);
+  EXPECT_THROW(granrt::parse_case_text("[geometry]\nH = 20\nW = 200\n[initial]\nkind = \"two_layer\"\nnoise_kind = "
+                                       "\"modes\"\nnoise = 0.02\n",
+                                       "t"),
+               granrt::InputError);  // 40 modes of 0.02 H: up to 0.8 H, out of the layer
+  EXPECT_THROW(granrt::parse_case_text("[initial]\nkind = \"homogeneous\"\nnoise_kind = \"modes\"\n", "t"),
+               granrt::InputError);
 }

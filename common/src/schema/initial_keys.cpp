@@ -23,10 +23,12 @@ void add_initial_keys(Schema& s) {
          "Wavelength of the sinusoidal interface perturbation (0 = no sinusoid)", 0.0, 1e6);
   s.real("initial.smoothing_width", 0.0, "length_unit", "Width of the tanh interface (0 = sharp)", 0.0, 1e6);
   s.real("initial.noise", 1e-3, "-", "Seeded random perturbation: of c per cell (homogeneous), of the interface height per column as a fraction of H (two_layer)", 0.0, 0.5);
-  s.choice("initial.noise_kind", "uniform", {"uniform", "grains"},
+  s.choice("initial.noise_kind", "uniform", {"uniform", "grains", "modes"},
            "homogeneous: \"uniform\" (initial.noise per cell) or \"grains\" (the composition noise of finite grains "
            "in cells of length geometry.L along the flow, var c = c (1 - c) [(1 - c) v_large + c v_small] / (phi dx dz L); "
-           "initial.noise unused)");
+           "initial.noise unused); two_layer: \"uniform\" (the interface displaced by initial.noise H r per column, r "
+           "uniform in [-1, 1]) or \"modes\" (every lateral mode of c_bar with wavelength >= H/4 gets amplitude "
+           "initial.noise with a random phase: a seed that does not depend on the grid, e.g. a DEM's measured A_m(0))");
   s.integer("initial.seed", 1, "-", "Seed of every random number used by the case (logged)", 0,
             9007199254740991LL);
 }
