@@ -1,4 +1,4 @@
-// granrt continuum | dem | stability | map | calibrate: load and validate the
+// granrt continuum | channel | dem | stability | map | calibrate: load and validate the
 // case (exit 2 on bad input before anything is written), then hand over to the
 // solver library.
 #include <mpi.h>
@@ -13,6 +13,7 @@
 #include "granrt/calibration/segregation_fit.hpp"
 #include "granrt/continuum/calibration_file.hpp"
 #include "granrt/case.hpp"
+#include "granrt/continuum/channel_run.hpp"
 #include "granrt/continuum/continuum_run.hpp"
 #include "granrt/continuum/instability_map.hpp"
 #include "granrt/continuum/nonlinear_map_point.hpp"
@@ -32,6 +33,11 @@ static Case load(const cli::Args& a) { return load_case(a.positional.at(0), a.se
 int continuum(const cli::Args& a) {
   const Case c = load(a);
   return continuum::run_continuum(c, a.run);
+}
+
+int channel(const cli::Args& a) {
+  const Case c = load(a);
+  return continuum::run_channel(c, a.run);
 }
 
 int dem(const cli::Args& a) {

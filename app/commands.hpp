@@ -4,6 +4,7 @@
 
 namespace granrt::cmd {
 int continuum(const cli::Args& a);
+int channel(const cli::Args& a);
 int dem(const cli::Args& a);
 int stability(const cli::Args& a);
 int map(const cli::Args& a);

@@ -31,6 +31,7 @@ static int dispatch(int argc, char** argv) {
   }
   cli::refuse_parallel_launch(a.command);
   if (a.command == "continuum") return cmd::continuum(a);
+  if (a.command == "channel") return cmd::channel(a);
   if (a.command == "dem") return cmd::dem(a);
   if (a.command == "stability") return cmd::stability(a);
   if (a.command == "map") return cmd::map(a);

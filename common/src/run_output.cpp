@@ -157,12 +157,12 @@ void RunOutput::finish(const Json& summary, bool figures) {
   if (figures) make_figures(dir_.path());
 }
 
-bool make_figures(const std::string& run_dir) {
+bool make_figures(const std::string& run_dir, const std::string& script_name) {
   // Debian's python3 (with python3-matplotlib and python3-h5py) lives in /usr/bin;
   // a python3 earlier on PATH (pyenv, venv) may lack them.
   std::string py = "/usr/bin/python3";
   if (!fs::exists(py)) py = "python3";
-  std::string script = std::string(GRANRT_SOURCE_DIR) + "/scripts/plot_run.py";
+  std::string script = std::string(GRANRT_SOURCE_DIR) + "/scripts/" + script_name;
   if (const char* s = std::getenv("GRANRT_PLOT_SCRIPT")) script = s;
   if (!fs::exists(script)) {
     std::cerr << "granrt: figures skipped: plotting script " << script << " not found\n";

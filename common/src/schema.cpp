@@ -23,6 +23,7 @@ const Schema& Schema::granrt() {
     add_continuum_keys(s);
     add_dem_keys(s);
     add_stability_keys(s);
+    add_channel_keys(s);
     return s;
   }();
   return schema;

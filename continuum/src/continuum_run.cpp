@@ -16,6 +16,7 @@
 #include "granrt/continuum/base_flow.hpp"
 #include "granrt/continuum/full_base_flow.hpp"
 #include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/continuum_model.hpp"
 #include "granrt/continuum/dynamic_topography.hpp"
 #include "granrt/continuum/imex_integrator.hpp"
 #include "granrt/continuum/initial_condition.hpp"
@@ -141,23 +142,16 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   const auto wall0 = clock::now();
   auto wall = [&] { return std::chrono::duration<double>(clock::now() - wall0).count(); };
 
-  // 1. Case, calibration, grid -------------------------------------------------
-  const diag::Grid g = continuum_grid(c);
-  const CalibrationFile cal = load_calibration(c.str("continuum.calibration"));
-  const Material mat = Material::from_case(c);
-  const bool segregation = c.flag("continuum.model.segregation");
-  const bool diffusion = c.flag("continuum.model.diffusion");
-  const bool constant_D = c.has("continuum.model.diffusivity_value");
-  const bool mu_I = c.str("continuum.model.viscosity") == "mu_I";
-  // The base flow is needed for the mu(I) viscosity and for shear-rate-driven closures.
-  const bool need_base = mu_I || segregation || (diffusion && !constant_D);
-  std::shared_ptr<const BaseFlow> base;
-  if (need_base) base = std::shared_ptr<const BaseFlow>(make_base_flow(c, cal, g, opt.petsc_args));
-  const ImexOptions imex_opt = [&] {
-    ImexOptions o = ImexOptions::from_case(c);
-    o.coupling = c.str("continuum.coupling") == "per_step" ? VelocityCoupling::per_step : VelocityCoupling::every_rhs;
-    return o;
-  }();
+  // 1. Case, calibration, grid, base flow; 3.–4. closures and transverse flow (continuum_model.hpp)
+  ContinuumModel model(c, opt.petsc_args);
+  const diag::Grid& g = model.grid;
+  const CalibrationFile& cal = model.calibration;
+  const Material& mat = model.material;
+  const bool need_base = model.need_base;
+  const std::shared_ptr<const BaseFlow>& base = model.base;
+  TransverseFlow& flow = model.flow;
+  const TransportProblem& pb = model.problem;
+  const ImexOptions& imex_opt = model.imex;
 
   Case restart_case;
   if (!opt.restart.empty()) (void)open_checkpoint(opt.restart, c, "continuum");  // validates before any output
@@ -218,22 +212,6 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     dir.log("restarted from " + opt.restart + " at t = " + std::to_string(t) + " s");
     if (!opt.quiet) std::cout << "[continuum] restart from " << opt.restart << " at t = " << t << " s\n";
   }
-
-  // 3.–4. Closures and transverse flow --------------------------------------------
-  ClosureCoefficients::Switches sw;
-  sw.segregation = segregation;
-  sw.diffusion = diffusion;
-  if (constant_D) sw.diffusivity_value = c.real("continuum.model.diffusivity_value");
-  auto closures = std::make_shared<ClosureCoefficients>(g, mat, cal, base, sw);
-  TransverseFlow flow(c, cal, g, base, opt.petsc_args);
-  TransportProblem pb;
-  pb.grid = g;
-  pb.coefficients = [closures](const std::vector<double>& cc, double tt, TransportCoefficients& out) {
-    (*closures)(cc, tt, out);
-  };
-  pb.coefficients_depend_on_c = closures->depends_on_c();
-  pb.diffusion = diffusion;
-  pb.velocity = [&flow](const std::vector<double>& cc, double, FaceVelocity& uw) { flow.solve(cc, uw); };
 
   // 5. Integrator (re-created at each checkpoint so that a restart replays it exactly) ----
   auto make_integrator = [&](double t0, const std::vector<double>& cstart, double dt0) {

@@ -25,9 +25,11 @@ DiffusionPreconditioner::DiffusionPreconditioner(const diag::Grid& g) : g_(g) {
   for (auto* v : {&a_, &b_, &cc_, &d_, &tmp_, &u_, &y_}) v->assign(n, 0.0);
 }
 
-void DiffusionPreconditioner::setup(const std::vector<double>& Dx, const std::vector<double>& Dz) {
+void DiffusionPreconditioner::setup(const std::vector<double>& Dx, const std::vector<double>& Dz,
+                                    const std::vector<double>& weight) {
   Dx_ = Dx;
   Dz_ = Dz;
+  weight_ = weight;
 }
 
 void DiffusionPreconditioner::solve(const double* r, double* x, double gamma) const {
@@ -39,9 +41,10 @@ void DiffusionPreconditioner::solve(const double* r, double* x, double gamma) co
     for (int k = 0; k < nz; ++k) {
       const double Db = k == 0 ? 0.0 : Dz_[i + static_cast<size_t>(nx) * k];
       const double Dt = k == nz - 1 ? 0.0 : Dz_[i + static_cast<size_t>(nx) * (k + 1)];
-      a_[k] = -sz * Db;
-      cc_[k] = -sz * Dt;
-      b_[k] = 1.0 + sz * (Db + Dt);
+      const double s = weight_.empty() ? sz : sz * weight_[g_.index(i, k)];
+      a_[k] = -s * Db;
+      cc_[k] = -s * Dt;
+      b_[k] = 1.0 + s * (Db + Dt);
       d_[k] = x[g_.index(i, k)];
     }
     thomas(nz, a_.data(), b_.data(), cc_.data(), d_.data(), d_.data(), tmp_.data());
@@ -53,9 +56,10 @@ void DiffusionPreconditioner::solve(const double* r, double* x, double gamma) co
   for (int k = 0; k < nz; ++k) {
     for (int i = 0; i < nx; ++i) {
       const double Dl = Dx_[g_.index(i, k)], Dr = Dx_[g_.index(i == nx - 1 ? 0 : i + 1, k)];
-      a_[i] = -sx * Dl;
-      cc_[i] = -sx * Dr;
-      b_[i] = 1.0 + sx * (Dl + Dr);
+      const double s = weight_.empty() ? sx : sx * weight_[g_.index(i, k)];
+      a_[i] = -s * Dl;
+      cc_[i] = -s * Dr;
+      b_[i] = 1.0 + s * (Dl + Dr);
       d_[i] = x[g_.index(i, k)];
     }
     // Corners: A(0, n-1) = a_0 (face 0), A(n-1, 0) = c_{n-1} (face nx = face 0).

@@ -52,6 +52,13 @@ struct ImexIntegrator::Impl {
 
   static Impl* of(void* user) { return static_cast<Impl*>(user); }
 
+  /// rate *= omega per cell (the problem's rate weight; nothing when it has none).
+  void weigh(std::vector<double>& rate) const {
+    const auto& w = self->pb_.rate_weight;
+    if (w.empty()) return;
+    for (size_t j = 0; j < rate.size(); ++j) rate[j] *= w[j];
+  }
+
   /// Copy an N_Vector into `dst`; false (and a reason) if it holds a non-finite value.
   bool load(N_Vector v, std::vector<double>& dst, double t) {
     const double* p = N_VGetArrayPointer(v);
@@ -84,6 +91,7 @@ struct ImexIntegrator::Impl {
         s.pb_.source(t, im->src);
         for (size_t j = 0; j < im->out.size(); ++j) im->out[j] += im->src[j];
       }
+      im->weigh(im->out);
       for (size_t j = 0; j < im->out.size(); ++j)
         if (!std::isfinite(im->out[j])) {
           // A finite c with a non-finite rate: the velocity or the coefficients are broken;
@@ -108,6 +116,7 @@ struct ImexIntegrator::Impl {
       if (!im->load(yv, im->ci, t)) return 1;
       s.pb_.coefficients(im->ci, t, im->coef_i);
       s.op_.diffusion_rhs(im->ci, im->coef_i.Dx, im->coef_i.Dz, im->out);
+      im->weigh(im->out);
       std::copy(im->out.begin(), im->out.end(), N_VGetArrayPointer(ydot));
       return 0;
     } catch (...) {
@@ -124,7 +133,7 @@ struct ImexIntegrator::Impl {
       *hstab = std::numeric_limits<double>::max();
       return 0;
     }
-    const double h = s.op_.explicit_stable_dt(s.uw_, im->coef_e.segregation_rate(), 1.0);
+    const double h = s.op_.explicit_stable_dt(s.uw_, im->coef_e.segregation_rate(), 1.0, s.pb_.rate_weight);
     *hstab = std::isfinite(h) ? h : std::numeric_limits<double>::max();
     if (s.opt_.cfl * h < s.opt_.min_dt) {
       std::ostringstream os;
@@ -142,7 +151,7 @@ struct ImexIntegrator::Impl {
     try {
       if (!im->load(yv, im->cp, t)) return 1;
       s.pb_.coefficients(im->cp, t, im->coef_p);
-      im->prec.setup(im->coef_p.Dx, im->coef_p.Dz);
+      im->prec.setup(im->coef_p.Dx, im->coef_p.Dz, s.pb_.rate_weight);
       *jcur = SUNTRUE;
       return 0;
     } catch (...) {
@@ -169,6 +178,12 @@ ImexIntegrator::ImexIntegrator(TransportProblem problem, ImexOptions options)
   if (!(opt_.min_dt > 0.0) || !(opt_.max_dt >= opt_.min_dt))
     throw InputError("continuum time steps: need 0 < min_dt <= max_dt");
   if (!(opt_.cfl > 0.0 && opt_.cfl <= 0.5)) throw InputError("continuum transport: cfl must be in (0, 0.5]");
+  if (!pb_.rate_weight.empty()) {
+    if (pb_.rate_weight.size() != pb_.grid.size())
+      throw std::logic_error("ImexIntegrator: rate_weight needs one value per cell");
+    for (double w : pb_.rate_weight)
+      if (!(w > 0.0) || !std::isfinite(w)) throw std::logic_error("ImexIntegrator: rate_weight must be finite and > 0");
+  }
 }
 
 ImexIntegrator::~ImexIntegrator() = default;
@@ -232,7 +247,7 @@ void ImexIntegrator::initialize(double t0, const std::vector<double>& c0) {
       ++im.velocity_evals;
       im.velocity_valid = true;
     }
-    double h0 = std::min(opt_.max_dt, op_.explicit_stable_dt(uw_, im.coef_e.segregation_rate(), opt_.cfl));
+    double h0 = std::min(opt_.max_dt, op_.explicit_stable_dt(uw_, im.coef_e.segregation_rate(), opt_.cfl, pb_.rate_weight));
     if (opt_.initial_dt > 0.0) h0 = std::min(h0, opt_.initial_dt);
     if (std::isfinite(h0) && (opt_.initial_dt > 0.0 || h0 < opt_.max_dt))
       check_flag(ARKStepSetInitStep(im.mem, std::max(h0, opt_.min_dt)), "ARKStepSetInitStep");

@@ -82,7 +82,8 @@ void TransportOperator::diffusion_rhs(const std::vector<double>& c, const std::v
     }
 }
 
-double TransportOperator::explicit_stable_dt(const FaceVelocity& uw, const std::vector<double>& ws, double cfl) const {
+double TransportOperator::explicit_stable_dt(const FaceVelocity& uw, const std::vector<double>& ws, double cfl,
+                                             const std::vector<double>& weight) const {
   const int nx = g_.nx, nz = g_.nz;
   const double idx = 1.0 / g_.dx(), idz = 1.0 / g_.dz();
   double rate = 0.0;
@@ -94,6 +95,7 @@ double TransportOperator::explicit_stable_dt(const FaceVelocity& uw, const std::
       if (!uw.w.empty()) r += std::max(std::fabs(uw.w[fb]), std::fabs(uw.w[ft])) * idz;
       const double sb = k == 0 ? 0.0 : std::fabs(ws[fb]), st = k == nz - 1 ? 0.0 : std::fabs(ws[ft]);
       r += std::max(sb, st) * idz;
+      if (!weight.empty()) r *= weight[g_.index(i, k)];
       rate = std::max(rate, r);
     }
   return rate > 0.0 ? cfl / rate : std::numeric_limits<double>::infinity();

@@ -97,8 +97,8 @@ class Cli : public ::testing::Test {
   TempDir tmp;
 };
 
-const std::vector<std::string> kSubcommands = {"continuum", "dem", "stability", "map", "calibrate",
-                                               "compare",   "analyze", "keys"};
+const std::vector<std::string> kSubcommands = {"continuum", "channel", "dem",     "stability", "map",
+                                               "calibrate", "compare", "analyze", "keys"};
 
 }  // namespace
 

@@ -86,6 +86,7 @@ void add_diagnostics_keys(Schema& s); // [diagnostics]
 void add_continuum_keys(Schema& s);   // [continuum], [continuum.model]
 void add_dem_keys(Schema& s);         // [dem]
 void add_stability_keys(Schema& s);   // [stability]
+void add_channel_keys(Schema& s);     // [channel]
 
 std::string format_value(const Value& v);
 std::string type_name(KeyType t);

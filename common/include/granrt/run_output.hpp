@@ -65,8 +65,9 @@ class RunOutput {
   std::vector<size_t> particle_counts_;
 };
 
-/// Run scripts/plot_run.py on a run directory (if python3 with matplotlib and h5py is available).
+/// Run scripts/<script> (default plot_run.py; GRANRT_PLOT_SCRIPT overrides the path) on a run
+/// directory (if python3 with matplotlib and h5py is available).
 /// Returns false (and says why on stderr) when plotting was not possible.
-bool make_figures(const std::string& run_dir);
+bool make_figures(const std::string& run_dir, const std::string& script = "plot_run.py");
 
 }  // namespace granrt

@@ -30,6 +30,13 @@
 // and every f sums to zero over the cells, so the large-grain volume is conserved to
 // round-off whatever the Newton/GMRES tolerances.
 //
+// Rate weight (TransportProblem::rate_weight, per cell, empty = 1): the integrator then solves
+//   dc/dtau = omega (f_E + f_I)
+// in the variable tau (the steady channel: tau = y along the flow, omega = 1/v(x, z) in s/m,
+// channel_carrier.hpp). Every option with the dimension of time (max_dt, min_dt, fixed_dt,
+// initial_dt) is then in tau units. The conserved quantity becomes sum c / omega (the channel's
+// mass flux sum v c dx dz): y_{n+1} - y_n = h omega sum_j b_j f_j with sum_cells f_j = 0.
+//
 // Coupling with the transverse flow: the velocity callback
 //   void(const std::vector<double>& c, double t, FaceVelocity& uw)
 // is called
@@ -87,6 +94,8 @@ struct TransportProblem {
   bool diffusion = true;                 ///< false: explicit-only (ERK part of the pair)
   VelocityFn velocity;                   ///< empty: no transverse flow
   SourceFn source;                       ///< empty: no source (manufactured solutions only)
+  /// Per-cell rate weight omega > 0 (cells; empty: 1): dc/dtau = omega (f_E + f_I), see above.
+  std::vector<double> rate_weight;
 };
 
 struct IntegratorStats {

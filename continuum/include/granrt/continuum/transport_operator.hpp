@@ -31,6 +31,9 @@
 // segregation flux (|dF/dc-| = |ws| (1 - c+), |dF/dc+| = |ws| c-); for a c-dependent
 // w_s (duan, asymmetric laws) |dF/dc| <= |ws| + |dws/dc|/4, which the closure coefficients
 // pass as ws_rate (transport_coefficients.hpp). explicit_stable_dt() returns cfl / rate.
+// With a per-cell rate weight omega (dc/dtau = omega (E + I), e.g. the channel's tau = y and
+// omega = 1/v: channel_carrier.hpp) the forward-Euler update of cell j is a convex combination
+// when dtau omega_j rate_j <= 1/2, so the bound uses max_cells(omega_j rate_j).
 #include <vector>
 
 #include "granrt/continuum/face_velocity.hpp"
@@ -57,7 +60,9 @@ class TransportOperator {
   /// cfl / max_cells(rate) (s), rate as in the condition above; cfl = 1/2 is the forward-Euler
   /// bound limit, smaller values leave a margin. +inf with no motion.
   /// ws: the per-face segregation rate bound (TransportCoefficients::segregation_rate()).
-  double explicit_stable_dt(const FaceVelocity& uw, const std::vector<double>& ws, double cfl = 0.5) const;
+  /// weight: per-cell rate weight omega (cells; empty = 1), the step is then in tau units.
+  double explicit_stable_dt(const FaceVelocity& uw, const std::vector<double>& ws, double cfl = 0.5,
+                            const std::vector<double>& weight = {}) const;
 
   /// Segregation face flux (m/s) for w_s and the reconstructed states c- (below) and c+ (above).
   static double segregation_flux(double ws, double c_minus, double c_plus) {
