@@ -25,6 +25,16 @@ POSITIONS = [("segregation_y_m", "SI half-way", "tab:blue"), ("onset_y_m", "onse
              ("bands_y_m", "bands", "tab:green")]
 
 
+def lookup(summary, dotted, default=None):
+    """summary.json member by dotted name ("channel.velocity" is summary["channel"]["velocity"])."""
+    v = summary
+    for part in dotted.split("."):
+        if not isinstance(v, dict) or part not in v:
+            return default
+        v = v[part]
+    return v
+
+
 def mark_positions(ax, summary, scale, vertical=True):
     for key, label, colour in POSITIONS:
         y = summary.get(key)
@@ -49,7 +59,7 @@ def main(run):
         ts = {k: h["timeseries"][k][()] for k in h["timeseries"]}
     # Lengths in units of the flow depth H, the natural scale of the pattern.
     yH, xH = y / H, xg / H
-    title = f"{name} (channel, v {summary.get('channel.velocity', '?')})"
+    title = f"{name} (channel, v {lookup(summary, 'channel.velocity', '?')})"
 
     fig, ax = plt.subplots(figsize=(10, 3.2))
     m = ax.pcolormesh(yH, xH, surf.T, shading="nearest", cmap="viridis", vmin=0, vmax=1)
