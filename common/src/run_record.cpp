@@ -24,6 +24,10 @@ RunRecord load_run(const std::string& dir) {
   r.the_case = parse_case_text(read_file(toml_path), toml_path);
   H5File h5((fs::path(dir) / "data.h5").string(), H5File::Mode::Read);
   r.solver = h5.read_string_attribute("/", "solver");
+  if (r.solver == "channel")
+    throw InputError("run directory '" + dir + "' is a steady-channel run (granrt channel): its stations are positions "
+                     "along the flow, not times, and analyze/compare read time histories; its summary.json and "
+                     "figures (scripts/plot_channel.py) are complete (docs/channel.md)");
   r.the_case.name = h5.read_string_attribute("/", "case_name");
   r.series = TimeSeries::from_csv(read_file((fs::path(dir) / "timeseries.csv").string()));
   if (r.solver == "stability" && !r.series.has("lateral_rms") && r.series.has("linear_amplitude")) {

@@ -88,6 +88,11 @@ TEST(Channel, UniformSpeedEqualsPeriodicRunAtTEqualsYOverV) {
   EXPECT_LE(worst, rtol);
   EXPECT_GT(si_change, 0.1);  // the state changed a lot along the channel: the comparison is not trivial
   EXPECT_GT(s.at("si.plateau").num, 0.05);
+  // analyze/compare read time histories: a channel run is refused, its summary left as it is.
+  const std::string analyze = "'" + std::string(GRANRT_BINARY) + "' analyze '" + ch.string() + "' > /dev/null 2>&1";
+  const int st = std::system(analyze.c_str());
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 2);
+  EXPECT_EQ(summary(ch).at("solver").str, "channel");
   fs::remove_all(base);
 }
 
