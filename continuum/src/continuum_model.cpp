@@ -30,6 +30,12 @@ ClosureCoefficients::Switches switches(const ContinuumModel& m, const Case& c) {
 // The closures and the flow see the base flow only when the model needs it (as without the
 // caller's extra request), so a channel run and a continuum run of one case solve one problem.
 std::shared_ptr<const BaseFlow> used_base(const ContinuumModel& m) { return m.need_base ? m.base : nullptr; }
+
+// Built just before the transverse flow, whose Stokes solver needs PETSc (initialised here, once).
+std::shared_ptr<ClosureCoefficients> make_closures(const ContinuumModel& m, const Case& c) {
+  PetscSession::ensure_initialized();
+  return std::make_shared<ClosureCoefficients>(m.grid, m.material, m.calibration, used_base(m), switches(m, c));
+}
 }  // namespace
 
 ContinuumModel::ContinuumModel(const Case& c, const std::vector<std::string>& petsc_args, bool always_base)
@@ -43,8 +49,7 @@ ContinuumModel::ContinuumModel(const Case& c, const std::vector<std::string>& pe
       need_base(mu_I || segregation || (diffusion && !constant_D)),
       base(base_flow_if(need_base || always_base, c, calibration, grid, petsc_args)),
       imex(imex_options(c)),
-      closures((PetscSession::ensure_initialized(),
-                std::make_shared<ClosureCoefficients>(grid, material, calibration, used_base(*this), switches(*this, c)))),
+      closures(make_closures(*this, c)),
       flow(c, calibration, grid, used_base(*this), petsc_args) {
   problem.grid = grid;
   problem.coefficients = [cl = closures](const std::vector<double>& cc, double tt, TransportCoefficients& out) {
