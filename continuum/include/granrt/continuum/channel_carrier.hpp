@@ -20,7 +20,8 @@
 // applied (a floor would change the conserved flux): a cell with v <= 0 or a non-finite v is an
 // InputError naming the slope key. The smallest v sets the march's explicit step,
 // dy <= cfl v_min dz / (w_s + w) (transport_operator.hpp), so the cost grows like v_mean / v_min.
-// Cost: one base-flow evaluation.
+// Cost: one base-flow evaluation. Run: `granrt channel CASE.toml --set channel.velocity=uniform|profile`
+// (channel_run.hpp); tests: tests/continuum/test_channel_weight.cpp, test_channel.cpp.
 #include <string>
 #include <vector>
 

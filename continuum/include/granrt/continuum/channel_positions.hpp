@@ -15,7 +15,8 @@
 //                bands are carried downstream unchanged.
 // Crossings are interpolated linearly between stations (diag::detect_onset). Every position is
 // empty when it is not reached within the channel.
-// Cost: O(stations nx).
+// Cost: O(stations nx). Reported in summary.json by `granrt channel` (channel_run.hpp); tested on
+// synthetic stations in tests/continuum/test_channel_positions.cpp.
 #include <optional>
 #include <vector>
 

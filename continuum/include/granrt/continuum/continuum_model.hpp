@@ -12,6 +12,7 @@
 //   problem     the TransportProblem handed to ImexIntegrator: closures + flow
 //   imex        ImexOptions from [continuum] (rtol, atol, steps, coupling)
 // Cost: building it is O(nx nz) plus the Stokes solver's set-up; the solves happen in the integrator.
+// Use: ContinuumModel m(c, petsc_args); ImexIntegrator integ(m.problem, m.imex); integ.initialize(t0, c0);
 #include <memory>
 #include <string>
 #include <vector>
