@@ -166,10 +166,10 @@ int run_channel(const Case& c, const RunOptions& opt) {
       Json fail = Json::object();
       fail["solver"] = std::string("channel");
       fail["case"] = c.name;
-      fail["failed"] = std::string(e.what());
+      fail["failed"] = std::string(e.what()) + " (t is y along the channel, m)";
       fail["last_station_y_m"] = station_y.back();
       out.finish(fail, false);
-      throw;
+      throw RunError(std::string("channel march: ") + e.what() + " (the integrator's t is y along the channel, m)");
     }
     record(y, integ.state());
     progress.update(y, static_cast<double>(integ.stats().steps),
