@@ -431,6 +431,37 @@ void FullBaseFlow::compute(const std::vector<double>& c, BaseFlowState& out) con
     if (!ok) why = "from the previous solution: " + why + "; from the column solution: " + why2;
   }
   if (!ok) {
+    // Continuation in the lateral heterogeneity: c_s = <c>_x + s (c - <c>_x) for s = 0, 1/4, ..., 1
+    // (the last stage c itself), each Newton warm-started from the stage before, the first from
+    // the column solution of the x-uniform <c>_x, which is its 2D solution. A strongly
+    // heterogeneous c (the grains' noise of a short box) can stall Newton from the column
+    // solution of c itself.
+    s.rep.retried = true;
+    const int nx = s.grid.nx;
+    std::vector<double> row_mean(static_cast<size_t>(s.grid.nz), 0.0), cs(c.size());
+    for (size_t j = 0; j < c.size(); ++j) row_mean[j / static_cast<size_t>(nx)] += c[j] / nx;
+    std::vector<double> guess;
+    std::string why3;
+    bool ok3 = true;
+    constexpr int kStages = 4;
+    for (int stage = 0; stage <= kStages && ok3; ++stage) {
+      const double w = static_cast<double>(stage) / kStages;
+      for (size_t j = 0; j < c.size(); ++j) {
+        const double cm = row_mean[j / static_cast<size_t>(nx)];
+        cs[j] = stage == kStages ? c[j] : cm + w * (c[j] - cm);
+      }
+      s.column.compute(cs, s.col);
+      for (size_t j = 0; j < c.size(); ++j) s.dbar_cell[j] = s.m.d_bar(cs[j]);
+      s.build(cs);
+      ok3 = s.solve(stage == 0 ? s.col.v : guess, v, why3);
+      guess = v;
+    }
+    if (ok3)
+      ok = true;
+    else
+      why += "; by continuation from the laterally averaged c: " + why3;
+  }
+  if (!ok) {
     s.v_prev.clear();  // do not warm-start from a failed iterate
     throw RunError("full base flow (PETSc SNES, -base_ options): Newton did not converge: " + why +
                    " (grid " + std::to_string(s.grid.nx) + " x " + std::to_string(s.grid.nz) + ")");

@@ -329,3 +329,37 @@ TEST(FullBaseFlow, CaseSelectsItAndTheCliRunsIt) {
             1);
   std::filesystem::remove_all(out);
 }
+
+// A strongly heterogeneous composition, like the grains' noise of a 10 d long box (cell c
+// uniform in [0.05, 0.95]): Newton from the column solution of c stalls past its 50 iterations;
+// the continuation from the laterally averaged c (retried) reaches the same solution as a
+// Newton allowed 400 iterations, to its tolerance, and the residual meets the tolerance.
+TEST(FullBaseFlow, HeterogeneousCompositionConvergesByContinuation) {
+  const Material m = study_material();
+  const double H = 20 * m.d_small, W = 80 * m.d_small;
+  Grid g{64, 16, W, H};
+  std::vector<double> c(g.size());
+  uint64_t state = 12345;
+  for (auto& x : c) {  // a fixed LCG: the test does not depend on a library's random engine
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    x = 0.05 + 0.9 * static_cast<double>(state >> 11) / 9007199254740992.0;
+  }
+  Packing pk;
+  FullBaseFlow full(g, m, MuOfI{}, pk);
+  BaseFlowState s;
+  ASSERT_NO_THROW(full.compute(c, s));
+  const FullBaseFlowReport rep = full.report();
+  std::printf("[heterogeneous] retried %d, last Newton %d, total %ld in %ld solves, residual %.2e\n", rep.retried,
+              rep.newton_iterations, rep.total_newton_iterations, rep.solves, rep.residual);
+  EXPECT_TRUE(rep.retried);  // the plain cold start did not converge in 50 iterations
+  EXPECT_LE(rep.residual, FullBaseFlowOptions{}.atol);
+  FullBaseFlowOptions patient;
+  patient.max_iterations = 400;
+  FullBaseFlow slow(g, m, MuOfI{}, pk, 0.5, patient);
+  BaseFlowState s2;
+  ASSERT_NO_THROW(slow.compute(c, s2));
+  EXPECT_FALSE(slow.report().retried);
+  const double vmax = *std::max_element(s2.v.begin(), s2.v.end());
+  EXPECT_LT(max_abs_diff(s.v, s2.v), 1e-6 * vmax);
+  for (double v : s.v) ASSERT_TRUE(std::isfinite(v));
+}

@@ -62,7 +62,9 @@
 // profile of the top half cell); eta as eta_out above; I = I_theta (the uniform column value).
 // Cost: compute() warm-starts Newton from the previous solution (the first call starts from the
 // column solution) and returns a cached state when c is bitwise unchanged. A failed solve is retried
-// once from the column solution; failing again is a RunError (never a NaN field).
+// from the column solution, then by continuation from the laterally averaged c to c in 4 steps
+// (a strongly heterogeneous c can stall Newton from the column guess); failing again is a
+// RunError (never a NaN field).
 // Calls on one object are serialised by an internal mutex (the cache and warm start are shared state).
 #include <memory>
 #include <string>
@@ -84,7 +86,7 @@ struct FullBaseFlowReport {
   int newton_iterations = 0;     ///< last solve
   double residual = 0.0;         ///< last solve: ||R||_2 / sqrt(N), scaled residual
   double seconds = 0.0;          ///< last solve, wall
-  bool retried = false;          ///< last solve needed the restart from the column solution
+  bool retried = false;          ///< last solve needed the restart from the column solution or the continuation
   long solves = 0;               ///< total SNES solves
   long cached = 0;               ///< total compute() calls answered from the cache
   long total_newton_iterations = 0;
