@@ -37,6 +37,9 @@ const std::vector<CommandSpec>& commands() {
       {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--window SECONDS] [--out DIR] [--force]",
        "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table with differences, figures.",
        {"--allow-different", "--time", "--window", "--out", "--force"}, 2, -1},
+      {"apriori", "granrt apriori RUN_DIR [--set KEY=VALUE]... [--window SECONDS] [--every SECONDS] [--out DIR] [--force] [--quiet] [-- PETSC_OPTIONS]",
+       "A priori test: the continuum's Stokes response and tendencies evaluated on the states of a DEM run (docs/a-priori.md).",
+       {"--set", "--window", "--every", "--out", "--force", "--quiet", "--"}, 1, 1},
       {"analyze", "granrt analyze RUN_DIR",
        "Recompute summary.json and figures of a run directory from its stored data.",
        {"--quiet"}, 1, 1},
@@ -86,7 +89,11 @@ std::string command_help(const CommandSpec& c) {
   if (has("--plan")) os << "  --plan               with --suite: print the planned runs as granrt dem command lines and exit\n";
   if (has("--allow-different")) os << "  --allow-different    compare runs of different physical cases (named keys differ) anyway\n";
   if (has("--time")) os << "  --time t|strain      time axis of the figures: t (s) or the accumulated base strain (mean downslope speed / H)\n";
-  if (has("--window")) os << "  --window SECONDS     time window of the averaged rolls and bands and of the windowed growth rates (default 5 s)\n";
+  if (has("--window") && c.name == "apriori")
+    os << "  --window SECONDS     length of each test interval (default 2.5 s)\n";
+  else if (has("--window"))
+    os << "  --window SECONDS     time window of the averaged rolls and bands and of the windowed growth rates (default 5 s)\n";
+  if (has("--every")) os << "  --every SECONDS      spacing of the test intervals' starts (default: the window, back to back)\n";
   if (has("--fit")) os << "  --fit LIST           closures to fit from these runs: rheology,diffusion,segregation (default all)\n";
   if (has("--base")) os << "  --base CALIBRATION   with --fit: the calibration (default, study or a file) the other closures come from\n";
   if (has("--law")) os << "  --law LABEL          write this segregation law (e.g. fan/d_bar/inertial) instead of the AICc choice\n";
@@ -233,7 +240,12 @@ Args parse(int argc, char** argv) {
       }
       else if (s == "--window") {
         a.window_s = parse_number("--window", need_value(s));
+        a.window_given = true;
         if (!(a.window_s > 0)) throw InputError("--window " + std::to_string(a.window_s) + ": must be > 0 (seconds)");
+      }
+      else if (s == "--every") {
+        a.every_s = parse_number("--every", need_value(s));
+        if (!(a.every_s > 0)) throw InputError("--every " + std::to_string(a.every_s) + ": must be > 0 (seconds)");
       }
       else if (s == "--method") {
         a.method = need_value(s);

@@ -29,7 +29,9 @@ struct Args {
   double until_s = -1;                  ///< calibrate --until SECONDS (< 0: not given)
   bool allow_different = false;         ///< compare: runs of different physical cases
   std::string time_axis = "t";          ///< compare: figure time axis, t | strain
-  double window_s = 5.0;                ///< compare: window of the averaged rolls and bands (s)
+  double window_s = 5.0;                ///< compare: window of the averaged rolls and bands (s); apriori: interval
+  bool window_given = false;            ///< --window was on the command line
+  double every_s = 0;                   ///< apriori: spacing of the intervals (s; 0 = the window)
   std::string engine = "builtin";       ///< dem: builtin | lammps
   int np = 1;                           ///< dem --engine lammps: MPI ranks of lmp
   std::string launcher;                 ///< dem --engine lammps: command prefix (default "mpirun -np NP" when NP > 1)

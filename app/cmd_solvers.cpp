@@ -11,6 +11,7 @@
 #include "granrt/calibration/calibrate_runs.hpp"
 #include "granrt/calibration/calibration_suite.hpp"
 #include "granrt/calibration/segregation_fit.hpp"
+#include "granrt/continuum/a_priori_test.hpp"
 #include "granrt/continuum/calibration_file.hpp"
 #include "granrt/case.hpp"
 #include "granrt/continuum/channel_run.hpp"
@@ -92,6 +93,13 @@ int map(const cli::Args& a) {
     if (failed > 0) std::cerr << "granrt map: " << failed << " point(s) failed; reasons in " << mo.out_dir << "/map.csv\n";
   }
   return 0;
+}
+
+int apriori(const cli::Args& a) {
+  continuum::APrioriOptions o;
+  o.window_s = a.window_given ? a.window_s : 2.5;
+  o.every_s = a.every_s;
+  return continuum::run_a_priori(a.positional.at(0), a.sets, o, a.run);
 }
 
 int calibrate(const cli::Args& a) {

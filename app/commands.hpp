@@ -11,5 +11,6 @@ int map(const cli::Args& a);
 int calibrate(const cli::Args& a);
 int compare(const cli::Args& a);
 int analyze(const cli::Args& a);
+int apriori(const cli::Args& a);
 int keys(const cli::Args& a);
 }  // namespace granrt::cmd

@@ -38,6 +38,7 @@ static int dispatch(int argc, char** argv) {
   if (a.command == "calibrate") return cmd::calibrate(a);
   if (a.command == "compare") return cmd::compare(a);
   if (a.command == "analyze") return cmd::analyze(a);
+  if (a.command == "apriori") return cmd::apriori(a);
   if (a.command == "keys") return cmd::keys(a);
   throw InputError("unknown subcommand '" + a.command + "'");
 }

@@ -84,6 +84,55 @@ Field map_by_solid_volume(const Field& c, const Field& phi, const Grid& target) 
   return out;
 }
 
+Field sample_by_solid_height(const Field& f, const Field& phi, double f_bottom, double f_top) {
+  const Grid& g = phi.grid;
+  const Grid& t = f.grid;
+  if (phi.v.size() != g.size() || f.v.size() != t.size() || g.nx < 1 || g.nz < 1 || t.nx < 1 || t.nz < 1)
+    throw std::invalid_argument("sample_by_solid_height: empty or inconsistent grid");
+  if (std::fabs(t.W - g.W) > 1e-9 * std::max(t.W, g.W))
+    throw std::invalid_argument("sample_by_solid_height: source width " + std::to_string(g.W) + " m differs from " +
+                                std::to_string(t.W) + " m");
+  Field out(g);
+  const bool nearest_bottom = std::isnan(f_bottom), nearest_top = std::isnan(f_top);
+  std::vector<double> column(static_cast<size_t>(t.nz));
+  for (int i = 0; i < g.nx; ++i) {
+    // f along the flow-depth coordinate at this source column's x (periodic linear in x).
+    const double s = g.x(i) / t.dx() - 0.5;
+    const int i0 = static_cast<int>(std::floor(s));
+    const double wx = s - i0;
+    const int a = ((i0 % t.nx) + t.nx) % t.nx, b = (a + 1) % t.nx;
+    for (int m = 0; m < t.nz; ++m) column[static_cast<size_t>(m)] = (1 - wx) * f(a, m) + wx * f(b, m);
+    if (nearest_bottom) f_bottom = column.front();
+    if (nearest_top) f_top = column.back();
+    double total = 0;
+    for (int k = 0; k < g.nz; ++k) {
+      const double p = phi(i, k);
+      if (!(p >= 0) || !std::isfinite(p))
+        throw std::invalid_argument("sample_by_solid_height: phi(" + std::to_string(i) + ", " + std::to_string(k) +
+                                    ") = " + std::to_string(p) + " is not a solid fraction");
+      total += p * g.dz();
+    }
+    if (!(total > 0)) throw std::invalid_argument("sample_by_solid_height: source column " + std::to_string(i) + " holds no grains");
+    double below = 0;
+    for (int k = 0; k < g.nz; ++k) {
+      const double zeta = std::min(1.0, (below + 0.5 * phi(i, k) * g.dz()) / total);
+      below += phi(i, k) * g.dz();
+      const double q = zeta * t.nz - 0.5;  // position among f's cell centres
+      double v;
+      if (zeta >= 1.0) v = f_top;
+      else if (q < 0) v = f_bottom + (column.front() - f_bottom) * zeta / (0.5 / t.nz);
+      else if (q >= t.nz - 1) v = column.back() + (f_top - column.back()) * (zeta - (t.nz - 0.5) / t.nz) / (0.5 / t.nz);
+      else {
+        const int m = static_cast<int>(std::floor(q));
+        const double wz = q - m;
+        v = (1 - wz) * column[static_cast<size_t>(m)] + wz * column[static_cast<size_t>(m + 1)];
+      }
+      out(i, k) = v;
+    }
+  }
+  return out;
+}
+
 double solid_large_fraction(const Field& c, const Field& phi) {
   double num = 0, den = 0;
   for (size_t n = 0; n < c.v.size(); ++n) {

@@ -33,6 +33,18 @@ namespace granrt::diag {
 /// without grains or on mismatched grids.
 Field map_by_solid_volume(const Field& c, const Field& phi, const Grid& target);
 
+/// The inverse direction: a field f given on a flow-depth grid (0 <= z <= H, no voids) sampled
+/// at the cell centres of the source grid of phi (a DEM or LAMMPS run's lab-frame grid), each
+/// source cell at the solid-volume height fraction of its centre,
+///     zeta(i, k) = [S(z_k - dz/2) + phi(i, k) dz / 2] / S_tot(i),
+/// the same correspondence map_by_solid_volume uses. Linear in zeta between f's cell centres
+/// zeta_m = (m + 1/2) / nz_f, with f = f_bottom at zeta = 0 and f_top at zeta = 1 (e.g. 0 and 0
+/// for a streamfunction of walls that no flow crosses; NaN: f's nearest cell value, e.g. the
+/// tangential velocity at a free-slip top); periodic linear in x between f's
+/// cell centres. Cells above the bed (zeta = 1) get f_top. Throws std::invalid_argument on
+/// a column without grains or grids of different widths.
+Field sample_by_solid_height(const Field& f, const Field& phi, double f_bottom, double f_top);
+
 /// Total large-grain fraction of the solids of a (c, phi) state: sum phi c / sum phi.
 double solid_large_fraction(const Field& c, const Field& phi);
 
