@@ -82,7 +82,9 @@ std::string command_help(const CommandSpec& c) {
           "                       SLURM job script into --out, runs `lmp` there and turns its dumps into the run directory\n"
           "  --np N               MPI ranks of lmp (--engine lammps; launched with `mpirun -np N` unless --launcher)\n"
           "  --launcher CMD       command prefix for lmp, e.g. \"mpirun -np 8\" or \"srun\" (--engine lammps)\n"
-          "  --prepare-only       write the deck and job script, do not run (--engine lammps)\n";
+          "  --prepare-only       write the deck and job script, do not run (--engine lammps)\n"
+          "  (--engine lammps --restart DIR/restart.granrt.a|b --out DIR continues the LAMMPS run in DIR from that\n"
+          "   restart file with DIR/in.granrt.continue and imports all its dumps)\n";
   if (has("--vary")) os << "  --vary KEY=A:B:N     vary a numeric case key over N values from A to B (repeat for 2D maps)\n";
   if (has("--method")) os << "  --method M           linear (stability analysis per point) or nonlinear (continuum per point)\n";
   if (has("--suite")) os << "  --suite CASE.toml    run the DEM calibration suite for the materials of CASE, then fit\n";
@@ -290,9 +292,11 @@ Args parse(int argc, char** argv) {
     throw InputError("granrt dem: --restart and --export-lammps are exclusive");
   if (a.engine != "lammps" && (a.np != 1 || !a.launcher.empty() || a.prepare_only))
     throw InputError("granrt dem: --np, --launcher and --prepare-only go with --engine lammps");
-  if (a.engine == "lammps" && (!a.run.restart.empty() || !a.run.export_lammps.empty()))
-    throw InputError("granrt dem --engine lammps: --restart and --export-lammps are for the built-in engine "
+  if (a.engine == "lammps" && !a.run.export_lammps.empty())
+    throw InputError("granrt dem --engine lammps: --export-lammps is for the built-in engine "
                      "(--engine lammps --prepare-only writes the deck)");
+  if (a.engine == "lammps" && !a.run.restart.empty() && a.prepare_only)
+    throw InputError("granrt dem --engine lammps: --restart continues a LAMMPS run; --prepare-only writes a new deck");
   return a;
 }
 

@@ -68,6 +68,9 @@ void write_job_script(const Case& c, const fs::path& dir, int np, const std::str
     << "set -euo pipefail\n"
     << "cd \"${SLURM_SUBMIT_DIR:-.}\"\n"
     << "srun " << lmp << " -in in.granrt -log log.lammps -screen none\n"
+    << "# To continue from the newer restart file instead (a job that hit its time limit):\n"
+    << "#   srun " << lmp << " -in in.granrt.continue -var restart_file $(ls -t restart.granrt.* | head -1) "
+       "-log log.continue.lammps -screen none\n"
     << "granrt analyze .\n";
   write_file_atomic((dir / "job.slurm").string(), s.str());
   fs::permissions(dir / "job.slurm", fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
@@ -93,9 +96,29 @@ int dem_with_lammps(const Case& c, const cli::Args& a) {
       throw InputError("granrt dem --engine lammps: launcher '" + first + "' not found" +
                        (first == "mpirun" ? std::string(" (Debian package openmpi-bin)") : std::string("")));
   }
-  // 1. The deck and the job script.
-  dem::export_lammps(c, dir, a.run.force);
-  write_job_script(c, dir, a.np, lmp_name);
+  // 1. The deck and the job script; or, with --restart, the run directory's own continuation deck.
+  std::string deck = "in.granrt", log = "log.lammps", vars;
+  if (!a.run.restart.empty()) {
+    if (a.run.out_dir.empty())
+      throw InputError("granrt dem --engine lammps --restart: give the LAMMPS run directory as --out");
+    for (const char* f : {"in.granrt.continue", "case.resolved.toml"})
+      if (!fs::is_regular_file(fs::path(dir) / f))
+        throw InputError("granrt dem --engine lammps --restart: " + dir + " has no " + f +
+                         " (not a LAMMPS run directory written by granrt dem --engine lammps)");
+    const Case there = load_case((fs::path(dir) / "case.resolved.toml").string());
+    const std::vector<std::string> not_physics = {"run.", "title", "description"};
+    if (there.hash(not_physics) != c.hash(not_physics))
+      throw InputError("granrt dem --engine lammps --restart: " + dir + " holds another case than " + c.name +
+                       " (case.resolved.toml differs in its physical keys)");
+    const fs::path file = fs::absolute(a.run.restart);
+    if (!fs::is_regular_file(file)) throw InputError("--restart " + a.run.restart + ": no such LAMMPS restart file");
+    deck = "in.granrt.continue";
+    log = "log.continue.lammps";
+    vars = " -var restart_file " + quoted(file.string());
+  } else {
+    dem::export_lammps(c, dir, a.run.force);
+    write_job_script(c, dir, a.np, lmp_name);
+  }
   if (a.prepare_only) {
     if (!a.run.quiet)
       std::cout << "granrt dem: LAMMPS deck and job script in " << dir << " (run `sbatch job.slurm` there, or `"
@@ -105,14 +128,14 @@ int dem_with_lammps(const Case& c, const cli::Args& a) {
   }
   // 2. Run LAMMPS in the run directory.
   const std::string cmd = "cd " + quoted(dir) + " && " + (launcher.empty() ? "" : launcher + " ") + quoted(lmp_name) +
-                          " -in in.granrt -log log.lammps -screen none > lmp.stdout 2>&1";
+                          " -in " + deck + vars + " -log " + log + " -screen none > lmp.stdout 2>&1";
   if (!a.run.quiet) std::cout << "granrt dem: running LAMMPS in " << dir << ": " << cmd << "\n" << std::flush;
   const int st = std::system(cmd.c_str());
   const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   if (code != 0) {
-    const fs::path log = fs::exists(fs::path(dir) / "log.lammps") ? fs::path(dir) / "log.lammps" : fs::path(dir) / "lmp.stdout";
+    const fs::path lf = fs::exists(fs::path(dir) / log) ? fs::path(dir) / log : fs::path(dir) / "lmp.stdout";
     throw RunError("LAMMPS failed (exit " + std::to_string(code) + ") in " + dir + "; the last lines of " +
-                   log.filename().string() + ":" + log_tail(log, 15));
+                   lf.filename().string() + ":" + log_tail(lf, 15));
   }
   // 3. Its dumps as a run directory.
   dem::import_lammps_run(dir, a.run.quiet);

@@ -68,6 +68,7 @@ LammpsDeckOptions lammps_deck_options(const Case& c) {
   LammpsDeckOptions o;
   o.t_end = c.real("run.t_end");
   o.output_interval = c.real("run.output_interval");
+  o.restart_interval = c.real("run.checkpoint_interval");
   o.skin = kLammpsSkinOverD * c.real("material.d_small");
   o.neighbor_style = kLammpsNeighborStyle;
   return o;
@@ -83,6 +84,7 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
   const long long nsteps = steps_of(o.t_end, dt);
   const long long every = std::max(1LL, steps_of(o.output_interval, dt));
   const long long thermo = o.thermo_interval > 0 ? o.thermo_interval : every;
+  const long long restart_every = o.restart_interval > 0 ? std::max(1LL, steps_of(o.restart_interval, dt)) : 0;
   const double skin = o.skin > 0 ? o.skin : kLammpsSkinOverD * p.species[kSmall].diameter;
   const bool settle = o.settle;
   // The flow's gravity: the engine's (a prepared engine), or the slope's (a placed engine,
@@ -92,6 +94,59 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
   if (!(gmag > 0)) throw InputError("LAMMPS export: the engine has no gravity set (call prepare() first)");
   const LammpsBox box = export_box(e);
   const LammpsData data = lammps_data_of(e, box);
+
+  // The pieces both decks carry (in.granrt and the continuation in.granrt.continue): a LAMMPS
+  // restart file holds the particles, the pair history and the timestep, not the pair
+  // coefficients, the neighbour settings, the fixes, variables or dumps.
+  auto neighbour_lines = [&](Text& t) {
+    t("neighbor %.17g %s\n", skin, o.neighbor_style.c_str());
+    t("neigh_modify delay 0 every 1 check yes exclude type 3 3\n");
+  };
+  auto pair_lines = [&](Text& t) {
+    t("pair_style granular\n");
+    for (int a = 0; a < kNumSpecies; ++a)
+      for (int b = a; b < kNumSpecies; ++b) {
+        // Base-base pairs are excluded from the neighbour list; LAMMPS still needs a
+        // coefficient: the small-base one (never evaluated).
+        const PairCoefficient& q = (a == kBase && b == kBase) ? p.coefficients(kSmall, kBase) : p.coefficients(a, b);
+        t("pair_coeff %d %d %s%s\n", lammps_type(static_cast<std::int8_t>(a)), lammps_type(static_cast<std::int8_t>(b)),
+          granular_model(q).c_str(), (a == kBase && b == kBase) ? "  # excluded" : "");
+      }
+  };
+  auto floor_and_integration_lines = [&](Text& t) {
+    if (p.floor) {
+      t("# Flat frictional floor at the base's centre plane, felt by moving particles only.\n");
+      t("fix floor_small small wall/gran granular %s zplane 0.0 NULL\n",
+        granular_model(p.coefficients(kSmall, kBase)).c_str());
+      t("fix floor_large large wall/gran granular %s zplane 0.0 NULL\n",
+        granular_model(p.coefficients(kLarge, kBase)).c_str());
+    }
+    t("fix integrate flow nve/sphere  # the base is never integrated: frozen\n\n");
+    t("thermo_style custom step time atoms ke cpu\nthermo_modify norm no\nthermo %lld\n", thermo);
+  };
+  auto tilted_gravity_line = [&](Text& t) {
+    t("fix gravity flow gravity %.17g vector %.17g %.17g %.17g\n", gmag, g[0] / gmag, g[1] / gmag, g[2] / gmag);
+  };
+  // The outputs and restart files of the flow run; `first`: also dump the step it starts at.
+  auto flow_output_lines = [&](Text& t, bool first) {
+    if (o.dumps) {
+      // The outputs of `granrt dem`: steps round(k T / dt), k = 1, 2, ..., and the last step (not
+      // every round(T / dt) steps, which drifts from them and can miss t_end): the next output
+      // after `step` is k = floor((step + 1/2) dt / T) + 1, capped at the last step.
+      const double r = dt / o.output_interval;
+      t("variable granrt_k equal \"round((floor((step + 0.5) * %.17g) + 1) / %.17g)\"\n", r, r);
+      t("variable granrt_next equal \"(step < %lld) * (v_granrt_k - (v_granrt_k > %lld) * (v_granrt_k - %lld)) + "
+        "(step >= %lld) * (step + 1000000000)\"\n",
+        nsteps, nsteps, nsteps, nsteps);
+      t("dump granrt all custom 1 dump.granrt.* id type radius x y z vx vy vz\n");
+      t("dump_modify granrt format float %%.17g sort id first %s every v_granrt_next\n", first ? "yes" : "no");
+    }
+    if (restart_every > 0) {
+      t("# Restart files every %lld steps (run.checkpoint_interval), the newest two kept (a, b alternate);\n", restart_every);
+      t("# continue with in.granrt.continue (granrt dem CASE --engine lammps --out DIR --restart DIR/restart.granrt.a|b).\n");
+      t("restart %lld restart.granrt.a restart.granrt.b\n", restart_every);
+    }
+  };
 
   Text d;
   d("# granrt %s -> LAMMPS (29 Sep 2021, GRANULAR package): case '%s', seed %lld\n", granrt::kVersionString,
@@ -114,30 +169,14 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
   d("group flow type 1 2\ngroup small type 1\ngroup large type 2\ngroup base type 3\n\n");
   d("# Neighbour list: skin %.17g m (%.3g d), rebuilt when any particle moved more than skin/2\n", skin,
     skin / p.species[kSmall].diameter);
-  d("neighbor %.17g %s\n", skin, o.neighbor_style.c_str());
-  d("neigh_modify delay 0 every 1 check yes exclude type 3 3\n\n");
+  neighbour_lines(d);
+  d("\n");
   d("# Linear spring-dashpot + Cundall-Strack spring with Coulomb limit, per species pair\n");
   d("# (t_c = %.6g s, e = %.6g at nominal masses; base = infinite mass). Absolute damping.\n", p.contact_time,
     p.restitution);
-  d("pair_style granular\n");
-  for (int a = 0; a < kNumSpecies; ++a)
-    for (int b = a; b < kNumSpecies; ++b) {
-      // Base-base pairs are excluded from the neighbour list; LAMMPS still needs a
-      // coefficient: the small-base one (never evaluated).
-      const PairCoefficient& q = (a == kBase && b == kBase) ? p.coefficients(kSmall, kBase) : p.coefficients(a, b);
-      d("pair_coeff %d %d %s%s\n", lammps_type(static_cast<std::int8_t>(a)), lammps_type(static_cast<std::int8_t>(b)),
-        granular_model(q).c_str(), (a == kBase && b == kBase) ? "  # excluded" : "");
-    }
+  pair_lines(d);
   d("\ntimestep %.17g\n", dt);
-  if (p.floor) {
-    d("# Flat frictional floor at the base's centre plane, felt by moving particles only.\n");
-    d("fix floor_small small wall/gran granular %s zplane 0.0 NULL\n",
-      granular_model(p.coefficients(kSmall, kBase)).c_str());
-    d("fix floor_large large wall/gran granular %s zplane 0.0 NULL\n",
-      granular_model(p.coefficients(kLarge, kBase)).c_str());
-  }
-  d("fix integrate flow nve/sphere  # the base is never integrated: frozen\n\n");
-  d("thermo_style custom step time atoms ke cpu\nthermo_modify norm no\nthermo %lld\n", thermo);
+  floor_and_integration_lines(d);
   if (settle) {
     const long long check = Engine::kSettleCheckSteps, lo = e.settle_min_steps(), hi = e.settle_max_steps();
     d("# Settling, as granrt's preparation: untilted gravity on the moving particles (the base feels none),\n");
@@ -154,20 +193,9 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
     d("print \"granrt-settling-steps $(step)\"\n\n");
   }
   d("# Gravity tilted by theta = %.6g deg in the y-z plane; the base feels none.\n", p.theta * 180.0 / std::numbers::pi);
-  d("fix gravity flow gravity %.17g vector %.17g %.17g %.17g\n", gmag, g[0] / gmag, g[1] / gmag, g[2] / gmag);
+  tilted_gravity_line(d);
   d("reset_timestep 0  # t = 0: the instant granrt tilted gravity\n");
-  if (o.dumps) {
-    // The outputs of `granrt dem`: steps round(k T / dt), k = 1, 2, ..., and the last step (not
-    // every round(T / dt) steps, which drifts from them and can miss t_end): the next output
-    // after `step` is k = floor((step + 1/2) dt / T) + 1, capped at the last step.
-    const double r = dt / o.output_interval;
-    d("variable granrt_k equal \"round((floor((step + 0.5) * %.17g) + 1) / %.17g)\"\n", r, r);
-    d("variable granrt_next equal \"(step < %lld) * (v_granrt_k - (v_granrt_k > %lld) * (v_granrt_k - %lld)) + "
-      "(step >= %lld) * (step + 1000000000)\"\n",
-      nsteps, nsteps, nsteps, nsteps);
-    d("dump granrt all custom 1 dump.granrt.* id type radius x y z vx vy vz\n");
-    d("dump_modify granrt format float %%.17g sort id first yes every v_granrt_next\n");
-  }
+  flow_output_lines(d, true);
   if (o.trace_steps > 0) {
     d("# Per-step trace of the first %lld steps (cross-check)\n", o.trace_steps);
     d("variable trace_next equal \"step + 1 + (step >= %lld) * 1000000000\"\n", o.trace_steps);
@@ -176,10 +204,29 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
   }
   d("run %lld  # t_end = %.17g s\n", nsteps, o.t_end);
 
+  // The continuation: the flow run from a restart file of it, to the same last step.
+  Text r;
+  r("# granrt %s -> LAMMPS: continuation of in.granrt (case '%s', seed %lld) from one of its restart files.\n",
+    granrt::kVersionString, c.name.c_str(), static_cast<long long>(p.seed));
+  r("# Run from this directory: lmp -in in.granrt.continue -var restart_file restart.granrt.a (or .b: the newer).\n");
+  r("# The restart file holds the particles, the timestep and the pair springs (fix NEIGH_HISTORY); LAMMPS\n");
+  r("# 29 Sep 2021 writes no state of fix wall/gran, so the springs of grains touching the floor restart at\n");
+  r("# zero (docs/performance-dem.md: a kick of ~1e-5 m/s to those few grains).\n");
+  r("variable restart_file index restart.granrt.a\n");
+  r("read_restart ${restart_file}\n");
+  r("comm_modify vel yes\n");
+  neighbour_lines(r);
+  pair_lines(r);
+  floor_and_integration_lines(r);
+  tilted_gravity_line(r);
+  flow_output_lines(r, false);
+  r("run %lld upto  # t_end = %.17g s\n", nsteps, o.t_end);
+
   fs::create_directories(dir);
   write_file_atomic((fs::path(dir) / "data.granrt").string(),
                     format_lammps_data(data, "granrt particles (atom_style sphere) for in.granrt"));
   write_file_atomic((fs::path(dir) / "in.granrt").string(), d.str());
+  write_file_atomic((fs::path(dir) / "in.granrt.continue").string(), r.str());
   write_file_atomic((fs::path(dir) / "case.resolved.toml").string(), c.to_toml());
 }
 
@@ -206,7 +253,8 @@ void export_lammps(const Case& c, const std::string& dir, bool force) {
   // Stale LAMMPS output would be mixed into `granrt analyze DIR`.
   for (const auto& f : fs::directory_iterator(dir)) {
     const std::string n = f.path().filename().string();
-    if (n.rfind("dump.granrt.", 0) == 0 || n == "dump.trace" || n == "log.lammps") fs::remove(f.path());
+    if (n.rfind("dump.granrt.", 0) == 0 || n.rfind("restart.granrt.", 0) == 0 || n == "dump.trace" || n == "log.lammps")
+      fs::remove(f.path());
   }
   write_lammps_deck(e, c, dir, o);
 }

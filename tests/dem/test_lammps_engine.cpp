@@ -6,6 +6,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -118,4 +121,77 @@ TEST_F(LammpsEngine, AnUnfinishedRunIsImportedUpToItsLastCompleteDump) {
   const auto b = run_granrt(tmp.string(), {"analyze", "run"});
   EXPECT_EQ(b.status, 2) << b.err;
   EXPECT_NE(b.err.find(dumps[0].filename().string()), std::string::npos) << b.err;
+}
+
+namespace {
+
+// `id type radius x y z vx vy vz` rows of a dump.granrt.* file, in id order (the deck sorts).
+std::vector<std::vector<double>> dump_rows(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::vector<double>> rows;
+  bool atoms = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("ITEM: ATOMS", 0) == 0) {
+      atoms = true;
+      continue;
+    }
+    if (!atoms || line.empty()) continue;
+    std::istringstream ls(line);
+    std::vector<double> r;
+    for (double x; ls >> x;) r.push_back(x);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+}  // namespace
+
+// A LAMMPS run continued from one of its restart files (in.granrt.continue) carries on with the
+// pair springs: 10 steps after the restart its grains are where the uninterrupted run has them,
+// up to the floor's springs (LAMMPS stores no state of fix wall/gran: a kick of ~5e-6 m/s to the
+// few grains touching the floor). A continuation with every spring at zero (from a data file)
+// is off by 1.5e-2 m/s at the same step, 3000 times more (docs/performance-dem.md).
+TEST_F(LammpsEngine, ARestartedRunContinuesWithItsSprings) {
+  // dt = 6e-6 s: restart files every 6667 steps (0.04 s), the last step 6677 (t_end 0.04006 s).
+  std::string text = demtest::tiny_case(0.04006, 0.02);
+  text.replace(text.find("checkpoint_wall_s = 0"), 21, "checkpoint_wall_s = 0\ncheckpoint_interval = 0.04");
+  std::ofstream(tmp / "restart.toml") << text;
+  auto r = run_granrt(tmp.string(), {"dem", "restart.toml", "--engine", "lammps", "--out", "whole", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  ASSERT_TRUE(fs::exists(tmp / "whole/restart.granrt.a"));
+  ASSERT_TRUE(fs::exists(tmp / "whole/in.granrt.continue"));
+  ASSERT_TRUE(fs::exists(tmp / "whole/dump.granrt.6677"));
+  // The same run stopped at its restart step: its later dump and run-directory files removed.
+  fs::copy(tmp / "whole", tmp / "continued", fs::copy_options::recursive);
+  for (const char* f : {"dump.granrt.6677", "data.h5", "summary.json", "timeseries.csv"}) fs::remove(tmp / "continued" / f);
+  r = run_granrt(tmp.string(), {"dem", "restart.toml", "--engine", "lammps", "--out", "continued", "--restart",
+                                "continued/restart.granrt.a", "--quiet"});
+  ASSERT_EQ(r.status, 0) << r.err << r.out;
+  EXPECT_TRUE(fs::exists(tmp / "continued/log.continue.lammps"));
+  const auto a = dump_rows(tmp / "whole/dump.granrt.6677"), b = dump_rows(tmp / "continued/dump.granrt.6677");
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GT(a.size(), 100u);
+  double dx = 0, dv = 0, vmax = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    for (int j = 0; j < 3; ++j) {
+      dx = std::max(dx, std::fabs(a[i][3 + j] - b[i][3 + j]));
+      dv = std::max(dv, std::fabs(a[i][6 + j] - b[i][6 + j]));
+      vmax = std::max(vmax, std::fabs(a[i][6 + j]));
+    }
+  EXPECT_LT(dv, 1e-4) << "max |dv| " << dv << " m/s of max |v| " << vmax;
+  EXPECT_LT(dx, 1e-8) << "max |dx| " << dx << " m";
+  // The continued directory is one complete run: all its outputs imported, not interrupted.
+  const auto rows = demtest::csv_cells(testsupport::slurp(tmp / "continued/timeseries.csv"));
+  EXPECT_EQ(rows.size(), 5u);  // header + t = 0, 0.02, 0.04, 0.04006 s
+  EXPECT_EQ(testsupport::slurp(tmp / "continued/summary.json").find("\"interrupted\": true"), std::string::npos);
+  // Bad input: no LAMMPS run directory, another case, no such restart file; --restart with --prepare-only.
+  fs::create_directories(tmp / "empty");
+  EXPECT_EQ(run_granrt(tmp.string(), {"dem", "restart.toml", "--engine", "lammps", "--out", "empty", "--restart",
+                                      "whole/restart.granrt.a", "--quiet"}).status, 2);
+  EXPECT_EQ(run_granrt(tmp.string(), {"dem", "restart.toml", "--engine", "lammps", "--out", "continued", "--restart",
+                                      "continued/restart.granrt.a", "--set", "material.density_ratio=2", "--quiet"}).status, 2);
+  EXPECT_EQ(run_granrt(tmp.string(), {"dem", "restart.toml", "--engine", "lammps", "--out", "continued", "--restart",
+                                      "continued/no-such-file", "--quiet"}).status, 2);
+  EXPECT_EQ(run_granrt(tmp.string(), {"dem", "restart.toml", "--engine", "lammps", "--out", "continued", "--restart",
+                                      "continued/restart.granrt.a", "--prepare-only"}).status, 2);
 }

@@ -20,7 +20,14 @@
 //   fix gravity g (0, sin theta, -cos theta) on the moving particles; fix nve/sphere;
 //   timestep = granrt's dt; reset_timestep 0 at t = 0; dump.granrt.* at granrt's own output
 //   steps round(k T / dt) and the last step round(t_end / dt) (a dump_modify every variable)
-//   with `id type radius x y z vx vy vz`; run to t_end.
+//   with `id type radius x y z vx vy vz`; restart files restart.granrt.a / .b (alternating) every
+//   run.checkpoint_interval; run to t_end.
+//   DIR/in.granrt.continue continues the flow run from one of those restart files to the same
+//   last step (lmp -in in.granrt.continue -var restart_file restart.granrt.a; its dumps start
+//   after the restart step). The restart file carries the pair springs (fix NEIGH_HISTORY);
+//   LAMMPS 29 Sep 2021 stores no state of fix wall/gran, so the springs of the few grains touching
+//   the floor restart at zero (measured on the tiny case: 5 grains, velocity kick 5e-6 m/s against
+//   1.5e-2 m/s when every spring restarts at zero, as from a data file).
 //
 // What the deck starts from. A data file carries no pair history, so LAMMPS starts any
 // exported state with every tangential spring at zero. export_lammps therefore exports the
@@ -58,6 +65,8 @@ struct LammpsDeckOptions {
   /// id x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz (cross-check test).
   long long trace_steps = 0;
   bool dumps = true;            ///< false: no dump.granrt.* (benchmark runs)
+  /// s between LAMMPS restart files restart.granrt.a / .b (alternating); 0: none.
+  double restart_interval = 0;
   long long thermo_interval = 0;  ///< steps between thermo lines (0: every output interval)
   /// true: the exported state is granrt's placement at rest (Engine::place()); the deck first
   /// settles it as Engine::prepare() does (untilted gravity, stopped at the first multiple of
@@ -72,10 +81,11 @@ struct LammpsDeckOptions {
 inline constexpr double kLammpsSkinOverD = 0.1;
 inline constexpr const char* kLammpsNeighborStyle = "bin";
 
-/// Deck options from the case: run.t_end, run.output_interval, the tuned neighbour setting.
+/// Deck options from the case: run.t_end, run.output_interval, run.checkpoint_interval (restart
+/// files), the tuned neighbour setting.
 LammpsDeckOptions lammps_deck_options(const Case& c);
 
-/// Write DIR/in.granrt, DIR/data.granrt and DIR/case.resolved.toml for the engine's
+/// Write DIR/in.granrt, DIR/in.granrt.continue, DIR/data.granrt and DIR/case.resolved.toml for the engine's
 /// current particles (taken as t = 0 of the LAMMPS run). DIR must exist.
 void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, const LammpsDeckOptions& o);
 
