@@ -22,7 +22,8 @@
 //         rolls of each run's transverse flow averaged over a window (--window, 5 s) of its field snapshots
 //         and counted above 5 times the noise of that average (windowed_rolls.hpp), with the
 //         bands of its windowed c_bar (windowed_bands.hpp) and the free surface over the bands
-//         (free_surface.hpp: band dip and correlation with c_bar): rows in the quantity table, the full
+//         (free_surface.hpp: band dip and correlation with c_bar) and the convective flux of large
+//         grains (convective_flux.hpp): rows in the quantity table, the full
 //         reports under "convection" in compare.json, and rolls.csv along each run.
 // Step 6. Figures (scripts/plot_compare.py): SI(t) and A(t) overlaid, space-time diagrams side
 //         by side on one colour scale, c(x, z) with transverse velocity at matched times (onset,
@@ -196,6 +197,14 @@ void add_convection_rows(std::ostringstream& md, Json& diffs, const std::vector<
        [&](const ConvectionAt& c) {
          return c.surface.snapshots > 0 ? std::optional<double>(c.surface.correlation) : std::nullopt;
        }},
+      {"convective_flux_m2_s", "convective flux of large grains, depth-integrated (m²/s; < 0: carried down)", false,
+       [&](const ConvectionAt& c) {
+         return c.flux.snapshots > 0 ? std::optional<double>(c.flux.integral_m2_s) : std::nullopt;
+       }},
+      {"convective_flux_standard_error_m2_s", "its standard error over the window's snapshots (m²/s)", false,
+       [&](const ConvectionAt& c) {
+         return c.flux.noise_known ? std::optional<double>(c.flux.integral_standard_error_m2_s) : std::nullopt;
+       }},
       {"snapshots", "flow snapshots in the window", false,
        [&](const ConvectionAt& c) { return std::optional<double>(c.rolls.snapshots); }},
   };
@@ -240,7 +249,7 @@ std::string rolls_csv(const std::vector<RunRecord>& runs, const std::vector<RunC
   std::ostringstream os;
   os << "run,t_s,snapshots,roll_count,max_strength_m2_s,max_strength_noise_m2_s,strongest_candidate_m2_s,"
         "strongest_candidate_noise_m2_s,flow_rms_m_s,flow_standard_error_m_s,band_count,surface_band_dip_m,"
-        "surface_band_dip_standard_error_m,surface_correlation\n";
+        "surface_band_dip_standard_error_m,surface_correlation,convective_flux_m2_s,convective_flux_standard_error_m2_s\n";
   for (size_t j = 0; j < runs.size(); ++j)
     for (size_t q = 0; q < conv[j].along.size(); ++q) {
       const auto& r = conv[j].along[q];
@@ -258,6 +267,11 @@ std::string rolls_csv(const std::vector<RunRecord>& runs, const std::vector<RunC
       if (sf.noise_known) os << sf.band_dip_standard_error_m;
       os << ",";
       if (sf.snapshots > 0) os << sf.correlation;
+      os << ",";
+      const auto& fx = conv[j].along_flux[q];
+      if (fx.snapshots > 0) os << fx.integral_m2_s;
+      os << ",";
+      if (fx.noise_known) os << fx.integral_standard_error_m2_s;
       os << "\n";
     }
   return os.str();

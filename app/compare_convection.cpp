@@ -18,23 +18,30 @@ std::vector<MatchedTime> matched_times(const Json& s, double reference_t_last_s)
 
 RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime>& times, const diag::NoiseWindow& window) {
   RunConvection c;
-  const auto snaps = read_field_snapshots(run.dir, {"u", "w"});
-  std::vector<const diag::Field*> u, w;
+  // One read of the snapshots: c, phi, u, w and the surface (runs without a flow in their
+  // snapshots still have c and phi for the surface).
+  auto snaps = read_field_snapshots(run.dir, {"c", "phi", "u", "w"}, {"surface_height"});
+  c.has_flow = !snaps.empty();
+  if (!c.has_flow) snaps = read_field_snapshots(run.dir, {"c", "phi"}, {"surface_height"});
+  const bool particles = run.solver == "dem" || run.solver == "lammps";
+  std::vector<const diag::Field*> u, w, cf, phi;
   for (const auto& s : snaps) {
+    if (!c.has_flow) break;
     c.snapshot_times.push_back(s.t_s);
     u.push_back(&s.fields.at("u"));
     w.push_back(&s.fields.at("w"));
+    cf.push_back(&s.fields.at("c"));
+    // The continuum's z is the flow depth and its flow incompressible: no solid-fraction weight.
+    phi.push_back(particles ? &s.fields.at("phi") : nullptr);
   }
-  c.has_flow = !snaps.empty();
   std::vector<const std::vector<double>*> rows;
   for (const auto& r : run.spacetime.rows()) rows.push_back(&r);
   // The free surface: the snapshots' own /surface_height; DEM and LAMMPS snapshots written
   // without it have their surface in phi.
   std::vector<std::vector<double>> heights, c_bars;
   {
-    const bool particles = run.solver == "dem" || run.solver == "lammps";
     const double H = run.the_case.length_m("geometry.H");
-    for (const auto& s : read_field_snapshots(run.dir, {"c", "phi"}, {"surface_height"})) {
+    for (const auto& s : snaps) {
       std::vector<double> h;
       if (const auto it = s.profiles.find("surface_height"); it != s.profiles.end())
         h = it->second;
@@ -61,7 +68,10 @@ RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime
   for (const auto& m : times) {
     ConvectionAt a;
     a.when = m;
-    if (c.has_flow) a.rolls = diag::windowed_rolls(c.snapshot_times, u, w, m.t_s, ro);
+    if (c.has_flow) {
+      a.rolls = diag::windowed_rolls(c.snapshot_times, u, w, m.t_s, ro);
+      a.flux = diag::windowed_convective_flux(c.snapshot_times, cf, w, phi, m.t_s, window);
+    }
     a.bands = bands_at(m.t_s);
     a.surface = surface_at(m.t_s);
     c.at.push_back(std::move(a));
@@ -75,6 +85,7 @@ RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime
       if (c.along.empty() || r.window.members != c.along.back().window.members) {
         c.along_bands.push_back(bands_at(r.window.mean_time_s));
         c.along_surface.push_back(surface_at(r.window.mean_time_s));
+        c.along_flux.push_back(diag::windowed_convective_flux(c.snapshot_times, cf, w, phi, r.window.mean_time_s, window));
         c.along.push_back(std::move(r));
       }
       if (t >= t1 || t1 - t0 <= window.width_s) break;
@@ -167,6 +178,14 @@ Json convection_json(const RunConvection& c, const diag::NoiseWindow& window) {
     e["rolls"] = rolls_json(a.rolls);
     e["bands"] = bands_json(a.bands);
     e["surface"] = surface_json(a.surface);
+    Json f = Json::object();
+    f["snapshots"] = a.flux.snapshots;
+    f["integral_m2_s"] = a.flux.snapshots > 0 ? Json(a.flux.integral_m2_s) : Json(nullptr);
+    f["integral_standard_error_m2_s"] = a.flux.noise_known ? Json(a.flux.integral_standard_error_m2_s) : Json(nullptr);
+    Json prof = Json::array();
+    for (double x : a.flux.profile_m_s) prof.push_back(x);
+    f["profile_m_s"] = prof;
+    e["convective_flux"] = f;
     at.push_back(e);
   }
   j["at"] = at;

@@ -3,12 +3,14 @@
 // transverse flow and bands of the window-averaged c_bar with their noise (shared diagnostics
 // windowed_rolls.hpp, windowed_bands.hpp), and the free surface over the bands
 // (free_surface.hpp: the snapshots' /surface_height, or for DEM and LAMMPS snapshots written
-// without it the surface found from their phi), at the times the comparison matches runs at
+// without it the surface found from their phi) and the convective flux of large grains
+// (convective_flux.hpp), at the times the comparison matches runs at
 // (the reference's onset, SI peak and end) and along the whole run for rolls.csv.
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "granrt/diagnostics/convective_flux.hpp"
 #include "granrt/diagnostics/free_surface.hpp"
 #include "granrt/diagnostics/windowed_bands.hpp"
 #include "granrt/diagnostics/windowed_rolls.hpp"
@@ -31,6 +33,7 @@ struct ConvectionAt {
   diag::WindowedRollReport rolls;  ///< snapshots == 0 when the run has no flow snapshots there
   diag::WindowedBandReport bands;  ///< rows == 0 when the run has no c_bar rows there
   diag::WindowedSurface surface;   ///< snapshots == 0 when the run has no surface there
+  diag::WindowedConvectiveFlux flux;  ///< convective flux of large grains (snapshots == 0 without flow)
 };
 
 struct RunConvection {
@@ -40,6 +43,7 @@ struct RunConvection {
   std::vector<diag::WindowedRollReport> along;  ///< windows centred every T/2 over the snapshots
   std::vector<diag::WindowedBandReport> along_bands;
   std::vector<diag::WindowedSurface> along_surface;
+  std::vector<diag::WindowedConvectiveFlux> along_flux;
   std::vector<double> surface_times;  ///< s, snapshots with a surface height
 };
 
