@@ -555,7 +555,8 @@ TEST_F(Cli, CompareReportsTheSurfaceOverBands) {
   EXPECT_NEAR(d["convection.end.surface_band_dip_m"]->at("difference").num, -2 * dip, 1e-12);
   EXPECT_NEAR(d["convection.end.surface_band_dip_m"]->at("relative_difference").num, 2.0, 1e-9);  // -2 dip / abs(dip)
   const std::string csv = slurp(tmp / "cmp/rolls.csv");
-  EXPECT_TRUE(contains(csv, "surface_band_dip_m,surface_band_dip_standard_error_m,surface_correlation\n")) << csv;
+  EXPECT_TRUE(contains(csv, "surface_band_dip_m,surface_band_dip_standard_error_m,surface_correlation,"
+                            "convective_flux_m2_s,convective_flux_standard_error_m2_s\n")) << csv;
   // Runs without a surface (no phi, no /surface_height) report none.
   testsupport::SyntheticFlow none{0.0, 2, 0.0, 3};
   testsupport::write_synthetic_run(tmp / "runC", "same", {}, 1.0, &none);
