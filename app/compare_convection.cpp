@@ -18,22 +18,32 @@ std::vector<MatchedTime> matched_times(const Json& s, double reference_t_last_s)
 
 RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime>& times, const diag::NoiseWindow& window) {
   RunConvection c;
-  // One read of the snapshots: c, phi, u, w and the surface (runs without a flow in their
-  // snapshots still have c and phi for the surface).
-  auto snaps = read_field_snapshots(run.dir, {"c", "phi", "u", "w"}, {"surface_height"});
-  c.has_flow = !snaps.empty();
-  if (!c.has_flow) snaps = read_field_snapshots(run.dir, {"c", "phi"}, {"surface_height"});
+  // One read of the snapshots when they hold c, phi, u and w (every DEM, LAMMPS and continuum
+  // snapshot); otherwise the flow and the composition from the snapshots that have them.
+  std::vector<FieldSnapshot> snaps = read_field_snapshots(run.dir, {"c", "phi", "u", "w"}, {"surface_height"});
+  const bool complete = !snaps.empty();
+  std::vector<FieldSnapshot> flow_only;
+  if (!complete) {
+    flow_only = read_field_snapshots(run.dir, {"u", "w"});
+    snaps = read_field_snapshots(run.dir, {"c", "phi"}, {"surface_height"});
+  }
+  const std::vector<FieldSnapshot>& flow_snaps = complete ? snaps : flow_only;
+  c.has_flow = !flow_snaps.empty();
   const bool particles = run.solver == "dem" || run.solver == "lammps";
   std::vector<const diag::Field*> u, w, cf, phi;
-  for (const auto& s : snaps) {
-    if (!c.has_flow) break;
+  for (const auto& s : flow_snaps) {
     c.snapshot_times.push_back(s.t_s);
     u.push_back(&s.fields.at("u"));
     w.push_back(&s.fields.at("w"));
+    if (!complete) continue;
     cf.push_back(&s.fields.at("c"));
     // The continuum's z is the flow depth and its flow incompressible: no solid-fraction weight.
     phi.push_back(particles ? &s.fields.at("phi") : nullptr);
   }
+  auto flux_at = [&](double t) {
+    return complete ? diag::windowed_convective_flux(c.snapshot_times, cf, w, phi, t, window)
+                    : diag::WindowedConvectiveFlux{};
+  };
   std::vector<const std::vector<double>*> rows;
   for (const auto& r : run.spacetime.rows()) rows.push_back(&r);
   // The free surface: the snapshots' own /surface_height; DEM and LAMMPS snapshots written
@@ -70,7 +80,7 @@ RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime
     a.when = m;
     if (c.has_flow) {
       a.rolls = diag::windowed_rolls(c.snapshot_times, u, w, m.t_s, ro);
-      a.flux = diag::windowed_convective_flux(c.snapshot_times, cf, w, phi, m.t_s, window);
+      a.flux = flux_at(m.t_s);
     }
     a.bands = bands_at(m.t_s);
     a.surface = surface_at(m.t_s);
@@ -85,7 +95,7 @@ RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime
       if (c.along.empty() || r.window.members != c.along.back().window.members) {
         c.along_bands.push_back(bands_at(r.window.mean_time_s));
         c.along_surface.push_back(surface_at(r.window.mean_time_s));
-        c.along_flux.push_back(diag::windowed_convective_flux(c.snapshot_times, cf, w, phi, r.window.mean_time_s, window));
+        c.along_flux.push_back(flux_at(r.window.mean_time_s));
         c.along.push_back(std::move(r));
       }
       if (t >= t1 || t1 - t0 <= window.width_s) break;
