@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "granrt/continuum/petsc_session.hpp"
-#include "granrt/continuum/stokes_solver.hpp"
+#include "granrt/continuum/stokes/petsc_session.hpp"
+#include "granrt/continuum/stokes/stokes_solver.hpp"
 
 using namespace granrt::continuum;
 

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "granrt/case.hpp"
-#include "granrt/continuum/instability_map.hpp"
+#include "granrt/continuum/maps/instability_map.hpp"
 #include "granrt/continuum/stability/base_state.hpp"
 #include "granrt/continuum/stability/column_model.hpp"
 #include "granrt/continuum/stability/dispersion.hpp"

@@ -7,5 +7,5 @@ target_link_libraries(granrt_continuum PUBLIC granrt_common PRIVATE granrt_warni
 target_link_libraries(granrt_continuum PUBLIC PkgConfig::PETSC granrt_sundials Eigen3::Eigen)
 target_link_libraries(granrt_continuum PUBLIC OpenMP::OpenMP_CXX)
 # calibration/default.toml is found through this definition in the source tree
-# (and relative to the executable otherwise; see calibration_file.hpp).
+# (and relative to the executable otherwise; see closures/calibration_file.hpp).
 target_compile_definitions(granrt_continuum PRIVATE GRANRT_CALIBRATION_SOURCE_DIR="${CMAKE_SOURCE_DIR}/calibration")

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <string>
 
-#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
 #include "granrt/errors.hpp"
 
 using namespace granrt::continuum;

@@ -3,7 +3,7 @@
 
 usage: plot_map.py MAP_DIR
 
-Reads MAP_DIR/map.h5 (written by continuum/src/instability_map.cpp):
+Reads MAP_DIR/map.h5 (written by continuum/src/maps/instability_map.cpp):
   /axis0[, /axis1]  varied values (attribute "key")
   /ok, /unstable, /onset_time_s (-1 = none), /wavelength_over_H (-1 = none),
   /growth_rate_max_per_s        arrays of shape (n1, n0) for 2D maps (slowest first), (n0,) for 1D

@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
 
 namespace granrt::calibration {
 

@@ -26,7 +26,7 @@
 #include "granrt/continuum/closures/mu_of_i.hpp"
 #include "granrt/continuum/closures/packing.hpp"
 #include "granrt/continuum/closures/segregation_velocity.hpp"
-#include "granrt/continuum/material.hpp"
+#include "granrt/continuum/closures/material.hpp"
 #include "granrt/h5_file.hpp"
 #include "granrt/timeseries.hpp"
 #include "granrt/transverse_forcing.hpp"

@@ -11,7 +11,7 @@
 #include <set>
 
 #include "granrt/calibration/calibration_suite.hpp"
-#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
 #include "granrt/errors.hpp"
 #include "synthetic_dem_run.hpp"
 

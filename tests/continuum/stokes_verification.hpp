@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "granrt/continuum/staggered_grid.hpp"
-#include "granrt/continuum/stokes_flow.hpp"
+#include "granrt/continuum/stokes/staggered_grid.hpp"
+#include "granrt/continuum/stokes/stokes_flow.hpp"
 
 namespace granrt::continuum::testing {
 

@@ -1,4 +1,4 @@
-// The a priori test of the continuum on another run's states (continuum/a_priori_test.hpp).
+// The a priori test of the continuum on another run's states (continuum/drivers/a_priori_test.hpp).
 // A continuum run tested against itself must give what it is: its flow is the continuum's
 // Stokes response to its own c (mobility ratio 1, correlation 1) and the continuum integrated
 // from its states continues it (its own rates, to the integrator's tolerance). A run whose
@@ -12,7 +12,7 @@
 #include <string>
 
 #include "granrt/case.hpp"
-#include "granrt/continuum/a_priori_test.hpp"
+#include "granrt/continuum/drivers/a_priori_test.hpp"
 #include "granrt/diagnostics/field.hpp"
 #include "granrt/diagnostics/solid_volume_map.hpp"
 #include "granrt/errors.hpp"

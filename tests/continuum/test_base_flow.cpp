@@ -5,9 +5,9 @@
 #include <numbers>
 
 #include "granrt/case.hpp"
-#include "granrt/continuum/base_flow.hpp"
-#include "granrt/continuum/calibration_file.hpp"
-#include "granrt/continuum/transport_coefficients.hpp"
+#include "granrt/continuum/base_flow/base_flow.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
+#include "granrt/continuum/transport/transport_coefficients.hpp"
 #include "granrt/errors.hpp"
 
 using namespace granrt::continuum;

@@ -6,7 +6,7 @@
 #include <regex>
 #include <sstream>
 
-#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
 #include "granrt/errors.hpp"
 
 using namespace granrt::continuum;

@@ -1,4 +1,4 @@
-// The downstream positions of the steady channel (channel_positions.hpp) on synthetic station data
+// The downstream positions of the steady channel (channel/channel_positions.hpp) on synthetic station data
 // whose answers are known: a linear rise of SI to a plateau, a lateral mode switched on between two
 // stations, and a band pattern that changes once before it is carried downstream unchanged.
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <numbers>
 #include <vector>
 
-#include "granrt/continuum/channel_positions.hpp"
+#include "granrt/continuum/channel/channel_positions.hpp"
 
 using granrt::continuum::channel_positions;
 

@@ -1,5 +1,5 @@
-// The pieces the steady channel adds to the shared transport machinery (channel_carrier.hpp,
-// imex_integrator.hpp rate weight, diffusion_preconditioner.hpp):
+// The pieces the steady channel adds to the shared transport machinery (channel/channel_carrier.hpp,
+// transport/imex_integrator.hpp rate weight, transport/diffusion_preconditioner.hpp):
 //  - the weighted line preconditioner solves (I - gamma diag(omega) L) x = r exactly when the
 //    factorisation is exact (one column; or no vertical diffusion), for omega varying per cell;
 //  - the weighted explicit step limit is the unweighted one with each cell's rate times omega;
@@ -11,9 +11,9 @@
 #include <random>
 #include <string>
 
-#include "granrt/continuum/channel_carrier.hpp"
-#include "granrt/continuum/diffusion_preconditioner.hpp"
-#include "granrt/continuum/transport_operator.hpp"
+#include "granrt/continuum/channel/channel_carrier.hpp"
+#include "granrt/continuum/transport/diffusion_preconditioner.hpp"
+#include "granrt/continuum/transport/transport_operator.hpp"
 #include "granrt/errors.hpp"
 
 using namespace granrt::continuum;

@@ -8,7 +8,7 @@
 #include "granrt/continuum/closures/mu_of_i.hpp"
 #include "granrt/continuum/closures/packing.hpp"
 #include "granrt/continuum/closures/segregation_velocity.hpp"
-#include "granrt/continuum/material.hpp"
+#include "granrt/continuum/closures/material.hpp"
 #include "granrt/errors.hpp"
 
 using namespace granrt::continuum;

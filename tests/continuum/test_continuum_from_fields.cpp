@@ -1,5 +1,5 @@
 // A continuum run started from another run's field snapshot (initial.kind = "fields",
-// continuum/initial_condition.hpp): the state is carried over exactly, the run starts at the
+// continuum/transport/initial_condition.hpp): the state is carried over exactly, the run starts at the
 // snapshot's time and continues the source run to the integrator's tolerance; on another grid
 // the amount of large grains is the source's; bad snapshots are refused with exit 2.
 #include <gtest/gtest.h>

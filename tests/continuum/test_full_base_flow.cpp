@@ -12,9 +12,9 @@
 
 #include "continuum_cli_support.hpp"
 #include "granrt/case.hpp"
-#include "granrt/continuum/base_flow.hpp"
-#include "granrt/continuum/calibration_file.hpp"
-#include "granrt/continuum/full_base_flow.hpp"
+#include "granrt/continuum/base_flow/base_flow.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
+#include "granrt/continuum/base_flow/full_base_flow.hpp"
 #include "granrt/errors.hpp"
 
 using namespace granrt::continuum;
@@ -42,7 +42,7 @@ std::vector<double> band(const Grid& g, double half_width) {
 }
 }  // namespace
 
-// x-uniform c: the faces integrate sqrt(p) / m exactly over their intervals (full_base_flow.hpp), so
+// x-uniform c: the faces integrate sqrt(p) / m exactly over their intervals (base_flow/full_base_flow.hpp), so
 // the column solution (exact for piecewise-constant c) solves the discrete problem; what remains is
 // the gammadot_min regularisation, O(gammadot_min^2) (~4e-8 of v(H) at the default factor 1e-5).
 void expect_matches_column(const Grid& g, const Material& m, const Packing& pk, const std::vector<double>& c,
@@ -280,7 +280,7 @@ TEST(FullBaseFlow, NewtonFailureIsARunErrorAndNeverANaN) {
 }
 
 TEST(FullBaseFlow, GammadotRegularisationChangesTheSurfaceSpeedAsEstimated) {
-  // full_base_flow.hpp: delta v(H) / v(H) ~ 6 gammadot_min^2 int dz / gammadot / v(H), 6e-6 at factor 1e-4
+  // base_flow/full_base_flow.hpp: delta v(H) / v(H) ~ 6 gammadot_min^2 int dz / gammadot / v(H), 6e-6 at factor 1e-4
   const Material m = study_material();
   const double H = 20 * m.d_small;
   Grid g{2, 64, H, H};

@@ -1,4 +1,4 @@
-// Initial concentration field (initial_condition.hpp): the seeded noise of both starts.
+// Initial concentration field (transport/initial_condition.hpp): the seeded noise of both starts.
 //
 // 1. Two-layer start: the noise displaces the interface by noise H r(x), r mean-free uniform in
 //    [-1, 1]. The depth average c_bar(x) = 1 - z_i(x)/H then has lateral rms noise/sqrt(3)
@@ -16,7 +16,7 @@
 #include <numeric>
 
 #include "granrt/case.hpp"
-#include "granrt/continuum/initial_condition.hpp"
+#include "granrt/continuum/transport/initial_condition.hpp"
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/errors.hpp"
 

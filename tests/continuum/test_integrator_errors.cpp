@@ -8,7 +8,7 @@
 #include <limits>
 #include <numbers>
 
-#include "granrt/continuum/imex_integrator.hpp"
+#include "granrt/continuum/transport/imex_integrator.hpp"
 #include "granrt/errors.hpp"
 
 using namespace granrt::continuum;

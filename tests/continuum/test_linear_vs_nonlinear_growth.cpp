@@ -3,7 +3,7 @@
 // sigma(k); tolerance 3%).
 //
 // The continuum is assembled from the same library pieces, in the same way, as `granrt continuum`
-// (continuum_run.cpp steps 1 and 3–5: make_base_flow, ClosureCoefficients, TransverseFlow with the
+// (drivers/continuum_run.cpp steps 1 and 3–5: make_base_flow, ClosureCoefficients, TransverseFlow with the
 // PETSc Stokes solve, TransportProblem, ImexIntegrator / ARKODE), so that the initial condition can be
 // the base column plus a small multiple of the linear code's leading eigenfunction:
 //   c(x, z, 0) = c_b(z) + eps Re[c^(z) e^{ikx}],   W = 2 pi / k (one wavelength in the box).
@@ -21,7 +21,7 @@
 //    viscosity, R_rho = 1.5, R_d = 2, H = 20 d) frozen at t* = 35 s: the base column is the stability
 //    code's BaseColumn (the continuum's own FV column scheme) on the continuum's nz cells, integrated to
 //    t*; the linear code is given exactly those cells (PCHIP profile, base flow evaluated on the cells).
-//    The solver holds the base fixed with frozen_base.hpp (dc/dt = F(c) - F(c_b)).
+//    The solver holds the base fixed with transport/frozen_base.hpp (dc/dt = F(c) - F(c_b)).
 // 3. FrozenBase: the frozen-base source alone: the base column at t* = 35 s stays put to round-off
 //    under the full solver, and moves without it.
 //
@@ -41,21 +41,21 @@
 #include <vector>
 
 #include "granrt/case.hpp"
-#include "granrt/continuum/base_flow.hpp"
-#include "granrt/continuum/calibration_file.hpp"
-#include "granrt/continuum/continuum_run.hpp"
-#include "granrt/continuum/frozen_base.hpp"
-#include "granrt/continuum/imex_integrator.hpp"
-#include "granrt/continuum/initial_condition.hpp"
-#include "granrt/continuum/material.hpp"
-#include "granrt/continuum/petsc_session.hpp"
+#include "granrt/continuum/base_flow/base_flow.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
+#include "granrt/continuum/drivers/continuum_run.hpp"
+#include "granrt/continuum/transport/frozen_base.hpp"
+#include "granrt/continuum/transport/imex_integrator.hpp"
+#include "granrt/continuum/transport/initial_condition.hpp"
+#include "granrt/continuum/closures/material.hpp"
+#include "granrt/continuum/stokes/petsc_session.hpp"
 #include "granrt/continuum/stability/base_state.hpp"
 #include "granrt/continuum/stability/column_model.hpp"
 #include "granrt/continuum/stability/dispersion.hpp"
 #include "granrt/continuum/stability/frozen_profiles.hpp"
 #include "granrt/continuum/stability/perturbation_operator.hpp"
-#include "granrt/continuum/transport_coefficients.hpp"
-#include "granrt/continuum/transverse_flow.hpp"
+#include "granrt/continuum/transport/transport_coefficients.hpp"
+#include "granrt/continuum/stokes/transverse_flow.hpp"
 #include "granrt/errors.hpp"
 
 namespace st = granrt::continuum::stability;

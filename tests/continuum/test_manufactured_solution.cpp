@@ -16,7 +16,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "granrt/continuum/imex_integrator.hpp"
+#include "granrt/continuum/transport/imex_integrator.hpp"
 
 using namespace granrt::continuum;
 using granrt::diag::Grid;

@@ -11,7 +11,7 @@
 // which the transport changes only through horizontal fluxes: d/dt int c dz = -d/dx int u c dz = -w(z_i)
 // for a sharp interface (continuity, impermeable walls), i.e. exactly the kinematic condition of the
 // linear theory, independent of how the step is smeared vertically (to O(smear^2)).
-// Linear theory (rt_analytic.hpp, the 8x8 two-layer system): A(t) = A0 exp(sigma t) with
+// Linear theory (stability/rt_analytic.hpp, the 8x8 two-layer system): A(t) = A0 exp(sigma t) with
 //   sigma = 0.07670 drho g b / eta = 0.03835 1/s (fastest-growing mode between no-slip walls,
 //   Turcotte & Schubert: tau_min = 13.04 eta / (drho g b)).
 // The solver's sigma is the least-squares slope of ln A(t) over t = 0..30 s (A grows by e^1.15, still
@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "granrt/continuum/rt_analytic.hpp"
+#include "granrt/continuum/stability/rt_analytic.hpp"
 #include "granrt/h5_file.hpp"
 
 #include "continuum_cli_support.hpp"

@@ -11,7 +11,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "granrt/continuum/imex_integrator.hpp"
+#include "granrt/continuum/transport/imex_integrator.hpp"
 
 using namespace granrt::continuum;
 using granrt::diag::Grid;

@@ -17,9 +17,9 @@
 
 #include "granrt/atomic_file.hpp"
 #include "granrt/case.hpp"
-#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
 #include "granrt/continuum/stability/base_state.hpp"
-#include "granrt/continuum/transport_operator.hpp"
+#include "granrt/continuum/transport/transport_operator.hpp"
 #include "granrt/continuum/stability/linear_map_point.hpp"
 #include "granrt/continuum/stability/stability_analysis.hpp"
 #include "granrt/continuum/stability/stability_run.hpp"

@@ -1,4 +1,4 @@
-// Derived fields of the transverse flow (stokes_flow.hpp): streamfunction, vorticity, centre
+// Derived fields of the transverse flow (stokes/stokes_flow.hpp): streamfunction, vorticity, centre
 // velocity, checked on a solved isoviscous cell flow whose exact solution is psi = C sin(pi x) sin(pi z)
 // (SolCx with equal viscosities: f_z = -sin(pi z) cos(pi x), free slip, C = pi / (2 pi^2)^2).
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "granrt/continuum/stokes_solver.hpp"
+#include "granrt/continuum/stokes/stokes_solver.hpp"
 
 namespace {
 

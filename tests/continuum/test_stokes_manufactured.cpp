@@ -19,7 +19,7 @@
 #include <numbers>
 #include <string>
 
-#include "granrt/continuum/stokes_solver.hpp"
+#include "granrt/continuum/stokes/stokes_solver.hpp"
 #include "stokes_verification.hpp"
 
 namespace {

@@ -22,7 +22,7 @@
 
 #include <cstdio>
 
-#include "granrt/continuum/stokes_solver.hpp"
+#include "granrt/continuum/stokes/stokes_solver.hpp"
 #include "solcx_analytic.hpp"
 #include "stokes_verification.hpp"
 

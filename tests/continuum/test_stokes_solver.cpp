@@ -10,8 +10,8 @@
 #include <cstdio>
 #include <numbers>
 
-#include "granrt/continuum/petsc_session.hpp"
-#include "granrt/continuum/stokes_solver.hpp"
+#include "granrt/continuum/stokes/petsc_session.hpp"
+#include "granrt/continuum/stokes/stokes_solver.hpp"
 #include "granrt/errors.hpp"
 
 namespace {

@@ -9,8 +9,8 @@
 #include <memory>
 #include <numbers>
 
-#include "granrt/continuum/calibration_file.hpp"
-#include "granrt/continuum/imex_integrator.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
+#include "granrt/continuum/transport/imex_integrator.hpp"
 
 using namespace granrt::continuum;
 using granrt::diag::Grid;
@@ -122,7 +122,7 @@ TEST(Transport, ForwardEulerAtTheCflLimitKeepsBoundsExactly) {
 // Adaptive ARKODE runs on the same sharp front. Explicit only (no diffusion): SSPRK(3,3)
 // is a convex combination of forward-Euler steps, so the bound is exact (round-off).
 // IMEX with diffusion: ARK3(2)4L is not SSP; the bound holds to the temporal error, which
-// the error control keeps below atol here (a finding, not a guarantee: see imex_integrator.hpp).
+// the error control keeps below atol here (a finding, not a guarantee: see transport/imex_integrator.hpp).
 TEST(Transport, AdaptiveIntegrationKeepsBoundsOnASharpFront) {
   for (bool diffusion : {false, true}) {
     Grid g{64, 32, 2.0, 1.0};

@@ -2,7 +2,7 @@
 #include "granrt/continuum/stability/base_state.hpp"
 
 #include "granrt/case.hpp"
-#include "granrt/continuum/initial_condition.hpp"
+#include "granrt/continuum/transport/initial_condition.hpp"
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/errors.hpp"
 

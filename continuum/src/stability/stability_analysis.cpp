@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "granrt/case.hpp"
-#include "granrt/continuum/initial_condition.hpp"
+#include "granrt/continuum/transport/initial_condition.hpp"
 #include "granrt/continuum/stability/base_state.hpp"
 #include "granrt/continuum/stability/column_model.hpp"
 #include "granrt/errors.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // Writing a calibration file in exactly the layout of calibration/default.toml
-// (calibration_file.hpp): format, version, name, description; one table per numeric
+// (closures/calibration_file.hpp): format, version, name, description; one table per numeric
 // entry of continuum::calibration_entry_specs() with value, stderr, units (from the
 // spec), source, provenance, fit_range; the [segregation] and [viscosity] switches;
 // plus a [provenance] table (DEM run directories, case names, seeds, granrt version,
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "granrt/continuum/calibration_file.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
 
 namespace granrt::calibration {
 

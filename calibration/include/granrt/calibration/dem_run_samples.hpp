@@ -36,7 +36,7 @@
 #include "granrt/calibration/rheology_fit.hpp"
 #include "granrt/calibration/segregation_fit.hpp"
 #include "granrt/case.hpp"
-#include "granrt/continuum/material.hpp"
+#include "granrt/continuum/closures/material.hpp"
 #include "granrt/timeseries.hpp"
 
 namespace granrt::calibration {

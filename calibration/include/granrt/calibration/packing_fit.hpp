@@ -2,7 +2,7 @@
 // Packing and density of the flowing mixture.
 //
 //   phi(c, I) = phi_s (1 - c) + phi_l c + 4 Delta c (1 - c) + phi_I I      (fitted)
-//   phi(c)    = phi(c, I_ref)  written to the calibration file (packing.hpp has no I):
+//   phi(c)    = phi(c, I_ref)  written to the calibration file (closures/packing.hpp has no I):
 //               phi_small = phi_s + phi_I I_ref, phi_large = phi_l + phi_I I_ref,
 //               mix_excess = Delta, stderr by the covariance of the linear combination
 //   rho*(c)   = rho / rho_small = phi(c) (1 - c + R_rho c)

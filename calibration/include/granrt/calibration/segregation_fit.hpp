@@ -1,7 +1,7 @@
 #pragma once
 // Segregation velocity laws fitted to DEM segregation transients.
 //
-// Convention (segregation_velocity.hpp): flux F = w_s c (1 - c); the large grains move
+// Convention (closures/segregation_velocity.hpp): flux F = w_s c (1 - c); the large grains move
 // relative to the mixture (volume-weighted) with
 //
 //   w_l - w_mix = w_s (1 - c)      and   w_s = w_l - w_small.
@@ -39,7 +39,7 @@
 
 #include "granrt/calibration/least_squares.hpp"
 #include "granrt/continuum/closures/segregation_velocity.hpp"
-#include "granrt/continuum/material.hpp"
+#include "granrt/continuum/closures/material.hpp"
 
 namespace granrt::calibration {
 

@@ -11,7 +11,7 @@
 //     symmetric, so on a sharp top of a packed bed the half-value crossing is the top itself; the
 //     measured surface therefore contains both the flow's dynamic deflection and any difference
 //     in packing between large- and small-rich columns.
-//   Continuum: h(x) = H + the dynamic topography of the flat lid (continuum/dynamic_topography.hpp);
+//   Continuum: h(x) = H + the dynamic topography of the flat lid (continuum/stokes/dynamic_topography.hpp);
 //     the continuum has no packing contribution (its lid is flat and its volume fixed).
 //
 // Surface over bands, from h(x) and the depth-averaged concentration c_bar(x) (same x cells):

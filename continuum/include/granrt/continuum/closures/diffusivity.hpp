@@ -6,7 +6,7 @@
 //
 // kappa_x (across the flow) and kappa_z (normal to the bed) may differ; the DEM
 // measures both (docs/calibration.md). Default kappa = 0.04 for both.
-#include "granrt/continuum/material.hpp"
+#include "granrt/continuum/closures/material.hpp"
 
 namespace granrt::continuum {
 

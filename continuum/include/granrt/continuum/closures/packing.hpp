@@ -12,7 +12,7 @@
 // that rho(c) carry phi(c). The DEM measures phi(c) (docs/calibration.md).
 #include <string>
 
-#include "granrt/continuum/material.hpp"
+#include "granrt/continuum/closures/material.hpp"
 
 namespace granrt::continuum {
 

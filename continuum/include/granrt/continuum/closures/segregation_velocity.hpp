@@ -44,7 +44,7 @@
 // d_bar (as model.md §4 writes it); selectable because the DEM decides.
 #include <string>
 
-#include "granrt/continuum/material.hpp"
+#include "granrt/continuum/closures/material.hpp"
 
 namespace granrt::continuum {
 

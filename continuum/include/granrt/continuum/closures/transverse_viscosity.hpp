@@ -3,7 +3,7 @@
 //
 //   eta_t = factor * eta_secant,   eta_secant = mu(I) p / gammadot          (Pa s)
 //
-// eta_secant is computed by the base flow (base_flow.hpp), regularised near the
+// eta_secant is computed by the base flow (base_flow/base_flow.hpp), regularised near the
 // free surface over `surface_layer` grain diameters. `factor` = 1 is the plain
 // secant viscosity; a DEM transverse-forcing measurement (docs/calibration.md) may set
 // another value.

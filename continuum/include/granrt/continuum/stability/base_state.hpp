@@ -16,8 +16,8 @@
 #include <memory>
 #include <vector>
 
-#include "granrt/continuum/base_flow.hpp"
-#include "granrt/continuum/imex_integrator.hpp"
+#include "granrt/continuum/base_flow/base_flow.hpp"
+#include "granrt/continuum/transport/imex_integrator.hpp"
 #include "granrt/continuum/stability/column_model.hpp"
 #include "granrt/diagnostics/field.hpp"
 

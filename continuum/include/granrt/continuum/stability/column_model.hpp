@@ -21,11 +21,11 @@
 #include <optional>
 #include <string>
 
-#include "granrt/continuum/base_flow.hpp"
-#include "granrt/continuum/calibration_file.hpp"
-#include "granrt/continuum/material.hpp"
-#include "granrt/continuum/staggered_grid.hpp"
-#include "granrt/continuum/transport_coefficients.hpp"
+#include "granrt/continuum/base_flow/base_flow.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
+#include "granrt/continuum/closures/material.hpp"
+#include "granrt/continuum/stokes/staggered_grid.hpp"
+#include "granrt/continuum/transport/transport_coefficients.hpp"
 
 namespace granrt {
 class Case;

@@ -1,5 +1,5 @@
 #pragma once
-// The per-point evaluator of `granrt map --method linear` (instability_map.hpp): the frozen-time
+// The per-point evaluator of `granrt map --method linear` (maps/instability_map.hpp): the frozen-time
 // stability analysis of the point's case at the map resolution (stability.map_n_cheb, map_n_k,
 // map_n_times, map_base_nz), no files written.
 //   unstable              predicted onset within run.t_end (stability_analysis.hpp)
@@ -11,7 +11,7 @@
 #include <string>
 
 #include "granrt/case.hpp"
-#include "granrt/continuum/instability_map.hpp"
+#include "granrt/continuum/maps/instability_map.hpp"
 
 namespace granrt::continuum::stability {
 

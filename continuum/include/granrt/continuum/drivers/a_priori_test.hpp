@@ -1,0 +1,91 @@
+#pragma once
+// A priori test of the continuum on a particle run (`granrt apriori RUN_DIR`): the continuum's
+// closures evaluated on the states of a DEM (or LAMMPS, or another continuum) run itself, term by
+// term, instead of in a run of their own — the "a priori" test of turbulence closures on DNS
+// fields. A full continuum run (a posteriori) that drifts from the DEM cannot say which term is
+// wrong; this can, at any stage of the DEM run (e.g. during the overturn after the onset).
+//
+// For each test interval [t_j, t_j + T] (T = window_s, t_j every every_s over the run's field
+// snapshots with c, phi, u, w):
+//
+// 1. Stokes response (the transverse rheology and buoyancy, model.md §4). For each snapshot n of
+//    the interval, c_n is mapped onto the continuum grid by solid volume (solid_volume_map.hpp)
+//    and the continuum's transverse flow for it is solved (stokes/transverse_flow.hpp: buoyancy
+//    (rho(c) - <rho>) g_z with the calibrated packing, secant mu(I) viscosity of the base flow).
+//    Its velocity (u_C, w_C) is sampled back at the run's cells by solid height
+//    (sample_by_solid_height) and its w scaled by h(x)/H, h the run's free-surface height
+//    (free_surface.hpp): the same streamfunction shape over a dilated depth h has u_D = u_C and
+//    w_D = (h/H) w_C. Projected on the run's own coarse-grained (u_D, w_D) over the cells below
+//    the surface (z < h(x)) — a matched filter, which the grain noise of a snapshot averages out of:
+//        mobility ratio   a = sum_n <v_D,n, v_C,n> / sum_n <v_C,n, v_C,n>,  v = (u, w)
+//        standard error   sd(a_n) / sqrt(N),  a_n = <v_D,n, v_C,n> / <v_C,n, v_C,n>
+//                         (grain fluctuations of snapshots 0.5 s apart are independent)
+//        correlation      r = <v_D, v_C> / (|v_D| |v_C|) of the interval means
+//                         (one snapshot's grain noise hides the rolls: windowed_rolls.hpp)
+//    Velocities, not streamfunctions: the run's psi integrates the grain noise of u up each
+//    column and carries any net lateral drift of the periodic layer (psi = U z), neither of which
+//    the continuum has; a drift U(z) is orthogonal to the continuum's rolls and drops out of a.
+//    The interval-mean psi of both (rolls.hpp; the continuum's scaled by h/H) are written for
+//    the figures.
+//    a = 1: the run's grains move as the continuum's Stokes flow would move them; a > 1: the run
+//    flows a times faster than the continuum for the same density field (the continuum is too
+//    viscous, or its buoyancy too weak, by a); a < 1: the continuum is too mobile. The
+//    transverse-forcing measurement of docs/calibration.md §8 is the same ratio for an imposed
+//    force in a uniform mixture.
+//
+// 2. Tendency (segregation, diffusion and advection together). The continuum is integrated from
+//    the mapped state at t_j over the interval — its own flow, closures and integrator — once as
+//    it is and once without its segregation flux. SI and A = lateral rms of c_bar are measured on
+//    the continuum's states and on the run's mapped snapshots with the same functions
+//    (segregation.hpp, phi of the calibrated packing), at the run's snapshot times, and their
+//    least-squares rates dSI/dt, dA/dt compared. The run without segregation says how much the
+//    segregation holds the stratification against the overturn from that state.
+//
+// A continuum run tested against itself gives a = 1 and the run's own rates (the test of this
+// module, tests/continuum/test_a_priori.cpp).
+//
+// Cost: per snapshot one Stokes solve; per interval two continuum integrations over T.
+#include <string>
+#include <vector>
+
+#include "granrt/case.hpp"
+#include "granrt/diagnostics/field.hpp"
+#include "granrt/run_options.hpp"
+
+namespace granrt::continuum {
+
+struct APrioriOptions {
+  double window_s = 2.5;  ///< T: length of each test interval (s)
+  double every_s = 0;     ///< spacing of the intervals' starts (s); 0: = window_s (back to back)
+};
+
+struct APrioriInterval {
+  double t_begin_s = 0, t_end_s = 0;  ///< times of its first and last snapshot
+  int snapshots = 0;
+  // 1. Stokes response (response_defined: the continuum's flow is not zero in at least 2 snapshots)
+  bool response_defined = false;
+  double mobility_ratio = 0, mobility_ratio_standard_error = 0;
+  double correlation = 0;
+  double psi_max_run_m2_s = 0, psi_max_continuum_m2_s = 0;  ///< max |interval-mean psi| below the surface (figures)
+  double depth_ratio = 1;                                    ///< mean h / H of the run's columns
+  // 2. Tendency (1/s)
+  double si_run = 0, a_run = 0;  ///< at t_begin, of the mapped snapshot
+  double si_rate_run = 0, si_rate_continuum = 0, si_rate_no_segregation = 0;
+  double a_rate_run = 0, a_rate_continuum = 0, a_rate_no_segregation = 0;
+  // Interval means on the run's field grid
+  diag::Field psi_run, psi_continuum;  ///< m^2/s (psi_continuum sampled by solid height, scaled by h/H)
+  diag::Field c_run;
+};
+
+/// The intervals of a run (see the header comment). `c` is the continuum case: the run's resolved
+/// case with any --set overrides (calibration, grid). Throws InputError for a run without usable
+/// snapshots or a window that holds fewer than 3 of them.
+std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, const Case& c, const APrioriOptions& o,
+                                                const std::vector<std::string>& petsc_args, bool quiet = true);
+
+/// `granrt apriori RUN_DIR`: the intervals written as a run directory (timeseries.csv, data.h5
+/// with the interval-mean psi fields on the run's grid and XDMF, summary.json, figures).
+int run_a_priori(const std::string& run_dir, const std::vector<std::string>& sets, const APrioriOptions& o,
+                 const RunOptions& run);
+
+}  // namespace granrt::continuum

@@ -1,0 +1,72 @@
+#pragma once
+// The transverse (x–z) flow for a given concentration field:
+//
+//   1. base flow of every column (mu(I), lithostatic p)  -> eta(x, z), rho(c), v(x, z)
+//   2. buoyancy force density  f_z = (rho(c) - <rho>) g_z,   g_z = -g cos(theta)
+//      (the mean is removed: a uniform density only adds a hydrostatic pressure)
+//   3. viscosity: eta_t = factor * eta_secant (model.viscosity = "mu_I"), or a constant
+//   4. Stokes solve (StokesSolver, PETSc DMStag)      -> (u, w) on the MAC faces
+//
+// Density: model.density = "calibrated": rho = phi(c) (rho_s (1 - c) + rho_l c);
+//          "linear": rho = density_small (1 - c) + density_large c (bulk densities).
+#include <memory>
+#include <vector>
+
+#include "granrt/case.hpp"
+#include "granrt/continuum/base_flow/base_flow.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
+#include "granrt/continuum/transport/face_velocity.hpp"
+#include "granrt/continuum/closures/material.hpp"
+#include "granrt/continuum/stokes/stokes_solver.hpp"
+
+namespace granrt::continuum {
+
+struct TransverseFlowStats {
+  long solves = 0;
+  long reused = 0;  ///< calls answered from the last solve (bitwise the same concentration)
+  long iterations = 0;
+  double seconds = 0;
+};
+
+class TransverseFlow {
+ public:
+  TransverseFlow(const Case& c, const CalibrationFile& cal, const diag::Grid& g, std::shared_ptr<const BaseFlow> base,
+                 const std::vector<std::string>& petsc_args);
+
+  /// Solve for the velocity of concentration c; fills uw (faces) and keeps the last flow.
+  void solve(const std::vector<double>& c, FaceVelocity& uw);
+  /// Drop the Stokes solver's warm start and kept preconditioner (restart points: see StokesSolver::reset).
+  void reset() {
+    stokes_->reset();
+    last_c_.clear();
+  }
+
+  /// Bulk density rho(c) per cell (kg/m^3).
+  void density(const std::vector<double>& c, std::vector<double>& rho) const;
+  /// Viscosity per cell used by the last solve (Pa s).
+  const std::vector<double>& viscosity() const { return eta_; }
+  const StokesFlow& last_flow() const { return flow_; }
+  const BaseFlowState& base_state() const { return base_state_; }
+  bool has_base_flow() const { return static_cast<bool>(base_); }
+  const TransverseFlowStats& stats() const { return stats_; }
+  const StokesSolver& solver() const { return *stokes_; }
+  double g_normal() const { return material_.g_normal(); }
+
+ private:
+  diag::Grid grid_;
+  Material material_;
+  const CalibrationFile& cal_;
+  std::shared_ptr<const BaseFlow> base_;
+  bool constant_viscosity_;
+  double viscosity_value_, viscosity_factor_;
+  bool linear_density_;
+  double density_small_, density_large_;
+  std::unique_ptr<StokesSolver> stokes_;
+  std::vector<double> eta_, rho_, buoyancy_;
+  std::vector<double> last_c_;  // concentration of the last solve (empty: none)
+  BaseFlowState base_state_;
+  StokesFlow flow_;
+  TransverseFlowStats stats_;
+};
+
+}  // namespace granrt::continuum

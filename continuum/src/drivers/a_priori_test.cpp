@@ -1,0 +1,299 @@
+// A priori test of the continuum on a particle run (drivers/a_priori_test.hpp).
+#include "granrt/continuum/drivers/a_priori_test.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "granrt/continuum/drivers/continuum_model.hpp"
+#include "granrt/continuum/drivers/continuum_run.hpp"
+#include "granrt/continuum/transport/imex_integrator.hpp"
+#include "granrt/diagnostics/free_surface.hpp"
+#include "granrt/diagnostics/rolls.hpp"
+#include "granrt/diagnostics/segregation.hpp"
+#include "granrt/diagnostics/solid_volume_map.hpp"
+#include "granrt/diagnostics/spacetime.hpp"
+#include "granrt/errors.hpp"
+#include "granrt/field_snapshots.hpp"
+#include "granrt/json.hpp"
+#include "granrt/run_directory.hpp"
+#include "granrt/run_output.hpp"
+#include "granrt/run_record.hpp"
+#include "granrt/timeseries.hpp"
+
+namespace granrt::continuum {
+
+namespace {
+
+// Least-squares slope of y(t).
+double slope(const std::vector<double>& t, const std::vector<double>& y) {
+  double tm = 0, ym = 0;
+  for (size_t n = 0; n < t.size(); ++n) tm += t[n] / t.size(), ym += y[n] / t.size();
+  double sty = 0, stt = 0;
+  for (size_t n = 0; n < t.size(); ++n) sty += (t[n] - tm) * (y[n] - ym), stt += (t[n] - tm) * (t[n] - tm);
+  return stt > 0 ? sty / stt : 0.0;
+}
+
+struct SiA {
+  double si = 0, a = 0;
+};
+
+// SI and the lateral rms of c_bar of a continuum-grid state, as the continuum measures its own
+// (phi of the calibrated packing).
+SiA measure(const diag::Grid& g, const std::vector<double>& c, const CalibrationFile& cal) {
+  diag::Field cf(g), phi(g);
+  cf.v = c;
+  for (size_t j = 0; j < g.size(); ++j) phi.v[j] = cal.packing.phi(c[j]);
+  return {diag::segregation_index(cf, &phi), diag::lateral_rms(diag::depth_average(cf, &phi))};
+}
+
+}  // namespace
+
+std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, const Case& c, const APrioriOptions& o,
+                                                const std::vector<std::string>& petsc_args, bool quiet) {
+  if (!(o.window_s > 0) || !std::isfinite(o.window_s)) throw InputError("apriori: --window must be > 0 (s)");
+  const double every = o.every_s > 0 ? o.every_s : o.window_s;
+  const RunRecord rec = load_run(run_dir);
+  const bool flow_depth_grid = rec.solver == "continuum";  // its z is the flow depth: no dilation, no voids
+  const auto snaps = read_field_snapshots(run_dir, {"c", "phi", "u", "w"});
+  if (snaps.size() < 3)
+    throw InputError("apriori: " + run_dir + " has " + std::to_string(snaps.size()) +
+                     " field snapshots with c, phi, u and w; at least 3 are needed");
+  const diag::Grid rg = snaps.front().fields.at("c").grid;
+  const double H = c.length_m("geometry.H");
+
+  ContinuumModel model(c, petsc_args);
+  Case c_off = c;
+  c_off.set("continuum.model.segregation", Value(false));
+  ContinuumModel model_off(c_off, petsc_args);
+  const diag::Grid& g = model.grid;
+  if (std::fabs(g.W - rg.W) > 1e-6 * g.W)
+    throw InputError("apriori: the run is " + std::to_string(rg.W) + " m wide, the case " + std::to_string(g.W) +
+                     " m (geometry.W)");
+
+  std::vector<double> times;
+  for (const auto& s : snaps) times.push_back(s.t_s);
+  auto phi_of = [&](const FieldSnapshot& s) { return flow_depth_grid ? diag::Field(rg, 1.0) : s.fields.at("phi"); };
+  auto mapped = [&](const FieldSnapshot& s) {
+    try {
+      return diag::map_by_solid_volume(s.fields.at("c"), phi_of(s), g);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("apriori: the snapshot at t = " + std::to_string(s.t_s) + " s cannot be mapped (" + e.what() + ")");
+    }
+  };
+
+  std::vector<APrioriInterval> out;
+  for (int j = 0;; ++j) {
+    const double t0 = times.front() + j * every, t1 = t0 + o.window_s;
+    if (t1 > times.back() + 1e-9) break;
+    std::vector<size_t> members;
+    for (size_t n = 0; n < times.size(); ++n)
+      if (times[n] >= t0 - 1e-9 && times[n] <= t1 + 1e-9) members.push_back(n);
+    if (members.size() < 3) continue;
+    APrioriInterval iv;
+    iv.t_begin_s = times[members.front()];
+    iv.t_end_s = times[members.back()];
+    iv.snapshots = static_cast<int>(members.size());
+
+    // The run's surface over the interval: the mean phi's (free_surface.hpp).
+    diag::Field phi_mean(rg);
+    for (size_t n : members) {
+      const diag::Field p = phi_of(snaps[n]);
+      for (size_t q = 0; q < rg.size(); ++q) phi_mean.v[q] += p.v[q] / members.size();
+    }
+    std::vector<double> h(static_cast<size_t>(rg.nx), H);
+    if (!flow_depth_grid) {
+      const auto hs = diag::free_surface_height(phi_mean, H);
+      if (hs.empty()) throw InputError("apriori: no free surface in the run's phi over " + std::to_string(iv.t_begin_s) + "-" +
+                                       std::to_string(iv.t_end_s) + " s (the field grid does not hold the flow)");
+      h = hs;
+    }
+    iv.depth_ratio = 0;
+    for (double x : h) iv.depth_ratio += x / H / rg.nx;
+    std::vector<char> below(rg.size(), 0);
+    for (int i = 0; i < rg.nx; ++i)
+      for (int k = 0; k < rg.nz; ++k) below[rg.index(i, k)] = flow_depth_grid || rg.z(k) < h[static_cast<size_t>(i)];
+
+    // 1. Stokes response, snapshot by snapshot.
+    iv.psi_run = diag::Field(rg);
+    iv.psi_continuum = diag::Field(rg);
+    iv.c_run = diag::Field(rg);
+    diag::Field u_run_mean(rg), w_run_mean(rg), u_cont_mean(rg), w_cont_mean(rg);
+    double num = 0, den = 0;
+    std::vector<double> ratios, run_times, si_run, a_run;
+    std::vector<std::vector<double>> states;
+    for (size_t n : members) {
+      const FieldSnapshot& s = snaps[n];
+      const diag::Field cm = mapped(s);
+      FaceVelocity uw(g);
+      model.flow.solve(cm.v, uw);
+      diag::Field uc(g), wc(g);
+      model.flow.last_flow().centre_velocity(uc.v, wc.v);
+      // The continuum's velocity at the run's cells: u as it is, w scaled by h/H (the same
+      // streamfunction shape over the dilated depth h: u_D = u_C, w_D = (h/H) w_C).
+      const diag::Field phi_s = phi_of(s);
+      diag::Field u_c = diag::sample_by_solid_height(uc, phi_s, 0.0, std::nan(""));
+      diag::Field w_c = diag::sample_by_solid_height(wc, phi_s, 0.0, 0.0);
+      diag::Field psi_c = diag::sample_by_solid_height(diag::streamfunction(uc, wc).psi, phi_s, 0.0, 0.0);
+      for (int i = 0; i < rg.nx; ++i)
+        for (int k = 0; k < rg.nz; ++k) {
+          psi_c(i, k) *= h[static_cast<size_t>(i)] / H;
+          w_c(i, k) *= h[static_cast<size_t>(i)] / H;
+        }
+      const diag::Field& u_d = s.fields.at("u");
+      const diag::Field& w_d = s.fields.at("w");
+      const diag::Field psi_d = diag::streamfunction(u_d, w_d).psi;
+      double nn = 0, dd = 0;
+      for (size_t q = 0; q < rg.size(); ++q) {
+        if (!below[q]) continue;
+        nn += u_d.v[q] * u_c.v[q] + w_d.v[q] * w_c.v[q];
+        dd += u_c.v[q] * u_c.v[q] + w_c.v[q] * w_c.v[q];
+      }
+      num += nn;
+      den += dd;
+      if (dd > 0) ratios.push_back(nn / dd);
+      for (size_t q = 0; q < rg.size(); ++q) {
+        u_run_mean.v[q] += u_d.v[q] / members.size();
+        w_run_mean.v[q] += w_d.v[q] / members.size();
+        u_cont_mean.v[q] += u_c.v[q] / members.size();
+        w_cont_mean.v[q] += w_c.v[q] / members.size();
+        iv.psi_run.v[q] += psi_d.v[q] / members.size();
+        iv.psi_continuum.v[q] += psi_c.v[q] / members.size();
+        iv.c_run.v[q] += s.fields.at("c").v[q] / members.size();
+      }
+      const SiA m = measure(g, cm.v, model.calibration);
+      run_times.push_back(s.t_s);
+      si_run.push_back(m.si);
+      a_run.push_back(m.a);
+      states.push_back(cm.v);
+    }
+    iv.response_defined = den > 0 && ratios.size() >= 2;
+    if (iv.response_defined) {
+      iv.mobility_ratio = num / den;
+      double mean = 0, var = 0;
+      for (double r : ratios) mean += r / ratios.size();
+      for (double r : ratios) var += (r - mean) * (r - mean) / (ratios.size() - 1);
+      iv.mobility_ratio_standard_error = std::sqrt(var / ratios.size());
+      double dc = 0, cc = 0, rr = 0;
+      for (size_t q = 0; q < rg.size(); ++q) {
+        if (!below[q]) continue;
+        dc += u_run_mean.v[q] * u_cont_mean.v[q] + w_run_mean.v[q] * w_cont_mean.v[q];
+        cc += u_cont_mean.v[q] * u_cont_mean.v[q] + w_cont_mean.v[q] * w_cont_mean.v[q];
+        rr += u_run_mean.v[q] * u_run_mean.v[q] + w_run_mean.v[q] * w_run_mean.v[q];
+        iv.psi_max_run_m2_s = std::max(iv.psi_max_run_m2_s, std::fabs(iv.psi_run.v[q]));
+        iv.psi_max_continuum_m2_s = std::max(iv.psi_max_continuum_m2_s, std::fabs(iv.psi_continuum.v[q]));
+      }
+      iv.correlation = cc > 0 && rr > 0 ? dc / std::sqrt(cc * rr) : 0.0;
+    }
+
+    // 2. Tendency from the state at t_begin, with and without segregation.
+    iv.si_run = si_run.front();
+    iv.a_run = a_run.front();
+    iv.si_rate_run = slope(run_times, si_run);
+    iv.a_rate_run = slope(run_times, a_run);
+    for (int variant = 0; variant < 2; ++variant) {
+      ContinuumModel& m = variant == 0 ? model : model_off;
+      ImexIntegrator integ(m.problem, m.imex);
+      integ.initialize(run_times.front(), states.front());
+      std::vector<double> si, a;
+      for (size_t n = 0; n < run_times.size(); ++n) {
+        if (n > 0) integ.advance(run_times[n]);
+        const SiA x = measure(g, integ.state(), m.calibration);
+        si.push_back(x.si);
+        a.push_back(x.a);
+      }
+      (variant == 0 ? iv.si_rate_continuum : iv.si_rate_no_segregation) = slope(run_times, si);
+      (variant == 0 ? iv.a_rate_continuum : iv.a_rate_no_segregation) = slope(run_times, a);
+    }
+    if (!quiet) {
+      std::ostringstream os;
+      os.precision(3);
+      os << "[apriori] " << iv.t_begin_s << "-" << iv.t_end_s << " s (" << iv.snapshots << " snapshots): mobility ratio "
+         << iv.mobility_ratio << " +- " << iv.mobility_ratio_standard_error << " (r " << iv.correlation << "), dSI/dt run "
+         << iv.si_rate_run << " continuum " << iv.si_rate_continuum << " without segregation " << iv.si_rate_no_segregation
+         << " 1/s\n";
+      std::cout << os.str() << std::flush;
+    }
+    out.push_back(std::move(iv));
+  }
+  if (out.empty())
+    throw InputError("apriori: no interval of " + std::to_string(o.window_s) + " s with 3 snapshots fits in the run's " +
+                     std::to_string(times.front()) + "-" + std::to_string(times.back()) + " s");
+  return out;
+}
+
+int run_a_priori(const std::string& run_dir, const std::vector<std::string>& sets, const APrioriOptions& o,
+                 const RunOptions& run) {
+  namespace fs = std::filesystem;
+  const std::string case_file = (fs::path(run_dir) / "case.resolved.toml").string();
+  if (!fs::is_regular_file(case_file)) throw InputError("apriori: " + run_dir + " is not a run directory (no case.resolved.toml)");
+  const Case c = load_case(case_file, sets);
+  check_continuum_inputs(c);
+  const auto intervals = a_priori_intervals(run_dir, c, o, run.petsc_args, run.quiet);
+
+  RunDirectory dir(run.out_dir.empty() ? RunDirectory::default_path(c, "apriori") : run.out_dir, run.force);
+  dir.write_case(c);
+  dir.log("granrt apriori: the continuum (calibration " + c.str("continuum.calibration") + ", " +
+          std::to_string(c.integer("continuum.nx")) + " x " + std::to_string(c.integer("continuum.nz")) +
+          ") on the states of " + run_dir + ", intervals of " + std::to_string(o.window_s) + " s");
+  const diag::Grid rg = intervals.front().psi_run.grid;
+  RunOutput out(dir, c, rg, "apriori");
+  TimeSeries series({"t", "t_end", "snapshots", "mobility_ratio", "mobility_ratio_standard_error", "correlation",
+                     "psi_max_run_m2_s", "psi_max_continuum_m2_s", "depth_ratio", "si_run", "si_rate_run",
+                     "si_rate_continuum", "si_rate_no_segregation", "lateral_rms_run", "lateral_rms_rate_run",
+                     "lateral_rms_rate_continuum", "lateral_rms_rate_no_segregation"});
+  Json list = Json::array();
+  double wsum = 0, wa = 0;
+  for (const auto& iv : intervals) {
+    series.add_row({iv.t_begin_s, iv.t_end_s, static_cast<double>(iv.snapshots), iv.mobility_ratio,
+                    iv.mobility_ratio_standard_error, iv.correlation, iv.psi_max_run_m2_s, iv.psi_max_continuum_m2_s,
+                    iv.depth_ratio, iv.si_run, iv.si_rate_run, iv.si_rate_continuum, iv.si_rate_no_segregation, iv.a_run,
+                    iv.a_rate_run, iv.a_rate_continuum, iv.a_rate_no_segregation});
+    out.write_fields(0.5 * (iv.t_begin_s + iv.t_end_s),
+                     {{"psi_run", &iv.psi_run}, {"psi_continuum", &iv.psi_continuum}, {"c", &iv.c_run}});
+    Json e = Json::object();
+    e["t_begin_s"] = iv.t_begin_s;
+    e["t_end_s"] = iv.t_end_s;
+    e["snapshots"] = iv.snapshots;
+    e["mobility_ratio"] = iv.response_defined ? Json(iv.mobility_ratio) : Json(nullptr);
+    e["mobility_ratio_standard_error"] = iv.response_defined ? Json(iv.mobility_ratio_standard_error) : Json(nullptr);
+    e["correlation"] = iv.response_defined ? Json(iv.correlation) : Json(nullptr);
+    e["psi_max_run_m2_s"] = iv.psi_max_run_m2_s;
+    e["psi_max_continuum_m2_s"] = iv.psi_max_continuum_m2_s;
+    e["depth_ratio"] = iv.depth_ratio;
+    e["si_run"] = iv.si_run;
+    e["si_rate_run_1_s"] = iv.si_rate_run;
+    e["si_rate_continuum_1_s"] = iv.si_rate_continuum;
+    e["si_rate_no_segregation_1_s"] = iv.si_rate_no_segregation;
+    e["lateral_rms_run"] = iv.a_run;
+    e["lateral_rms_rate_run_1_s"] = iv.a_rate_run;
+    e["lateral_rms_rate_continuum_1_s"] = iv.a_rate_continuum;
+    e["lateral_rms_rate_no_segregation_1_s"] = iv.a_rate_no_segregation;
+    list.push_back(e);
+    if (iv.response_defined && iv.mobility_ratio_standard_error > 0) {
+      const double w = 1 / (iv.mobility_ratio_standard_error * iv.mobility_ratio_standard_error);
+      wsum += w;
+      wa += w * iv.mobility_ratio;
+    }
+  }
+  out.update(series, diag::SpaceTime(rg.W));
+  Json s = Json::object();
+  s["solver"] = "apriori";
+  s["run"] = fs::absolute(run_dir).string();
+  s["calibration"] = c.str("continuum.calibration");
+  s["window_s"] = o.window_s;
+  s["every_s"] = o.every_s > 0 ? o.every_s : o.window_s;
+  s["mobility_ratio_weighted_mean"] = wsum > 0 ? Json(wa / wsum) : Json(nullptr);
+  s["mobility_ratio_weighted_standard_error"] = wsum > 0 ? Json(1 / std::sqrt(wsum)) : Json(nullptr);
+  s["intervals"] = list;
+  out.finish(s, false);
+  if (!make_figures(dir.path(), "plot_apriori.py")) dir.log("figures: not made (see stderr)");
+  if (!run.quiet && wsum > 0)
+    std::cout << "[apriori] mobility ratio (weighted over " << intervals.size() << " intervals) " << wa / wsum << " +- "
+              << 1 / std::sqrt(wsum) << "; written to " << dir.path() << "\n";
+  return kExitOk;
+}
+
+}  // namespace granrt::continuum

@@ -1,0 +1,430 @@
+// The continuum driver (see drivers/continuum_run.hpp for the numbered steps).
+#include "granrt/continuum/drivers/continuum_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numeric>
+#include <optional>
+#include <stdexcept>
+#include <utility>
+#include <sstream>
+
+#include "granrt/checkpoint.hpp"
+#include "granrt/continuum/base_flow/base_flow.hpp"
+#include "granrt/continuum/base_flow/full_base_flow.hpp"
+#include "granrt/continuum/closures/calibration_file.hpp"
+#include "granrt/continuum/drivers/continuum_model.hpp"
+#include "granrt/continuum/stokes/dynamic_topography.hpp"
+#include "granrt/continuum/transport/imex_integrator.hpp"
+#include "granrt/continuum/transport/initial_condition.hpp"
+#include "granrt/continuum/stokes/petsc_session.hpp"
+#include "granrt/continuum/transport/transport_coefficients.hpp"
+#include "granrt/continuum/stokes/transverse_flow.hpp"
+#include "granrt/diagnostics/bands.hpp"
+#include "granrt/diagnostics/free_surface.hpp"
+#include "granrt/diagnostics/profiles.hpp"
+#include "granrt/diagnostics/rolls.hpp"
+#include "granrt/diagnostics/segregation.hpp"
+#include "granrt/diagnostics/summary.hpp"
+#include "granrt/errors.hpp"
+#include "granrt/progress.hpp"
+#include "granrt/run_directory.hpp"
+#include "granrt/run_output.hpp"
+#include "granrt/signals.hpp"
+
+namespace granrt::continuum {
+
+namespace {
+
+const std::vector<std::string> kColumns = {
+    "t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "c_min", "c_max",
+    "large_volume_rel_error", "surface_deflection_rms", "roll_count", "roll_strength_max_m2_s", "band_count", "dt",
+    "steps", "stokes_solves", "stokes_iterations", "wall_s"};
+
+// A row by column name, written in the order of the series' own columns: a series restored from
+// an older checkpoint (without the newer columns) keeps its columns and stays consistent.
+void add_named_row(TimeSeries& series, const std::vector<std::pair<std::string, double>>& values) {
+  std::vector<double> row;
+  row.reserve(series.columns().size());
+  for (const auto& col : series.columns()) {
+    auto it = std::find_if(values.begin(), values.end(), [&](const auto& v) { return v.first == col; });
+    if (it == values.end()) throw std::logic_error("continuum time series: no value for column '" + col + "'");
+    row.push_back(it->second);
+  }
+  series.add_row(row);
+}
+
+// Large-rich bands of c_bar, counted from the first time the lateral rms A reaches the onset
+// threshold on (before the onset the bands are those of the initial noise; a later dip of A
+// below the threshold does not erase them).
+std::vector<diag::Band> counted_bands(const std::vector<double>& c_bar, double W, double threshold, bool& onset_seen) {
+  onset_seen = onset_seen || diag::lateral_rms(c_bar) >= threshold;
+  if (!onset_seen) return {};
+  return diag::large_rich_bands(c_bar, W);
+}
+
+// Summary entries of the convective state: the rolls of the last recorded flow and the bands
+// over the space-time diagram (replayed from its rows, so a restarted run reports the whole
+// history): merge events of the large-rich bands, with SI from the time series.
+void add_convection_summary(Json& s, const std::optional<diag::RollReport>& rolls, const diag::SpaceTime& st,
+                            const TimeSeries& series, double threshold) {
+  s["rolls.final_count"] = rolls ? Json(rolls->count()) : Json(nullptr);
+  s["rolls.final_alternating"] = rolls ? Json(rolls->alternating) : Json(nullptr);
+  s["rolls.final_strength_max_m2_s"] = rolls ? Json(rolls->max_strength_m2_s) : Json(nullptr);
+  s["rolls.final_streamfunction_residual"] = rolls ? Json(rolls->residual) : Json(nullptr);
+  const auto t = series.column("t"), si = series.column("si");
+  auto si_at = [&](double tt) -> std::optional<double> {
+    for (size_t j = 0; j < t.size(); ++j)
+      if (std::abs(t[j] - tt) <= 1e-9 * std::max(1.0, std::abs(tt))) return si[j];
+    return std::nullopt;
+  };
+  diag::BandTracker tracker(st.W());
+  bool onset_seen = false;
+  std::vector<diag::Band> final_bands;
+  for (size_t r = 0; r < st.rows().size(); ++r) {
+    final_bands = counted_bands(st.rows()[r], st.W(), threshold, onset_seen);
+    if (onset_seen) tracker.add(st.times()[r], st.rows()[r], si_at(st.times()[r]));
+  }
+  s["bands.final_count"] = static_cast<double>(final_bands.size());
+  s["bands.final_wavelength_m"] = final_bands.empty() ? Json(nullptr) : Json(diag::band_wavelength(final_bands, st.W()));
+  s["bands.merge_count"] = static_cast<double>(tracker.merges().size());
+  s["bands.births"] = static_cast<double>(tracker.births());
+  s["bands.deaths"] = static_cast<double>(tracker.deaths());
+  Json times = Json::array(), events = Json::array();
+  for (const auto& e : tracker.merges()) {
+    times.push_back(e.time_s);
+    Json ev = Json::object();
+    ev["time_s"] = e.time_s;
+    ev["previous_time_s"] = e.previous_time_s;
+    ev["merged"] = static_cast<double>(e.merged_ids.size());
+    ev["count_before"] = e.count_before;
+    ev["count_after"] = e.count_after;
+    ev["si_before"] = Json::opt(e.si_before);
+    ev["si_after"] = Json::opt(e.si_after);
+    events.push_back(ev);
+  }
+  s["bands.merge_times_s"] = times;
+  s["bands.merges"] = events;
+}
+
+// Memory guard: the direct Stokes solve of N = 3 nx nz unknowns needs O(N^1.5) fill;
+// refuse grids whose fields alone would not fit (clear error instead of an OOM kill).
+void check_grid_size(long long nx, long long nz) {
+  const double cells = static_cast<double>(nx) * static_cast<double>(nz);
+  const double bytes = cells * 8.0 * 200.0;  // ~200 doubles per cell over all solver structures
+  if (bytes > 16e9)
+    throw InputError("continuum.nx x continuum.nz = " + std::to_string(nx) + " x " + std::to_string(nz) +
+                     " needs ~" + std::to_string(static_cast<long long>(bytes / 1e9)) +
+                     " GB; this machine allows grids up to ~1e7 cells");
+}
+
+}  // namespace
+
+void check_continuum_inputs(const Case& c) {
+  check_grid_size(c.integer("continuum.nx"), c.integer("continuum.nz"));
+  (void)load_calibration(c.str("continuum.calibration"));
+}
+
+diag::Grid continuum_grid(const Case& c) {
+  check_grid_size(c.integer("continuum.nx"), c.integer("continuum.nz"));
+  diag::Grid g;
+  g.nx = static_cast<int>(c.integer("continuum.nx"));
+  g.nz = static_cast<int>(c.integer("continuum.nz"));
+  g.W = c.length_m("geometry.W");
+  g.H = c.length_m("geometry.H");
+  return g;
+}
+
+int run_continuum(const Case& c, const RunOptions& opt) {
+  using clock = std::chrono::steady_clock;
+  const auto wall0 = clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(clock::now() - wall0).count(); };
+
+  // 1. Case, calibration, grid, base flow; 3.–4. closures and transverse flow (drivers/continuum_model.hpp)
+  ContinuumModel model(c, opt.petsc_args);
+  const diag::Grid& g = model.grid;
+  const CalibrationFile& cal = model.calibration;
+  const Material& mat = model.material;
+  const bool need_base = model.need_base;
+  const std::shared_ptr<const BaseFlow>& base = model.base;
+  TransverseFlow& flow = model.flow;
+  const TransportProblem& pb = model.problem;
+  const ImexOptions& imex_opt = model.imex;
+
+  Case restart_case;
+  if (!opt.restart.empty()) (void)open_checkpoint(opt.restart, c, "continuum");  // validates before any output
+  RunDirectory dir(opt.out_dir.empty() ? RunDirectory::default_path(c, "continuum") : opt.out_dir, opt.force);
+  dir.write_case(c);
+  dir.log("granrt continuum: case " + c.name + " (hash " + c.hash({"run.", "title", "description"}) + "), seed " +
+          std::to_string(c.integer("initial.seed")));
+  dir.log("calibration: " + cal.describe());
+  if (!opt.quiet) std::cout << "[continuum] case " << c.name << ", grid " << g.nx << " x " << g.nz << ", calibration "
+                            << cal.describe() << "\n";
+  // Lithostatic pressure at the base of the initial state: phi(c_mean) rho_p(c_mean) g cos(theta) H.
+  const double c_mean = c.real("initial.large_fraction");
+  const double p_base = cal.packing.phi(c_mean) * mat.rho_p(c_mean) * mat.g_normal() * g.H;
+  const std::vector<std::string> extrapolation = extrapolation_warnings(cal, mat.density_ratio, p_base);
+  for (const auto& w : extrapolation) {
+    dir.log("warning: " + w);
+    std::cerr << "granrt continuum: warning: " << w << "\n";
+  }
+  PetscSession::ensure_initialized();
+
+  // 2. Initial state ------------------------------------------------------------
+  const InitialState start = initial_state(c, g, cal.packing.phi(c.real("initial.large_fraction")));
+  dir.log("initial state: " + start.source);
+  {
+    // The base flow and the pressure scale use initial.large_fraction: it should be the start's.
+    double m = 0;
+    for (double x : start.c.v) m += x / static_cast<double>(start.c.v.size());
+    if (std::fabs(m - c.real("initial.large_fraction")) > 0.01) {
+      const std::string w = "the initial state's mean c = " + std::to_string(m) + " differs from initial.large_fraction = " +
+                            std::to_string(c.real("initial.large_fraction")) + " (used by the base flow)";
+      dir.log("warning: " + w);
+      std::cerr << "granrt continuum: warning: " << w << "\n";
+    }
+  }
+  double t = start.t0, dt_hint = 0.0;
+  std::vector<double> c0 = start.c.v;
+  TimeSeries series(kColumns);
+  diag::SpaceTime spacetime(g.W);
+  long steps_before = 0, solves_before = 0, iters_before = 0;
+  if (!opt.restart.empty()) {
+    H5File ck = open_checkpoint(opt.restart, c, "continuum");
+    c0 = ck.read("/state/c");
+    if (c0.size() != g.size()) throw InputError("--restart: checkpoint grid does not match the case grid");
+    t = ck.read_double_attribute("/", "time");
+    dt_hint = ck.read_double_attribute("/state", "dt");
+    steps_before = static_cast<long>(ck.read_double_attribute("/state", "steps"));
+    solves_before = static_cast<long>(ck.read_double_attribute("/state", "stokes_solves"));
+    iters_before = static_cast<long>(ck.read_double_attribute("/state", "stokes_iterations"));
+    series = TimeSeries::from_csv(ck.read_text("/series/csv"));
+    if (ck.exists("/spacetime/c_bar")) {
+      std::vector<size_t> dims;
+      auto flat = ck.read("/spacetime/c_bar", &dims);
+      auto st = ck.read("/spacetime/t");
+      for (size_t r = 0; r < dims[0]; ++r)
+        spacetime.add(st[r], std::vector<double>(flat.begin() + static_cast<long>(r * dims[1]),
+                                                 flat.begin() + static_cast<long>((r + 1) * dims[1])));
+    }
+    dir.log("restarted from " + opt.restart + " at t = " + std::to_string(t) + " s");
+    if (!opt.quiet) std::cout << "[continuum] restart from " << opt.restart << " at t = " << t << " s\n";
+  }
+
+  // 5. Integrator (re-created at each checkpoint so that a restart replays it exactly) ----
+  auto make_integrator = [&](double t0, const std::vector<double>& cstart, double dt0) {
+    ImexOptions o = imex_opt;
+    o.initial_dt = dt0;
+    auto integ = std::make_unique<ImexIntegrator>(pb, o);
+    integ->initialize(t0, cstart);
+    return integ;
+  };
+  auto integ = make_integrator(t, c0, dt_hint);
+  const double volume0 = integ->transport().large_volume(start.c.v);
+
+  // 6. Output loop ----------------------------------------------------------------
+  RunOutput out(dir, c, g, "continuum");
+  Checkpointer ckpt(dir, c, "continuum");
+  ckpt.start_at(t);
+  install_interrupt_handlers();
+  const double t_end = c.real("run.t_end"), dt_out = c.real("run.output_interval");
+  Progress progress("continuum", t, t_end, c.real("run.progress_interval_s"), opt.quiet, "steps/s");
+  long steps_done = steps_before, integ_steps_base = 0;
+  std::vector<double> last_good = c0;
+  double last_good_t = t;
+  const double fraction = c.real("diagnostics.final_window");
+  double surf_corr_sum = 0, surf_amp_sum = 0, surf_dip_sum = 0;
+  int surf_n = 0;
+  const double onset_threshold = c.real("diagnostics.onset_threshold");
+  std::optional<diag::RollReport> last_rolls;  // of the last recorded flow, for the summary
+  bool bands_onset_seen = false;                // see counted_bands (a restart rebuilds it from the diagram)
+  for (const auto& row : spacetime.rows()) bands_onset_seen = bands_onset_seen || diag::lateral_rms(row) >= onset_threshold;
+
+  auto write_checkpoint = [&](double tc, const std::vector<double>& cc, double dt_last) {
+    const std::string path = ckpt.write(tc, steps_done, [&](H5File& f) {
+      f.write("/state/c", cc, {cc.size()});
+      f.write_attribute("/state", "dt", dt_last);
+      f.write_attribute("/state", "steps", static_cast<double>(steps_done));
+      f.write_attribute("/state", "stokes_solves", static_cast<double>(solves_before + flow.stats().solves));
+      f.write_attribute("/state", "stokes_iterations", static_cast<double>(iters_before + flow.stats().iterations));
+      f.write_text("/series/csv", series.csv());
+      if (!spacetime.rows().empty()) {
+        f.write("/spacetime/t", spacetime.times(), {spacetime.times().size()});
+        f.write("/spacetime/c_bar", spacetime.flat(), {spacetime.rows().size(), spacetime.nx()});
+      }
+    });
+    dir.log("checkpoint " + path + " at t = " + std::to_string(tc) + " s");
+  };
+
+  auto record = [&](double tr, const std::vector<double>& cc, bool snapshot) {
+    diag::Field cf(g), phi(g), rho_star(g), uc(g), wc(g), vf(g), eta(g);
+    cf.v = cc;
+    FaceVelocity uw(g);
+    flow.solve(cc, uw);  // the flow of the recorded state (consistent fields and statistics)
+    std::vector<double> rho;
+    flow.density(cc, rho);
+    for (size_t j = 0; j < g.size(); ++j) {
+      phi.v[j] = cal.packing.phi(cc[j]);
+      rho_star.v[j] = rho[j] / mat.rho_small;
+      eta.v[j] = flow.viscosity()[j];
+    }
+    flow.last_flow().centre_velocity(uc.v, wc.v);
+    double mean_v = 0;
+    if (flow.has_base_flow()) {
+      vf.v = flow.base_state().v;
+      double m = 0, mv = 0;
+      for (size_t j = 0; j < g.size(); ++j) {
+        m += rho[j];
+        mv += rho[j] * vf.v[j];
+      }
+      mean_v = mv / m;  // mass-weighted, as for the DEM
+    }
+    const double si = diag::segregation_index(cf, &phi);
+    const auto c_bar = diag::depth_average(cf, &phi);
+    const double A = diag::lateral_rms(c_bar);
+    const auto ts = diag::transverse_stats(uc, wc);
+    last_rolls = diag::find_rolls(uc, wc);
+    const auto bands = counted_bands(c_bar, g.W, onset_threshold, bands_onset_seen);
+    // Surface deflection: from the lid's normal stress; its correlation with c_bar and the band
+    // dip (diagnostics/free_surface.hpp, the same measure as the DEM's free surface) tell whether
+    // the surface dips over large-particle bands (negative).
+    double rho_top = 0;
+    for (int i = 0; i < g.nx; ++i) rho_top += rho[g.index(i, g.nz - 1)] / g.nx;
+    std::vector<double> h = dynamic_topography(flow.last_flow(), flow.viscosity(), rho_top, mat.g_normal());
+    for (double& x : h) x += g.H;  // the height of the surface above the bed
+    const diag::SurfaceOverBands surf = diag::surface_over_bands(h, c_bar);
+    const double h_rms = surf.rms_m;
+    if (surf.defined && tr >= t_end - fraction * t_end - 1e-12) {
+      surf_corr_sum += surf.correlation;
+      surf_amp_sum += surf.rms_m;
+      surf_dip_sum += surf.band_dip_m;
+      ++surf_n;
+    }
+    const double vol = integ->transport().large_volume(cc);
+    const auto [cmin, cmax] = std::minmax_element(cc.begin(), cc.end());
+    const auto st = integ->stats();
+    add_named_row(series, {{"t", tr},
+                           {"si", si},
+                           {"lateral_rms", A},
+                           {"vrms", ts.vrms},
+                           {"max_transverse_speed", ts.max_speed},
+                           {"mean_downslope_speed", mean_v},
+                           {"c_min", *cmin},
+                           {"c_max", *cmax},
+                           {"large_volume_rel_error", (vol - volume0) / volume0},
+                           {"surface_deflection_rms", h_rms},
+                           {"roll_count", static_cast<double>(last_rolls->count())},
+                           {"roll_strength_max_m2_s", last_rolls->max_strength_m2_s},
+                           {"band_count", static_cast<double>(bands.size())},
+                           {"dt", st.last_dt},
+                           {"steps", static_cast<double>(steps_done)},
+                           {"stokes_solves", static_cast<double>(solves_before + flow.stats().solves)},
+                           {"stokes_iterations", static_cast<double>(iters_before + flow.stats().iterations)},
+                           {"wall_s", wall()}});
+    spacetime.add(tr, c_bar);
+    if (snapshot)
+      out.write_fields(tr, {{"c", &cf}, {"phi", &phi}, {"rho_star", &rho_star}, {"u", &uc}, {"w", &wc}, {"v", &vf},
+                            {"eta", &eta}},
+                     {{"surface_height", &h}});
+    out.update(series, spacetime);
+  };
+
+  if (opt.restart.empty()) record(t, c0, true);
+  bool interrupted = false;
+  try {
+    while (t < t_end * (1 - 1e-12)) {
+      const double t_next = std::min(t_end, t + dt_out);
+      integ->advance(t_next);
+      t = integ->time();
+      const auto st = integ->stats();
+      steps_done += st.steps - integ_steps_base;
+      integ_steps_base = st.steps;
+      record(t, integ->state(), true);
+      last_good = integ->state();
+      last_good_t = t;
+      progress.update(t, static_cast<double>(steps_done),
+                      "SI " + std::to_string(series.column("si").back()).substr(0, 6) + "  A " +
+                          std::to_string(series.column("lateral_rms").back()).substr(0, 6));
+      if (interrupt_requested()) {
+        interrupted = true;
+        break;
+      }
+      if (ckpt.due(t) && t < t_end * (1 - 1e-12)) {
+        const double dt_last = integ->stats().last_dt;
+        write_checkpoint(t, integ->state(), dt_last);
+        // Restart point: the continuous run re-initialises the integrator exactly as a
+        // restarted run does (same state, time and first step, a fresh Stokes solver state), so
+        // both are identical.
+        flow.reset();
+        integ = make_integrator(t, integ->state(), dt_last);
+        integ_steps_base = 0;
+      }
+    }
+  } catch (const RunError& e) {
+    // Keep the last good state: checkpoint, time series and a summary marked failed.
+    write_checkpoint(last_good_t, last_good, 0.0);
+    diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), false};
+    Json s = diag::build_summary(si);
+    s["failed"] = std::string(e.what());
+    out.finish(s, false);
+    throw RunError(std::string(e.what()) + " (last good state at t = " + std::to_string(last_good_t) + " s written to " +
+                   ckpt.last_path() + ")");
+  }
+  write_checkpoint(t, integ->state(), integ->stats().last_dt);
+
+  // 7. Summary and figures -----------------------------------------------------------
+  diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), interrupted};
+  Json s = diag::build_summary(si);
+  s["calibration"] = cal.describe();
+  {
+    Json w = Json::array();
+    for (const auto& x : extrapolation) w.push_back(x);
+    s["calibration_extrapolation"] = w;
+  }
+  s["grid.nx"] = g.nx;
+  s["grid.nz"] = g.nz;
+  s["coupling"] = c.str("continuum.coupling");
+  s["base_flow"] = need_base ? base->name() : std::string("none");
+  if (need_base) s["I_theta"] = flow.base_state().I;
+  if (const auto* full = dynamic_cast<const FullBaseFlow*>(base.get())) {
+    const FullBaseFlowReport r = full->report();
+    s["base_solver.solves"] = static_cast<double>(r.solves);
+    s["base_solver.cached"] = static_cast<double>(r.cached);
+    s["base_solver.mean_newton_iterations"] = static_cast<double>(r.total_newton_iterations) / std::max(1L, r.solves);
+    s["base_solver.seconds"] = r.total_seconds;
+  }
+  s["integrator.steps"] = static_cast<double>(steps_done);
+  s["stokes.solver"] = flow.solver().last_report().method;
+  s["stokes.solves"] = static_cast<double>(solves_before + flow.stats().solves);
+  const double ns = static_cast<double>(std::max<long>(1, flow.stats().solves));
+  s["stokes.mean_iterations"] = static_cast<double>(flow.stats().iterations) / ns;
+  s["stokes.mean_solve_s"] = flow.stats().seconds / ns;
+  s["mass.large_volume_rel_error_final"] = series.column("large_volume_rel_error").back();
+  {
+    auto cmax = series.column("c_max");
+    s["bounds.c_max"] = *std::max_element(cmax.begin(), cmax.end());
+    auto cmin = series.column("c_min");
+    s["bounds.c_min"] = *std::min_element(cmin.begin(), cmin.end());
+  }
+  s["surface_deflection.rms_final_m"] = surf_n ? Json(surf_amp_sum / surf_n) : Json(nullptr);
+  s["surface_deflection.corr_with_c_bar"] = surf_n ? Json(surf_corr_sum / surf_n) : Json(nullptr);
+  s["surface_deflection.band_dip_final_m"] = surf_n ? Json(surf_dip_sum / surf_n) : Json(nullptr);
+  add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
+  out.finish(s);
+  dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");
+  if (!opt.quiet) {
+    std::cout << "[continuum] done: " << dir.path() << "/summary.json  (wall " << Progress::format_duration(wall())
+              << ", " << steps_done << " steps, " << flow.stats().solves << " Stokes solves)\n";
+  }
+  if (interrupted) {
+    std::cerr << "granrt: interrupted by signal " << interrupt_signal() << " at t = " << t << " s; checkpoint "
+              << ckpt.last_path() << "\n";
+    return kExitRunFailed;
+  }
+  return kExitOk;
+}
+
+}  // namespace granrt::continuum

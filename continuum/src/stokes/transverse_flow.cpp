@@ -1,0 +1,78 @@
+// Transverse flow: concentration -> density, viscosity -> Stokes velocity.
+#include "granrt/continuum/stokes/transverse_flow.hpp"
+
+#include <numeric>
+
+#include "granrt/errors.hpp"
+
+namespace granrt::continuum {
+
+TransverseFlow::TransverseFlow(const Case& c, const CalibrationFile& cal, const diag::Grid& g,
+                               std::shared_ptr<const BaseFlow> base, const std::vector<std::string>& petsc_args)
+    : grid_(g), material_(Material::from_case(c)), cal_(cal), base_(std::move(base)) {
+  constant_viscosity_ = c.str("continuum.model.viscosity") == "constant";
+  viscosity_value_ = c.real("continuum.model.viscosity_value");
+  viscosity_factor_ = cal.viscosity.factor;
+  linear_density_ = c.str("continuum.model.density") == "linear";
+  density_small_ = c.real("continuum.model.density_small");
+  density_large_ = c.real("continuum.model.density_large");
+  if (!constant_viscosity_ && !base_)
+    throw std::logic_error("TransverseFlow: mu(I) viscosity needs a base flow");
+  StaggeredGrid sg;
+  sg.nx = g.nx;
+  sg.nz = g.nz;
+  sg.width = g.W;
+  sg.height = g.H;
+  sg.validate();
+  StokesSolverOptions so;
+  so.bottom = parse_wall_bc(c.str("continuum.bottom_bc"), "continuum.bottom_bc");
+  so.top = parse_wall_bc(c.str("continuum.top_bc"), "continuum.top_bc");
+  so.type = parse_stokes_solver_type(c.str("continuum.stokes_solver"), "continuum.stokes_solver");
+  so.petsc_args = petsc_args;
+  // With the LU factorisation kept across solves (stokes/stokes_solver.hpp) the direct path is the cheaper one
+  // up to the demo grid: 128 x 32 cells, self-induced case to t = 10 s, 263 solves: direct 4.5 s CPU,
+  // iterative 7.5 s CPU (docs/performance-continuum.md).
+  so.auto_direct_max_cells = 128 * 32;
+  stokes_ = std::make_unique<StokesSolver>(sg, so);
+  eta_.assign(g.size(), viscosity_value_);
+  rho_.resize(g.size());
+  buoyancy_.resize(g.size());
+}
+
+void TransverseFlow::density(const std::vector<double>& c, std::vector<double>& rho) const {
+  rho.resize(c.size());
+  for (size_t j = 0; j < c.size(); ++j)
+    rho[j] = linear_density_ ? density_small_ * (1.0 - c[j]) + density_large_ * c[j]
+                             : cal_.packing.bulk_density(c[j], material_);
+}
+
+void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
+  // The velocity is a function of c alone: a call with bitwise the same c (the state recorded at an
+  // output and then the first stage of the next step; a retried step; the integrator's start) gets the
+  // last flow again instead of a new solve.
+  if (!last_c_.empty() && c == last_c_) {
+    ++stats_.reused;
+    if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
+    uw.u = flow_.u;
+    uw.w = flow_.w;
+    return;
+  }
+  if (base_) base_->compute(c, base_state_);
+  density(c, rho_);
+  const double mean = std::accumulate(rho_.begin(), rho_.end(), 0.0) / static_cast<double>(rho_.size());
+  const double g_z = -material_.g_normal();
+  for (size_t j = 0; j < rho_.size(); ++j) buoyancy_[j] = (rho_[j] - mean) * g_z;
+  if (!constant_viscosity_)
+    for (size_t j = 0; j < eta_.size(); ++j) eta_[j] = viscosity_factor_ * base_state_.eta[j];
+  stokes_->solve(eta_, buoyancy_, flow_);
+  const auto& rep = stokes_->last_report();
+  ++stats_.solves;
+  stats_.iterations += rep.iterations;
+  stats_.seconds += rep.seconds;
+  last_c_ = c;
+  if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
+  uw.u = flow_.u;
+  uw.w = flow_.w;
+}
+
+}  // namespace granrt::continuum
