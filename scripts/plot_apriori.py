@@ -37,9 +37,9 @@ def main(run):
     fig, ax = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
     ax[0].errorbar(tm, col["mobility_ratio"], yerr=col["mobility_ratio_standard_error"], fmt="o-", capsize=3)
     ax[0].axhline(1.0, color="0.5", lw=1, ls="--")
-    mean = summary.get("mobility_ratio_weighted_mean")
+    mean = summary.get("mobility_ratio_pooled")
     if mean is not None:
-        ax[0].axhline(mean, color="tab:red", lw=1, label=f"weighted mean {mean:.2f}")
+        ax[0].axhline(mean, color="tab:red", lw=1, label=f"pooled {mean:.2f}")
         ax[0].legend(loc="best", fontsize=8)
     ax[0].set_ylabel("mobility ratio a = psi_run / psi_continuum")
     ax[1].plot(tm, col["correlation"], "o-")

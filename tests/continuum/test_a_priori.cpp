@@ -97,6 +97,9 @@ TEST_F(APriori, AContinuumRunIsItsOwnStokesResponseAndTendency) {
     EXPECT_NEAR(x.depth_ratio, 1.0, 1e-12);
     EXPECT_GT(x.psi_max_run_m2_s, 0);
     EXPECT_NEAR(x.psi_max_continuum_m2_s, x.psi_max_run_m2_s, 1e-6 * x.psi_max_run_m2_s);
+    // The convective flux of the run's c by its own flow and by the continuum's is the same.
+    EXPECT_NE(x.flux_run_m2_s, 0.0);
+    EXPECT_NEAR(x.flux_continuum_m2_s, x.flux_run_m2_s, 1e-6 * std::fabs(x.flux_run_m2_s));
     // The continuum from the run's state continues the run: its rates are the run's to the
     // integrator's error (rtol 1e-7 on c over 2.5 s), far below the rates themselves.
     EXPECT_GT(std::fabs(x.si_rate_run), 1e-3);
@@ -115,6 +118,7 @@ TEST_F(APriori, AScaledFlowGivesItsScaleAsTheMobilityRatio) {
   const auto iv = granrt::continuum::a_priori_intervals(run.string(), source_case(), o, {});
   ASSERT_EQ(iv.size(), 1u);
   EXPECT_NEAR(iv[0].mobility_ratio, 0.5, 1e-6);
+  EXPECT_NEAR(iv[0].flux_run_m2_s, 0.5 * iv[0].flux_continuum_m2_s, 1e-6 * std::fabs(iv[0].flux_continuum_m2_s));
   EXPECT_NEAR(iv[0].correlation, 1.0, 1e-9);
   // Stokes flow is linear in 1/eta: a continuum of a uniform viscosity three times larger moves
   // a third as fast for the same buoyancy, so the same run is three times as mobile against it.
@@ -138,7 +142,9 @@ TEST_F(APriori, TheCommandWritesARunDirectory) {
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   std::ifstream in(out / "summary.json");
   const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(s.find("\"mobility_ratio_weighted_mean\": 1"), std::string::npos) << s.substr(0, 400);
+  const size_t at = s.find("\"mobility_ratio_pooled\": ");
+  ASSERT_NE(at, std::string::npos) << s.substr(0, 400);
+  EXPECT_NEAR(std::stod(s.substr(at + 25)), 1.0, 1e-6);
   // Bad input: no run directory, a window longer than the run, a non-positive window, too few snapshots.
   const fs::path bad = base_ / "bad_out";
   EXPECT_EQ(run_subcommand("apriori", "'" + (base_ / "nonexistent").string() + "' --out '" + bad.string() + "'"), 2);

@@ -58,7 +58,7 @@ void check_restart(const std::string& solver, const std::string& grid) {
     EXPECT_LE(std::fabs(ra[j] - rb[j]), 1e-12 * scale) << solver << ": column " << name << ": " << ra[j] << " vs " << rb[j];
     ++compared;
   }
-  EXPECT_EQ(compared, 17);
+  EXPECT_EQ(compared, 21);  // every column of kColumns but wall_s
   EXPECT_NEAR(ra[0], 2 * T, 1e-12);
   EXPECT_GT(ra[a.columns().size() - 3], ra[a.columns().size() - 4]);  // Stokes solves > steps: every_rhs coupling ran
   fs::remove_all(base);

@@ -10,6 +10,7 @@
 #include "granrt/continuum/drivers/continuum_model.hpp"
 #include "granrt/continuum/drivers/continuum_run.hpp"
 #include "granrt/continuum/transport/imex_integrator.hpp"
+#include "granrt/diagnostics/convective_flux.hpp"
 #include "granrt/diagnostics/free_surface.hpp"
 #include "granrt/diagnostics/rolls.hpp"
 #include "granrt/diagnostics/segregation.hpp"
@@ -121,7 +122,8 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
     iv.psi_continuum = diag::Field(rg);
     iv.c_run = diag::Field(rg);
     diag::Field u_run_mean(rg), w_run_mean(rg), u_cont_mean(rg), w_cont_mean(rg);
-    double num = 0, den = 0;
+    double num = 0, den = 0, flux_cont = 0;
+    std::vector<double> flux_run;
     std::vector<double> ratios, run_times, si_run, a_run;
     std::vector<std::vector<double>> states;
     for (size_t n : members) {
@@ -153,6 +155,9 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
       }
       num += nn;
       den += dd;
+      const diag::Field phi_f = flow_depth_grid ? diag::Field(rg, 1.0) : phi_s;
+      flux_run.push_back(diag::convective_flux(s.fields.at("c"), w_d, &phi_f).integral_m2_s);
+      flux_cont += diag::convective_flux(s.fields.at("c"), w_c, &phi_f).integral_m2_s / members.size();
       if (dd > 0) ratios.push_back(nn / dd);
       for (size_t q = 0; q < rg.size(); ++q) {
         u_run_mean.v[q] += u_d.v[q] / members.size();
@@ -168,6 +173,16 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
       si_run.push_back(m.si);
       a_run.push_back(m.a);
       states.push_back(cm.v);
+    }
+    iv.projection_run = num;
+    iv.projection_continuum = den;
+    {
+      double m = 0, v = 0;
+      for (double x : flux_run) m += x / flux_run.size();
+      for (double x : flux_run) v += (x - m) * (x - m) / std::max<size_t>(1, flux_run.size() - 1);
+      iv.flux_run_m2_s = m;
+      iv.flux_run_standard_error_m2_s = std::sqrt(v / flux_run.size());
+      iv.flux_continuum_m2_s = flux_cont;
     }
     iv.response_defined = den > 0 && ratios.size() >= 2;
     if (iv.response_defined) {
@@ -243,14 +258,17 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
   TimeSeries series({"t", "t_end", "snapshots", "mobility_ratio", "mobility_ratio_standard_error", "correlation",
                      "psi_max_run_m2_s", "psi_max_continuum_m2_s", "depth_ratio", "si_run", "si_rate_run",
                      "si_rate_continuum", "si_rate_no_segregation", "lateral_rms_run", "lateral_rms_rate_run",
-                     "lateral_rms_rate_continuum", "lateral_rms_rate_no_segregation"});
+                     "lateral_rms_rate_continuum", "lateral_rms_rate_no_segregation", "convective_flux_run_m2_s",
+                     "convective_flux_run_standard_error_m2_s", "convective_flux_continuum_m2_s"});
   Json list = Json::array();
-  double wsum = 0, wa = 0;
+  double pooled_num = 0, pooled_den = 0;
+  std::vector<double> interval_ratios;
   for (const auto& iv : intervals) {
     series.add_row({iv.t_begin_s, iv.t_end_s, static_cast<double>(iv.snapshots), iv.mobility_ratio,
                     iv.mobility_ratio_standard_error, iv.correlation, iv.psi_max_run_m2_s, iv.psi_max_continuum_m2_s,
                     iv.depth_ratio, iv.si_run, iv.si_rate_run, iv.si_rate_continuum, iv.si_rate_no_segregation, iv.a_run,
-                    iv.a_rate_run, iv.a_rate_continuum, iv.a_rate_no_segregation});
+                    iv.a_rate_run, iv.a_rate_continuum, iv.a_rate_no_segregation, iv.flux_run_m2_s,
+                    iv.flux_run_standard_error_m2_s, iv.flux_continuum_m2_s});
     out.write_fields(0.5 * (iv.t_begin_s + iv.t_end_s),
                      {{"psi_run", &iv.psi_run}, {"psi_continuum", &iv.psi_continuum}, {"c", &iv.c_run}});
     Json e = Json::object();
@@ -272,10 +290,13 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
     e["lateral_rms_rate_continuum_1_s"] = iv.a_rate_continuum;
     e["lateral_rms_rate_no_segregation_1_s"] = iv.a_rate_no_segregation;
     list.push_back(e);
-    if (iv.response_defined && iv.mobility_ratio_standard_error > 0) {
-      const double w = 1 / (iv.mobility_ratio_standard_error * iv.mobility_ratio_standard_error);
-      wsum += w;
-      wa += w * iv.mobility_ratio;
+    e["convective_flux_run_m2_s"] = iv.flux_run_m2_s;
+    e["convective_flux_run_standard_error_m2_s"] = iv.flux_run_standard_error_m2_s;
+    e["convective_flux_continuum_m2_s"] = iv.flux_continuum_m2_s;
+    if (iv.response_defined) {
+      pooled_num += iv.projection_run;
+      pooled_den += iv.projection_continuum;
+      interval_ratios.push_back(iv.mobility_ratio);
     }
   }
   out.update(series, diag::SpaceTime(rg.W));
@@ -285,14 +306,24 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
   s["calibration"] = c.str("continuum.calibration");
   s["window_s"] = o.window_s;
   s["every_s"] = o.every_s > 0 ? o.every_s : o.window_s;
-  s["mobility_ratio_weighted_mean"] = wsum > 0 ? Json(wa / wsum) : Json(nullptr);
-  s["mobility_ratio_weighted_standard_error"] = wsum > 0 ? Json(1 / std::sqrt(wsum)) : Json(nullptr);
+  // Pooled over the intervals: sum of projections over sum of norms; its standard error from
+  // the scatter of the interval ratios (each interval's grain noise independent).
+  const bool pooled = pooled_den > 0 && interval_ratios.size() >= 2;
+  double se = 0;
+  if (pooled) {
+    double m = 0, v = 0;
+    for (double x : interval_ratios) m += x / interval_ratios.size();
+    for (double x : interval_ratios) v += (x - m) * (x - m) / (interval_ratios.size() - 1);
+    se = std::sqrt(v / interval_ratios.size());
+  }
+  s["mobility_ratio_pooled"] = pooled ? Json(pooled_num / pooled_den) : Json(nullptr);
+  s["mobility_ratio_pooled_standard_error"] = pooled ? Json(se) : Json(nullptr);
   s["intervals"] = list;
   out.finish(s, false);
   if (!make_figures(dir.path(), "plot_apriori.py")) dir.log("figures: not made (see stderr)");
-  if (!run.quiet && wsum > 0)
-    std::cout << "[apriori] mobility ratio (weighted over " << intervals.size() << " intervals) " << wa / wsum << " +- "
-              << 1 / std::sqrt(wsum) << "; written to " << dir.path() << "\n";
+  if (!run.quiet && pooled)
+    std::cout << "[apriori] mobility ratio (pooled over " << interval_ratios.size() << " intervals) "
+              << pooled_num / pooled_den << " +- " << se << "; written to " << dir.path() << "\n";
   return kExitOk;
 }
 

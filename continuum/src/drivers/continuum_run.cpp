@@ -16,6 +16,7 @@
 #include "granrt/continuum/base_flow/base_flow.hpp"
 #include "granrt/continuum/base_flow/full_base_flow.hpp"
 #include "granrt/continuum/closures/calibration_file.hpp"
+#include "granrt/continuum/transport/flux_balance.hpp"
 #include "granrt/continuum/drivers/continuum_model.hpp"
 #include "granrt/continuum/stokes/dynamic_topography.hpp"
 #include "granrt/continuum/transport/imex_integrator.hpp"
@@ -41,7 +42,8 @@ namespace {
 
 const std::vector<std::string> kColumns = {
     "t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "c_min", "c_max",
-    "large_volume_rel_error", "surface_deflection_rms", "roll_count", "roll_strength_max_m2_s", "band_count", "dt",
+    "large_volume_rel_error", "surface_deflection_rms", "roll_count", "roll_strength_max_m2_s", "band_count",
+    "flux_convective_m2_s", "flux_segregation_m2_s", "flux_diffusive_m2_s", "convective_fraction", "dt",
     "steps", "stokes_solves", "stokes_iterations", "wall_s"};
 
 // A row by column name, written in the order of the series' own columns: a series restored from
@@ -238,6 +240,8 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   const double fraction = c.real("diagnostics.final_window");
   double surf_corr_sum = 0, surf_amp_sum = 0, surf_dip_sum = 0;
   int surf_n = 0;
+  double flux_sum[3] = {0, 0, 0};  // advective, segregation, diffusive Q over the final window
+  int flux_n = 0;
   const double onset_threshold = c.real("diagnostics.onset_threshold");
   std::optional<diag::RollReport> last_rolls;  // of the last recorded flow, for the summary
   bool bands_onset_seen = false;                // see counted_bands (a restart rebuilds it from the diagram)
@@ -264,6 +268,17 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     cf.v = cc;
     FaceVelocity uw(g);
     flow.solve(cc, uw);  // the flow of the recorded state (consistent fields and statistics)
+    // The vertical flux balance of large grains (transport/flux_balance.hpp).
+    TransportCoefficients coeff;
+    coeff.resize(g);
+    (*model.closures)(cc, tr, coeff);
+    const FluxBalance fb = flux_balance(g, cc, uw, coeff);
+    if (tr >= t_end - fraction * t_end - 1e-12) {
+      flux_sum[0] += fb.advective_m2_s;
+      flux_sum[1] += fb.segregation_m2_s;
+      flux_sum[2] += fb.diffusive_m2_s;
+      ++flux_n;
+    }
     std::vector<double> rho;
     flow.density(cc, rho);
     for (size_t j = 0; j < g.size(); ++j) {
@@ -319,6 +334,10 @@ int run_continuum(const Case& c, const RunOptions& opt) {
                            {"roll_count", static_cast<double>(last_rolls->count())},
                            {"roll_strength_max_m2_s", last_rolls->max_strength_m2_s},
                            {"band_count", static_cast<double>(bands.size())},
+                           {"flux_convective_m2_s", fb.advective_m2_s},
+                           {"flux_segregation_m2_s", fb.segregation_m2_s},
+                           {"flux_diffusive_m2_s", fb.diffusive_m2_s},
+                           {"convective_fraction", fb.convective_fraction()},
                            {"dt", st.last_dt},
                            {"steps", static_cast<double>(steps_done)},
                            {"stokes_solves", static_cast<double>(solves_before + flow.stats().solves)},
@@ -412,6 +431,12 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   s["surface_deflection.rms_final_m"] = surf_n ? Json(surf_amp_sum / surf_n) : Json(nullptr);
   s["surface_deflection.corr_with_c_bar"] = surf_n ? Json(surf_corr_sum / surf_n) : Json(nullptr);
   s["surface_deflection.band_dip_final_m"] = surf_n ? Json(surf_dip_sum / surf_n) : Json(nullptr);
+  // The flux balance of large grains over the final window (transport/flux_balance.hpp).
+  s["flux_balance.convective_final_m2_s"] = flux_n ? Json(flux_sum[0] / flux_n) : Json(nullptr);
+  s["flux_balance.segregation_final_m2_s"] = flux_n ? Json(flux_sum[1] / flux_n) : Json(nullptr);
+  s["flux_balance.diffusive_final_m2_s"] = flux_n ? Json(flux_sum[2] / flux_n) : Json(nullptr);
+  s["flux_balance.convective_fraction_final"] =
+      flux_n && flux_sum[1] != 0 ? Json(-flux_sum[0] / flux_sum[1]) : Json(nullptr);
   add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
   out.finish(s);
   dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");

@@ -68,6 +68,13 @@ struct APrioriInterval {
   double correlation = 0;
   double psi_max_run_m2_s = 0, psi_max_continuum_m2_s = 0;  ///< max |interval-mean psi| below the surface (figures)
   double depth_ratio = 1;                                    ///< mean h / H of the run's columns
+  /// sum_n <v_D,n, v_C,n> and sum_n <v_C,n, v_C,n> (m^2/s^2 summed over cells): the run's ratio
+  /// pooled over intervals is the ratio of their sums.
+  double projection_run = 0, projection_continuum = 0;
+  /// Convective flux of large grains (diagnostics/convective_flux.hpp) of the run's own c and phi
+  /// carried by its own w and by the continuum's w for the same density field (m^2/s, interval
+  /// means; the standard error from the snapshots' scatter).
+  double flux_run_m2_s = 0, flux_run_standard_error_m2_s = 0, flux_continuum_m2_s = 0;
   // 2. Tendency (1/s)
   double si_run = 0, a_run = 0;  ///< at t_begin, of the mapped snapshot
   double si_rate_run = 0, si_rate_continuum = 0, si_rate_no_segregation = 0;
@@ -84,7 +91,9 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
                                                 const std::vector<std::string>& petsc_args, bool quiet = true);
 
 /// `granrt apriori RUN_DIR`: the intervals written as a run directory (timeseries.csv, data.h5
-/// with the interval-mean psi fields on the run's grid and XDMF, summary.json, figures).
+/// with the interval-mean psi fields on the run's grid and XDMF, summary.json, figures). The
+/// summary pools the mobility ratio over all intervals (sum of projections over sum of norms;
+/// standard error sd(a_j) / sqrt(J) over the J intervals).
 int run_a_priori(const std::string& run_dir, const std::vector<std::string>& sets, const APrioriOptions& o,
                  const RunOptions& run);
 
