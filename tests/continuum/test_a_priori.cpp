@@ -145,6 +145,7 @@ TEST_F(APriori, TheCommandWritesARunDirectory) {
   const size_t at = s.find("\"mobility_ratio_pooled\": ");
   ASSERT_NE(at, std::string::npos) << s.substr(0, 400);
   EXPECT_NEAR(std::stod(s.substr(at + 25)), 1.0, 1e-6);
+  EXPECT_NE(s.find("\"convective_flux_continuum_m2_s\""), std::string::npos);
   // Bad input: no run directory, a window longer than the run, a non-positive window, too few snapshots.
   const fs::path bad = base_ / "bad_out";
   EXPECT_EQ(run_subcommand("apriori", "'" + (base_ / "nonexistent").string() + "' --out '" + bad.string() + "'"), 2);

@@ -289,10 +289,10 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
     e["lateral_rms_rate_run_1_s"] = iv.a_rate_run;
     e["lateral_rms_rate_continuum_1_s"] = iv.a_rate_continuum;
     e["lateral_rms_rate_no_segregation_1_s"] = iv.a_rate_no_segregation;
-    list.push_back(e);
     e["convective_flux_run_m2_s"] = iv.flux_run_m2_s;
     e["convective_flux_run_standard_error_m2_s"] = iv.flux_run_standard_error_m2_s;
     e["convective_flux_continuum_m2_s"] = iv.flux_continuum_m2_s;
+    list.push_back(e);
     if (iv.response_defined) {
       pooled_num += iv.projection_run;
       pooled_den += iv.projection_continuum;
