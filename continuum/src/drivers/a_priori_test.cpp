@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 #include "granrt/continuum/drivers/continuum_model.hpp"
 #include "granrt/continuum/drivers/continuum_run.hpp"
@@ -35,6 +37,16 @@ double slope(const std::vector<double>& t, const std::vector<double>& y) {
   double sty = 0, stt = 0;
   for (size_t n = 0; n < t.size(); ++n) sty += (t[n] - tm) * (y[n] - ym), stt += (t[n] - tm) * (t[n] - tm);
   return stt > 0 ? sty / stt : 0.0;
+}
+
+// Mean of n samples and its standard error s / sqrt(n) (0 for n < 2).
+std::pair<double, double> mean_and_standard_error(const std::vector<double>& x) {
+  if (x.empty()) return {0.0, 0.0};
+  double m = 0, v = 0;
+  for (double a : x) m += a / static_cast<double>(x.size());
+  if (x.size() < 2) return {m, 0.0};
+  for (double a : x) v += (a - m) * (a - m) / static_cast<double>(x.size() - 1);
+  return {m, std::sqrt(v / static_cast<double>(x.size()))};
 }
 
 struct SiA {
@@ -176,21 +188,12 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
     }
     iv.projection_run = num;
     iv.projection_continuum = den;
-    {
-      double m = 0, v = 0;
-      for (double x : flux_run) m += x / flux_run.size();
-      for (double x : flux_run) v += (x - m) * (x - m) / std::max<size_t>(1, flux_run.size() - 1);
-      iv.flux_run_m2_s = m;
-      iv.flux_run_standard_error_m2_s = std::sqrt(v / flux_run.size());
-      iv.flux_continuum_m2_s = flux_cont;
-    }
+    std::tie(iv.flux_run_m2_s, iv.flux_run_standard_error_m2_s) = mean_and_standard_error(flux_run);
+    iv.flux_continuum_m2_s = flux_cont;
     iv.response_defined = den > 0 && ratios.size() >= 2;
     if (iv.response_defined) {
       iv.mobility_ratio = num / den;
-      double mean = 0, var = 0;
-      for (double r : ratios) mean += r / ratios.size();
-      for (double r : ratios) var += (r - mean) * (r - mean) / (ratios.size() - 1);
-      iv.mobility_ratio_standard_error = std::sqrt(var / ratios.size());
+      iv.mobility_ratio_standard_error = mean_and_standard_error(ratios).second;
       double dc = 0, cc = 0, rr = 0;
       for (size_t q = 0; q < rg.size(); ++q) {
         if (!below[q]) continue;
@@ -309,13 +312,7 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
   // Pooled over the intervals: sum of projections over sum of norms; its standard error from
   // the scatter of the interval ratios (each interval's grain noise independent).
   const bool pooled = pooled_den > 0 && interval_ratios.size() >= 2;
-  double se = 0;
-  if (pooled) {
-    double m = 0, v = 0;
-    for (double x : interval_ratios) m += x / interval_ratios.size();
-    for (double x : interval_ratios) v += (x - m) * (x - m) / (interval_ratios.size() - 1);
-    se = std::sqrt(v / interval_ratios.size());
-  }
+  const double se = mean_and_standard_error(interval_ratios).second;
   s["mobility_ratio_pooled"] = pooled ? Json(pooled_num / pooled_den) : Json(nullptr);
   s["mobility_ratio_pooled_standard_error"] = pooled ? Json(se) : Json(nullptr);
   s["intervals"] = list;
