@@ -24,7 +24,7 @@ Checkpointer::Checkpointer(RunDirectory& dir, const Case& c, std::string solver)
   next_t_ = dt > 0 ? dt : std::numeric_limits<double>::infinity();
   last_wall_ = wall_now();
   std::error_code ec;
-  fs::create_directories(dir_.checkpoints_dir(), ec);
+  if (dir_.writes()) fs::create_directories(dir_.checkpoints_dir(), ec);
 }
 
 void Checkpointer::start_at(double t0) {
@@ -43,7 +43,7 @@ std::string Checkpointer::write(double t, long long step, const std::function<vo
   char name[64];
   std::snprintf(name, sizeof name, "ckpt_%012lld.h5", step);
   const std::string path = (fs::path(dir_.checkpoints_dir()) / name).string();
-  {
+  if (dir_.writes()) {
     H5File f(path);
     f.write_attribute("/", "solver", solver_);
     f.write_attribute("/", "granrt_version", std::string(kVersionString));
@@ -59,7 +59,7 @@ std::string Checkpointer::write(double t, long long step, const std::function<vo
   const size_t keep = static_cast<size_t>(case_.integer("run.keep_checkpoints"));
   while (written_.size() > keep) {
     std::error_code ec;
-    fs::remove(written_.front(), ec);
+    if (dir_.writes()) fs::remove(written_.front(), ec);
     written_.erase(written_.begin());
   }
   const double dt = case_.real("run.checkpoint_interval");

@@ -11,7 +11,8 @@ namespace fs = std::filesystem;
 
 namespace granrt {
 
-RunDirectory::RunDirectory(const std::string& path, bool force) : path_(path) {
+RunDirectory::RunDirectory(const std::string& path, bool force, bool writes) : path_(path), writes_(writes) {
+  if (!writes_) return;
   std::error_code ec;
   if (fs::exists(path, ec)) {
     if (!fs::is_directory(path, ec))
@@ -37,12 +38,14 @@ RunDirectory::RunDirectory(const std::string& path, bool force) : path_(path) {
 std::string RunDirectory::file(const std::string& name) const { return (fs::path(path_) / name).string(); }
 
 void RunDirectory::write_text(const std::string& name, const std::string& content) const {
+  if (!writes_) return;
   write_file_atomic(file(name), content);
 }
 
 void RunDirectory::write_case(const Case& c) const { write_text("case.resolved.toml", c.to_toml()); }
 
 void RunDirectory::log(const std::string& line) {
+  if (!writes_) return;
   log_ << line << '\n';
   log_.flush();
 }

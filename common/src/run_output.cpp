@@ -27,6 +27,7 @@ static std::string snapshot_name(const char* dir, size_t n) {
 
 RunOutput::RunOutput(RunDirectory& dir, const Case& c, const diag::Grid& grid, std::string solver)
     : dir_(dir), case_(c), grid_(grid), solver_(std::move(solver)) {
+  if (!dir_.writes()) return;
   std::error_code ec;
   fs::create_directories(dir_.file("fields"), ec);
   fs::create_directories(dir_.file("particles"), ec);
@@ -34,6 +35,7 @@ RunOutput::RunOutput(RunDirectory& dir, const Case& c, const diag::Grid& grid, s
 
 void RunOutput::write_fields(double t, const std::map<std::string, const diag::Field*>& fields,
                              const std::map<std::string, const std::vector<double>*>& x_profiles) {
+  if (!dir_.writes()) return;
   const std::string name = snapshot_name("fields", field_times_.size());
   H5File f(dir_.file(name));
   std::vector<std::string> names;
@@ -61,6 +63,7 @@ void RunOutput::write_fields(double t, const std::map<std::string, const diag::F
 }
 
 void RunOutput::write_particles(double t, const ParticleSnapshot& p) {
+  if (!dir_.writes()) return;
   const std::string name = snapshot_name("particles", particle_times_.size());
   H5File f(dir_.file(name));
   const size_t n = p.radius.size();
@@ -76,6 +79,7 @@ void RunOutput::write_particles(double t, const ParticleSnapshot& p) {
 
 void RunOutput::update(const TimeSeries& series, const diag::SpaceTime& st,
                        const std::function<void(H5File&)>& extra) {
+  if (!dir_.writes()) return;
   dir_.write_text("timeseries.csv", series.csv());
   H5File f(dir_.file("data.h5"));
   f.write_attribute("/", "solver", solver_);
@@ -157,6 +161,7 @@ void RunOutput::write_xdmf() {
 }
 
 void RunOutput::finish(const Json& summary, bool figures) {
+  if (!dir_.writes()) return;
   try {
     summary.check_finite();
   } catch (const std::logic_error& e) {

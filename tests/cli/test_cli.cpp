@@ -143,11 +143,11 @@ TEST_F(Cli, NoSubcommand) {
   expect_bad_input(r, {"no subcommand"}, /*one_line=*/false);  // followed by the main help
 }
 
-// Under an MPI launcher only `map` uses the ranks; the others refuse instead of running the case
-// once per rank into the same directory (what mpirun -n 2 granrt continuum did before).
+// Under an MPI launcher `map` and `continuum` use the ranks (tests/continuum/test_continuum_mpi.cpp);
+// the others refuse instead of running the case once per rank into the same directory.
 TEST_F(Cli, SingleProcessCommandsRefuseAnMpiLaunch) {
   const std::string two_ranks = "OMPI_COMM_WORLD_SIZE=2 OMPI_COMM_WORLD_RANK=";
-  for (const char* cmd : {"continuum", "dem", "stability"}) {
+  for (const char* cmd : {"dem", "stability"}) {
     const Result r0 = run(tmp.path(), {cmd, "ok.toml", "--out", "r"}, two_ranks + "0");
     expect_bad_input(r0, {std::string("granrt ") + cmd, "2 MPI ranks", "granrt map"});
     const Result r1 = run(tmp.path(), {cmd, "ok.toml", "--out", "r"}, two_ranks + "1");
@@ -156,7 +156,7 @@ TEST_F(Cli, SingleProcessCommandsRefuseAnMpiLaunch) {
     EXPECT_FALSE(fs::exists(tmp / "r")) << cmd << ": nothing is written";
   }
   // MPICH / Slurm PMI variables too; a launch on one rank is an ordinary run.
-  expect_bad_input(run(tmp.path(), {"continuum", "ok.toml", "--out", "r"}, "PMI_SIZE=4 PMI_RANK=0"), {"4 MPI ranks"});
+  expect_bad_input(run(tmp.path(), {"stability", "ok.toml", "--out", "r"}, "PMI_SIZE=4 PMI_RANK=0"), {"4 MPI ranks"});
   EXPECT_EQ(run(tmp.path(), {"keys"}, "OMPI_COMM_WORLD_SIZE=1 OMPI_COMM_WORLD_RANK=0").status, 0);
 }
 

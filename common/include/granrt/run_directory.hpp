@@ -14,7 +14,10 @@ class RunDirectory {
  public:
   /// Create (or, with force, reuse) `path`. Throws InputError if `path` is a
   /// non-empty directory and !force, or is a file, or cannot be created.
-  RunDirectory(const std::string& path, bool force);
+  /// writes = false: a rank of a distributed run other than the one that writes (launch.hpp):
+  /// nothing is created, checked or written, and RunOutput and Checkpointer write nothing either.
+  RunDirectory(const std::string& path, bool force, bool writes = true);
+  bool writes() const { return writes_; }
 
   const std::string& path() const { return path_; }
   std::string file(const std::string& name) const;  ///< path/name
@@ -34,6 +37,7 @@ class RunDirectory {
 
  private:
   std::string path_;
+  bool writes_ = true;
   std::ofstream log_;
 };
 

@@ -38,7 +38,8 @@ std::shared_ptr<ClosureCoefficients> make_closures(const ContinuumModel& m, cons
 }
 }  // namespace
 
-ContinuumModel::ContinuumModel(const Case& c, const std::vector<std::string>& petsc_args, bool always_base)
+ContinuumModel::ContinuumModel(const Case& c, const std::vector<std::string>& petsc_args, bool always_base,
+                               MPI_Comm comm)
     : grid(continuum_grid(c)),
       calibration(load_calibration(c.str("continuum.calibration"))),
       material(Material::from_case(c)),
@@ -50,7 +51,7 @@ ContinuumModel::ContinuumModel(const Case& c, const std::vector<std::string>& pe
       base(base_flow_if(need_base || always_base, c, calibration, grid, petsc_args)),
       imex(imex_options(c)),
       closures(make_closures(*this, c)),
-      flow(c, calibration, grid, used_base(*this), petsc_args) {
+      flow(c, calibration, grid, used_base(*this), petsc_args, comm) {
   problem.grid = grid;
   problem.coefficients = [cl = closures](const std::vector<double>& cc, double tt, TransportCoefficients& out) {
     (*cl)(cc, tt, out);

@@ -31,6 +31,7 @@
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
+#include "granrt/launch.hpp"
 #include "granrt/progress.hpp"
 #include "granrt/run_directory.hpp"
 #include "granrt/run_output.hpp"
@@ -145,8 +146,27 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   const auto wall0 = clock::now();
   auto wall = [&] { return std::chrono::duration<double>(clock::now() - wall0).count(); };
 
+  // 0. Under an MPI launch (mpirun -n P): one run, its Stokes solve distributed over the P ranks,
+  //    everything else replicated (identical on every rank), rank 0 writing (launch.hpp).
+  const LaunchInfo launch = launch_info();
+  const bool distributed = launch.world_size > 1;
+  if (distributed) {
+    if (launch.world_size > c.integer("continuum.nx"))
+      throw InputError("mpirun -n " + std::to_string(launch.world_size) + ": continuum.nx = " +
+                       std::to_string(c.integer("continuum.nx")) + " cells cannot be spread over that many ranks "
+                       "(at most one rank per column of cells)");
+    PetscSession::ensure_initialized();
+  }
+  // A decision every rank must take alike (a checkpoint, an interrupt) is taken if any rank takes it.
+  auto on_all_ranks = [&](bool x) {
+    if (!distributed) return x;
+    int v = x ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return v != 0;
+  };
+
   // 1. Case, calibration, grid, base flow; 3.–4. closures and transverse flow (drivers/continuum_model.hpp)
-  ContinuumModel model(c, opt.petsc_args);
+  ContinuumModel model(c, opt.petsc_args, false, distributed ? MPI_COMM_WORLD : MPI_COMM_SELF);
   const diag::Grid& g = model.grid;
   const CalibrationFile& cal = model.calibration;
   const Material& mat = model.material;
@@ -158,12 +178,15 @@ int run_continuum(const Case& c, const RunOptions& opt) {
 
   Case restart_case;
   if (!opt.restart.empty()) (void)open_checkpoint(opt.restart, c, "continuum");  // validates before any output
-  RunDirectory dir(opt.out_dir.empty() ? RunDirectory::default_path(c, "continuum") : opt.out_dir, opt.force);
+  RunDirectory dir(opt.out_dir.empty() ? RunDirectory::default_path(c, "continuum") : opt.out_dir, opt.force,
+                   is_output_rank());
+  const bool quiet = opt.quiet || !dir.writes();
+  if (distributed) dir.log("distributed: the Stokes solve over " + std::to_string(launch.world_size) + " MPI ranks");
   dir.write_case(c);
   dir.log("granrt continuum: case " + c.name + " (hash " + c.hash({"run.", "title", "description"}) + "), seed " +
           std::to_string(c.integer("initial.seed")));
   dir.log("calibration: " + cal.describe());
-  if (!opt.quiet) std::cout << "[continuum] case " << c.name << ", grid " << g.nx << " x " << g.nz << ", calibration "
+  if (!quiet) std::cout << "[continuum] case " << c.name << ", grid " << g.nx << " x " << g.nz << ", calibration "
                             << cal.describe() << "\n";
   // Lithostatic pressure at the base of the initial state: phi(c_mean) rho_p(c_mean) g cos(theta) H.
   const double c_mean = c.real("initial.large_fraction");
@@ -171,7 +194,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   const std::vector<std::string> extrapolation = extrapolation_warnings(cal, mat.density_ratio, p_base);
   for (const auto& w : extrapolation) {
     dir.log("warning: " + w);
-    std::cerr << "granrt continuum: warning: " << w << "\n";
+    if (dir.writes()) std::cerr << "granrt continuum: warning: " << w << "\n";
   }
   PetscSession::ensure_initialized();
 
@@ -186,7 +209,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
       const std::string w = "the initial state's mean c = " + std::to_string(m) + " differs from initial.large_fraction = " +
                             std::to_string(c.real("initial.large_fraction")) + " (used by the base flow)";
       dir.log("warning: " + w);
-      std::cerr << "granrt continuum: warning: " << w << "\n";
+      if (dir.writes()) std::cerr << "granrt continuum: warning: " << w << "\n";
     }
   }
   double t = start.t0, dt_hint = 0.0;
@@ -213,7 +236,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
                                                  flat.begin() + static_cast<long>((r + 1) * dims[1])));
     }
     dir.log("restarted from " + opt.restart + " at t = " + std::to_string(t) + " s");
-    if (!opt.quiet) std::cout << "[continuum] restart from " << opt.restart << " at t = " << t << " s\n";
+    if (!quiet) std::cout << "[continuum] restart from " << opt.restart << " at t = " << t << " s\n";
   }
 
   // 5. Integrator (re-created at each checkpoint so that a restart replays it exactly) ----
@@ -233,7 +256,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   ckpt.start_at(t);
   install_interrupt_handlers();
   const double t_end = c.real("run.t_end"), dt_out = c.real("run.output_interval");
-  Progress progress("continuum", t, t_end, c.real("run.progress_interval_s"), opt.quiet, "steps/s");
+  Progress progress("continuum", t, t_end, c.real("run.progress_interval_s"), quiet, "steps/s");
   long steps_done = steps_before, integ_steps_base = 0;
   std::vector<double> last_good = c0;
   double last_good_t = t;
@@ -367,11 +390,11 @@ int run_continuum(const Case& c, const RunOptions& opt) {
       progress.update(t, static_cast<double>(steps_done),
                       "SI " + std::to_string(series.column("si").back()).substr(0, 6) + "  A " +
                           std::to_string(series.column("lateral_rms").back()).substr(0, 6));
-      if (interrupt_requested()) {
+      if (on_all_ranks(interrupt_requested())) {
         interrupted = true;
         break;
       }
-      if (ckpt.due(t) && t < t_end * (1 - 1e-12)) {
+      if (on_all_ranks(ckpt.due(t)) && t < t_end * (1 - 1e-12)) {
         const double dt_last = integ->stats().last_dt;
         write_checkpoint(t, integ->state(), dt_last);
         // Restart point: the continuous run re-initialises the integrator exactly as a
@@ -398,6 +421,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), interrupted};
   Json s = diag::build_summary(si);
   s["calibration"] = cal.describe();
+  s["mpi_ranks"] = launch.world_size;  // the Stokes solve's; the rest is replicated
   {
     Json w = Json::array();
     for (const auto& x : extrapolation) w.push_back(x);
@@ -440,12 +464,12 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
   out.finish(s);
   dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");
-  if (!opt.quiet) {
+  if (!quiet) {
     std::cout << "[continuum] done: " << dir.path() << "/summary.json  (wall " << Progress::format_duration(wall())
               << ", " << steps_done << " steps, " << flow.stats().solves << " Stokes solves)\n";
   }
   if (interrupted) {
-    std::cerr << "granrt: interrupted by signal " << interrupt_signal() << " at t = " << t << " s; checkpoint "
+    if (dir.writes()) std::cerr << "granrt: interrupted by signal " << interrupt_signal() << " at t = " << t << " s; checkpoint "
               << ckpt.last_path() << "\n";
     return kExitRunFailed;
   }

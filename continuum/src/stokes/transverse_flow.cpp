@@ -8,7 +8,8 @@
 namespace granrt::continuum {
 
 TransverseFlow::TransverseFlow(const Case& c, const CalibrationFile& cal, const diag::Grid& g,
-                               std::shared_ptr<const BaseFlow> base, const std::vector<std::string>& petsc_args)
+                               std::shared_ptr<const BaseFlow> base, const std::vector<std::string>& petsc_args,
+                               MPI_Comm comm)
     : grid_(g), material_(Material::from_case(c)), cal_(cal), base_(std::move(base)) {
   constant_viscosity_ = c.str("continuum.model.viscosity") == "constant";
   viscosity_value_ = c.real("continuum.model.viscosity_value");
@@ -29,6 +30,7 @@ TransverseFlow::TransverseFlow(const Case& c, const CalibrationFile& cal, const 
   so.top = parse_wall_bc(c.str("continuum.top_bc"), "continuum.top_bc");
   so.type = parse_stokes_solver_type(c.str("continuum.stokes_solver"), "continuum.stokes_solver");
   so.petsc_args = petsc_args;
+  so.comm = comm;
   // With the LU factorisation kept across solves (stokes/stokes_solver.hpp) the direct path is the cheaper one
   // up to the demo grid: 128 x 32 cells, self-induced case to t = 10 s, 263 solves: direct 4.5 s CPU,
   // iterative 7.5 s CPU (docs/performance-continuum.md).

@@ -29,8 +29,10 @@ namespace granrt::continuum {
 
 class ContinuumModel {
  public:
-  /// always_base: build the base flow even if no closure needs it. Throws InputError.
-  ContinuumModel(const Case& c, const std::vector<std::string>& petsc_args, bool always_base = false);
+  /// always_base: build the base flow even if no closure needs it; comm: the communicator of the
+  /// Stokes solve (stokes/transverse_flow.hpp). Throws InputError.
+  ContinuumModel(const Case& c, const std::vector<std::string>& petsc_args, bool always_base = false,
+                 MPI_Comm comm = MPI_COMM_SELF);
   ContinuumModel(const ContinuumModel&) = delete;  // the problem's callbacks point into this object
   ContinuumModel& operator=(const ContinuumModel&) = delete;
 

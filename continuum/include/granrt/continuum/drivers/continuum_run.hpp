@@ -13,6 +13,11 @@
 //   5. ARKODE IMEX integration (diffusion implicit, advection + segregation explicit)
 //   6. every output_interval: diagnostics (shared library), fields, time series, checkpoints
 //   7. summary.json and figures
+// Under mpirun -n P (P <= continuum.nx): one run, its Stokes solve distributed over the P ranks
+// (PETSc DMStag, MUMPS or fieldsplit + BoomerAMG; the flow replicated on every rank), the
+// transport, base flow and diagnostics replicated (every rank computes the same state), rank 0
+// writing the run directory; checkpoint and interrupt decisions are taken by all ranks together.
+// A checkpoint holds the whole state, so a run restarts on any number of ranks.
 // Cost: per explicit stage one Stokes solve of 3 nx nz unknowns (direct LU up to 64^2
 // cells, fieldsplit-AMG above), O(nx nz) transport.
 #include "granrt/case.hpp"

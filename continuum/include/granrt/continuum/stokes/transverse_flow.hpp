@@ -30,8 +30,10 @@ struct TransverseFlowStats {
 
 class TransverseFlow {
  public:
+  /// comm: the communicator of the Stokes solve (MPI_COMM_SELF: one process; the world of a
+  /// distributed `granrt continuum`: the solve spread over its ranks, the flow replicated on each).
   TransverseFlow(const Case& c, const CalibrationFile& cal, const diag::Grid& g, std::shared_ptr<const BaseFlow> base,
-                 const std::vector<std::string>& petsc_args);
+                 const std::vector<std::string>& petsc_args, MPI_Comm comm = MPI_COMM_SELF);
 
   /// Solve for the velocity of concentration c; fills uw (faces) and keeps the last flow.
   void solve(const std::vector<double>& c, FaceVelocity& uw);

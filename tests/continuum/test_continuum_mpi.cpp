@@ -1,0 +1,145 @@
+// `mpirun -n 2 granrt continuum` (drivers/continuum_run.hpp): one run with its Stokes solve
+// distributed over the two ranks, everything else replicated, rank 0 writing. It must give the
+// serial run's results to the Stokes solver's tolerance (the direct MUMPS solve to round-off,
+// the iterative fieldsplit + BoomerAMG one to its Krylov tolerance), write one run directory,
+// restart on another number of ranks, and refuse more ranks than cell columns (exit 2).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "granrt/h5_file.hpp"
+#include "granrt/timeseries.hpp"
+
+#include "continuum_cli_support.hpp"
+
+namespace fs = std::filesystem;
+using continuum_cli::read_series;
+
+namespace {
+
+const std::string kCase = std::string(GRANRT_SOURCE_DIR) + "/cases/self_induced_H20_R1.5.toml";
+// Past the onset within 40 s on a coarse grid (seeded strongly).
+const std::string kRun = " --set continuum.nx=32 --set continuum.nz=16 --set initial.noise=0.05 --set run.t_end=40"
+                         " --set run.output_interval=1 --set run.progress_interval_s=0 --set run.checkpoint_wall_s=0";
+
+int granrt_on(int ranks, const std::string& args, const fs::path& log) {
+  const std::string launcher = ranks > 1 ? "mpirun --oversubscribe -np " + std::to_string(ranks) + " " : "";
+  const std::string cmd = "GRANRT_PLOT_SCRIPT=/nonexistent OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
+                          launcher + "'" + GRANRT_BINARY + "' continuum " + args + " --quiet --force > '" +
+                          log.string() + "' 2>&1";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+double column(const granrt::TimeSeries& s, size_t row, const std::string& name) {
+  for (size_t j = 0; j < s.columns().size(); ++j)
+    if (s.columns()[j] == name) return s.row(row)[j];
+  ADD_FAILURE() << "no column " << name;
+  return NAN;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Max over rows of |a - b| / max(|a|, floor) of the named columns.
+double max_relative_difference(const granrt::TimeSeries& a, const granrt::TimeSeries& b, const std::string& name) {
+  double d = 0;
+  for (size_t r = 0; r < a.rows(); ++r) {
+    const double x = column(a, r, name), y = column(b, r, name);
+    d = std::max(d, std::fabs(x - y) / std::max(std::fabs(x), 1e-12));
+  }
+  return d;
+}
+
+class ContinuumMpi : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    base = continuum_cli::scratch("granrt_test_continuum_mpi") / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(base);
+    fs::create_directories(base);
+  }
+  void TearDown() override { fs::remove_all(base); }
+  fs::path base;
+};
+
+// tol: of the time series (relative); field_tol: of the final c field (max-norm, absolute).
+void expect_same_run(const fs::path& serial, const fs::path& parallel, double tol, double field_tol) {
+  const auto a = read_series(serial), b = read_series(parallel);
+  ASSERT_EQ(a.rows(), b.rows());
+  ASSERT_EQ(a.rows(), 41u);
+  for (const char* k : {"si", "lateral_rms", "roll_strength_max_m2_s", "flux_convective_m2_s"})
+    EXPECT_LT(max_relative_difference(a, b, k), tol) << k;
+  // The run is past its onset, so the comparison covers the convection, not only the stratification.
+  EXPECT_GT(column(a, a.rows() - 1, "lateral_rms"), 0.1);
+  // The final concentration field.
+  granrt::H5File fa((serial / "fields/000040.h5").string(), granrt::H5File::Mode::Read);
+  granrt::H5File fb((parallel / "fields/000040.h5").string(), granrt::H5File::Mode::Read);
+  const auto ca = fa.read("/c"), cb = fb.read("/c");
+  ASSERT_EQ(ca.size(), cb.size());
+  double d = 0;
+  for (size_t i = 0; i < ca.size(); ++i) d = std::max(d, std::fabs(ca[i] - cb[i]));
+  EXPECT_LT(d, field_tol);
+  EXPECT_NE(slurp(parallel / "summary.json").find("\"mpi_ranks\": 2"), std::string::npos);
+  EXPECT_NE(slurp(parallel / "log.txt").find("distributed: the Stokes solve over 2 MPI ranks"), std::string::npos);
+}
+
+TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunDirectSolve) {
+  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + kRun + " --out '" + (base / "serial").string() + "'", base / "s.log"), 0);
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + kRun + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  // MUMPS on two ranks sums in another order: round-off, amplified a little by the instability.
+  expect_same_run(base / "serial", base / "two", 1e-9, 1e-9);
+  // Rank 1 wrote nothing and printed nothing (quiet output: nothing at all on success).
+  EXPECT_EQ(slurp(base / "p.log").find("[continuum]"), std::string::npos);
+}
+
+TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunIterativeSolve) {
+  const std::string it = kRun + " --set continuum.stokes_solver=iterative";
+  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + it + " --out '" + (base / "serial").string() + "'", base / "s.log"), 0);
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + it + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  // The two solves differ by the Krylov tolerance of the Stokes solve: measured 1e-7 relative in
+  // the time series, and 2.4e-5 in the max norm of the final c, where the fronts of the rolls
+  // (c from 0 to 1 across a few cells) move by that much; bounds 2e-6 and 1e-4.
+  expect_same_run(base / "serial", base / "two", 2e-6, 1e-4);
+}
+
+TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) {
+  const std::string ck = kRun + " --set run.checkpoint_interval=20";
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  fs::path at20;
+  for (const auto& e : fs::directory_iterator(base / "two/checkpoints")) {
+    granrt::H5File f(e.path().string(), granrt::H5File::Mode::Read);
+    if (std::fabs(f.read_double_attribute("/", "time") - 20.0) < 1e-9) at20 = e.path();
+  }
+  ASSERT_FALSE(at20.empty());
+  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
+                             (base / "serial_from_20").string() + "'",
+                      base / "s.log"),
+            0)
+      << slurp(base / "s.log");
+  const auto a = read_series(base / "two"), b = read_series(base / "serial_from_20");
+  ASSERT_EQ(a.rows(), b.rows());
+  EXPECT_LT(max_relative_difference(a, b, "si"), 1e-9);
+  EXPECT_LT(max_relative_difference(a, b, "lateral_rms"), 1e-9);
+}
+
+TEST_F(ContinuumMpi, MoreRanksThanCellColumnsIsBadInput) {
+  const int st = granrt_on(5, "'" + kCase + "' --set continuum.nx=4 --set continuum.nz=8 --set run.t_end=1 --out '" +
+                                  (base / "bad").string() + "'",
+                           base / "bad.log");
+  EXPECT_EQ(st, 2) << slurp(base / "bad.log");
+  EXPECT_NE(slurp(base / "bad.log").find("continuum.nx = 4 cells cannot be spread over"), std::string::npos)
+      << slurp(base / "bad.log");
+}
+
+}  // namespace
