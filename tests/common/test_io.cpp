@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "granrt/atomic_file.hpp"
+#include "granrt/checkpoint.hpp"
 #include "granrt/case.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/h5_file.hpp"
@@ -263,6 +264,33 @@ TEST(RunDirectory, CreatesNewAndAcceptsEmptyExisting) {
   EXPECT_TRUE(temp_files(d).empty());
   fs::create_directory(tmp / "empty");
   EXPECT_NO_THROW(granrt::RunDirectory(tmp / "empty", false));
+}
+
+// The ranks of a distributed run other than rank 0 (launch.hpp) hold a RunDirectory that writes
+// nothing: no directory, no log, no fields, series, summary or checkpoint, even for a path that
+// rank 0 would refuse (it is rank 0's to check).
+TEST(RunDirectory, ANonWritingRankWritesNothing) {
+  TempDir tmp;
+  const std::string d = tmp / "run";
+  granrt::RunDirectory rd(d, false, /*writes=*/false);
+  EXPECT_FALSE(rd.writes());
+  rd.write_text("note.txt", "hello");
+  rd.log("line");
+  const granrt::Case c = granrt::parse_case_text("title = \"rank1\"\n", "x");
+  granrt::diag::Grid g{4, 2, 1.0, 1.0};
+  granrt::RunOutput out(rd, c, g, "continuum");
+  granrt::diag::Field f(g, 0.5);
+  out.write_fields(0.0, {{"c", &f}});
+  granrt::TimeSeries ts({"t", "si"});
+  ts.add_row({0.0, 0.1});
+  out.update(ts, granrt::diag::SpaceTime(g.W));
+  out.finish(granrt::Json::object(), false);
+  granrt::Checkpointer ck(rd, c, "continuum");
+  ck.write(1.0, 10, [](granrt::H5File& h) { h.write("/x", std::vector<double>{1.0}, {1}); });
+  EXPECT_FALSE(fs::exists(d));
+  fs::create_directory(d);
+  spit(d + "/summary.json", "{}\n");
+  EXPECT_NO_THROW(granrt::RunDirectory(d, false, false));  // a non-empty directory: rank 0 refuses it, not this rank
 }
 
 TEST(RunDirectory, RefusesNonEmptyWithoutForce) {
