@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Strong scaling of `mpirun -n P granrt continuum` (docs/performance-continuum.md, "Under MPI").
+# Run from the repository root:
+#   bench/continuum_mpi.sh [BUILD_DIR]        (NX, NZ, T, RANKS, REPEAT from the environment)
+# The self-induced case at NX x NZ (default 512 x 128) to T s (default 1) with the iterative Stokes
+# solve, REPEAT (default 3) times on 1 rank and on RANKS (default 2) ranks, interleaved (1, P, 1, P,
+# ...) so that a change of the machine's load hits both alike. Prints every run's wall time, mean
+# Stokes solve time and iterations, then the medians and their ratio.
+# Last line: serial_wall_s=<median> parallel_wall_s=<median> speedup=<ratio>
+set -euo pipefail
+build="${1:-build}"
+NX="${NX:-512}" NZ="${NZ:-128}" T="${T:-1}" RANKS="${RANKS:-2}" REPEAT="${REPEAT:-3}"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_WAIT_POLICY=PASSIVE GRANRT_PLOT_SCRIPT=/nonexistent
+[ -x "$build/app/granrt" ] || { echo "bench/continuum_mpi.sh: no $build/app/granrt (make build)" >&2; exit 2; }
+command -v mpirun > /dev/null || { echo "bench/continuum_mpi.sh: mpirun not found (Debian package openmpi-bin)" >&2; exit 2; }
+out="$(mktemp -d /tmp/granrt_bench_mpi.XXXXXX)"
+trap 'rm -rf "$out"' EXIT
+echo "machine: $(nproc) cores; $(uptime)"
+echo "case: cases/self_induced_H20_R1.5.toml, ${NX} x ${NZ}, t_end ${T} s, iterative Stokes solve"
+args=(continuum cases/self_induced_H20_R1.5.toml --set "continuum.nx=$NX" --set "continuum.nz=$NZ" --set "run.t_end=$T"
+      --set "run.output_interval=$T" --set continuum.stokes_solver=iterative --quiet --force)
+printf "%-6s %6s %10s %8s %10s %8s\n" rep ranks wall_s solves solve_s its
+for rep in $(seq 1 "$REPEAT"); do
+  for p in 1 "$RANKS"; do
+    launcher=()
+    [ "$p" -gt 1 ] && launcher=(mpirun -np "$p")
+    "${launcher[@]}" "$build/app/granrt" "${args[@]}" --out "$out/r${rep}_p$p" 2> "$out/r${rep}_p$p.log" ||
+      { cat "$out/r${rep}_p$p.log" >&2; exit 1; }
+    python3 - "$out/r${rep}_p$p" "$rep" "$p" <<'PY'
+import json, sys
+s = json.load(open(sys.argv[1] + "/summary.json"))
+st = s["stokes"]
+print("%-6s %6s %10.2f %8d %10.3f %8.1f" % (sys.argv[2], sys.argv[3], s["wall_time_s"], st["solves"], st["mean_solve_s"],
+                                            st["mean_iterations"]))
+PY
+  done
+done
+python3 - "$out" "$REPEAT" "$RANKS" <<'PY'
+import json, statistics, sys
+out, n, p = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+w = lambda q: statistics.median(json.load(open(f"{out}/r{r}_p{q}/summary.json"))["wall_time_s"] for r in range(1, n + 1))
+s1, sp = w(1), w(p)
+print(f"median wall: 1 rank {s1:.2f} s, {p} ranks {sp:.2f} s; speed-up {s1 / sp:.2f}")
+print(f"serial_wall_s={s1:.2f} parallel_wall_s={sp:.2f} speedup={s1 / sp:.2f}")
+PY
