@@ -73,15 +73,29 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:log_path=$LOGS/ubsan"
 # The reliability tests cap the child's address space; ASan's shadow memory needs it uncapped.
 export GRANRT_TEST_AS_LIMIT_GB=0
 
+# The executables run JOBS at a time (each is single-threaded); results are reported in order.
+run_one() {  # run_one TARGET LEAKS: its exit status goes to $LOGS/TARGET.rc
+  local t=$1 leaks=$2
+  local rc=0
+  ( export ASAN_OPTIONS="detect_leaks=$leaks:$asan_common"
+    cd "$BUILD" && "$PWD/tests/$t" --gtest_brief=1 > "$LOGS/$t.out" 2>&1 ) || rc=$?
+  echo "$rc" > "$LOGS/$t.rc"
+}
 failed=()
 n=0
+declare -A leaks_of
 for t in "${targets[@]:1}"; do
   n=$((n + 1))
   leaks=$detect_leaks
   for a in $LEAKS_OFF_AREAS; do [ "${t%%_test_*}" = "$a" ] && leaks=0; done
-  export ASAN_OPTIONS="detect_leaks=$leaks:$asan_common"
-  if (cd "$BUILD" && "$PWD/tests/$t" --gtest_brief=1 > "$LOGS/$t.out" 2>&1); then
-    echo "[sanitize] $t: ok (detect_leaks=$leaks)"
+  leaks_of[$t]=$leaks
+  while [ "$(jobs -rp | wc -l)" -ge "$JOBS" ]; do wait -n || true; done
+  run_one "$t" "$leaks" &
+done
+wait
+for t in "${targets[@]:1}"; do
+  if [ "$(cat "$LOGS/$t.rc" 2>/dev/null)" = 0 ]; then
+    echo "[sanitize] $t: ok (detect_leaks=${leaks_of[$t]})"
   else
     echo "[sanitize] $t: FAILED (log $LOGS/$t.out)"
     tail -n 40 "$LOGS/$t.out" || true

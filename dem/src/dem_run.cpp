@@ -262,6 +262,7 @@ int run_dem(const Case& c, const RunOptions& opt) {
     const std::vector<double> moments = engine.contact_moments();
     const StressFields st = coarse_grain_stress(engine.particles(), moments, grid, sigma, par.L);
     layers.record(t, engine, moments);
+    const diag::SpeciesDrift drift = diag::species_drift(layers.last_displacements(), grid, layers.last_interval_s());
     // Virial check of the stress: int szz dV over sum m z (-g_z); 1 in equilibrium, and
     // on time average in steady flow (dem_run.hpp).
     double szz_int = 0, weight_moment = 0;
@@ -304,7 +305,8 @@ int run_dem(const Case& c, const RunOptions& opt) {
     out.write_fields(t, {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v},
                          {"w", &fd.w}, {"sxx", &st.sxx}, {"syy", &st.syy}, {"szz", &st.szz}, {"sxy", &st.sxy},
                          {"sxz", &st.sxz}, {"syz", &st.syz}, {"p", &st.p}, {"p_kinetic", &st.p_kinetic},
-                         {"tau_yz", &st.tau_yz}},
+                         {"tau_yz", &st.tau_yz}, {"w_large", &drift.w_large}, {"w_small", &drift.w_small},
+                         {"n_large", &drift.n_large}, {"n_small", &drift.n_small}},
                     {{"surface_height", &fd.surface_height}});
     if (particle_snapshot) out.write_particles(t, make_snapshot(frame));
     out.update(series, spacetime, write_layers);

@@ -77,6 +77,7 @@ void LayerStatistics::record(double t, const Engine& e, const std::vector<double
   new_id.reserve(p.n_moving);
   new_x.reserve(p.n_moving);
   new_z.reserve(p.n_moving);
+  last_displacements_.clear();
 
   for (std::size_t i = 0; i < p.size(); ++i) {
     const long k = layer_of(p.z[i]);
@@ -90,6 +91,7 @@ void LayerStatistics::record(double t, const Engine& e, const std::vector<double
       new_z.push_back(u[2]);
       if (have_ref_ && static_cast<std::size_t>(p.id[i]) < slot.size() && slot[static_cast<std::size_t>(p.id[i])] >= 0) {
         const std::size_t r = static_cast<std::size_t>(slot[static_cast<std::size_t>(p.id[i])]);
+        last_displacements_.push_back({ref_x_[r], ref_z_[r], u[0] - ref_x_[r], u[2] - ref_z_[r], s == kLarge});
         const long k0 = layer_of(ref_z_[r]);
         if (k0 >= 0) {
           const double dx = u[0] - ref_x_[r], dz = u[2] - ref_z_[r];

@@ -8,7 +8,8 @@
 //     velocities, forces, floor springs, pair list, contact springs, counters) compared
 //     as raw doubles/integers with ==;
 //   - the layer statistics in data.h5 (mean-square displacements need the displacement
-//     reference carried through the checkpoint).
+//     reference carried through the checkpoint);
+//   - the per-cell species drift of the first interval after the restart (the same reference).
 // A restart with a changed physical key is refused (exit 2, the key named).
 #include <gtest/gtest.h>
 
@@ -101,6 +102,14 @@ TEST(DemRestart, RunToTwoTEqualsRunToTPlusRestart) {
                        {"/layers/t", "/layers/all/msd_x", "/layers/all/msd_z", "/layers/large/dz_mean",
                         "/layers/all/p", "/layers/all/tau", "/spacetime/c_bar"},
                        {});
+  // The first output after the restart (t = T + kOut) is the restarted run's first field snapshot.
+  {
+    granrt::H5File f1(tmp / "full/fields/000004.h5", granrt::H5File::Mode::Read),
+        f2(tmp / "rest/fields/000000.h5", granrt::H5File::Mode::Read);
+    EXPECT_EQ(f1.read_double_attribute("/", "time"), f2.read_double_attribute("/", "time"));
+  }
+  expect_same_datasets(tmp / "full/fields/000004.h5", tmp / "rest/fields/000000.h5",
+                       {"/w_large", "/w_small", "/n_large", "/n_small", "/c"}, {});
 }
 
 TEST(DemRestart, ChangedPhysicsIsRefusedBeforeWriting) {

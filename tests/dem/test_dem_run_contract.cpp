@@ -8,6 +8,8 @@
 //   - the fields hold c, phi, rho_star, u, v, w and the stress (sxx ... tau_yz, p); the
 //     solid volume of the phi field equals the particles' solid volume (the coarse-graining
 //     is mass-conserving) to round-off;
+//   - the per-cell species drift (w_large, w_small, n_large, n_small) is zero at t = 0 (no
+//     interval) and at the next output bins every moving grain that started below the grid top once;
 //   - data.h5 has /layers (outputs x layers) and its particle counts add up to the moving
 //     particles of the snapshot below the layer top; the snapshot holds moving + base particles;
 //   - summary.json's contract keys are finite numbers; solver "dem"; not interrupted.
@@ -112,6 +114,18 @@ TEST(DemRunContract, TinyRunWritesEveryContractFile) {
     if (species[i] != 2 && pos[3 * i + 2] < Hg) below += 1;
   for (std::size_t k = 0; k < ld[1]; ++k) n0 += count[k];
   EXPECT_EQ(n0, below);
+
+  // Per-cell species drift: no interval at t = 0; one interval later every grain that started
+  // below the grid top is binned once, and the drifts are finite.
+  for (const char* n : {"w_large", "w_small", "n_large", "n_small"}) EXPECT_TRUE(f0.exists(std::string("/") + n)) << n;
+  for (double v : f0.read("/n_large")) EXPECT_EQ(v, 0);
+  granrt::H5File f1(run + "/fields/000001.h5", granrt::H5File::Mode::Read);
+  double binned = 0;
+  for (const char* n : {"/n_large", "/n_small"})
+    for (double v : f1.read(n)) binned += v;
+  EXPECT_EQ(binned, below);
+  for (const char* n : {"/w_large", "/w_small"})
+    for (double v : f1.read(n)) EXPECT_TRUE(std::isfinite(v)) << n;
   EXPECT_EQ(data.read("/layers/interval_s")[1], std::stod(rows[2][0]) - std::stod(rows[1][0]));
 }
 

@@ -45,6 +45,7 @@
 #include <string>
 #include <vector>
 
+#include "granrt/diagnostics/species_drift.hpp"
 #include "granrt/dem/parameters.hpp"
 
 namespace granrt {
@@ -72,6 +73,12 @@ class LayerStatistics {
   /// Restore history and reference from a checkpoint (throws InputError if inconsistent).
   void read_checkpoint(const H5File& f);
 
+  /// The moving grains' displacements over the interval that the last record() closed (start
+  /// position, unwrapped displacement, species), for the per-cell drift (diagnostics/species_drift.hpp);
+  /// empty after the first record (no interval yet).
+  const std::vector<diag::GrainDisplacement>& last_displacements() const { return last_displacements_; }
+  double last_interval_s() const { return interval_.empty() ? 0.0 : interval_.back(); }
+
   int n_layers() const { return n_; }
   std::size_t rows() const { return t_.size(); }
   /// Row `k` of `group`/`quantity` (n_layers values).
@@ -90,6 +97,7 @@ class LayerStatistics {
   std::vector<double> ref_x_, ref_z_;
   double ref_t_ = 0;
   bool have_ref_ = false;
+  std::vector<diag::GrainDisplacement> last_displacements_;
 };
 
 }  // namespace granrt::dem
