@@ -12,7 +12,8 @@ namespace fs = std::filesystem;
 namespace granrt {
 
 std::vector<FieldSnapshot> read_field_snapshots(const std::string& run_dir, const std::vector<std::string>& names,
-                                                const std::vector<std::string>& profile_names) {
+                                                const std::vector<std::string>& profile_names,
+                                                const std::vector<std::string>& optional_names) {
   std::vector<FieldSnapshot> out;
   const fs::path dir = fs::path(run_dir) / "fields";
   std::error_code ec;
@@ -37,7 +38,10 @@ std::vector<FieldSnapshot> read_field_snapshots(const std::string& run_dir, cons
       if (!std::all_of(names.begin(), names.end(), [&](const std::string& n) { return f.exists("/" + n); })) continue;
       FieldSnapshot s;
       s.t_s = f.read_double_attribute("/", "time");
-      for (const auto& n : names) {
+      std::vector<std::string> present = names;
+      for (const auto& n : optional_names)
+        if (f.exists("/" + n)) present.push_back(n);
+      for (const auto& n : present) {
         std::vector<size_t> dims;
         std::vector<double> v = f.read("/" + n, &dims);
         if (dims.size() != 2 || dims[0] * dims[1] != v.size())

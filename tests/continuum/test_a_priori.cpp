@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <string>
 
 #include "granrt/case.hpp"
 #include "granrt/continuum/drivers/a_priori_test.hpp"
+#include "granrt/continuum/drivers/continuum_model.hpp"
 #include "granrt/diagnostics/field.hpp"
 #include "granrt/diagnostics/solid_volume_map.hpp"
 #include "granrt/errors.hpp"
@@ -158,6 +160,63 @@ TEST_F(APriori, TheCommandWritesARunDirectory) {
   for (const auto& e : fs::directory_iterator(few / "fields"))
     if (++kept > 2) fs::remove(e.path());
   EXPECT_EQ(run_subcommand("apriori", "'" + few.string() + "' --out '" + bad.string() + "'"), 2);
+}
+
+// Drift fields written into the late snapshots, as a DEM writes them (diagnostics/species_drift.hpp):
+// 4 large and 6 small grains per cell with w_large = k w_s (1 - c), w_small = -k w_s c, w_s the
+// continuum's own segregation velocity for the snapshot's c, so w_large - w_small = k w_s. The
+// drift ratio is then k in every interval, in the pooled summary and in every c bin.
+TEST_F(APriori, GrainsDriftingAtKTimesTheLawGiveTheDriftRatioK) {
+  ASSERT_TRUE(source_ok_);
+  const fs::path run = copy_late_snapshots(base_ / "source", base_ / "drift", 1.0);
+  const granrt::Case c = source_case();
+  granrt::continuum::ContinuumModel model(c, {});
+  const double k = 0.6;
+  for (const auto& e : fs::directory_iterator(run / "fields")) {
+    std::map<std::string, std::vector<double>> keep;
+    std::vector<size_t> dims;
+    double t = 0;
+    {
+      granrt::H5File in(e.path().string(), granrt::H5File::Mode::Read);
+      for (const char* n : {"/c", "/phi", "/u", "/w"}) keep[n] = in.read(n, &dims);
+      t = in.read_double_attribute("/", "time");
+    }
+    const auto& cv = keep["/c"];
+    const auto ws = granrt::continuum::cell_segregation_velocity(model, cv, t);
+    std::vector<double> wl(cv.size()), wsm(cv.size()), nl(cv.size(), 4.0), ns(cv.size(), 6.0);
+    for (size_t q = 0; q < cv.size(); ++q) {
+      wl[q] = k * ws.v[q] * (1 - cv[q]);
+      wsm[q] = -k * ws.v[q] * cv[q];
+    }
+    granrt::H5File f(e.path().string(), granrt::H5File::Mode::Create);
+    for (const auto& [n, v] : keep) f.write(n, v, dims);
+    f.write_attribute("/", "time", t);
+    f.write("/w_large", wl, dims);
+    f.write("/w_small", wsm, dims);
+    f.write("/n_large", nl, dims);
+    f.write("/n_small", ns, dims);
+    f.close();
+  }
+  granrt::continuum::APrioriOptions o;
+  o.window_s = 2.5;
+  granrt::continuum::DriftTables tables;
+  const auto iv = granrt::continuum::a_priori_intervals(run.string(), c, o, {}, true, &tables);
+  ASSERT_EQ(iv.size(), 2u);
+  for (const auto& x : iv) {
+    ASSERT_TRUE(x.drift_defined);
+    EXPECT_GT(x.drift_continuum_m_s, 0);  // the large grains rise on balance
+    EXPECT_NEAR(x.drift_ratio, k, 1e-9);
+    EXPECT_NEAR(x.drift_run_m_s, k * x.drift_continuum_m_s, 1e-9 * x.drift_continuum_m_s);
+  }
+  long cells = 0;
+  for (const auto& b : tables.by_c) {
+    cells += b.cells;
+    if (b.cells > 0) EXPECT_NEAR(b.run_mean(), k * b.continuum_mean(), 1e-9 * std::fabs(b.continuum_mean()) + 1e-15);
+  }
+  EXPECT_EQ(cells, 12L * 32 * 16);  // every cell of the 12 snapshots once
+  // Snapshots without drift fields (the source itself): the drift is undefined, not zero.
+  const auto plain = granrt::continuum::a_priori_intervals(copy_late_snapshots(base_ / "source", base_ / "plain", 1.0).string(), c, o, {});
+  EXPECT_FALSE(plain.at(0).drift_defined);
 }
 
 // sample_by_solid_height (diagnostics/solid_volume_map.hpp) on a dilated, voided source grid:

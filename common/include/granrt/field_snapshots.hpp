@@ -19,9 +19,10 @@ struct FieldSnapshot {
 };
 
 /// The snapshots of RUN_DIR/fields/ holding every one of `names` (others are skipped), with those
-/// of the optional x profiles `profile_names` they hold. Throws InputError naming the file for a
-/// damaged snapshot or one off the grid of data.h5.
+/// of the optional x profiles `profile_names` and optional fields `optional_names` they hold. Throws
+/// InputError naming the file for a damaged snapshot or one off the grid of data.h5.
 std::vector<FieldSnapshot> read_field_snapshots(const std::string& run_dir, const std::vector<std::string>& names,
-                                                const std::vector<std::string>& profile_names = {});
+                                                const std::vector<std::string>& profile_names = {},
+                                                const std::vector<std::string>& optional_names = {});
 
 }  // namespace granrt

@@ -17,6 +17,7 @@
 #include "granrt/diagnostics/rolls.hpp"
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/diagnostics/solid_volume_map.hpp"
+#include "granrt/diagnostics/species_drift.hpp"
 #include "granrt/diagnostics/spacetime.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/field_snapshots.hpp"
@@ -64,13 +65,66 @@ SiA measure(const diag::Grid& g, const std::vector<double>& c, const Calibration
 
 }  // namespace
 
+// The mean of the cell's two z-faces; the wall faces carry no flux, so the bottom and top cells
+// take their interior face.
+diag::Field cell_segregation_velocity(const ContinuumModel& m, const std::vector<double>& c, double t) {
+  const diag::Grid& g = m.grid;
+  diag::Field ws(g);
+  if (!m.segregation || !m.closures) return ws;
+  TransportCoefficients tc;
+  tc.resize(g);
+  (*m.closures)(c, t, tc);
+  auto face = [&](int i, int k) { return tc.ws[static_cast<size_t>(i) + static_cast<size_t>(g.nx) * static_cast<size_t>(k)]; };
+  for (int i = 0; i < g.nx; ++i)
+    for (int k = 0; k < g.nz; ++k) {
+      if (g.nz == 1) ws(i, k) = 0.0;
+      else if (k == 0) ws(i, k) = face(i, 1);
+      else if (k == g.nz - 1) ws(i, k) = face(i, k);
+      else ws(i, k) = 0.5 * (face(i, k) + face(i, k + 1));
+    }
+  return ws;
+}
+
+namespace {
+
+std::vector<DriftBin> drift_bins() {
+  std::vector<DriftBin> b(10);
+  for (size_t j = 0; j < b.size(); ++j) b[j].lo = 0.1 * j, b[j].hi = 0.1 * (j + 1);
+  return b;
+}
+
+DriftBin& bin_of(std::vector<DriftBin>& bins, double x) {
+  const long j = std::clamp(static_cast<long>(std::floor(x * static_cast<double>(bins.size()))), 0L,
+                            static_cast<long>(bins.size()) - 1);
+  return bins[static_cast<size_t>(j)];
+}
+
+}  // namespace
+
+void DriftBin::add(double w, double wd, double wc) {
+  weight += w;
+  run += w * wd;
+  run_sq += w * wd * wd;
+  continuum += w * wc;
+  ++cells;
+}
+
+double DriftBin::run_standard_error() const {
+  if (cells < 2 || !(weight > 0)) return 0.0;
+  const double m = run / weight;
+  const double sigma2 = std::max(0.0, run_sq - weight * m * m) / static_cast<double>(cells - 1);
+  return std::sqrt(sigma2 / weight);
+}
+
 std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, const Case& c, const APrioriOptions& o,
-                                                const std::vector<std::string>& petsc_args, bool quiet) {
+                                                const std::vector<std::string>& petsc_args, bool quiet,
+                                                DriftTables* tables) {
   if (!(o.window_s > 0) || !std::isfinite(o.window_s)) throw InputError("apriori: --window must be > 0 (s)");
   const double every = o.every_s > 0 ? o.every_s : o.window_s;
   const RunRecord rec = load_run(run_dir);
   const bool flow_depth_grid = rec.solver == "continuum";  // its z is the flow depth: no dilation, no voids
-  const auto snaps = read_field_snapshots(run_dir, {"c", "phi", "u", "w"});
+  const auto snaps = read_field_snapshots(run_dir, {"c", "phi", "u", "w"}, {},
+                                          {"w_large", "w_small", "n_large", "n_small"});
   if (snaps.size() < 3)
     throw InputError("apriori: " + run_dir + " has " + std::to_string(snaps.size()) +
                      " field snapshots with c, phi, u and w; at least 3 are needed");
@@ -96,6 +150,15 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
       throw InputError("apriori: the snapshot at t = " + std::to_string(s.t_s) + " s cannot be mapped (" + e.what() + ")");
     }
   };
+
+  if (tables) {
+    tables->by_c = drift_bins();
+    tables->by_height = drift_bins();
+  }
+  // The solid-height fraction zeta of the run's cells is the sampled field zeta(z) = z / H.
+  diag::Field zeta_c(g);
+  for (int i = 0; i < g.nx; ++i)
+    for (int k = 0; k < g.nz; ++k) zeta_c(i, k) = g.z(k) / g.H;
 
   std::vector<APrioriInterval> out;
   for (int j = 0;; ++j) {
@@ -138,6 +201,11 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
     std::vector<double> flux_run;
     std::vector<double> ratios, run_times, si_run, a_run;
     std::vector<std::vector<double>> states;
+    iv.ws_run = diag::Field(rg);
+    iv.ws_continuum = diag::Field(rg);
+    diag::Field ws_weight(rg);
+    std::vector<double> drift_snapshot_means;
+    double drift_w = 0, drift_d = 0, drift_c = 0;
     for (size_t n : members) {
       const FieldSnapshot& s = snaps[n];
       const diag::Field cm = mapped(s);
@@ -180,6 +248,37 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
         iv.psi_continuum.v[q] += psi_c.v[q] / members.size();
         iv.c_run.v[q] += s.fields.at("c").v[q] / members.size();
       }
+      // 3. Segregation drift of this snapshot (the interval the snapshot closes).
+      if (s.fields.count("w_large") && s.fields.count("n_small")) {
+        diag::SpeciesDrift sd{s.fields.at("w_large"), s.fields.at("w_small"), s.fields.at("n_large"),
+                              s.fields.at("n_small"), 0.0};
+        const diag::Field ws_c = diag::sample_by_solid_height(cell_segregation_velocity(model, cm.v, s.t_s), phi_s, std::nan(""),
+                                                              std::nan(""));
+        const diag::Field zeta = diag::sample_by_solid_height(zeta_c, phi_s, 0.0, 1.0);
+        double sw = 0, swd = 0;
+        for (int i = 0; i < rg.nx; ++i)
+          for (int k = 0; k < rg.nz; ++k) {
+            const size_t q = rg.index(i, k);
+            if (!below[q]) continue;
+            const diag::CellDrift cd = diag::relative_drift(sd, i, k);
+            if (!(cd.weight > 0)) continue;
+            sw += cd.weight;
+            swd += cd.weight * cd.w_s;
+            drift_c += cd.weight * ws_c.v[q];
+            iv.ws_run.v[q] += cd.weight * cd.w_s;
+            iv.ws_continuum.v[q] += cd.weight * ws_c.v[q];
+            ws_weight.v[q] += cd.weight;
+            if (tables) {
+              bin_of(tables->by_c, s.fields.at("c").v[q]).add(cd.weight, cd.w_s, ws_c.v[q]);
+              bin_of(tables->by_height, zeta.v[q]).add(cd.weight, cd.w_s, ws_c.v[q]);
+            }
+          }
+        if (sw > 0) {
+          drift_w += sw;
+          drift_d += swd;
+          drift_snapshot_means.push_back(swd / sw);
+        }
+      }
       const SiA m = measure(g, cm.v, model.calibration);
       run_times.push_back(s.t_s);
       si_run.push_back(m.si);
@@ -204,6 +303,23 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
         iv.psi_max_continuum_m2_s = std::max(iv.psi_max_continuum_m2_s, std::fabs(iv.psi_continuum.v[q]));
       }
       iv.correlation = cc > 0 && rr > 0 ? dc / std::sqrt(cc * rr) : 0.0;
+    }
+
+    for (size_t q = 0; q < rg.size(); ++q)
+      if (ws_weight.v[q] > 0) {
+        iv.ws_run.v[q] /= ws_weight.v[q];
+        iv.ws_continuum.v[q] /= ws_weight.v[q];
+      }
+    iv.drift_weight = drift_w;
+    iv.drift_defined = drift_w > 0 && drift_snapshot_means.size() >= 2;
+    if (iv.drift_defined) {
+      iv.drift_run_m_s = drift_d / drift_w;
+      iv.drift_continuum_m_s = drift_c / drift_w;
+      iv.drift_run_standard_error_m_s = mean_and_standard_error(drift_snapshot_means).second;
+      if (iv.drift_continuum_m_s != 0) {
+        iv.drift_ratio = iv.drift_run_m_s / iv.drift_continuum_m_s;
+        iv.drift_ratio_standard_error = iv.drift_run_standard_error_m_s / std::fabs(iv.drift_continuum_m_s);
+      }
     }
 
     // 2. Tendency from the state at t_begin, with and without segregation.
@@ -231,7 +347,11 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
       os << "[apriori] " << iv.t_begin_s << "-" << iv.t_end_s << " s (" << iv.snapshots << " snapshots): mobility ratio "
          << iv.mobility_ratio << " +- " << iv.mobility_ratio_standard_error << " (r " << iv.correlation << "), dSI/dt run "
          << iv.si_rate_run << " continuum " << iv.si_rate_continuum << " without segregation " << iv.si_rate_no_segregation
-         << " 1/s\n";
+         << " 1/s";
+      if (iv.drift_defined)
+        os << "; drift run " << iv.drift_run_m_s << " +- " << iv.drift_run_standard_error_m_s << " continuum "
+           << iv.drift_continuum_m_s << " m/s (ratio " << iv.drift_ratio << ")";
+      os << "\n";
       std::cout << os.str() << std::flush;
     }
     out.push_back(std::move(iv));
@@ -249,7 +369,8 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
   if (!fs::is_regular_file(case_file)) throw InputError("apriori: " + run_dir + " is not a run directory (no case.resolved.toml)");
   const Case c = load_case(case_file, sets);
   check_continuum_inputs(c);
-  const auto intervals = a_priori_intervals(run_dir, c, o, run.petsc_args, run.quiet);
+  DriftTables tables;
+  const auto intervals = a_priori_intervals(run_dir, c, o, run.petsc_args, run.quiet, &tables);
 
   RunDirectory dir(run.out_dir.empty() ? RunDirectory::default_path(c, "apriori") : run.out_dir, run.force);
   dir.write_case(c);
@@ -262,18 +383,22 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
                      "psi_max_run_m2_s", "psi_max_continuum_m2_s", "depth_ratio", "si_run", "si_rate_run",
                      "si_rate_continuum", "si_rate_no_segregation", "lateral_rms_run", "lateral_rms_rate_run",
                      "lateral_rms_rate_continuum", "lateral_rms_rate_no_segregation", "convective_flux_run_m2_s",
-                     "convective_flux_run_standard_error_m2_s", "convective_flux_continuum_m2_s"});
+                     "convective_flux_run_standard_error_m2_s", "convective_flux_continuum_m2_s", "drift_run_m_s",
+                     "drift_run_standard_error_m_s", "drift_continuum_m_s", "drift_ratio", "drift_ratio_standard_error"});
   Json list = Json::array();
   double pooled_num = 0, pooled_den = 0;
-  std::vector<double> interval_ratios;
+  std::vector<double> interval_ratios, drift_ratios;
+  double drift_w = 0, drift_d = 0, drift_c = 0;
   for (const auto& iv : intervals) {
     series.add_row({iv.t_begin_s, iv.t_end_s, static_cast<double>(iv.snapshots), iv.mobility_ratio,
                     iv.mobility_ratio_standard_error, iv.correlation, iv.psi_max_run_m2_s, iv.psi_max_continuum_m2_s,
                     iv.depth_ratio, iv.si_run, iv.si_rate_run, iv.si_rate_continuum, iv.si_rate_no_segregation, iv.a_run,
                     iv.a_rate_run, iv.a_rate_continuum, iv.a_rate_no_segregation, iv.flux_run_m2_s,
-                    iv.flux_run_standard_error_m2_s, iv.flux_continuum_m2_s});
+                    iv.flux_run_standard_error_m2_s, iv.flux_continuum_m2_s, iv.drift_run_m_s,
+                    iv.drift_run_standard_error_m_s, iv.drift_continuum_m_s, iv.drift_ratio, iv.drift_ratio_standard_error});
     out.write_fields(0.5 * (iv.t_begin_s + iv.t_end_s),
-                     {{"psi_run", &iv.psi_run}, {"psi_continuum", &iv.psi_continuum}, {"c", &iv.c_run}});
+                     {{"psi_run", &iv.psi_run}, {"psi_continuum", &iv.psi_continuum}, {"c", &iv.c_run},
+                      {"ws_run", &iv.ws_run}, {"ws_continuum", &iv.ws_continuum}});
     Json e = Json::object();
     e["t_begin_s"] = iv.t_begin_s;
     e["t_end_s"] = iv.t_end_s;
@@ -295,7 +420,19 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
     e["convective_flux_run_m2_s"] = iv.flux_run_m2_s;
     e["convective_flux_run_standard_error_m2_s"] = iv.flux_run_standard_error_m2_s;
     e["convective_flux_continuum_m2_s"] = iv.flux_continuum_m2_s;
+    e["drift_run_m_s"] = iv.drift_defined ? Json(iv.drift_run_m_s) : Json(nullptr);
+    e["drift_run_standard_error_m_s"] = iv.drift_defined ? Json(iv.drift_run_standard_error_m_s) : Json(nullptr);
+    e["drift_continuum_m_s"] = iv.drift_defined ? Json(iv.drift_continuum_m_s) : Json(nullptr);
+    e["drift_ratio"] = iv.drift_defined && iv.drift_continuum_m_s != 0 ? Json(iv.drift_ratio) : Json(nullptr);
+    e["drift_ratio_standard_error"] =
+        iv.drift_defined && iv.drift_continuum_m_s != 0 ? Json(iv.drift_ratio_standard_error) : Json(nullptr);
     list.push_back(e);
+    if (iv.drift_defined) {
+      drift_w += iv.drift_weight;
+      drift_d += iv.drift_weight * iv.drift_run_m_s;
+      drift_c += iv.drift_weight * iv.drift_continuum_m_s;
+      if (iv.drift_continuum_m_s != 0) drift_ratios.push_back(iv.drift_ratio);
+    }
     if (iv.response_defined) {
       pooled_num += iv.projection_run;
       pooled_den += iv.projection_continuum;
@@ -315,12 +452,43 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
   const double se = mean_and_standard_error(interval_ratios).second;
   s["mobility_ratio_pooled"] = pooled ? Json(pooled_num / pooled_den) : Json(nullptr);
   s["mobility_ratio_pooled_standard_error"] = pooled ? Json(se) : Json(nullptr);
+  // The drift ratio pooled likewise (sum of weighted run drifts over sum of weighted continuum drifts),
+  // and the pooled tables by c and by solid height.
+  const bool drift_pooled = drift_w > 0 && drift_c != 0 && drift_ratios.size() >= 2;
+  s["drift_ratio_pooled"] = drift_pooled ? Json(drift_d / drift_c) : Json(nullptr);
+  s["drift_ratio_pooled_standard_error"] = drift_pooled ? Json(mean_and_standard_error(drift_ratios).second) : Json(nullptr);
+  auto table = [&](const std::vector<DriftBin>& bins, const char* what, const std::string& file) {
+    Json rows = Json::array();
+    std::ostringstream csv;
+    csv.precision(8);
+    csv << what << "_lo," << what << "_hi,cells,weight,drift_run_m_s,drift_run_standard_error_m_s,drift_continuum_m_s\n";
+    for (const DriftBin& b : bins) {
+      if (b.cells == 0) continue;
+      Json r = Json::object();
+      r[std::string(what) + "_lo"] = b.lo;
+      r[std::string(what) + "_hi"] = b.hi;
+      r["cells"] = static_cast<double>(b.cells);
+      r["drift_run_m_s"] = b.run_mean();
+      r["drift_run_standard_error_m_s"] = b.run_standard_error();
+      r["drift_continuum_m_s"] = b.continuum_mean();
+      rows.push_back(r);
+      csv << b.lo << "," << b.hi << "," << b.cells << "," << b.weight << "," << b.run_mean() << ","
+          << b.run_standard_error() << "," << b.continuum_mean() << "\n";
+    }
+    if (drift_w > 0) dir.write_text(file, csv.str());
+    return rows;
+  };
+  s["drift_by_c"] = table(tables.by_c, "c", "drift_by_c.csv");
+  s["drift_by_height"] = table(tables.by_height, "zeta", "drift_by_height.csv");
   s["intervals"] = list;
   out.finish(s, false);
   if (!make_figures(dir.path(), "plot_apriori.py")) dir.log("figures: not made (see stderr)");
   if (!run.quiet && pooled)
     std::cout << "[apriori] mobility ratio (pooled over " << interval_ratios.size() << " intervals) "
               << pooled_num / pooled_den << " +- " << se << "; written to " << dir.path() << "\n";
+  if (!run.quiet && drift_pooled)
+    std::cout << "[apriori] drift ratio (pooled over " << drift_ratios.size() << " intervals) " << drift_d / drift_c
+              << " +- " << mean_and_standard_error(drift_ratios).second << "\n";
   return kExitOk;
 }
 

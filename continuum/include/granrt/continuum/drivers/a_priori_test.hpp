@@ -41,6 +41,21 @@
 //    least-squares rates dSI/dt, dA/dt compared. The run without segregation says how much the
 //    segregation holds the stratification against the overturn from that state.
 //
+// 3. Segregation drift (the segregation law and the base flow's shear rate and pressure it uses,
+//    model.md §4). Where the run's snapshots carry the per-cell species drift
+//    (diagnostics/species_drift.hpp: w_s,D = w_large - w_small, the transverse flow cancelled), the
+//    continuum's own w_s for the mapped c (closures at the z-faces, transport_coefficients.hpp,
+//    averaged to cell centres) is sampled at the run's cells by solid height (a local velocity:
+//    not scaled) and both are averaged over the cells below the surface with the cell weights
+//    n_l n_s / (n_l + n_s):
+//        drift ratio      b = <w_s,D>_W / <w_s,C>_W   (interval: all its snapshots' cells)
+//        standard error   sd(<w_s,D>_W,n) / sqrt(N) / <w_s,C>_W
+//    b = 1: the law (with the continuum's shear rate and pressure) lifts the large grains as fast
+//    as the run's grains rise relative to the small ones, in the run's own state — before the
+//    onset and in plumes and rolls alike. The same sums binned by the cell's c and by its solid
+//    height say where the law departs (pooled over the intervals in the summary, drift_by_c.csv,
+//    drift_by_height.csv).
+//
 // A continuum run tested against itself gives a = 1 and the run's own rates (the test of this
 // module, tests/continuum/test_a_priori.cpp).
 //
@@ -79,16 +94,50 @@ struct APrioriInterval {
   double si_run = 0, a_run = 0;  ///< at t_begin, of the mapped snapshot
   double si_rate_run = 0, si_rate_continuum = 0, si_rate_no_segregation = 0;
   double a_rate_run = 0, a_rate_continuum = 0, a_rate_no_segregation = 0;
+  // 3. Segregation drift (drift_defined: the snapshots carry the species drift and both species
+  //    share some cell below the surface)
+  bool drift_defined = false;
+  double drift_run_m_s = 0, drift_run_standard_error_m_s = 0, drift_continuum_m_s = 0;  ///< <w_s>_W
+  double drift_ratio = 0, drift_ratio_standard_error = 0;                                ///< b
+  double drift_weight = 0;  ///< sum of the cell weights over the interval's snapshots
   // Interval means on the run's field grid
   diag::Field psi_run, psi_continuum;  ///< m^2/s (psi_continuum sampled by solid height, scaled by h/H)
   diag::Field c_run;
+  diag::Field ws_run, ws_continuum;  ///< weighted interval means of w_s (m/s; 0 where no weight)
+};
+
+/// Weighted sums of the drift comparison in one bin (of c, or of solid height), pooled over
+/// snapshots and intervals: weight W, W w_D, W w_D^2, W w_C, cells.
+struct DriftBin {
+  double lo = 0, hi = 0;
+  double weight = 0, run = 0, run_sq = 0, continuum = 0;
+  long cells = 0;
+  void add(double w, double wd, double wc);
+  double run_mean() const { return weight > 0 ? run / weight : 0.0; }
+  double continuum_mean() const { return weight > 0 ? continuum / weight : 0.0; }
+  /// Standard error of run_mean: the per-cell variance sigma^2 / W_cell estimated from the scatter,
+  /// sigma^2 = sum W (w_D - mean)^2 / (cells - 1), over the total weight.
+  double run_standard_error() const;
+};
+
+struct DriftTables {
+  std::vector<DriftBin> by_c;       ///< 10 bins of the run cell's c over [0, 1]
+  std::vector<DriftBin> by_height;  ///< 10 bins of the cell's solid-height fraction zeta over [0, 1]
 };
 
 /// The intervals of a run (see the header comment). `c` is the continuum case: the run's resolved
 /// case with any --set overrides (calibration, grid). Throws InputError for a run without usable
 /// snapshots or a window that holds fewer than 3 of them.
+class ContinuumModel;
+
+/// The continuum's segregation prefactor w_s (m/s) at the cell centres of its grid for the state c
+/// (0 everywhere when its segregation is off).
+diag::Field cell_segregation_velocity(const ContinuumModel& m, const std::vector<double>& c, double t);
+
+/// `tables` (optional) receives the drift sums of every interval pooled.
 std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, const Case& c, const APrioriOptions& o,
-                                                const std::vector<std::string>& petsc_args, bool quiet = true);
+                                                const std::vector<std::string>& petsc_args, bool quiet = true,
+                                                DriftTables* tables = nullptr);
 
 /// `granrt apriori RUN_DIR`: the intervals written as a run directory (timeseries.csv, data.h5
 /// with the interval-mean psi fields on the run's grid and XDMF, summary.json, figures). The
