@@ -12,6 +12,9 @@ RUN_DIR/figures/:
                    continuum without segregation, against time
   psi.png          the run's and the continuum's interval-mean streamfunction over c, for the
                    interval with the strongest run flow
+  drift.png        (runs with the per-cell species drift) the run's segregation drift w_s against
+                   the continuum's for the same state: per interval, and pooled by c and by solid
+                   height (drift_by_c.csv, drift_by_height.csv)
 Needs Debian's python3-matplotlib and python3-h5py.
 """
 import csv
@@ -81,6 +84,33 @@ def main(run):
             a.set_title(f"{label}: psi over c, t = {t:.1f} s (max |psi| {np.abs(p).max():.2e} m^2/s)", fontsize=9)
         ax[1].set_xlabel("x (m)")
         save(fig, os.path.join(figs, "psi.png"))
+
+    tables = [os.path.join(run, f) for f in ("drift_by_c.csv", "drift_by_height.csv")]
+    if "drift_run_m_s" in col and all(os.path.exists(f) for f in tables):
+        fig, ax = plt.subplots(1, 3, figsize=(11.0, 3.6))
+        ok = col["drift_continuum_m_s"] != 0
+        ax[0].errorbar(tm[ok], 1e3 * col["drift_run_m_s"][ok], yerr=1e3 * col["drift_run_standard_error_m_s"][ok],
+                       fmt="ko-", capsize=3, label="run (grains)")
+        ax[0].plot(tm[ok], 1e3 * col["drift_continuum_m_s"][ok], "s-", color="tab:blue", label="continuum law")
+        ax[0].set_xlabel("t (s)")
+        ax[0].set_ylabel("weighted mean w_s (mm/s)")
+        ax[0].legend(loc="best", fontsize=8)
+        b = summary.get("drift_ratio_pooled")
+        ax[0].set_title(f"pooled ratio {b:.2f}" if b is not None else "drift", fontsize=9)
+        for a, f, key, label in ((ax[1], tables[0], "c", "c of the cell"),
+                                 (ax[2], tables[1], "zeta", "solid height fraction zeta")):
+            with open(f) as fh:
+                r = list(csv.DictReader(fh))
+            mid = np.array([0.5 * (float(x[f"{key}_lo"]) + float(x[f"{key}_hi"])) for x in r])
+            run_m = np.array([float(x["drift_run_m_s"]) for x in r])
+            run_se = np.array([float(x["drift_run_standard_error_m_s"]) for x in r])
+            cont = np.array([float(x["drift_continuum_m_s"]) for x in r])
+            a.errorbar(mid, 1e3 * run_m, yerr=1e3 * run_se, fmt="ko-", capsize=3, label="run")
+            a.plot(mid, 1e3 * cont, "s-", color="tab:blue", label="continuum law")
+            a.axhline(0, color="0.6", lw=0.8)
+            a.set_xlabel(label)
+        ax[1].set_ylabel("w_s (mm/s)")
+        save(fig, os.path.join(figs, "drift.png"))
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@
 #include "granrt/atomic_file.hpp"
 #include "granrt/case.hpp"
 #include "granrt/diagnostics/spacetime.hpp"
+#include "granrt/diagnostics/species_drift.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
@@ -145,6 +146,8 @@ void import_lammps_run(const std::string& dir, bool quiet) {
   // that is still going or was killed may be half written: it is left out and the run is
   // imported up to its last complete output, marked interrupted; a damaged earlier file is an error.
   bool incomplete = false;
+  diag::ParticleFrame previous;  // the last output's frame, for the per-cell species drift
+  bool have_previous = false;
   for (size_t q = 0; q < dumps.size(); ++q) {
     const std::string& path = dumps[q].second;
     std::vector<diag::ParticleFrame> frames;
@@ -156,14 +159,29 @@ void import_lammps_run(const std::string& dir, bool quiet) {
       incomplete = true;
       break;
     }
-    for (auto& f : frames) {
+    for (auto& f : frames) {  // moved into `previous` at the end of each pass
       f.density_small = mixture.rho_small;
       f.density_large = mixture.rho_large();
       const auto fd = diag::analyze_frame(f, g, H, sigma);
       ts.add_row({f.t, fd.si, fd.lateral_rms, fd.vrms, fd.max_transverse_speed, fd.mean_downslope_speed, fd.kinetic_energy});
       st.add(f.t, fd.c_bar);
-      out.write_fields(f.t, {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v}, {"w", &fd.w}},
-                      {{"surface_height", &fd.surface_height}});
+      // The species drift over the interval since the last output (diagnostics/species_drift.hpp),
+      // the same measure as the built-in DEM's; none at the first output.
+      diag::SpeciesDrift drift = diag::species_drift({}, g, 0.0);
+      if (have_previous && f.t > previous.t) {
+        try {
+          drift = diag::species_drift(diag::frame_displacements(previous, f, W), g, f.t - previous.t);
+        } catch (const std::invalid_argument& e) {
+          throw InputError("LAMMPS dump '" + path + "': " + e.what() + " (atoms lost between outputs?)");
+        }
+      }
+      out.write_fields(f.t,
+                       {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v},
+                        {"w", &fd.w}, {"w_large", &drift.w_large}, {"w_small", &drift.w_small},
+                        {"n_large", &drift.n_large}, {"n_small", &drift.n_small}},
+                       {{"surface_height", &fd.surface_height}});
+      previous = std::move(f);
+      have_previous = true;
     }
   }
   if (ts.rows() == 0) throw InputError("LAMMPS directory '" + dir + "': no complete dump to import");

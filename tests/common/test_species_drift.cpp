@@ -102,3 +102,36 @@ TEST(SpeciesDrift, NoIntervalGivesZeroFieldsAndAnEmptyGridIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+// Two frames of the same grains (a LAMMPS dump series sorted by id): a grain that crossed the
+// periodic boundary moves by its short displacement, base grains are left out, and frames that do
+// not match are refused.
+TEST(FrameDisplacements, MinimumImageAcrossThePeriodAndNoBaseGrains) {
+  granrt::diag::ParticleFrame a, b;
+  a.x = {0.395, 0.2, 0.1};
+  a.z = {0.01, 0.02, 0.0};
+  a.species = {1, 0, 2};
+  b = a;
+  b.x = {0.003, 0.19, 0.1};  // grain 0 crossed x = W = 0.4 moving +0.008
+  b.z = {0.012, 0.018, 0.0};
+  const auto d = granrt::diag::frame_displacements(a, b, 0.4);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NEAR(d[0].dx, 0.008, 1e-15);
+  EXPECT_NEAR(d[0].dz, 0.002, 1e-15);
+  EXPECT_TRUE(d[0].large);
+  EXPECT_NEAR(d[1].dx, -0.01, 1e-15);
+  EXPECT_NEAR(d[1].dz, -0.002, 1e-15);
+  EXPECT_FALSE(d[1].large);
+  granrt::diag::ParticleFrame fewer = b;
+  fewer.x.pop_back();
+  fewer.z.pop_back();
+  fewer.species.pop_back();
+  EXPECT_THROW(granrt::diag::frame_displacements(a, fewer, 0.4), std::invalid_argument);
+  granrt::diag::ParticleFrame swapped = b;
+  swapped.species = {0, 1, 2};
+  EXPECT_THROW(granrt::diag::frame_displacements(a, swapped, 0.4), std::invalid_argument);
+}
+
+}  // namespace

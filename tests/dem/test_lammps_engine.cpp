@@ -65,6 +65,30 @@ TEST_F(LammpsEngine, RunsLammpsAndWritesTheRunDirectory) {
   ASSERT_EQ(rows.size(), 4u);  // header + 3 outputs
   ASSERT_EQ(rows.size(), ref.size());
   for (size_t i = 1; i < rows.size(); ++i) EXPECT_NEAR(std::stod(rows[i][0]), std::stod(ref[i][0]), 1e-12) << i;
+  // The per-cell species drift (diagnostics/species_drift.hpp), from consecutive dumps: none at
+  // t = 0; over the first interval every moving grain of the t = 0 dump that starts below the grid
+  // top is binned once, with finite drifts.
+  const double grid_top = h5.read_double_attribute("/grid", "H");
+  double below = 0;
+  {
+    std::ifstream dump(tmp / "run/dump.granrt.0");
+    std::string line;
+    while (std::getline(dump, line) && line.rfind("ITEM: ATOMS", 0) != 0) {
+    }
+    for (double id, type, radius, x, y, z; dump >> id >> type >> radius >> x >> y >> z && std::getline(dump, line);)
+      if (type != 3 && z < grid_top) below += 1;
+  }
+  granrt::H5File f0((tmp / "run/fields/000000.h5").string(), granrt::H5File::Mode::Read),
+      f1((tmp / "run/fields/000001.h5").string(), granrt::H5File::Mode::Read);
+  double binned = 0;
+  for (const char* n : {"/n_large", "/n_small"}) {
+    for (double v : f0.read(n)) EXPECT_EQ(v, 0) << n;
+    for (double v : f1.read(n)) binned += v;
+  }
+  EXPECT_GT(below, 0);
+  EXPECT_EQ(binned, below);
+  for (const char* n : {"/w_large", "/w_small"})
+    for (double v : f1.read(n)) EXPECT_TRUE(std::isfinite(v)) << n;
 }
 
 TEST_F(LammpsEngine, MissingLammpsOrLauncherIsBadInput) {

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace granrt::diag {
 
@@ -29,6 +30,25 @@ SpeciesDrift species_drift(const std::vector<GrainDisplacement>& grains, const G
     if (d.n_small.v[n] > 0) d.w_small.v[n] /= d.n_small.v[n] * interval_s;
   }
   return d;
+}
+
+std::vector<GrainDisplacement> frame_displacements(const ParticleFrame& before, const ParticleFrame& after, double W) {
+  const std::size_t n = before.z.size();
+  if (after.z.size() != n || before.x.size() != n || after.x.size() != n || before.species.size() != n ||
+      after.species.size() != n)
+    throw std::invalid_argument("frame_displacements: the frames hold different numbers of grains");
+  if (!(W > 0)) throw std::invalid_argument("frame_displacements: the period W must be positive");
+  std::vector<GrainDisplacement> out;
+  out.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (before.species[i] != after.species[i])
+      throw std::invalid_argument("frame_displacements: grain " + std::to_string(i) + " changed species between the frames");
+    if (before.species[i] == 2) continue;
+    double dx = after.x[i] - before.x[i];
+    dx -= W * std::round(dx / W);
+    out.push_back({before.x[i], before.z[i], dx, after.z[i] - before.z[i], before.species[i] == 1});
+  }
+  return out;
 }
 
 CellDrift relative_drift(const SpeciesDrift& d, int i, int k) {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "granrt/diagnostics/field.hpp"
+#include "granrt/diagnostics/particle_frame.hpp"
 
 namespace granrt::diag {
 
@@ -43,6 +44,12 @@ struct SpeciesDrift {
 /// left out). interval_s <= 0 (no interval yet) gives all-zero fields. Throws std::invalid_argument
 /// for an empty grid.
 SpeciesDrift species_drift(const std::vector<GrainDisplacement>& grains, const Grid& grid, double interval_s);
+
+/// The displacements between two frames of the same grains in the same order (a LAMMPS dump
+/// series sorted by id): x by the minimum image over the period W (a grain moves far less than
+/// W / 2 in one output interval), z as it is; base grains (species 2) left out. Throws
+/// std::invalid_argument when the frames hold different numbers or species of grains.
+std::vector<GrainDisplacement> frame_displacements(const ParticleFrame& before, const ParticleFrame& after, double W);
 
 /// w_s = w_large - w_small of one cell, and its weight n_l n_s / (n_l + n_s) (0: undefined).
 struct CellDrift {
