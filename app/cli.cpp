@@ -31,9 +31,9 @@ const std::vector<CommandSpec>& commands() {
       {"map", "granrt map CASE.toml --vary KEY=START:STOP:N [--vary ...] [--method linear|nonlinear] [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
        "Parametric instability map over one or two case keys.",
        {"--vary", "--method", "--set", "--out", "--force", "--quiet"}, 1, 1},
-      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] [--until SECONDS] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
+      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] [--until SECONDS] [--cells [--from SECONDS]] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
        "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
-       {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--until", "--force", "--quiet"}, 0, -1},
+       {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--until", "--cells", "--from", "--force", "--quiet"}, 0, -1},
       {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--window SECONDS] [--out DIR] [--force]",
        "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table with differences, figures.",
        {"--allow-different", "--time", "--window", "--out", "--force"}, 2, -1},
@@ -101,6 +101,10 @@ std::string command_help(const CommandSpec& c) {
   if (has("--law")) os << "  --law LABEL          write this segregation law (e.g. fan/d_bar/inertial) instead of the AICc choice\n";
   if (has("--until"))
     os << "  --until SECONDS      only the outputs at t <= SECONDS of every run (an instability run before its bands form)\n";
+  if (has("--cells"))
+    os << "  --cells              segregation samples from the per-cell species drift of the field snapshots\n"
+          "                       (valid in plumes and rolls; docs/calibration.md)\n";
+  if (has("--from")) os << "  --from SECONDS       with --cells: only the snapshots at t >= SECONDS\n";
   if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
   if (has("--quiet")) os << "  --quiet              no progress lines\n";
   if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";
@@ -231,7 +235,11 @@ Args parse(int argc, char** argv) {
       else if (s == "--fit") a.fit_list = need_value(s);
       else if (s == "--base") a.base_calibration = need_value(s);
       else if (s == "--law") a.segregation_law = need_value(s);
-      else if (s == "--until") {
+      else if (s == "--cells") a.cells = true;
+      else if (s == "--from") {
+        a.from_s = parse_number("--from", need_value(s));
+        if (!(a.from_s >= 0) || !std::isfinite(a.from_s)) throw InputError("--from: a time >= 0 (s)");
+      } else if (s == "--until") {
         a.until_s = parse_number("--until", need_value(s));
         if (!(a.until_s > 0) || !std::isfinite(a.until_s)) throw InputError("--until: a time > 0 (s)");
       }
@@ -269,6 +277,11 @@ Args parse(int argc, char** argv) {
     if (a.run.out_dir.empty()) throw InputError("granrt calibrate: --out FILE.toml is required");
     if (!a.suite.empty() && (!a.fit_list.empty() || !a.base_calibration.empty() || !a.segregation_law.empty() || a.until_s > 0))
       throw InputError("granrt calibrate: --fit, --base, --law and --until go with run directories, not with --suite");
+    if (!a.suite.empty() && (a.cells || a.from_s >= 0))
+      throw InputError("granrt calibrate: --cells and --from go with run directories, not with --suite");
+    if (a.from_s >= 0 && !a.cells) throw InputError("granrt calibrate: --from needs --cells");
+    if (a.from_s >= 0 && a.until_s > 0 && !(a.until_s > a.from_s))
+      throw InputError("granrt calibrate: --until must be later than --from");
     if (!a.base_calibration.empty() && a.fit_list.empty())
       throw InputError("granrt calibrate: --base needs --fit (the closures to fit; the others come from the base)");
   } else {

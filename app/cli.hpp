@@ -27,6 +27,8 @@ struct Args {
   std::string base_calibration;         ///< calibrate --base CALIBRATION
   std::string segregation_law;          ///< calibrate --law LABEL
   double until_s = -1;                  ///< calibrate --until SECONDS (< 0: not given)
+  bool cells = false;                   ///< calibrate --cells: segregation from the per-cell species drift
+  double from_s = -1;                   ///< calibrate --from SECONDS (with --cells; < 0: not given)
   bool allow_different = false;         ///< compare: runs of different physical cases
   std::string time_axis = "t";          ///< compare: figure time axis, t | strain
   double window_s = 5.0;                ///< compare: window of the averaged rolls and bands (s); apriori: interval

@@ -116,6 +116,8 @@ int calibrate(const cli::Args& a) {
   opt.base = a.base_calibration;
   opt.segregation_law = a.segregation_law;
   if (a.until_s > 0) opt.until_s = a.until_s;
+  opt.segregation_from_cells = a.cells;
+  if (a.from_s >= 0) opt.from_s = a.from_s;
   if (!opt.segregation_law.empty()) {  // a bad label: exit 2 before reading runs
     std::string labels;
     bool known = false;

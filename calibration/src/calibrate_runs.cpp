@@ -92,6 +92,23 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       for (double dl : large_diameters)
         if (std::abs(r.material.d_small - dl) <= 1e-6 * dl) phase = 1.0;
     RunSamples s = extract_samples(r, phase, sample_opt);
+    if (opt.segregation_from_cells && do_segregation && !r.single_species()) {
+      CellSampleOptions co;
+      co.from_s = opt.from_s;
+      co.until_s = opt.until_s;
+      co.base_margin = sample_opt.base_margin;
+      co.surface_margin = sample_opt.surface_margin;
+      co.c_min = sample_opt.c_min;
+      co.normal_stress_pressure = sample_opt.normal_stress_pressure;
+      s.segregation = cell_drift_samples(r.dir, r.material, r.the_case.length_m("geometry.H"), co);
+      if (s.segregation.empty())
+        throw InputError("granrt calibrate --cells: run " + r.dir + " has no field snapshot with the per-cell species drift (w_large, w_small, n_large, n_small) and the stress between " +
+                         std::to_string(opt.from_s) + " and " + std::to_string(opt.until_s) + " s");
+      std::ostringstream os;
+      os << "run " << r.dir << ": segregation samples from the per-cell species drift at " << opt.from_s << " <= t <= "
+         << opt.until_s << " s (" << s.segregation.size() << " samples)";
+      rep.notes.push_back(os.str());
+    }
     // A plane-shear cell has no gravity, so nothing drives the segregation laws of
     // model.md §4 (their w_s is gravity-driven percolation/buoyancy): its drifts are not used.
     if (r.the_case.str("dem.cell") == "shear") {

@@ -212,6 +212,7 @@ inline void write_synthetic_run(const std::string& dir, Case cs, const Synthetic
   f.write_attribute("/", "granrt_version", std::string("synthetic"));
   f.write("/grid/x", std::vector<double>{0.5}, {1});
   f.write_attribute("/grid", "W", cs.length_m("geometry.W"));
+  f.write_attribute("/grid", "H", 1.25 * H);  // the field grid (fields/ snapshots, if a test writes them)
   f.write("/layers/t", t, {t.size()});
   f.write("/layers/interval_s", interval, {t.size()});
   f.write("/layers/z", z, {z.size()});

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "granrt/calibration/calibration_writer.hpp"
+#include "granrt/calibration/cell_drift_samples.hpp"
 #include "granrt/calibration/dem_run_samples.hpp"
 #include "granrt/calibration/diffusivity_fit.hpp"
 #include "granrt/calibration/packing_fit.hpp"
@@ -59,6 +60,11 @@ struct CalibrationOptions {
   /// Only the outputs at t <= until_s of every run (dem_run_samples.hpp up_to): the closures
   /// measured in an instability run before its bands form. Infinite: every output.
   double until_s = std::numeric_limits<double>::infinity();
+  /// Where the segregation samples come from: false, the layer history (dem_run_samples.hpp);
+  /// true, the per-cell species drift of the field snapshots at from_s <= t <= until_s
+  /// (cell_drift_samples.hpp: valid after the onset too).
+  bool segregation_from_cells = false;
+  double from_s = 0;
 };
 
 /// Parse the --fit list ("segregation,diffusion"): InputError naming an unknown closure.
