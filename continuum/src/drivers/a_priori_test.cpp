@@ -99,6 +99,12 @@ DriftBin& bin_of(std::vector<DriftBin>& bins, double x) {
   return bins[static_cast<size_t>(j)];
 }
 
+// The bin of x among the 10 c bins starting at `first`.
+DriftBin& bin_of_range(std::vector<DriftBin>& bins, size_t first, double x) {
+  const long j = std::clamp(static_cast<long>(std::floor(x * 10.0)), 0L, 9L);
+  return bins[first + static_cast<size_t>(j)];
+}
+
 }  // namespace
 
 void DriftBin::add(double w, double wd, double wc) {
@@ -154,6 +160,11 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
   if (tables) {
     tables->by_c = drift_bins();
     tables->by_height = drift_bins();
+    tables->by_height_and_c.clear();
+    for (int zb = 0; zb < 5; ++zb) {
+      const auto row = drift_bins();
+      tables->by_height_and_c.insert(tables->by_height_and_c.end(), row.begin(), row.end());
+    }
   }
   // The solid-height fraction zeta of the run's cells is the sampled field zeta(z) = z / H.
   diag::Field zeta_c(g);
@@ -271,6 +282,8 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
             if (tables) {
               bin_of(tables->by_c, s.fields.at("c").v[q]).add(cd.weight, cd.w_s, ws_c.v[q]);
               bin_of(tables->by_height, zeta.v[q]).add(cd.weight, cd.w_s, ws_c.v[q]);
+              const size_t zb = static_cast<size_t>(std::clamp(static_cast<int>(zeta.v[q] * 5), 0, 4));
+              bin_of_range(tables->by_height_and_c, 10 * zb, s.fields.at("c").v[q]).add(cd.weight, cd.w_s, ws_c.v[q]);
             }
           }
         if (sw > 0) {
@@ -480,6 +493,19 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
   };
   s["drift_by_c"] = table(tables.by_c, "c", "drift_by_c.csv");
   s["drift_by_height"] = table(tables.by_height, "zeta", "drift_by_height.csv");
+  if (drift_w > 0) {
+    std::ostringstream csv;
+    csv.precision(8);
+    csv << "zeta_lo,zeta_hi,c_lo,c_hi,cells,weight,drift_run_m_s,drift_run_standard_error_m_s,drift_continuum_m_s\n";
+    for (size_t j = 0; j < tables.by_height_and_c.size(); ++j) {
+      const DriftBin& b = tables.by_height_and_c[j];
+      if (b.cells == 0) continue;
+      csv << 0.2 * static_cast<double>(j / 10) << "," << 0.2 * static_cast<double>(j / 10 + 1) << "," << b.lo << "," << b.hi
+          << "," << b.cells << "," << b.weight << "," << b.run_mean() << "," << b.run_standard_error() << ","
+          << b.continuum_mean() << "\n";
+    }
+    dir.write_text("drift_by_height_and_c.csv", csv.str());
+  }
   s["intervals"] = list;
   out.finish(s, false);
   if (!make_figures(dir.path(), "plot_apriori.py")) dir.log("figures: not made (see stderr)");

@@ -123,6 +123,9 @@ struct DriftBin {
 struct DriftTables {
   std::vector<DriftBin> by_c;       ///< 10 bins of the run cell's c over [0, 1]
   std::vector<DriftBin> by_height;  ///< 10 bins of the cell's solid-height fraction zeta over [0, 1]
+  /// 5 zeta bins x 10 c bins, index 10 zeta_bin + c_bin: c and height separated (large-rich cells
+  /// lie high in a segregating flow, so the two 1D tables alone confound them).
+  std::vector<DriftBin> by_height_and_c;
 };
 
 /// The intervals of a run (see the header comment). `c` is the continuum case: the run's resolved
