@@ -100,7 +100,7 @@ def main(run):
         for a, f, key, label in ((ax[1], tables[0], "c", "c of the cell"),
                                  (ax[2], tables[1], "zeta", "solid height fraction zeta")):
             with open(f) as fh:
-                r = list(csv.DictReader(fh))
+                r = [x for x in csv.DictReader(fh) if int(x["cells"]) >= 8]  # a few cells: no error bar
             mid = np.array([0.5 * (float(x[f"{key}_lo"]) + float(x[f"{key}_hi"])) for x in r])
             run_m = np.array([float(x["drift_run_m_s"]) for x in r])
             run_se = np.array([float(x["drift_run_standard_error_m_s"]) for x in r])
