@@ -211,7 +211,9 @@ TEST_F(APriori, GrainsDriftingAtKTimesTheLawGiveTheDriftRatioK) {
   long cells = 0;
   for (const auto& b : tables.by_c) {
     cells += b.cells;
-    if (b.cells > 0) EXPECT_NEAR(b.run_mean(), k * b.continuum_mean(), 1e-9 * std::fabs(b.continuum_mean()) + 1e-15);
+    if (b.cells > 0) {
+      EXPECT_NEAR(b.run_mean(), k * b.continuum_mean(), 1e-9 * std::fabs(b.continuum_mean()) + 1e-15);
+    }
   }
   EXPECT_EQ(cells, 12L * 32 * 16);  // every cell of the 12 snapshots once
   // Snapshots without drift fields (the source itself): the drift is undefined, not zero.
