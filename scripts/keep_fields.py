@@ -2,6 +2,7 @@
 """Keep a long DEM run's field snapshots in the repository, compactly (docs/reference-runs.md).
 
 usage: keep_fields.py OUT_DIR SEGMENT_DIR [SEGMENT_DIR ...] [--from T0] [--fields c,phi,u,w]
+                     [--optional w_large,w_small,n_large,n_small,v,szz]
 
 A reference run lives in restartable segments (scripts/long_run.sh: ROOT/seg01, seg02, ...), each
 with the field snapshots it wrote (fields/NNNNNN.h5, every run.output_interval) and a data.h5 that
@@ -11,8 +12,10 @@ composition (c, phi); they are lost with the machine. This writes OUT_DIR as a r
 those commands read:
   case.resolved.toml, summary.json, timeseries.csv, data.h5   from the last segment
   fields/NNNNNN.h5   the snapshots of all segments at t >= T0, in time order (a snapshot time
-                     written by two segments is kept once), with only the datasets --fields and
-                     the /surface_height profile, gzip-compressed (the values are unchanged)
+                     written by two segments is kept once), with only the datasets --fields, those
+                     of --optional the snapshot holds (the per-cell species drift and the shear and
+                     pressure fields `granrt calibrate --cells` reads) and the /surface_height
+                     profile, gzip-compressed (the values are unchanged)
 Two 80 x 25 fields of doubles per snapshot compress to ~25 kB each: ~0.1 MB per second of flow
 at 0.5 s output interval for c, phi, u and w.
 Needs Debian's python3-h5py.
@@ -32,8 +35,10 @@ def main():
     ap.add_argument("segments", nargs="+")
     ap.add_argument("--from", dest="t0", type=float, default=0.0)
     ap.add_argument("--fields", default="c,phi,u,w")
+    ap.add_argument("--optional", default="w_large,w_small,n_large,n_small,v,szz")
     a = ap.parse_args()
     names = [n for n in a.fields.split(",") if n]
+    optional = [n for n in a.optional.split(",") if n]
     last = a.segments[-1]
     for f in ("case.resolved.toml", "data.h5", "timeseries.csv"):
         if not os.path.isfile(os.path.join(last, f)):
@@ -55,10 +60,10 @@ def main():
             shutil.copy2(os.path.join(last, f), os.path.join(tmp, f))
     for n, t in enumerate(sorted(snaps)):
         with h5py.File(snaps[t], "r") as src, h5py.File(os.path.join(tmp, "fields", "%06d.h5" % n), "w") as dst:
-            for name in names + ["surface_height"]:
+            for name in names + optional + ["surface_height"]:
                 if name in src:
                     dst.create_dataset(name, data=src[name][()], compression="gzip", compression_opts=6, shuffle=True)
-                elif name != "surface_height":
+                elif name in names:
                     sys.exit(f"keep_fields: {snaps[t]} has no dataset {name}")
             dst.attrs["time"] = src.attrs["time"]
     shutil.rmtree(a.out, ignore_errors=True)
