@@ -1,6 +1,7 @@
 // Segregation samples from the per-cell species drift (cell_drift_samples.hpp).
 #include "granrt/calibration/cell_drift_samples.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -24,17 +25,26 @@ std::vector<SegregationSample> cell_drift_samples(const std::string& run_dir, co
   const auto snaps = read_field_snapshots(run_dir, {"c", "phi", "v", pq, "w_large", "w_small", "n_large", "n_small"});
   std::map<std::tuple<long, int, int>, Group> groups;  // (block, row, c bin)
   long used = 0;
-  for (size_t n = 0; n < snaps.size(); ++n) {
+  // The output spacing (median): a snapshot's drift needs the previous output as its start state.
+  double spacing = 0;
+  if (snaps.size() > 1) {
+    std::vector<double> gaps;
+    for (size_t n = 1; n < snaps.size(); ++n) gaps.push_back(snaps[n].t_s - snaps[n - 1].t_s);
+    std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+    spacing = gaps[gaps.size() / 2];
+  }
+  for (size_t n = 1; n < snaps.size(); ++n) {
     const FieldSnapshot& s = snaps[n];
+    const FieldSnapshot& s0 = snaps[n - 1];  // the state the grains started in
     if (s.t_s < o.from_s - 1e-9 || s.t_s > o.until_s + 1e-9) continue;
+    if (s.t_s - s0.t_s > 1.5 * spacing) continue;  // not the previous output (a gap in the snapshots)
     diag::SpeciesDrift sd{s.fields.at("w_large"), s.fields.at("w_small"), s.fields.at("n_large"),
                           s.fields.at("n_small"), 0.0};
-    const diag::Field& c = s.fields.at("c");
-    const diag::Field* c_prev = n > 0 ? &snaps[n - 1].fields.at("c") : nullptr;
-    const diag::Field& v = s.fields.at("v");
-    const diag::Field& p = s.fields.at(pq);
+    const diag::Field& c = s0.fields.at("c");
+    const diag::Field& v = s0.fields.at("v");
+    const diag::Field& p = s0.fields.at(pq);
     const diag::Grid& g = c.grid;
-    const auto h = diag::free_surface_height(s.fields.at("phi"), H_nominal);
+    const auto h = diag::free_surface_height(s0.fields.at("phi"), H_nominal);
     if (h.empty()) continue;  // the grid does not hold the flow in this snapshot
     bool any = false;
     const long block = used / std::max(1, o.block_snapshots);
@@ -47,7 +57,7 @@ std::vector<SegregationSample> cell_drift_samples(const std::string& run_dir, co
         const int klo = std::max(0, k - 1), khi = std::min(g.nz - 1, k + 1);
         if (khi == klo) continue;
         const double gd = std::fabs((v(i, khi) - v(i, klo)) / ((khi - klo) * g.dz()));
-        const double cc = c_prev ? 0.5 * (c(i, k) + (*c_prev)(i, k)) : c(i, k);
+        const double cc = c(i, k);
         const int bin = std::min(static_cast<int>(1.0 / o.c_bin) - 1, static_cast<int>(cc / o.c_bin));
         Group& a = groups[{block, k, bin}];
         a.W += cd.weight;

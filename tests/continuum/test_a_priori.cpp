@@ -5,6 +5,7 @@
 // recorded flow is scaled by s gives the ratio s. Bad runs are refused with exit 2.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -164,7 +165,8 @@ TEST_F(APriori, TheCommandWritesARunDirectory) {
 
 // Drift fields written into the late snapshots, as a DEM writes them (diagnostics/species_drift.hpp):
 // 4 large and 6 small grains per cell with w_large = k w_s (1 - c), w_small = -k w_s c, w_s the
-// continuum's own segregation velocity for the snapshot's c, so w_large - w_small = k w_s. The
+// continuum's own segregation velocity for the previous snapshot's c (the state at the start of the
+// interval a snapshot's drift covers), so w_large - w_small = k w_s. The
 // drift ratio is then k in every interval, in the pooled summary and in every c bin.
 TEST_F(APriori, GrainsDriftingAtKTimesTheLawGiveTheDriftRatioK) {
   ASSERT_TRUE(source_ok_);
@@ -172,23 +174,28 @@ TEST_F(APriori, GrainsDriftingAtKTimesTheLawGiveTheDriftRatioK) {
   const granrt::Case c = source_case();
   granrt::continuum::ContinuumModel model(c, {});
   const double k = 0.6;
-  for (const auto& e : fs::directory_iterator(run / "fields")) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(run / "fields")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());  // time order
+  std::vector<double> c_start;            // the previous snapshot's c: the state the grains start in
+  for (const auto& path : files) {
     std::map<std::string, std::vector<double>> keep;
     std::vector<size_t> dims;
     double t = 0;
     {
-      granrt::H5File in(e.path().string(), granrt::H5File::Mode::Read);
+      granrt::H5File in(path.string(), granrt::H5File::Mode::Read);
       for (const char* n : {"/c", "/phi", "/u", "/w"}) keep[n] = in.read(n, &dims);
       t = in.read_double_attribute("/", "time");
     }
     const auto& cv = keep["/c"];
-    const auto ws = granrt::continuum::cell_segregation_velocity(model, cv, t);
+    const std::vector<double> c0 = c_start.empty() ? cv : c_start;
+    const auto ws = granrt::continuum::cell_segregation_velocity(model, c0, t);
     std::vector<double> wl(cv.size()), wsm(cv.size()), nl(cv.size(), 4.0), ns(cv.size(), 6.0);
     for (size_t q = 0; q < cv.size(); ++q) {
-      wl[q] = k * ws.v[q] * (1 - cv[q]);
-      wsm[q] = -k * ws.v[q] * cv[q];
+      wl[q] = k * ws.v[q] * (1 - c0[q]);
+      wsm[q] = -k * ws.v[q] * c0[q];
     }
-    granrt::H5File f(e.path().string(), granrt::H5File::Mode::Create);
+    granrt::H5File f(path.string(), granrt::H5File::Mode::Create);
     for (const auto& [n, v] : keep) f.write(n, v, dims);
     f.write_attribute("/", "time", t);
     f.write("/w_large", wl, dims);
@@ -196,6 +203,7 @@ TEST_F(APriori, GrainsDriftingAtKTimesTheLawGiveTheDriftRatioK) {
     f.write("/n_large", nl, dims);
     f.write("/n_small", ns, dims);
     f.close();
+    c_start = cv;
   }
   granrt::continuum::APrioriOptions o;
   o.window_s = 2.5;
@@ -215,7 +223,8 @@ TEST_F(APriori, GrainsDriftingAtKTimesTheLawGiveTheDriftRatioK) {
       EXPECT_NEAR(b.run_mean(), k * b.continuum_mean(), 1e-9 * std::fabs(b.continuum_mean()) + 1e-15);
     }
   }
-  EXPECT_EQ(cells, 12L * 32 * 16);  // every cell of the 12 snapshots once
+  // Every cell once per snapshot that has its start state (the first, at 24 s, has none).
+  EXPECT_EQ(cells, 11L * 32 * 16);
   // Snapshots without drift fields (the source itself): the drift is undefined, not zero.
   const auto plain = granrt::continuum::a_priori_intervals(copy_late_snapshots(base_ / "source", base_ / "plain", 1.0).string(), c, o, {});
   EXPECT_FALSE(plain.at(0).drift_defined);

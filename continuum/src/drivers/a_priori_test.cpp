@@ -107,8 +107,9 @@ DriftBin& bin_of_range(std::vector<DriftBin>& bins, size_t first, double x) {
 
 }  // namespace
 
-void DriftBin::add(double w, double wd, double wc) {
+void DriftBin::add(double w, double wd, double wc, double wl) {
   weight += w;
+  law += w * wl;
   run += w * wd;
   run_sq += w * wd * wd;
   continuum += w * wc;
@@ -130,7 +131,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
   const RunRecord rec = load_run(run_dir);
   const bool flow_depth_grid = rec.solver == "continuum";  // its z is the flow depth: no dilation, no voids
   const auto snaps = read_field_snapshots(run_dir, {"c", "phi", "u", "w"}, {},
-                                          {"w_large", "w_small", "n_large", "n_small"});
+                                          {"w_large", "w_small", "n_large", "n_small", "v", "szz"});
   if (snaps.size() < 3)
     throw InputError("apriori: " + run_dir + " has " + std::to_string(snaps.size()) +
                      " field snapshots with c, phi, u and w; at least 3 are needed");
@@ -148,6 +149,14 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
 
   std::vector<double> times;
   for (const auto& s : snaps) times.push_back(s.t_s);
+  // The output spacing (median): a snapshot's drift needs the previous output as its start state.
+  double spacing = 0;
+  {
+    std::vector<double> gaps;
+    for (size_t n = 1; n < times.size(); ++n) gaps.push_back(times[n] - times[n - 1]);
+    std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+    spacing = gaps[gaps.size() / 2];
+  }
   auto phi_of = [&](const FieldSnapshot& s) { return flow_depth_grid ? diag::Field(rg, 1.0) : s.fields.at("phi"); };
   auto mapped = [&](const FieldSnapshot& s) {
     try {
@@ -216,7 +225,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
     iv.ws_continuum = diag::Field(rg);
     diag::Field ws_weight(rg);
     std::vector<double> drift_snapshot_means;
-    double drift_w = 0, drift_d = 0, drift_c = 0;
+    double drift_w = 0, drift_d = 0, drift_c = 0, drift_l = 0;
     for (size_t n : members) {
       const FieldSnapshot& s = snaps[n];
       const diag::Field cm = mapped(s);
@@ -259,13 +268,31 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
         iv.psi_continuum.v[q] += psi_c.v[q] / members.size();
         iv.c_run.v[q] += s.fields.at("c").v[q] / members.size();
       }
-      // 3. Segregation drift of this snapshot (the interval the snapshot closes).
-      if (s.fields.count("w_large") && s.fields.count("n_small")) {
+      // 3. Segregation drift over the interval this snapshot closes, against the state the grains
+      // started in (the previous snapshot): binning by the end state would select cells by the
+      // displacements being measured (a cell that large grains left ends small-rich).
+      const bool has_start = n > 0 && s.t_s - times[n - 1] <= 1.5 * spacing;
+      if (has_start && s.fields.count("w_large") && s.fields.count("n_small")) {
+        const FieldSnapshot& s0 = snaps[n - 1];
+        const diag::Field& c0 = s0.fields.at("c");
+        const diag::Field phi0 = phi_of(s0);
         diag::SpeciesDrift sd{s.fields.at("w_large"), s.fields.at("w_small"), s.fields.at("n_large"),
                               s.fields.at("n_small"), 0.0};
-        const diag::Field ws_c = diag::sample_by_solid_height(cell_segregation_velocity(model, cm.v, s.t_s), phi_s, std::nan(""),
-                                                              std::nan(""));
-        const diag::Field zeta = diag::sample_by_solid_height(zeta_c, phi_s, 0.0, 1.0);
+        const diag::Field ws_c = diag::sample_by_solid_height(cell_segregation_velocity(model, mapped(s0).v, s0.t_s), phi0,
+                                                              std::nan(""), std::nan(""));
+        const diag::Field zeta = diag::sample_by_solid_height(zeta_c, phi0, 0.0, 1.0);
+        // The law at the run's own local shear rate and normal stress (calibration/cell_drift_samples.hpp).
+        const bool law_here = s0.fields.count("v") && s0.fields.count("szz");
+        auto law_at = [&](int i, int k) {
+          if (!law_here) return 0.0;
+          const diag::Field& v = s0.fields.at("v");
+          const int klo = std::max(0, k - 1), khi = std::min(rg.nz - 1, k + 1);
+          if (khi == klo) return 0.0;
+          const double gd = std::fabs((v(i, khi) - v(i, klo)) / ((khi - klo) * rg.dz()));
+          const double p = std::max(0.0, s0.fields.at("szz")(i, k));
+          return model.calibration.segregation.w_s(std::clamp(c0(i, k), 0.0, 1.0), gd, p, model.material);
+        };
+        if (law_here) iv.drift_law_defined = true;
         double sw = 0, swd = 0;
         for (int i = 0; i < rg.nx; ++i)
           for (int k = 0; k < rg.nz; ++k) {
@@ -276,14 +303,16 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
             sw += cd.weight;
             swd += cd.weight * cd.w_s;
             drift_c += cd.weight * ws_c.v[q];
+            const double wl = law_at(i, k);
+            drift_l += cd.weight * wl;
             iv.ws_run.v[q] += cd.weight * cd.w_s;
             iv.ws_continuum.v[q] += cd.weight * ws_c.v[q];
             ws_weight.v[q] += cd.weight;
             if (tables) {
-              bin_of(tables->by_c, s.fields.at("c").v[q]).add(cd.weight, cd.w_s, ws_c.v[q]);
-              bin_of(tables->by_height, zeta.v[q]).add(cd.weight, cd.w_s, ws_c.v[q]);
+              bin_of(tables->by_c, c0.v[q]).add(cd.weight, cd.w_s, ws_c.v[q], wl);
+              bin_of(tables->by_height, zeta.v[q]).add(cd.weight, cd.w_s, ws_c.v[q], wl);
               const size_t zb = static_cast<size_t>(std::clamp(static_cast<int>(zeta.v[q] * 5), 0, 4));
-              bin_of_range(tables->by_height_and_c, 10 * zb, s.fields.at("c").v[q]).add(cd.weight, cd.w_s, ws_c.v[q]);
+              bin_of_range(tables->by_height_and_c, 10 * zb, c0.v[q]).add(cd.weight, cd.w_s, ws_c.v[q], wl);
             }
           }
         if (sw > 0) {
@@ -328,6 +357,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
     if (iv.drift_defined) {
       iv.drift_run_m_s = drift_d / drift_w;
       iv.drift_continuum_m_s = drift_c / drift_w;
+      iv.drift_law_run_state_m_s = drift_l / drift_w;
       iv.drift_run_standard_error_m_s = mean_and_standard_error(drift_snapshot_means).second;
       if (iv.drift_continuum_m_s != 0) {
         iv.drift_ratio = iv.drift_run_m_s / iv.drift_continuum_m_s;
@@ -364,6 +394,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
       if (iv.drift_defined)
         os << "; drift run " << iv.drift_run_m_s << " +- " << iv.drift_run_standard_error_m_s << " continuum "
            << iv.drift_continuum_m_s << " m/s (ratio " << iv.drift_ratio << ")";
+      if (iv.drift_law_defined) os << ", law at the run's shear rate and stress " << iv.drift_law_run_state_m_s << " m/s";
       os << "\n";
       std::cout << os.str() << std::flush;
     }
@@ -397,18 +428,21 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
                      "si_rate_continuum", "si_rate_no_segregation", "lateral_rms_run", "lateral_rms_rate_run",
                      "lateral_rms_rate_continuum", "lateral_rms_rate_no_segregation", "convective_flux_run_m2_s",
                      "convective_flux_run_standard_error_m2_s", "convective_flux_continuum_m2_s", "drift_run_m_s",
-                     "drift_run_standard_error_m_s", "drift_continuum_m_s", "drift_ratio", "drift_ratio_standard_error"});
+                     "drift_run_standard_error_m_s", "drift_continuum_m_s", "drift_ratio", "drift_ratio_standard_error",
+                     "drift_law_run_state_m_s"});
   Json list = Json::array();
   double pooled_num = 0, pooled_den = 0;
   std::vector<double> interval_ratios, drift_ratios;
-  double drift_w = 0, drift_d = 0, drift_c = 0;
+  double drift_w = 0, drift_d = 0, drift_c = 0, drift_l = 0;
+  bool law_defined = true;
   for (const auto& iv : intervals) {
     series.add_row({iv.t_begin_s, iv.t_end_s, static_cast<double>(iv.snapshots), iv.mobility_ratio,
                     iv.mobility_ratio_standard_error, iv.correlation, iv.psi_max_run_m2_s, iv.psi_max_continuum_m2_s,
                     iv.depth_ratio, iv.si_run, iv.si_rate_run, iv.si_rate_continuum, iv.si_rate_no_segregation, iv.a_run,
                     iv.a_rate_run, iv.a_rate_continuum, iv.a_rate_no_segregation, iv.flux_run_m2_s,
                     iv.flux_run_standard_error_m2_s, iv.flux_continuum_m2_s, iv.drift_run_m_s,
-                    iv.drift_run_standard_error_m_s, iv.drift_continuum_m_s, iv.drift_ratio, iv.drift_ratio_standard_error});
+                    iv.drift_run_standard_error_m_s, iv.drift_continuum_m_s, iv.drift_ratio, iv.drift_ratio_standard_error,
+                    iv.drift_law_run_state_m_s});
     out.write_fields(0.5 * (iv.t_begin_s + iv.t_end_s),
                      {{"psi_run", &iv.psi_run}, {"psi_continuum", &iv.psi_continuum}, {"c", &iv.c_run},
                       {"ws_run", &iv.ws_run}, {"ws_continuum", &iv.ws_continuum}});
@@ -439,11 +473,14 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
     e["drift_ratio"] = iv.drift_defined && iv.drift_continuum_m_s != 0 ? Json(iv.drift_ratio) : Json(nullptr);
     e["drift_ratio_standard_error"] =
         iv.drift_defined && iv.drift_continuum_m_s != 0 ? Json(iv.drift_ratio_standard_error) : Json(nullptr);
+    e["drift_law_run_state_m_s"] = iv.drift_defined && iv.drift_law_defined ? Json(iv.drift_law_run_state_m_s) : Json(nullptr);
     list.push_back(e);
     if (iv.drift_defined) {
       drift_w += iv.drift_weight;
       drift_d += iv.drift_weight * iv.drift_run_m_s;
       drift_c += iv.drift_weight * iv.drift_continuum_m_s;
+      drift_l += iv.drift_weight * iv.drift_law_run_state_m_s;
+      law_defined = law_defined && iv.drift_law_defined;
       if (iv.drift_continuum_m_s != 0) drift_ratios.push_back(iv.drift_ratio);
     }
     if (iv.response_defined) {
@@ -470,11 +507,14 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
   const bool drift_pooled = drift_w > 0 && drift_c != 0 && drift_ratios.size() >= 2;
   s["drift_ratio_pooled"] = drift_pooled ? Json(drift_d / drift_c) : Json(nullptr);
   s["drift_ratio_pooled_standard_error"] = drift_pooled ? Json(mean_and_standard_error(drift_ratios).second) : Json(nullptr);
+  // The run's drift over the law at its own shear rate and stress: the law's error alone.
+  s["drift_ratio_law_at_run_state_pooled"] = drift_pooled && law_defined && drift_l != 0 ? Json(drift_d / drift_l) : Json(nullptr);
   auto table = [&](const std::vector<DriftBin>& bins, const char* what, const std::string& file) {
     Json rows = Json::array();
     std::ostringstream csv;
     csv.precision(8);
-    csv << what << "_lo," << what << "_hi,cells,weight,drift_run_m_s,drift_run_standard_error_m_s,drift_continuum_m_s\n";
+    csv << what << "_lo," << what << "_hi,cells,weight,drift_run_m_s,drift_run_standard_error_m_s,drift_continuum_m_s,"
+           "drift_law_run_state_m_s\n";
     for (const DriftBin& b : bins) {
       if (b.cells == 0) continue;
       Json r = Json::object();
@@ -484,9 +524,10 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
       r["drift_run_m_s"] = b.run_mean();
       r["drift_run_standard_error_m_s"] = b.run_standard_error();
       r["drift_continuum_m_s"] = b.continuum_mean();
+      r["drift_law_run_state_m_s"] = b.law_mean();
       rows.push_back(r);
       csv << b.lo << "," << b.hi << "," << b.cells << "," << b.weight << "," << b.run_mean() << ","
-          << b.run_standard_error() << "," << b.continuum_mean() << "\n";
+          << b.run_standard_error() << "," << b.continuum_mean() << "," << b.law_mean() << "\n";
     }
     if (drift_w > 0) dir.write_text(file, csv.str());
     return rows;
@@ -496,13 +537,14 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
   if (drift_w > 0) {
     std::ostringstream csv;
     csv.precision(8);
-    csv << "zeta_lo,zeta_hi,c_lo,c_hi,cells,weight,drift_run_m_s,drift_run_standard_error_m_s,drift_continuum_m_s\n";
+    csv << "zeta_lo,zeta_hi,c_lo,c_hi,cells,weight,drift_run_m_s,drift_run_standard_error_m_s,drift_continuum_m_s,"
+           "drift_law_run_state_m_s\n";
     for (size_t j = 0; j < tables.by_height_and_c.size(); ++j) {
       const DriftBin& b = tables.by_height_and_c[j];
       if (b.cells == 0) continue;
       csv << 0.2 * static_cast<double>(j / 10) << "," << 0.2 * static_cast<double>(j / 10 + 1) << "," << b.lo << "," << b.hi
           << "," << b.cells << "," << b.weight << "," << b.run_mean() << "," << b.run_standard_error() << ","
-          << b.continuum_mean() << "\n";
+          << b.continuum_mean() << "," << b.law_mean() << "\n";
     }
     dir.write_text("drift_by_height_and_c.csv", csv.str());
   }

@@ -6,11 +6,12 @@
 // rolls' convective flux into the samples; the cell drift w_s = w_large - w_small does not.
 //
 // Cells: every snapshot k at from_s <= t_k <= until_s that holds the drift of the interval
-// (t_{k-1}, t_k]; cells in the core of their column, base_margin d <= z <= h(x) - surface_margin d_l
-// (h the free surface of the snapshot's phi, free_surface.hpp), with both species (weight
-// W = n_l n_s / (n_l + n_s) > 0). Per cell: c (the mean of the snapshots k-1 and k when both are
-// read, else k), the shear rate |dv/dz| (central differences of the coarse-grained downslope
-// velocity in the column), the pressure sigma_zz (or p = trace / 3, SampleOptions), w_s.
+// (t_{k-1}, t_k] and whose previous output k-1 is read (the state the grains started in: binning
+// by the end state would select cells by the displacements measured); cells in the core of their
+// column in that state, base_margin d <= z <= h(x) - surface_margin d_l (h the free surface of its
+// phi, free_surface.hpp), with both species (weight W = n_l n_s / (n_l + n_s) > 0). Per cell, from
+// the start state: c, the shear rate |dv/dz| (central differences of the coarse-grained downslope
+// velocity in the column), the pressure sigma_zz (or p = trace / 3, SampleOptions); and w_s.
 //
 // Samples: the cells grouped by (block of block_snapshots consecutive snapshots, row, c bin of
 // width c_bin); per group with at least min_cells cells the W-weighted means of c, gammadot, p and

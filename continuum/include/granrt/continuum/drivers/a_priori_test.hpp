@@ -44,16 +44,19 @@
 // 3. Segregation drift (the segregation law and the base flow's shear rate and pressure it uses,
 //    model.md §4). Where the run's snapshots carry the per-cell species drift
 //    (diagnostics/species_drift.hpp: w_s,D = w_large - w_small, the transverse flow cancelled), the
-//    continuum's own w_s for the mapped c (closures at the z-faces, transport_coefficients.hpp,
-//    averaged to cell centres) is sampled at the run's cells by solid height (a local velocity:
-//    not scaled) and both are averaged over the cells below the surface with the cell weights
+//    continuum's own w_s for the mapped c of the interval's start (the previous snapshot: binning
+//    by the end state would select cells by the displacements measured; closures at the z-faces,
+//    transport_coefficients.hpp, averaged to cell centres) is sampled at the run's cells by solid
+//    height (a local velocity: not scaled) and both are averaged over the cells below the surface with the cell weights
 //    n_l n_s / (n_l + n_s):
 //        drift ratio      b = <w_s,D>_W / <w_s,C>_W   (interval: all its snapshots' cells)
 //        standard error   sd(<w_s,D>_W,n) / sqrt(N) / <w_s,C>_W
 //    b = 1: the law (with the continuum's shear rate and pressure) lifts the large grains as fast
 //    as the run's grains rise relative to the small ones, in the run's own state — before the
-//    onset and in plumes and rolls alike. The same sums binned by the cell's c and by its solid
-//    height say where the law departs (pooled over the intervals in the summary, drift_by_c.csv,
+//    onset and in plumes and rolls alike. The law is also evaluated at the run's own local shear
+//    rate |dv/dz| and sigma_zz (as the calibration samples it): <w_law>_W; b' = <w_s,D> / <w_law>
+//    is the law's error alone, b / b' the base flow's. The same sums binned by the start state's c and by its solid
+//    height (of the start state) say where the law departs (pooled over the intervals in the summary, drift_by_c.csv,
 //    drift_by_height.csv).
 //
 // A continuum run tested against itself gives a = 1 and the run's own rates (the test of this
@@ -100,6 +103,11 @@ struct APrioriInterval {
   double drift_run_m_s = 0, drift_run_standard_error_m_s = 0, drift_continuum_m_s = 0;  ///< <w_s>_W
   double drift_ratio = 0, drift_ratio_standard_error = 0;                                ///< b
   double drift_weight = 0;  ///< sum of the cell weights over the interval's snapshots
+  /// <w_law>_W: the same law at the run's own local shear rate |dv/dz| and sigma_zz (snapshots with
+  /// v and szz: DEM runs), which separates the law's error from that of the continuum's base flow
+  /// (b = <w_s,D> / <w_s,C> holds both).
+  bool drift_law_defined = false;
+  double drift_law_run_state_m_s = 0;
   // Interval means on the run's field grid
   diag::Field psi_run, psi_continuum;  ///< m^2/s (psi_continuum sampled by solid height, scaled by h/H)
   diag::Field c_run;
@@ -111,8 +119,10 @@ struct APrioriInterval {
 struct DriftBin {
   double lo = 0, hi = 0;
   double weight = 0, run = 0, run_sq = 0, continuum = 0;
+  double law = 0;  ///< sum W w_law: the law at the run's own shear rate and pressure (0 when undefined)
   long cells = 0;
-  void add(double w, double wd, double wc);
+  void add(double w, double wd, double wc, double wl);
+  double law_mean() const { return weight > 0 ? law / weight : 0.0; }
   double run_mean() const { return weight > 0 ? run / weight : 0.0; }
   double continuum_mean() const { return weight > 0 ? continuum / weight : 0.0; }
   /// Standard error of run_mean: the per-cell variance sigma^2 / W_cell estimated from the scatter,
