@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "granrt/diagnostics/free_surface.hpp"
+#include "granrt/diagnostics/shear_rate.hpp"
 #include "granrt/diagnostics/species_drift.hpp"
 #include "granrt/field_snapshots.hpp"
 
@@ -25,14 +26,7 @@ std::vector<SegregationSample> cell_drift_samples(const std::string& run_dir, co
   const auto snaps = read_field_snapshots(run_dir, {"c", "phi", "v", pq, "w_large", "w_small", "n_large", "n_small"});
   std::map<std::tuple<long, int, int>, Group> groups;  // (block, row, c bin)
   long used = 0;
-  // The output spacing (median): a snapshot's drift needs the previous output as its start state.
-  double spacing = 0;
-  if (snaps.size() > 1) {
-    std::vector<double> gaps;
-    for (size_t n = 1; n < snaps.size(); ++n) gaps.push_back(snaps[n].t_s - snaps[n - 1].t_s);
-    std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
-    spacing = gaps[gaps.size() / 2];
-  }
+  const double spacing = output_spacing(snaps);  // a snapshot's drift needs the previous output as its start
   for (size_t n = 1; n < snaps.size(); ++n) {
     const FieldSnapshot& s = snaps[n];
     const FieldSnapshot& s0 = snaps[n - 1];  // the state the grains started in
@@ -54,9 +48,8 @@ std::vector<SegregationSample> cell_drift_samples(const std::string& run_dir, co
         if (z < o.base_margin * m.d_small || z > h[static_cast<size_t>(i)] - o.surface_margin * m.d_large()) continue;
         const diag::CellDrift cd = diag::relative_drift(sd, i, k);
         if (!(cd.weight > 0)) continue;
-        const int klo = std::max(0, k - 1), khi = std::min(g.nz - 1, k + 1);
-        if (khi == klo) continue;
-        const double gd = std::fabs((v(i, khi) - v(i, klo)) / ((khi - klo) * g.dz()));
+        if (g.nz < 2) continue;
+        const double gd = diag::shear_rate(v, i, k);
         const double cc = c(i, k);
         const int bin = std::min(static_cast<int>(1.0 / o.c_bin) - 1, static_cast<int>(cc / o.c_bin));
         Group& a = groups[{block, k, bin}];

@@ -73,4 +73,12 @@ std::vector<FieldSnapshot> read_field_snapshots(const std::string& run_dir, cons
   return out;
 }
 
+double output_spacing(const std::vector<FieldSnapshot>& snaps) {
+  if (snaps.size() < 2) return 0.0;
+  std::vector<double> gaps;
+  for (size_t n = 1; n < snaps.size(); ++n) gaps.push_back(snaps[n].t_s - snaps[n - 1].t_s);
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
+  return gaps[gaps.size() / 2];
+}
+
 }  // namespace granrt

@@ -25,4 +25,8 @@ std::vector<FieldSnapshot> read_field_snapshots(const std::string& run_dir, cons
                                                 const std::vector<std::string>& profile_names = {},
                                                 const std::vector<std::string>& optional_names = {});
 
+/// The output spacing of snapshots (the median gap between consecutive times, s; 0 for fewer than
+/// two): the previous snapshot is a later one's start state when their gap is within 1.5 of it.
+double output_spacing(const std::vector<FieldSnapshot>& snaps);
+
 }  // namespace granrt

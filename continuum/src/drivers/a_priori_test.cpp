@@ -16,6 +16,7 @@
 #include "granrt/diagnostics/free_surface.hpp"
 #include "granrt/diagnostics/rolls.hpp"
 #include "granrt/diagnostics/segregation.hpp"
+#include "granrt/diagnostics/shear_rate.hpp"
 #include "granrt/diagnostics/solid_volume_map.hpp"
 #include "granrt/diagnostics/species_drift.hpp"
 #include "granrt/diagnostics/spacetime.hpp"
@@ -149,14 +150,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
 
   std::vector<double> times;
   for (const auto& s : snaps) times.push_back(s.t_s);
-  // The output spacing (median): a snapshot's drift needs the previous output as its start state.
-  double spacing = 0;
-  {
-    std::vector<double> gaps;
-    for (size_t n = 1; n < times.size(); ++n) gaps.push_back(times[n] - times[n - 1]);
-    std::nth_element(gaps.begin(), gaps.begin() + static_cast<long>(gaps.size() / 2), gaps.end());
-    spacing = gaps[gaps.size() / 2];
-  }
+  const double spacing = output_spacing(snaps);  // a snapshot's drift needs the previous output as its start
   auto phi_of = [&](const FieldSnapshot& s) { return flow_depth_grid ? diag::Field(rg, 1.0) : s.fields.at("phi"); };
   auto mapped = [&](const FieldSnapshot& s) {
     try {
@@ -285,10 +279,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
         const bool law_here = s0.fields.count("v") && s0.fields.count("szz");
         auto law_at = [&](int i, int k) {
           if (!law_here) return 0.0;
-          const diag::Field& v = s0.fields.at("v");
-          const int klo = std::max(0, k - 1), khi = std::min(rg.nz - 1, k + 1);
-          if (khi == klo) return 0.0;
-          const double gd = std::fabs((v(i, khi) - v(i, klo)) / ((khi - klo) * rg.dz()));
+          const double gd = diag::shear_rate(s0.fields.at("v"), i, k);
           const double p = std::max(0.0, s0.fields.at("szz")(i, k));
           return model.calibration.segregation.w_s(std::clamp(c0(i, k), 0.0, 1.0), gd, p, model.material);
         };
