@@ -13,8 +13,8 @@ namespace granrt::cmd {
 
 int analyze(const cli::Args& a) {
   // A LAMMPS deck directory exported by `granrt dem --export-lammps` becomes a run directory,
-  // and is imported again when LAMMPS has written dumps since (a run analysed while it goes on).
-  if (dem::is_lammps_dir(a.positional.at(0)) && dem::lammps_dumps_newer_than_import(a.positional.at(0))) {
+  // and is imported again when its dumps changed since (a run analysed while it goes on, or a dump replaced).
+  if (dem::is_lammps_dir(a.positional.at(0)) && dem::lammps_dumps_changed_since_import(a.positional.at(0))) {
     dem::import_lammps_run(a.positional.at(0), a.run.quiet);
     return 0;
   }

@@ -2,6 +2,7 @@
 #include "granrt/dem/lammps_import.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -27,15 +28,38 @@ bool is_lammps_dir(const std::string& dir) {
   return fs::exists(fs::path(dir) / "in.granrt") && fs::exists(fs::path(dir) / "case.resolved.toml");
 }
 
-bool lammps_dumps_newer_than_import(const std::string& dir) {
+namespace {
+
+const char* const kManifest = "lammps_import.manifest";
+
+// One line per dump.granrt.* file: name, size in bytes, modification time in ns, sorted by name.
+std::string dump_manifest(const std::string& dir) {
   std::error_code ec;
-  const fs::path data = fs::path(dir) / "data.h5";
-  if (!fs::exists(data, ec)) return true;
-  const auto imported = fs::last_write_time(data, ec);
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().filename().string().rfind("dump.granrt.", 0) == 0 && fs::last_write_time(e.path(), ec) > imported)
-      return true;
-  return false;
+  std::vector<std::string> lines;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("dump.granrt.", 0) != 0) continue;
+    const auto size = fs::file_size(e.path(), ec);
+    const auto mtime = fs::last_write_time(e.path(), ec).time_since_epoch();
+    lines.push_back(name + " " + std::to_string(size) + " " +
+                    std::to_string(std::chrono::duration_cast<std::chrono::nanoseconds>(mtime).count()));
+  }
+  std::sort(lines.begin(), lines.end());
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
+}
+
+}  // namespace
+
+bool lammps_dumps_changed_since_import(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::exists(fs::path(dir) / "data.h5", ec)) return true;
+  std::ifstream in(fs::path(dir) / kManifest);
+  if (!in) return true;
+  std::stringstream recorded;
+  recorded << in.rdbuf();
+  return recorded.str() != dump_manifest(dir);
 }
 
 std::vector<diag::ParticleFrame> read_lammps_dump(const std::string& path, double dt) {
@@ -127,6 +151,7 @@ void import_lammps_run(const std::string& dir, bool quiet) {
   }
   if (dumps.empty()) throw InputError("LAMMPS directory '" + dir + "' has no dump.granrt.* files (did `lmp -in in.granrt` run?)");
   std::sort(dumps.begin(), dumps.end());
+  const std::string manifest = dump_manifest(dir);  // before reading: a dump written meanwhile re-imports next time
   RunDirectory rd(dir, true);  // in place: the deck and dumps stay
   const double H = c.length_m("geometry.H"), W = c.length_m("geometry.W");
   const double d = c.real("material.d_small");
@@ -195,6 +220,7 @@ void import_lammps_run(const std::string& dir, bool quiet) {
   const double t_end = c.real("run.t_end");
   si.interrupted = incomplete || ts.column("t").back() < t_end - 1e-9 * std::max(1.0, t_end);
   out.finish(diag::build_summary(si));
+  write_file_atomic((fs::path(dir) / kManifest).string(), manifest);
   if (!quiet) std::cout << "granrt analyze: imported " << ts.rows() << " LAMMPS frames from " << dir << "\n";
 }
 

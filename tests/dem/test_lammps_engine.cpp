@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <vector>
@@ -142,6 +143,9 @@ TEST_F(LammpsEngine, AnUnfinishedRunIsImportedUpToItsLastCompleteDump) {
   // The same damage in the first dump: nothing to import from there, exit 2 naming the file.
   const std::string first = testsupport::slurp(dumps[0]);
   std::ofstream(dumps[0], std::ios::trunc) << first.substr(0, first.size() / 2);
+  // File times tick coarsely: a dump replaced right after an import can carry a time no later
+  // than data.h5's. Make that explicit: the damage must be seen all the same.
+  fs::last_write_time(dumps[0], fs::last_write_time(tmp / "run/data.h5") - std::chrono::seconds(1));
   const auto b = run_granrt(tmp.string(), {"analyze", "run"});
   EXPECT_EQ(b.status, 2) << b.err;
   EXPECT_NE(b.err.find(dumps[0].filename().string()), std::string::npos) << b.err;

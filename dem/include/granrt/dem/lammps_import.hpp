@@ -26,8 +26,11 @@ bool is_lammps_dir(const std::string& dir);
 /// Throws InputError naming the file and line on malformed input.
 std::vector<diag::ParticleFrame> read_lammps_dump(const std::string& path, double dt);
 
-/// True when DIR has no imported data.h5 yet, or a dump.granrt.* file newer than it.
-bool lammps_dumps_newer_than_import(const std::string& dir);
+/// True when DIR has no imported data.h5 yet, or its dump.granrt.* files (names, sizes,
+/// modification times) differ from those the last import read, recorded in lammps_import.manifest.
+/// A manifest rather than a comparison of times: file times tick coarsely (a kernel tick), so a
+/// dump rewritten within a tick of the import would look older than it.
+bool lammps_dumps_changed_since_import(const std::string& dir);
 
 /// Convert DIR (see contract above) into a granrt run directory in place.
 void import_lammps_run(const std::string& dir, bool quiet);
