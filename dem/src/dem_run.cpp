@@ -306,7 +306,8 @@ int run_dem(const Case& c, const RunOptions& opt) {
                          {"w", &fd.w}, {"sxx", &st.sxx}, {"syy", &st.syy}, {"szz", &st.szz}, {"sxy", &st.sxy},
                          {"sxz", &st.sxz}, {"syz", &st.syz}, {"p", &st.p}, {"p_kinetic", &st.p_kinetic},
                          {"tau_yz", &st.tau_yz}, {"w_large", &drift.w_large}, {"w_small", &drift.w_small},
-                         {"n_large", &drift.n_large}, {"n_small", &drift.n_small}},
+                         {"n_large", &drift.n_large}, {"n_small", &drift.n_small}, {"Dz_large", &drift.Dz_large},
+                         {"Dz_small", &drift.Dz_small}},
                     {{"surface_height", &fd.surface_height}});
     if (particle_snapshot) out.write_particles(t, make_snapshot(frame));
     out.update(series, spacetime, write_layers);

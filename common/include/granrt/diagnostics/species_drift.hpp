@@ -13,7 +13,14 @@
 // onset mixes the rolls' convective flux into the segregation samples, this measure stays the
 // segregation drift in plumes and rolls. A Fickian flux -D dc/dz moves no grain on average (it
 // comes from more grains starting on one side), so w_s holds the drift alone; the spreading
-// msd - mean^2 is the diffusion.
+// msd - mean^2 is the diffusion:
+//
+//   Dz_large(x, z) = sum_{large in cell} (dz - <dz>_cell)^2 / (2 (n_large - 1) dt),   Dz_small likewise (m^2/s)
+//
+// the vertical self-diffusivity of each species (unbiased within-cell variance; 0 where a cell holds
+// fewer than two grains of the species). It is the diffusive limit only when gammadot dt >> 1 (the
+// ballistic start adds a constant to the msd: the apparent D then falls as dt grows; docs/calibration.md).
+// The mixture's interdiffusivity follows from the two (Darken's relation, calibration/cell_drift_samples.hpp).
 //
 // Statistical weight of a cell: n_l n_s / (n_l + n_s) (the variance of a difference of two means
 // of equally noisy displacements); a cell without one of the species has weight 0.
@@ -37,6 +44,7 @@ struct GrainDisplacement {
 struct SpeciesDrift {
   Field w_large, w_small;  ///< m/s; 0 where the cell holds no grain of the species
   Field n_large, n_small;  ///< grains binned in each cell
+  Field Dz_large, Dz_small;  ///< m^2/s; within-cell displacement variance / (2 dt); 0 with fewer than 2 grains
   double interval_s = 0;
 };
 
