@@ -33,7 +33,7 @@ std::vector<SegregationSample> cell_drift_samples(const std::string& run_dir, co
     if (s.t_s < o.from_s - 1e-9 || s.t_s > o.until_s + 1e-9) continue;
     if (s.t_s - s0.t_s > 1.5 * spacing) continue;  // not the previous output (a gap in the snapshots)
     diag::SpeciesDrift sd{s.fields.at("w_large"), s.fields.at("w_small"), s.fields.at("n_large"),
-                          s.fields.at("n_small"), {}, {}, 0.0};
+                          s.fields.at("n_small"), {}, {}, {}, {}, 0.0};
     const diag::Field& c = s0.fields.at("c");
     const diag::Field& v = s0.fields.at("v");
     const diag::Field& p = s0.fields.at(pq);

@@ -307,7 +307,7 @@ int run_dem(const Case& c, const RunOptions& opt) {
                          {"sxz", &st.sxz}, {"syz", &st.syz}, {"p", &st.p}, {"p_kinetic", &st.p_kinetic},
                          {"tau_yz", &st.tau_yz}, {"w_large", &drift.w_large}, {"w_small", &drift.w_small},
                          {"n_large", &drift.n_large}, {"n_small", &drift.n_small}, {"Dz_large", &drift.Dz_large},
-                         {"Dz_small", &drift.Dz_small}},
+                         {"Dz_small", &drift.Dz_small}, {"Dx_large", &drift.Dx_large}, {"Dx_small", &drift.Dx_small}},
                     {{"surface_height", &fd.surface_height}});
     if (particle_snapshot) out.write_particles(t, make_snapshot(frame));
     out.update(series, spacetime, write_layers);

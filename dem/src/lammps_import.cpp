@@ -204,7 +204,7 @@ void import_lammps_run(const std::string& dir, bool quiet) {
                        {{"c", &fd.c}, {"phi", &fd.phi}, {"rho_star", &fd.rho_star}, {"u", &fd.u}, {"v", &fd.v},
                         {"w", &fd.w}, {"w_large", &drift.w_large}, {"w_small", &drift.w_small},
                         {"n_large", &drift.n_large}, {"n_small", &drift.n_small}, {"Dz_large", &drift.Dz_large},
-                         {"Dz_small", &drift.Dz_small}},
+                         {"Dz_small", &drift.Dz_small}, {"Dx_large", &drift.Dx_large}, {"Dx_small", &drift.Dx_small}},
                        {{"surface_height", &fd.surface_height}});
       previous = std::move(f);
       have_previous = true;

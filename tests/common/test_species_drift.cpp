@@ -45,6 +45,8 @@ TEST(SpeciesDrift, RollsCancelAndThePrescribedDriftIsRecovered) {
       // Every grain of a species moves alike in its cell: no spreading, however strong the roll.
       EXPECT_LT(d.Dz_large(i, k), 1e-20);
       EXPECT_LT(d.Dz_small(i, k), 1e-20);
+      EXPECT_LT(d.Dx_large(i, k), 1e-20);
+      EXPECT_LT(d.Dx_small(i, k), 1e-20);
     }
 }
 
@@ -75,8 +77,9 @@ TEST(SpeciesDrift, DiffusionInAGradientAddsNoDrift) {
   EXPECT_LT(se, 1e-5);  // the test can see a drift of 4e-5 m/s (0.02 of the step per interval)
   // The spreading is the random walk's: D = step^2 / (2 dt) for both species in every cell,
   // pooled with weights n - 1; the unbiased within-cell variance has relative error sqrt(2 / sum(n - 1)).
-  for (const bool large : {true, false}) {
-    const auto& D = large ? d.Dz_large : d.Dz_small;
+  for (const int which : {0, 1, 2, 3}) {
+    const bool large = which % 2 == 0;
+    const auto& D = which == 0 ? d.Dz_large : which == 1 ? d.Dz_small : which == 2 ? d.Dx_large : d.Dx_small;
     const auto& n = large ? d.n_large : d.n_small;
     double sd = 0, sn = 0;
     for (std::size_t q = 0; q < g.size(); ++q)
@@ -85,7 +88,7 @@ TEST(SpeciesDrift, DiffusionInAGradientAddsNoDrift) {
         sn += n.v[q] - 1;
       }
     const double D_exact = step * step / (2 * dt);
-    EXPECT_NEAR(sd / sn, D_exact, 4 * D_exact * std::sqrt(2 / sn)) << (large ? "large" : "small");
+    EXPECT_NEAR(sd / sn, D_exact, 4 * D_exact * std::sqrt(2 / sn)) << (large ? "large" : "small") << (which < 2 ? " z" : " x");
   }
 }
 
@@ -96,10 +99,11 @@ TEST(SpeciesDrift, DiffusivityIsExactUnderALargeCommonDrift) {
   const double dt = 0.5;
   std::vector<GrainDisplacement> grains;
   const double dz[] = {-1e-5, 0.0, 1e-5, 2e-5};  // mean 5e-6, sum of squares about it 5e-10
-  for (const double e : dz) grains.push_back({0.005, 0.005, 0.0, 0.3 + e, true});
+  for (const double e : dz) grains.push_back({0.005, 0.005, -0.2 + 2 * e, 0.3 + e, true});
   grains.push_back({0.005, 0.005, 0.0, 0.1, false});  // one small grain: no variance
   const auto d = granrt::diag::species_drift(grains, g, dt);
   EXPECT_NEAR(d.Dz_large(0, 0), 5e-10 / (3 * 2 * dt), 1e-9 * 5e-10 / (3 * 2 * dt));
+  EXPECT_NEAR(d.Dx_large(0, 0), 4 * 5e-10 / (3 * 2 * dt), 1e-9 * 4 * 5e-10 / (3 * 2 * dt));
   EXPECT_EQ(d.Dz_small(0, 0), 0.0);
   EXPECT_NEAR(d.w_large(0, 0), (0.3 + 5e-6) / dt, 1e-15);
 }

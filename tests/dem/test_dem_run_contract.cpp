@@ -117,7 +117,7 @@ TEST(DemRunContract, TinyRunWritesEveryContractFile) {
 
   // Per-cell species drift: no interval at t = 0; one interval later every grain that started
   // below the grid top is binned once, and the drifts are finite.
-  for (const char* n : {"w_large", "w_small", "n_large", "n_small", "Dz_large", "Dz_small"}) EXPECT_TRUE(f0.exists(std::string("/") + n)) << n;
+  for (const char* n : {"w_large", "w_small", "n_large", "n_small", "Dz_large", "Dz_small", "Dx_large", "Dx_small"}) EXPECT_TRUE(f0.exists(std::string("/") + n)) << n;
   for (double v : f0.read("/n_large")) EXPECT_EQ(v, 0);
   granrt::H5File f1(run + "/fields/000001.h5", granrt::H5File::Mode::Read);
   double binned = 0;

@@ -11,11 +11,32 @@ namespace granrt::diag {
 SpeciesDrift species_drift(const std::vector<GrainDisplacement>& grains, const Grid& grid, double interval_s) {
   if (grid.nx < 1 || grid.nz < 1 || !(grid.W > 0) || !(grid.H > 0))
     throw std::invalid_argument("species_drift: empty grid");
-  SpeciesDrift d{Field(grid), Field(grid), Field(grid), Field(grid), Field(grid), Field(grid), interval_s};
+  SpeciesDrift d{Field(grid), Field(grid), Field(grid), Field(grid), Field(grid),
+                 Field(grid), Field(grid), Field(grid), interval_s};
   if (!(interval_s > 0)) return d;
-  // Sums of dz and dz^2 per cell and species; the variance about the cell mean from the shifted
-  // sums (shift: the cell's first grain) so that a common drift does not cancel catastrophically.
-  Field shift_large(grid), shift_small(grid), shifted_sum_large(grid), shifted_sum_small(grid);
+  // Per cell and species: sums of dz, and of the shifted displacements and their squares in z
+  // and x (shift: the cell's first grain, so that a common drift does not cancel catastrophically
+  // in the variance).
+  struct Spread {
+    Field shift, sum, sum2;
+    explicit Spread(const Grid& g) : shift(g), sum(g), sum2(g) {}
+    void add(int i, int k, double e, bool first) {
+      if (first) shift(i, k) = e;
+      const double s = e - shift(i, k);
+      sum(i, k) += s;
+      sum2(i, k) += s * s;
+    }
+    // unbiased variance / (2 dt); 0 with fewer than two grains
+    void finish(Field& D, const Field& n, double dt) const {
+      for (std::size_t q = 0; q < n.v.size(); ++q) {
+        const double m = n.v[q];
+        if (!(m > 1)) continue;
+        const double mean = sum.v[q] / m;
+        D.v[q] = std::max(0.0, sum2.v[q] - m * mean * mean) / ((m - 1) * 2 * dt);
+      }
+    }
+  };
+  Spread z_large(grid), z_small(grid), x_large(grid), x_small(grid);
   for (const GrainDisplacement& g : grains) {
     if (!(g.z0 >= 0 && g.z0 < grid.H) || !std::isfinite(g.x0)) continue;
     const double xw = g.x0 - grid.W * std::floor(g.x0 / grid.W);
@@ -23,27 +44,20 @@ SpeciesDrift species_drift(const std::vector<GrainDisplacement>& grains, const G
     const int k = std::min(grid.nz - 1, static_cast<int>(g.z0 / grid.dz()));
     Field& w = g.large ? d.w_large : d.w_small;
     Field& n = g.large ? d.n_large : d.n_small;
-    Field& D = g.large ? d.Dz_large : d.Dz_small;
-    Field& shift = g.large ? shift_large : shift_small;
-    Field& shifted_sum = g.large ? shifted_sum_large : shifted_sum_small;
-    if (n(i, k) == 0) shift(i, k) = g.dz;
-    const double e = g.dz - shift(i, k);
+    const bool first = n(i, k) == 0;
+    (g.large ? z_large : z_small).add(i, k, g.dz, first);
+    (g.large ? x_large : x_small).add(i, k, g.dx, first);
     w(i, k) += g.dz;
-    shifted_sum(i, k) += e;
-    D(i, k) += e * e;  // sum of squares, divided below
     n(i, k) += 1;
   }
-  auto finish = [&](Field& w, Field& D, const Field& n, const Field& shifted_sum) {
-    for (std::size_t q = 0; q < grid.size(); ++q) {
-      const double m = n.v[q];
-      if (!(m > 0)) continue;
-      w.v[q] /= m * interval_s;
-      const double mean_e = shifted_sum.v[q] / m;
-      D.v[q] = m > 1 ? std::max(0.0, D.v[q] - m * mean_e * mean_e) / ((m - 1) * 2 * interval_s) : 0.0;
-    }
-  };
-  finish(d.w_large, d.Dz_large, d.n_large, shifted_sum_large);
-  finish(d.w_small, d.Dz_small, d.n_small, shifted_sum_small);
+  for (std::size_t q = 0; q < grid.size(); ++q) {
+    if (d.n_large.v[q] > 0) d.w_large.v[q] /= d.n_large.v[q] * interval_s;
+    if (d.n_small.v[q] > 0) d.w_small.v[q] /= d.n_small.v[q] * interval_s;
+  }
+  z_large.finish(d.Dz_large, d.n_large, interval_s);
+  z_small.finish(d.Dz_small, d.n_small, interval_s);
+  x_large.finish(d.Dx_large, d.n_large, interval_s);
+  x_small.finish(d.Dx_small, d.n_small, interval_s);
   return d;
 }
 

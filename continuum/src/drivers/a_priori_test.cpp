@@ -271,7 +271,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
         const diag::Field& c0 = s0.fields.at("c");
         const diag::Field phi0 = phi_of(s0);
         diag::SpeciesDrift sd{s.fields.at("w_large"), s.fields.at("w_small"), s.fields.at("n_large"),
-                              s.fields.at("n_small"), {}, {}, 0.0};
+                              s.fields.at("n_small"), {}, {}, {}, {}, 0.0};
         const diag::Field ws_c = diag::sample_by_solid_height(cell_segregation_velocity(model, mapped(s0).v, s0.t_s), phi0,
                                                               std::nan(""), std::nan(""));
         const diag::Field zeta = diag::sample_by_solid_height(zeta_c, phi0, 0.0, 1.0);

@@ -16,8 +16,9 @@
 // msd - mean^2 is the diffusion:
 //
 //   Dz_large(x, z) = sum_{large in cell} (dz - <dz>_cell)^2 / (2 (n_large - 1) dt),   Dz_small likewise (m^2/s)
+//   Dx_large, Dx_small: the same with the cross-slope displacements dx
 //
-// the vertical self-diffusivity of each species (unbiased within-cell variance; 0 where a cell holds
+// the vertical and cross-slope self-diffusivities of each species (unbiased within-cell variance; 0 where a cell holds
 // fewer than two grains of the species). It is the diffusive limit only when gammadot dt >> 1 (the
 // ballistic start adds a constant to the msd: the apparent D then falls as dt grows; docs/calibration.md).
 // The mixture's interdiffusivity follows from the two (Darken's relation, calibration/cell_drift_samples.hpp).
@@ -44,7 +45,8 @@ struct GrainDisplacement {
 struct SpeciesDrift {
   Field w_large, w_small;  ///< m/s; 0 where the cell holds no grain of the species
   Field n_large, n_small;  ///< grains binned in each cell
-  Field Dz_large, Dz_small;  ///< m^2/s; within-cell displacement variance / (2 dt); 0 with fewer than 2 grains
+  Field Dz_large, Dz_small;  ///< m^2/s; within-cell variance of dz / (2 dt); 0 with fewer than 2 grains
+  Field Dx_large, Dx_small;  ///< m^2/s; the same for dx
   double interval_s = 0;
 };
 
