@@ -2,7 +2,7 @@
 """Keep a long DEM run's field snapshots in the repository, compactly (docs/reference-runs.md).
 
 usage: keep_fields.py OUT_DIR SEGMENT_DIR [SEGMENT_DIR ...] [--from T0] [--fields c,phi,u,w]
-                     [--optional w_large,w_small,n_large,n_small,v,szz]
+                     [--optional w_large,w_small,n_large,n_small,Dz_large,Dz_small,Dx_large,Dx_small,v,szz]
 
 A reference run lives in restartable segments (scripts/long_run.sh: ROOT/seg01, seg02, ...), each
 with the field snapshots it wrote (fields/NNNNNN.h5, every run.output_interval) and a data.h5 that
@@ -35,7 +35,7 @@ def main():
     ap.add_argument("segments", nargs="+")
     ap.add_argument("--from", dest="t0", type=float, default=0.0)
     ap.add_argument("--fields", default="c,phi,u,w")
-    ap.add_argument("--optional", default="w_large,w_small,n_large,n_small,v,szz")
+    ap.add_argument("--optional", default="w_large,w_small,n_large,n_small,Dz_large,Dz_small,Dx_large,Dx_small,v,szz")
     a = ap.parse_args()
     names = [n for n in a.fields.split(",") if n]
     optional = [n for n in a.optional.split(",") if n]

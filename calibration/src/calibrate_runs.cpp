@@ -109,6 +109,29 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
          << opt.until_s << " s (" << s.segregation.size() << " samples)";
       rep.notes.push_back(os.str());
     }
+    // With --cells the diffusivities come from the per-cell displacement variance too: after the
+    // onset the layer variance holds the rolls' spread of transverse velocity across x.
+    if (opt.segregation_from_cells && do_diffusion && !r.single_species()) {
+      CellSampleOptions co;
+      co.from_s = opt.from_s;
+      co.until_s = opt.until_s;
+      co.base_margin = sample_opt.base_margin;
+      co.surface_margin = sample_opt.surface_margin;
+      co.c_min = sample_opt.c_min;
+      const CellDiffusionSamples cd = cell_diffusion_samples(r.dir, r.material, r.the_case.length_m("geometry.H"), co);
+      s.disp_x = cd.x;
+      s.disp_z = cd.z;
+      std::ostringstream os;
+      os.precision(3);
+      if (cd.z.empty())
+        os << "run " << r.dir << ": no diffusion samples (no field snapshot with the per-cell variance Dz_*, Dx_* between "
+           << opt.from_s << " and " << opt.until_s << " s)";
+      else
+        os << "run " << r.dir << ": diffusion samples from the per-cell displacement variance (" << cd.z.size()
+           << " samples); the species' own D_z: large " << cd.Dz_large << ", small " << cd.Dz_small << " m^2/s; D_x: large "
+           << cd.Dx_large << ", small " << cd.Dx_small << " m^2/s";
+      rep.notes.push_back(os.str());
+    }
     // A plane-shear cell has no gravity, so nothing drives the segregation laws of
     // model.md §4 (their w_s is gravity-driven percolation/buoyancy): its drifts are not used.
     if (r.the_case.str("dem.cell") == "shear") {
@@ -180,6 +203,10 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   }
   }
   if (do_diffusion) {
+    if (opt.segregation_from_cells && rep.disp_z.empty())
+      throw InputError("granrt calibrate --cells: no run has field snapshots with the per-cell displacement variance "
+                       "(Dz_large, Dz_small, Dx_large, Dx_small) in the window, so the diffusion cannot be measured in the "
+                       "cells; fit the segregation alone (--fit segregation)");
     rep.kappa_x = fit_kappa("x", rep.disp_x, OffsetMode::automatic, opt.lsq);
     rep.kappa_z = fit_kappa("z", rep.disp_z, OffsetMode::automatic, opt.lsq);
   }

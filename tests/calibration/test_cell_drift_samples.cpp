@@ -29,8 +29,11 @@ constexpr double kSigma = 4e-3;  // per-grain displacement-rate noise (m/s)
 // Field snapshots every 0.25 s (t = 0.25 ... 2.5 s) on the run's grid (nx = 24 columns, the
 // layers' rows, height 1.25 H): c = c_layer(z) + 0.25 cos(2 pi x / W) (clipped), phi = 0.58 below
 // H, v with dv/dz = gammadot(z, c) of the synthetic flow, sigma_zz = p, and per cell 3 large and
-// 5 small grains drifting at w_s (1 - c) and -w_s c (w_s of the truth) plus noise kSigma / sqrt(n).
-void write_cell_fields(const std::string& dir, const SyntheticTruth& truth, double c0, double c_slope, unsigned seed) {
+// 5 small grains drifting at w_s (1 - c) and -w_s c (w_s of the truth) plus noise kSigma / sqrt(n);
+// with `variance`, their displacement variance: per species and cell the unbiased variance of n
+// Gaussian steps of variance 2 D dt (D = kappa gammadot d_bar^2 of the truth), i.e. D chi^2_{n-1} / (n - 1).
+void write_cell_fields(const std::string& dir, const SyntheticTruth& truth, double c0, double c_slope, unsigned seed,
+                       bool variance = true) {
   const granrt::Case cs = granrt::load_case(dir + "/case.resolved.toml");
   const auto m = granrt::continuum::Material::from_case(cs);
   const double H = cs.length_m("geometry.H"), W = cs.length_m("geometry.W");
@@ -43,6 +46,12 @@ void write_cell_fields(const std::string& dir, const SyntheticTruth& truth, doub
   for (int k = 1; k <= 10; ++k) {
     const size_t n = static_cast<size_t>(kNx) * nz;
     std::vector<double> c(n, 0), phi(n, 0), v(n, 0), szz(n, 0), wl(n, 0), ws(n, 0), nl(n, 0), ns(n, 0);
+    std::vector<double> Dzl(n, 0), Dzs(n, 0), Dxl(n, 0), Dxs(n, 0);
+    auto sample_D = [&](double D, int grains) {
+      double ss = 0;
+      for (int g = 0; g < grains - 1; ++g) ss += std::pow(N01(rng), 2);
+      return D * ss / (grains - 1);
+    };
     for (int i = 0; i < kNx; ++i) {
       double vel = 0, gd_below = 0;
       for (int j = 0; j < nz; ++j) {
@@ -64,6 +73,11 @@ void write_cell_fields(const std::string& dir, const SyntheticTruth& truth, doub
         ns[q] = 5;
         wl[q] = w * (1 - cc) + kSigma / std::sqrt(3.0) * N01(rng);
         ws[q] = -w * cc + kSigma / std::sqrt(5.0) * N01(rng);
+        const double d2 = m.d_bar(cc) * m.d_bar(cc);
+        Dzl[q] = sample_D(truth.kappa_z * gd * d2, 3);
+        Dzs[q] = sample_D(truth.kappa_z * gd * d2, 5);
+        Dxl[q] = sample_D(truth.kappa_x * gd * d2, 3);
+        Dxs[q] = sample_D(truth.kappa_x * gd * d2, 5);
       }
     }
     char name[32];
@@ -78,6 +92,12 @@ void write_cell_fields(const std::string& dir, const SyntheticTruth& truth, doub
     f.write("/w_small", ws, dims);
     f.write("/n_large", nl, dims);
     f.write("/n_small", ns, dims);
+    if (variance) {
+      f.write("/Dz_large", Dzl, dims);
+      f.write("/Dz_small", Dzs, dims);
+      f.write("/Dx_large", Dxl, dims);
+      f.write("/Dx_small", Dxs, dims);
+    }
     f.write_attribute("/", "time", 0.25 * k);
     f.close();
   }
@@ -165,6 +185,55 @@ TEST_F(CellDrift, CalibrateFromTheCellsRecoversTheLawsPredictions) {
   } catch (const granrt::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("per-cell species drift"), std::string::npos) << e.what();
   }
+}
+
+// The diffusion from the cells: kappa_x and kappa_z of the truth within their standard errors
+// (the pooled variance is the model's in every group, so the fit is unbiased; each sample's
+// error is the chi^2 spread of its nu degrees of freedom), and the species' own D_z reported.
+TEST_F(CellDrift, CalibrateFromTheCellsRecoversTheDiffusivities) {
+  granrt::calibration::CalibrationOptions o;
+  o.fit = {"diffusion"};
+  o.base = "default";
+  o.segregation_from_cells = true;
+  const auto rep = granrt::calibration::calibrate_runs(dirs_, o);
+  ASSERT_GT(rep.disp_z.size(), 20u);
+  const double kx = rep.kappa_x.fit.value("kappa"), kz = rep.kappa_z.fit.value("kappa");
+  const double ex = rep.kappa_x.fit.std_error("kappa"), ez = rep.kappa_z.fit.std_error("kappa");
+  std::printf("[cell diffusion] kappa_x %.5f +- %.5f (truth %.3f), kappa_z %.5f +- %.5f (truth %.3f), %zu samples\n", kx, ex,
+              truth_.kappa_x, kz, ez, truth_.kappa_z, rep.disp_z.size());
+  EXPECT_NEAR(kx, truth_.kappa_x, 4 * ex);
+  EXPECT_NEAR(kz, truth_.kappa_z, 4 * ez);
+  EXPECT_LT(ez, 0.05 * truth_.kappa_z);  // the test resolves a 20 % error in kappa
+  bool noted = false;
+  for (const auto& n : rep.notes) noted = noted || n.find("species' own D_z") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+// A run whose snapshots carry the drift but not the variance: --cells cannot measure the
+// diffusion, and says so (the segregation alone still can).
+TEST(CellDriftNoVariance, DiffusionFromTheCellsIsRefusedWithoutTheVarianceFields) {
+  const fs::path root = fs::temp_directory_path() / ("granrt_cell_drift_novar_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  SyntheticTruth truth;
+  SyntheticRunSpec s;
+  s.overrides = {"geometry.H=20", "geometry.W=24", "geometry.theta_deg=25", "material.density_ratio=1.5",
+                 "initial.large_fraction=0.5"};
+  s.c_slope = 0.5;
+  s.n_out = 11;
+  const std::string d = (root / "run").string();
+  granrt::calibration::testing::write_synthetic_run(d, s, truth);
+  write_cell_fields(d, truth, 0.5, 0.5, 11, false);
+  granrt::calibration::CalibrationOptions o;
+  o.fit = {"diffusion"};
+  o.base = "default";
+  o.segregation_from_cells = true;
+  try {
+    granrt::calibration::calibrate_runs({d}, o);
+    ADD_FAILURE() << "diffusion from cells without variance fields was accepted";
+  } catch (const granrt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--fit segregation"), std::string::npos) << e.what();
+  }
+  fs::remove_all(root);
 }
 
 }  // namespace

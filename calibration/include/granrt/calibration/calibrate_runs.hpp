@@ -62,7 +62,8 @@ struct CalibrationOptions {
   double until_s = std::numeric_limits<double>::infinity();
   /// Where the segregation samples come from: false, the layer history (dem_run_samples.hpp);
   /// true, the per-cell species drift of the field snapshots at from_s <= t <= until_s
-  /// (cell_drift_samples.hpp: valid after the onset too).
+  /// (cell_drift_samples.hpp: valid after the onset too), and then the diffusion samples from
+  /// the per-cell displacement variance of the same snapshots (cell_diffusion_samples).
   bool segregation_from_cells = false;
   double from_s = 0;
 };

@@ -21,10 +21,19 @@
 // (the per-grain noise of a cell of weight W is sigma^2 / W; the scatter also holds any real spread
 // of w_s inside the group, so the error is conservative). c outside (c_min, 1 - c_min) or a zero
 // shear rate: no sample.
+//
+// Diffusion samples (cell_diffusion_samples): the same cells and groups, from the per-cell
+// displacement variance of each species (Dz_*, Dx_*: diagnostics/species_drift.hpp), each species
+// about its own cell mean and pooled as the layer samples are (dem_run_samples.cpp),
+//     var = sum_cells sum_species 2 dt D (n - 1) / sum (n - 1),   nu = sum (n - 1),
+// at the group's W-weighted mean shear rate and d_bar(c): the input of fit_kappa
+// (diffusivity_fit.hpp), lag dt = the output spacing. In the rolls the layer variance also holds
+// the spread of the transverse velocity across x; the cell variance does not.
 #include <limits>
 #include <string>
 #include <vector>
 
+#include "granrt/calibration/diffusivity_fit.hpp"
 #include "granrt/calibration/segregation_fit.hpp"
 #include "granrt/continuum/closures/material.hpp"
 
@@ -45,5 +54,17 @@ struct CellSampleOptions {
 /// snapshot in the window carries the drift fields. InputError for a damaged snapshot.
 std::vector<SegregationSample> cell_drift_samples(const std::string& run_dir, const continuum::Material& m,
                                                   double H_nominal, const CellSampleOptions& o = {});
+
+struct CellDiffusionSamples {
+  std::vector<DisplacementSample> x, z;
+  /// The species' own diffusivities, pooled over all the samples' cells (m^2/s; 0 when none):
+  /// the mixture samples above are number-weighted, so mostly the small grains'.
+  double Dz_large = 0, Dz_small = 0, Dx_large = 0, Dx_small = 0;
+};
+
+/// The diffusion samples of one run directory; empty when no snapshot in the window carries the
+/// variance fields (Dz_large, Dz_small, Dx_large, Dx_small). InputError for a damaged snapshot.
+CellDiffusionSamples cell_diffusion_samples(const std::string& run_dir, const continuum::Material& m,
+                                            double H_nominal, const CellSampleOptions& o = {});
 
 }  // namespace granrt::calibration
