@@ -209,6 +209,16 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
                        "cells; fit the segregation alone (--fit segregation)");
     rep.kappa_x = fit_kappa("x", rep.disp_x, OffsetMode::automatic, opt.lsq);
     rep.kappa_z = fit_kappa("z", rep.disp_z, OffsetMode::automatic, opt.lsq);
+    // The fitted kappa is one number; its c dependence in the data (a table, not a fit).
+    for (const auto* set : {&rep.disp_x, &rep.disp_z}) {
+      const auto bins = kappa_by_c(*set);
+      if (bins.empty()) continue;
+      std::ostringstream os;
+      os.precision(3);
+      os << "kappa_" << (set == &rep.disp_x ? "x" : "z") << " by c (pooled var / 2 gammadot tau d_bar^2):";
+      for (const auto& b : bins) os << " " << b.c_lo << "-" << b.c_hi << ": " << b.kappa << ";";
+      rep.notes.push_back(os.str());
+    }
   }
   if (do_segregation && rep.segregation.empty())
     throw FitRejected("fit 'segregation' rejected: no segregation samples (the runs need both species, R_d or R_rho != 1, "

@@ -157,6 +157,7 @@ CellDiffusionSamples cell_diffusion_samples(const std::string& run_dir, const co
     d.dof = a.dof;
     d.gammadot = gd;
     d.d_bar = m.d_bar(c);
+    d.c = c;
     d.origin = origin_of(run_dir, key);
     d.variance = a.ss_x / a.dof;
     if (d.variance > 0) out.x.push_back(d);

@@ -282,6 +282,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
         d.dof = n - groups;
         d.gammadot = gd;
         d.d_bar = d_bar;
+        d.c = single ? -1.0 : c;
         d.origin = origin + " output " + std::to_string(k);
         (dir == 0 ? s.disp_x : s.disp_z).push_back(d);
       }

@@ -79,6 +79,22 @@ KappaFit fit_kappa(const std::string& direction, const std::vector<DisplacementS
   return out;
 }
 
+std::vector<KappaBin> kappa_by_c(const std::vector<DisplacementSample>& samples, double width, double min_strain) {
+  const int nb = std::max(1, static_cast<int>(std::lround(1.0 / width)));
+  std::vector<double> var(nb, 0), x(nb, 0), dof(nb, 0);
+  for (const auto& a : samples) {
+    if (a.c < 0 || !(std::abs(a.gammadot) * a.lag >= min_strain) || !(a.d_bar > 0)) continue;
+    const int b = std::clamp(static_cast<int>(a.c * nb), 0, nb - 1);
+    var[b] += a.variance * a.dof;
+    x[b] += 2 * std::abs(a.gammadot) * a.lag * a.d_bar * a.d_bar * a.dof;
+    dof[b] += a.dof;
+  }
+  std::vector<KappaBin> out;
+  for (int b = 0; b < nb; ++b)
+    if (x[b] > 0) out.push_back({b / static_cast<double>(nb), (b + 1) / static_cast<double>(nb), var[b] / x[b], dof[b]});
+  return out;
+}
+
 FitResult msd_growth_rate(const std::vector<double>& lag, const std::vector<double>& msd,
                           const std::vector<double>& msd_err, const LeastSquaresOptions& opt) {
   const int n = static_cast<int>(lag.size());

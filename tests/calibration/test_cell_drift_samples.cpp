@@ -204,6 +204,14 @@ TEST_F(CellDrift, CalibrateFromTheCellsRecoversTheDiffusivities) {
   EXPECT_NEAR(kx, truth_.kappa_x, 4 * ex);
   EXPECT_NEAR(kz, truth_.kappa_z, 4 * ez);
   EXPECT_LT(ez, 0.05 * truth_.kappa_z);  // the test resolves a 20 % error in kappa
+  // The truth's kappa has no c dependence: every c bin pools to it (bins of >= 500 degrees of
+  // freedom: relative error sqrt(2 / nu) <= 6 %, tested at 4 of it).
+  const auto bins = granrt::calibration::kappa_by_c(rep.disp_z);
+  ASSERT_GE(bins.size(), 5u);
+  for (const auto& b : bins) {
+    if (b.dof < 500) continue;
+    EXPECT_NEAR(b.kappa, truth_.kappa_z, 4 * truth_.kappa_z * std::sqrt(2 / b.dof)) << "c " << b.c_lo << "-" << b.c_hi;
+  }
   bool noted = false;
   for (const auto& n : rep.notes) noted = noted || n.find("species' own D_z") != std::string::npos;
   EXPECT_TRUE(noted);

@@ -43,6 +43,7 @@ struct DisplacementSample {
   double dof = 0;        ///< its degrees of freedom nu (>= 2)
   double gammadot = 0;   ///< |shear rate|, 1/s
   double d_bar = 0;      ///< mixture diameter, m
+  double c = -1;         ///< large-grain fraction of the sample (-1: not recorded)
   std::string origin;
 };
 
@@ -61,6 +62,14 @@ struct KappaFit {
 KappaFit fit_kappa(const std::string& direction, const std::vector<DisplacementSample>& samples,
                    OffsetMode offset = OffsetMode::automatic, const LeastSquaresOptions& opt = {},
                    double min_strain = 1.0);
+
+/// kappa by c bin: per bin of width `width`, sum var / sum (2 gammadot tau d_bar^2) over the
+/// samples with a recorded c and gammadot tau >= min_strain (the pooled ratio, not a fit), and the
+/// samples' degrees of freedom. Bins without samples are left out.
+struct KappaBin {
+  double c_lo = 0, c_hi = 0, kappa = 0, dof = 0;
+};
+std::vector<KappaBin> kappa_by_c(const std::vector<DisplacementSample>& samples, double width = 0.1, double min_strain = 1.0);
 
 /// D (m^2/s) from MSD(tau) over a window: MSD = 2 D tau + b; names "D", "b".
 FitResult msd_growth_rate(const std::vector<double>& lag, const std::vector<double>& msd,
