@@ -1,4 +1,5 @@
-// Segregation samples from the per-cell species drift (cell_drift_samples.hpp).
+// Segregation and diffusion samples from the per-cell species drift and displacement variance
+// (cell_drift_samples.hpp).
 #include "granrt/calibration/cell_drift_samples.hpp"
 
 #include <algorithm>
@@ -18,9 +19,6 @@ struct Group {
   double W = 0, c = 0, gd = 0, p = 0, ws = 0, ws2 = 0;
   long cells = 0;
 };
-}  // namespace
-
-namespace {
 
 // Every core cell of every usable snapshot (the header's selection): visit(block, row, c bin, cell
 // index i, k, start snapshot s0, end snapshot s). Returns false when no snapshot was usable.
