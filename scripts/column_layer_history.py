@@ -6,8 +6,8 @@ usage: column_layer_history.py RUN_DIR [RUN_DIR ...] [--rows K0:K1] [--windows 1
 From the layer history of a laterally uniform DEM run (data.h5 /layers, dem/layer_statistics.hpp),
 per time window:
   * w_s = (dz_mean_large - dz_mean_small) / interval, each layer weighted by n_l n_s / (n_l + n_s),
-    binned by the layer's c at the start of the interval (the previous output), in mm/s, with
-    the mean start gradient dc/dz per d_small;
+    binned by the layer's c at the start of the interval (the previous output), in mm/s, with its
+    standard error (from the scatter of the layers) and the mean start gradient dc/dz per d_small;
   * the species' vertical self-diffusivities D = (msd_z - dz_mean^2) / (2 interval) and
     kappa = D / (|gammadot| d_bar^2) per species and pooled (number-weighted), over the core rows;
   * the core shear rate and the strain per output interval (gammadot dt >~ 1: diffusive lag).
@@ -67,11 +67,12 @@ def main():
                 g_.append(np.mean(gd[k - 1, sl][ok]))
             print(f'{lo:g}-{hi:g},{np.mean(g_):.2f},{np.mean(g_) * np.mean(dt[ks]):.1f},{np.mean(kl):.4f},'
                   f'{np.mean(ksm):.4f},{np.mean(kp):.4f},{np.mean(ratio):.2f}')
-        print('c_bin,' + ','.join(f'w_s_mm_s_{lo:g}-{hi:g}s,dcdz_per_d,weight' for lo, hi in wins))
+        print('c_bin,' + ','.join(f'w_s_mm_s_{lo:g}-{hi:g}s,stderr,dcdz_per_d,weight' for lo, hi in wins))
         for cb in np.arange(0.1, 0.9, 0.1):
             row = [f'{cb:.1f}-{cb + 0.1:.1f}']
             for lo, hi in wins:
                 num = W = gr = 0.0
+                xs, ws_ = [], []
                 for k in range(1, len(t)):
                     if not (lo < t[k] <= hi and dt[k] > 0):
                         continue
@@ -82,8 +83,18 @@ def main():
                         w = nl[k - 1, j] * ns[k - 1, j] / (nl[k - 1, j] + ns[k - 1, j])
                         num += w * ws[k, j]
                         W += w
+                        xs.append(ws[k, j])
+                        ws_.append(w)
                         gr += w * (c[k - 1, j + 1] - c[k - 1, j - 1]) / 2  # one row = d_small
-                row.append(f'{1e3 * num / W:.2f},{gr / W:+.3f},{W:.0f}' if W > 20 else ',,')
+                if W > 20 and len(xs) > 2:
+                    # standard error from the layers' scatter about the weighted mean (each layer and
+                    # interval one sample; the per-grain noise of a layer of weight w is sigma^2 / w)
+                    x, wt = np.array(xs), np.array(ws_)
+                    m = num / W
+                    se = np.sqrt(np.sum(wt * (x - m) ** 2) / (len(x) - 1) / W)
+                    row.append(f'{1e3 * m:.2f},{1e3 * se:.2f},{gr / W:+.3f},{W:.0f}')
+                else:
+                    row.append(',,,')
             print(','.join(row))
 
 
