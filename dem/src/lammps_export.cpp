@@ -141,6 +141,20 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
       t("dump granrt all custom 1 dump.granrt.* id type radius x y z vx vy vz\n");
       t("dump_modify granrt format float %%.17g sort id first %s every v_granrt_next\n", first ? "yes" : "no");
     }
+    if (o.dumps && o.profiles) {
+      // Instantaneous layer profiles at every multiple of the output steps (= the dump steps when
+      // T / dt is an integer), bins of d_small from the bed up to the box top at export.
+      const double dz = p.species[kSmall].diameter;
+      const int nbins = std::max(1, static_cast<int>(std::ceil(box.zhi / dz)));
+      t("# Layer profiles per species every output: bins of %.6g m from z = 0 (%d bins), number density (1/m^3)\n", dz, nbins);
+      t("# and mean velocity (m/s); grains above the top bin are left out (granrt analyze reads them).\n");
+      for (const char* sp : {"small", "large"}) {
+        t("compute granrt_layers_%s %s chunk/atom bin/1d z 0.0 %.17g bound z 0.0 %.17g discard yes units box\n", sp, sp, dz,
+          nbins * dz);
+        t("fix granrt_profiles_%s %s ave/chunk 1 1 %lld granrt_layers_%s density/number vx vy vz format \" %%.9g\" file profiles.%s.granrt%s\n",
+          sp, sp, every, sp, sp, first ? "" : ".from$(step)");
+      }
+    }
     if (restart_every > 0) {
       t("# Restart files every %lld steps (run.checkpoint_interval), the newest two kept (a, b alternate);\n", restart_every);
       t("# continue with in.granrt.continue (granrt dem CASE --engine lammps --out DIR --restart DIR/restart.granrt.a|b).\n");
@@ -253,7 +267,8 @@ void export_lammps(const Case& c, const std::string& dir, bool force) {
   // Stale LAMMPS output would be mixed into `granrt analyze DIR`.
   for (const auto& f : fs::directory_iterator(dir)) {
     const std::string n = f.path().filename().string();
-    if (n.rfind("dump.granrt.", 0) == 0 || n.rfind("restart.granrt.", 0) == 0 || n == "dump.trace" || n == "log.lammps")
+    if (n.rfind("dump.granrt.", 0) == 0 || n.rfind("restart.granrt.", 0) == 0 ||
+        n.rfind("profiles.", 0) == 0 || n == "dump.trace" || n == "log.lammps")
       fs::remove(f.path());
   }
   write_lammps_deck(e, c, dir, o);

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include "granrt/atomic_file.hpp"
@@ -16,6 +17,7 @@
 #include "granrt/diagnostics/species_drift.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
+#include "granrt/h5_file.hpp"
 #include "granrt/run_directory.hpp"
 #include "granrt/run_output.hpp"
 #include "granrt/mixture.hpp"
@@ -32,13 +34,14 @@ namespace {
 
 const char* const kManifest = "lammps_import.manifest";
 
-// One line per dump.granrt.* file: name, size in bytes, modification time in ns, sorted by name.
+// One line per dump.granrt.* and profiles.* file: name, size in bytes, modification time in ns,
+// sorted by name.
 std::string dump_manifest(const std::string& dir) {
   std::error_code ec;
   std::vector<std::string> lines;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("dump.granrt.", 0) != 0) continue;
+    if (name.rfind("dump.granrt.", 0) != 0 && name.rfind("profiles.", 0) != 0) continue;
     const auto size = fs::file_size(e.path(), ec);
     const auto mtime = fs::last_write_time(e.path(), ec).time_since_epoch();
     lines.push_back(name + " " + std::to_string(size) + " " +
@@ -133,6 +136,120 @@ std::vector<diag::ParticleFrame> read_lammps_dump(const std::string& path, doubl
   return frames;
 }
 
+LammpsProfiles read_lammps_profiles(const std::string& dir, const std::string& species, double dt) {
+  const std::string base = "profiles." + species + ".granrt";
+  std::vector<std::pair<long long, std::string>> files;  // (first step of the file, path)
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == base) files.push_back({-1, e.path().string()});
+    else if (name.rfind(base + ".from", 0) == 0) {
+      try {
+        files.push_back({std::stoll(name.substr(base.size() + 5)), e.path().string()});
+      } catch (const std::exception&) {
+        throw InputError("LAMMPS directory '" + dir + "': unexpected profile file name " + name);
+      }
+    }
+  }
+  std::sort(files.begin(), files.end());
+  struct Row {
+    std::vector<double> count, density, vx, vy, vz;
+  };
+  std::map<long long, Row> rows;
+  std::vector<double> z;
+  for (const auto& [first, path] : files) {
+    std::ifstream in(path);
+    if (!in) throw InputError("cannot read LAMMPS profiles '" + path + "'");
+    std::string line;
+    size_t lineno = 0;
+    auto fail = [&](const std::string& why) {
+      throw InputError("LAMMPS profiles '" + path + "' line " + std::to_string(lineno) + ": " + why);
+    };
+    std::map<long long, Row> mine;
+    while (std::getline(in, line)) {
+      ++lineno;
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream hs(line);
+      long long step = 0, n = 0;
+      double total = 0;
+      if (!(hs >> step >> n >> total) || n < 1 || n > 1000000) fail("expected 'Timestep Number-of-chunks Total-count'");
+      Row r;
+      std::vector<double> zz;
+      bool complete = true;
+      for (long long k = 0; k < n; ++k) {
+        if (!std::getline(in, line)) {
+          complete = false;  // the run stopped while writing this output
+          break;
+        }
+        ++lineno;
+        std::istringstream ls(line);
+        double chunk = 0, zc = 0, cnt = 0, rho = 0, a = 0, b = 0, cz = 0;
+        if (!(ls >> chunk >> zc >> cnt >> rho >> a >> b >> cz)) {
+          if (in.peek() == EOF) {
+            complete = false;
+            break;
+          }
+          fail("bad layer line (expected: chunk z count density/number vx vy vz)");
+        }
+        zz.push_back(zc);
+        r.count.push_back(cnt);
+        r.density.push_back(rho);
+        r.vx.push_back(a);
+        r.vy.push_back(b);
+        r.vz.push_back(cz);
+      }
+      if (!complete) break;
+      if (z.empty()) z = zz;
+      if (zz.size() != z.size()) fail("the layer count changed (" + std::to_string(zz.size()) + " after " + std::to_string(z.size()) + ")");
+      mine[step] = std::move(r);
+    }
+    for (auto& [step, r] : mine) rows[step] = std::move(r);  // a later file re-ran these steps
+  }
+  LammpsProfiles p;
+  p.z = z;
+  for (const auto& [step, r] : rows) {
+    p.t.push_back(static_cast<double>(step) * dt);
+    p.count.insert(p.count.end(), r.count.begin(), r.count.end());
+    p.number_density.insert(p.number_density.end(), r.density.begin(), r.density.end());
+    p.vx.insert(p.vx.end(), r.vx.begin(), r.vx.end());
+    p.vy.insert(p.vy.end(), r.vy.begin(), r.vy.end());
+    p.vz.insert(p.vz.end(), r.vz.begin(), r.vz.end());
+  }
+  return p;
+}
+
+namespace {
+
+// data.h5 /profiles from the two species' layer profiles (nothing when the run wrote none, or
+// the two files disagree on the outputs: e.g. one species' file cut mid-output).
+void write_profiles(H5File& f, const LammpsProfiles& s, const LammpsProfiles& l, const Mixture& mix) {
+  if (s.t.empty() || s.t != l.t || s.z != l.z) return;
+  const std::vector<size_t> dims = {s.t.size(), s.z.size()};
+  f.write("/profiles/t", s.t, {s.t.size()});
+  f.write("/profiles/z", s.z, {s.z.size()});
+  for (const auto* sp : {&s, &l}) {
+    const std::string g = sp == &s ? "/profiles/small/" : "/profiles/large/";
+    f.write(g + "count", sp->count, dims);
+    f.write(g + "number_density", sp->number_density, dims);
+    f.write(g + "vx", sp->vx, dims);
+    f.write(g + "vy", sp->vy, dims);
+    f.write(g + "vz", sp->vz, dims);
+  }
+  const double pi6 = std::numbers::pi / 6.0;
+  const double vs = pi6 * std::pow(mix.d_small, 3), vl = pi6 * std::pow(mix.d_large(), 3);
+  std::vector<double> c(s.count.size(), 0.0), phi(s.count.size(), 0.0);
+  for (size_t q = 0; q < c.size(); ++q) {
+    const double solid_s = s.number_density[q] * vs, solid_l = l.number_density[q] * vl;
+    phi[q] = solid_s + solid_l;
+    c[q] = phi[q] > 0 ? solid_l / phi[q] : 0.0;
+  }
+  f.write("/profiles/c", c, dims);
+  f.write("/profiles/phi", phi, dims);
+  f.write_attribute("/profiles", "source", "LAMMPS fix ave/chunk (instantaneous, per output), nominal diameters");
+}
+
+}  // namespace
+
 void import_lammps_run(const std::string& dir, bool quiet) {
   const std::string toml_path = (fs::path(dir) / "case.resolved.toml").string();
   Case c = parse_case_text(read_file(toml_path), toml_path);
@@ -212,7 +329,8 @@ void import_lammps_run(const std::string& dir, bool quiet) {
   }
   if (ts.rows() == 0) throw InputError("LAMMPS directory '" + dir + "': no complete dump to import");
   rd.write_case(c);
-  out.update(ts, st);
+  const LammpsProfiles prof_small = read_lammps_profiles(dir, "small", dt), prof_large = read_lammps_profiles(dir, "large", dt);
+  out.update(ts, st, [&](H5File& f) { write_profiles(f, prof_small, prof_large, mixture); });
   diag::SummaryInputs si;
   si.solver = "lammps";
   si.the_case = &c;

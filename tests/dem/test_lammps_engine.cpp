@@ -90,6 +90,36 @@ TEST_F(LammpsEngine, RunsLammpsAndWritesTheRunDirectory) {
   EXPECT_EQ(binned, below);
   for (const char* n : {"/w_large", "/w_small"})
     for (double v : f1.read(n)) EXPECT_TRUE(std::isfinite(v)) << n;
+  // The layer profiles (fix ave/chunk of the deck) at t = 0 hold every moving grain of the
+  // t = 0 dump, and their count-weighted mean downslope velocity is the dump's, at t = 0 and at
+  // the first output (the same step: 0.01 s / dt rounds to the dump's step; 9 printed digits).
+  ASSERT_TRUE(h5.exists("/profiles/t"));
+  std::vector<size_t> dims;
+  const auto pt = h5.read("/profiles/t");
+  const auto ns = h5.read("/profiles/small/count", &dims), nl = h5.read("/profiles/large/count");
+  const auto vs = h5.read("/profiles/small/vy"), vl = h5.read("/profiles/large/vy");
+  ASSERT_EQ(dims.size(), 2u);
+  ASSERT_GE(pt.size(), 2u);
+  for (size_t q : {size_t{0}, size_t{1}}) {
+    const std::string dump = q == 0 ? "run/dump.granrt.0" : "run/dump.granrt.1667";
+    double n = 0, vy = 0;
+    std::ifstream in(tmp / dump);
+    std::string line;
+    while (std::getline(in, line) && line.rfind("ITEM: ATOMS", 0) != 0) {
+    }
+    for (double id, type, radius, x, y, z, vx, v, vz; in >> id >> type >> radius >> x >> y >> z >> vx >> v >> vz;)
+      if (type != 3) {
+        n += 1;
+        vy += v;
+      }
+    double pn = 0, pv = 0;
+    for (size_t k = 0; k < dims[1]; ++k) {
+      pn += ns[q * dims[1] + k] + nl[q * dims[1] + k];
+      pv += ns[q * dims[1] + k] * vs[q * dims[1] + k] + nl[q * dims[1] + k] * vl[q * dims[1] + k];
+    }
+    EXPECT_EQ(pn, n) << dump;
+    EXPECT_NEAR(pv / pn, vy / n, 1e-7 * std::max(1.0, std::abs(vy / n)) + 1e-9) << dump;
+  }
 }
 
 TEST_F(LammpsEngine, MissingLammpsOrLauncherIsBadInput) {
@@ -212,6 +242,16 @@ TEST_F(LammpsEngine, ARestartedRunContinuesWithItsSprings) {
   const auto rows = demtest::csv_cells(testsupport::slurp(tmp / "continued/timeseries.csv"));
   EXPECT_EQ(rows.size(), 5u);  // header + t = 0, 0.02, 0.04, 0.04006 s
   EXPECT_EQ(testsupport::slurp(tmp / "continued/summary.json").find("\"interrupted\": true"), std::string::npos);
+  // The continuation writes its own profile files (profiles.<species>.granrt.from<step>); merged,
+  // the profiles are the whole run's.
+  EXPECT_TRUE(fs::exists(tmp / "continued/profiles.small.granrt.from6667"));
+  {
+    granrt::H5File w((tmp / "whole/data.h5").string(), granrt::H5File::Mode::Read),
+        c((tmp / "continued/data.h5").string(), granrt::H5File::Mode::Read);
+    ASSERT_TRUE(c.exists("/profiles/t"));
+    EXPECT_EQ(c.read("/profiles/t"), w.read("/profiles/t"));
+    EXPECT_EQ(c.read("/profiles/large/count"), w.read("/profiles/large/count"));
+  }
   // Bad input: no LAMMPS run directory, another case, no such restart file; --restart with --prepare-only.
   fs::create_directories(tmp / "empty");
   EXPECT_EQ(run_granrt(tmp.string(), {"dem", "restart.toml", "--engine", "lammps", "--out", "empty", "--restart",

@@ -43,8 +43,8 @@ struct DisplacementSample {
   double dof = 0;        ///< its degrees of freedom nu (>= 2)
   double gammadot = 0;   ///< |shear rate|, 1/s
   double d_bar = 0;      ///< mixture diameter, m
-  double c = -1;         ///< large-grain fraction of the sample (-1: not recorded)
   std::string origin;
+  double c = -1;         ///< large-grain fraction of the sample (-1: not recorded)
 };
 
 enum class OffsetMode { automatic, never, always };

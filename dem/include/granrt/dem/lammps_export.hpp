@@ -65,6 +65,11 @@ struct LammpsDeckOptions {
   /// id x y z vx vy vz fx fy fz omegax omegay omegaz tqx tqy tqz (cross-check test).
   long long trace_steps = 0;
   bool dumps = true;            ///< false: no dump.granrt.* (benchmark runs)
+  /// With the dumps: layer profiles per species every output (fix ave/chunk: bins of d_small from z = 0,
+  /// number density and mean velocity), profiles.small.granrt and profiles.large.granrt; a
+  /// continuation writes profiles.<species>.granrt.from<step>. Compact where the dumps are not
+  /// (a few kB per output against ~40 MB of dump at 2.6e5 grains); lammps_import.hpp reads them.
+  bool profiles = true;
   /// s between LAMMPS restart files restart.granrt.a / .b (alternating); 0: none.
   double restart_interval = 0;
   long long thermo_interval = 0;  ///< steps between thermo lines (0: every output interval)
