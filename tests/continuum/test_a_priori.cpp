@@ -258,3 +258,15 @@ TEST(SampleBySolidHeight, IsExactForAFieldLinearInTheSolidHeight) {
 }
 
 }  // namespace
+
+// A bin's law mean counts only the cells whose snapshot defines the law (v and szz present): a
+// snapshot without them adds to the drift's weight, not to the law's.
+TEST(DriftBin, TheLawMeanIgnoresCellsWithoutTheLaw) {
+  granrt::continuum::DriftBin b;
+  b.add(2.0, 1e-3, 2e-3, 4e-3, true);
+  b.add(3.0, 1e-3, 2e-3, 0.0, false);
+  EXPECT_DOUBLE_EQ(b.law_mean(), 4e-3);
+  EXPECT_DOUBLE_EQ(b.weight, 5.0);
+  EXPECT_DOUBLE_EQ(b.law_weight, 2.0);
+  EXPECT_DOUBLE_EQ(b.run_mean(), 1e-3);
+}

@@ -108,9 +108,12 @@ DriftBin& bin_of_range(std::vector<DriftBin>& bins, size_t first, double x) {
 
 }  // namespace
 
-void DriftBin::add(double w, double wd, double wc, double wl) {
+void DriftBin::add(double w, double wd, double wc, double wl, bool law_defined) {
   weight += w;
-  law += w * wl;
+  if (law_defined) {
+    law += w * wl;
+    law_weight += w;
+  }
   run += w * wd;
   run_sq += w * wd * wd;
   continuum += w * wc;
@@ -219,7 +222,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
     iv.ws_continuum = diag::Field(rg);
     diag::Field ws_weight(rg);
     std::vector<double> drift_snapshot_means;
-    double drift_w = 0, drift_d = 0, drift_c = 0, drift_l = 0;
+    double drift_w = 0, drift_d = 0, drift_c = 0, drift_l = 0, drift_lw = 0;  // drift_lw: the law's weight
     for (size_t n : members) {
       const FieldSnapshot& s = snaps[n];
       const diag::Field cm = mapped(s);
@@ -295,15 +298,18 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
             swd += cd.weight * cd.w_s;
             drift_c += cd.weight * ws_c.v[q];
             const double wl = law_at(i, k);
-            drift_l += cd.weight * wl;
+            if (law_here) {
+              drift_l += cd.weight * wl;
+              drift_lw += cd.weight;
+            }
             iv.ws_run.v[q] += cd.weight * cd.w_s;
             iv.ws_continuum.v[q] += cd.weight * ws_c.v[q];
             ws_weight.v[q] += cd.weight;
             if (tables) {
-              bin_of(tables->by_c, c0.v[q]).add(cd.weight, cd.w_s, ws_c.v[q], wl);
-              bin_of(tables->by_height, zeta.v[q]).add(cd.weight, cd.w_s, ws_c.v[q], wl);
+              bin_of(tables->by_c, c0.v[q]).add(cd.weight, cd.w_s, ws_c.v[q], wl, law_here);
+              bin_of(tables->by_height, zeta.v[q]).add(cd.weight, cd.w_s, ws_c.v[q], wl, law_here);
               const size_t zb = static_cast<size_t>(std::clamp(static_cast<int>(zeta.v[q] * 5), 0, 4));
-              bin_of_range(tables->by_height_and_c, 10 * zb, c0.v[q]).add(cd.weight, cd.w_s, ws_c.v[q], wl);
+              bin_of_range(tables->by_height_and_c, 10 * zb, c0.v[q]).add(cd.weight, cd.w_s, ws_c.v[q], wl, law_here);
             }
           }
         if (sw > 0) {
@@ -348,7 +354,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
     if (iv.drift_defined) {
       iv.drift_run_m_s = drift_d / drift_w;
       iv.drift_continuum_m_s = drift_c / drift_w;
-      iv.drift_law_run_state_m_s = drift_l / drift_w;
+      iv.drift_law_run_state_m_s = drift_lw > 0 ? drift_l / drift_lw : 0.0;
       iv.drift_run_standard_error_m_s = mean_and_standard_error(drift_snapshot_means).second;
       if (iv.drift_continuum_m_s != 0) {
         iv.drift_ratio = iv.drift_run_m_s / iv.drift_continuum_m_s;

@@ -119,10 +119,12 @@ struct APrioriInterval {
 struct DriftBin {
   double lo = 0, hi = 0;
   double weight = 0, run = 0, run_sq = 0, continuum = 0;
-  double law = 0;  ///< sum W w_law: the law at the run's own shear rate and pressure (0 when undefined)
+  double law = 0;         ///< sum W w_law: the law at the run's own shear rate and pressure
+  double law_weight = 0;  ///< sum W over the cells where the law is defined (snapshots with v and szz)
   long cells = 0;
-  void add(double w, double wd, double wc, double wl);
-  double law_mean() const { return weight > 0 ? law / weight : 0.0; }
+  /// One cell; `law_defined` false: its snapshot has no v or szz, so wl is not counted.
+  void add(double w, double wd, double wc, double wl, bool law_defined);
+  double law_mean() const { return law_weight > 0 ? law / law_weight : 0.0; }
   double run_mean() const { return weight > 0 ? run / weight : 0.0; }
   double continuum_mean() const { return weight > 0 ? continuum / weight : 0.0; }
   /// Standard error of run_mean: the per-cell variance sigma^2 / W_cell estimated from the scatter,
