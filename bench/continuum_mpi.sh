@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Strong scaling of `mpirun -n P granrt continuum` (docs/performance-continuum.md, "Under MPI").
+# Strong and weak scaling of `mpirun -n P granrt continuum` (docs/performance-continuum.md, "Under MPI").
 # Run from the repository root:
-#   bench/continuum_mpi.sh [BUILD_DIR]        (NX, NZ, T, RANKS, REPEAT from the environment)
+#   bench/continuum_mpi.sh [BUILD_DIR]        (NX, NZ, T, RANKS, REPEAT, WEAK from the environment)
+# WEAK=1: weak scaling instead: the P-rank runs have P times the width (geometry.W = 200 P d) and
+# P times the columns (NX P), so each rank's share of the Stokes grid is the serial run's.
 # The self-induced case at NX x NZ (default 512 x 128) to T s (default 1) with the iterative Stokes
 # solve, REPEAT (default 3) times on 1 rank and on RANKS (default 2) ranks, interleaved (1, P, 1, P,
 # ...) so that a change of the machine's load hits both alike. Prints every run's wall time, mean
@@ -9,7 +11,7 @@
 # Last line: serial_wall_s=<median> parallel_wall_s=<median> speedup=<ratio>
 set -euo pipefail
 build="${1:-build}"
-NX="${NX:-512}" NZ="${NZ:-128}" T="${T:-1}" RANKS="${RANKS:-2}" REPEAT="${REPEAT:-3}"
+NX="${NX:-512}" NZ="${NZ:-128}" T="${T:-1}" RANKS="${RANKS:-2}" REPEAT="${REPEAT:-3}" WEAK="${WEAK:-0}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_WAIT_POLICY=PASSIVE GRANRT_PLOT_SCRIPT=/nonexistent
 [ -x "$build/app/granrt" ] || { echo "bench/continuum_mpi.sh: no $build/app/granrt (make build)" >&2; exit 2; }
 command -v mpirun > /dev/null || { echo "bench/continuum_mpi.sh: mpirun not found (Debian package openmpi-bin)" >&2; exit 2; }
@@ -24,7 +26,9 @@ for rep in $(seq 1 "$REPEAT"); do
   for p in 1 "$RANKS"; do
     launcher=()
     [ "$p" -gt 1 ] && launcher=(mpirun -np "$p")
-    "${launcher[@]}" "$build/app/granrt" "${args[@]}" --out "$out/r${rep}_p$p" 2> "$out/r${rep}_p$p.log" ||
+    size=()
+    [ "$WEAK" = 1 ] && [ "$p" -gt 1 ] && size=(--set "continuum.nx=$((NX * p))" --set "geometry.W=$((200 * p))")
+    "${launcher[@]}" "$build/app/granrt" "${args[@]}" "${size[@]}" --out "$out/r${rep}_p$p" 2> "$out/r${rep}_p$p.log" ||
       { cat "$out/r${rep}_p$p.log" >&2; exit 1; }
     python3 - "$out/r${rep}_p$p" "$rep" "$p" <<'PY'
 import json, sys
@@ -35,11 +39,15 @@ print("%-6s %6s %10.2f %8d %10.3f %8.1f" % (sys.argv[2], sys.argv[3], s["wall_ti
 PY
   done
 done
-python3 - "$out" "$REPEAT" "$RANKS" <<'PY'
+python3 - "$out" "$REPEAT" "$RANKS" "$WEAK" <<'PY'
 import json, statistics, sys
-out, n, p = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+out, n, p, weak = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4] == "1"
 w = lambda q: statistics.median(json.load(open(f"{out}/r{r}_p{q}/summary.json"))["wall_time_s"] for r in range(1, n + 1))
 s1, sp = w(1), w(p)
-print(f"median wall: 1 rank {s1:.2f} s, {p} ranks {sp:.2f} s; speed-up {s1 / sp:.2f}")
-print(f"serial_wall_s={s1:.2f} parallel_wall_s={sp:.2f} speedup={s1 / sp:.2f}")
+if weak:  # P times the problem on P ranks: the ideal is equal times
+    print(f"median wall: 1 rank {s1:.2f} s, {p} ranks on {p}x the grid {sp:.2f} s; weak efficiency {s1 / sp:.2f}")
+    print(f"serial_wall_s={s1:.2f} parallel_wall_s={sp:.2f} weak_efficiency={s1 / sp:.2f}")
+else:
+    print(f"median wall: 1 rank {s1:.2f} s, {p} ranks {sp:.2f} s; speed-up {s1 / sp:.2f}")
+    print(f"serial_wall_s={s1:.2f} parallel_wall_s={sp:.2f} speedup={s1 / sp:.2f}")
 PY
