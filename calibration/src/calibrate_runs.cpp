@@ -92,14 +92,15 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       for (double dl : large_diameters)
         if (std::abs(r.material.d_small - dl) <= 1e-6 * dl) phase = 1.0;
     RunSamples s = extract_samples(r, phase, sample_opt);
+    // The cells' window and core: those of the layer samples (used with --cells).
+    CellSampleOptions co;
+    co.from_s = opt.from_s;
+    co.until_s = opt.until_s;
+    co.base_margin = sample_opt.base_margin;
+    co.surface_margin = sample_opt.surface_margin;
+    co.c_min = sample_opt.c_min;
+    co.normal_stress_pressure = sample_opt.normal_stress_pressure;
     if (opt.segregation_from_cells && do_segregation && !r.single_species()) {
-      CellSampleOptions co;
-      co.from_s = opt.from_s;
-      co.until_s = opt.until_s;
-      co.base_margin = sample_opt.base_margin;
-      co.surface_margin = sample_opt.surface_margin;
-      co.c_min = sample_opt.c_min;
-      co.normal_stress_pressure = sample_opt.normal_stress_pressure;
       s.segregation = cell_drift_samples(r.dir, r.material, r.the_case.length_m("geometry.H"), co);
       if (s.segregation.empty())
         throw InputError("granrt calibrate --cells: run " + r.dir + " has no field snapshot with the per-cell species drift (w_large, w_small, n_large, n_small) and the stress between " +
@@ -112,12 +113,6 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     // With --cells the diffusivities come from the per-cell displacement variance too: after the
     // onset the layer variance holds the rolls' spread of transverse velocity across x.
     if (opt.segregation_from_cells && do_diffusion && !r.single_species()) {
-      CellSampleOptions co;
-      co.from_s = opt.from_s;
-      co.until_s = opt.until_s;
-      co.base_margin = sample_opt.base_margin;
-      co.surface_margin = sample_opt.surface_margin;
-      co.c_min = sample_opt.c_min;
       const CellDiffusionSamples cd = cell_diffusion_samples(r.dir, r.material, r.the_case.length_m("geometry.H"), co);
       s.disp_x = cd.x;
       s.disp_z = cd.z;
