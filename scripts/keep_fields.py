@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Keep a long DEM run's field snapshots in the repository, compactly (docs/reference-runs.md).
 
-usage: keep_fields.py OUT_DIR SEGMENT_DIR [SEGMENT_DIR ...] [--from T0] [--fields c,phi,u,w]
+usage: keep_fields.py OUT_DIR SEGMENT_DIR [SEGMENT_DIR ...] [--from T0] [--every N] [--fields c,phi,u,w]
                      [--optional w_large,w_small,n_large,n_small,Dz_large,Dz_small,Dx_large,Dx_small,v,szz]
 
 A reference run lives in restartable segments (scripts/long_run.sh: ROOT/seg01, seg02, ...), each
@@ -12,7 +12,7 @@ composition (c, phi); they are lost with the machine. This writes OUT_DIR as a r
 those commands read:
   case.resolved.toml, summary.json, timeseries.csv, data.h5   from the last segment
   fields/NNNNNN.h5   the snapshots of all segments at t >= T0, in time order (a snapshot time
-                     written by two segments is kept once), with only the datasets --fields, those
+                     written by two segments is kept once; --every N keeps every N-th), with only the datasets --fields, those
                      of --optional the snapshot holds (the per-cell species drift and the shear and
                      pressure fields `granrt calibrate --cells` reads) and the /surface_height
                      profile, gzip-compressed (the values are unchanged)
@@ -34,6 +34,7 @@ def main():
     ap.add_argument("out")
     ap.add_argument("segments", nargs="+")
     ap.add_argument("--from", dest="t0", type=float, default=0.0)
+    ap.add_argument("--every", type=int, default=1, help="keep every N-th snapshot (each is an independent sample)")
     ap.add_argument("--fields", default="c,phi,u,w")
     ap.add_argument("--optional", default="w_large,w_small,n_large,n_small,Dz_large,Dz_small,Dx_large,Dx_small,v,szz")
     a = ap.parse_args()
@@ -50,6 +51,9 @@ def main():
                 t = float(h.attrs["time"])
             if t >= a.t0 - 1e-9:
                 snaps[round(t, 9)] = p  # a later segment's snapshot of the same time wins
+    if a.every < 1:
+        sys.exit("keep_fields: --every must be >= 1")
+    snaps = {t: snaps[t] for n, t in enumerate(sorted(snaps)) if n % a.every == 0}
     if not snaps:
         sys.exit("keep_fields: no snapshots at t >= %g" % a.t0)
     tmp = a.out.rstrip("/") + ".tmp"
