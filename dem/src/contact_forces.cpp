@@ -22,10 +22,9 @@
 #include <cstdio>
 #endif
 
+#include "granrt/dem/contact/contact_law.hpp"
 #include "granrt/dem/integrator.hpp"
-#include "granrt/dem/normal_contact_law.hpp"
 #include "granrt/dem/species.hpp"
-#include "granrt/dem/tangential_contact_law.hpp"
 
 namespace granrt::dem {
 
@@ -62,42 +61,18 @@ bool better(double d, std::int64_t k, double best, std::int64_t best_k) {
   return d > best || (d == best && k < best_k);
 }
 
+// The contact law's coefficients of species pair c.
+contact::ContactCoefficients<double> coefficients(const CoefTable& C, int c) {
+  return {C.kn[c], C.gn[c], C.kt[c], C.ikt[c], C.gt[c], C.mu[c]};
+}
+
 // One pair seen from particle i (separation dx = r_i - r_j + shift, r2 = |dx|^2 <
 // rsum^2). A pair is normally evaluated once, from its first particle; pairs whose
 // first particle belongs to an earlier thread's range are evaluated again from the
 // second particle's side. Every quantity from that side is the exact negation of the
 // first side's (IEEE negation and commutative + and * are exact), so the force is
 // exactly -F and the torque term n x F_t is the same bit for bit.
-struct PairOut {
-  double f[3];   // force on i (N)
-  double c[3];   // -(n x F_t) (N): the torque on i is (R_i - delta/2) c
-  double delta;  // overlap (m)
-};
-
-template <bool update>
-inline void pair_kernel(double dx, double dy, double dz, double r2, double rsum, const double vr[3],
-                        const double rw_first[3], const double rw_second[3], double h[3], double dt,
-                        const CoefTable& C, int c, PairOut& o) {
-  const double dist = std::sqrt(r2);
-  const double inv = 1.0 / dist;
-  const double n[3] = {dx * inv, dy * inv, dz * inv};
-  const double delta = rsum - dist;
-  const double vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2];
-  const double fn = NormalContactLaw::force(C.kn[c], C.gn[c], delta, vn);
-  const double wrx = rw_first[0] + rw_second[0], wry = rw_first[1] + rw_second[1],
-               wrz = rw_first[2] + rw_second[2];
-  const double vt[3] = {vr[0] - vn * n[0] - (wry * n[2] - wrz * n[1]), vr[1] - vn * n[1] - (wrz * n[0] - wrx * n[2]),
-                        vr[2] - vn * n[2] - (wrx * n[1] - wry * n[0])};
-  double ft[3];
-  TangentialContactLaw::apply<update>(n, vt, h, dt, C.kt[c], C.ikt[c], C.gt[c], C.mu[c] * std::fabs(fn), ft);
-  o.f[0] = fn * n[0] + ft[0];
-  o.f[1] = fn * n[1] + ft[1];
-  o.f[2] = fn * n[2] + ft[2];
-  o.c[0] = -(n[1] * ft[2] - n[2] * ft[1]);
-  o.c[1] = -(n[2] * ft[0] - n[0] * ft[2]);
-  o.c[2] = -(n[0] * ft[1] - n[1] * ft[0]);
-  o.delta = delta;
-}
+using PairOut = contact::SphereContact<double>;
 
 // Everything the per-thread force pass reads or writes.
 struct Pass {
@@ -164,29 +139,23 @@ inline void finish_particle(const Pass& P, Sweep& s, std::size_t i) {
   if (P.floor && zi < ri) {
     const double delta = ri - zi;
     const int c = P.S[i] * kNumSpecies + kBase;
-    const double n[3] = {0.0, 0.0, 1.0};
-    const double vn = P.VZ[i];
-    const double fn = NormalContactLaw::force(C.kn[c], C.gn[c], delta, vn);
-    const double wrx = ri * P.WX[i], wry = ri * P.WY[i];
-    const double vt[3] = {P.VX[i] - wry, P.VY[i] + wrx, 0.0};
+    const double v[3] = {P.VX[i], P.VY[i], P.VZ[i]};
     double h[3] = {P.HWX[i], P.HWY[i], P.HWZ[i]};
-    double ft[3];
-    TangentialContactLaw::apply<update>(n, vt, h, P.dt, C.kt[c], C.ikt[c], C.gt[c], C.mu[c] * std::fabs(fn), ft);
+    contact::FloorContact<double> o;
+    contact::floor_contact<update>(ri, delta, v, P.WX[i], P.WY[i], h, P.dt, coefficients(C, c), o);
     if constexpr (update) {
       P.HWX[i] = h[0];
       P.HWY[i] = h[1];
       P.HWZ[i] = h[2];
     }
-    fx += ft[0];
-    fy += ft[1];
-    fz += fn + ft[2];
-    P.FLX[i] = ft[0];
-    P.FLY[i] = ft[1];
-    P.FLZ[i] = fn + ft[2];
-    const double l = ri;  // lever arm: the radius (as LAMMPS fix wall/gran)
-    // T = -l n x F_t with n = z: n x F_t = (-F_ty, F_tx, 0)
-    tx += l * ft[1];
-    ty -= l * ft[0];
+    fx += o.f_t[0];
+    fy += o.f_t[1];
+    fz += o.f_n + o.f_t[2];
+    P.FLX[i] = o.f_t[0];
+    P.FLY[i] = o.f_t[1];
+    P.FLZ[i] = o.f_n + o.f_t[2];
+    tx += o.t[0];
+    ty += o.t[1];
     ++s.st.floor_contacts;
     if (better(delta, static_cast<std::int64_t>(i), s.floor_max, s.floor_arg)) {
       s.floor_max = delta;
@@ -238,9 +207,9 @@ void scalar_thread(const Pass& P, Sweep& sw) {
       const double rw_j[3] = {rj * WX[j], rj * WY[j], rj * WZ[j]};
       double h[3] = {-HX[k], -HY[k], -HZ[k]};  // stored as seen from the first particle
       PairOut o;
-      pair_kernel<update>(dx, dy, dz, r2, rsum, vr, rw_a, rw_j, h, dt, C, S[a] * kNumSpecies + S[j], o);
+      contact::sphere_contact<update>(dx, dy, dz, r2, rsum, vr, rw_a, rw_j, h, dt, coefficients(C, S[a] * kNumSpecies + S[j]), o);
       // o.f = -F_first exactly: adding it is the chain's "minus F_first".
-      const double lj = rj - 0.5 * o.delta;
+      const double lj = contact::lever_arm(rj, o.delta);
       sx += o.f[0];
       sy += o.f[1];
       sz += o.f[2];
@@ -282,13 +251,13 @@ void scalar_thread(const Pass& P, Sweep& sw) {
       const double rw_j[3] = {rj * WX[j], rj * WY[j], rj * WZ[j]};
       double h[3] = {HX[k], HY[k], HZ[k]};
       PairOut o;
-      pair_kernel<update>(dx, dy, dz, r2, rsum, vr, rw_i, rw_j, h, dt, C, si + S[j], o);
+      contact::sphere_contact<update>(dx, dy, dz, r2, rsum, vr, rw_i, rw_j, h, dt, coefficients(C, si + S[j]), o);
       if constexpr (update) {
         P.NX[k] = h[0];
         P.NY[k] = h[1];
         P.NZ[k] = h[2];
       }
-      const double li = ri - 0.5 * o.delta;
+      const double li = contact::lever_arm(ri, o.delta);
       fxi += o.f[0];
       fyi += o.f[1];
       fzi += o.f[2];
@@ -299,7 +268,7 @@ void scalar_thread(const Pass& P, Sweep& sw) {
       P.PFY[k] = o.f[1];
       P.PFZ[k] = o.f[2];
       if (static_cast<std::size_t>(j) < hi) {  // base particles (j >= n_moving) are never owned
-        const double lj = rj - 0.5 * o.delta;
+        const double lj = contact::lever_arm(rj, o.delta);
         P.SX[j] -= o.f[0];
         P.SY[j] -= o.f[1];
         P.SZ[j] -= o.f[2];
@@ -325,10 +294,10 @@ void scalar_thread(const Pass& P, Sweep& sw) {
 
 #if GRANRT_DEM_AVX512
 // ---------------------------------------------------------------------------------------
-// AVX-512 pass: the same arithmetic, eight pairs at a time, bit for bit. Only IEEE
-// +, -, *, /, sqrt (correctly rounded in every lane, as in scalar code), negation and
-// compares are used, in the scalar kernel's order; contraction to FMA is off for this
-// library (-ffp-contract=off), so every lane computes exactly what pair_kernel does.
+// AVX-512 pass: the same arithmetic, eight pairs at a time, bit for bit: the contact law
+// is the one of the portable pass (contact/sphere_contact.hpp) instantiated with the
+// eight-contact lane (contact/avx512_lane.hpp); only the loads, the near lists and the
+// order of the sums (scalar, the portable order) are this pass's own.
 // (A) the listed pairs, eight per step: load both positions and radii, apply the image
 //     shift, test r^2 < (R_i + R_j)^2; separated pairs with a non-zero spring get it
 //     zeroed (masked store), touching ones are compacted into a small batch with their
@@ -341,10 +310,8 @@ void scalar_thread(const Pass& P, Sweep& sw) {
 // only for a touching pair, and only in a full sweep; in near-list passes it advances its
 // own copy, PairSet::h*.) Pair forces are kept as a compact per-thread list (pair index,
 // force), expanded to the dense per-pair arrays only when read.
-#define GRANRT_AVX512_FN __attribute__((target("avx512f,avx512vl,avx512bw,avx512dq")))
-// Small load helpers: always inlined (GCC stopped inlining gather8 once the ghost paths
-// grew the callers; as a call it cost ~9 % of the run).
-#define GRANRT_AVX512_INLINE GRANRT_AVX512_FN inline __attribute__((always_inline))
+// Small load helpers are GRANRT_AVX512_INLINE (contact/avx512_lane.hpp): GCC stopped
+// inlining gather8 once the ghost paths grew the callers; as a call it cost ~9 % of the run.
 
 // Optional cycle profile of the pass (build with -DGRANRT_DEM_PROFILE; printed at exit;
 // per thread, TSC cycles, i.e. wall-clock, and the kernel's thread CPU time). "law" and
@@ -510,9 +477,7 @@ GRANRT_AVX512_INLINE __m512d load_first(const RunLoad& r, const double* base, co
   return ghost ? gather8(ghost, r.idx) : load_run(r, base);
 }
 
-GRANRT_AVX512_INLINE __m512d neg(__m512d a) { return _mm512_xor_pd(a, _mm512_set1_pd(-0.0)); }
-
-// (B) The contact law on b[0, n): pair_kernel, lane by lane. `sorted`: b.i nondecreasing
+// (B) The contact law on b[0, n) (contact::sphere_contact), eight contacts per step. `sorted`: b.i nondecreasing
 // (owned pairs). The springs come in b.h* (read by (A)) and leave there advanced.
 // `ghosts`: a near-list pass with the thread's ghosts gh (b.i of boundary pairs are ghost
 // slots, b.j of owned pairs may carry kGhostBit).
@@ -534,12 +499,12 @@ GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b, const
     b.h1[q] = b.h1[n - 1];
     b.h2[q] = b.h2[n - 1];
   }
-  const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd(), vdt = _mm512_set1_pd(P.dt),
-                half = _mm512_set1_pd(0.5);
+  using V = contact::Avx512Lane;
+  const V vdt(P.dt);
   for (int g = 0; g < n; g += 8) {
     const __m512i vc = _mm512_cvtepi32_epi64(_mm256_load_si256(reinterpret_cast<const __m256i*>(b.c + g)));
-    const __m512d dx = _mm512_load_pd(b.dx + g), dy = _mm512_load_pd(b.dy + g), dz = _mm512_load_pd(b.dz + g);
-    const __m512d r2 = _mm512_load_pd(b.r2 + g), ri = _mm512_load_pd(b.ri + g), rj = _mm512_load_pd(b.rj + g);
+    const V dx(_mm512_load_pd(b.dx + g)), dy(_mm512_load_pd(b.dy + g)), dz(_mm512_load_pd(b.dz + g));
+    const V r2(_mm512_load_pd(b.r2 + g)), ri(_mm512_load_pd(b.ri + g)), rj(_mm512_load_pd(b.rj + g));
     RunLoad li;
     if constexpr (sorted) li = run_load(b.i + g, P.n_all);
     else {
@@ -549,82 +514,35 @@ GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b, const
     const std::int32_t* jx = b.j + g;
     const GhostView* gi = !sorted && ghosts ? gh : nullptr;  // first particles from the ghosts
     const __mmask8 rm = sorted && ghosts ? ghost_lanes(jx) : 0;  // second particles from the ghosts
-    const __m512d dist = _mm512_sqrt_pd(r2);
-    const __m512d inv = _mm512_div_pd(one, dist);
-    const __m512d n0 = _mm512_mul_pd(dx, inv), n1 = _mm512_mul_pd(dy, inv), n2 = _mm512_mul_pd(dz, inv);
-    const __m512d delta = _mm512_sub_pd(_mm512_add_pd(ri, rj), dist);
-#define GRANRT_FIRST(F) load_first(li, P.F, gi ? gi->F : nullptr)
-#define GRANRT_SECOND(F) load_second(P.F, gh ? gh->F : nullptr, jx, rm)
-    const __m512d vr0 = _mm512_sub_pd(GRANRT_FIRST(VX), GRANRT_SECOND(VX));
-    const __m512d vr1 = _mm512_sub_pd(GRANRT_FIRST(VY), GRANRT_SECOND(VY));
-    const __m512d vr2 = _mm512_sub_pd(GRANRT_FIRST(VZ), GRANRT_SECOND(VZ));
-    const __m512d vn = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(vr0, n0), _mm512_mul_pd(vr1, n1)), _mm512_mul_pd(vr2, n2));
-    const __m512d fn = _mm512_sub_pd(_mm512_mul_pd(lookup(T.kn, vc), delta), _mm512_mul_pd(lookup(T.gn, vc), vn));
-    const __m512d wrx = _mm512_add_pd(_mm512_mul_pd(ri, GRANRT_FIRST(WX)), _mm512_mul_pd(rj, GRANRT_SECOND(WX)));
-    const __m512d wry = _mm512_add_pd(_mm512_mul_pd(ri, GRANRT_FIRST(WY)), _mm512_mul_pd(rj, GRANRT_SECOND(WY)));
-    const __m512d wrz = _mm512_add_pd(_mm512_mul_pd(ri, GRANRT_FIRST(WZ)), _mm512_mul_pd(rj, GRANRT_SECOND(WZ)));
+#define GRANRT_FIRST(F) V(load_first(li, P.F, gi ? gi->F : nullptr))
+#define GRANRT_SECOND(F) V(load_second(P.F, gh ? gh->F : nullptr, jx, rm))
+    const V vr[3] = {GRANRT_FIRST(VX) - GRANRT_SECOND(VX), GRANRT_FIRST(VY) - GRANRT_SECOND(VY),
+                     GRANRT_FIRST(VZ) - GRANRT_SECOND(VZ)};
+    const V rw_first[3] = {ri * GRANRT_FIRST(WX), ri * GRANRT_FIRST(WY), ri * GRANRT_FIRST(WZ)};
+    const V rw_second[3] = {rj * GRANRT_SECOND(WX), rj * GRANRT_SECOND(WY), rj * GRANRT_SECOND(WZ)};
 #undef GRANRT_FIRST
 #undef GRANRT_SECOND
-    const __m512d vt0 = _mm512_sub_pd(_mm512_sub_pd(vr0, _mm512_mul_pd(vn, n0)),
-                                      _mm512_sub_pd(_mm512_mul_pd(wry, n2), _mm512_mul_pd(wrz, n1)));
-    const __m512d vt1 = _mm512_sub_pd(_mm512_sub_pd(vr1, _mm512_mul_pd(vn, n1)),
-                                      _mm512_sub_pd(_mm512_mul_pd(wrz, n0), _mm512_mul_pd(wrx, n2)));
-    const __m512d vt2 = _mm512_sub_pd(_mm512_sub_pd(vr2, _mm512_mul_pd(vn, n2)),
-                                      _mm512_sub_pd(_mm512_mul_pd(wrx, n1), _mm512_mul_pd(wry, n0)));
-    // Tangential law (TangentialContactLaw::apply).
-    __m512d h0 = _mm512_load_pd(b.h0 + g), h1 = _mm512_load_pd(b.h1 + g), h2 = _mm512_load_pd(b.h2 + g);
+    V h[3] = {V(_mm512_load_pd(b.h0 + g)), V(_mm512_load_pd(b.h1 + g)), V(_mm512_load_pd(b.h2 + g))};
+    const contact::ContactCoefficients<V> k{V(lookup(T.kn, vc)), V(lookup(T.gn, vc)), V(lookup(T.kt, vc)),
+                                            V(lookup(T.ikt, vc)), V(lookup(T.gt, vc)), V(lookup(T.mu, vc))};
+    contact::avx512::SphereContact<V> o;
+    contact::avx512::sphere_contact<update>(dx, dy, dz, r2, ri + rj, vr, rw_first, rw_second, h, vdt, k, o);
+    _mm512_store_pd(b.f0 + g, o.f[0].v);
+    _mm512_store_pd(b.f1 + g, o.f[1].v);
+    _mm512_store_pd(b.f2 + g, o.f[2].v);
+    // torques lever_arm(R, delta) c on both particles
+    const V lai = contact::avx512::lever_arm(ri, o.delta), laj = contact::avx512::lever_arm(rj, o.delta);
+    _mm512_store_pd(b.ti0 + g, (lai * o.c[0]).v);
+    _mm512_store_pd(b.ti1 + g, (lai * o.c[1]).v);
+    _mm512_store_pd(b.ti2 + g, (lai * o.c[2]).v);
+    _mm512_store_pd(b.tj0 + g, (laj * o.c[0]).v);
+    _mm512_store_pd(b.tj1 + g, (laj * o.c[1]).v);
+    _mm512_store_pd(b.tj2 + g, (laj * o.c[2]).v);
+    _mm512_store_pd(b.del + g, o.delta.v);
     if constexpr (update) {
-      const __m512d old2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, h0), _mm512_mul_pd(h1, h1)), _mm512_mul_pd(h2, h2));
-      const __m512d xn = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, n0), _mm512_mul_pd(h1, n1)), _mm512_mul_pd(h2, n2));
-      h0 = _mm512_sub_pd(h0, _mm512_mul_pd(xn, n0));
-      h1 = _mm512_sub_pd(h1, _mm512_mul_pd(xn, n1));
-      h2 = _mm512_sub_pd(h2, _mm512_mul_pd(xn, n2));
-      const __m512d new2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(h0, h0), _mm512_mul_pd(h1, h1)), _mm512_mul_pd(h2, h2));
-      const __mmask8 pos = _mm512_cmp_pd_mask(new2, zero, _CMP_GT_OQ);
-      const __m512d sc = _mm512_maskz_sqrt_pd(pos, _mm512_maskz_div_pd(pos, old2, new2));
-      h0 = _mm512_add_pd(_mm512_mul_pd(h0, sc), _mm512_mul_pd(vt0, vdt));
-      h1 = _mm512_add_pd(_mm512_mul_pd(h1, sc), _mm512_mul_pd(vt1, vdt));
-      h2 = _mm512_add_pd(_mm512_mul_pd(h2, sc), _mm512_mul_pd(vt2, vdt));
-    }
-    const __m512d nkt = neg(lookup(T.kt, vc)), gt = lookup(T.gt, vc);
-    __m512d ft0 = _mm512_sub_pd(_mm512_mul_pd(nkt, h0), _mm512_mul_pd(gt, vt0));
-    __m512d ft1 = _mm512_sub_pd(_mm512_mul_pd(nkt, h1), _mm512_mul_pd(gt, vt1));
-    __m512d ft2 = _mm512_sub_pd(_mm512_mul_pd(nkt, h2), _mm512_mul_pd(gt, vt2));
-    const __m512d f2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(ft0, ft0), _mm512_mul_pd(ft1, ft1)), _mm512_mul_pd(ft2, ft2));
-    const __m512d fcrit = _mm512_mul_pd(lookup(T.mu, vc), _mm512_abs_pd(fn));
-    const __mmask8 slip = _mm512_cmp_pd_mask(f2, _mm512_mul_pd(fcrit, fcrit), _CMP_GT_OQ);
-    if (slip) {
-      const __m512d scale = _mm512_maskz_div_pd(slip, fcrit, _mm512_maskz_sqrt_pd(slip, f2));
-      ft0 = _mm512_mask_mul_pd(ft0, slip, ft0, scale);
-      ft1 = _mm512_mask_mul_pd(ft1, slip, ft1, scale);
-      ft2 = _mm512_mask_mul_pd(ft2, slip, ft2, scale);
-      if constexpr (update) {
-        const __m512d ikt = lookup(T.ikt, vc);
-        h0 = _mm512_mask_mul_pd(h0, slip, neg(_mm512_add_pd(ft0, _mm512_mul_pd(gt, vt0))), ikt);
-        h1 = _mm512_mask_mul_pd(h1, slip, neg(_mm512_add_pd(ft1, _mm512_mul_pd(gt, vt1))), ikt);
-        h2 = _mm512_mask_mul_pd(h2, slip, neg(_mm512_add_pd(ft2, _mm512_mul_pd(gt, vt2))), ikt);
-      }
-    }
-    _mm512_store_pd(b.f0 + g, _mm512_add_pd(_mm512_mul_pd(fn, n0), ft0));
-    _mm512_store_pd(b.f1 + g, _mm512_add_pd(_mm512_mul_pd(fn, n1), ft1));
-    _mm512_store_pd(b.f2 + g, _mm512_add_pd(_mm512_mul_pd(fn, n2), ft2));
-    // c = -(n x F_t); torques (R - delta/2) c on both particles
-    const __m512d c0 = neg(_mm512_sub_pd(_mm512_mul_pd(n1, ft2), _mm512_mul_pd(n2, ft1)));
-    const __m512d c1 = neg(_mm512_sub_pd(_mm512_mul_pd(n2, ft0), _mm512_mul_pd(n0, ft2)));
-    const __m512d c2 = neg(_mm512_sub_pd(_mm512_mul_pd(n0, ft1), _mm512_mul_pd(n1, ft0)));
-    const __m512d hd = _mm512_mul_pd(half, delta);
-    const __m512d lai = _mm512_sub_pd(ri, hd), laj = _mm512_sub_pd(rj, hd);
-    _mm512_store_pd(b.ti0 + g, _mm512_mul_pd(lai, c0));
-    _mm512_store_pd(b.ti1 + g, _mm512_mul_pd(lai, c1));
-    _mm512_store_pd(b.ti2 + g, _mm512_mul_pd(lai, c2));
-    _mm512_store_pd(b.tj0 + g, _mm512_mul_pd(laj, c0));
-    _mm512_store_pd(b.tj1 + g, _mm512_mul_pd(laj, c1));
-    _mm512_store_pd(b.tj2 + g, _mm512_mul_pd(laj, c2));
-    _mm512_store_pd(b.del + g, delta);
-    if constexpr (update) {
-      _mm512_store_pd(b.h0 + g, h0);
-      _mm512_store_pd(b.h1 + g, h1);
-      _mm512_store_pd(b.h2 + g, h2);
+      _mm512_store_pd(b.h0 + g, h[0].v);
+      _mm512_store_pd(b.h1 + g, h[1].v);
+      _mm512_store_pd(b.h2 + g, h[2].v);
     }
   }
 }

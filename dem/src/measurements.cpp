@@ -4,8 +4,7 @@
 
 #include <cmath>
 
-#include "granrt/dem/normal_contact_law.hpp"
-#include "granrt/dem/tangential_contact_law.hpp"
+#include "granrt/dem/contact/contact_law.hpp"
 
 namespace granrt::dem {
 
@@ -58,7 +57,7 @@ double elastic_energy(const Particles& p, const NeighborList& list, const Contac
     if (delta <= 0) continue;
     const PairCoefficient& c = coef(p.species[i], p.species[j]);
     const double xi[3] = {hist.xi_x[k], hist.xi_y[k], hist.xi_z[k]};
-    e += NormalContactLaw::energy(c.k_n, delta) + TangentialContactLaw::energy(c.k_t, xi);
+    e += contact::NormalContactLaw::energy(c.k_n, delta) + contact::TangentialContactLaw::energy(c.k_t, xi);
   }
   if (floor)
     for (std::size_t i = 0; i < p.n_moving; ++i) {
@@ -66,7 +65,7 @@ double elastic_energy(const Particles& p, const NeighborList& list, const Contac
       if (delta <= 0) continue;
       const PairCoefficient& c = coef(p.species[i], kBase);
       const double xi[3] = {p.hwx[i], p.hwy[i], p.hwz[i]};
-      e += NormalContactLaw::energy(c.k_n, delta) + TangentialContactLaw::energy(c.k_t, xi);
+      e += contact::NormalContactLaw::energy(c.k_n, delta) + contact::TangentialContactLaw::energy(c.k_t, xi);
     }
   return e;
 }

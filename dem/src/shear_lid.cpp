@@ -5,7 +5,7 @@
 
 #include "granrt/dem/contact_forces.hpp"
 #include "granrt/dem/neighbor_list.hpp"
-#include "granrt/dem/normal_contact_law.hpp"
+#include "granrt/dem/contact/contact_law.hpp"
 #include "granrt/dem/pair_coefficients.hpp"
 #include "granrt/dem/particles.hpp"
 
@@ -52,7 +52,7 @@ double apply_ceiling(ShearLid& lid, Particles& p, const PairCoefficients& coef) 
     if (delta <= 0) continue;
     const PairCoefficient& c = coef(p.species[i], kBase);
     // Normal n = -z (from the ceiling into the grain); v_n is the grain's velocity along n.
-    const double fn = NormalContactLaw::force(c.k_n, c.gamma_n, delta, -(p.vz[i] - lid.w));
+    const double fn = contact::NormalContactLaw::force(c.k_n, c.gamma_n, delta, -(p.vz[i] - lid.w));
     p.fz[i] -= fn;
     reaction += fn;
     ++lid.ceiling_contacts;

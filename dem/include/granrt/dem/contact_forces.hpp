@@ -4,7 +4,7 @@
 // For a pair (i, j) with separation r = r_i - r_j + shift, n = r / |r| (from j to i),
 // overlap delta = R_i + R_j - |r| > 0:
 //   v_rel = v_i - v_j,  v_n = v_rel . n,  v_t = v_rel - v_n n - (R_i w_i + R_j w_j) x n
-//   F_i = F_n n + F_t  (normal_contact_law.hpp, tangential_contact_law.hpp), F_j = -F_i
+//   F_i = F_n n + F_t  (contact/sphere_contact.hpp), F_j = -F_i
 //   T_i = -(R_i - delta/2) n x F_t,  T_j = -(R_j - delta/2) n x F_t   (N m)
 // (lever arm to the middle of the overlap, as LAMMPS pair granular). The floor at z = 0
 // acts on a moving particle with z < R as a pair with an immovable partner of zero
