@@ -207,7 +207,8 @@ void scalar_thread(const Pass& P, Sweep& sw) {
       const double rw_j[3] = {rj * WX[j], rj * WY[j], rj * WZ[j]};
       double h[3] = {-HX[k], -HY[k], -HZ[k]};  // stored as seen from the first particle
       PairOut o;
-      contact::sphere_contact<update>(dx, dy, dz, r2, rsum, vr, rw_a, rw_j, h, dt, coefficients(C, S[a] * kNumSpecies + S[j]), o);
+      contact::sphere_contact<update>(dx, dy, dz, r2, rsum, vr, rw_a, rw_j, h, dt,
+                                      coefficients(C, S[a] * kNumSpecies + S[j]), o);
       // o.f = -F_first exactly: adding it is the chain's "minus F_first".
       const double lj = contact::lever_arm(rj, o.delta);
       sx += o.f[0];

@@ -149,7 +149,9 @@ bool avx512_cpu() {
 
 #if GRANRT_DEM_AVX512
 // Eight contacts [g, g + 8) of a quantity, in and out.
-GRANRT_AVX512_INLINE Avx512Lane at(const std::vector<double>& v, int g) { return Avx512Lane(_mm512_loadu_pd(v.data() + g)); }
+GRANRT_AVX512_INLINE Avx512Lane at(const std::vector<double>& v, int g) {
+  return Avx512Lane(_mm512_loadu_pd(v.data() + g));
+}
 GRANRT_AVX512_INLINE void put(std::vector<double>& v, int g, Avx512Lane x) { _mm512_storeu_pd(v.data() + g, x.v); }
 
 template <bool update>
@@ -159,7 +161,8 @@ GRANRT_AVX512_FN Outputs vector_lane(const Inputs& in) {
   resize(o);
   const V dt(kDt), zero(0.0);
   for (int g = 0; g < kContacts; g += 8) {
-    const ContactCoefficients<V> k{at(in.kn, g), at(in.gn, g), at(in.kt, g), at(in.ikt, g), at(in.gt, g), at(in.mu, g)};
+    const ContactCoefficients<V> k{at(in.kn, g),  at(in.gn, g), at(in.kt, g),
+                                   at(in.ikt, g), at(in.gt, g), at(in.mu, g)};
     const V vr[3] = {at(in.vr[0], g), at(in.vr[1], g), at(in.vr[2], g)};
     const V rwi[3] = {at(in.rwi[0], g), at(in.rwi[1], g), at(in.rwi[2], g)};
     const V rwj[3] = {at(in.rwj[0], g), at(in.rwj[1], g), at(in.rwj[2], g)};

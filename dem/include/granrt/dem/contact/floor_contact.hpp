@@ -18,8 +18,8 @@ struct FloorContact {
 /// A sphere of radius R touching the floor with overlap delta = R - z > 0, velocity v,
 /// spin w; the spring h (advanced in place if `update`), time step dt (s).
 template <bool update, class L>
-GRANRT_CONTACT_INLINE void floor_contact(L radius, L delta, const L v[3], L wx, L wy, L h[3], L dt, const ContactCoefficients<L>& k,
-                          FloorContact<L>& o) {
+GRANRT_CONTACT_INLINE void floor_contact(L radius, L delta, const L v[3], L wx, L wy, L h[3], L dt,
+                                         const ContactCoefficients<L>& k, FloorContact<L>& o) {
   const L n[3] = {L(0.0), L(0.0), L(1.0)};
   o.f_n = NormalContactLaw::force(k.k_n, k.gamma_n, delta, v[2]);
   const L wrx = radius * wx, wry = radius * wy;

@@ -28,8 +28,9 @@ GRANRT_CONTACT_INLINE L lever_arm(L radius, L delta) {
 /// vr = v_i - v_j, rw_first = R_i w_i, rw_second = R_j w_j, the spring h (advanced in
 /// place if `update`), time step dt (s).
 template <bool update, class L>
-GRANRT_CONTACT_INLINE void sphere_contact(L dx, L dy, L dz, L r2, L rsum, const L vr[3], const L rw_first[3], const L rw_second[3],
-                           L h[3], L dt, const ContactCoefficients<L>& k, SphereContact<L>& o) {
+GRANRT_CONTACT_INLINE void sphere_contact(L dx, L dy, L dz, L r2, L rsum, const L vr[3], const L rw_first[3],
+                                          const L rw_second[3], L h[3], L dt, const ContactCoefficients<L>& k,
+                                          SphereContact<L>& o) {
   const L dist = sqrt(r2);
   const L inv = L(1.0) / dist;
   const L n[3] = {dx * inv, dy * inv, dz * inv};
@@ -40,7 +41,8 @@ GRANRT_CONTACT_INLINE void sphere_contact(L dx, L dy, L dz, L r2, L rsum, const 
   const L vt[3] = {vr[0] - vn * n[0] - (wry * n[2] - wrz * n[1]), vr[1] - vn * n[1] - (wrz * n[0] - wrx * n[2]),
                    vr[2] - vn * n[2] - (wrx * n[1] - wry * n[0])};
   L ft[3];
-  TangentialContactLaw::apply<update>(n, vt, h, dt, k.k_t, k.inv_k_t, k.gamma_t, TangentialContactLaw::coulomb_limit(k.mu, fn), ft);
+  TangentialContactLaw::apply<update>(n, vt, h, dt, k.k_t, k.inv_k_t, k.gamma_t,
+                                      TangentialContactLaw::coulomb_limit(k.mu, fn), ft);
   o.f[0] = fn * n[0] + ft[0];
   o.f[1] = fn * n[1] + ft[1];
   o.f[2] = fn * n[2] + ft[2];

@@ -22,8 +22,8 @@ struct TangentialContactLaw {
   /// n: unit normal; vt: tangential relative velocity; xi: spring (in/out);
   /// f_crit = mu |F_n|; inv_k_t = 1 / k_t (0 for k_t = 0).
   template <bool update, class L>
-  static GRANRT_CONTACT_INLINE void apply(const L n[3], const L vt[3], L xi[3], L dt, L k_t, L inv_k_t, L gamma_t, L f_crit,
-                           L f[3]) {
+  static GRANRT_CONTACT_INLINE void apply(const L n[3], const L vt[3], L xi[3], L dt, L k_t, L inv_k_t, L gamma_t,
+                                          L f_crit, L f[3]) {
     if constexpr (update) {
       const L old2 = xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2];
       const L xn = xi[0] * n[0] + xi[1] * n[1] + xi[2] * n[2];
