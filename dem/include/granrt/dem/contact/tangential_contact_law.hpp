@@ -43,7 +43,7 @@ struct TangentialContactLaw {
     f[2] = minus_k_t * xi[2] - gamma_t * vt[2];
     const L f2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
     const auto slip = f2 > f_crit * f_crit;
-    if (any(slip)) {  // rare: most contacts stick, so the common case skips the rest
+    if (any(slip)) {  // most contacts stick: skipped unless one of the lanes slips
       const L scale = f_crit / sqrt(f2);
       f[0] = select(slip, f[0] * scale, f[0]);
       f[1] = select(slip, f[1] * scale, f[1]);
