@@ -10,11 +10,11 @@ pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc>=3.18)
 # HDF5: the OpenMPI build that PETSc links (never the serial one).
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
 
-# SUNDIALS 6.4: ARKODE + serial N_Vector + dense/band linear solvers.
+# SUNDIALS 6.4: ARKODE + serial and MPI-parallel N_Vectors + dense/band linear solvers.
 find_library(SUNDIALS_ARKODE sundials_arkode REQUIRED)
 find_library(SUNDIALS_NVECSERIAL sundials_nvecserial REQUIRED)
 find_library(SUNDIALS_GENERIC sundials_generic)
-foreach(comp sunlinsolspgmr sunlinsolpcg sunlinsolband sunmatrixband sunlinsoldense sunmatrixdense nvecpetsc)
+foreach(comp sunlinsolspgmr sunlinsolpcg sunlinsolband sunmatrixband sunlinsoldense sunmatrixdense nvecpetsc nvecparallel)
   find_library(SUNDIALS_${comp} sundials_${comp} REQUIRED)
   list(APPEND SUNDIALS_EXTRA_LIBS ${SUNDIALS_${comp}})
 endforeach()

@@ -146,8 +146,10 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   const auto wall0 = clock::now();
   auto wall = [&] { return std::chrono::duration<double>(clock::now() - wall0).count(); };
 
-  // 0. Under an MPI launch (mpirun -n P): one run, its Stokes solve distributed over the P ranks,
-  //    everything else replicated (identical on every rank), rank 0 writing (launch.hpp).
+  // 0. Under an MPI launch (mpirun -n P): one run, its Stokes solve and its transport distributed
+  //    over the P ranks in x-slabs of columns (transport/column_slab.hpp), the whole concentration
+  //    gathered only at outputs and checkpoints, where the diagnostics run replicated; rank 0
+  //    writes (launch.hpp). A case whose transport cannot be split keeps it replicated.
   const LaunchInfo launch = launch_info();
   const bool distributed = launch.world_size > 1;
   if (distributed) {
@@ -165,8 +167,12 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     return v != 0;
   };
 
+  const std::string transport_replicated_because =
+      distributed ? ContinuumModel::transport_not_distributable(c, launch.world_size) : "";
+  const bool distributed_transport = distributed && transport_replicated_because.empty();
+
   // 1. Case, calibration, grid, base flow; 3.–4. closures and transverse flow (drivers/continuum_model.hpp)
-  ContinuumModel model(c, opt.petsc_args, false, distributed ? MPI_COMM_WORLD : MPI_COMM_SELF);
+  ContinuumModel model(c, opt.petsc_args, false, distributed ? MPI_COMM_WORLD : MPI_COMM_SELF, distributed_transport);
   const diag::Grid& g = model.grid;
   const CalibrationFile& cal = model.calibration;
   const Material& mat = model.material;
@@ -182,6 +188,14 @@ int run_continuum(const Case& c, const RunOptions& opt) {
                    is_output_rank());
   const bool quiet = opt.quiet || !dir.writes();
   if (distributed) dir.log("distributed: the Stokes solve over " + std::to_string(launch.world_size) + " MPI ranks");
+  if (model.slab) {
+    std::string widths;
+    for (int w : model.slab->columns_per_rank()) widths += (widths.empty() ? "" : ", ") + std::to_string(w);
+    dir.log("distributed: the transport over " + std::to_string(launch.world_size) + " MPI ranks, x-slabs of " +
+            widths + " columns, " + std::to_string(model.slab->ghost()) + " ghost columns each side");
+  } else if (distributed) {
+    dir.log("replicated transport (every rank integrates the whole grid): " + transport_replicated_because);
+  }
   dir.write_case(c);
   dir.log("granrt continuum: case " + c.name + " (hash " + c.hash({"run.", "title", "description"}) + "), seed " +
           std::to_string(c.integer("initial.seed")));
@@ -384,9 +398,9 @@ int run_continuum(const Case& c, const RunOptions& opt) {
       const auto st = integ->stats();
       steps_done += st.steps - integ_steps_base;
       integ_steps_base = st.steps;
-      record(t, integ->state(), true);
-      last_good = integ->state();
+      last_good = integ->whole_state();  // gathered from the slabs when the transport is distributed
       last_good_t = t;
+      record(t, last_good, true);
       progress.update(t, static_cast<double>(steps_done),
                       "SI " + std::to_string(series.column("si").back()).substr(0, 6) + "  A " +
                           std::to_string(series.column("lateral_rms").back()).substr(0, 6));
@@ -396,12 +410,12 @@ int run_continuum(const Case& c, const RunOptions& opt) {
       }
       if (on_all_ranks(ckpt.due(t)) && t < t_end * (1 - 1e-12)) {
         const double dt_last = integ->stats().last_dt;
-        write_checkpoint(t, integ->state(), dt_last);
+        write_checkpoint(t, last_good, dt_last);
         // Restart point: the continuous run re-initialises the integrator exactly as a
         // restarted run does (same state, time and first step, a fresh Stokes solver state), so
         // both are identical.
         flow.reset();
-        integ = make_integrator(t, integ->state(), dt_last);
+        integ = make_integrator(t, last_good, dt_last);
         integ_steps_base = 0;
       }
     }
@@ -415,13 +429,23 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     throw RunError(std::string(e.what()) + " (last good state at t = " + std::to_string(last_good_t) + " s written to " +
                    ckpt.last_path() + ")");
   }
-  write_checkpoint(t, integ->state(), integ->stats().last_dt);
+  write_checkpoint(t, last_good, integ->stats().last_dt);
 
   // 7. Summary and figures -----------------------------------------------------------
   diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), interrupted};
   Json s = diag::build_summary(si);
   s["calibration"] = cal.describe();
-  s["mpi_ranks"] = launch.world_size;  // the Stokes solve's; the rest is replicated
+  s["mpi_ranks"] = launch.world_size;
+  if (distributed) {
+    // What each rank's transport held: its slab's cells, or the whole grid when replicated.
+    std::vector<long> held(static_cast<size_t>(launch.world_size));
+    long mine = integ->local_length();
+    MPI_Allgather(&mine, 1, MPI_LONG, held.data(), 1, MPI_LONG, MPI_COMM_WORLD);
+    Json cells = Json::array();
+    for (long n : held) cells.push_back(static_cast<double>(n));
+    s["transport.distributed"] = static_cast<bool>(model.slab);
+    s["transport.cells_per_rank"] = cells;
+  }
   {
     Json w = Json::array();
     for (const auto& x : extrapolation) w.push_back(x);

@@ -46,7 +46,8 @@ struct Row {
 }  // namespace
 
 StokesOperator::StokesOperator(const StaggeredGrid& grid, WallBc bottom, WallBc top, StokesPins pins,
-                               MPI_Comm comm, bool with_preconditioning_matrix)
+                               MPI_Comm comm, bool with_preconditioning_matrix,
+                               const std::vector<int>& columns_per_rank)
     : grid_(grid), bottom_(bottom), top_(top), pins_(pins), comm_(comm) {
   grid_.validate();
   if (pins_.translation && !has_translation_null_space())
@@ -55,10 +56,20 @@ StokesOperator::StokesOperator(const StaggeredGrid& grid, WallBc bottom, WallBc 
 
   // dof: 0 per vertex, 1 per edge (LEFT edge = x-face holding u, DOWN edge = z-face holding w),
   // 1 per element (p). Periodic in x: the x-face i = nx is the ghost of x-face 0.
-  check(DMStagCreate2d(comm_, DM_BOUNDARY_PERIODIC, DM_BOUNDARY_NONE, grid_.nx, grid_.nz, PETSC_DECIDE,
-                       PETSC_DECIDE, 0, 1, 1, DMSTAG_STENCIL_BOX, 1, nullptr, nullptr, dm_.out()),
+  std::vector<PetscInt> lx(columns_per_rank.begin(), columns_per_rank.end());
+  check(DMStagCreate2d(comm_, DM_BOUNDARY_PERIODIC, DM_BOUNDARY_NONE, grid_.nx, grid_.nz,
+                       lx.empty() ? PETSC_DECIDE : static_cast<PetscInt>(lx.size()), lx.empty() ? PETSC_DECIDE : 1, 0,
+                       1, 1, DMSTAG_STENCIL_BOX, 1, lx.empty() ? nullptr : lx.data(), nullptr, dm_.out()),
         "DMStagCreate2d");
   check(DMSetUp(dm_), "DMSetUp(stokes)");
+  {
+    PetscInt x0, z0, mx, mz;
+    check(DMStagGetCorners(dm_, &x0, &z0, nullptr, &mx, &mz, nullptr, nullptr, nullptr, nullptr), "DMStagGetCorners");
+    x0_ = static_cast<int>(x0);
+    z0_ = static_cast<int>(z0);
+    mx_ = static_cast<int>(mx);
+    mz_ = static_cast<int>(mz);
+  }
   check(DMStagSetUniformCoordinatesProduct(dm_, 0.0, grid_.width, 0.0, grid_.height, 0.0, 0.0),
         "DMStagSetUniformCoordinatesProduct");
   check(DMCreateMatrix(dm_, A_.out()), "DMCreateMatrix(stokes)");
@@ -100,25 +111,49 @@ void StokesOperator::assemble(const std::vector<double>& eta_centre, VertexVisco
   if (eta_centre.size() != g.cells())
     throw RunError("Stokes: viscosity has " + std::to_string(eta_centre.size()) + " values, grid has " +
                    std::to_string(g.cells()) + " cells");
+  // The cells this rank reads: its columns and one each side (the vertex viscosities and
+  // tau_xx of its rows), in its rows; every cell when one rank holds the whole grid.
+  int size = 1;
+  MPI_Comm_size(comm_, &size);
+  const bool whole = mx_ == g.nx && mz_ == g.nz;
+  const int i_lo = whole ? 0 : x0_ - 1, i_hi = whole ? g.nx : x0_ + mx_ + 1;  // [i_lo, i_hi), wrapped
+  const int j_lo = whole ? 0 : std::max(0, z0_ - 1), j_hi = whole ? g.nz : std::min(g.nz, z0_ + mz_ + 1);
   double eta_min = INFINITY, eta_max = 0.0;
-  for (std::size_t k = 0; k < eta_centre.size(); ++k) {
-    const double e = eta_centre[k];
-    if (!std::isfinite(e) || !(e > 0.0))
-      throw RunError("Stokes: viscosity " + std::to_string(e) + " in cell " + std::to_string(k % g.nx) + "," +
-                     std::to_string(k / g.nx) + " is not finite and positive");
-    eta_min = std::min(eta_min, e);
-    eta_max = std::max(eta_max, e);
+  std::string bad;
+  for (int j = j_lo; j < j_hi && bad.empty(); ++j)
+    for (int i = i_lo; i < i_hi; ++i) {
+      const double e = eta_centre[g.cell(i, j)];
+      if (!std::isfinite(e) || !(e > 0.0)) {
+        bad = "Stokes: viscosity " + std::to_string(e) + " in cell " + std::to_string(g.wrap(i)) + "," +
+              std::to_string(j) + " is not finite and positive";
+        break;
+      }
+      eta_min = std::min(eta_min, e);
+      eta_max = std::max(eta_max, e);
+    }
+  if (size > 1) {
+    // min and max are exact, so every rank gets the whole grid's values (the scale must agree).
+    double mm[3] = {eta_min, -eta_max, bad.empty() ? 0.0 : 1.0};
+    MPI_Allreduce(MPI_IN_PLACE, mm, 2, MPI_DOUBLE, MPI_MIN, comm_);
+    MPI_Allreduce(MPI_IN_PLACE, mm + 2, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    eta_min = mm[0];
+    eta_max = -mm[1];
+    if (bad.empty() && mm[2] > 0.0) bad = "Stokes: a viscosity on another rank is not finite and positive";
   }
+  if (!bad.empty()) throw RunError(bad);
   eta_c_ = eta_centre;
   const double dx = g.dx(), dz = g.dz(), h = 0.5 * (dx + dz);
   const double eta_ref = std::sqrt(eta_min * eta_max);
   K_cont_ = eta_ref / h;
   K_bound_ = eta_ref / (h * h);
 
-  // Vertex viscosity from the cells touching the vertex (4 inside, 2 on a wall).
+  // Vertex viscosity from the cells touching the vertex (4 inside, 2 on a wall), at the vertices
+  // this rank's rows use (its columns and the next one).
   std::vector<double> eta_v(g.vertices());
-  for (int j = 0; j <= g.nz; ++j)
-    for (int i = 0; i < g.nx; ++i) {
+  const int v_lo = whole ? 0 : x0_, v_hi = whole ? g.nx : x0_ + mx_ + 1;
+  const int vj_lo = whole ? 0 : z0_, vj_hi = whole ? g.nz : std::min(g.nz, z0_ + mz_);
+  for (int j = vj_lo; j <= vj_hi; ++j)
+    for (int i = v_lo; i < v_hi; ++i) {
       double s = 0.0;
       int n = 0;
       for (int jc = j - 1; jc <= j; ++jc) {
@@ -290,12 +325,14 @@ double StokesOperator::build_rhs(const std::vector<double>& fx, const std::vecto
   return fx_mean;
 }
 
-void StokesOperator::extract(Vec solution, std::vector<double>& u, std::vector<double>& w,
-                             std::vector<double>& p) const {
+void StokesOperator::extract(Vec solution, std::vector<double>& u, std::vector<double>& w, std::vector<double>& p,
+                             bool replicate) const {
   const StaggeredGrid& g = grid_;
-  u.assign(g.x_faces(), 0.0);
-  w.assign(g.z_faces(), 0.0);
-  p.assign(g.cells(), 0.0);
+  if (replicate || u.size() != g.x_faces() || w.size() != g.z_faces() || p.size() != g.cells()) {
+    u.assign(g.x_faces(), 0.0);
+    w.assign(g.z_faces(), 0.0);
+    p.assign(g.cells(), 0.0);
+  }
   petsc::Handle<Vec, VecDestroy> local;
   check(DMCreateLocalVector(dm_, local.out()), "DMCreateLocalVector");
   check(DMGlobalToLocal(dm_, solution, INSERT_VALUES, local), "DMGlobalToLocal");
@@ -316,7 +353,7 @@ void StokesOperator::extract(Vec solution, std::vector<double>& u, std::vector<d
   // Each value was written by exactly one rank: summing replicates the fields everywhere.
   int size = 1;
   MPI_Comm_size(comm_, &size);
-  if (size > 1) {
+  if (replicate && size > 1) {
     for (auto* f : {&u, &w, &p})
       check(MPI_Allreduce(MPI_IN_PLACE, f->data(), static_cast<int>(f->size()), MPI_DOUBLE, MPI_SUM, comm_) == MPI_SUCCESS
                 ? 0

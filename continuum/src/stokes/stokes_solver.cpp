@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "granrt/continuum/stokes/petsc_session.hpp"
 #include "granrt/errors.hpp"
@@ -47,6 +48,7 @@ struct StokesSolver::Impl {
   std::string method;
   StokesSolveReport report;
   std::vector<double> fx_zero;  // x-face forces of a buoyancy-only solve
+  std::vector<double> fz_owned;  // z-face forces of a distributed solve (own columns set)
   // Preconditioner reuse and warm start (iterative path only).
   std::vector<double> eta_setup;  // viscosity of the last preconditioner set-up (empty: none yet)
   int setup_iterations = 0;       // iterations of the solve right after that set-up
@@ -63,14 +65,28 @@ struct StokesSolver::Impl {
     check(VecSet(x, 0.0), "VecSet(x)");
   }
 
-  /// Decide whether the kept preconditioner is still good for viscosity `eta`.
-  bool can_reuse(const std::vector<double>& eta) const {
+  /// Decide whether the kept preconditioner is still good for viscosity `eta` (owned_only: each rank
+  /// judges its own columns, and the preconditioner is kept only if every rank would keep it).
+  bool can_reuse(const std::vector<double>& eta, bool owned_only) const {
     if ((direct && !direct_reuse) || force_setup || eta_setup.size() != eta.size() ||
         !(opt.reuse_preconditioner_max_change > 0))
       return false;
-    for (std::size_t j = 0; j < eta.size(); ++j)
-      if (std::fabs(eta[j] / eta_setup[j] - 1.0) > opt.reuse_preconditioner_max_change) return false;
-    return true;
+    if (!owned_only) {
+      for (std::size_t j = 0; j < eta.size(); ++j)
+        if (std::fabs(eta[j] / eta_setup[j] - 1.0) > opt.reuse_preconditioner_max_change) return false;
+      return true;
+    }
+    int keep = 1;
+    for (int k = 0; k < grid.nz && keep; ++k)
+      for (int i = op->first_column(); i < op->first_column() + op->owned_columns(); ++i) {
+        const std::size_t j = grid.cell(i, k);
+        if (std::fabs(eta[j] / eta_setup[j] - 1.0) > opt.reuse_preconditioner_max_change) {
+          keep = 0;
+          break;
+        }
+      }
+    MPI_Allreduce(MPI_IN_PLACE, &keep, 1, MPI_INT, MPI_MIN, opt.comm);
+    return keep != 0;
   }
 
   Impl(const StaggeredGrid& g, const StokesSolverOptions& o) : grid(g), opt(o) {
@@ -83,7 +99,7 @@ struct StokesSolver::Impl {
     // The translation is pinned in both paths: it is also a null vector of the velocity block, which
     // an AMG coarse-grid LU could not factor.
     pins.translation = opt.bottom == WallBc::free_slip && opt.top == WallBc::free_slip;
-    op = std::make_unique<StokesOperator>(grid, opt.bottom, opt.top, pins, opt.comm, !direct);
+    op = std::make_unique<StokesOperator>(grid, opt.bottom, opt.top, pins, opt.comm, !direct, opt.columns_per_rank);
 
     check(PetscOptionsCreate(options.out()), "PetscOptionsCreate");
     std::string defaults;
@@ -176,6 +192,28 @@ struct StokesSolver::Impl {
     }
   }
 
+  /// The null-space normalisation on distributed fields: the means over the whole grid from each
+  /// rank's sums over its own columns.
+  void normalise_owned_columns(StokesFlow& out) const {
+    const int i0 = op->first_column(), i1 = i0 + op->owned_columns();
+    double sums[3] = {0.0, 0.0, 0.0};  // p, u, non-finite u count
+    for (int k = 0; k < grid.nz; ++k)
+      for (int i = i0; i < i1; ++i) {
+        sums[0] += out.p[grid.cell(i, k)];
+        sums[1] += out.u[grid.x_face(i, k)];
+        if (!std::isfinite(out.u[grid.x_face(i, k)])) sums[2] += 1.0;
+      }
+    MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_DOUBLE, MPI_SUM, opt.comm);
+    if (sums[2] > 0.0) throw RunError("Stokes solve (" + method + "): non-finite velocity");
+    const double n = static_cast<double>(grid.cells());
+    const double p_mean = sums[0] / n, u_mean = op->has_translation_null_space() ? sums[1] / n : 0.0;
+    for (int k = 0; k < grid.nz; ++k)
+      for (int i = i0; i < i1; ++i) {
+        out.p[grid.cell(i, k)] -= p_mean;
+        out.u[grid.x_face(i, k)] -= u_mean;
+      }
+  }
+
   /// What actually ran (PETSc options may have replaced the defaults): "direct:<package>" or
   /// "iterative:<ksp>+<pc>[(<velocity-block pc>)]".
   std::string describe_method() const {
@@ -209,13 +247,13 @@ struct StokesSolver::Impl {
   }
 
   void solve(const std::vector<double>& eta, const std::vector<double>& fx, const std::vector<double>& fz,
-             StokesFlow& out) {
+             StokesFlow& out, bool owned_only = false) {
     const auto t0 = std::chrono::steady_clock::now();
     op->assemble(eta, opt.vertex_viscosity);
     report = StokesSolveReport{};
     report.method = method;
     report.removed_mean_force_x = op->build_rhs(fx, fz, b);
-    const bool reuse = can_reuse(eta);
+    const bool reuse = can_reuse(eta, owned_only);
     report.preconditioner_reused = reuse;
     if (schur_pre && !reuse) {
       op->schur_preconditioner_diagonal(diag_p);
@@ -290,18 +328,22 @@ struct StokesSolver::Impl {
     }
 
     out.grid = grid;
-    op->extract(x, out.u, out.w, out.p);
-    // Normalisation of the null space: mean p = 0; mean u = 0 with free slip on both walls.
-    auto remove_mean = [](std::vector<double>& f) {
-      double m = 0.0;
-      for (double v : f) m += v;
-      m /= static_cast<double>(f.size());
-      for (double& v : f) v -= m;
-    };
-    remove_mean(out.p);
-    if (op->has_translation_null_space()) remove_mean(out.u);
-    for (double v : out.u)
-      if (!std::isfinite(v)) throw RunError("Stokes solve (" + method + "): non-finite velocity");
+    op->extract(x, out.u, out.w, out.p, !owned_only);
+    if (!owned_only) {
+      // Normalisation of the null space: mean p = 0; mean u = 0 with free slip on both walls.
+      auto remove_mean = [](std::vector<double>& f) {
+        double m = 0.0;
+        for (double v : f) m += v;
+        m /= static_cast<double>(f.size());
+        for (double& v : f) v -= m;
+      };
+      remove_mean(out.p);
+      if (op->has_translation_null_space()) remove_mean(out.u);
+      for (double v : out.u)
+        if (!std::isfinite(v)) throw RunError("Stokes solve (" + method + "): non-finite velocity");
+    } else {
+      normalise_owned_columns(out);
+    }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 };
@@ -321,6 +363,26 @@ std::vector<double> StokesSolver::centre_to_z_faces(const StaggeredGrid& g, cons
     for (int i = 0; i < g.nx; ++i) fz[g.z_face(i, j)] = 0.5 * (f[g.cell(i, j - 1)] + f[g.cell(i, j)]);
   return fz;
 }
+
+void StokesSolver::solve_owned_columns(const std::vector<double>& eta, const std::vector<double>& buoyancy,
+                                       StokesFlow& out) {
+  Impl& im = *impl_;
+  const StaggeredGrid& g = im.grid;
+  if (im.op->owned_rows() != g.nz)
+    throw std::logic_error("StokesSolver::solve_owned_columns: the grid is split in z (set columns_per_rank)");
+  if (buoyancy.size() != g.cells())
+    throw RunError("Stokes: buoyancy has " + std::to_string(buoyancy.size()) + " values, grid has " +
+                   std::to_string(g.cells()) + " cells");
+  // z-face force of the own columns (as centre_to_z_faces); the other faces stay zero.
+  im.fz_owned.resize(g.z_faces(), 0.0);
+  const int i0 = im.op->first_column(), i1 = i0 + im.op->owned_columns();
+  for (int j = 1; j < g.nz; ++j)
+    for (int i = i0; i < i1; ++i) im.fz_owned[g.z_face(i, j)] = 0.5 * (buoyancy[g.cell(i, j - 1)] + buoyancy[g.cell(i, j)]);
+  im.solve(eta, im.fx_zero, im.fz_owned, out, true);
+}
+
+int StokesSolver::first_column() const { return impl_->op->first_column(); }
+int StokesSolver::owned_columns() const { return impl_->op->owned_columns(); }
 
 void StokesSolver::solve(const std::vector<double>& eta, const std::vector<double>& buoyancy, StokesFlow& out) {
   impl_->solve(eta, impl_->fx_zero, centre_to_z_faces(impl_->grid, buoyancy), out);

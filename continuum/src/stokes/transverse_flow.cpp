@@ -2,6 +2,7 @@
 #include "granrt/continuum/stokes/transverse_flow.hpp"
 
 #include <numeric>
+#include <stdexcept>
 
 #include "granrt/errors.hpp"
 
@@ -9,8 +10,11 @@ namespace granrt::continuum {
 
 TransverseFlow::TransverseFlow(const Case& c, const CalibrationFile& cal, const diag::Grid& g,
                                std::shared_ptr<const BaseFlow> base, const std::vector<std::string>& petsc_args,
-                               MPI_Comm comm)
-    : grid_(g), material_(Material::from_case(c)), cal_(cal), base_(std::move(base)) {
+                               MPI_Comm comm, std::shared_ptr<const ColumnSlab> slab,
+                               std::shared_ptr<const BaseFlow> slab_base)
+    : grid_(g), material_(Material::from_case(c)), cal_(cal), base_(std::move(base)), slab_(std::move(slab)),
+      slab_base_(std::move(slab_base)) {
+  if (slab_ && base_ && !slab_base_) throw std::logic_error("TransverseFlow: a slab needs the slab's base flow");
   constant_viscosity_ = c.str("continuum.model.viscosity") == "constant";
   viscosity_value_ = c.real("continuum.model.viscosity_value");
   viscosity_factor_ = cal.viscosity.factor;
@@ -31,6 +35,10 @@ TransverseFlow::TransverseFlow(const Case& c, const CalibrationFile& cal, const 
   so.type = parse_stokes_solver_type(c.str("continuum.stokes_solver"), "continuum.stokes_solver");
   so.petsc_args = petsc_args;
   so.comm = comm;
+  if (slab_) {
+    so.comm = slab_->comm();
+    so.columns_per_rank = slab_->columns_per_rank();
+  }
   // With the LU factorisation kept across solves (stokes/stokes_solver.hpp) the direct path is the cheaper one
   // up to the demo grid: 128 x 32 cells, self-induced case to t = 10 s, 263 solves: direct 4.5 s CPU,
   // iterative 7.5 s CPU (docs/performance-continuum.md).
@@ -59,6 +67,7 @@ void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
     uw.w = flow_.w;
     return;
   }
+  last_slab_c_.clear();  // flow_ is about to hold the whole fields
   if (base_) base_->compute(c, base_state_);
   density(c, rho_);
   const double mean = std::accumulate(rho_.begin(), rho_.end(), 0.0) / static_cast<double>(rho_.size());
@@ -75,6 +84,55 @@ void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
   if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
   uw.u = flow_.u;
   uw.w = flow_.w;
+}
+
+void TransverseFlow::solve_slab(const std::vector<double>& c_ext, FaceVelocity& uw) {
+  if (!slab_) throw std::logic_error("TransverseFlow::solve_slab without a slab");
+  const ColumnSlab& sl = *slab_;
+  const diag::Grid& ge = sl.extended_grid();
+  const int nz = grid_.nz, g0 = sl.ghost(), i0 = sl.first(), mx = sl.columns();
+  if (c_ext.size() != ge.size()) throw std::logic_error("TransverseFlow::solve_slab: c is not on the extended grid");
+  // As solve(): the same concentration on every rank's columns gets the last flow again (decided
+  // alike on all ranks, since the solve is collective).
+  std::vector<double> owned(sl.owned_cells());
+  sl.restrict_to_owned(c_ext, nz, owned.data());
+  int same = !last_slab_c_.empty() && owned == last_slab_c_ ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_MIN, sl.comm());
+  if (!same) {
+    if (slab_base_) slab_base_->compute(c_ext, slab_state_);
+    density(c_ext, slab_rho_);
+    double sum = 0.0;
+    for (int k = 0; k < nz; ++k)
+      for (int c = 0; c < mx; ++c) sum += slab_rho_[ge.index(c + g0, k)];
+    MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, sl.comm());
+    const double mean = sum / static_cast<double>(grid_.size());
+    const double g_z = -material_.g_normal();
+    // Own columns and one each side (the Stokes rows of the own columns read them).
+    for (int k = 0; k < nz; ++k)
+      for (int c = -1; c <= mx; ++c) {
+        const size_t j = grid_.index((i0 + c + grid_.nx) % grid_.nx, k), je = ge.index(c + g0, k);
+        if (c >= 0 && c < mx) buoyancy_[j] = (slab_rho_[je] - mean) * g_z;
+        if (!constant_viscosity_) eta_[j] = viscosity_factor_ * slab_state_.eta[je];
+      }
+    stokes_->solve_owned_columns(eta_, buoyancy_, flow_);
+    const auto& rep = stokes_->last_report();
+    ++stats_.solves;
+    stats_.iterations += rep.iterations;
+    stats_.seconds += rep.seconds;
+    last_slab_c_ = std::move(owned);
+    last_c_.clear();  // flow_ now holds only the own columns
+  } else {
+    ++stats_.reused;
+  }
+  if (uw.u.size() != ge.size() || uw.w.size() != ge.size() + ge.nx) uw = FaceVelocity(ge);
+  for (int k = 0; k < nz; ++k)
+    for (int c = 0; c < mx; ++c) uw.u[ge.index(c + g0, k)] = flow_.u[grid_.index(i0 + c, k)];
+  for (int k = 0; k <= nz; ++k)
+    for (int c = 0; c < mx; ++c)
+      uw.w[static_cast<size_t>(c + g0) + static_cast<size_t>(ge.nx) * k] =
+          flow_.w[static_cast<size_t>(i0 + c) + static_cast<size_t>(grid_.nx) * k];
+  sl.fill_ghosts(uw.u, nz);
+  sl.fill_ghosts(uw.w, nz + 1);
 }
 
 }  // namespace granrt::continuum

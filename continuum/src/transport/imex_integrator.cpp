@@ -2,6 +2,7 @@
 #include "granrt/continuum/transport/imex_integrator.hpp"
 
 #include <arkode/arkode_arkstep.h>
+#include <nvector/nvector_parallel.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
@@ -31,6 +32,7 @@ struct ImexIntegrator::Impl {
   ImexIntegrator* self;
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
+  long n_local = 0;  // length of this process's part of y
   void* mem = nullptr;
   SUNLinearSolver ls = nullptr;
   DiffusionPreconditioner prec;
@@ -42,7 +44,38 @@ struct ImexIntegrator::Impl {
   long velocity_evals = 0;
   bool velocity_valid = false;
 
-  explicit Impl(ImexIntegrator* s) : self(s), prec(s->pb_.grid) {}
+  explicit Impl(ImexIntegrator* s) : self(s), prec(make_preconditioner(s->pb_)) {}
+
+  static DiffusionPreconditioner make_preconditioner(const TransportProblem& pb) {
+    if (!pb.slab) return DiffusionPreconditioner(pb.grid);
+    return DiffusionPreconditioner(pb.slab->extended_grid(), pb.slab->ghost(), pb.slab->columns());
+  }
+  const ColumnSlab* slab() const { return self->pb_.slab.get(); }
+  /// The operator of the cells the callbacks work on: the whole grid, or the slab's extended grid.
+  const TransportOperator& op() const { return self->slab_op_ ? *self->slab_op_ : self->op_; }
+  /// True on every rank if `local` is true on every rank (callbacks must fail alike everywhere,
+  /// or ARKODE would take different paths on different ranks).
+  bool on_all_ranks(bool local) const {
+    if (!slab()) return local;
+    int v = local ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_MIN, slab()->comm());
+    return v != 0;
+  }
+  /// An RHS on the working cells -> the N_Vector (the owned columns when distributed).
+  void store(const std::vector<double>& rate, N_Vector v) const {
+    if (slab())
+      slab()->restrict_to_owned(rate, slab()->grid().nz, N_VGetArrayPointer(v));
+    else
+      std::copy(rate.begin(), rate.end(), N_VGetArrayPointer(v));
+  }
+  /// The explicit CFL bound of the current velocity and segregation rate over all ranks.
+  double stable_dt(double cfl) const {
+    const ImexIntegrator& s = *self;
+    if (!slab()) return op().explicit_stable_dt(s.uw_, coef_e.segregation_rate(), cfl, s.pb_.rate_weight);
+    double h = op().explicit_stable_dt(s.uw_, coef_e.segregation_rate(), cfl, {}, slab()->ghost(), slab()->columns());
+    MPI_Allreduce(MPI_IN_PLACE, &h, 1, MPI_DOUBLE, MPI_MIN, slab()->comm());
+    return h;
+  }
   ~Impl() {
     if (mem) ARKStepFree(&mem);
     if (ls) SUNLinSolFree(ls);
@@ -59,18 +92,29 @@ struct ImexIntegrator::Impl {
     for (size_t j = 0; j < rate.size(); ++j) rate[j] *= w[j];
   }
 
-  /// Copy an N_Vector into `dst`; false (and a reason) if it holds a non-finite value.
+  /// Copy an N_Vector into `dst` (distributed: the extended grid, ghost columns from the
+  /// neighbours); false on every rank (and a reason) if some rank holds a non-finite value.
   bool load(N_Vector v, std::vector<double>& dst, double t) {
     const double* p = N_VGetArrayPointer(v);
-    dst.assign(p, p + self->pb_.grid.size());
-    for (size_t j = 0; j < dst.size(); ++j)
-      if (!std::isfinite(dst[j])) {
+    const size_t n = slab() ? slab()->owned_cells() : self->pb_.grid.size();
+    const int nx = slab() ? slab()->columns() : self->pb_.grid.nx, i0 = slab() ? slab()->first() : 0;
+    bool finite = true;
+    for (size_t j = 0; j < n && finite; ++j)
+      if (!std::isfinite(p[j])) {
         std::ostringstream os;
-        os << "non-finite concentration " << dst[j] << " in cell (i = " << j % self->pb_.grid.nx
-           << ", k = " << j / self->pb_.grid.nx << ") at t = " << t << " s";
+        os << "non-finite concentration " << p[j] << " in cell (i = " << i0 + static_cast<long>(j % nx)
+           << ", k = " << j / nx << ") at t = " << t << " s";
         reason = os.str();
-        return false;
+        finite = false;
       }
+    if (!on_all_ranks(finite)) {
+      if (finite) reason = "non-finite concentration on another rank at t = " + std::to_string(t) + " s";
+      return false;
+    }
+    if (slab())
+      slab()->extend(p, slab()->grid().nz, dst);
+    else
+      dst.assign(p, p + n);
     return true;
   }
 
@@ -85,24 +129,26 @@ struct ImexIntegrator::Impl {
         im->velocity_valid = true;
       }
       s.pb_.coefficients(im->ce, t, im->coef_e);
-      s.op_.explicit_rhs(im->ce, s.uw_, im->coef_e.ws, im->out);
+      im->op().explicit_rhs(im->ce, s.uw_, im->coef_e.ws, im->out);
       if (s.pb_.source) {
         im->src.assign(im->out.size(), 0.0);
         s.pb_.source(t, im->src);
         for (size_t j = 0; j < im->out.size(); ++j) im->out[j] += im->src[j];
       }
       im->weigh(im->out);
-      for (size_t j = 0; j < im->out.size(); ++j)
-        if (!std::isfinite(im->out[j])) {
+      im->store(im->out, ydot);
+      const double* rate = N_VGetArrayPointer(ydot);
+      bool finite = true;
+      for (long j = 0; j < im->n_local && finite; ++j)
+        if (!std::isfinite(rate[j])) {
           // A finite c with a non-finite rate: the velocity or the coefficients are broken;
           // smaller steps cannot cure that, so the failure is unrecoverable.
           std::ostringstream os;
           os << "non-finite explicit rate (velocity or segregation coefficient) in cell " << j << " at t = " << t << " s";
           im->reason = os.str();
-          return -1;
+          finite = false;
         }
-      std::copy(im->out.begin(), im->out.end(), N_VGetArrayPointer(ydot));
-      return 0;
+      return im->on_all_ranks(finite) ? 0 : -1;
     } catch (...) {
       im->error = std::current_exception();
       return -1;
@@ -115,9 +161,9 @@ struct ImexIntegrator::Impl {
     try {
       if (!im->load(yv, im->ci, t)) return 1;
       s.pb_.coefficients(im->ci, t, im->coef_i);
-      s.op_.diffusion_rhs(im->ci, im->coef_i.Dx, im->coef_i.Dz, im->out);
+      im->op().diffusion_rhs(im->ci, im->coef_i.Dx, im->coef_i.Dz, im->out);
       im->weigh(im->out);
-      std::copy(im->out.begin(), im->out.end(), N_VGetArrayPointer(ydot));
+      im->store(im->out, ydot);
       return 0;
     } catch (...) {
       im->error = std::current_exception();
@@ -133,7 +179,7 @@ struct ImexIntegrator::Impl {
       *hstab = std::numeric_limits<double>::max();
       return 0;
     }
-    const double h = s.op_.explicit_stable_dt(s.uw_, im->coef_e.segregation_rate(), 1.0, s.pb_.rate_weight);
+    const double h = im->stable_dt(1.0);
     *hstab = std::isfinite(h) ? h : std::numeric_limits<double>::max();
     if (s.opt_.cfl * h < s.opt_.min_dt) {
       std::ostringstream os;
@@ -173,6 +219,13 @@ static void check_flag(int flag, const char* call) {
 
 ImexIntegrator::ImexIntegrator(TransportProblem problem, ImexOptions options)
     : pb_(std::move(problem)), opt_(options), op_(pb_.grid, pb_.limiter), uw_(pb_.grid) {
+  if (pb_.slab) {
+    if (pb_.source || !pb_.rate_weight.empty())
+      throw std::logic_error("ImexIntegrator: the distributed transport has no source and no rate weight");
+    if (pb_.slab->grid().nx != pb_.grid.nx || pb_.slab->grid().nz != pb_.grid.nz)
+      throw std::logic_error("ImexIntegrator: the slab is not of the problem's grid");
+    slab_op_.emplace(pb_.slab->extended_grid(), pb_.limiter);
+  }
   if (!pb_.coefficients) throw std::logic_error("ImexIntegrator: TransportProblem.coefficients is required");
   if (!(opt_.rtol > 0.0) || !(opt_.atol > 0.0)) throw InputError("continuum.rtol and continuum.atol must be > 0");
   if (!(opt_.min_dt > 0.0) || !(opt_.max_dt >= opt_.min_dt))
@@ -197,12 +250,22 @@ void ImexIntegrator::initialize(double t0, const std::vector<double>& c0) {
   impl_ = std::make_unique<Impl>(this);
   Impl& im = *impl_;
   t_ = t0;
-  c_ = c0;
-  uw_ = FaceVelocity(pb_.grid);
   check_flag(SUNContext_Create(nullptr, &im.ctx), "SUNContext_Create");
-  const sunindextype n = static_cast<sunindextype>(pb_.grid.size());
-  im.y = N_VNew_Serial(n, im.ctx);
-  if (!im.y) throw std::runtime_error("N_VNew_Serial failed");
+  if (pb_.slab) {
+    const ColumnSlab& sl = *pb_.slab;
+    c_.resize(sl.owned_cells());
+    sl.scatter_from_whole(c0, pb_.grid.nz, c_.data());
+    uw_ = FaceVelocity(sl.extended_grid());
+    im.y = N_VNew_Parallel(sl.comm(), static_cast<sunindextype>(c_.size()), static_cast<sunindextype>(pb_.grid.size()),
+                           im.ctx);
+    if (!im.y) throw std::runtime_error("N_VNew_Parallel failed");
+  } else {
+    c_ = c0;
+    uw_ = FaceVelocity(pb_.grid);
+    im.y = N_VNew_Serial(static_cast<sunindextype>(pb_.grid.size()), im.ctx);
+    if (!im.y) throw std::runtime_error("N_VNew_Serial failed");
+  }
+  im.n_local = static_cast<long>(c_.size());
   std::copy(c_.begin(), c_.end(), N_VGetArrayPointer(im.y));
 
   im.mem = ARKStepCreate(Impl::fe, pb_.diffusion ? Impl::fi : nullptr, t0, im.y, im.ctx);
@@ -241,13 +304,18 @@ void ImexIntegrator::initialize(double t0, const std::vector<double>& c0) {
     check_flag(ARKStepSetStabilityFn(im.mem, Impl::estab, &im), "ARKStepSetStabilityFn");
     check_flag(ARKStepSetCFLFraction(im.mem, opt_.cfl), "ARKStepSetCFLFraction");
     // First step: within the CFL limit of the initial state (ARKODE's estimate is error-based only).
-    pb_.coefficients(c_, t0, im.coef_e);
+    const std::vector<double>* cw = &c_;
+    if (pb_.slab) {
+      pb_.slab->extend(c_.data(), pb_.grid.nz, im.ce);
+      cw = &im.ce;
+    }
+    pb_.coefficients(*cw, t0, im.coef_e);
     if (pb_.velocity) {
-      pb_.velocity(c_, t0, uw_);
+      pb_.velocity(*cw, t0, uw_);
       ++im.velocity_evals;
       im.velocity_valid = true;
     }
-    double h0 = std::min(opt_.max_dt, op_.explicit_stable_dt(uw_, im.coef_e.segregation_rate(), opt_.cfl, pb_.rate_weight));
+    double h0 = std::min(opt_.max_dt, im.stable_dt(opt_.cfl));
     if (opt_.initial_dt > 0.0) h0 = std::min(h0, opt_.initial_dt);
     if (std::isfinite(h0) && (opt_.initial_dt > 0.0 || h0 < opt_.max_dt))
       check_flag(ARKStepSetInitStep(im.mem, std::max(h0, opt_.min_dt)), "ARKStepSetInitStep");
@@ -315,13 +383,28 @@ void ImexIntegrator::advance(double t_out) {
     // Lagged coupling: the velocity of the accepted state is used during the next step.
     if (pb_.velocity && opt_.coupling == VelocityCoupling::per_step) {
       const double* p = N_VGetArrayPointer(im.y);
-      std::vector<double> c(p, p + pb_.grid.size());
+      std::vector<double> c;
+      if (pb_.slab)
+        pb_.slab->extend(p, pb_.grid.nz, c);
+      else
+        c.assign(p, p + pb_.grid.size());
       pb_.velocity(c, t_, uw_);
       ++im.velocity_evals;
     }
   }
   const double* p = N_VGetArrayPointer(im.y);
-  c_.assign(p, p + pb_.grid.size());
+  c_.assign(p, p + im.n_local);
+}
+
+std::vector<double> ImexIntegrator::whole_state() const {
+  if (!pb_.slab) return c_;
+  std::vector<double> whole;
+  pb_.slab->gather(c_.data(), pb_.grid.nz, whole);
+  return whole;
+}
+
+long ImexIntegrator::local_length() const {
+  return impl_ ? impl_->n_local : 0L;
 }
 
 IntegratorStats ImexIntegrator::stats() const {

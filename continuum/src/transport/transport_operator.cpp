@@ -83,12 +83,14 @@ void TransportOperator::diffusion_rhs(const std::vector<double>& c, const std::v
 }
 
 double TransportOperator::explicit_stable_dt(const FaceVelocity& uw, const std::vector<double>& ws, double cfl,
-                                             const std::vector<double>& weight) const {
+                                             const std::vector<double>& weight, int first_column,
+                                             int columns) const {
   const int nx = g_.nx, nz = g_.nz;
+  const int i_end = columns < 0 ? nx : first_column + columns;
   const double idx = 1.0 / g_.dx(), idz = 1.0 / g_.dz();
   double rate = 0.0;
   for (int k = 0; k < nz; ++k)
-    for (int i = 0; i < nx; ++i) {
+    for (int i = first_column; i < i_end; ++i) {
       const size_t fb = i + static_cast<size_t>(nx) * k, ft = fb + nx;
       double r = 0.0;
       if (nx > 1 && !uw.u.empty()) r += std::max(std::fabs(uw.U(i, k)), std::fabs(uw.U(xp(i), k))) * idx;

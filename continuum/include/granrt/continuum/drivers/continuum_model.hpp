@@ -11,6 +11,9 @@
 //   flow        the transverse Stokes flow u(c) (stokes/transverse_flow.hpp)
 //   problem     the TransportProblem handed to ImexIntegrator: closures + flow
 //   imex        ImexOptions from [continuum] (rtol, atol, steps, coupling)
+//   slab        distributed transport only: this rank's x-slab of columns (transport/column_slab.hpp);
+//               the problem's closures and flow then work on the slab's extended grid, with a
+//               column base flow of their own on it, and the Stokes grid is split in the same slabs
 // Cost: building it is O(nx nz) plus the Stokes solver's set-up; the solves happen in the integrator.
 // Use: ContinuumModel m(c, petsc_args); ImexIntegrator integ(m.problem, m.imex); integ.initialize(t0, c0);
 #include <memory>
@@ -31,8 +34,14 @@ class ContinuumModel {
  public:
   /// always_base: build the base flow even if no closure needs it; comm: the communicator of the
   /// Stokes solve (stokes/transverse_flow.hpp). Throws InputError.
+  /// distribute_transport (with comm over P > 1 ranks; see transport_distributable): the transport
+  /// distributed over the ranks of comm too.
   ContinuumModel(const Case& c, const std::vector<std::string>& petsc_args, bool always_base = false,
-                 MPI_Comm comm = MPI_COMM_SELF);
+                 MPI_Comm comm = MPI_COMM_SELF, bool distribute_transport = false);
+  /// Whether the transport of case c can be split over `ranks` ranks: the base flow is a column
+  /// one (each column from its own concentration; the full 2D base flow is a global solve) and
+  /// every rank gets at least the two columns of the ghost reach. Empty: yes; else why not.
+  static std::string transport_not_distributable(const Case& c, int ranks);
   ContinuumModel(const ContinuumModel&) = delete;  // the problem's callbacks point into this object
   ContinuumModel& operator=(const ContinuumModel&) = delete;
 
@@ -45,9 +54,18 @@ class ContinuumModel {
   /// Null unless need_base or always_base.
   const std::shared_ptr<const BaseFlow> base;
   const ImexOptions imex;
+  /// Null unless the transport is distributed.
+  const std::shared_ptr<const ColumnSlab> slab;
+  /// Distributed transport with a base flow: the column base flow on the slab's extended grid.
+  const std::shared_ptr<const BaseFlow> slab_base;
+  /// The closures of the whole grid (diagnostics at output times; the problem's own when not
+  /// distributed).
   std::shared_ptr<ClosureCoefficients> closures;
   TransverseFlow flow;
   TransportProblem problem;
+
+ private:
+  std::shared_ptr<ClosureCoefficients> slab_closures_;  // the problem's closures when distributed
 };
 
 }  // namespace granrt::continuum

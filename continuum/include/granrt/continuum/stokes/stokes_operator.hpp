@@ -54,20 +54,30 @@ struct StokesPins {
 class StokesOperator {
  public:
   /// with_preconditioning_matrix: also keep the decoupled matrix (see preconditioning_matrix()).
+  /// columns_per_rank (one entry per rank of comm): split the grid in x-slabs of these widths, one
+  /// rank in z (the transport's slabs, transport/column_slab.hpp); empty: PETSc decides.
   StokesOperator(const StaggeredGrid& grid, WallBc bottom, WallBc top, StokesPins pins, MPI_Comm comm,
-                 bool with_preconditioning_matrix = false);
+                 bool with_preconditioning_matrix = false, const std::vector<int>& columns_per_rank = {});
 
   /// Assemble the matrix (and the preconditioning matrix, if kept) for cell-centre viscosity eta
-  /// (grid.cells(), every rank holds all of it).
-  /// Throws RunError if eta has the wrong size or a value that is not finite and positive.
+  /// (grid.cells(); a rank reads only its own columns and one column each side, the scale of the
+  /// pressure unknowns is reduced over the ranks).
+  /// Throws RunError (on every rank) if eta has the wrong size or a value read that is not finite
+  /// and positive.
   void assemble(const std::vector<double>& eta_centre, VertexViscosityMean mean);
 
   /// Right-hand side from f_x on x-faces and f_z on z-faces (full arrays on every rank).
   /// Returns the mean f_x that was removed (non-zero only with the translation null space).
   double build_rhs(const std::vector<double>& fx_xface, const std::vector<double>& fz_zface, Vec rhs) const;
 
-  /// Copy a solution vector into (u, w, p) on every rank, undoing the pressure scaling.
-  void extract(Vec solution, std::vector<double>& u, std::vector<double>& w, std::vector<double>& p) const;
+  /// Copy a solution vector into (u, w, p), undoing the pressure scaling: on every rank the whole
+  /// fields (replicate), or only this rank's own columns (the other entries are left as they are).
+  void extract(Vec solution, std::vector<double>& u, std::vector<double>& w, std::vector<double>& p,
+               bool replicate = true) const;
+  /// This rank's columns of the grid: [first_column(), first_column() + owned_columns()).
+  int first_column() const { return x0_; }
+  int owned_columns() const { return mx_; }
+  int owned_rows() const { return mz_; }
 
   /// Diagonal of the Schur-complement preconditioner in the ordering of pressure_is():
   /// -K^2 / (2 eta_c), the lumped viscosity-scaled pressure mass matrix (for constant eta the
@@ -104,6 +114,7 @@ class StokesOperator {
   petsc::Handle<IS, ISDestroy> is_v_, is_p_;
   std::vector<double> eta_c_;  // last assembled viscosity (for the Schur preconditioner)
   double K_cont_ = 1.0, K_bound_ = 1.0;
+  int x0_ = 0, mx_ = 0, z0_ = 0, mz_ = 0;  // this rank's corner and extent on the DMStag
 };
 
 }  // namespace granrt::continuum

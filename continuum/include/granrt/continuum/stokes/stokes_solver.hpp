@@ -66,6 +66,9 @@ struct StokesSolverOptions {
   /// cells, and the iterative solve is 2.5x cheaper at 128^2, 4x at 256^2 (docs/verification-stokes.md).
   std::size_t auto_direct_max_cells = 64 * 32;
   MPI_Comm comm = MPI_COMM_SELF;  ///< communicator of the solve (fields are replicated on every rank)
+  /// Split of the grid over the ranks of comm: x-slabs of these widths, one rank in z (the
+  /// distributed transport's slabs, transport/column_slab.hpp). Empty: PETSc decides.
+  std::vector<int> columns_per_rank;
   /// iterative: start each solve from the previous solution (the convergence test stays relative to
   /// ||b||, so the accuracy of the result is unchanged; only the iteration count drops).
   bool warm_start = true;
@@ -100,6 +103,17 @@ class StokesSolver {
   /// Buoyancy-driven flow: eta and buoyancy (force density along z) at cell centres.
   StokesFlow solve(const std::vector<double>& eta_centre, const std::vector<double>& buoyancy_centre);
   void solve(const std::vector<double>& eta_centre, const std::vector<double>& buoyancy_centre, StokesFlow& out);
+
+  /// The same solve with distributed fields: each rank passes eta on its own columns and one column
+  /// each side and the buoyancy on its own columns (arrays of the whole grid, the other entries
+  /// are not read) and gets u, w, p on its own columns (the other entries of `out` are left as they
+  /// are). No field is gathered; the means removed (p, and u with free slip on both walls) are
+  /// reduced over the ranks.
+  void solve_owned_columns(const std::vector<double>& eta_centre, const std::vector<double>& buoyancy_centre,
+                           StokesFlow& out);
+  /// This rank's columns of the split: [first_column(), first_column() + owned_columns()).
+  int first_column() const;
+  int owned_columns() const;
 
   /// General forcing: f_x on x-faces (grid.x_faces()), f_z on z-faces (grid.z_faces(); wall values ignored).
   StokesFlow solve_with_face_forces(const std::vector<double>& eta_centre, const std::vector<double>& fx_xface,

@@ -7,6 +7,13 @@
 //   3. viscosity: eta_t = factor * eta_secant (model.viscosity = "mu_I"), or a constant
 //   4. Stokes solve (StokesSolver, PETSc DMStag)      -> (u, w) on the MAC faces
 //
+// Distributed (a ColumnSlab given, `mpirun -n P granrt continuum`): solve_slab takes c on the rank's
+// extended grid (its columns with ghost columns, transport/column_slab.hpp), computes the base flow,
+// rho and eta of those columns only (the mean density is a sum over the ranks), solves with the
+// Stokes grid split in the same slabs and returns the face velocities of the extended grid, ghost
+// faces from the neighbours: no field is gathered. solve() still takes and returns the whole
+// fields (output times).
+//
 // Density: model.density = "calibrated": rho = phi(c) (rho_s (1 - c) + rho_l c);
 //          "linear": rho = density_small (1 - c) + density_large c (bulk densities).
 #include <memory>
@@ -15,6 +22,7 @@
 #include "granrt/case.hpp"
 #include "granrt/continuum/base_flow/base_flow.hpp"
 #include "granrt/continuum/closures/calibration_file.hpp"
+#include "granrt/continuum/transport/column_slab.hpp"
 #include "granrt/continuum/transport/face_velocity.hpp"
 #include "granrt/continuum/closures/material.hpp"
 #include "granrt/continuum/stokes/stokes_solver.hpp"
@@ -32,15 +40,21 @@ class TransverseFlow {
  public:
   /// comm: the communicator of the Stokes solve (MPI_COMM_SELF: one process; the world of a
   /// distributed `granrt continuum`: the solve spread over its ranks, the flow replicated on each).
+  /// slab (and slab_base, the column base flow on the slab's extended grid when base is set): the
+  /// Stokes grid split in the slab's columns over the slab's communicator, solve_slab available.
   TransverseFlow(const Case& c, const CalibrationFile& cal, const diag::Grid& g, std::shared_ptr<const BaseFlow> base,
-                 const std::vector<std::string>& petsc_args, MPI_Comm comm = MPI_COMM_SELF);
+                 const std::vector<std::string>& petsc_args, MPI_Comm comm = MPI_COMM_SELF,
+                 std::shared_ptr<const ColumnSlab> slab = nullptr, std::shared_ptr<const BaseFlow> slab_base = nullptr);
 
   /// Solve for the velocity of concentration c; fills uw (faces) and keeps the last flow.
   void solve(const std::vector<double>& c, FaceVelocity& uw);
+  /// Distributed: c on the slab's extended grid -> uw on the extended grid. Collective.
+  void solve_slab(const std::vector<double>& c_extended, FaceVelocity& uw_extended);
   /// Drop the Stokes solver's warm start and kept preconditioner (restart points: see StokesSolver::reset).
   void reset() {
     stokes_->reset();
     last_c_.clear();
+    last_slab_c_.clear();
   }
 
   /// Bulk density rho(c) per cell (kg/m^3).
@@ -66,6 +80,10 @@ class TransverseFlow {
   std::unique_ptr<StokesSolver> stokes_;
   std::vector<double> eta_, rho_, buoyancy_;
   std::vector<double> last_c_;  // concentration of the last solve (empty: none)
+  std::shared_ptr<const ColumnSlab> slab_;
+  std::shared_ptr<const BaseFlow> slab_base_;
+  std::vector<double> last_slab_c_, slab_rho_;  // owned concentration of the last solve_slab; scratch
+  BaseFlowState slab_state_;
   BaseFlowState base_state_;
   StokesFlow flow_;
   TransverseFlowStats stats_;

@@ -12,6 +12,14 @@
 // With a per-cell rate weight omega > 0 (J ~ diag(omega) L, transport/imex_integrator.hpp) each row of
 // L_x and L_z is scaled by omega of its cell: the factors stay M-matrices (rows diagonally
 // dominant), no longer symmetric.
+//
+// Column window (the distributed transport, transport/column_slab.hpp): a rank preconditions only
+// its own columns [first, first + columns) of a grid that holds them (its extended grid). The
+// z-lines are whole columns, so they stay exact; the x-lines are cut at the rank boundaries: each
+// rank solves its part of the row with the coupling to the neighbouring rank's cells dropped (the
+// diagonal keeps both faces' D, so the block stays a non-singular M-matrix). That is block Jacobi
+// across ranks on the x-part: cheap and communication-free, at the price of a few more GMRES
+// iterations (the Krylov solve and its tolerance, hence the result, are those of the serial run).
 #include <vector>
 
 #include "granrt/diagnostics/field.hpp"
@@ -20,15 +28,21 @@ namespace granrt::continuum {
 
 class DiffusionPreconditioner {
  public:
+  /// All columns of g, periodic x-lines.
   explicit DiffusionPreconditioner(const diag::Grid& g);
+  /// Only columns [first, first + columns) of g, x-lines cut at the window's ends (block Jacobi).
+  DiffusionPreconditioner(const diag::Grid& g, int first, int columns);
   /// Freeze the face diffusivities (m^2/s; layout of TransportCoefficients) and the per-cell
   /// rate weight (empty = 1).
   void setup(const std::vector<double>& Dx, const std::vector<double>& Dz, const std::vector<double>& weight = {});
-  /// x = P^{-1} r for the step-size factor gamma (s); x and r may alias.
+  /// x = P^{-1} r for the step-size factor gamma (s); x and r may alias. r and x hold the window's
+  /// cells, index (i - first) + columns k (the whole grid: i + nx k).
   void solve(const double* r, double* x, double gamma) const;
 
  private:
   diag::Grid g_;
+  int first_ = 0, columns_ = 0;
+  bool periodic_x_ = true;  // the window is the whole periodic row
   std::vector<double> Dx_, Dz_, weight_;
   mutable std::vector<double> a_, b_, cc_, d_, tmp_, u_, y_;
 };

@@ -47,12 +47,27 @@
 //   per_step: once per accepted step, at its end (and at the start), the velocity is
 //     frozen during the next step (lagged coupling, first order in time, one Stokes solve
 //     per step). The velocity is only evaluated at c values that were accepted.
+//
+// Distributed transport (TransportProblem::slab set, `mpirun -n P granrt continuum`): each rank owns
+// an x-slab of cell columns (transport/column_slab.hpp) and the state is a SUNDIALS parallel N_Vector
+// of the owned cells (index (i - first) + columns k), so ARKODE's norms, the GMRES dot products and
+// the step-size decisions are reductions over all ranks and every rank takes the same steps. Each
+// callback works on the rank's extended grid: the owned columns with two ghost columns each side,
+// exchanged with the neighbouring ranks before every evaluation; the coefficient and velocity
+// callbacks then receive c on that extended grid and fill coefficients and face velocities on it
+// (ghost faces included: the MUSCL fluxes of the owned cells read them). The CFL bound is the
+// minimum over the ranks of the bound of their owned cells. The diffusion preconditioner keeps its
+// z-lines whole and cuts its x-lines at the rank boundaries (block Jacobi,
+// transport/diffusion_preconditioner.hpp): only the GMRES iteration count changes, not the
+// tolerance the stages are solved to. No source and no rate weight in this mode.
 #include <exception>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "granrt/continuum/transport/column_slab.hpp"
 #include "granrt/continuum/transport/face_velocity.hpp"
 #include "granrt/continuum/transport/transport_coefficients.hpp"
 #include "granrt/continuum/transport/transport_operator.hpp"
@@ -96,6 +111,9 @@ struct TransportProblem {
   SourceFn source;                       ///< empty: no source (manufactured solutions only)
   /// Per-cell rate weight omega > 0 (cells; empty: 1): dc/dtau = omega (f_E + f_I), see above.
   std::vector<double> rate_weight;
+  /// Set: the transport distributed over the slab's ranks (see above); the callbacks then see the
+  /// rank's extended grid. Null: one process holds the whole grid.
+  std::shared_ptr<const ColumnSlab> slab;
 };
 
 struct IntegratorStats {
@@ -112,15 +130,22 @@ class ImexIntegrator {
   ImexIntegrator(const ImexIntegrator&) = delete;
   ImexIntegrator& operator=(const ImexIntegrator&) = delete;
 
-  /// Start at t0 from c0 (cells, index i + nx k). InputError for a wrong size or non-finite value.
+  /// Start at t0 from c0 (cells, index i + nx k: the whole grid, also when distributed).
+  /// InputError for a wrong size or non-finite value.
   void initialize(double t0, const std::vector<double>& c0);
   /// Integrate to t_out exactly (stop time, no interpolation). Throws RunError with the time
   /// and the reason on failure (step below min_dt, solver failure, NaN, callback error).
   void advance(double t_out);
 
   double time() const { return t_; }
+  /// The state this process holds: the whole grid, or its slab's owned cells when distributed.
   const std::vector<double>& state() const { return c_; }
-  /// Velocity last given to the explicit RHS (m/s).
+  /// The whole field (index i + nx k) on every rank: gathered from the slabs when distributed
+  /// (collective; for output and checkpoint times), else state().
+  std::vector<double> whole_state() const;
+  /// Length of this process's part of the ARKODE state vector (the owned cells when distributed).
+  long local_length() const;
+  /// Velocity last given to the explicit RHS (m/s); on the extended grid when distributed.
   const FaceVelocity& velocity() const { return uw_; }
   IntegratorStats stats() const;
   const TransportOperator& transport() const { return op_; }
@@ -131,6 +156,7 @@ class ImexIntegrator {
   TransportProblem pb_;
   ImexOptions opt_;
   TransportOperator op_;
+  std::optional<TransportOperator> slab_op_;  // on the slab's extended grid when distributed
   std::unique_ptr<Impl> impl_;
   double t_ = 0.0;
   std::vector<double> c_;

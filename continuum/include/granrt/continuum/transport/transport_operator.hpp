@@ -61,8 +61,10 @@ class TransportOperator {
   /// bound limit, smaller values leave a margin. +inf with no motion.
   /// ws: the per-face segregation rate bound (TransportCoefficients::segregation_rate()).
   /// weight: per-cell rate weight omega (cells; empty = 1), the step is then in tau units.
+  /// Columns [first_column, first_column + columns) only (columns < 0: all): a rank's own columns
+  /// of its extended grid (transport/column_slab.hpp), the bound over all ranks being the minimum.
   double explicit_stable_dt(const FaceVelocity& uw, const std::vector<double>& ws, double cfl = 0.5,
-                            const std::vector<double>& weight = {}) const;
+                            const std::vector<double>& weight = {}, int first_column = 0, int columns = -1) const;
 
   /// Segregation face flux (m/s) for w_s and the reconstructed states c- (below) and c+ (above).
   static double segregation_flux(double ws, double c_minus, double c_plus) {

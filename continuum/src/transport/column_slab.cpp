@@ -1,0 +1,109 @@
+// The x-slab of cell columns of one rank and its ghost-column exchange (see transport/column_slab.hpp).
+#include "granrt/continuum/transport/column_slab.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "granrt/errors.hpp"
+
+namespace granrt::continuum {
+
+namespace {
+void check_mpi(int rc, const char* call) {
+  if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI call ") + call + " failed");
+}
+}  // namespace
+
+ColumnSlab::ColumnSlab(const diag::Grid& g, MPI_Comm comm, int ghost) : grid_(g), comm_(comm), ghost_(ghost) {
+  MPI_Comm_rank(comm, &rank_);
+  MPI_Comm_size(comm, &size_);
+  if (g.nx < ghost * size_)
+    throw InputError("continuum.nx = " + std::to_string(g.nx) + " columns over " + std::to_string(size_) +
+                     " ranks: the distributed transport needs at least " + std::to_string(ghost) +
+                     " columns per rank");
+  per_rank_.resize(size_);
+  first_per_rank_.resize(size_);
+  int first = 0;
+  for (int r = 0; r < size_; ++r) {
+    per_rank_[r] = g.nx / size_ + (r < g.nx % size_ ? 1 : 0);
+    first_per_rank_[r] = first;
+    first += per_rank_[r];
+  }
+  first_ = first_per_rank_[rank_];
+  columns_ = per_rank_[rank_];
+  ext_.nx = columns_ + 2 * ghost_;
+  ext_.nz = g.nz;
+  ext_.W = g.dx() * ext_.nx;
+  ext_.H = g.H;
+}
+
+void ColumnSlab::extend(const double* owned, int rows, std::vector<double>& extended) const {
+  const int nxe = ext_.nx;
+  extended.resize(static_cast<size_t>(nxe) * rows);
+  for (int k = 0; k < rows; ++k)
+    for (int c = 0; c < columns_; ++c)
+      extended[static_cast<size_t>(c + ghost_) + static_cast<size_t>(nxe) * k] =
+          owned[static_cast<size_t>(c) + static_cast<size_t>(columns_) * k];
+  fill_ghosts(extended, rows);
+}
+
+void ColumnSlab::fill_ghosts(std::vector<double>& extended, int rows) const {
+  const int nxe = ext_.nx, g = ghost_;
+  const size_t n = static_cast<size_t>(g) * rows;
+  std::vector<double> to_left(n), to_right(n), from_left(n), from_right(n);
+  auto at = [&](int col, int k) -> double& { return extended[static_cast<size_t>(col) + static_cast<size_t>(nxe) * k]; };
+  for (int k = 0; k < rows; ++k)
+    for (int c = 0; c < g; ++c) {
+      to_left[c + static_cast<size_t>(g) * k] = at(g + c, k);                  // my first owned columns
+      to_right[c + static_cast<size_t>(g) * k] = at(g + columns_ - g + c, k);  // my last owned columns
+    }
+  const int left = (rank_ + size_ - 1) % size_, right = (rank_ + 1) % size_;
+  const int count = static_cast<int>(n);
+  // Two tags: with two ranks the left and the right neighbour are the same process.
+  check_mpi(MPI_Sendrecv(to_left.data(), count, MPI_DOUBLE, left, 1, from_right.data(), count, MPI_DOUBLE, right, 1,
+                         comm_, MPI_STATUS_IGNORE),
+            "MPI_Sendrecv(ghost columns to the left)");
+  check_mpi(MPI_Sendrecv(to_right.data(), count, MPI_DOUBLE, right, 2, from_left.data(), count, MPI_DOUBLE, left, 2,
+                         comm_, MPI_STATUS_IGNORE),
+            "MPI_Sendrecv(ghost columns to the right)");
+  for (int k = 0; k < rows; ++k)
+    for (int c = 0; c < g; ++c) {
+      at(c, k) = from_left[c + static_cast<size_t>(g) * k];
+      at(g + columns_ + c, k) = from_right[c + static_cast<size_t>(g) * k];
+    }
+}
+
+void ColumnSlab::restrict_to_owned(const std::vector<double>& extended, int rows, double* owned) const {
+  const int nxe = ext_.nx;
+  for (int k = 0; k < rows; ++k)
+    for (int c = 0; c < columns_; ++c)
+      owned[static_cast<size_t>(c) + static_cast<size_t>(columns_) * k] =
+          extended[static_cast<size_t>(c + ghost_) + static_cast<size_t>(nxe) * k];
+}
+
+void ColumnSlab::gather(const double* owned, int rows, std::vector<double>& whole) const {
+  std::vector<int> counts(size_), displs(size_);
+  for (int r = 0; r < size_; ++r) {
+    counts[r] = per_rank_[r] * rows;
+    displs[r] = first_per_rank_[r] * rows;
+  }
+  std::vector<double> packed(static_cast<size_t>(grid_.nx) * rows);
+  check_mpi(MPI_Allgatherv(owned, counts[rank_], MPI_DOUBLE, packed.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                           comm_),
+            "MPI_Allgatherv(slabs)");
+  whole.resize(packed.size());
+  for (int r = 0; r < size_; ++r)
+    for (int k = 0; k < rows; ++k)
+      for (int c = 0; c < per_rank_[r]; ++c)
+        whole[static_cast<size_t>(first_per_rank_[r] + c) + static_cast<size_t>(grid_.nx) * k] =
+            packed[static_cast<size_t>(displs[r]) + c + static_cast<size_t>(per_rank_[r]) * k];
+}
+
+void ColumnSlab::scatter_from_whole(const std::vector<double>& whole, int rows, double* owned) const {
+  for (int k = 0; k < rows; ++k)
+    for (int c = 0; c < columns_; ++c)
+      owned[static_cast<size_t>(c) + static_cast<size_t>(columns_) * k] =
+          whole[static_cast<size_t>(first_ + c) + static_cast<size_t>(grid_.nx) * k];
+}
+
+}  // namespace granrt::continuum
