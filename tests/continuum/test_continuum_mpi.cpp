@@ -1,8 +1,9 @@
-// `mpirun -n 2 granrt continuum` (drivers/continuum_run.hpp): one run with its Stokes solve
-// distributed over the two ranks, everything else replicated, rank 0 writing. It must give the
-// serial run's results to the Stokes solver's tolerance (the direct MUMPS solve to round-off,
-// the iterative fieldsplit + BoomerAMG one to its Krylov tolerance), write one run directory,
-// restart on another number of ranks, and refuse more ranks than cell columns (exit 2).
+// `mpirun -n 2 granrt continuum` (drivers/continuum_run.hpp): one run with its Stokes solve and its
+// transport distributed over the ranks in x-slabs of columns (transport/column_slab.hpp), the
+// diagnostics on the whole field gathered at outputs, rank 0 writing. It must give the serial run's
+// results to the solvers' tolerances, hold only its slab's cells in each rank's transport state,
+// write one run directory, restart on another number of ranks, and refuse more ranks than cell
+// columns (exit 2).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -10,9 +11,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <string>
+#include <vector>
 
+#include "../common/test_support.hpp"
 #include "granrt/h5_file.hpp"
 #include "granrt/timeseries.hpp"
 
@@ -49,6 +53,8 @@ std::string slurp(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+testsupport::MiniJson summary(const fs::path& run) { return testsupport::MiniJson::parse(slurp(run / "summary.json")); }
+
 // Max over rows of |a - b| / max(|a|, floor) of the named columns.
 double max_relative_difference(const granrt::TimeSeries& a, const granrt::TimeSeries& b, const std::string& name) {
   double d = 0;
@@ -57,6 +63,20 @@ double max_relative_difference(const granrt::TimeSeries& a, const granrt::TimeSe
     d = std::max(d, std::fabs(x - y) / std::max(std::fabs(x), 1e-12));
   }
   return d;
+}
+
+// What summary.json says of the transport: distributed or not, and the cells each rank's ARKODE state held.
+void expect_transport(const testsupport::MiniJson& s, bool distributed, const std::vector<double>& cells_per_rank) {
+  EXPECT_EQ(s.at("transport.distributed").b, distributed);
+  const auto& cells = s.at("transport.cells_per_rank").arr;
+  ASSERT_EQ(cells.size(), cells_per_rank.size());
+  for (size_t r = 0; r < cells.size(); ++r) EXPECT_EQ(cells[r].num, cells_per_rank[r]) << "rank " << r;
+}
+
+// A short run on nx x 16 cells to t_end, one output per second.
+std::string short_run(int nx, int t_end, const std::string& more) {
+  return " --set continuum.nx=" + std::to_string(nx) + " --set continuum.nz=16 --set run.t_end=" + std::to_string(t_end) +
+         " --set run.output_interval=1 --set run.progress_interval_s=0 --set run.checkpoint_wall_s=0" + more;
 }
 
 class ContinuumMpi : public ::testing::Test {
@@ -87,15 +107,27 @@ void expect_same_run(const fs::path& serial, const fs::path& parallel, double to
   double d = 0;
   for (size_t i = 0; i < ca.size(); ++i) d = std::max(d, std::fabs(ca[i] - cb[i]));
   EXPECT_LT(d, field_tol);
-  EXPECT_NE(slurp(parallel / "summary.json").find("\"mpi_ranks\": 2"), std::string::npos);
+  // The onset (first time the lateral rms reaches the threshold, interpolated between outputs).
+  const auto sa = summary(serial), sb = summary(parallel);
+  ASSERT_FALSE(sa.at("onset_time_s").is_null());
+  EXPECT_LT(std::fabs(sa.at("onset_time_s").num - sb.at("onset_time_s").num), 1e3 * tol);
+  EXPECT_EQ(sb.at("mpi_ranks").num, 2);
+  EXPECT_TRUE(sb.at("transport.distributed").b);
   EXPECT_NE(slurp(parallel / "log.txt").find("distributed: the Stokes solve over 2 MPI ranks"), std::string::npos);
+  EXPECT_NE(slurp(parallel / "log.txt").find("distributed: the transport over 2 MPI ranks, x-slabs of 16, 16 columns"),
+            std::string::npos);
+  std::cout << "serial vs 2 ranks: max relative difference SI " << max_relative_difference(a, b, "si")
+            << ", lateral rms " << max_relative_difference(a, b, "lateral_rms") << "; onset "
+            << sa.at("onset_time_s").num << " s vs " << sb.at("onset_time_s").num << " s; final c max-norm " << d
+            << "\n";
 }
 
 TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunDirectSolve) {
   ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + kRun + " --out '" + (base / "serial").string() + "'", base / "s.log"), 0);
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + kRun + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
-  // MUMPS on two ranks sums in another order: round-off, amplified a little by the instability.
+  // MUMPS on two ranks sums in another order, and so do the transport's global reductions (norms,
+  // dot products, the mean density): round-off, amplified a little by the instability.
   expect_same_run(base / "serial", base / "two", 1e-9, 1e-9);
   // Rank 1 wrote nothing and printed nothing (quiet output: nothing at all on success).
   EXPECT_EQ(slurp(base / "p.log").find("[continuum]"), std::string::npos);
@@ -110,6 +142,29 @@ TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunIterativeSolve) {
   // the time series, and 2.4e-5 in the max norm of the final c, where the fronts of the rolls
   // (c from 0 to 1 across a few cells) move by that much; bounds 2e-6 and 1e-4.
   expect_same_run(base / "serial", base / "two", 2e-6, 1e-4);
+}
+
+// Each rank's transport holds only its slab: the ARKODE state vector's local length is its share of
+// the columns times nz (33 columns over 2 ranks: 17 and 16), together the whole grid, once.
+TEST_F(ContinuumMpi, EachRankIntegratesOnlyItsSlabOfColumns) {
+  const std::string run = short_run(33, 2, "");
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  expect_transport(summary(base / "two"), true, {17 * 16, 16 * 16});
+  EXPECT_NE(slurp(base / "two/log.txt").find("x-slabs of 17, 16 columns, 2 ghost columns each side"), std::string::npos);
+  // The serial run's summary says nothing of a distribution.
+  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + run + " --out '" + (base / "one").string() + "'", base / "s.log"), 0);
+  EXPECT_FALSE(summary(base / "one").has_path("transport.distributed"));
+}
+
+// A case whose transport cannot be split (the full 2D base flow is one solve over the grid) keeps
+// it replicated under mpirun, and says so.
+TEST_F(ContinuumMpi, FullBaseFlowKeepsTheTransportReplicated) {
+  const std::string run = short_run(32, 1, " --set continuum.base_flow=full");
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  expect_transport(summary(base / "two"), false, {32 * 16, 32 * 16});
+  EXPECT_NE(slurp(base / "two/log.txt").find("replicated transport"), std::string::npos);
 }
 
 TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) {

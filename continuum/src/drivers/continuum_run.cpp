@@ -272,6 +272,7 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   const double t_end = c.real("run.t_end"), dt_out = c.real("run.output_interval");
   Progress progress("continuum", t, t_end, c.real("run.progress_interval_s"), quiet, "steps/s");
   long steps_done = steps_before, integ_steps_base = 0;
+  IntegratorStats earlier;  // of the integrators before the last re-creation (GMRES work, for the log)
   std::vector<double> last_good = c0;
   double last_good_t = t;
   const double fraction = c.real("diagnostics.final_window");
@@ -415,6 +416,8 @@ int run_continuum(const Case& c, const RunOptions& opt) {
         // restarted run does (same state, time and first step, a fresh Stokes solver state), so
         // both are identical.
         flow.reset();
+        earlier.linear_iters += integ->stats().linear_iters;
+        earlier.prec_solves += integ->stats().prec_solves;
         integ = make_integrator(t, last_good, dt_last);
         integ_steps_base = 0;
       }
@@ -487,6 +490,10 @@ int run_continuum(const Case& c, const RunOptions& opt) {
       flux_n && flux_sum[1] != 0 ? Json(-flux_sum[0] / flux_sum[1]) : Json(nullptr);
   add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
   out.finish(s);
+  dir.log("transport: " + std::to_string(steps_done - steps_before) + " steps, " +
+          std::to_string(earlier.linear_iters + integ->stats().linear_iters) + " GMRES iterations and " +
+          std::to_string(earlier.prec_solves + integ->stats().prec_solves) +
+          " preconditioner solves in the implicit stages");
   dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");
   if (!quiet) {
     std::cout << "[continuum] done: " << dir.path() << "/summary.json  (wall " << Progress::format_duration(wall())

@@ -66,26 +66,29 @@ struct StokesSolver::Impl {
   }
 
   /// Decide whether the kept preconditioner is still good for viscosity `eta` (owned_only: each rank
-  /// judges its own columns, and the preconditioner is kept only if every rank would keep it).
+  /// judges its own columns). Over several ranks it is kept only if every rank would keep it: the
+  /// ranks' kept viscosities need not agree outside their own columns (a distributed solve sets only
+  /// those), and the ranks must take the same branch of the collective solve.
   bool can_reuse(const std::vector<double>& eta, bool owned_only) const {
     if ((direct && !direct_reuse) || force_setup || eta_setup.size() != eta.size() ||
         !(opt.reuse_preconditioner_max_change > 0))
       return false;
-    if (!owned_only) {
-      for (std::size_t j = 0; j < eta.size(); ++j)
-        if (std::fabs(eta[j] / eta_setup[j] - 1.0) > opt.reuse_preconditioner_max_change) return false;
-      return true;
-    }
+    const double max_change = opt.reuse_preconditioner_max_change;
     int keep = 1;
-    for (int k = 0; k < grid.nz && keep; ++k)
-      for (int i = op->first_column(); i < op->first_column() + op->owned_columns(); ++i) {
-        const std::size_t j = grid.cell(i, k);
-        if (std::fabs(eta[j] / eta_setup[j] - 1.0) > opt.reuse_preconditioner_max_change) {
-          keep = 0;
-          break;
-        }
-      }
-    MPI_Allreduce(MPI_IN_PLACE, &keep, 1, MPI_INT, MPI_MIN, opt.comm);
+    if (!owned_only) {
+      for (std::size_t j = 0; j < eta.size() && keep; ++j)
+        if (std::fabs(eta[j] / eta_setup[j] - 1.0) > max_change) keep = 0;
+    } else {
+      for (int k = 0; k < grid.nz && keep; ++k)
+        for (int i = op->first_column(); i < op->first_column() + op->owned_columns(); ++i)
+          if (std::fabs(eta[grid.cell(i, k)] / eta_setup[grid.cell(i, k)] - 1.0) > max_change) {
+            keep = 0;
+            break;
+          }
+    }
+    int size = 1;
+    MPI_Comm_size(opt.comm, &size);
+    if (size > 1) MPI_Allreduce(MPI_IN_PLACE, &keep, 1, MPI_INT, MPI_MIN, opt.comm);
     return keep != 0;
   }
 

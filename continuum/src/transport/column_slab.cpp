@@ -12,6 +12,34 @@ namespace {
 void check_mpi(int rc, const char* call) {
   if (rc != MPI_SUCCESS) throw std::runtime_error(std::string("MPI call ") + call + " failed");
 }
+
+/// n items over `parts` contiguous parts: n / parts each, one more on the first n % parts.
+void split(int n, int parts, std::vector<int>& count, std::vector<int>& first) {
+  count.resize(parts);
+  first.resize(parts);
+  for (int r = 0, at = 0; r < parts; ++r) {
+    count[r] = n / parts + (r < n % parts ? 1 : 0);
+    first[r] = at;
+    at += count[r];
+  }
+}
+/// Per-rank block sizes of an all-to-all and their offsets in the packed buffer.
+struct Blocks {
+  std::vector<int> counts, displs;
+  size_t total = 0;
+};
+template <class Count>
+Blocks blocks_of(int ranks, Count count) {
+  Blocks b;
+  b.counts.resize(ranks);
+  b.displs.resize(ranks);
+  for (int r = 0; r < ranks; ++r) {
+    b.counts[r] = count(r);
+    b.displs[r] = static_cast<int>(b.total);
+    b.total += static_cast<size_t>(b.counts[r]);
+  }
+  return b;
+}
 }  // namespace
 
 ColumnSlab::ColumnSlab(const diag::Grid& g, MPI_Comm comm, int ghost) : grid_(g), comm_(comm), ghost_(ghost) {
@@ -21,16 +49,12 @@ ColumnSlab::ColumnSlab(const diag::Grid& g, MPI_Comm comm, int ghost) : grid_(g)
     throw InputError("continuum.nx = " + std::to_string(g.nx) + " columns over " + std::to_string(size_) +
                      " ranks: the distributed transport needs at least " + std::to_string(ghost) +
                      " columns per rank");
-  per_rank_.resize(size_);
-  first_per_rank_.resize(size_);
-  int first = 0;
-  for (int r = 0; r < size_; ++r) {
-    per_rank_[r] = g.nx / size_ + (r < g.nx % size_ ? 1 : 0);
-    first_per_rank_[r] = first;
-    first += per_rank_[r];
-  }
+  split(g.nx, size_, per_rank_, first_per_rank_);
   first_ = first_per_rank_[rank_];
   columns_ = per_rank_[rank_];
+  split(g.nz, size_, rows_per_rank_, first_row_per_rank_);
+  first_row_ = first_row_per_rank_[rank_];
+  rows_ = rows_per_rank_[rank_];
   ext_.nx = columns_ + 2 * ghost_;
   ext_.nz = g.nz;
   ext_.W = g.dx() * ext_.nx;
@@ -104,6 +128,49 @@ void ColumnSlab::scatter_from_whole(const std::vector<double>& whole, int rows, 
     for (int c = 0; c < columns_; ++c)
       owned[static_cast<size_t>(c) + static_cast<size_t>(columns_) * k] =
           whole[static_cast<size_t>(first_ + c) + static_cast<size_t>(grid_.nx) * k];
+}
+
+// Transpose between the column split and the row split: the block of rank s's columns and rank
+// r's rows goes from s to r, packed row by row (x fastest) in both directions.
+void ColumnSlab::columns_to_rows(const double* owned, std::vector<double>& rows) const {
+  // To rank r: my columns of its rows; from rank s: its columns of my rows.
+  const Blocks out = blocks_of(size_, [&](int r) { return columns_ * rows_per_rank_[r]; });
+  const Blocks in = blocks_of(size_, [&](int s) { return per_rank_[s] * rows_; });
+  send_.resize(out.total);
+  recv_.resize(in.total);
+  size_t q = 0;
+  for (int r = 0; r < size_; ++r)
+    for (int k = first_row_per_rank_[r]; k < first_row_per_rank_[r] + rows_per_rank_[r]; ++k)
+      for (int c = 0; c < columns_; ++c) send_[q++] = owned[static_cast<size_t>(c) + static_cast<size_t>(columns_) * k];
+  check_mpi(MPI_Alltoallv(send_.data(), out.counts.data(), out.displs.data(), MPI_DOUBLE, recv_.data(),
+                          in.counts.data(), in.displs.data(), MPI_DOUBLE, comm_),
+            "MPI_Alltoallv(columns to rows)");
+  rows.resize(static_cast<size_t>(grid_.nx) * rows_);
+  q = 0;
+  for (int s = 0; s < size_; ++s)
+    for (int k = 0; k < rows_; ++k)
+      for (int c = 0; c < per_rank_[s]; ++c)
+        rows[static_cast<size_t>(first_per_rank_[s] + c) + static_cast<size_t>(grid_.nx) * k] = recv_[q++];
+}
+
+void ColumnSlab::rows_to_columns(const std::vector<double>& rows, double* owned) const {
+  // To rank r: its columns of my rows; from rank s: my columns of its rows.
+  const Blocks out = blocks_of(size_, [&](int r) { return per_rank_[r] * rows_; });
+  const Blocks in = blocks_of(size_, [&](int s) { return columns_ * rows_per_rank_[s]; });
+  send_.resize(out.total);
+  recv_.resize(in.total);
+  size_t q = 0;
+  for (int r = 0; r < size_; ++r)
+    for (int k = 0; k < rows_; ++k)
+      for (int c = 0; c < per_rank_[r]; ++c)
+        send_[q++] = rows[static_cast<size_t>(first_per_rank_[r] + c) + static_cast<size_t>(grid_.nx) * k];
+  check_mpi(MPI_Alltoallv(send_.data(), out.counts.data(), out.displs.data(), MPI_DOUBLE, recv_.data(),
+                          in.counts.data(), in.displs.data(), MPI_DOUBLE, comm_),
+            "MPI_Alltoallv(rows to columns)");
+  q = 0;
+  for (int s = 0; s < size_; ++s)
+    for (int k = first_row_per_rank_[s]; k < first_row_per_rank_[s] + rows_per_rank_[s]; ++k)
+      for (int c = 0; c < columns_; ++c) owned[static_cast<size_t>(c) + static_cast<size_t>(columns_) * k] = recv_[q++];
 }
 
 }  // namespace granrt::continuum

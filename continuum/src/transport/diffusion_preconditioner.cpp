@@ -20,78 +20,98 @@ void thomas(int n, const double* a, const double* b, const double* c, const doub
 }
 }  // namespace
 
-DiffusionPreconditioner::DiffusionPreconditioner(const diag::Grid& g) : DiffusionPreconditioner(g, 0, g.nx) {
-  periodic_x_ = true;
-}
-
-DiffusionPreconditioner::DiffusionPreconditioner(const diag::Grid& g, int first, int columns)
-    : g_(g), first_(first), columns_(columns), periodic_x_(false) {
-  if (first < 0 || columns < 1 || first + columns > g.nx)
-    throw std::logic_error("DiffusionPreconditioner: column window outside the grid");
+DiffusionPreconditioner::DiffusionPreconditioner(const diag::Grid& g) : g_(g) {
   const size_t n = static_cast<size_t>(std::max(g.nx, g.nz)) + 1;
   for (auto* v : {&a_, &b_, &cc_, &d_, &tmp_, &u_, &y_}) v->assign(n, 0.0);
 }
 
+DiffusionPreconditioner::DiffusionPreconditioner(std::shared_ptr<const ColumnSlab> slab)
+    : DiffusionPreconditioner(slab->grid()) {
+  slab_ = std::move(slab);
+}
+
 void DiffusionPreconditioner::setup(const std::vector<double>& Dx, const std::vector<double>& Dz,
                                     const std::vector<double>& weight) {
-  Dx_ = Dx;
+  if (!slab_) {
+    Dx_ = Dx;
+    Dz_ = Dz;
+    weight_ = weight;
+    return;
+  }
+  if (!weight.empty()) throw std::logic_error("DiffusionPreconditioner: no rate weight when distributed");
+  // x-face i is the left face of cell i: the own faces of the extended grid, transposed to whole rows.
+  std::vector<double> own(slab_->owned_cells());
+  slab_->restrict_to_owned(Dx, g_.nz, own.data());
+  slab_->columns_to_rows(own.data(), Dx_);
   Dz_ = Dz;
-  weight_ = weight;
+}
+
+void DiffusionPreconditioner::solve_x_lines(double* rows, const double* Dx_rows, int k0, int count, double sx) const {
+  const int nx = g_.nx;
+  for (int kr = 0; kr < count; ++kr) {
+    const int k = k0 + kr;
+    for (int i = 0; i < nx; ++i) {
+      const double Dl = Dx_rows[g_.index(i, kr)], Dr = Dx_rows[g_.index(i == nx - 1 ? 0 : i + 1, kr)];
+      const double s = weight_.empty() ? sx : sx * weight_[g_.index(i, k)];
+      a_[i] = -s * Dl;
+      cc_[i] = -s * Dr;
+      b_[i] = 1.0 + s * (Dl + Dr);
+      d_[i] = rows[g_.index(i, kr)];
+    }
+    // Corners: A(0, n-1) = a_0 (face 0), A(n-1, 0) = c_{n-1} (face nx = face 0).
+    const double beta = a_[0], alpha = cc_[nx - 1];
+    if (beta == 0.0 && alpha == 0.0) {
+      thomas(nx, a_.data(), b_.data(), cc_.data(), d_.data(), d_.data(), tmp_.data());
+    } else {
+      const double gs = -b_[0];
+      const double b0 = b_[0], bn = b_[nx - 1];
+      b_[0] = b0 - gs;
+      b_[nx - 1] = bn - alpha * beta / gs;
+      thomas(nx, a_.data(), b_.data(), cc_.data(), d_.data(), y_.data(), tmp_.data());
+      std::fill(u_.begin(), u_.begin() + nx, 0.0);
+      u_[0] = gs;
+      u_[nx - 1] = alpha;
+      thomas(nx, a_.data(), b_.data(), cc_.data(), u_.data(), u_.data(), tmp_.data());
+      const double fact = (y_[0] + beta * y_[nx - 1] / gs) / (1.0 + u_[0] + beta * u_[nx - 1] / gs);
+      for (int i = 0; i < nx; ++i) d_[i] = y_[i] - fact * u_[i];
+    }
+    for (int i = 0; i < nx; ++i) rows[g_.index(i, kr)] = d_[i];
+  }
 }
 
 void DiffusionPreconditioner::solve(const double* r, double* x, double gamma) const {
-  const int nx = g_.nx, nz = g_.nz, i0 = first_, n = columns_;
+  const int nx = g_.nx, nz = g_.nz;
   const double sz = gamma / (g_.dz() * g_.dz()), sx = gamma / (g_.dx() * g_.dx());
-  // Index of cell (i, k) of the grid in the window's arrays (the grid's own index for the whole row).
-  auto w = [&](int i, int k) { return static_cast<size_t>(i - i0) + static_cast<size_t>(n) * k; };
+  // The columns this process holds: all of them, or the slab's (Dz_ then of its extended grid).
+  const int i0 = slab_ ? slab_->first() : 0, n = slab_ ? slab_->columns() : nx;
+  const int dz_shift = slab_ ? slab_->ghost() - i0 : 0, dz_nx = slab_ ? slab_->extended_grid().nx : nx;
+  auto at = [&](int i, int k) { return static_cast<size_t>(i - i0) + static_cast<size_t>(n) * k; };
   if (x != r) std::copy(r, r + static_cast<size_t>(n) * nz, x);
   // (I - gamma L_z)^{-1}: one tridiagonal system per column, zero-flux walls.
   for (int i = i0; i < i0 + n; ++i) {
+    const size_t iz = static_cast<size_t>(i + dz_shift);
     for (int k = 0; k < nz; ++k) {
-      const double Db = k == 0 ? 0.0 : Dz_[i + static_cast<size_t>(nx) * k];
-      const double Dt = k == nz - 1 ? 0.0 : Dz_[i + static_cast<size_t>(nx) * (k + 1)];
+      const double Db = k == 0 ? 0.0 : Dz_[iz + static_cast<size_t>(dz_nx) * k];
+      const double Dt = k == nz - 1 ? 0.0 : Dz_[iz + static_cast<size_t>(dz_nx) * (k + 1)];
       const double s = weight_.empty() ? sz : sz * weight_[g_.index(i, k)];
       a_[k] = -s * Db;
       cc_[k] = -s * Dt;
       b_[k] = 1.0 + s * (Db + Dt);
-      d_[k] = x[w(i, k)];
+      d_[k] = x[at(i, k)];
     }
     thomas(nz, a_.data(), b_.data(), cc_.data(), d_.data(), d_.data(), tmp_.data());
-    for (int k = 0; k < nz; ++k) x[w(i, k)] = d_[k];
+    for (int k = 0; k < nz; ++k) x[at(i, k)] = d_[k];
   }
-  // (I - gamma L_x)^{-1}: one tridiagonal system per row, periodic (Sherman-Morrison) over the
-  // whole row, cut at the window's ends otherwise (Thomas ignores a_[0] and cc_[n-1]).
+  // (I - gamma L_x)^{-1}: one periodic tridiagonal system per row (Sherman-Morrison), on whole rows.
   if (nx == 1) return;
-  if (periodic_x_ && nx == 2) throw std::logic_error("DiffusionPreconditioner: nx = 2 is not supported");
-  for (int k = 0; k < nz; ++k) {
-    for (int j = 0; j < n; ++j) {
-      const int i = i0 + j;
-      const double Dl = Dx_[g_.index(i, k)], Dr = Dx_[g_.index(i == nx - 1 ? 0 : i + 1, k)];
-      const double s = weight_.empty() ? sx : sx * weight_[g_.index(i, k)];
-      a_[j] = -s * Dl;
-      cc_[j] = -s * Dr;
-      b_[j] = 1.0 + s * (Dl + Dr);
-      d_[j] = x[w(i, k)];
-    }
-    // Corners: A(0, n-1) = a_0 (face 0), A(n-1, 0) = c_{n-1} (face nx = face 0).
-    const double beta = periodic_x_ ? a_[0] : 0.0, alpha = periodic_x_ ? cc_[n - 1] : 0.0;
-    if (beta == 0.0 && alpha == 0.0) {
-      thomas(n, a_.data(), b_.data(), cc_.data(), d_.data(), d_.data(), tmp_.data());
-    } else {
-      const double gs = -b_[0];
-      const double b0 = b_[0], bn = b_[n - 1];
-      b_[0] = b0 - gs;
-      b_[n - 1] = bn - alpha * beta / gs;
-      thomas(n, a_.data(), b_.data(), cc_.data(), d_.data(), y_.data(), tmp_.data());
-      std::fill(u_.begin(), u_.begin() + n, 0.0);
-      u_[0] = gs;
-      u_[n - 1] = alpha;
-      thomas(n, a_.data(), b_.data(), cc_.data(), u_.data(), u_.data(), tmp_.data());
-      const double fact = (y_[0] + beta * y_[n - 1] / gs) / (1.0 + u_[0] + beta * u_[n - 1] / gs);
-      for (int j = 0; j < n; ++j) d_[j] = y_[j] - fact * u_[j];
-    }
-    for (int j = 0; j < n; ++j) x[w(i0 + j, k)] = d_[j];
+  if (nx == 2) throw std::logic_error("DiffusionPreconditioner: nx = 2 is not supported");
+  if (!slab_) {
+    solve_x_lines(x, Dx_.data(), 0, nz, sx);
+    return;
   }
+  slab_->columns_to_rows(x, rows_);
+  solve_x_lines(rows_.data(), Dx_.data(), slab_->first_row(), slab_->rows_owned(), sx);
+  slab_->rows_to_columns(rows_, x);
 }
 
 }  // namespace granrt::continuum

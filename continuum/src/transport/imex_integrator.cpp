@@ -48,7 +48,7 @@ struct ImexIntegrator::Impl {
 
   static DiffusionPreconditioner make_preconditioner(const TransportProblem& pb) {
     if (!pb.slab) return DiffusionPreconditioner(pb.grid);
-    return DiffusionPreconditioner(pb.slab->extended_grid(), pb.slab->ghost(), pb.slab->columns());
+    return DiffusionPreconditioner(pb.slab);
   }
   const ColumnSlab* slab() const { return self->pb_.slab.get(); }
   /// The operator of the cells the callbacks work on: the whole grid, or the slab's extended grid.

@@ -14,6 +14,11 @@
 // unchanged; only the results on the owned columns are used (the outermost ghost cells see the
 // grid's own periodic wrap, which is wrong but never reaches an owned cell).
 //
+// Rows: line solves along x (transport/diffusion_preconditioner.hpp) need whole periodic rows, so the
+// nz cell rows are split over the ranks too (rank r: rows [first_row, first_row + rows_owned), same
+// rule as the columns) and columns_to_rows / rows_to_columns transpose a cell field between the two
+// splits (one all-to-all).
+//
 // Layout of a field with `rows` rows (cells: nz; z-faces: nz + 1): owned, index (i - first) +
 // columns k; extended, index (i - first + ghost) + (columns + 2 ghost) k.
 #include <mpi.h>
@@ -40,6 +45,13 @@ class ColumnSlab {
   int columns() const { return columns_; }  ///< owned columns
   int ghost() const { return ghost_; }
   size_t owned_cells() const { return static_cast<size_t>(columns_) * grid_.nz; }
+  int first_row() const { return first_row_; }  ///< first cell row of this rank's whole rows
+  int rows_owned() const { return rows_; }      ///< whole rows this rank holds after columns_to_rows
+  /// Owned cells (index (i - first) + columns k) -> this rank's whole rows (index i + nx (k -
+  /// first_row)). Collective.
+  void columns_to_rows(const double* owned, std::vector<double>& rows) const;
+  /// The inverse of columns_to_rows. Collective.
+  void rows_to_columns(const std::vector<double>& rows, double* owned) const;
   /// Columns owned by each rank, in rank order (what the Stokes grid is split by).
   const std::vector<int>& columns_per_rank() const { return per_rank_; }
 
@@ -64,8 +76,9 @@ class ColumnSlab {
  private:
   diag::Grid grid_, ext_;
   MPI_Comm comm_;
-  int rank_ = 0, size_ = 1, first_ = 0, columns_ = 0, ghost_ = 0;
-  std::vector<int> per_rank_, first_per_rank_;
+  int rank_ = 0, size_ = 1, first_ = 0, columns_ = 0, ghost_ = 0, first_row_ = 0, rows_ = 0;
+  std::vector<int> per_rank_, first_per_rank_, rows_per_rank_, first_row_per_rank_;
+  mutable std::vector<double> send_, recv_;  // transpose buffers
 };
 
 }  // namespace granrt::continuum

@@ -13,38 +13,43 @@
 // L_x and L_z is scaled by omega of its cell: the factors stay M-matrices (rows diagonally
 // dominant), no longer symmetric.
 //
-// Column window (the distributed transport, transport/column_slab.hpp): a rank preconditions only
-// its own columns [first, first + columns) of a grid that holds them (its extended grid). The
-// z-lines are whole columns, so they stay exact; the x-lines are cut at the rank boundaries: each
-// rank solves its part of the row with the coupling to the neighbouring rank's cells dropped (the
-// diagonal keeps both faces' D, so the block stays a non-singular M-matrix). That is block Jacobi
-// across ranks on the x-part: cheap and communication-free, at the price of a few more GMRES
-// iterations (the Krylov solve and its tolerance, hence the result, are those of the serial run).
+// Distributed (transport/column_slab.hpp): a rank holds its own columns only. The z-lines are whole
+// columns and stay local. The x-lines are periodic rows across all ranks: the field is transposed
+// (one all-to-all) so that each rank holds whole rows, solved there exactly as in one process, and
+// transposed back. The preconditioner is therefore the serial one, bit for bit per line, and the
+// GMRES iterations of the implicit stages are those of the serial run (cutting the rows at the rank
+// boundaries instead, block Jacobi, would save the two transposes per application but change the
+// iterates, hence the result, at the Krylov tolerance). Cost per application: 2 N / P values
+// exchanged per rank.
+#include <memory>
 #include <vector>
 
+#include "granrt/continuum/transport/column_slab.hpp"
 #include "granrt/diagnostics/field.hpp"
 
 namespace granrt::continuum {
 
 class DiffusionPreconditioner {
  public:
-  /// All columns of g, periodic x-lines.
   explicit DiffusionPreconditioner(const diag::Grid& g);
-  /// Only columns [first, first + columns) of g, x-lines cut at the window's ends (block Jacobi).
-  DiffusionPreconditioner(const diag::Grid& g, int first, int columns);
-  /// Freeze the face diffusivities (m^2/s; layout of TransportCoefficients) and the per-cell
-  /// rate weight (empty = 1).
+  /// Distributed: this rank's own columns of the slab; setup and solve are then collective.
+  explicit DiffusionPreconditioner(std::shared_ptr<const ColumnSlab> slab);
+  /// Freeze the face diffusivities (m^2/s; layout of TransportCoefficients, on the slab's extended
+  /// grid when distributed) and the per-cell rate weight (empty = 1; one process only).
   void setup(const std::vector<double>& Dx, const std::vector<double>& Dz, const std::vector<double>& weight = {});
-  /// x = P^{-1} r for the step-size factor gamma (s); x and r may alias. r and x hold the window's
-  /// cells, index (i - first) + columns k (the whole grid: i + nx k).
+  /// x = P^{-1} r for the step-size factor gamma (s); x and r may alias. Distributed: r and x hold
+  /// the own cells, index (i - first) + columns k.
   void solve(const double* r, double* x, double gamma) const;
 
  private:
-  diag::Grid g_;
-  int first_ = 0, columns_ = 0;
-  bool periodic_x_ = true;  // the window is the whole periodic row
-  std::vector<double> Dx_, Dz_, weight_;
-  mutable std::vector<double> a_, b_, cc_, d_, tmp_, u_, y_;
+  /// (I - gamma L_x)^{-1} on `count` whole periodic rows of the grid starting at row k0, in place
+  /// (index i + nx (k - k0)); Dx of those rows in the same layout.
+  void solve_x_lines(double* rows, const double* Dx_rows, int k0, int count, double sx) const;
+
+  diag::Grid g_;                            // the whole grid
+  std::shared_ptr<const ColumnSlab> slab_;  // set when distributed
+  std::vector<double> Dx_, Dz_, weight_;    // distributed: Dx_ of this rank's whole rows, Dz_ of the extended grid
+  mutable std::vector<double> a_, b_, cc_, d_, tmp_, u_, y_, rows_;
 };
 
 }  // namespace granrt::continuum

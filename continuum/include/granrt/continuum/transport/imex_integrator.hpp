@@ -56,10 +56,11 @@
 // exchanged with the neighbouring ranks before every evaluation; the coefficient and velocity
 // callbacks then receive c on that extended grid and fill coefficients and face velocities on it
 // (ghost faces included: the MUSCL fluxes of the owned cells read them). The CFL bound is the
-// minimum over the ranks of the bound of their owned cells. The diffusion preconditioner keeps its
-// z-lines whole and cuts its x-lines at the rank boundaries (block Jacobi,
-// transport/diffusion_preconditioner.hpp): only the GMRES iteration count changes, not the
-// tolerance the stages are solved to. No source and no rate weight in this mode.
+// minimum over the ranks of the bound of their owned cells. The diffusion preconditioner solves its
+// z-lines on the own columns and its periodic x-lines on whole rows after a transpose
+// (transport/diffusion_preconditioner.hpp): it is the serial preconditioner, so the Newton and GMRES
+// iterates are the serial run's up to the order of the sums in the global reductions. No source
+// and no rate weight in this mode.
 #include <exception>
 #include <functional>
 #include <memory>
