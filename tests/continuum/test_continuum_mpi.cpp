@@ -126,9 +126,15 @@ TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunDirectSolve) {
   ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + kRun + " --out '" + (base / "serial").string() + "'", base / "s.log"), 0);
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + kRun + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
-  // MUMPS on two ranks sums in another order, and so do the transport's global reductions (norms,
-  // dot products, the mean density): round-off, amplified a little by the instability.
-  expect_same_run(base / "serial", base / "two", 1e-9, 1e-9);
+  // The two runs take the same steps, Stokes solves and GMRES iterations (205 to t = 10 s), but
+  // MUMPS, ARKODE's norms and dot products and the mean density sum in another order on two ranks.
+  // That round-off (1e-14 in SI to t = 10 s) is enough to move some kept-LU FGMRES solves across
+  // their 1e-9 convergence test by one iteration (74 vs 75 iterations to t = 1 s), so the runs
+  // agree to the Stokes tolerance, amplified by the instability like the iterative case below:
+  // measured 6e-9 in SI, 2.6e-7 relative in the roll strength, 5.9e-6 in the max norm of the
+  // final c. (With the transport replicated, every rank ran the serial transport bitwise and the
+  // runs agreed to 5e-15.)
+  expect_same_run(base / "serial", base / "two", 2e-6, 1e-4);
   // Rank 1 wrote nothing and printed nothing (quiet output: nothing at all on success).
   EXPECT_EQ(slurp(base / "p.log").find("[continuum]"), std::string::npos);
 }
@@ -167,8 +173,11 @@ TEST_F(ContinuumMpi, FullBaseFlowKeepsTheTransportReplicated) {
   EXPECT_NE(slurp(base / "two/log.txt").find("replicated transport"), std::string::npos);
 }
 
+// The iterative Stokes solve: MUMPS on two ranks is not bitwise reproducible from run to run (two
+// identical runs differ by 2e-16 in SI at 4 s), fieldsplit + BoomerAMG is, so a two-rank restart
+// can be held to replay the continuous two-rank run.
 TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) {
-  const std::string ck = kRun + " --set run.checkpoint_interval=20";
+  const std::string ck = kRun + " --set run.checkpoint_interval=20 --set continuum.stokes_solver=iterative";
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
   fs::path at20;
@@ -182,10 +191,23 @@ TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) {
                       base / "s.log"),
             0)
       << slurp(base / "s.log");
+  // On one rank the continuation is the serial transport's: it equals the two-rank run to the
+  // solvers' tolerance, as the serial and two-rank runs above.
   const auto a = read_series(base / "two"), b = read_series(base / "serial_from_20");
   ASSERT_EQ(a.rows(), b.rows());
-  EXPECT_LT(max_relative_difference(a, b, "si"), 1e-9);
-  EXPECT_LT(max_relative_difference(a, b, "lateral_rms"), 1e-9);
+  EXPECT_LT(max_relative_difference(a, b, "si"), 2e-6);
+  EXPECT_LT(max_relative_difference(a, b, "lateral_rms"), 2e-6);
+  // On two ranks again the restart replays the continuous run: the checkpoint holds the whole
+  // state and the distributed integrator restarts from it as the continuous one re-initialises.
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
+                             (base / "two_from_20").string() + "'",
+                      base / "p2.log"),
+            0)
+      << slurp(base / "p2.log");
+  const auto c = read_series(base / "two_from_20");
+  ASSERT_EQ(a.rows(), c.rows());
+  EXPECT_LT(max_relative_difference(a, c, "si"), 1e-9);
+  EXPECT_LT(max_relative_difference(a, c, "lateral_rms"), 1e-9);
 }
 
 TEST_F(ContinuumMpi, MoreRanksThanCellColumnsIsBadInput) {

@@ -256,7 +256,9 @@ struct StokesSolver::Impl {
     report = StokesSolveReport{};
     report.method = method;
     report.removed_mean_force_x = op->build_rhs(fx, fz, b);
-    const bool reuse = can_reuse(eta, owned_only);
+    // Split in slabs, the kept viscosity is valid only on each rank's columns (a distributed solve
+    // sets only those) whichever kind of solve comes next: judge the own columns in both.
+    const bool reuse = can_reuse(eta, owned_only || !opt.columns_per_rank.empty());
     report.preconditioner_reused = reuse;
     if (schur_pre && !reuse) {
       op->schur_preconditioner_diagonal(diag_p);

@@ -67,6 +67,22 @@ void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
     uw.w = flow_.w;
     return;
   }
+  if (slab_ && last_c_.empty() && !last_slab_c_.empty()) {
+    // The same c as the last distributed solve on every rank (the state recorded at an output is the
+    // last stage's): its flow, gathered from the own columns, as one process would reuse its last flow.
+    std::vector<double> owned(slab_->owned_cells());
+    slab_->scatter_from_whole(c, grid_.nz, owned.data());
+    int same = owned == last_slab_c_ ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &same, 1, MPI_INT, MPI_MIN, slab_->comm());
+    if (same) {
+      gather_slab_flow(c);
+      ++stats_.reused;
+      if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
+      uw.u = flow_.u;
+      uw.w = flow_.w;
+      return;
+    }
+  }
   last_slab_c_.clear();  // flow_ is about to hold the whole fields
   if (base_) base_->compute(c, base_state_);
   density(c, rho_);
@@ -81,9 +97,38 @@ void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
   stats_.iterations += rep.iterations;
   stats_.seconds += rep.seconds;
   last_c_ = c;
+  if (slab_) {
+    // flow_ holds the whole fields of c, own columns included: a solve_slab of the same c (the
+    // first stage after an output) can use them as the serial run uses its last flow.
+    last_slab_c_.resize(slab_->owned_cells());
+    slab_->scatter_from_whole(c, grid_.nz, last_slab_c_.data());
+  }
   if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
   uw.u = flow_.u;
   uw.w = flow_.w;
+}
+
+void TransverseFlow::gather_slab_flow(const std::vector<double>& c) {
+  const ColumnSlab& sl = *slab_;
+  const int nx = grid_.nx, nz = grid_.nz, i0 = sl.first(), mx = sl.columns();
+  std::vector<double> own_u(sl.owned_cells()), own_p(sl.owned_cells()), own_w(static_cast<size_t>(mx) * (nz + 1));
+  for (int k = 0; k <= nz; ++k)
+    for (int i = 0; i < mx; ++i) {
+      const size_t o = static_cast<size_t>(i) + static_cast<size_t>(mx) * k, f = static_cast<size_t>(i0 + i) + static_cast<size_t>(nx) * k;
+      own_w[o] = flow_.w[f];
+      if (k < nz) {
+        own_u[o] = flow_.u[f];
+        own_p[o] = flow_.p[f];
+      }
+    }
+  sl.gather(own_u.data(), nz, flow_.u);
+  sl.gather(own_w.data(), nz + 1, flow_.w);
+  sl.gather(own_p.data(), nz, flow_.p);
+  // The whole-grid base flow and viscosity of c, as a solve of c computes them (column by column).
+  if (base_) base_->compute(c, base_state_);
+  if (!constant_viscosity_)
+    for (size_t j = 0; j < eta_.size(); ++j) eta_[j] = viscosity_factor_ * base_state_.eta[j];
+  last_c_ = c;
 }
 
 void TransverseFlow::solve_slab(const std::vector<double>& c_ext, FaceVelocity& uw) {

@@ -69,6 +69,9 @@ class TransverseFlow {
   double g_normal() const { return material_.g_normal(); }
 
  private:
+  /// After solve_slab(c): the whole fields of that flow (gathered) and c's base flow and viscosity.
+  void gather_slab_flow(const std::vector<double>& c);
+
   diag::Grid grid_;
   Material material_;
   const CalibrationFile& cal_;
