@@ -8,17 +8,20 @@
 # solve, REPEAT (default 3) times on 1 rank and on RANKS (default 2) ranks, interleaved (1, P, 1, P,
 # ...) so that a change of the machine's load hits both alike. Prints every run's wall time, mean
 # Stokes solve time and iterations, then the medians and their ratio.
+# MPI_TRANSPORT=replicated: the P-rank runs integrate the whole transport on every rank (run.mpi_transport),
+# the Stokes solve alone distributed: the design before the distributed transport, for an A/B comparison.
 # Last line: serial_wall_s=<median> parallel_wall_s=<median> speedup=<ratio>
 set -euo pipefail
 build="${1:-build}"
 NX="${NX:-512}" NZ="${NZ:-128}" T="${T:-1}" RANKS="${RANKS:-2}" REPEAT="${REPEAT:-3}" WEAK="${WEAK:-0}"
+MPI_TRANSPORT="${MPI_TRANSPORT:-distributed}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_WAIT_POLICY=PASSIVE GRANRT_PLOT_SCRIPT=/nonexistent
 [ -x "$build/app/granrt" ] || { echo "bench/continuum_mpi.sh: no $build/app/granrt (make build)" >&2; exit 2; }
 command -v mpirun > /dev/null || { echo "bench/continuum_mpi.sh: mpirun not found (Debian package openmpi-bin)" >&2; exit 2; }
 out="$(mktemp -d /tmp/granrt_bench_mpi.XXXXXX)"
 trap 'rm -rf "$out"' EXIT
 echo "machine: $(nproc) cores; $(uptime)"
-echo "case: cases/self_induced_H20_R1.5.toml, ${NX} x ${NZ}, t_end ${T} s, iterative Stokes solve"
+echo "case: cases/self_induced_H20_R1.5.toml, ${NX} x ${NZ}, t_end ${T} s, iterative Stokes solve, transport $MPI_TRANSPORT on $RANKS ranks"
 args=(continuum cases/self_induced_H20_R1.5.toml --set "continuum.nx=$NX" --set "continuum.nz=$NZ" --set "run.t_end=$T"
       --set "run.output_interval=$T" --set continuum.stokes_solver=iterative --quiet --force)
 printf "%-6s %6s %10s %8s %10s %8s\n" rep ranks wall_s solves solve_s its
@@ -28,6 +31,7 @@ for rep in $(seq 1 "$REPEAT"); do
     [ "$p" -gt 1 ] && launcher=(mpirun -np "$p")
     size=()
     [ "$WEAK" = 1 ] && [ "$p" -gt 1 ] && size=(--set "continuum.nx=$((NX * p))" --set "geometry.W=$((200 * p))")
+    [ "$p" -gt 1 ] && size+=(--set "run.mpi_transport=$MPI_TRANSPORT")
     "${launcher[@]}" "$build/app/granrt" "${args[@]}" "${size[@]}" --out "$out/r${rep}_p$p" 2> "$out/r${rep}_p$p.log" ||
       { cat "$out/r${rep}_p$p.log" >&2; exit 1; }
     python3 - "$out/r${rep}_p$p" "$rep" "$p" <<'PY'

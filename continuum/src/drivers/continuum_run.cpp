@@ -167,8 +167,9 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     return v != 0;
   };
 
-  const std::string transport_replicated_because =
+  std::string transport_replicated_because =
       distributed ? ContinuumModel::transport_not_distributable(c, launch.world_size) : "";
+  if (distributed && c.str("run.mpi_transport") == "replicated") transport_replicated_because = "run.mpi_transport = replicated";
   const bool distributed_transport = distributed && transport_replicated_because.empty();
 
   // 1. Case, calibration, grid, base flow; 3.–4. closures and transverse flow (drivers/continuum_model.hpp)

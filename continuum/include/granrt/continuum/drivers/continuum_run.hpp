@@ -13,11 +13,16 @@
 //   5. ARKODE IMEX integration (diffusion implicit, advection + segregation explicit)
 //   6. every output_interval: diagnostics (shared library), fields, time series, checkpoints
 //   7. summary.json and figures
-// Under mpirun -n P (P <= continuum.nx): one run, its Stokes solve distributed over the P ranks
-// (PETSc DMStag, MUMPS or fieldsplit + BoomerAMG; the flow replicated on every rank), the
-// transport, base flow and diagnostics replicated (every rank computes the same state), rank 0
-// writing the run directory; checkpoint and interrupt decisions are taken by all ranks together.
-// A checkpoint holds the whole state, so a run restarts on any number of ranks.
+// Under mpirun -n P (P <= continuum.nx): one run, distributed over the P ranks in x-slabs of cell
+// columns (transport/column_slab.hpp): each rank integrates its own cells (ARKODE on a parallel
+// N_Vector, two ghost columns exchanged per evaluation), computes their closures and column base
+// flow, and solves the Stokes problem split in the same slabs (PETSc DMStag, MUMPS or fieldsplit +
+// BoomerAMG), getting back its own face velocities. At outputs and checkpoints the whole c is
+// gathered on every rank and the diagnostics run on it as in one process; rank 0 writes the run
+// directory; checkpoint and interrupt decisions are taken by all ranks together. A checkpoint holds
+// the whole state, so a run restarts on any number of ranks. A case whose transport cannot be split
+// (the full 2D base flow, fewer than two columns per rank) keeps the transport replicated and only
+// the Stokes solve distributed.
 // Cost: per explicit stage one Stokes solve of 3 nx nz unknowns (direct LU up to 64^2
 // cells, fieldsplit-AMG above), O(nx nz) transport.
 #include "granrt/case.hpp"
