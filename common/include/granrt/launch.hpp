@@ -3,8 +3,8 @@
 // environment before MPI is initialised: Open MPI sets OMPI_COMM_WORLD_SIZE / _RANK, MPICH's
 // Hydra and Slurm's PMI set PMI_SIZE / PMI_RANK. Without a launcher: one rank, rank 0.
 //
-// A run spread over ranks (`mpirun -n P granrt continuum`: the Stokes solve distributed, the rest
-// replicated, drivers/continuum_run.hpp) writes its run directory from rank 0 only: RunDirectory,
+// A run spread over ranks (`mpirun -n P granrt continuum`: the transport and the Stokes solve
+// distributed in x-slabs, the diagnostics on the gathered field, drivers/continuum_run.hpp) writes its run directory from rank 0 only: RunDirectory,
 // RunOutput and Checkpointer do nothing on the other ranks (is_output_rank()).
 namespace granrt {
 
