@@ -79,6 +79,15 @@ std::string short_run(int nx, int t_end, const std::string& more) {
          " --set run.output_interval=1 --set run.progress_interval_s=0 --set run.checkpoint_wall_s=0" + more;
 }
 
+// The checkpoint of `run` at simulated time t (empty if none).
+fs::path checkpoint_at(const fs::path& run, double t) {
+  for (const auto& e : fs::directory_iterator(run / "checkpoints")) {
+    granrt::H5File f(e.path().string(), granrt::H5File::Mode::Read);
+    if (std::fabs(f.read_double_attribute("/", "time") - t) < 1e-9) return e.path();
+  }
+  return {};
+}
+
 class ContinuumMpi : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -91,7 +100,9 @@ class ContinuumMpi : public ::testing::Test {
 };
 
 // tol: of the time series (relative); field_tol: of the final c field (max-norm, absolute).
-void expect_same_run(const fs::path& serial, const fs::path& parallel, double tol, double field_tol) {
+// distributed_transport: the 2-rank run split its transport in slabs (else it ran it whole on each rank).
+void expect_same_run(const fs::path& serial, const fs::path& parallel, double tol, double field_tol,
+                     bool distributed_transport = true) {
   const auto a = read_series(serial), b = read_series(parallel);
   ASSERT_EQ(a.rows(), b.rows());
   ASSERT_EQ(a.rows(), 41u);
@@ -112,10 +123,11 @@ void expect_same_run(const fs::path& serial, const fs::path& parallel, double to
   ASSERT_FALSE(sa.at("onset_time_s").is_null());
   EXPECT_LT(std::fabs(sa.at("onset_time_s").num - sb.at("onset_time_s").num), 1e3 * tol);
   EXPECT_EQ(sb.at("mpi_ranks").num, 2);
-  EXPECT_TRUE(sb.at("transport.distributed").b);
+  EXPECT_EQ(sb.at("transport.distributed").b, distributed_transport);
   EXPECT_NE(slurp(parallel / "log.txt").find("distributed: the Stokes solve over 2 MPI ranks"), std::string::npos);
-  EXPECT_NE(slurp(parallel / "log.txt").find("distributed: the transport over 2 MPI ranks, x-slabs of 16, 16 columns"),
-            std::string::npos);
+  EXPECT_EQ(slurp(parallel / "log.txt").find("distributed: the transport over 2 MPI ranks, x-slabs of 16, 16 columns") !=
+                std::string::npos,
+            distributed_transport);
   std::cout << "serial vs 2 ranks: max relative difference SI " << max_relative_difference(a, b, "si")
             << ", lateral rms " << max_relative_difference(a, b, "lateral_rms") << "; onset "
             << sa.at("onset_time_s").num << " s vs " << sb.at("onset_time_s").num << " s; final c max-norm " << d
@@ -126,17 +138,24 @@ TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunDirectSolve) {
   ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + kRun + " --out '" + (base / "serial").string() + "'", base / "s.log"), 0);
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + kRun + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
-  // The two runs take the same steps, Stokes solves and GMRES iterations (205 to t = 10 s), but
-  // MUMPS, ARKODE's norms and dot products and the mean density sum in another order on two ranks.
-  // That round-off (1e-14 in SI to t = 10 s) is enough to move some kept-LU FGMRES solves across
-  // their 1e-9 convergence test by one iteration (74 vs 75 iterations to t = 1 s), so the runs
-  // agree to the Stokes tolerance, amplified by the instability like the iterative case below:
-  // measured 6e-9 in SI, 2.6e-7 relative in the roll strength, 5.9e-6 in the max norm of the
-  // final c. (With the transport replicated, every rank ran the serial transport bitwise and the
-  // runs agreed to 5e-15.)
-  expect_same_run(base / "serial", base / "two", 2e-6, 1e-4);
+  // The two runs take the same steps, Stokes solves and GMRES iterations; MUMPS, ARKODE's norms
+  // and dot products and the mean density sum in another order on two ranks: round-off, amplified
+  // a little by the instability (measured 5e-14 in SI, 2e-11 in the max norm of the final c).
+  expect_same_run(base / "serial", base / "two", 1e-9, 1e-9);
   // Rank 1 wrote nothing and printed nothing (quiet output: nothing at all on success).
   EXPECT_EQ(slurp(base / "p.log").find("[continuum]"), std::string::npos);
+}
+
+// run.mpi_transport = replicated: the Stokes solve alone distributed, every rank running the serial
+// transport bitwise; the runs then differ only by MUMPS's order of sums (measured 5e-15).
+TEST_F(ContinuumMpi, ReplicatedTransportGivesTheSerialRunToRoundOff) {
+  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + kRun + " --out '" + (base / "serial").string() + "'", base / "s.log"), 0);
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + kRun + " --set run.mpi_transport=replicated --out '" +
+                             (base / "two").string() + "'",
+                      base / "p.log"),
+            0)
+      << slurp(base / "p.log");
+  expect_same_run(base / "serial", base / "two", 1e-9, 1e-9, false);
 }
 
 TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunIterativeSolve) {
@@ -173,38 +192,40 @@ TEST_F(ContinuumMpi, FullBaseFlowKeepsTheTransportReplicated) {
   EXPECT_NE(slurp(base / "two/log.txt").find("replicated transport"), std::string::npos);
 }
 
-// The iterative Stokes solve: MUMPS on two ranks is not bitwise reproducible from run to run (two
-// identical runs differ by 2e-16 in SI at 4 s), fieldsplit + BoomerAMG is, so a two-rank restart
-// can be held to replay the continuous two-rank run.
+// The 2-rank checkpoint at 20 s holds the whole state: restarted on one rank, the run continues as
+// the 2-rank one to round-off (direct Stokes solve).
 TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) {
-  const std::string ck = kRun + " --set run.checkpoint_interval=20 --set continuum.stokes_solver=iterative";
+  const std::string ck = kRun + " --set run.checkpoint_interval=20";
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
-  fs::path at20;
-  for (const auto& e : fs::directory_iterator(base / "two/checkpoints")) {
-    granrt::H5File f(e.path().string(), granrt::H5File::Mode::Read);
-    if (std::fabs(f.read_double_attribute("/", "time") - 20.0) < 1e-9) at20 = e.path();
-  }
+  const fs::path at20 = checkpoint_at(base / "two", 20.0);
   ASSERT_FALSE(at20.empty());
   ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
                              (base / "serial_from_20").string() + "'",
                       base / "s.log"),
             0)
       << slurp(base / "s.log");
-  // On one rank the continuation is the serial transport's: it equals the two-rank run to the
-  // solvers' tolerance, as the serial and two-rank runs above.
   const auto a = read_series(base / "two"), b = read_series(base / "serial_from_20");
   ASSERT_EQ(a.rows(), b.rows());
-  EXPECT_LT(max_relative_difference(a, b, "si"), 2e-6);
-  EXPECT_LT(max_relative_difference(a, b, "lateral_rms"), 2e-6);
-  // On two ranks again the restart replays the continuous run: the checkpoint holds the whole
-  // state and the distributed integrator restarts from it as the continuous one re-initialises.
+  EXPECT_LT(max_relative_difference(a, b, "si"), 1e-9);
+  EXPECT_LT(max_relative_difference(a, b, "lateral_rms"), 1e-9);
+}
+
+// Restarted on two ranks again, the distributed integrator replays the continuous 2-rank run. With
+// the iterative Stokes solve: MUMPS on two ranks is not bitwise reproducible from run to run (two
+// identical runs differed by 2e-16 in SI at 4 s), fieldsplit + BoomerAMG is.
+TEST_F(ContinuumMpi, RestartOnTheSameRanksReplaysTheRun) {
+  const std::string ck = kRun + " --set run.checkpoint_interval=20 --set continuum.stokes_solver=iterative";
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  const fs::path at20 = checkpoint_at(base / "two", 20.0);
+  ASSERT_FALSE(at20.empty());
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
                              (base / "two_from_20").string() + "'",
                       base / "p2.log"),
             0)
       << slurp(base / "p2.log");
-  const auto c = read_series(base / "two_from_20");
+  const auto a = read_series(base / "two"), c = read_series(base / "two_from_20");
   ASSERT_EQ(a.rows(), c.rows());
   EXPECT_LT(max_relative_difference(a, c, "si"), 1e-9);
   EXPECT_LT(max_relative_difference(a, c, "lateral_rms"), 1e-9);
