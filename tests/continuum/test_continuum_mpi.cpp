@@ -1,8 +1,9 @@
-// `mpirun -n 2 granrt continuum` (drivers/continuum_run.hpp): one run with its Stokes solve
-// distributed over the two ranks, everything else replicated, rank 0 writing. It must give the
-// serial run's results to the Stokes solver's tolerance (the direct MUMPS solve to round-off,
-// the iterative fieldsplit + BoomerAMG one to its Krylov tolerance), write one run directory,
-// restart on another number of ranks, and refuse more ranks than cell columns (exit 2).
+// `mpirun -n 2 granrt continuum` (drivers/continuum_run.hpp): one run with its Stokes solve and its
+// transport distributed over the ranks in x-slabs of columns (transport/column_slab.hpp), the
+// diagnostics on the whole field gathered at outputs, rank 0 writing. It must give the serial run's
+// results to the solvers' tolerances, hold only its slab's cells in each rank's transport state,
+// write one run directory, restart on another number of ranks, and refuse more ranks than cell
+// columns (exit 2).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -10,9 +11,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
 #include <string>
+#include <vector>
 
+#include "../common/test_support.hpp"
 #include "granrt/h5_file.hpp"
 #include "granrt/timeseries.hpp"
 
@@ -49,6 +53,8 @@ std::string slurp(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
+testsupport::MiniJson summary(const fs::path& run) { return testsupport::MiniJson::parse(slurp(run / "summary.json")); }
+
 // Max over rows of |a - b| / max(|a|, floor) of the named columns.
 double max_relative_difference(const granrt::TimeSeries& a, const granrt::TimeSeries& b, const std::string& name) {
   double d = 0;
@@ -57,6 +63,29 @@ double max_relative_difference(const granrt::TimeSeries& a, const granrt::TimeSe
     d = std::max(d, std::fabs(x - y) / std::max(std::fabs(x), 1e-12));
   }
   return d;
+}
+
+// What summary.json says of the transport: distributed or not, and the cells each rank's ARKODE state held.
+void expect_transport(const testsupport::MiniJson& s, bool distributed, const std::vector<double>& cells_per_rank) {
+  EXPECT_EQ(s.at("transport.distributed").b, distributed);
+  const auto& cells = s.at("transport.cells_per_rank").arr;
+  ASSERT_EQ(cells.size(), cells_per_rank.size());
+  for (size_t r = 0; r < cells.size(); ++r) EXPECT_EQ(cells[r].num, cells_per_rank[r]) << "rank " << r;
+}
+
+// A short run on nx x 16 cells to t_end, one output per second.
+std::string short_run(int nx, int t_end, const std::string& more) {
+  return " --set continuum.nx=" + std::to_string(nx) + " --set continuum.nz=16 --set run.t_end=" + std::to_string(t_end) +
+         " --set run.output_interval=1 --set run.progress_interval_s=0 --set run.checkpoint_wall_s=0" + more;
+}
+
+// The checkpoint of `run` at simulated time t (empty if none).
+fs::path checkpoint_at(const fs::path& run, double t) {
+  for (const auto& e : fs::directory_iterator(run / "checkpoints")) {
+    granrt::H5File f(e.path().string(), granrt::H5File::Mode::Read);
+    if (std::fabs(f.read_double_attribute("/", "time") - t) < 1e-9) return e.path();
+  }
+  return {};
 }
 
 class ContinuumMpi : public ::testing::Test {
@@ -71,7 +100,9 @@ class ContinuumMpi : public ::testing::Test {
 };
 
 // tol: of the time series (relative); field_tol: of the final c field (max-norm, absolute).
-void expect_same_run(const fs::path& serial, const fs::path& parallel, double tol, double field_tol) {
+// distributed_transport: the 2-rank run split its transport in slabs (else it ran it whole on each rank).
+void expect_same_run(const fs::path& serial, const fs::path& parallel, double tol, double field_tol,
+                     bool distributed_transport = true) {
   const auto a = read_series(serial), b = read_series(parallel);
   ASSERT_EQ(a.rows(), b.rows());
   ASSERT_EQ(a.rows(), 41u);
@@ -87,18 +118,44 @@ void expect_same_run(const fs::path& serial, const fs::path& parallel, double to
   double d = 0;
   for (size_t i = 0; i < ca.size(); ++i) d = std::max(d, std::fabs(ca[i] - cb[i]));
   EXPECT_LT(d, field_tol);
-  EXPECT_NE(slurp(parallel / "summary.json").find("\"mpi_ranks\": 2"), std::string::npos);
+  // The onset (first time the lateral rms reaches the threshold, interpolated between outputs).
+  const auto sa = summary(serial), sb = summary(parallel);
+  ASSERT_FALSE(sa.at("onset_time_s").is_null());
+  EXPECT_LT(std::fabs(sa.at("onset_time_s").num - sb.at("onset_time_s").num), 1e3 * tol);
+  EXPECT_EQ(sb.at("mpi_ranks").num, 2);
+  EXPECT_EQ(sb.at("transport.distributed").b, distributed_transport);
   EXPECT_NE(slurp(parallel / "log.txt").find("distributed: the Stokes solve over 2 MPI ranks"), std::string::npos);
+  EXPECT_EQ(slurp(parallel / "log.txt").find("distributed: the transport over 2 MPI ranks, x-slabs of 16, 16 columns") !=
+                std::string::npos,
+            distributed_transport);
+  std::cout << "serial vs 2 ranks: max relative difference SI " << max_relative_difference(a, b, "si")
+            << ", lateral rms " << max_relative_difference(a, b, "lateral_rms") << "; onset "
+            << sa.at("onset_time_s").num << " s vs " << sb.at("onset_time_s").num << " s; final c max-norm " << d
+            << "\n";
 }
 
 TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunDirectSolve) {
   ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + kRun + " --out '" + (base / "serial").string() + "'", base / "s.log"), 0);
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + kRun + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
-  // MUMPS on two ranks sums in another order: round-off, amplified a little by the instability.
+  // The two runs take the same steps, Stokes solves and GMRES iterations; MUMPS, ARKODE's norms
+  // and dot products and the mean density sum in another order on two ranks: round-off, amplified
+  // a little by the instability (measured 5e-14 in SI, 2e-11 in the max norm of the final c).
   expect_same_run(base / "serial", base / "two", 1e-9, 1e-9);
   // Rank 1 wrote nothing and printed nothing (quiet output: nothing at all on success).
   EXPECT_EQ(slurp(base / "p.log").find("[continuum]"), std::string::npos);
+}
+
+// run.mpi_transport = replicated: the Stokes solve alone distributed, every rank running the serial
+// transport bitwise; the runs then differ only by MUMPS's order of sums (measured 5e-15).
+TEST_F(ContinuumMpi, ReplicatedTransportGivesTheSerialRunToRoundOff) {
+  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + kRun + " --out '" + (base / "serial").string() + "'", base / "s.log"), 0);
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + kRun + " --set run.mpi_transport=replicated --out '" +
+                             (base / "two").string() + "'",
+                      base / "p.log"),
+            0)
+      << slurp(base / "p.log");
+  expect_same_run(base / "serial", base / "two", 1e-9, 1e-9, false);
 }
 
 TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunIterativeSolve) {
@@ -112,15 +169,36 @@ TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunIterativeSolve) {
   expect_same_run(base / "serial", base / "two", 2e-6, 1e-4);
 }
 
+// Each rank's transport holds only its slab: the ARKODE state vector's local length is its share of
+// the columns times nz (33 columns over 2 ranks: 17 and 16), together the whole grid, once.
+TEST_F(ContinuumMpi, EachRankIntegratesOnlyItsSlabOfColumns) {
+  const std::string run = short_run(33, 2, "");
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  expect_transport(summary(base / "two"), true, {17 * 16, 16 * 16});
+  EXPECT_NE(slurp(base / "two/log.txt").find("x-slabs of 17, 16 columns, 2 ghost columns each side"), std::string::npos);
+  // The serial run's summary says nothing of a distribution.
+  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + run + " --out '" + (base / "one").string() + "'", base / "s.log"), 0);
+  EXPECT_FALSE(summary(base / "one").has_path("transport.distributed"));
+}
+
+// A case whose transport cannot be split (the full 2D base flow is one solve over the grid) keeps
+// it replicated under mpirun, and says so.
+TEST_F(ContinuumMpi, FullBaseFlowKeepsTheTransportReplicated) {
+  const std::string run = short_run(32, 1, " --set continuum.base_flow=full");
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  expect_transport(summary(base / "two"), false, {32 * 16, 32 * 16});
+  EXPECT_NE(slurp(base / "two/log.txt").find("replicated transport"), std::string::npos);
+}
+
+// The 2-rank checkpoint at 20 s holds the whole state: restarted on one rank, the run continues as
+// the 2-rank one to round-off (direct Stokes solve).
 TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) {
   const std::string ck = kRun + " --set run.checkpoint_interval=20";
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
-  fs::path at20;
-  for (const auto& e : fs::directory_iterator(base / "two/checkpoints")) {
-    granrt::H5File f(e.path().string(), granrt::H5File::Mode::Read);
-    if (std::fabs(f.read_double_attribute("/", "time") - 20.0) < 1e-9) at20 = e.path();
-  }
+  const fs::path at20 = checkpoint_at(base / "two", 20.0);
   ASSERT_FALSE(at20.empty());
   ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
                              (base / "serial_from_20").string() + "'",
@@ -131,6 +209,26 @@ TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) {
   ASSERT_EQ(a.rows(), b.rows());
   EXPECT_LT(max_relative_difference(a, b, "si"), 1e-9);
   EXPECT_LT(max_relative_difference(a, b, "lateral_rms"), 1e-9);
+}
+
+// Restarted on two ranks again, the distributed integrator replays the continuous 2-rank run. With
+// the iterative Stokes solve: MUMPS on two ranks is not bitwise reproducible from run to run (two
+// identical runs differed by 2e-16 in SI at 4 s), fieldsplit + BoomerAMG is.
+TEST_F(ContinuumMpi, RestartOnTheSameRanksReplaysTheRun) {
+  const std::string ck = kRun + " --set run.checkpoint_interval=20 --set continuum.stokes_solver=iterative";
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  const fs::path at20 = checkpoint_at(base / "two", 20.0);
+  ASSERT_FALSE(at20.empty());
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
+                             (base / "two_from_20").string() + "'",
+                      base / "p2.log"),
+            0)
+      << slurp(base / "p2.log");
+  const auto a = read_series(base / "two"), c = read_series(base / "two_from_20");
+  ASSERT_EQ(a.rows(), c.rows());
+  EXPECT_LT(max_relative_difference(a, c, "si"), 1e-9);
+  EXPECT_LT(max_relative_difference(a, c, "lateral_rms"), 1e-9);
 }
 
 TEST_F(ContinuumMpi, MoreRanksThanCellColumnsIsBadInput) {
