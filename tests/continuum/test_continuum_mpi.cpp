@@ -192,43 +192,35 @@ TEST_F(ContinuumMpi, FullBaseFlowKeepsTheTransportReplicated) {
   EXPECT_NE(slurp(base / "two/log.txt").find("replicated transport"), std::string::npos);
 }
 
-// The 2-rank checkpoint at 20 s holds the whole state: restarted on one rank, the run continues as
-// the 2-rank one to round-off (direct Stokes solve).
-TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) {
-  const std::string ck = kRun + " --set run.checkpoint_interval=20";
+// Runs `options` on 2 ranks with a checkpoint at 20 s, restarts it from there on `restart_ranks`
+// ranks into `name`, and expects the restarted series to continue the 2-rank one to 1e-9.
+void expect_restart_continues(const fs::path& base, const std::string& options, int restart_ranks,
+                                     const std::string& name) {
+  const std::string ck = options + " --set run.checkpoint_interval=20";
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
   const fs::path at20 = checkpoint_at(base / "two", 20.0);
   ASSERT_FALSE(at20.empty());
-  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
-                             (base / "serial_from_20").string() + "'",
-                      base / "s.log"),
+  ASSERT_EQ(granrt_on(restart_ranks, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
+                                         (base / name).string() + "'",
+                      base / "restart.log"),
             0)
-      << slurp(base / "s.log");
-  const auto a = read_series(base / "two"), b = read_series(base / "serial_from_20");
+      << slurp(base / "restart.log");
+  const auto a = read_series(base / "two"), b = read_series(base / name);
   ASSERT_EQ(a.rows(), b.rows());
   EXPECT_LT(max_relative_difference(a, b, "si"), 1e-9);
   EXPECT_LT(max_relative_difference(a, b, "lateral_rms"), 1e-9);
 }
 
+// The 2-rank checkpoint at 20 s holds the whole state: restarted on one rank, the run continues as
+// the 2-rank one to round-off (direct Stokes solve).
+TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) { expect_restart_continues(base, kRun, 1, "serial_from_20"); }
+
 // Restarted on two ranks again, the distributed integrator replays the continuous 2-rank run. With
 // the iterative Stokes solve: MUMPS on two ranks is not bitwise reproducible from run to run (two
 // identical runs differed by 2e-16 in SI at 4 s), fieldsplit + BoomerAMG is.
 TEST_F(ContinuumMpi, RestartOnTheSameRanksReplaysTheRun) {
-  const std::string ck = kRun + " --set run.checkpoint_interval=20 --set continuum.stokes_solver=iterative";
-  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
-      << slurp(base / "p.log");
-  const fs::path at20 = checkpoint_at(base / "two", 20.0);
-  ASSERT_FALSE(at20.empty());
-  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
-                             (base / "two_from_20").string() + "'",
-                      base / "p2.log"),
-            0)
-      << slurp(base / "p2.log");
-  const auto a = read_series(base / "two"), c = read_series(base / "two_from_20");
-  ASSERT_EQ(a.rows(), c.rows());
-  EXPECT_LT(max_relative_difference(a, c, "si"), 1e-9);
-  EXPECT_LT(max_relative_difference(a, c, "lateral_rms"), 1e-9);
+  expect_restart_continues(base, kRun + " --set continuum.stokes_solver=iterative", 2, "two_from_20");
 }
 
 TEST_F(ContinuumMpi, MoreRanksThanCellColumnsIsBadInput) {
