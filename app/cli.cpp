@@ -96,7 +96,7 @@ std::string command_help(const CommandSpec& c) {
   else if (has("--window"))
     os << "  --window SECONDS     time window of the averaged rolls and bands and of the windowed growth rates (default 5 s)\n";
   if (has("--every")) os << "  --every SECONDS      spacing of the test intervals' starts (default: the window, back to back)\n";
-  if (has("--fit")) os << "  --fit LIST           closures to fit from these runs: rheology,diffusion,segregation (default all)\n";
+  if (has("--fit")) os << "  --fit LIST           closures to fit from these runs: rheology,packing,diffusion,segregation (default rheology,diffusion,segregation; packing alone: phi(c, I) from the layer history, unsteady flows allowed)\n";
   if (has("--base")) os << "  --base CALIBRATION   with --fit: the calibration (default, study or a file) the other closures come from\n";
   if (has("--law")) os << "  --law LABEL          write this segregation law (e.g. fan/d_bar/inertial) instead of the AICc choice\n";
   if (has("--until"))
@@ -104,7 +104,7 @@ std::string command_help(const CommandSpec& c) {
   if (has("--cells"))
     os << "  --cells              segregation samples from the per-cell species drift of the field snapshots\n"
           "                       (valid in plumes and rolls; docs/calibration.md)\n";
-  if (has("--from")) os << "  --from SECONDS       with --cells: only the snapshots at t >= SECONDS\n";
+  if (has("--from")) os << "  --from SECONDS       with --cells: only the snapshots at t >= SECONDS; with --fit packing: only the outputs at t >= SECONDS\n";
   if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
   if (has("--quiet")) os << "  --quiet              no progress lines\n";
   if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";
@@ -279,7 +279,8 @@ Args parse(int argc, char** argv) {
       throw InputError("granrt calibrate: --fit, --base, --law and --until go with run directories, not with --suite");
     if (!a.suite.empty() && (a.cells || a.from_s >= 0))
       throw InputError("granrt calibrate: --cells and --from go with run directories, not with --suite");
-    if (a.from_s >= 0 && !a.cells) throw InputError("granrt calibrate: --from needs --cells");
+    if (a.from_s >= 0 && !a.cells && a.fit_list.find("packing") == std::string::npos)
+      throw InputError("granrt calibrate: --from needs --cells or --fit packing");
     if (a.from_s >= 0 && a.until_s > 0 && !(a.until_s > a.from_s))
       throw InputError("granrt calibrate: --until must be later than --from");
     if (!a.base_calibration.empty() && a.fit_list.empty())

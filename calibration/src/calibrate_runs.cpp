@@ -12,7 +12,9 @@
 #include <sstream>
 
 #include "granrt/atomic_file.hpp"
+#include "granrt/calibration/packing_samples.hpp"
 #include "granrt/errors.hpp"
+#include "granrt/layer_phi_method.hpp"
 
 namespace fs = std::filesystem;
 
@@ -54,11 +56,12 @@ std::set<std::string> parse_fit_list(const std::string& list) {
   std::set<std::string> out;
   std::stringstream ss(list);
   for (std::string item; std::getline(ss, item, ',');) {
-    if (item != "rheology" && item != "diffusion" && item != "segregation")
-      throw InputError("granrt calibrate --fit: unknown closure '" + item + "' (allowed: rheology, diffusion, segregation)");
+    if (item != "rheology" && item != "packing" && item != "diffusion" && item != "segregation")
+      throw InputError("granrt calibrate --fit: unknown closure '" + item +
+                       "' (allowed: rheology, packing, diffusion, segregation)");
     out.insert(item);
   }
-  if (out.empty()) throw InputError("granrt calibrate --fit: empty list (allowed: rheology, diffusion, segregation)");
+  if (out.empty()) throw InputError("granrt calibrate --fit: empty list (allowed: rheology, packing, diffusion, segregation)");
   return out;
 }
 
@@ -66,7 +69,11 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   if (dirs.empty()) throw InputError("granrt calibrate: no DEM run directory given");
   const bool do_rheology = opt.fit.count("rheology") > 0, do_diffusion = opt.fit.count("diffusion") > 0,
              do_segregation = opt.fit.count("segregation") > 0;
-  if (opt.fit.size() < 3 && opt.base.empty())
+  // "packing" alone: phi(c, I) from the layer history (packing_samples.hpp), valid in unsteady
+  // flows; with "rheology" the packing otherwise comes from the steady window with mu(I).
+  const bool do_packing = do_rheology || opt.fit.count("packing") > 0, packing_from_history = opt.fit.count("packing") > 0;
+  const bool every_closure = do_rheology && do_diffusion && do_segregation;
+  if (!every_closure && opt.base.empty())
     throw InputError("granrt calibrate: --fit without every closure needs --base CALIBRATION for the others");
   CalibrationReport rep;
   rep.fitted = opt.fit;
@@ -92,6 +99,22 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       for (double dl : large_diameters)
         if (std::abs(r.material.d_small - dl) <= 1e-6 * dl) phase = 1.0;
     RunSamples s = extract_samples(r, phase, sample_opt);
+    if (packing_from_history) {
+      PackingSampleOptions po;
+      po.from_s = opt.from_s;
+      po.until_s = opt.until_s;
+      s.packing = layer_packing_samples(r, phase, sample_opt, po);
+      std::ostringstream os;
+      os << "run " << r.dir << ": packing samples from the layer history in blocks of " << po.block_outputs
+         << " outputs at t >= " << po.from_s << " s (" << s.packing.size() << " samples)";
+      if (r.layers.phi_method.empty())
+        os << "; WARNING: its data.h5 does not record how phi was binned (granrt before 2026-12-18 binned grains "
+              "by centre, which alternates with the packing's layering)";
+      else if (r.layers.phi_method != kLayerPhiMethodOverlap)
+        throw InputError("DEM run '" + r.dir + "': /layers phi_method '" + r.layers.phi_method +
+                         "' is not the overlap volumes the packing fit needs");
+      rep.notes.push_back(os.str());
+    }
     // The cells' window and core: those of the layer samples (used with --cells).
     CellSampleOptions co;
     co.from_s = opt.from_s;
@@ -177,18 +200,29 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   } catch (const FitRejected& e) {
     rep.notes.push_back(std::string("phi(I, c) not reported: ") + e.what());
   }
+  }
+  if (do_packing) {
   rep.packing_fit = fit_packing(rep.packing, opt.lsq);
   {
     std::ostringstream os;
     os.precision(4);
     const double mu_ref = std::tan(opt.reference_slope_deg * std::numbers::pi / 180.0);
-    const double ms = rep.mu_of_i.fit.value("mu_s"), m2 = rep.mu_of_i.fit.value("mu_2");
+    // I_ref from the mu(I) the continuum will use: the one fitted here, else the base's.
+    double ms = 0, m2 = 0, I0 = 0;
+    if (do_rheology) {
+      ms = rep.mu_of_i.fit.value("mu_s"), m2 = rep.mu_of_i.fit.value("mu_2"), I0 = rep.mu_of_i.fit.value("I_0");
+    } else {
+      const continuum::CalibrationFile base = continuum::load_calibration(opt.base);
+      ms = base.entries.at("rheology.mu_s").value, m2 = base.entries.at("rheology.mu_2").value,
+      I0 = base.entries.at("rheology.I_0").value;
+    }
     if (!rep.packing_fit.dilatancy) {
       rep.I_ref = rep.packing_fit.I_min;
       os << "single inertial number in the data";
     } else if (mu_ref > ms && mu_ref < m2) {
-      rep.I_ref = rep.mu_of_i.fit.value("I_0") * (mu_ref - ms) / (m2 - mu_ref);
-      os << "I(tan " << opt.reference_slope_deg << " deg) of the fitted mu(I)";
+      rep.I_ref = I0 * (mu_ref - ms) / (m2 - mu_ref);
+      os << "I(tan " << opt.reference_slope_deg << " deg) of the " << (do_rheology ? "fitted" : "base calibration's")
+         << " mu(I)";
     } else {
       rep.I_ref = 0.0;
       os << "tan " << opt.reference_slope_deg << " deg outside (mu_s, mu_2): no steady flow there; phi at I -> 0";
@@ -242,7 +276,8 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   const std::string I_range = range_text("I", rep.mu_of_i.I_min, rep.mu_of_i.I_max) + " (" +
                               std::to_string(mf.n_points) + " core layers)";
   for (const char* p : {"mu_s", "mu_2", "I_0"}) res.entries[std::string("rheology.") + p] = measured(mf, p, I_range, prov);
-  {
+  }
+  if (do_packing) {
     const PackingFit& pf = rep.packing_fit;
     std::ostringstream fr;
     fr.precision(4);
@@ -253,7 +288,6 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       std::tie(e.value, e.std_error) = pf.coefficient(p, rep.I_ref);
       res.entries[std::string("packing.") + p] = e;
     }
-  }
   }
   if (do_diffusion)
   for (const KappaFit* k : {&rep.kappa_x, &rep.kappa_z}) {
@@ -303,7 +337,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   }
   }
   // Closures not fitted here: copied from the base calibration, value, stderr and provenance.
-  if (!opt.base.empty() && opt.fit.size() < 3) {
+  if (!opt.base.empty() && !every_closure) {
     const continuum::CalibrationFile base = continuum::load_calibration(opt.base);
     const std::string from = "calibration '" + base.name + "' (" + repository_relative(base.path) + ", fnv1a " +
                              base.content_hash + ")";
@@ -315,10 +349,8 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
           res.entries[name] = c;
         }
     };
-    if (!do_rheology) {
-      copy("rheology.");
-      copy("packing.");
-    }
+    if (!do_rheology) copy("rheology.");
+    if (!do_packing) copy("packing.");
     if (!do_diffusion) copy("diffusion.");
     if (!do_segregation) {
       copy("segregation.");
@@ -331,7 +363,8 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     }
     std::string kept;
     for (const char* c : {"rheology", "diffusion", "segregation"})
-      if (!opt.fit.count(c)) kept += std::string(kept.empty() ? "" : ", ") + c + (std::string(c) == "rheology" ? " (with packing)" : "");
+      if (!opt.fit.count(c))
+        kept += std::string(kept.empty() ? "" : ", ") + c + (std::string(c) == "rheology" && !do_packing ? " (with packing)" : "");
     res.notes.push_back(kept + ": not fitted here; copied from " + from);
   }
   // Transverse viscosity: measured when forced runs were given, else the literature default.
@@ -365,8 +398,8 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   res.viscosity_law = def.settings.at("viscosity.law");
   // Fit statistics.
   auto stat = [&](const FitResult& f) { return describe(f); };
-  if (do_rheology) {
-    res.fit_statistics["mu_of_i"] = stat(mf);
+  if (do_rheology) res.fit_statistics["mu_of_i"] = stat(mf);
+  if (do_packing) {
     res.fit_statistics["packing"] = stat(rep.packing_fit.fit);
     std::ostringstream os;
     os.precision(4);
@@ -432,7 +465,7 @@ Json CalibrationReport::figures_json() const {
     m["label"] = describe(mu_of_i.fit);
     j["mu_of_i"] = m;
   }
-  if (fitted.count("rheology")) {
+  if (fitted.count("rheology") || fitted.count("packing")) {
     Json pk = Json::object();
     std::vector<double> c, phi, err, rs, rr;
     for (const auto& p : packing) {
@@ -572,8 +605,8 @@ std::string CalibrationReport::text() const {
   if (fitted.count("rheology")) {
     os << "  " << describe(mu_of_i.fit) << "\n    I range [" << mu_of_i.I_min << ", " << mu_of_i.I_max << "]\n";
     for (const auto& g : phi_of_i) os << "  " << describe(g.fit) << "\n";
-    os << "  " << describe(packing_fit.fit) << "\n";
   }
+  if (fitted.count("rheology") || fitted.count("packing")) os << "  " << describe(packing_fit.fit) << "\n";
   if (fitted.count("diffusion")) os << "  " << describe(kappa_x.fit) << "\n  " << describe(kappa_z.fit) << "\n";
   if (fitted.count("segregation")) os << "  segregation laws (AICc, smaller is better):\n";
   for (size_t i = 0; i < segregation_fit.candidates.size(); ++i) {

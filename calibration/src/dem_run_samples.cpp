@@ -161,6 +161,37 @@ SteadyWindow find_steady_window(const DemRunData& run, const SampleOptions& opt)
   return w;
 }
 
+double layer_inertial_number(const LayerHistory& L, size_t k, size_t j, bool normal_stress_pressure) {
+  const double I = L.at("all/inertial_number", k, j);
+  if (!normal_stress_pressure) return I;
+  // I = gammadot d / sqrt(p / rho): the same grain scale, another pressure.
+  const double szz = L.at("all/szz", k, j), p = L.at("all/p", k, j);
+  return szz > 0 && p > 0 ? I * std::sqrt(p / szz) : 0.0;
+}
+
+CoreLayers core_layers(const DemRunData& run, size_t k0, size_t k1, const SampleOptions& opt) {
+  const LayerHistory& L = run.layers;
+  const continuum::Material& m = run.material;
+  CoreLayers core;
+  std::vector<double> phi_avg(L.n_layers);
+  double phi_max = 0;
+  for (size_t j = 0; j < L.n_layers; ++j) {
+    std::vector<double> v;
+    for (size_t k = k0; k < k1; ++k) v.push_back(L.at("all/phi", k, j));
+    phi_avg[j] = block_mean(v).first;
+    phi_max = std::max(phi_max, phi_avg[j]);
+  }
+  size_t top = 0;
+  for (size_t j = 0; j < L.n_layers; ++j)
+    if (phi_avg[j] >= 0.5 * phi_max) top = j;
+  core.surface_z = L.z[top];
+  core.z_lo = opt.base_margin * m.d_small;
+  core.z_hi = core.surface_z - opt.surface_margin * m.d_large();
+  for (size_t j = 0; j < L.n_layers; ++j)
+    if (L.z[j] >= core.z_lo && L.z[j] <= core.z_hi) core.layers.push_back(j);
+  return core;
+}
+
 RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const SampleOptions& opt) {
   RunSamples s;
   s.window = find_steady_window(run, opt);
@@ -172,30 +203,19 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
   const bool local_only = !s.window.steady;
   const LayerHistory& L = run.layers;
   const continuum::Material& m = run.material;
-  const size_t k0 = s.window.k_begin, k1 = s.window.k_end, nl = L.n_layers;
+  const size_t k0 = s.window.k_begin, k1 = s.window.k_end;
   auto series = [&](const std::string& gq, size_t j) {
     std::vector<double> v;
     for (size_t k = k0; k < k1; ++k) v.push_back(L.at(gq, k, j));
     return v;
   };
-  // Free surface and core.
-  std::vector<double> phi_avg(nl);
-  double phi_max = 0;
-  for (size_t j = 0; j < nl; ++j) {
-    phi_avg[j] = block_mean(series("all/phi", j)).first;
-    phi_max = std::max(phi_max, phi_avg[j]);
-  }
-  size_t top = 0;
-  for (size_t j = 0; j < nl; ++j)
-    if (phi_avg[j] >= 0.5 * phi_max) top = j;
-  s.surface_z = L.z[top];
-  const double z_lo = opt.base_margin * m.d_small, z_hi = s.surface_z - opt.surface_margin * m.d_large();
-  for (size_t j = 0; j < nl; ++j)
-    if (L.z[j] >= z_lo && L.z[j] <= z_hi) s.core_layers.push_back(j);
+  const CoreLayers core = core_layers(run, k0, k1, opt);
+  s.surface_z = core.surface_z;
+  s.core_layers = core.layers;
   if (s.core_layers.empty()) {
     std::ostringstream os;
-    os << "DEM run '" << run.dir << "' rejected: no core layer between " << z_lo << " m above the base and "
-       << z_hi << " m (free surface at " << s.surface_z << " m): the flow is too thin for the margins";
+    os << "DEM run '" << run.dir << "' rejected: no core layer between " << core.z_lo << " m above the base and "
+       << core.z_hi << " m (free surface at " << s.surface_z << " m): the flow is too thin for the margins";
     throw InputError(os.str());
   }
   const bool single = run.single_species();
@@ -209,10 +229,9 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
     std::vector<double> I_series = series("all/inertial_number", j), mu_series = series("all/mu", j);
     if (opt.normal_stress_pressure)
       for (size_t k = k0, i = 0; k < k1; ++k, ++i) {
-        // I = gammadot d / sqrt(p / rho): the same grain scale, another pressure.
-        const double szz = L.at("all/szz", k, j), p = L.at("all/p", k, j);
+        const double szz = L.at("all/szz", k, j);
         mu_series[i] = szz > 0 ? L.at("all/tau", k, j) / szz : 0.0;
-        I_series[i] = szz > 0 && p > 0 ? I_series[i] * std::sqrt(p / szz) : 0.0;
+        I_series[i] = layer_inertial_number(L, k, j, true);
       }
     const auto [I, I_se] = block_mean(I_series);
     const auto [mu, mu_se] = block_mean(mu_series);

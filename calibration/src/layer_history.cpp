@@ -46,6 +46,11 @@ LayerHistory read_layer_history(const std::string& data_h5) {
   } catch (const std::exception&) {
     // older files: spacing of the layer centres
   }
+  try {
+    h.phi_method = f.read_string_attribute("/layers", "phi_method");
+  } catch (const std::exception&) {
+    // written before the attribute existed
+  }
   if (h.interval.size() != h.n_out)
     throw InputError("DEM run data '" + data_h5 + "': /layers/interval_s has " + std::to_string(h.interval.size()) +
                      " values for " + std::to_string(h.n_out) + " outputs");

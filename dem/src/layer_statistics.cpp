@@ -222,6 +222,9 @@ void LayerStatistics::write(H5File& f, const std::string& group) const {
   f.write(group + "/interval_s", interval_, {interval_.size()});
   f.write(group + "/z", z, {z.size()});
   f.write_attribute(group, "thickness_m", h_);
+  // How phi and c were binned: readers of older files (grains binned by centre, which
+  // alternates with the packing's layering) must be able to tell (calibration packing_samples.hpp).
+  f.write_attribute(group, "phi_method", std::string(kLayerPhiMethodOverlap));
   for (const auto& [name, v] : data_) f.write(group + "/" + name, v, {t_.size(), static_cast<std::size_t>(n_)});
 }
 

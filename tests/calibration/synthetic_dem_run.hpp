@@ -49,6 +49,8 @@ struct SyntheticRunSpec {
   double output_interval = 0.25;
   int particles_per_layer = 60;
   double speed_growth = 0.0;  ///< relative growth of the mean speed per second (0 = steady)
+  /// The /layers attribute phi_method (empty: not written, as in files before it existed).
+  std::string phi_method = "sphere_slab_overlap";
   unsigned seed = 1;
   double pure_c = 0.0;  ///< single-species runs: 0 = the small phase (phi_small), 1 = the large phase
   /// Transverse forcing (single-species runs): the case must carry dem.transverse_forcing = A
@@ -217,6 +219,7 @@ inline void write_synthetic_run(const std::string& dir, Case cs, const Synthetic
   f.write("/layers/interval_s", interval, {t.size()});
   f.write("/layers/z", z, {z.size()});
   f.write_attribute("/layers", "thickness_m", h);
+  if (!spec.phi_method.empty()) f.write_attribute("/layers", "phi_method", spec.phi_method);
   for (const auto& [name, v] : L) f.write("/layers/" + name, v, {t.size(), static_cast<size_t>(nl)});
   f.close();
 }

@@ -373,3 +373,63 @@ TEST_F(RunCalibrate, FitSubsetKeepsTheOtherClosuresFromTheBase) {
   EXPECT_THROW(parse_fit_list("segregation,viscosity"), granrt::InputError);
   EXPECT_THROW(parse_fit_list(""), granrt::InputError);
 }
+
+// --fit packing --base default: phi(c, I) from the layer history in blocks of outputs, in flows
+// whose speed still drifts (segregating columns): the synthetic mixtures at every slope, made
+// unsteady, recover the true packing; rheology comes from the base, and the packing is written
+// at I(tan 23 deg) of the base's mu(I).
+TEST_F(RunCalibrate, PackingFromTheLayerHistoryOfUnsteadyFlows) {
+  const fs::path root = root_ / "packing_unsteady";
+  std::vector<std::string> runs;
+  unsigned seed = 500;
+  for (double th : kSlopes)
+    for (double c : {0.25, 0.5, 0.75}) {
+      SyntheticRunSpec s;
+      s.overrides = base_overrides();
+      s.overrides.push_back("geometry.theta_deg=" + fmt(th));
+      s.overrides.push_back("initial.large_fraction=" + fmt(c));
+      s.overrides.push_back("initial.seed=" + std::to_string(seed));
+      s.c_slope = 0.6;
+      s.speed_growth = 0.05;  // 5 %/s: never steady by the rheology's criterion
+      s.seed = seed++;
+      const std::string d = (root / ("mix_" + fmt(c) + "_" + fmt(th))).string();
+      write_synthetic_run(d, s, truth_);
+      runs.push_back(d);
+    }
+  CalibrationOptions opt;
+  opt.fit = parse_fit_list("rheology");
+  opt.base = "default";
+  EXPECT_THROW(calibrate_runs(runs, opt), granrt::InputError);  // the steady-window packing refuses them
+  opt.fit = parse_fit_list("packing");
+  const CalibrationReport rep = calibrate_runs(runs, opt);
+  const PackingFit& pf = rep.packing_fit;
+  ASSERT_TRUE(pf.dilatancy);
+  EXPECT_GT(rep.packing.size(), 100u);
+  const std::pair<const char*, double> truth[] = {{"phi_small", truth_.packing.phi_small},
+                                                  {"phi_large", truth_.packing.phi_large},
+                                                  {"mix_excess", truth_.packing.mix_excess},
+                                                  {"phi_I", truth_.phi_1}};
+  for (const auto& [name, v] : truth)
+    EXPECT_LT(std::abs(pf.fit.value(name) - v), 4 * pf.fit.std_error(name))
+        << name << " = " << pf.fit.value(name) << " +- " << pf.fit.std_error(name) << ", true " << v;
+  const auto def = granrt::continuum::load_calibration("default");
+  const double ms = def.entries.at("rheology.mu_s").value, m2 = def.entries.at("rheology.mu_2").value,
+               I0 = def.entries.at("rheology.I_0").value, mu_ref = std::tan(23.0 * std::numbers::pi / 180.0);
+  EXPECT_NEAR(rep.I_ref, I0 * (mu_ref - ms) / (m2 - mu_ref), 1e-12);
+  EXPECT_EQ(rep.results.entries.at("rheology.mu_s").value, ms);
+  EXPECT_NEAR(rep.results.entries.at("packing.phi_large").value,
+              pf.fit.value("phi_large") + pf.fit.value("phi_I") * rep.I_ref, 1e-12);
+  // A run whose layers bin phi some other way is refused, naming the run and the method.
+  SyntheticRunSpec bad;
+  bad.overrides = base_overrides();
+  bad.phi_method = "centre";
+  const std::string bad_dir = (root / "centre_binned").string();
+  write_synthetic_run(bad_dir, bad, truth_);
+  try {
+    calibrate_runs({bad_dir}, opt);
+    FAIL() << "a centre-binned run was accepted";
+  } catch (const granrt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("centre_binned"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("phi_method 'centre'"), std::string::npos) << e.what();
+  }
+}

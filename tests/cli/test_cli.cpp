@@ -593,7 +593,7 @@ TEST_F(Cli, CompareRefusesADamagedRunDirectory) {
 TEST_F(Cli, CalibrateFitAndBaseOptionsAreChecked) {
   expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--base", "default"}), {"--base needs --fit"});
   expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--fit", "segregation,viscosity", "--base", "default"}),
-                   {"--fit", "viscosity", "rheology, diffusion, segregation"});
+                   {"--fit", "viscosity", "rheology, packing, diffusion, segregation"});
   expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--fit", "segregation", "--base", "nowhere.toml"}),
                    {"nowhere.toml"});
   expect_bad_input(granrt({"calibrate", "--suite", "s.toml", "--out", "x.toml", "--fit", "segregation"}), {"--suite"});

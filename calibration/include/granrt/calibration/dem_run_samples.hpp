@@ -99,6 +99,20 @@ struct SteadyWindow {
 
 SteadyWindow find_steady_window(const DemRunData& run, const SampleOptions& opt = {});
 
+/// The inertial number of layer j at output k with the pressure of the samples
+/// (SampleOptions::normal_stress_pressure: sigma_zz, else the layer's trace / 3).
+double layer_inertial_number(const LayerHistory& L, size_t k, size_t j, bool normal_stress_pressure);
+
+/// The core of outputs [k0, k1) (the rule in the header comment): layers between
+/// base_margin d above the base and surface_margin d_l below the free surface z_s of the
+/// outputs' mean phi(z). Empty `layers` when the flow is too thin for the margins.
+struct CoreLayers {
+  std::vector<size_t> layers;
+  double surface_z = 0;  ///< m
+  double z_lo = 0, z_hi = 0;  ///< m, the core's bounds
+};
+CoreLayers core_layers(const DemRunData& run, size_t k0, size_t k1, const SampleOptions& opt = {});
+
 struct RunSamples {
   SteadyWindow window;
   /// Non-empty when the run gave no rheology, packing or diffusion samples (unsteady or

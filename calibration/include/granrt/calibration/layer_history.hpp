@@ -18,6 +18,9 @@ struct LayerHistory {
   std::string path;
   std::vector<double> t, interval, z;
   double thickness = 0;
+  /// The /layers attribute phi_method ("sphere_slab_overlap"), or empty when the file predates
+  /// it (granrt before 2026-12-18 binned phi and c by the grains' centres).
+  std::string phi_method;
   size_t n_out = 0, n_layers = 0;
   std::map<std::string, std::vector<double>> data;  ///< "group/quantity" -> n_out x n_layers
 

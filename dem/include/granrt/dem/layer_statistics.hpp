@@ -38,7 +38,9 @@
 //
 // HDF5 layout (data.h5 and checkpoints), n_out outputs x n_layers:
 //   /layers/t (n_out), /layers/interval_s (n_out), /layers/z (n_layers; centres, m),
-//   attribute /layers thickness_m; /layers/<group>/<quantity> (n_out x n_layers), row-major.
+//   attributes /layers thickness_m and phi_method (granrt/layer_phi_method.hpp; files written before
+//   the overlap volumes have neither the attribute nor the method);
+//   /layers/<group>/<quantity> (n_out x n_layers), row-major.
 // Checkpoints also hold /layers_reference/{id, x, z, t}: the unwrapped positions at the
 // last output (the start of the current interval), so a restart continues exactly.
 #include <map>
@@ -46,6 +48,7 @@
 #include <vector>
 
 #include "granrt/diagnostics/species_drift.hpp"
+#include "granrt/layer_phi_method.hpp"
 #include "granrt/dem/parameters.hpp"
 
 namespace granrt {
