@@ -45,6 +45,7 @@ add_subdirectory(calibration)
 add_subdirectory(app)
 
 enable_testing()
+add_subdirectory(benchmarks)
 add_subdirectory(tests)
 add_subdirectory(bench)
 if(GRANRT_FUZZ)

@@ -37,7 +37,7 @@ test: test-ctest
 test-ctest: build
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	@echo "== known-failing benchmarks (expected to fail; their numbers) =="
-	@cd $(BUILD) && ctest -L known-failing -V 2>&1 | grep -E "\[closure|\[restart|Failure|actual|Test +#" || true
+	@cd $(BUILD) && ctest -L known-failing -V 2>&1 | grep -E "\[closure|\[restart|\[benchmark|Failure|actual|Test +#" || true
 
 # Full scope: every test area under ASan + UBSan (MPI/PETSc leaks suppressed), 5 min per fuzz harness.
 test-sanitize: deps

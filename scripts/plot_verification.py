@@ -58,7 +58,7 @@ def run_all(build):
     exe = os.path.join(build, "app", "granrt")
     env = dict(os.environ, GRANRT_PLOT_SCRIPT="/nonexistent", OMPI_ALLOW_RUN_AS_ROOT="1",
                OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    vk = os.path.join(ROOT, "cases", "verification", "vankeken1997_isoviscous_rt.toml")
+    vk = os.path.join(ROOT, "benchmarks", "vankeken1997_isoviscous_rt", "case.toml")
     for name, (nx, nz, rtol) in VK.items():
         subprocess.run([exe, "continuum", vk, "--out", os.path.join(RUNS, name), "--force", "--quiet",
                         "--set", f"continuum.nx={nx}", "--set", f"continuum.nz={nz}", "--set", f"continuum.rtol={rtol}"],

@@ -9,8 +9,10 @@ foreach(area ${GRANRT_TEST_AREAS})
       get_filename_component(name ${src} NAME_WE)
       set(target ${area}_${name})
       add_executable(${target} ${src})
-      target_link_libraries(${target} PRIVATE granrt_calibration granrt_continuum granrt_dem granrt_common
-                            GTest::gtest GTest::gtest_main granrt_warnings)
+      # granrt_benchmark_references: the analytic solutions kept with their benchmarks
+      # (benchmarks/<name>/), included as "<name>/<file>.hpp"; the benchmark driver's measures as "driver/<file>.hpp".
+      target_link_libraries(${target} PRIVATE granrt_calibration granrt_benchmark_references granrt_continuum granrt_dem
+                            granrt_common GTest::gtest GTest::gtest_main granrt_warnings)
       target_compile_definitions(${target} PRIVATE
         GRANRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANRT_BINARY="$<TARGET_FILE:granrt>")
       add_dependencies(${target} granrt)

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "driver/series_measures.hpp"
 #include "granrt/case.hpp"
 #include "granrt/h5_file.hpp"
 #include "granrt/diagnostics/solid_volume_map.hpp"
@@ -85,12 +86,7 @@ ColumnRun run_column(const granrt::Case& c, const std::vector<double>& times, in
   return r;
 }
 
-double half_time(const std::vector<double>& t, const std::vector<double>& si, double final_si) {
-  const double target = 0.5 * (si.front() + final_si);
-  for (size_t i = 1; i < t.size(); ++i)
-    if (si[i] >= target) return t[i - 1] + (t[i] - t[i - 1]) * (target - si[i - 1]) / (si[i] - si[i - 1]);
-  return NAN;
-}
+using granrt::benchmarks::half_time;
 
 struct ClosureResult {
   double max_excess = 0;    // max over t of the DEM's distance outside the band (<= 0: inside)

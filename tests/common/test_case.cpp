@@ -146,7 +146,7 @@ TEST(CaseParse, NameIsTitleOrFileStem) {
   EXPECT_EQ(c.source_path, tmp / "titled.toml");
 }
 
-// Every case file under cases/ (and its subfolders: verification/, closure/, ...) loads.
+// Every case file under cases/ (and its subfolders: closure/, ...) loads.
 TEST(CaseParse, RealCaseFilesOfTheRepositoryLoad) {
   const std::filesystem::path dir = std::filesystem::path(GRANRT_SOURCE_DIR) / "cases";
   if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "no cases/ directory";
@@ -163,6 +163,19 @@ TEST(CaseParse, RealCaseFilesOfTheRepositoryLoad) {
     ++n;
   }
   EXPECT_GT(n, 0);
+}
+
+// Every benchmark's case (benchmarks/<name>/case.toml) loads.
+TEST(CaseParse, BenchmarkCaseFilesLoad) {
+  const std::filesystem::path dir = std::filesystem::path(GRANRT_SOURCE_DIR) / "benchmarks";
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const auto file = e.path() / "case.toml";
+    if (!std::filesystem::exists(file)) continue;
+    EXPECT_NO_THROW(granrt::load_case(file.string())) << file;
+    ++n;
+  }
+  EXPECT_GE(n, 4);
 }
 
 // ---- rejection of bad case files --------------------------------------------

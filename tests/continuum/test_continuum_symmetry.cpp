@@ -1,6 +1,6 @@
 // Symmetry of the continuum driver (docs/verification.md, Symmetry).
 //
-// 1. Mirror symmetry. cases/verification/symmetry_two_layer_R1.5.toml: the full granular model
+// 1. Mirror symmetry. benchmarks/symmetry_two_layer_R1.5/case.toml: the full granular model
 //    (mu(I) viscosity, segregation, diffusion, calibrated density) from a two-layer start whose
 //    interface is symmetric about x = 0 (cell i <-> cell nx-1-i). Every operator commutes with the
 //    reflection, so the only asymmetric seeds are round-off (~1e-16) and the inexactness of the
@@ -31,7 +31,8 @@
 #include <string>
 #include <vector>
 
-#include "granrt/h5_file.hpp"
+#include "driver/mirror_asymmetry.hpp"
+#include "granrt/field_snapshots.hpp"
 #include "granrt/timeseries.hpp"
 
 #include "continuum_cli_support.hpp"
@@ -47,30 +48,16 @@ namespace {
 TEST(ContinuumSymmetry, MirrorSymmetricStartStaysSymmetric) {
   const fs::path run = continuum_cli::scratch("granrt_test_continuum_mirror");
   fs::remove_all(run);
-  const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/cases/verification/symmetry_two_layer_R1.5.toml";
+  const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/benchmarks/symmetry_two_layer_R1.5/case.toml";
   ASSERT_EQ(run_granrt("'" + case_file + "' --out '" + run.string() + "'"), 0);
   const int nx = 32, nz = 16;
   int files = 0;
   double worst = 0, last_dev = 0;
-  for (int n = 0;; ++n) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%06d.h5", n);
-    const fs::path p = run / "fields" / name;
-    if (!fs::exists(p)) break;
-    granrt::H5File f(p.string(), granrt::H5File::Mode::Read);
-    const std::vector<double> c = f.read("/c");
-    ASSERT_EQ(c.size(), static_cast<size_t>(nx * nz));
-    double asym = 0, dev = 0;
-    for (int k = 0; k < nz; ++k) {
-      double mean = 0;
-      for (int i = 0; i < nx; ++i) mean += c[static_cast<size_t>(i + nx * k)] / nx;
-      for (int i = 0; i < nx; ++i) {
-        const double a = c[static_cast<size_t>(i + nx * k)], b = c[static_cast<size_t>(nx - 1 - i + nx * k)];
-        asym = std::max(asym, std::fabs(a - b));
-        dev = std::max(dev, std::fabs(a - mean));
-      }
-    }
-    const double t = f.read_double_attribute("/", "time");
+  for (const granrt::FieldSnapshot& snap : granrt::read_field_snapshots(run.string(), {"c"})) {
+    const granrt::diag::Field& c = snap.fields.at("c");
+    ASSERT_EQ(c.v.size(), static_cast<size_t>(nx * nz));
+    const granrt::benchmarks::MirrorAsymmetry m = granrt::benchmarks::mirror_asymmetry(c);
+    const double asym = m.asymmetry, dev = m.lateral_deviation, t = snap.t_s;
     std::printf("t = %5.1f s: max |c(x) - c(W - x)| = %.3e, max lateral deviation %.3e, ratio %.3e\n", t, asym, dev,
                 asym / dev);
     ASSERT_GT(dev, 1e-3);  // there is lateral structure to keep symmetric

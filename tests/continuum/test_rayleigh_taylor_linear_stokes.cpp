@@ -1,5 +1,5 @@
 // Instantaneous Stokes response to a small sinusoidal perturbation of the interface between two
-// equal-viscosity layers (heavy on top), against the analytic layered solution of stability/rt_analytic.hpp.
+// equal-viscosity layers (heavy on top), against the analytic layered solution of benchmarks/rt_linear_equal_viscosity/rt_analytic.hpp.
 //
 // Setup: layers of thickness b = 1 each (H = 2), eta = 1, densities 0 (bottom) and 1 (top), g = 1
 // (buoyancy = (rho - rho_ref) g_z, g_z = -1), interface z = b + A cos(kx), A = 1e-3 b, domain W = one
@@ -21,7 +21,7 @@
 #include <utility>
 
 #include "granrt/continuum/stokes/dynamic_topography.hpp"
-#include "granrt/continuum/stability/rt_analytic.hpp"
+#include "rt_linear_equal_viscosity/rt_analytic.hpp"
 #include "granrt/continuum/stokes/stokes_solver.hpp"
 
 namespace {

@@ -1,6 +1,6 @@
 // Linear Rayleigh–Taylor growth in the full nonlinear continuum solver (docs/verification.md).
 //
-// `granrt continuum cases/verification/rt_linear_equal_viscosity.toml`: the plain two-fluid mode of
+// `granrt continuum benchmarks/rt_linear_equal_viscosity/case.toml`: the plain two-fluid mode of
 // the solver (viscosity constant, segregation and diffusion off, density linear, theta = 0,
 // length_unit m): two layers of thickness b = H/2 = 0.5 m, eta = 1 Pa s, heavy (c = 1) above light
 // (c = 0), drho g = 1 Pa/m, no-slip walls, one wavelength lambda = 2.567 b in the periodic box,
@@ -11,7 +11,7 @@
 // which the transport changes only through horizontal fluxes: d/dt int c dz = -d/dx int u c dz = -w(z_i)
 // for a sharp interface (continuity, impermeable walls), i.e. exactly the kinematic condition of the
 // linear theory, independent of how the step is smeared vertically (to O(smear^2)).
-// Linear theory (stability/rt_analytic.hpp, the 8x8 two-layer system): A(t) = A0 exp(sigma t) with
+// Linear theory (benchmarks/rt_linear_equal_viscosity/rt_analytic.hpp, the 8x8 two-layer system): A(t) = A0 exp(sigma t) with
 //   sigma = 0.07670 drho g b / eta = 0.03835 1/s (fastest-growing mode between no-slip walls,
 //   Turcotte & Schubert: tau_min = 13.04 eta / (drho g b)).
 // The solver's sigma is the least-squares slope of ln A(t) over t = 0..30 s (A grows by e^1.15, still
@@ -29,7 +29,8 @@
 #include <string>
 #include <vector>
 
-#include "granrt/continuum/stability/rt_analytic.hpp"
+#include "driver/series_measures.hpp"
+#include "rt_linear_equal_viscosity/rt_analytic.hpp"
 #include "granrt/h5_file.hpp"
 
 #include "continuum_cli_support.hpp"
@@ -72,7 +73,7 @@ std::vector<Sample> interface_amplitudes(const fs::path& run, int nx, int nz, do
 TEST(RtLinearGrowth, NonlinearSolverGrowsAtTheAnalyticStokesRate) {
   const fs::path run = continuum_cli::scratch("granrt_test_rt_linear_growth");
   fs::remove_all(run);
-  const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/cases/verification/rt_linear_equal_viscosity.toml";
+  const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/benchmarks/rt_linear_equal_viscosity/case.toml";
   ASSERT_EQ(run_granrt("'" + case_file + "' --out '" + run.string() + "'"), 0);
 
   const int nx = 42, nz = 32;  // as in the case file
@@ -82,17 +83,13 @@ TEST(RtLinearGrowth, NonlinearSolverGrowsAtTheAnalyticStokesRate) {
   EXPECT_NEAR(s.front().amplitude, 1e-3 * H, 2e-5);  // the initial condition's sinusoid (cell-averaged)
 
   // least-squares slope of ln A(t)
-  double st = 0, sy = 0, stt = 0, sty = 0;
+  std::vector<double> times, amplitudes;
   for (const auto& p : s) {
     ASSERT_GT(p.amplitude, 0.0);
-    const double y = std::log(p.amplitude);
-    st += p.t;
-    sy += y;
-    stt += p.t * p.t;
-    sty += p.t * y;
+    times.push_back(p.t);
+    amplitudes.push_back(p.amplitude);
   }
-  const double n = static_cast<double>(s.size());
-  const double sigma_num = (n * sty - st * sy) / (n * stt - st * st);
+  const double sigma_num = granrt::benchmarks::log_slope(times, amplitudes);
   // linearity of the growth: the first and last halves give the same rate
   const size_t h = s.size() / 2;
   const double sigma_early = std::log(s[h].amplitude / s[0].amplitude) / (s[h].t - s[0].t);

@@ -2,7 +2,7 @@
 // Neumeister & Doin (1997), "A comparison of methods for the modeling of thermochemical convection",
 // JGR 102(B10), 22477–22495, case 1a (isoviscous).
 //
-// Setup (cases/verification/vankeken1997_isoviscous_rt.toml): box lambda x 1 with lambda = 0.9142,
+// Setup (benchmarks/vankeken1997_isoviscous_rt/case.toml): box lambda x 1 with lambda = 0.9142,
 // light layer (C = 0) below z = 0.2 + 0.02 cos(pi x / lambda), heavy (C = 1) above, no slip on top and
 // bottom, reflecting (free-slip) side walls. Reflecting walls are mirror planes, so the solver runs the
 // periodic box [0, 2 lambda] with the mirror-symmetric initial condition (the cosine has period
@@ -36,6 +36,7 @@
 #include <sstream>
 #include <string>
 
+#include "driver/series_measures.hpp"
 #include "granrt/timeseries.hpp"
 
 #include "continuum_cli_support.hpp"
@@ -52,21 +53,15 @@ TEST(RtVanKeken1997, FirstVrmsPeakMatchesPublishedIsoviscousBenchmark) {
   const fs::path run = continuum_cli::scratch("granrt_test_rt_vankeken");
   fs::remove_all(run);
   const std::string case_file =
-      std::string(GRANRT_SOURCE_DIR) + "/cases/verification/vankeken1997_isoviscous_rt.toml";
+      std::string(GRANRT_SOURCE_DIR) + "/benchmarks/vankeken1997_isoviscous_rt/case.toml";
   ASSERT_EQ(run_granrt("'" + case_file + "' --out '" + run.string() + "'"), 0);
   const granrt::TimeSeries s = read_series(run);
   const auto t = s.column("t"), v = s.column("vrms");
   ASSERT_GT(t.size(), 200u);
-  size_t i = 0;
-  for (size_t j = 1; j + 1 < v.size(); ++j)
-    if (v[j] >= v[j - 1] && v[j] >= v[j + 1]) {
-      i = j;
-      break;
-    }
+  const granrt::benchmarks::Peak peak = granrt::benchmarks::first_peak(t, v);
+  const size_t i = peak.index;
   ASSERT_GT(i, 0u) << "no v_rms maximum before t_end";
-  const double a = v[i - 1], b = v[i], c = v[i + 1], h = t[i] - t[i - 1];
-  const double d = 0.5 * (a - c) / (a - 2 * b + c);
-  const double t_peak = t[i] + d * h, v_peak = b - 0.25 * (a - c) * d;
+  const double t_peak = peak.t, v_peak = peak.value;
   const double t_pub = 208.99, v_pub = 3.0916e-3;
   std::printf("van Keken 1997 case 1a: first v_rms peak %.6e at t = %.3f (published %.4e at %.2f): "
               "value %+.3f%%, time %+.3f%%\n",

@@ -1,6 +1,6 @@
 // Linear Rayleigh–Taylor of two superposed equal-viscosity layers: the collocation operator
 // (variable-viscosity Stokes + linearised concentration, W eliminated) against the analytic
-// layered-Stokes result (granrt/continuum/stability/rt_analytic.hpp, the 8x8 interface system) for all wall
+// layered-Stokes result (benchmarks/rt_linear_equal_viscosity/rt_analytic.hpp, the 8x8 interface system) for all wall
 // pairs, within 0.5% (the required accuracy; the measured errors are in docs/stability.md,
 // Verification).
 //
@@ -19,7 +19,7 @@
 #include "granrt/continuum/stability/dispersion.hpp"
 #include "granrt/continuum/stability/frozen_profiles.hpp"
 #include "granrt/continuum/stability/perturbation_operator.hpp"
-#include "granrt/continuum/stability/rt_analytic.hpp"
+#include "rt_linear_equal_viscosity/rt_analytic.hpp"
 #include "granrt/continuum/stokes/staggered_grid.hpp"
 
 namespace st = granrt::continuum::stability;

@@ -1,5 +1,5 @@
 // SolCx: viscosity jump (1 -> 1e6) in x, free slip top and bottom, density sin(pi z) cos(pi x)
-// (analytic solution: solcx_analytic.hpp, periodic mirror extension of width 2).
+// (analytic solution: benchmarks/stokes_solcx/solcx_analytic.hpp, periodic mirror extension of width 2).
 //
 // Expected orders (theory, not fitted):
 //  * Jump not aligned with the grid (the whole problem shifted by dx/4, viscosity sampled at cell
@@ -23,7 +23,7 @@
 #include <cstdio>
 
 #include "granrt/continuum/stokes/stokes_solver.hpp"
-#include "solcx_analytic.hpp"
+#include "stokes_solcx/solcx_analytic.hpp"
 #include "stokes_verification.hpp"
 
 namespace {

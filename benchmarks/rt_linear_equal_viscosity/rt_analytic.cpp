@@ -1,6 +1,6 @@
 // Layered-column linear Stokes solution and two-layer Rayleigh–Taylor dispersion relation
-// (derivation in stability/rt_analytic.hpp).
-#include "granrt/continuum/stability/rt_analytic.hpp"
+// (derivation in rt_analytic.hpp).
+#include "rt_analytic.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
