@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "common/test_support.hpp"  // MiniJson: the JSON reader of the tests
 #include "granrt/case.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/field_snapshots.hpp"
+#include "interface_amplitude.hpp"
 #include "mirror_asymmetry.hpp"
 #include "series_measures.hpp"
 
@@ -33,7 +35,6 @@ std::optional<double> series_measure(const std::string& name, const TimeSeries& 
     if (p.index == 0) return NAN;
     return name == "vrms_first_peak_time" ? p.t : p.value;
   }
-  if (name == "lateral_rms_growth_rate") return log_slope(s.column("t"), s.column("lateral_rms"));
   if (name == "si_plateau") return tail_mean(s.column("si"), kPlateauFraction);
   if (name == "si_half_time") {
     const auto si = s.column("si");
@@ -52,6 +53,19 @@ double summary_number(const fs::path& run, const std::string& key) {
   const auto& v = j.at(key);
   if (v.is_null()) return NAN;
   return v.num;
+}
+
+// Least-squares growth rate of the interface mode of the case's perturbation wavelength, over the
+// field snapshots (interface_amplitude.hpp).
+double interface_growth_rate(const fs::path& run) {
+  const Case c = load_case((run / "case.resolved.toml").string());
+  const double k = 2 * std::numbers::pi / (c.real("initial.perturbation_wavelength") * c.length_unit_m());
+  std::vector<double> t, a;
+  for (const FieldSnapshot& s : read_field_snapshots(run.string(), {"c"})) {
+    t.push_back(s.t_s);
+    a.push_back(interface_amplitude(s.fields.at("c"), k));
+  }
+  return log_slope(t, a);
 }
 
 double max_mirror_asymmetry(const fs::path& run) {
@@ -92,6 +106,7 @@ double core_profile_rms(const fs::path& run, const fs::path& profile_file) {
 double run_measure(const std::string& name, const fs::path& run, const fs::path& benchmark_dir, const std::string& input) {
   if (const auto v = series_measure(name, read_series_csv(run / "timeseries.csv"))) return *v;
   if (name.rfind("summary.", 0) == 0) return summary_number(run, name.substr(8));
+  if (name == "interface_growth_rate") return interface_growth_rate(run);
   if (name == "mirror_asymmetry") return max_mirror_asymmetry(run);
   if (name == "core_profile_rms") return core_profile_rms(run, benchmark_dir / input);
   throw InputError("unknown measure '" + name + "' (benchmarks/driver/run_measures.hpp lists them)");

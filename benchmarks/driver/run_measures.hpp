@@ -3,11 +3,12 @@
 //   series measures (of a time series: a run's timeseries.csv, or a reference series such as a
 //   DEM column's SI(t), so that one function measures both sides):
 //     vrms_first_peak_time, vrms_first_peak_value   first maximum of v_rms (parabola-refined)
-//     lateral_rms_growth_rate                       least-squares slope of ln lateral_rms(t)
 //     si_plateau                                    mean SI over the last 20 % of the samples
 //     si_half_time                                  time SI reaches half-way to its plateau
 //   run measures (need the run directory):
 //     summary.<key>                                 a number of summary.json (dotted path)
+//     interface_growth_rate                         least-squares slope of ln A(t), A the interface
+//                                                   mode of initial.perturbation_wavelength (interface_amplitude.hpp)
 //     mirror_asymmetry                              max over snapshots of |c(x) - c(W-x)| / lateral deviation
 //     core_profile_rms                              rms of c_bar(z) at the last snapshot minus the
 //                                                   profile `input` (z_over_d, c), 2 d from base and surface

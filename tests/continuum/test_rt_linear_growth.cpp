@@ -29,44 +29,28 @@
 #include <string>
 #include <vector>
 
+#include "driver/interface_amplitude.hpp"
 #include "driver/series_measures.hpp"
-#include "rt_linear_equal_viscosity/rt_analytic.hpp"
-#include "granrt/h5_file.hpp"
+#include "granrt/case.hpp"
+#include "granrt/field_snapshots.hpp"
+#include "rt_linear_equal_viscosity/growth_rate_reference.hpp"
 
 #include "continuum_cli_support.hpp"
 
 namespace fs = std::filesystem;
 using continuum_cli::run_granrt;
-using namespace granrt::continuum;
 
 namespace {
-
 
 struct Sample {
   double t, amplitude;
 };
 
-/// Interface amplitude A(t) = -(cos(kx) projection of the column content int c dz) of every field file.
-std::vector<Sample> interface_amplitudes(const fs::path& run, int nx, int nz, double W, double H, double k) {
+/// The interface amplitude A(t) of every field snapshot (benchmarks/driver/interface_amplitude.hpp).
+std::vector<Sample> interface_amplitudes(const fs::path& run, double k) {
   std::vector<Sample> out;
-  const double dx = W / nx, dz = H / nz;
-  for (int n = 0;; ++n) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%06d.h5", n);
-    const fs::path p = run / "fields" / name;
-    if (!fs::exists(p)) break;
-    granrt::H5File f(p.string(), granrt::H5File::Mode::Read);
-    const std::vector<double> c = f.read("/c");
-    double num = 0, den = 0;
-    for (int i = 0; i < nx; ++i) {
-      double content = 0;
-      for (int kz = 0; kz < nz; ++kz) content += c[static_cast<size_t>(i + nx * kz)] * dz;
-      const double ck = std::cos(k * (i + 0.5) * dx);
-      num += content * ck;
-      den += ck * ck;
-    }
-    out.push_back({f.read_double_attribute("/", "time"), -num / den});
-  }
+  for (const granrt::FieldSnapshot& s : granrt::read_field_snapshots(run.string(), {"c"}))
+    out.push_back({s.t_s, granrt::benchmarks::interface_amplitude(s.fields.at("c"), k)});
   return out;
 }
 
@@ -76,9 +60,8 @@ TEST(RtLinearGrowth, NonlinearSolverGrowsAtTheAnalyticStokesRate) {
   const std::string case_file = std::string(GRANRT_SOURCE_DIR) + "/benchmarks/rt_linear_equal_viscosity/case.toml";
   ASSERT_EQ(run_granrt("'" + case_file + "' --out '" + run.string() + "'"), 0);
 
-  const int nx = 42, nz = 32;  // as in the case file
-  const double H = 1.0, b = 0.5, lambda = 1.2835, W = lambda, k = 2 * std::numbers::pi / lambda;
-  const auto s = interface_amplitudes(run, nx, nz, W, H, k);
+  const double H = 1.0, b = 0.5, lambda = 1.2835, k = 2 * std::numbers::pi / lambda;  // as in the case file
+  const auto s = interface_amplitudes(run, k);
   ASSERT_GE(s.size(), 7u);
   EXPECT_NEAR(s.front().amplitude, 1e-3 * H, 2e-5);  // the initial condition's sinusoid (cell-averaged)
 
@@ -95,13 +78,8 @@ TEST(RtLinearGrowth, NonlinearSolverGrowsAtTheAnalyticStokesRate) {
   const double sigma_early = std::log(s[h].amplitude / s[0].amplitude) / (s[h].t - s[0].t);
   const double sigma_late = std::log(s.back().amplitude / s[h].amplitude) / (s.back().t - s[h].t);
 
-  rt::TwoLayerSetup setup;
-  setup.thickness_bottom = setup.thickness_top = b;
-  setup.density_bottom = 1000.0;
-  setup.density_top = 1001.0;
-  setup.gravity = 1.0;
-  setup.bottom = setup.top = WallBc::no_slip;
-  const double sigma_exact = rt::growth_rate(setup, k);
+  // the benchmark's analytic reference: the dispersion relation at the case's layers and wavelength
+  const double sigma_exact = granrt::benchmarks::rt_linear_growth_rate(granrt::load_case(case_file));
   std::printf("RT linear growth: sigma_exact %.6f 1/s (%.5f drho g b/eta), solver %.6f 1/s (%+.3f%%); "
               "early %.6f late %.6f; A(0) %.4e A(%g) %.4e\n",
               sigma_exact, sigma_exact / b, sigma_num,
