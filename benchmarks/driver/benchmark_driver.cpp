@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
     std::printf("[benchmark %s] %s: %d of %zu quantities within tolerance\n", tag, failed ? "FAIL" : "PASS",
                 static_cast<int>(b.quantities.size()) - failed, b.quantities.size());
     if (!b.known_failing.empty())
-      std::printf("[benchmark %s] known-failing (expected to FAIL; CTest WILL_FAIL): %s\n", tag, b.known_failing.c_str());
+      std::printf("[benchmark %s] known-failing (expected to FAIL; CTest label known-failing): %s\n", tag, b.known_failing.c_str());
     if (scratch) {
       fs::remove_all(run);
       fs::remove(log);
