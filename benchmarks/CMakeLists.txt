@@ -14,7 +14,7 @@ target_link_libraries(granrt_benchmark_references PUBLIC granrt_continuum granrt
 # The one driver: runs a folder's case with the granrt binary and compares against its reference.
 file(GLOB GRANRT_BENCHMARK_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/driver/*.cpp)
 add_executable(granrt_benchmark ${GRANRT_BENCHMARK_DRIVER_SOURCES})
-target_include_directories(granrt_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/driver ${CMAKE_SOURCE_DIR}/tests)
+target_include_directories(granrt_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/driver)
 target_link_libraries(granrt_benchmark PRIVATE granrt_benchmark_references granrt_common granrt_warnings)
 add_dependencies(granrt_benchmark granrt)
 

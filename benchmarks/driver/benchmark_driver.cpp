@@ -16,6 +16,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -76,8 +78,8 @@ int main(int argc, char** argv) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (status != 0) {
       std::printf("[benchmark %s] granrt exited with %d; its output (%s):\n", tag, status, log.c_str());
-      std::fflush(stdout);
-      std::system(("cat " + quoted(log.string())).c_str());
+      std::ifstream in(log);
+      std::printf("%s", std::string(std::istreambuf_iterator<char>(in), {}).c_str());
       return 2;
     }
     std::printf("[benchmark %s] run finished in %.1f s wall\n", tag, wall);

@@ -7,7 +7,6 @@
 #include <numbers>
 #include <sstream>
 
-#include "common/test_support.hpp"  // MiniJson: the JSON reader of the tests
 #include "granrt/case.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/field_snapshots.hpp"
@@ -44,16 +43,6 @@ std::optional<double> series_measure(const std::string& name, const TimeSeries& 
 }
 
 namespace {
-
-double summary_number(const fs::path& run, const std::string& key) {
-  std::ifstream in(run / "summary.json");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const testsupport::MiniJson j = testsupport::MiniJson::parse(ss.str());
-  const auto& v = j.at(key);
-  if (v.is_null()) return NAN;
-  return v.num;
-}
 
 // Least-squares growth rate of the interface mode of the case's perturbation wavelength, over the
 // field snapshots (interface_amplitude.hpp).
@@ -105,7 +94,6 @@ double core_profile_rms(const fs::path& run, const fs::path& profile_file) {
 
 double run_measure(const std::string& name, const fs::path& run, const fs::path& benchmark_dir, const std::string& input) {
   if (const auto v = series_measure(name, read_series_csv(run / "timeseries.csv"))) return *v;
-  if (name.rfind("summary.", 0) == 0) return summary_number(run, name.substr(8));
   if (name == "interface_growth_rate") return interface_growth_rate(run);
   if (name == "mirror_asymmetry") return max_mirror_asymmetry(run);
   if (name == "core_profile_rms") return core_profile_rms(run, benchmark_dir / input);

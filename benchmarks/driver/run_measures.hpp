@@ -6,7 +6,6 @@
 //     si_plateau                                    mean SI over the last 20 % of the samples
 //     si_half_time                                  time SI reaches half-way to its plateau
 //   run measures (need the run directory):
-//     summary.<key>                                 a number of summary.json (dotted path)
 //     interface_growth_rate                         least-squares slope of ln A(t), A the interface
 //                                                   mode of initial.perturbation_wavelength (interface_amplitude.hpp)
 //     mirror_asymmetry                              max over snapshots of |c(x) - c(W-x)| / lateral deviation
