@@ -23,6 +23,11 @@ foreach(area ${GRANRT_TEST_AREAS})
       if(name MATCHES "_known_failing$")
         set(expectation WILL_FAIL TRUE LABELS known-failing)
       endif()
+      # A test of a failure whose symptom would be a hang (an MPI job waiting forever): a bound
+      # from the harness, so that a hang fails the test instead of stalling the suite.
+      if(name STREQUAL "test_mpi_rank_failure")
+        list(APPEND expectation TIMEOUT 240)
+      endif()
       gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
                            PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" ${expectation})
     endforeach()

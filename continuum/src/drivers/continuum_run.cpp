@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "granrt/checkpoint.hpp"
+#include "granrt/collective_failure.hpp"
 #include "granrt/continuum/base_flow/base_flow.hpp"
 #include "granrt/continuum/base_flow/full_base_flow.hpp"
 #include "granrt/continuum/closures/calibration_file.hpp"
@@ -31,6 +32,7 @@
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
+#include "granrt/fault_injection.hpp"
 #include "granrt/launch.hpp"
 #include "granrt/progress.hpp"
 #include "granrt/run_directory.hpp"
@@ -141,15 +143,18 @@ diag::Grid continuum_grid(const Case& c) {
   return g;
 }
 
-int run_continuum(const Case& c, const RunOptions& opt) {
+namespace {
+
+int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailure* failure) {
   using clock = std::chrono::steady_clock;
   const auto wall0 = clock::now();
   auto wall = [&] { return std::chrono::duration<double>(clock::now() - wall0).count(); };
 
   // 0. Under an MPI launch (mpirun -n P): one run, its Stokes solve and its transport distributed
   //    over the P ranks in x-slabs of columns (transport/column_slab.hpp), the whole concentration
-  //    gathered only at outputs and checkpoints, where the diagnostics run replicated; rank 0
-  //    writes (launch.hpp). A case whose transport cannot be split keeps it replicated.
+  //    and its flow gathered to rank 0 only at outputs and checkpoints, where rank 0 runs the
+  //    diagnostics and writes (launch.hpp). A case whose transport cannot be split keeps it
+  //    replicated. A failure on some ranks only aborts the job (run_continuum below).
   const LaunchInfo launch = launch_info();
   const bool distributed = launch.world_size > 1;
   if (distributed) {
@@ -255,11 +260,15 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   }
 
   // 5. Integrator (re-created at each checkpoint so that a restart replays it exactly) ----
-  auto make_integrator = [&](double t0, const std::vector<double>& cstart, double dt0) {
+  // cstart: the whole field, or (local) this process's part of the state (ImexIntegrator::state()).
+  auto make_integrator = [&](double t0, const std::vector<double>& cstart, double dt0, bool local = false) {
     ImexOptions o = imex_opt;
     o.initial_dt = dt0;
     auto integ = std::make_unique<ImexIntegrator>(pb, o);
-    integ->initialize(t0, cstart);
+    if (local)
+      integ->initialize_local(t0, cstart);
+    else
+      integ->initialize(t0, cstart);
     return integ;
   };
   auto integ = make_integrator(t, c0, dt_hint);
@@ -302,11 +311,26 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     dir.log("checkpoint " + path + " at t = " + std::to_string(tc) + " s");
   };
 
+  // The diagnostics of a recorded state run on the output rank alone (they write the run directory,
+  // and no other rank needs their results); the other ranks only take part in the flow of the state.
   auto record = [&](double tr, const std::vector<double>& cc, bool snapshot) {
+    FaceVelocity uw;
+    // The flow of the recorded state (consistent fields and statistics). Distributed transport:
+    // the slabs' flow, gathered to the output rank only (cc is the whole state there, empty elsewhere).
+    if (model.slab) {
+      flow.flow_to_output_rank(integ->state(), cc);
+      if (!dir.writes()) return;
+      uw = FaceVelocity(g);
+      uw.u = flow.last_flow().u;
+      uw.w = flow.last_flow().w;
+    } else {
+      uw = FaceVelocity(g);
+      flow.solve(cc, uw);
+      if (!dir.writes()) return;
+    }
+    fault_point("run.output");
     diag::Field cf(g), phi(g), rho_star(g), uc(g), wc(g), vf(g), eta(g);
     cf.v = cc;
-    FaceVelocity uw(g);
-    flow.solve(cc, uw);  // the flow of the recorded state (consistent fields and statistics)
     // The vertical flux balance of large grains (transport/flux_balance.hpp).
     TransportCoefficients coeff;
     coeff.resize(g);
@@ -391,6 +415,11 @@ int run_continuum(const Case& c, const RunOptions& opt) {
   };
 
   if (opt.restart.empty()) record(t, c0, true);
+  if (model.slab && !dir.writes()) {
+    // The whole initial state is needed on the output rank only from here on.
+    std::vector<double>().swap(c0);
+    std::vector<double>().swap(last_good);
+  }
   bool interrupted = false;
   try {
     while (t < t_end * (1 - 1e-12)) {
@@ -400,12 +429,15 @@ int run_continuum(const Case& c, const RunOptions& opt) {
       const auto st = integ->stats();
       steps_done += st.steps - integ_steps_base;
       integ_steps_base = st.steps;
-      last_good = integ->whole_state();  // gathered from the slabs when the transport is distributed
+      // The whole state on the output rank (gathered from the slabs when the transport is
+      // distributed; the other ranks keep only their own cells: they write nothing).
+      last_good = integ->output_state();
       last_good_t = t;
       record(t, last_good, true);
-      progress.update(t, static_cast<double>(steps_done),
-                      "SI " + std::to_string(series.column("si").back()).substr(0, 6) + "  A " +
-                          std::to_string(series.column("lateral_rms").back()).substr(0, 6));
+      if (dir.writes())
+        progress.update(t, static_cast<double>(steps_done),
+                        "SI " + std::to_string(series.column("si").back()).substr(0, 6) + "  A " +
+                            std::to_string(series.column("lateral_rms").back()).substr(0, 6));
       if (on_all_ranks(interrupt_requested())) {
         interrupted = true;
         break;
@@ -419,32 +451,42 @@ int run_continuum(const Case& c, const RunOptions& opt) {
         flow.reset();
         earlier.linear_iters += integ->stats().linear_iters;
         earlier.prec_solves += integ->stats().prec_solves;
-        integ = make_integrator(t, last_good, dt_last);
+        integ = make_integrator(t, integ->state(), dt_last, true);
         integ_steps_base = 0;
       }
     }
   } catch (const RunError& e) {
-    // Keep the last good state: checkpoint, time series and a summary marked failed.
-    write_checkpoint(last_good_t, last_good, 0.0);
-    diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), false};
-    Json s = diag::build_summary(si);
-    s["failed"] = std::string(e.what());
-    out.finish(s, false);
-    throw RunError(std::string(e.what()) + " (last good state at t = " + std::to_string(last_good_t) + " s written to " +
-                   ckpt.last_path() + ")");
+    // Distributed: first whether every rank failed (collective_failure.hpp). Keep the last good
+    // state (the output rank writes it: checkpoint, time series and a summary marked failed), then
+    // fail together, or abort the job if the other ranks are blocked.
+    const bool together = !failure || failure->every_rank_failed();
+    if (dir.writes()) {
+      write_checkpoint(last_good_t, last_good, 0.0);
+      diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), false};
+      Json s = diag::build_summary(si);
+      s["failed"] = std::string(e.what());
+      out.finish(s, false);
+    }
+    const std::string what = std::string(e.what()) + " (last good state at t = " + std::to_string(last_good_t) +
+                             " s" + (dir.writes() ? " written to " : ", last checkpoint ") + ckpt.last_path() + ")";
+    if (!together) failure->abort_job(what);
+    throw RunError(what);
   }
   write_checkpoint(t, last_good, integ->stats().last_dt);
 
-  // 7. Summary and figures -----------------------------------------------------------
+  // 7. Summary and figures (the output rank; the other ranks hold no time series) -------------
+  std::vector<long> held(static_cast<size_t>(launch.world_size));
+  if (distributed) {
+    // What each rank's transport held: its slab's cells, or the whole grid when replicated.
+    long mine = integ->local_length();
+    MPI_Allgather(&mine, 1, MPI_LONG, held.data(), 1, MPI_LONG, MPI_COMM_WORLD);
+  }
+  if (!dir.writes()) return interrupted ? kExitRunFailed : kExitOk;
   diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), interrupted};
   Json s = diag::build_summary(si);
   s["calibration"] = cal.describe();
   s["mpi_ranks"] = launch.world_size;
   if (distributed) {
-    // What each rank's transport held: its slab's cells, or the whole grid when replicated.
-    std::vector<long> held(static_cast<size_t>(launch.world_size));
-    long mine = integ->local_length();
-    MPI_Allgather(&mine, 1, MPI_LONG, held.data(), 1, MPI_LONG, MPI_COMM_WORLD);
     Json cells = Json::array();
     for (long n : held) cells.push_back(static_cast<double>(n));
     s["transport.distributed"] = static_cast<bool>(model.slab);
@@ -506,6 +548,22 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     return kExitRunFailed;
   }
   return kExitOk;
+}
+
+}  // namespace
+
+int run_continuum(const Case& c, const RunOptions& opt) {
+  if (launch_info().world_size == 1) return run_continuum_on_ranks(c, opt, nullptr);
+  // A rank that fails while the others wait in a collective call would hang the job: every
+  // failure is agreed on first, and one that is not common to all ranks aborts the job.
+  PetscSession::ensure_initialized();
+  CollectiveFailure failure(MPI_COMM_WORLD);
+  try {
+    return run_continuum_on_ranks(c, opt, &failure);
+  } catch (const std::exception& e) {
+    if (!failure.every_rank_failed()) failure.abort_job(e.what());
+    throw;
+  }
 }
 
 }  // namespace granrt::continuum

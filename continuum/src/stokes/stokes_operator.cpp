@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "granrt/continuum/stokes/petsc_session.hpp"
@@ -111,6 +112,11 @@ void StokesOperator::assemble(const std::vector<double>& eta_centre, VertexVisco
   if (eta_centre.size() != g.cells())
     throw RunError("Stokes: viscosity has " + std::to_string(eta_centre.size()) + " values, grid has " +
                    std::to_string(g.cells()) + " cells");
+  assemble(ColumnWindow::whole(eta_centre, g.nx), mean);
+}
+
+void StokesOperator::assemble(const ColumnWindow& eta_centre, VertexViscosityMean mean) {
+  const StaggeredGrid& g = grid_;
   // The cells this rank reads: its columns and one each side (the vertex viscosities and
   // tau_xx of its rows), in its rows; every cell when one rank holds the whole grid.
   int size = 1;
@@ -122,7 +128,7 @@ void StokesOperator::assemble(const std::vector<double>& eta_centre, VertexVisco
   std::string bad;
   for (int j = j_lo; j < j_hi && bad.empty(); ++j)
     for (int i = i_lo; i < i_hi; ++i) {
-      const double e = eta_centre[g.cell(i, j)];
+      const double e = eta_centre(i, j);
       if (!std::isfinite(e) || !(e > 0.0)) {
         bad = "Stokes: viscosity " + std::to_string(e) + " in cell " + std::to_string(g.wrap(i)) + "," +
               std::to_string(j) + " is not finite and positive";
@@ -141,7 +147,11 @@ void StokesOperator::assemble(const std::vector<double>& eta_centre, VertexVisco
     if (bad.empty() && mm[2] > 0.0) bad = "Stokes: a viscosity on another rank is not finite and positive";
   }
   if (!bad.empty()) throw RunError(bad);
-  eta_c_ = eta_centre;
+  // The own cells' viscosity, kept for the Schur preconditioner's diagonal.
+  eta_own_.resize(static_cast<std::size_t>(mx_) * mz_);
+  for (int j = z0_; j < z0_ + mz_; ++j)
+    for (int i = x0_; i < x0_ + mx_; ++i)
+      eta_own_[static_cast<std::size_t>(i - x0_) + static_cast<std::size_t>(mx_) * (j - z0_)] = eta_centre(i, j);
   const double dx = g.dx(), dz = g.dz(), h = 0.5 * (dx + dz);
   const double eta_ref = std::sqrt(eta_min * eta_max);
   K_cont_ = eta_ref / h;
@@ -149,8 +159,13 @@ void StokesOperator::assemble(const std::vector<double>& eta_centre, VertexVisco
 
   // Vertex viscosity from the cells touching the vertex (4 inside, 2 on a wall), at the vertices
   // this rank's rows use (its columns and the next one).
-  std::vector<double> eta_v(g.vertices());
   const int v_lo = whole ? 0 : x0_, v_hi = whole ? g.nx : x0_ + mx_ + 1;
+  const int v_columns = std::min(v_hi - v_lo, g.nx);
+  eta_v_.resize(static_cast<std::size_t>(v_columns) * (g.nz + 1));
+  const ColumnWindow eta_v{eta_v_.data(), v_lo, v_columns, g.nx};
+  auto eta_v_at = [&](int i, int j) -> double& {
+    return eta_v_[static_cast<std::size_t>(eta_v.column(i)) + static_cast<std::size_t>(v_columns) * j];
+  };
   const int vj_lo = whole ? 0 : z0_, vj_hi = whole ? g.nz : std::min(g.nz, z0_ + mz_);
   for (int j = vj_lo; j <= vj_hi; ++j)
     for (int i = v_lo; i < v_hi; ++i) {
@@ -159,17 +174,17 @@ void StokesOperator::assemble(const std::vector<double>& eta_centre, VertexVisco
       for (int jc = j - 1; jc <= j; ++jc) {
         if (jc < 0 || jc >= g.nz) continue;
         for (int ic = i - 1; ic <= i; ++ic) {
-          const double e = eta_centre[g.cell(ic, jc)];
+          const double e = eta_centre(ic, jc);
           s += mean == VertexViscosityMean::harmonic ? 1.0 / e : mean == VertexViscosityMean::geometric ? std::log(e) : e;
           ++n;
         }
       }
-      eta_v[g.vertex(i, j)] = mean == VertexViscosityMean::harmonic    ? n / s
+      eta_v_at(i, j) = mean == VertexViscosityMean::harmonic    ? n / s
                               : mean == VertexViscosityMean::geometric ? std::exp(s / n)
                                                                        : s / n;
     }
-  auto ec = [&](int i, int j) { return eta_centre[g.cell(i, j)]; };
-  auto ev = [&](int i, int j) { return eta_v[g.vertex(i, j)]; };
+  auto ec = [&](int i, int j) { return eta_centre(i, j); };
+  auto ev = [&](int i, int j) { return eta_v(i, j); };
 
   // Unknowns (in DMStag ghosted coordinates; x index may be -1 or nx = periodic image).
   auto U = [](int i, int j) { return stencil(DMSTAG_LEFT, i, j); };
@@ -303,7 +318,28 @@ double StokesOperator::build_rhs(const std::vector<double>& fx, const std::vecto
     if (!std::isfinite(v)) throw RunError("Stokes: non-finite horizontal force");
   for (double v : fz)
     if (!std::isfinite(v)) throw RunError("Stokes: non-finite vertical (buoyancy) force");
+  const ColumnWindow wx = ColumnWindow::whole(fx, g.nx);
+  fill_rhs(&wx, fx_mean, ColumnWindow::whole(fz, g.nx), rhs);
+  return fx_mean;
+}
 
+void StokesOperator::build_buoyancy_rhs_owned(const std::vector<double>& fz_owned, Vec rhs) const {
+  const StaggeredGrid& g = grid_;
+  if (mz_ != g.nz || fz_owned.size() != static_cast<std::size_t>(mx_) * (g.nz + 1))
+    throw std::logic_error("StokesOperator::build_buoyancy_rhs_owned: not the own columns' z-faces of an x-slab");
+  // Every rank must throw alike (the solve is collective): the finiteness is reduced.
+  int bad = 0;
+  for (double v : fz_owned)
+    if (!std::isfinite(v)) {
+      bad = 1;
+      break;
+    }
+  MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT, MPI_MAX, comm_);
+  if (bad) throw RunError("Stokes: non-finite vertical (buoyancy) force");
+  fill_rhs(nullptr, 0.0, ColumnWindow{fz_owned.data(), x0_, mx_, g.nx}, rhs);
+}
+
+void StokesOperator::fill_rhs(const ColumnWindow* fx, double fx_mean, const ColumnWindow& fz, Vec rhs) const {
   petsc::Handle<Vec, VecDestroy> local;
   check(DMCreateLocalVector(dm_, local.out()), "DMCreateLocalVector");
   check(VecSet(local, 0.0), "VecSet");
@@ -316,23 +352,29 @@ double StokesOperator::build_rhs(const std::vector<double>& fx, const std::vecto
   for (int j = z0; j < z0 + mz; ++j)
     for (int i = x0; i < x0 + mx; ++i) {
       const bool pinned_u = pins_.translation && i == 0 && j == 0;
-      a[j][i][su] = pinned_u ? 0.0 : fx[g.x_face(i, j)] - fx_mean;
-      a[j][i][sw] = j == 0 ? 0.0 : fz[g.z_face(i, j)];  // wall rows: w = 0
+      a[j][i][su] = pinned_u ? 0.0 : (fx ? (*fx)(i, j) : 0.0) - fx_mean;
+      a[j][i][sw] = j == 0 ? 0.0 : fz(i, j);  // wall rows: w = 0
       // top-wall w (UP slot) and continuity rows stay zero
     }
   check(DMStagVecRestoreArray(dm_, local, &a), "DMStagVecRestoreArray");
   check(DMLocalToGlobal(dm_, local, INSERT_VALUES, rhs), "DMLocalToGlobal(rhs)");
-  return fx_mean;
 }
 
 void StokesOperator::extract(Vec solution, std::vector<double>& u, std::vector<double>& w, std::vector<double>& p,
                              bool replicate) const {
   const StaggeredGrid& g = grid_;
-  if (replicate || u.size() != g.x_faces() || w.size() != g.z_faces() || p.size() != g.cells()) {
+  if (replicate) {
     u.assign(g.x_faces(), 0.0);
     w.assign(g.z_faces(), 0.0);
     p.assign(g.cells(), 0.0);
+  } else {
+    if (mz_ != g.nz) throw std::logic_error("StokesOperator::extract: own columns of a grid split in z");
+    u.assign(static_cast<std::size_t>(mx_) * g.nz, 0.0);
+    w.assign(static_cast<std::size_t>(mx_) * (g.nz + 1), 0.0);  // the top wall's w stays zero
+    p.assign(static_cast<std::size_t>(mx_) * g.nz, 0.0);
   }
+  // Whole fields: index i + nx j; own columns: (i - x0) + mx j.
+  const int stride = replicate ? g.nx : mx_, shift = replicate ? 0 : x0_;
   petsc::Handle<Vec, VecDestroy> local;
   check(DMCreateLocalVector(dm_, local.out()), "DMCreateLocalVector");
   check(DMGlobalToLocal(dm_, solution, INSERT_VALUES, local), "DMGlobalToLocal");
@@ -345,9 +387,10 @@ void StokesOperator::extract(Vec solution, std::vector<double>& u, std::vector<d
   check(DMStagVecGetArrayRead(dm_, local, &a), "DMStagVecGetArrayRead");
   for (int j = z0; j < z0 + mz; ++j)
     for (int i = x0; i < x0 + mx; ++i) {
-      u[g.x_face(i, j)] = PetscRealPart(a[j][i][su]);
-      w[g.z_face(i, j)] = PetscRealPart(a[j][i][sw]);
-      p[g.cell(i, j)] = K_cont_ * PetscRealPart(a[j][i][sp]);
+      const std::size_t at = static_cast<std::size_t>(i - shift) + static_cast<std::size_t>(stride) * j;
+      u[at] = PetscRealPart(a[j][i][su]);
+      w[at] = PetscRealPart(a[j][i][sw]);
+      p[at] = K_cont_ * PetscRealPart(a[j][i][sp]);
     }
   check(DMStagVecRestoreArrayRead(dm_, local, &a), "DMStagVecRestoreArrayRead");
   // Each value was written by exactly one rank: summing replicates the fields everywhere.
@@ -363,8 +406,8 @@ void StokesOperator::extract(Vec solution, std::vector<double>& u, std::vector<d
 }
 
 void StokesOperator::schur_preconditioner_diagonal(Vec diag_p) const {
-  const StaggeredGrid& g = grid_;
-  if (eta_c_.size() != g.cells()) throw RunError("Stokes: Schur preconditioner requested before assembly");
+  if (eta_own_.size() != static_cast<std::size_t>(mx_) * mz_ || eta_own_.empty())
+    throw RunError("Stokes: Schur preconditioner requested before assembly");
   petsc::Handle<Vec, VecDestroy> full, local;
   check(DMCreateGlobalVector(dm_, full.out()), "DMCreateGlobalVector");
   check(DMCreateLocalVector(dm_, local.out()), "DMCreateLocalVector");
@@ -377,7 +420,7 @@ void StokesOperator::schur_preconditioner_diagonal(Vec diag_p) const {
   for (int j = z0; j < z0 + mz; ++j)
     for (int i = x0; i < x0 + mx; ++i) {
       const bool pinned = pins_.pressure && i == 0 && j == 0;
-      a[j][i][sp] = pinned ? K_bound_ : -K_cont_ * K_cont_ / (2.0 * eta_c_[g.cell(i, j)]);
+      a[j][i][sp] = pinned ? K_bound_ : -K_cont_ * K_cont_ / (2.0 * eta_own_[static_cast<std::size_t>(i - x0) + static_cast<std::size_t>(mx) * (j - z0)]);
     }
   check(DMStagVecRestoreArray(dm_, local, &a), "DMStagVecRestoreArray");
   check(DMLocalToGlobal(dm_, local, INSERT_VALUES, full), "DMLocalToGlobal");

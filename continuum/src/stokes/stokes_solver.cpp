@@ -47,10 +47,10 @@ struct StokesSolver::Impl {
   petsc::Handle<PetscOptions, PetscOptionsDestroy> options;
   std::string method;
   StokesSolveReport report;
-  std::vector<double> fx_zero;  // x-face forces of a buoyancy-only solve
-  std::vector<double> fz_owned;  // z-face forces of a distributed solve (own columns set)
+  std::vector<double> fx_zero;  // x-face forces of a buoyancy-only solve of the whole fields
+  std::vector<double> fz_owned;  // z-face forces of a distributed solve (own columns)
   // Preconditioner reuse and warm start (iterative path only).
-  std::vector<double> eta_setup;  // viscosity of the last preconditioner set-up (empty: none yet)
+  std::vector<double> eta_setup;  // own cells' viscosity at the last preconditioner set-up (empty: none yet)
   int setup_iterations = 0;       // iterations of the solve right after that set-up
   bool force_setup = true;
   bool have_guess = false;
@@ -65,32 +65,32 @@ struct StokesSolver::Impl {
     check(VecSet(x, 0.0), "VecSet(x)");
   }
 
-  /// Decide whether the kept preconditioner is still good for viscosity `eta` (owned_only: each rank
-  /// judges its own columns). Over several ranks it is kept only if every rank would keep it: the
-  /// ranks' kept viscosities need not agree outside their own columns (a distributed solve sets only
-  /// those), and the ranks must take the same branch of the collective solve.
-  bool can_reuse(const std::vector<double>& eta, bool owned_only) const {
-    if ((direct && !direct_reuse) || force_setup || eta_setup.size() != eta.size() ||
-        !(opt.reuse_preconditioner_max_change > 0))
+  /// The viscosity of this rank's own cells (its block of the split), index (i - x0) + mx (j - z0).
+  void own_cells(const ColumnWindow& eta, std::vector<double>& own) const {
+    const int x0 = op->first_column(), mx = op->owned_columns(), z0 = op->first_row(), mz = op->owned_rows();
+    own.resize(static_cast<std::size_t>(mx) * mz);
+    for (int j = 0; j < mz; ++j)
+      for (int i = 0; i < mx; ++i) own[static_cast<std::size_t>(i) + static_cast<std::size_t>(mx) * j] = eta(x0 + i, z0 + j);
+  }
+
+  /// Decide whether the kept preconditioner is still good for viscosity `eta`: each rank judges its
+  /// own cells. Over several ranks it is kept only if every rank would keep it: the ranks must take
+  /// the same branch of the collective solve (with replicated fields this is the judgement of the
+  /// whole grid; with a distributed solve no rank has another's viscosity).
+  bool can_reuse(const ColumnWindow& eta) {
+    if ((direct && !direct_reuse) || force_setup || eta_setup.empty() || !(opt.reuse_preconditioner_max_change > 0))
       return false;
     const double max_change = opt.reuse_preconditioner_max_change;
+    own_cells(eta, eta_own);
     int keep = 1;
-    if (!owned_only) {
-      for (std::size_t j = 0; j < eta.size() && keep; ++j)
-        if (std::fabs(eta[j] / eta_setup[j] - 1.0) > max_change) keep = 0;
-    } else {
-      for (int k = 0; k < grid.nz && keep; ++k)
-        for (int i = op->first_column(); i < op->first_column() + op->owned_columns(); ++i)
-          if (std::fabs(eta[grid.cell(i, k)] / eta_setup[grid.cell(i, k)] - 1.0) > max_change) {
-            keep = 0;
-            break;
-          }
-    }
+    for (std::size_t j = 0; j < eta_own.size() && keep; ++j)
+      if (std::fabs(eta_own[j] / eta_setup[j] - 1.0) > max_change) keep = 0;
     int size = 1;
     MPI_Comm_size(opt.comm, &size);
     if (size > 1) MPI_Allreduce(MPI_IN_PLACE, &keep, 1, MPI_INT, MPI_MIN, opt.comm);
     return keep != 0;
   }
+  std::vector<double> eta_own;  // scratch of can_reuse
 
   Impl(const StaggeredGrid& g, const StokesSolverOptions& o) : grid(g), opt(o) {
     grid.validate();
@@ -184,7 +184,6 @@ struct StokesSolver::Impl {
     }
     OptionsScope scope(options);
     check(KSPSetFromOptions(ksp), "KSPSetFromOptions");
-    fx_zero.assign(grid.x_faces(), 0.0);
     if (direct) {
       KSPType kt;
       PCType pt;
@@ -197,24 +196,21 @@ struct StokesSolver::Impl {
 
   /// The null-space normalisation on distributed fields: the means over the whole grid from each
   /// rank's sums over its own columns.
-  void normalise_owned_columns(StokesFlow& out) const {
-    const int i0 = op->first_column(), i1 = i0 + op->owned_columns();
+  void normalise_owned_columns(SlabStokesFlow& out) const {
     double sums[3] = {0.0, 0.0, 0.0};  // p, u, non-finite u count
-    for (int k = 0; k < grid.nz; ++k)
-      for (int i = i0; i < i1; ++i) {
-        sums[0] += out.p[grid.cell(i, k)];
-        sums[1] += out.u[grid.x_face(i, k)];
-        if (!std::isfinite(out.u[grid.x_face(i, k)])) sums[2] += 1.0;
-      }
+    for (std::size_t j = 0; j < out.p.size(); ++j) {
+      sums[0] += out.p[j];
+      sums[1] += out.u[j];
+      if (!std::isfinite(out.u[j])) sums[2] += 1.0;
+    }
     MPI_Allreduce(MPI_IN_PLACE, sums, 3, MPI_DOUBLE, MPI_SUM, opt.comm);
     if (sums[2] > 0.0) throw RunError("Stokes solve (" + method + "): non-finite velocity");
     const double n = static_cast<double>(grid.cells());
     const double p_mean = sums[0] / n, u_mean = op->has_translation_null_space() ? sums[1] / n : 0.0;
-    for (int k = 0; k < grid.nz; ++k)
-      for (int i = i0; i < i1; ++i) {
-        out.p[grid.cell(i, k)] -= p_mean;
-        out.u[grid.x_face(i, k)] -= u_mean;
-      }
+    for (std::size_t j = 0; j < out.p.size(); ++j) {
+      out.p[j] -= p_mean;
+      out.u[j] -= u_mean;
+    }
   }
 
   /// What actually ran (PETSc options may have replaced the defaults): "direct:<package>" or
@@ -249,16 +245,50 @@ struct StokesSolver::Impl {
     return m;
   }
 
+  /// Whole fields on every rank (replicated), index i + nx j.
   void solve(const std::vector<double>& eta, const std::vector<double>& fx, const std::vector<double>& fz,
-             StokesFlow& out, bool owned_only = false) {
+             StokesFlow& out) {
     const auto t0 = std::chrono::steady_clock::now();
     op->assemble(eta, opt.vertex_viscosity);
     report = StokesSolveReport{};
     report.method = method;
     report.removed_mean_force_x = op->build_rhs(fx, fz, b);
-    // Split in slabs, the kept viscosity is valid only on each rank's columns (a distributed solve
-    // sets only those) whichever kind of solve comes next: judge the own columns in both.
-    const bool reuse = can_reuse(eta, owned_only || !opt.columns_per_rank.empty());
+    solve_assembled(ColumnWindow::whole(eta, grid.nx));
+    out.grid = grid;
+    op->extract(x, out.u, out.w, out.p, true);
+    // Normalisation of the null space: mean p = 0; mean u = 0 with free slip on both walls.
+    auto remove_mean = [](std::vector<double>& f) {
+      double m = 0.0;
+      for (double v : f) m += v;
+      m /= static_cast<double>(f.size());
+      for (double& v : f) v -= m;
+    };
+    remove_mean(out.p);
+    if (op->has_translation_null_space()) remove_mean(out.u);
+    for (double v : out.u)
+      if (!std::isfinite(v)) throw RunError("Stokes solve (" + method + "): non-finite velocity");
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  /// Distributed buoyancy-only solve on the own columns (StokesSolver::solve_owned_columns).
+  void solve_owned(const ColumnWindow& eta, const std::vector<double>& fz, SlabStokesFlow& out) {
+    const auto t0 = std::chrono::steady_clock::now();
+    op->assemble(eta, opt.vertex_viscosity);
+    report = StokesSolveReport{};
+    report.method = method;
+    op->build_buoyancy_rhs_owned(fz, b);
+    solve_assembled(eta);
+    out.first = op->first_column();
+    out.columns = op->owned_columns();
+    op->extract(x, out.u, out.w, out.p, false);
+    normalise_owned_columns(out);
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  /// The KSP solve of the assembled operator and rhs b into x, with the preconditioner reuse
+  /// decision for viscosity eta and the residual checks.
+  void solve_assembled(const ColumnWindow& eta) {
+    const bool reuse = can_reuse(eta);
     report.preconditioner_reused = reuse;
     if (schur_pre && !reuse) {
       op->schur_preconditioner_diagonal(diag_p);
@@ -298,14 +328,14 @@ struct StokesSolver::Impl {
     report.converged_reason = KSPConvergedReasons[reason];
     if (direct_reuse) {
       if (!reuse) {
-        eta_setup = eta;
+        own_cells(eta, eta_setup);
         force_setup = false;
       } else if (report.iterations > opt.reuse_direct_max_iterations) {
         force_setup = true;  // refactor at the next solve
       }
     } else if (!direct) {
       if (!reuse) {
-        eta_setup = eta;
+        own_cells(eta, eta_setup);
         setup_iterations = report.iterations;
         force_setup = false;
       } else if (report.iterations > opt.reuse_max_iteration_growth * setup_iterations + 2) {
@@ -331,25 +361,6 @@ struct StokesSolver::Impl {
         throw RunError("Stokes solve (" + report.method + "): relative residual " +
                        std::to_string(report.relative_residual) + " after a direct solve");
     }
-
-    out.grid = grid;
-    op->extract(x, out.u, out.w, out.p, !owned_only);
-    if (!owned_only) {
-      // Normalisation of the null space: mean p = 0; mean u = 0 with free slip on both walls.
-      auto remove_mean = [](std::vector<double>& f) {
-        double m = 0.0;
-        for (double v : f) m += v;
-        m /= static_cast<double>(f.size());
-        for (double& v : f) v -= m;
-      };
-      remove_mean(out.p);
-      if (op->has_translation_null_space()) remove_mean(out.u);
-      for (double v : out.u)
-        if (!std::isfinite(v)) throw RunError("Stokes solve (" + method + "): non-finite velocity");
-    } else {
-      normalise_owned_columns(out);
-    }
-    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 };
 
@@ -369,27 +380,30 @@ std::vector<double> StokesSolver::centre_to_z_faces(const StaggeredGrid& g, cons
   return fz;
 }
 
-void StokesSolver::solve_owned_columns(const std::vector<double>& eta, const std::vector<double>& buoyancy,
-                                       StokesFlow& out) {
+void StokesSolver::solve_owned_columns(const std::vector<double>& eta_window, const std::vector<double>& buoyancy,
+                                       SlabStokesFlow& out) {
   Impl& im = *impl_;
   const StaggeredGrid& g = im.grid;
+  const int i0 = im.op->first_column(), mx = im.op->owned_columns();
   if (im.op->owned_rows() != g.nz)
     throw std::logic_error("StokesSolver::solve_owned_columns: the grid is split in z (set columns_per_rank)");
-  if (buoyancy.size() != g.cells())
-    throw RunError("Stokes: buoyancy has " + std::to_string(buoyancy.size()) + " values, grid has " +
-                   std::to_string(g.cells()) + " cells");
-  // z-face force of the own columns (as centre_to_z_faces); the other faces stay zero.
-  im.fz_owned.resize(g.z_faces(), 0.0);
-  const int i0 = im.op->first_column(), i1 = i0 + im.op->owned_columns();
+  if (buoyancy.size() != static_cast<std::size_t>(mx) * g.nz || eta_window.size() != static_cast<std::size_t>(mx + 2) * g.nz)
+    throw std::logic_error("StokesSolver::solve_owned_columns: the fields are not this rank's columns");
+  // z-face force of the own columns (as centre_to_z_faces); the wall faces stay zero.
+  im.fz_owned.assign(static_cast<std::size_t>(mx) * (g.nz + 1), 0.0);
   for (int j = 1; j < g.nz; ++j)
-    for (int i = i0; i < i1; ++i) im.fz_owned[g.z_face(i, j)] = 0.5 * (buoyancy[g.cell(i, j - 1)] + buoyancy[g.cell(i, j)]);
-  im.solve(eta, im.fx_zero, im.fz_owned, out, true);
+    for (int i = 0; i < mx; ++i)
+      im.fz_owned[static_cast<std::size_t>(i) + static_cast<std::size_t>(mx) * j] =
+          0.5 * (buoyancy[static_cast<std::size_t>(i) + static_cast<std::size_t>(mx) * (j - 1)] +
+                 buoyancy[static_cast<std::size_t>(i) + static_cast<std::size_t>(mx) * j]);
+  im.solve_owned(ColumnWindow{eta_window.data(), i0 - 1, mx + 2, g.nx}, im.fz_owned, out);
 }
 
 int StokesSolver::first_column() const { return impl_->op->first_column(); }
 int StokesSolver::owned_columns() const { return impl_->op->owned_columns(); }
 
 void StokesSolver::solve(const std::vector<double>& eta, const std::vector<double>& buoyancy, StokesFlow& out) {
+  impl_->fx_zero.assign(impl_->grid.x_faces(), 0.0);
   impl_->solve(eta, impl_->fx_zero, centre_to_z_faces(impl_->grid, buoyancy), out);
 }
 

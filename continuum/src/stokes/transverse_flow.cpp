@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "granrt/errors.hpp"
+#include "granrt/fault_injection.hpp"
 
 namespace granrt::continuum {
 
@@ -44,9 +45,8 @@ TransverseFlow::TransverseFlow(const Case& c, const CalibrationFile& cal, const 
   // iterative 7.5 s CPU (docs/performance-continuum.md).
   so.auto_direct_max_cells = 128 * 32;
   stokes_ = std::make_unique<StokesSolver>(sg, so);
-  eta_.assign(g.size(), viscosity_value_);
-  rho_.resize(g.size());
-  buoyancy_.resize(g.size());
+  // The whole-grid fields (eta_, rho_, buoyancy_, flow_, base_state_) are allocated by the first
+  // solve of a whole field: a distributed run's ranks other than the output rank never make one.
 }
 
 void TransverseFlow::density(const std::vector<double>& c, std::vector<double>& rho) const {
@@ -84,13 +84,12 @@ void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
     }
   }
   last_slab_c_.clear();  // flow_ is about to hold the whole fields
-  if (base_) base_->compute(c, base_state_);
+  whole_base_and_viscosity(c);
+  buoyancy_.resize(grid_.size());
   density(c, rho_);
   const double mean = std::accumulate(rho_.begin(), rho_.end(), 0.0) / static_cast<double>(rho_.size());
   const double g_z = -material_.g_normal();
   for (size_t j = 0; j < rho_.size(); ++j) buoyancy_[j] = (rho_[j] - mean) * g_z;
-  if (!constant_viscosity_)
-    for (size_t j = 0; j < eta_.size(); ++j) eta_[j] = viscosity_factor_ * base_state_.eta[j];
   stokes_->solve(eta_, buoyancy_, flow_);
   const auto& rep = stokes_->last_report();
   ++stats_.solves;
@@ -102,40 +101,64 @@ void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
     // first stage after an output) can use them as the serial run uses its last flow.
     last_slab_c_.resize(slab_->owned_cells());
     slab_->scatter_from_whole(c, grid_.nz, last_slab_c_.data());
+    slab_flow_.first = slab_->first();
+    slab_flow_.columns = slab_->columns();
+    slab_flow_.u.resize(slab_->owned_cells());
+    slab_flow_.w.resize(static_cast<size_t>(slab_->columns()) * (grid_.nz + 1));
+    slab_flow_.p.resize(slab_->owned_cells());
+    slab_->scatter_from_whole(flow_.u, grid_.nz, slab_flow_.u.data());
+    slab_->scatter_from_whole(flow_.w, grid_.nz + 1, slab_flow_.w.data());
+    slab_->scatter_from_whole(flow_.p, grid_.nz, slab_flow_.p.data());
   }
   if (uw.u.size() != flow_.u.size()) uw = FaceVelocity(grid_);
   uw.u = flow_.u;
   uw.w = flow_.w;
 }
 
-void TransverseFlow::gather_slab_flow(const std::vector<double>& c) {
-  const ColumnSlab& sl = *slab_;
-  const int nx = grid_.nx, nz = grid_.nz, i0 = sl.first(), mx = sl.columns();
-  std::vector<double> own_u(sl.owned_cells()), own_p(sl.owned_cells()), own_w(static_cast<size_t>(mx) * (nz + 1));
-  for (int k = 0; k <= nz; ++k)
-    for (int i = 0; i < mx; ++i) {
-      const size_t o = static_cast<size_t>(i) + static_cast<size_t>(mx) * k, f = static_cast<size_t>(i0 + i) + static_cast<size_t>(nx) * k;
-      own_w[o] = flow_.w[f];
-      if (k < nz) {
-        own_u[o] = flow_.u[f];
-        own_p[o] = flow_.p[f];
-      }
-    }
-  sl.gather(own_u.data(), nz, flow_.u);
-  sl.gather(own_w.data(), nz + 1, flow_.w);
-  sl.gather(own_p.data(), nz, flow_.p);
-  // The whole-grid base flow and viscosity of c, as a solve of c computes them (column by column).
+void TransverseFlow::whole_base_and_viscosity(const std::vector<double>& c) {
+  // Column by column, so the same on the whole grid as on the slabs' extended grids.
   if (base_) base_->compute(c, base_state_);
+  if (eta_.size() != grid_.size()) eta_.assign(grid_.size(), viscosity_value_);
   if (!constant_viscosity_)
     for (size_t j = 0; j < eta_.size(); ++j) eta_[j] = viscosity_factor_ * base_state_.eta[j];
+}
+
+void TransverseFlow::gather_slab_flow(const std::vector<double>& c) {
+  const ColumnSlab& sl = *slab_;
+  const int nz = grid_.nz;
+  flow_.grid = stokes_->grid();
+  sl.gather(slab_flow_.u.data(), nz, flow_.u);
+  sl.gather(slab_flow_.w.data(), nz + 1, flow_.w);
+  sl.gather(slab_flow_.p.data(), nz, flow_.p);
+  whole_base_and_viscosity(c);
   last_c_ = c;
+}
+
+void TransverseFlow::flow_to_output_rank(const std::vector<double>& c_owned, const std::vector<double>& c_whole) {
+  if (!slab_) throw std::logic_error("TransverseFlow::flow_to_output_rank without a slab");
+  const ColumnSlab& sl = *slab_;
+  const int nz = grid_.nz;
+  std::vector<double> c_ext;
+  sl.extend(c_owned.data(), nz, c_ext);
+  FaceVelocity uw;
+  solve_slab(c_ext, uw);
+  sl.gather_to_output_rank(slab_flow_.u.data(), nz, flow_.u);
+  sl.gather_to_output_rank(slab_flow_.w.data(), nz + 1, flow_.w);
+  sl.gather_to_output_rank(slab_flow_.p.data(), nz, flow_.p);
+  // flow_ is not the whole flow on every rank: a later solve() must not take it for its last.
+  last_c_.clear();
+  if (!sl.is_output_rank()) return;
+  if (c_whole.size() != grid_.size()) throw std::logic_error("TransverseFlow::flow_to_output_rank: c is not the whole field");
+  flow_.grid = stokes_->grid();
+  whole_base_and_viscosity(c_whole);
 }
 
 void TransverseFlow::solve_slab(const std::vector<double>& c_ext, FaceVelocity& uw) {
   if (!slab_) throw std::logic_error("TransverseFlow::solve_slab without a slab");
+  fault_point("stokes.slab_solve");
   const ColumnSlab& sl = *slab_;
   const diag::Grid& ge = sl.extended_grid();
-  const int nz = grid_.nz, g0 = sl.ghost(), i0 = sl.first(), mx = sl.columns();
+  const int nz = grid_.nz, g0 = sl.ghost(), mx = sl.columns();
   if (c_ext.size() != ge.size()) throw std::logic_error("TransverseFlow::solve_slab: c is not on the extended grid");
   // As solve(): the same concentration on every rank's columns gets the last flow again (decided
   // alike on all ranks, since the solve is collective).
@@ -152,30 +175,35 @@ void TransverseFlow::solve_slab(const std::vector<double>& c_ext, FaceVelocity& 
     MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, sl.comm());
     const double mean = sum / static_cast<double>(grid_.size());
     const double g_z = -material_.g_normal();
-    // Own columns and one each side (the Stokes rows of the own columns read them).
+    // The buoyancy of the own columns; the viscosity of the own columns and one each side (the
+    // Stokes rows of the own columns read them): slab-local, index c + columns k.
+    const std::size_t wx = static_cast<std::size_t>(mx) + 2;
+    slab_buoyancy_.resize(static_cast<std::size_t>(mx) * nz);
+    slab_eta_.resize(wx * nz);
     for (int k = 0; k < nz; ++k)
       for (int c = -1; c <= mx; ++c) {
-        const size_t j = grid_.index((i0 + c + grid_.nx) % grid_.nx, k), je = ge.index(c + g0, k);
-        if (c >= 0 && c < mx) buoyancy_[j] = (slab_rho_[je] - mean) * g_z;
-        if (!constant_viscosity_) eta_[j] = viscosity_factor_ * slab_state_.eta[je];
+        const size_t je = ge.index(c + g0, k);
+        if (c >= 0 && c < mx) slab_buoyancy_[static_cast<size_t>(c) + static_cast<size_t>(mx) * k] = (slab_rho_[je] - mean) * g_z;
+        slab_eta_[static_cast<size_t>(c + 1) + wx * k] =
+            constant_viscosity_ ? viscosity_value_ : viscosity_factor_ * slab_state_.eta[je];
       }
-    stokes_->solve_owned_columns(eta_, buoyancy_, flow_);
+    stokes_->solve_owned_columns(slab_eta_, slab_buoyancy_, slab_flow_);
     const auto& rep = stokes_->last_report();
     ++stats_.solves;
     stats_.iterations += rep.iterations;
     stats_.seconds += rep.seconds;
     last_slab_c_ = std::move(owned);
-    last_c_.clear();  // flow_ now holds only the own columns
+    last_c_.clear();  // flow_ no longer holds this flow
   } else {
     ++stats_.reused;
   }
   if (uw.u.size() != ge.size() || uw.w.size() != ge.size() + ge.nx) uw = FaceVelocity(ge);
   for (int k = 0; k < nz; ++k)
-    for (int c = 0; c < mx; ++c) uw.u[ge.index(c + g0, k)] = flow_.u[grid_.index(i0 + c, k)];
+    for (int c = 0; c < mx; ++c) uw.u[ge.index(c + g0, k)] = slab_flow_.u[static_cast<size_t>(c) + static_cast<size_t>(mx) * k];
   for (int k = 0; k <= nz; ++k)
     for (int c = 0; c < mx; ++c)
       uw.w[static_cast<size_t>(c + g0) + static_cast<size_t>(ge.nx) * k] =
-          flow_.w[static_cast<size_t>(i0 + c) + static_cast<size_t>(grid_.nx) * k];
+          slab_flow_.w[static_cast<size_t>(c) + static_cast<size_t>(mx) * k];
   sl.fill_ghosts(uw.u, nz);
   sl.fill_ghosts(uw.w, nz + 1);
 }

@@ -106,15 +106,33 @@ void ColumnSlab::restrict_to_owned(const std::vector<double>& extended, int rows
 }
 
 void ColumnSlab::gather(const double* owned, int rows, std::vector<double>& whole) const {
+  gather_to(owned, rows, whole, false);
+}
+
+void ColumnSlab::gather_to_output_rank(const double* owned, int rows, std::vector<double>& whole) const {
+  gather_to(owned, rows, whole, true);
+}
+
+void ColumnSlab::gather_to(const double* owned, int rows, std::vector<double>& whole, bool root_only) const {
   std::vector<int> counts(size_), displs(size_);
   for (int r = 0; r < size_; ++r) {
     counts[r] = per_rank_[r] * rows;
     displs[r] = first_per_rank_[r] * rows;
   }
-  std::vector<double> packed(static_cast<size_t>(grid_.nx) * rows);
-  check_mpi(MPI_Allgatherv(owned, counts[rank_], MPI_DOUBLE, packed.data(), counts.data(), displs.data(), MPI_DOUBLE,
-                           comm_),
-            "MPI_Allgatherv(slabs)");
+  const bool receives = !root_only || rank_ == kOutputRank;
+  std::vector<double> packed(receives ? static_cast<size_t>(grid_.nx) * rows : 0);
+  if (root_only)
+    check_mpi(MPI_Gatherv(owned, counts[rank_], MPI_DOUBLE, packed.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                          kOutputRank, comm_),
+              "MPI_Gatherv(slabs)");
+  else
+    check_mpi(MPI_Allgatherv(owned, counts[rank_], MPI_DOUBLE, packed.data(), counts.data(), displs.data(),
+                             MPI_DOUBLE, comm_),
+              "MPI_Allgatherv(slabs)");
+  if (!receives) {
+    whole.clear();
+    return;
+  }
   whole.resize(packed.size());
   for (int r = 0; r < size_; ++r)
     for (int k = 0; k < rows; ++k)

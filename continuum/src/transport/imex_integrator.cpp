@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "granrt/case.hpp"
 #include "granrt/continuum/transport/diffusion_preconditioner.hpp"
@@ -247,20 +248,32 @@ void ImexIntegrator::initialize(double t0, const std::vector<double>& c0) {
                      std::to_string(pb_.grid.size()) + " cells");
   for (double x : c0)
     if (!std::isfinite(x)) throw InputError("continuum initial concentration holds a non-finite value");
+  if (!pb_.slab) {
+    initialize_local(t0, c0);
+    return;
+  }
+  std::vector<double> own(pb_.slab->owned_cells());
+  pb_.slab->scatter_from_whole(c0, pb_.grid.nz, own.data());
+  initialize_local(t0, own);
+}
+
+void ImexIntegrator::initialize_local(double t0, const std::vector<double>& c_local) {
+  const size_t n = pb_.slab ? pb_.slab->owned_cells() : pb_.grid.size();
+  if (c_local.size() != n)
+    throw std::logic_error("ImexIntegrator::initialize_local: " + std::to_string(c_local.size()) + " values for " +
+                           std::to_string(n) + " cells of this process");
   impl_ = std::make_unique<Impl>(this);
   Impl& im = *impl_;
   t_ = t0;
   check_flag(SUNContext_Create(nullptr, &im.ctx), "SUNContext_Create");
+  c_ = c_local;
   if (pb_.slab) {
     const ColumnSlab& sl = *pb_.slab;
-    c_.resize(sl.owned_cells());
-    sl.scatter_from_whole(c0, pb_.grid.nz, c_.data());
     uw_ = FaceVelocity(sl.extended_grid());
     im.y = N_VNew_Parallel(sl.comm(), static_cast<sunindextype>(c_.size()), static_cast<sunindextype>(pb_.grid.size()),
                            im.ctx);
     if (!im.y) throw std::runtime_error("N_VNew_Parallel failed");
   } else {
-    c_ = c0;
     uw_ = FaceVelocity(pb_.grid);
     im.y = N_VNew_Serial(static_cast<sunindextype>(pb_.grid.size()), im.ctx);
     if (!im.y) throw std::runtime_error("N_VNew_Serial failed");
@@ -400,6 +413,13 @@ std::vector<double> ImexIntegrator::whole_state() const {
   if (!pb_.slab) return c_;
   std::vector<double> whole;
   pb_.slab->gather(c_.data(), pb_.grid.nz, whole);
+  return whole;
+}
+
+std::vector<double> ImexIntegrator::output_state() const {
+  if (!pb_.slab) return c_;
+  std::vector<double> whole;
+  pb_.slab->gather_to_output_rank(c_.data(), pb_.grid.nz, whole);
   return whole;
 }
 

@@ -34,4 +34,11 @@ struct StokesFlow {
   double rms_speed() const;
 };
 
+/// The flow on one rank's x-slab of a distributed solve: u, w, p of the own columns
+/// [first, first + columns), index (i - first) + columns j (w: nz + 1 rows, zero on the walls).
+struct SlabStokesFlow {
+  int first = 0, columns = 0;
+  std::vector<double> u, w, p;
+};
+
 }  // namespace granrt::continuum

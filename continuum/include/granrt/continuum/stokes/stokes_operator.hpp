@@ -39,6 +39,7 @@
 
 #include <vector>
 
+#include "granrt/continuum/stokes/column_window.hpp"
 #include "granrt/continuum/stokes/petsc_handle.hpp"
 #include "granrt/continuum/stokes/staggered_grid.hpp"
 
@@ -65,18 +66,28 @@ class StokesOperator {
   /// Throws RunError (on every rank) if eta has the wrong size or a value read that is not finite
   /// and positive.
   void assemble(const std::vector<double>& eta_centre, VertexViscosityMean mean);
+  /// The same from the columns this rank reads only (a distributed solve: a window of its own
+  /// columns and one each side, stokes/column_window.hpp), so that no rank holds the whole grid's
+  /// viscosity. The operator keeps only its own cells' viscosity and vertex viscosities.
+  void assemble(const ColumnWindow& eta_centre, VertexViscosityMean mean);
 
   /// Right-hand side from f_x on x-faces and f_z on z-faces (full arrays on every rank).
   /// Returns the mean f_x that was removed (non-zero only with the translation null space).
   double build_rhs(const std::vector<double>& fx_xface, const std::vector<double>& fz_zface, Vec rhs) const;
+  /// Right-hand side of a buoyancy-only solve split in x-slabs: f_z on the own columns' z-faces
+  /// (index (i - first_column()) + owned_columns() j, nz + 1 rows), f_x = 0 (nothing to remove).
+  /// Throws RunError on every rank if a force on any rank is not finite. Collective.
+  void build_buoyancy_rhs_owned(const std::vector<double>& fz_owned, Vec rhs) const;
 
   /// Copy a solution vector into (u, w, p), undoing the pressure scaling: on every rank the whole
-  /// fields (replicate), or only this rank's own columns (the other entries are left as they are).
+  /// fields (replicate: index i + nx j), or only this rank's own columns of an x-slab (index
+  /// (i - first_column()) + owned_columns() j; w with nz + 1 rows, zero on the walls).
   void extract(Vec solution, std::vector<double>& u, std::vector<double>& w, std::vector<double>& p,
                bool replicate = true) const;
   /// This rank's columns of the grid: [first_column(), first_column() + owned_columns()).
   int first_column() const { return x0_; }
   int owned_columns() const { return mx_; }
+  int first_row() const { return z0_; }
   int owned_rows() const { return mz_; }
 
   /// Diagonal of the Schur-complement preconditioner in the ordering of pressure_is():
@@ -112,7 +123,11 @@ class StokesOperator {
   petsc::Handle<DM, DMDestroy> dm_;
   petsc::Handle<Mat, MatDestroy> A_, P_;
   petsc::Handle<IS, ISDestroy> is_v_, is_p_;
-  std::vector<double> eta_c_;  // last assembled viscosity (for the Schur preconditioner)
+  /// The rhs from forces given whole or as windows (fx null: no horizontal force).
+  void fill_rhs(const ColumnWindow* fx, double fx_mean, const ColumnWindow& fz, Vec rhs) const;
+
+  std::vector<double> eta_own_;  // last assembled viscosity of the own cells (for the Schur preconditioner)
+  std::vector<double> eta_v_;    // vertex viscosities of the own rows' stencils (scratch of assemble)
   double K_cont_ = 1.0, K_bound_ = 1.0;
   int x0_ = 0, mx_ = 0, z0_ = 0, mz_ = 0;  // this rank's corner and extent on the DMStag
 };

@@ -104,13 +104,14 @@ class StokesSolver {
   StokesFlow solve(const std::vector<double>& eta_centre, const std::vector<double>& buoyancy_centre);
   void solve(const std::vector<double>& eta_centre, const std::vector<double>& buoyancy_centre, StokesFlow& out);
 
-  /// The same solve with distributed fields: each rank passes eta on its own columns and one column
-  /// each side and the buoyancy on its own columns (arrays of the whole grid, the other entries
-  /// are not read) and gets u, w, p on its own columns (the other entries of `out` are left as they
-  /// are). No field is gathered; the means removed (p, and u with free slip on both walls) are
-  /// reduced over the ranks.
-  void solve_owned_columns(const std::vector<double>& eta_centre, const std::vector<double>& buoyancy_centre,
-                           StokesFlow& out);
+  /// The same solve with distributed fields (the grid split in x-slabs, columns_per_rank): each rank
+  /// passes the viscosity of its own columns and one column each side (a window of owned_columns()
+  /// + 2 columns from first_column() - 1, index c + (owned_columns() + 2) j) and the buoyancy of its
+  /// own columns (index (i - first_column()) + owned_columns() j), and gets u, w, p of its own
+  /// columns. No array of the whole grid is read, written or kept; the means removed (p, and u with
+  /// free slip on both walls) are reduced over the ranks. Collective.
+  void solve_owned_columns(const std::vector<double>& eta_window, const std::vector<double>& buoyancy_owned,
+                           SlabStokesFlow& out);
   /// This rank's columns of the split: [first_column(), first_column() + owned_columns()).
   int first_column() const;
   int owned_columns() const;

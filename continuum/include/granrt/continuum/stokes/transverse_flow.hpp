@@ -11,8 +11,9 @@
 // extended grid (its columns with ghost columns, transport/column_slab.hpp), computes the base flow,
 // rho and eta of those columns only (the mean density is a sum over the ranks), solves with the
 // Stokes grid split in the same slabs and returns the face velocities of the extended grid, ghost
-// faces from the neighbours: no field is gathered. solve() still takes and returns the whole
-// fields (output times).
+// faces from the neighbours: no field is gathered and no array of the whole grid is allocated
+// (slab_* below, stokes/stokes_solver.hpp solve_owned_columns). solve() still takes and returns the
+// whole fields (the output rank at output times: the diagnostics need them).
 //
 // Density: model.density = "calibrated": rho = phi(c) (rho_s (1 - c) + rho_l c);
 //          "linear": rho = density_small (1 - c) + density_large c (bulk densities).
@@ -50,6 +51,11 @@ class TransverseFlow {
   void solve(const std::vector<double>& c, FaceVelocity& uw);
   /// Distributed: c on the slab's extended grid -> uw on the extended grid. Collective.
   void solve_slab(const std::vector<double>& c_extended, FaceVelocity& uw_extended);
+  /// Distributed, at an output: the flow of the state whose own cells are c_owned (solve_slab's, or
+  /// its last flow again), gathered to the output rank only, which also gets the whole base flow
+  /// and viscosity of c_whole (the whole state, needed there only): last_flow(), viscosity() and
+  /// base_state() are then valid on the output rank and empty elsewhere. Collective.
+  void flow_to_output_rank(const std::vector<double>& c_owned, const std::vector<double>& c_whole);
   /// Drop the Stokes solver's warm start and kept preconditioner (restart points: see StokesSolver::reset).
   void reset() {
     stokes_->reset();
@@ -71,6 +77,8 @@ class TransverseFlow {
  private:
   /// After solve_slab(c): the whole fields of that flow (gathered) and c's base flow and viscosity.
   void gather_slab_flow(const std::vector<double>& c);
+  /// The whole-grid base flow (base_state_) and viscosity (eta_) of the whole field c.
+  void whole_base_and_viscosity(const std::vector<double>& c);
 
   diag::Grid grid_;
   Material material_;
@@ -86,6 +94,8 @@ class TransverseFlow {
   std::shared_ptr<const ColumnSlab> slab_;
   std::shared_ptr<const BaseFlow> slab_base_;
   std::vector<double> last_slab_c_, slab_rho_;  // owned concentration of the last solve_slab; scratch
+  std::vector<double> slab_eta_, slab_buoyancy_;  // the Stokes fields of the own columns (see solve_slab)
+  SlabStokesFlow slab_flow_;                      // the flow of the last solve_slab, own columns
   BaseFlowState slab_state_;
   BaseFlowState base_state_;
   StokesFlow flow_;

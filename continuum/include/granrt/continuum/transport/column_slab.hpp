@@ -68,8 +68,13 @@ class ColumnSlab {
   /// The owned columns of an extended array.
   void restrict_to_owned(const std::vector<double>& extended, int rows, double* owned) const;
   /// The whole field (rows x nx, index i + nx k) on every rank from each rank's owned values.
-  /// Collective; for output and checkpoint times only.
+  /// Collective; only where every rank needs the whole field.
   void gather(const double* owned, int rows, std::vector<double>& whole) const;
+  /// The same on the output rank only (the rank that writes the run directory, launch.hpp); the
+  /// other ranks get an empty `whole`. Collective; for outputs and checkpoints.
+  void gather_to_output_rank(const double* owned, int rows, std::vector<double>& whole) const;
+  static constexpr int kOutputRank = 0;
+  bool is_output_rank() const { return rank_ == kOutputRank; }
   /// This rank's owned values out of the whole field (index i + nx k).
   void scatter_from_whole(const std::vector<double>& whole, int rows, double* owned) const;
 
@@ -78,6 +83,8 @@ class ColumnSlab {
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1, first_ = 0, columns_ = 0, ghost_ = 0, first_row_ = 0, rows_ = 0;
   std::vector<int> per_rank_, first_per_rank_, rows_per_rank_, first_row_per_rank_;
+  void gather_to(const double* owned, int rows, std::vector<double>& whole, bool root_only) const;
+
   mutable std::vector<double> send_, recv_;  // transpose buffers
 };
 

@@ -134,6 +134,10 @@ class ImexIntegrator {
   /// Start at t0 from c0 (cells, index i + nx k: the whole grid, also when distributed).
   /// InputError for a wrong size or non-finite value.
   void initialize(double t0, const std::vector<double>& c0);
+  /// Start at t0 from this process's part of the state (what state() returns: its slab's owned
+  /// cells when distributed, the whole grid otherwise), e.g. another integrator's state at a
+  /// restart point, so that no rank needs the whole field for it.
+  void initialize_local(double t0, const std::vector<double>& c_local);
   /// Integrate to t_out exactly (stop time, no interpolation). Throws RunError with the time
   /// and the reason on failure (step below min_dt, solver failure, NaN, callback error).
   void advance(double t_out);
@@ -144,6 +148,9 @@ class ImexIntegrator {
   /// The whole field (index i + nx k) on every rank: gathered from the slabs when distributed
   /// (collective; for output and checkpoint times), else state().
   std::vector<double> whole_state() const;
+  /// The whole field on the output rank only (the slab's rank 0; the other ranks get an empty
+  /// vector) when distributed, else state(). Collective; for outputs and checkpoints.
+  std::vector<double> output_state() const;
   /// Length of this process's part of the ARKODE state vector (the owned cells when distributed).
   long local_length() const;
   /// Velocity last given to the explicit RHS (m/s); on the extended grid when distributed.
