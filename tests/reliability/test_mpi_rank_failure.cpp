@@ -53,20 +53,22 @@ class MpiRankFailure : public ::testing::Test {
   fs::path base;
 };
 
-TEST_F(MpiRankFailure, StokesFailureOnOneRankAbortsTheJob) {
-  const Job j = two_ranks_with_fault("stokes.slab_solve:1:5", base / "run");
+/// The job ended with status 1 (not 124: hung), rank `rank` printed the injected fault at `site`
+/// and that it aborts the job, and every file under its final name is complete.
+void expect_aborted_by(const Job& j, int rank, const std::string& site, const fs::path& run) {
   EXPECT_EQ(j.status, 1) << "124 = hung until the timeout\n" << j.log;
-  EXPECT_TRUE(reliability::contains(j.log, "run failed on rank 1 of 2: ")) << j.log;
-  EXPECT_TRUE(reliability::contains(j.log, "injected fault at stokes.slab_solve on rank 1")) << j.log;
+  EXPECT_TRUE(reliability::contains(j.log, "run failed on rank " + std::to_string(rank) + " of 2: ")) << j.log;
+  EXPECT_TRUE(reliability::contains(j.log, "injected fault at " + site + " on rank " + std::to_string(rank))) << j.log;
   EXPECT_TRUE(reliability::contains(j.log, "aborting the job")) << j.log;
-  EXPECT_EQ(reliability::check_run_files((base / "run").string()), "");
+  EXPECT_EQ(reliability::check_run_files(run.string()), "");
+}
+
+TEST_F(MpiRankFailure, StokesFailureOnOneRankAbortsTheJob) {
+  expect_aborted_by(two_ranks_with_fault("stokes.slab_solve:1:5", base / "run"), 1, "stokes.slab_solve", base / "run");
 }
 
 TEST_F(MpiRankFailure, OutputFailureOnTheWritingRankAbortsTheJob) {
-  const Job j = two_ranks_with_fault("run.output:0:3", base / "run");
-  EXPECT_EQ(j.status, 1) << "124 = hung until the timeout\n" << j.log;
-  EXPECT_TRUE(reliability::contains(j.log, "run failed on rank 0 of 2: injected fault at run.output on rank 0")) << j.log;
-  EXPECT_EQ(reliability::check_run_files((base / "run").string()), "");
+  expect_aborted_by(two_ranks_with_fault("run.output:0:3", base / "run"), 0, "run.output", base / "run");
 }
 
 TEST_F(MpiRankFailure, FailureOnEveryRankEndsTheRunAsInOneProcess) {

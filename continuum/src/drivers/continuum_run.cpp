@@ -467,8 +467,11 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
       s["failed"] = std::string(e.what());
       out.finish(s, false);
     }
-    const std::string what = std::string(e.what()) + " (last good state at t = " + std::to_string(last_good_t) +
-                             " s" + (dir.writes() ? " written to " : ", last checkpoint ") + ckpt.last_path() + ")";
+    const std::string where = dir.writes()             ? " written to " + ckpt.last_path()
+                              : ckpt.last_path().empty() ? std::string(", no checkpoint yet")
+                                                         : ", last checkpoint " + ckpt.last_path();
+    const std::string what =
+        std::string(e.what()) + " (last good state at t = " + std::to_string(last_good_t) + " s" + where + ")";
     if (!together) failure->abort_job(what);
     throw RunError(what);
   }
