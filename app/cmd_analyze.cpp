@@ -21,8 +21,8 @@ int analyze(const cli::Args& a) {
   const RunRecord r = load_run(a.positional.at(0));
   Json s = summarize(r);
   s["analyzed"] = true;
-  s.check_finite();
-  write_file_atomic(r.dir + "/summary.json", s.dump());
+  check_finite(s);
+  write_file_atomic(r.dir + "/summary.json", json_text(s));
   const bool figs = make_figures(r.dir);
   if (!a.run.quiet)
     std::cout << "granrt analyze: " << r.dir << "/summary.json rewritten" << (figs ? ", figures in " + r.dir + "/figures" : "")

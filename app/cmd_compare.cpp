@@ -233,10 +233,10 @@ void add_convection_rows(std::ostringstream& md, Json& diffs, const std::vector<
         e["quantity"] = key;
         e["run"] = runs[j].dir;
         e["t_s"] = when.t_s;
-        e["reference_value"] = row.yes_no && ref ? Json(*ref > 0.5) : Json::opt(ref);
-        e["value"] = row.yes_no && v ? Json(*v > 0.5) : Json::opt(v);
-        e["difference"] = Json::opt(d);
-        e["relative_difference"] = Json::opt(rel);
+        e["reference_value"] = row.yes_no && ref ? Json(*ref > 0.5) : Json(ref);
+        e["value"] = row.yes_no && v ? Json(*v > 0.5) : Json(v);
+        e["difference"] = d;
+        e["relative_difference"] = rel;
         diffs.push_back(e);
       }
       md << "\n";
@@ -328,7 +328,7 @@ int compare(const cli::Args& a) {
   csv << "run,solver,case,complete,t_last_s,t_end_s,si_initial,si_max,si_t_max_s,si_final,unstable,onset_time_s,"
          "wavelength_over_H,final_wavelength_over_H,mean_downslope_speed_m_s,max_transverse_speed_over_mean_downslope\n";
   auto csv_value = [](const Json& s, const char* k) {
-    const auto v = s.number(k);
+    const auto v = json_number(s, k);
     if (!v) return std::string();
     std::ostringstream os;
     os << std::setprecision(15) << *v;
@@ -346,7 +346,7 @@ int compare(const cli::Args& a) {
       csv << os.str();
     }
     for (const char* k : {"t_end_s", "si.initial", "si.max", "si.t_max_s", "si.final"}) csv << "," << csv_value(s, k);
-    csv << "," << (s.number("unstable").value_or(0) > 0.5 ? "true" : "false");
+    csv << "," << (json_number(s, "unstable").value_or(0) > 0.5 ? "true" : "false");
     for (const char* k : {"onset_time_s", "wavelength_over_H", "final_wavelength_over_H", "mean_downslope_speed_m_s",
                           "max_transverse_speed_over_mean_downslope"})
       csv << "," << csv_value(s, k);
@@ -372,10 +372,10 @@ int compare(const cli::Args& a) {
   md << "\n";
   Json diffs = Json::array();
   for (const auto& q : kQuantities) {
-    const auto ref = summaries[0].number(q.key);
+    const auto ref = json_number(summaries[0], q.key);
     md << "| " << q.label << " | " << fmt_number(ref) << " |";
     for (size_t j = 1; j < runs.size(); ++j) {
-      const auto v = summaries[j].number(q.key);
+      const auto v = json_number(summaries[j], q.key);
       std::optional<double> d, rel;
       if (v && ref) d = *v - *ref;
       if (d && *ref != 0) rel = *d / std::abs(*ref);
@@ -384,10 +384,10 @@ int compare(const cli::Args& a) {
       Json e = Json::object();
       e["quantity"] = q.key;
       e["run"] = runs[j].dir;
-      e["reference_value"] = Json::opt(ref);
-      e["value"] = Json::opt(v);
-      e["difference"] = Json::opt(d);
-      e["relative_difference"] = Json::opt(rel);
+      e["reference_value"] = ref;
+      e["value"] = v;
+      e["difference"] = d;
+      e["relative_difference"] = rel;
       diffs.push_back(e);
     }
     md << "\n";
@@ -454,8 +454,8 @@ int compare(const cli::Args& a) {
     e["amplitude_last"] = s.amplitude.back();
     e["amplitude_first"] = s.amplitude.front();
     e["seed_mean_amplitude_first"] = seed;
-    e["growth_rate_per_s"] = Json::opt(g.ok ? std::optional<double>(g.rate) : std::nullopt);
-    e["growth_rate_err_per_s"] = Json::opt(g.ok ? std::optional<double>(g.rate_err) : std::nullopt);
+    e["growth_rate_per_s"] = g.ok ? std::optional<double>(g.rate) : std::nullopt;
+    e["growth_rate_err_per_s"] = g.ok ? std::optional<double>(g.rate_err) : std::nullopt;
     Json window = Json::array();
     if (g.ok) {
       window.push_back(g.t_begin);
@@ -516,8 +516,8 @@ int compare(const cli::Args& a) {
         for (size_t k = 0; k < centres.size(); ++k) {
           Json q = Json::object();
           q["t_centre_s"] = centres[k];
-          q["growth_rate_per_s"] = Json::opt(rates[j][k].ok ? std::optional<double>(rates[j][k].rate) : std::nullopt);
-          q["growth_rate_err_per_s"] = Json::opt(rates[j][k].ok ? std::optional<double>(rates[j][k].rate_err) : std::nullopt);
+          q["growth_rate_per_s"] = rates[j][k].ok ? std::optional<double>(rates[j][k].rate) : std::nullopt;
+          q["growth_rate_err_per_s"] = rates[j][k].ok ? std::optional<double>(rates[j][k].rate_err) : std::nullopt;
           rows.push_back(q);
         }
         e["windows"] = rows;
@@ -531,7 +531,7 @@ int compare(const cli::Args& a) {
   dir.write_text("rolls.csv", rolls_csv(runs, conv));
   dir.write_text("compare.csv", csv.str());
   dir.write_text("compare.md", md.str());
-  dir.write_text("compare.json", all.dump());
+  dir.write_text("compare.json", json_text(all));
   std::string listfile;
   for (const auto& r : runs) listfile += fs::absolute(r.dir).string() + "\n";
   dir.write_text("runs.txt", listfile);

@@ -10,8 +10,8 @@ namespace granrt::cmd {
 
 std::vector<MatchedTime> matched_times(const Json& s, double reference_t_last_s) {
   std::vector<MatchedTime> out;
-  if (const auto t = s.number("onset_time_s")) out.push_back({"onset", "onset", *t});
-  if (const auto t = s.number("si.t_max_s")) out.push_back({"SI peak", "si_peak", *t});
+  if (const auto t = json_number(s, "onset_time_s")) out.push_back({"onset", "onset", *t});
+  if (const auto t = json_number(s, "si.t_max_s")) out.push_back({"SI peak", "si_peak", *t});
   out.push_back({"end", "end", reference_t_last_s});
   return out;
 }

@@ -4,6 +4,7 @@ find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)  # header-only; the run outputs' JSON
 
 # PETSc 3.18 (Debian petsc-dev, OpenMPI build). Its .pc also pulls in what it links.
 pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc>=3.18)

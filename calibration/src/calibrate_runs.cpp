@@ -632,8 +632,8 @@ int run_calibrate(const std::vector<std::string>& dirs, const std::string& out, 
   if (ec) throw RunError("granrt calibrate: cannot create " + fig.string() + ": " + ec.message());
   try {
     Json j = rep.figures_json();
-    j.check_finite();
-    write_file_atomic((fig / "fits.json").string(), j.dump());
+    check_finite(j);
+    write_file_atomic((fig / "fits.json").string(), json_text(j));
   } catch (const std::logic_error& e) {  // a non-finite plot value: the calibration itself is written and valid
     std::cerr << "granrt calibrate: figures skipped: " << e.what() << "\n";
     return 0;

@@ -11,6 +11,7 @@
 
 #include "granrt/atomic_file.hpp"
 #include "granrt/calibration/calibrate_runs.hpp"
+#include "granrt/json.hpp"
 #include "granrt/checkpoint.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/mixture.hpp"
@@ -57,6 +58,13 @@ std::string hms(double s) {
   const long t = std::lround(s);
   std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
   return b;
+}
+
+// A run finished earlier: its summary parses and says neither failed nor interrupted (a
+// half-written or damaged summary counts as unfinished, and the run is done again).
+bool finished_earlier(const fs::path& summary) {
+  const Json s = Json::parse(read_file(summary.string()), nullptr, /*allow_exceptions=*/false);
+  return s.is_object() && !s.contains("failed") && !s.value("interrupted", false);
 }
 
 }  // namespace
@@ -194,23 +202,20 @@ int run_calibration_suite(const std::string& case_path, const std::string& out, 
     for (const auto& o : r.overrides) c.set_from_string(o);
     c.resolve();
     c.name = r.name;
-    if (fs::exists(summary)) {
-      const std::string s = read_file(summary.string());
-      if (s.find("\"failed\"") == std::string::npos && s.find("\"interrupted\": true") == std::string::npos) {
-        std::string why;
-        try {
-          if (physics_hash(load_case((dir / "case.resolved.toml").string())) == physics_hash(c)) {
-            std::cout << "[" << i + 1 << "/" << plan.runs.size() << "] " << r.name << ": done earlier, kept\n";
-            done_est += r.core_seconds;
-            continue;
-          }
-          why = "its case differs from the plan";
-        } catch (const std::exception& e) {
-          why = std::string("its case cannot be read: ") + e.what();
+    if (fs::exists(summary) && finished_earlier(summary)) {
+      std::string why;
+      try {
+        if (physics_hash(load_case((dir / "case.resolved.toml").string())) == physics_hash(c)) {
+          std::cout << "[" << i + 1 << "/" << plan.runs.size() << "] " << r.name << ": done earlier, kept\n";
+          done_est += r.core_seconds;
+          continue;
         }
-        std::cout << "[" << i + 1 << "/" << plan.runs.size() << "] " << r.name << ": existing run replaced (" << why
-                  << ")\n";
+        why = "its case differs from the plan";
+      } catch (const std::exception& e) {
+        why = std::string("its case cannot be read: ") + e.what();
       }
+      std::cout << "[" << i + 1 << "/" << plan.runs.size() << "] " << r.name << ": existing run replaced (" << why
+                << ")\n";
     }
     RunOptions ro;
     ro.out_dir = dir.string();

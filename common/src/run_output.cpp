@@ -163,11 +163,11 @@ void RunOutput::write_xdmf() {
 void RunOutput::finish(const Json& summary, bool figures) {
   if (!dir_.writes()) return;
   try {
-    summary.check_finite();
+    check_finite(summary);
   } catch (const std::logic_error& e) {
     throw RunError(std::string("summary.json would contain a ") + e.what());
   }
-  dir_.write_text("summary.json", summary.dump());
+  dir_.write_text("summary.json", json_text(summary));
   if (figures) make_figures(dir_.path());
 }
 

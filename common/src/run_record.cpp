@@ -73,7 +73,7 @@ Json summarize(const RunRecord& r) {
     // No space-time diagram: the wavelength is the fastest-growing one at onset / at the end.
     const auto t = r.series.column("t");
     const auto lam = r.series.column("lambda_max_over_H");
-    if (const auto onset = s.number("onset_time_s")) {
+    if (const auto onset = json_number(s, "onset_time_s")) {
       size_t j = 0;
       while (j + 1 < t.size() && t[j] < *onset) ++j;
       s["wavelength_over_H"] = lam[j];

@@ -536,7 +536,7 @@ TEST(Summary, SyntheticSeriesKnownAnswers) {
   EXPECT_NEAR(s.at("max_transverse_speed_over_mean_downslope").num, SyntheticRun::kRatioFinal, 1e-9);
   EXPECT_NEAR(s.at("wall_time_s").num, 12.5, 1e-12);
   EXPECT_TRUE(s.has("case_hash"));
-  EXPECT_NO_THROW(j.check_finite());
+  EXPECT_NO_THROW(granrt::check_finite(j));
 }
 
 TEST(Summary, ThresholdAndWindowComeFromTheCase) {

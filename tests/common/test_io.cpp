@@ -403,15 +403,16 @@ TEST(TimeSeries, FromCsvRejectsDamagedNumbersAsInputError) {
 
 // ---- JSON ------------------------------------------------------------------------------------
 
-TEST(Json, DumpOfNestedDottedKeysAndNull) {
+TEST(Json, OutputKeepsOrderNullsAndEscapes) {
   granrt::Json j = granrt::Json::object();
   j["solver"] = "dem";
-  j["si.initial"] = 0.25;
-  j["si.max"] = 1;
-  j["si.t_max_s"] = 12.5;
+  j["si"]["initial"] = 0.25;
+  j["si"]["max"] = 1;
+  j["si"]["t_max_s"] = 12.5;
   j["unstable"] = true;
-  j["onset_time_s"] = nullptr;
-  j["a.b.c"] = std::string("deep \"quoted\"\n\ttext\\");
+  j["onset_time_s"] = std::optional<double>();  // not measured: null
+  j["wavelength_over_H"] = std::optional<double>(1.7);
+  j["a"]["b"]["c"] = std::string("deep \"quoted\"\n\ttext\\");
   j["count"] = 3LL;
   j["tiny"] = 1.25e-7;
   granrt::Json arr = granrt::Json::array();
@@ -422,37 +423,45 @@ TEST(Json, DumpOfNestedDottedKeysAndNull) {
   arr.push_back(inner);
   j["list"] = arr;
   j["empty"] = granrt::Json::object();
-  for (int indent : {2, 0}) {
-    const std::string text = j.dump(indent);
-    const MiniJson m = MiniJson::parse(text);
-    EXPECT_EQ(m.at("solver").str, "dem");
-    EXPECT_EQ(m.at("si.initial").num, 0.25);
-    EXPECT_EQ(m.at("si.max").num, 1);
-    EXPECT_EQ(m.at("si.t_max_s").num, 12.5);
-    EXPECT_TRUE(m.at("unstable").b);
-    EXPECT_TRUE(m.at("onset_time_s").is_null());
-    EXPECT_EQ(m.at("a").at("b").at("c").str, "deep \"quoted\"\n\ttext\\");
-    EXPECT_EQ(m.at("count").num, 3);
-    EXPECT_NEAR(m.at("tiny").num, 1.25e-7, 1e-20);
-    ASSERT_EQ(m.at("list").arr.size(), 3u);
-    EXPECT_EQ(m.at("list").arr[1].str, "two");
-    EXPECT_FALSE(m.at("list").arr[2].at("k").b);
-    EXPECT_EQ(m.at("empty").kind, MiniJson::Object);
-    // "si" is one object holding the three dotted members, in insertion order
-    ASSERT_EQ(m.at("si").obj.size(), 3u);
-    EXPECT_EQ(m.at("si").obj[0].first, "initial");
-    EXPECT_EQ(m.at("si").obj[2].first, "t_max_s");
-    EXPECT_EQ(m.obj[0].first, "solver");
-  }
-  EXPECT_NO_THROW(j.check_finite());
+  const std::string text = granrt::json_text(j);
+  ASSERT_EQ(text.back(), '\n');
+  const MiniJson m = MiniJson::parse(text);
+  EXPECT_EQ(m.at("solver").str, "dem");
+  EXPECT_EQ(m.at("si.initial").num, 0.25);
+  EXPECT_EQ(m.at("si.max").num, 1);
+  EXPECT_EQ(m.at("si.t_max_s").num, 12.5);
+  EXPECT_TRUE(m.at("unstable").b);
+  EXPECT_TRUE(m.at("onset_time_s").is_null());
+  EXPECT_EQ(m.at("wavelength_over_H").num, 1.7);
+  EXPECT_EQ(m.at("a").at("b").at("c").str, "deep \"quoted\"\n\ttext\\");
+  EXPECT_EQ(m.at("count").num, 3);
+  EXPECT_NEAR(m.at("tiny").num, 1.25e-7, 1e-20);
+  ASSERT_EQ(m.at("list").arr.size(), 3u);
+  EXPECT_EQ(m.at("list").arr[1].str, "two");
+  EXPECT_FALSE(m.at("list").arr[2].at("k").b);
+  EXPECT_EQ(m.at("empty").kind, MiniJson::Object);
+  // members in insertion order, as the writers give them
+  ASSERT_EQ(m.at("si").obj.size(), 3u);
+  EXPECT_EQ(m.at("si").obj[0].first, "initial");
+  EXPECT_EQ(m.at("si").obj[2].first, "t_max_s");
+  EXPECT_EQ(m.obj[0].first, "solver");
+  EXPECT_NO_THROW(granrt::check_finite(j));
+  // Dotted reads, as compare and analyze read the summaries: booleans as 0/1, null and absent alike.
+  EXPECT_EQ(granrt::json_number(j, "si.t_max_s"), 12.5);
+  EXPECT_EQ(granrt::json_number(j, "count"), 3.0);
+  EXPECT_EQ(granrt::json_number(j, "unstable"), 1.0);
+  EXPECT_FALSE(granrt::json_number(j, "onset_time_s"));
+  EXPECT_FALSE(granrt::json_number(j, "si.nothing"));
+  EXPECT_FALSE(granrt::json_number(j, "solver"));
+  EXPECT_FALSE(granrt::json_number(j, "solver.deeper"));
 }
 
 TEST(Json, CheckFiniteNamesThePath) {
   granrt::Json j = granrt::Json::object();
   j["ok"] = 1.0;
-  j["si.final"] = std::nan("");
+  j["si"]["final"] = std::nan("");
   try {
-    j.check_finite();
+    granrt::check_finite(j);
     FAIL() << "NaN not detected";
   } catch (const std::logic_error& e) {
     EXPECT_TRUE(contains(e.what(), "si.final")) << e.what();
@@ -462,10 +471,12 @@ TEST(Json, CheckFiniteNamesThePath) {
   a.push_back(1.0);
   a.push_back(std::numeric_limits<double>::infinity());
   k["vals"] = a;
-  EXPECT_THROW(k.check_finite(), std::logic_error);
-  granrt::Json s = granrt::Json::object();
-  s["x"] = 1.0;
-  EXPECT_THROW(s["x"]["y"], std::logic_error);  // member access on a number
+  try {
+    granrt::check_finite(k);
+    FAIL() << "Inf not detected";
+  } catch (const std::logic_error& e) {
+    EXPECT_TRUE(contains(e.what(), "vals[1]")) << e.what();
+  }
 }
 
 // ---- RunOutput + load_run --------------------------------------------------------------------
@@ -606,7 +617,7 @@ TEST(RunOutput, UpdateRewritesAndRefusesNonFinite) {
   EXPECT_TRUE(temp_files(tmp / "run").empty());
   // A NaN summary: RunError, no summary.json.
   granrt::Json s = granrt::Json::object();
-  s["si.final"] = std::nan("");
+  s["si"]["final"] = std::nan("");
   EXPECT_THROW(out.finish(s, false), RunError);
   EXPECT_FALSE(fs::exists(tmp / "run/summary.json"));
   // Particles: snapshot file plus a particles collection in data.xdmf.

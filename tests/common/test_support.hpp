@@ -1,6 +1,6 @@
 #pragma once
 // Test helpers shared by tests/common and tests/cli (header only; not a test executable):
-//   - MiniJson: a tiny JSON reader, to check summary.json / Json::dump() output by value;
+//   - MiniJson: a parsed JSON document as a plain tree, to check summary.json and other outputs by value;
 //   - TempDir: a fresh directory under /tmp, removed at the end of the test;
 //   - write_synthetic_run: a complete run directory (RunOutput) with known answers.
 #include <unistd.h>
@@ -25,6 +25,7 @@
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/run_directory.hpp"
 #include "granrt/run_output.hpp"
+#include "granrt/json.hpp"
 #include "granrt/timeseries.hpp"
 
 namespace testsupport {
@@ -89,8 +90,8 @@ class GaussianNoise {
 namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------------------
-// MiniJson: parses the JSON subset written by granrt::Json (objects, arrays,
-// numbers, strings, true/false/null). Throws std::runtime_error on bad input.
+// MiniJson: a JSON document as a plain tree (kind, value, members in order), to check
+// summary.json / compare.json by value.
 struct MiniJson {
   enum Kind { Null, Bool, Number, String, Object, Array } kind = Null;
   bool b = false;
@@ -123,123 +124,28 @@ struct MiniJson {
   }
   bool is_null() const { return kind == Null; }
 
-  static MiniJson parse(const std::string& text) {
-    size_t pos = 0;
-    MiniJson v = parse_value(text, pos);
-    skip_ws(text, pos);
-    if (pos != text.size()) throw std::runtime_error("MiniJson: trailing characters at " + std::to_string(pos));
-    return v;
-  }
+  /// Parses with nlohmann's strict parser (throws on bad input) into this plain tree.
+  static MiniJson parse(const std::string& text) { return from(nlohmann::ordered_json::parse(text)); }
 
  private:
-  static void skip_ws(const std::string& s, size_t& p) {
-    while (p < s.size() && (s[p] == ' ' || s[p] == '\n' || s[p] == '\t' || s[p] == '\r')) ++p;
-  }
-  static void expect(const std::string& s, size_t& p, char c) {
-    skip_ws(s, p);
-    if (p >= s.size() || s[p] != c)
-      throw std::runtime_error(std::string("MiniJson: expected '") + c + "' at " + std::to_string(p));
-    ++p;
-  }
-  static std::string parse_string(const std::string& s, size_t& p) {
-    expect(s, p, '"');
-    std::string out;
-    while (p < s.size() && s[p] != '"') {
-      if (s[p] == '\\') {
-        ++p;
-        if (p >= s.size()) break;
-        switch (s[p]) {
-          case 'n': out += '\n'; break;
-          case 't': out += '\t'; break;
-          case 'r': out += '\r'; break;
-          case 'u': {
-            out += static_cast<char>(std::stoi(s.substr(p + 1, 4), nullptr, 16));
-            p += 4;
-            break;
-          }
-          default: out += s[p];
-        }
-        ++p;
-      } else {
-        if (static_cast<unsigned char>(s[p]) < 0x20) throw std::runtime_error("MiniJson: raw control character in string");
-        out += s[p++];
-      }
-    }
-    if (p >= s.size()) throw std::runtime_error("MiniJson: unterminated string");
-    ++p;
-    return out;
-  }
-  static MiniJson parse_value(const std::string& s, size_t& p) {
-    skip_ws(s, p);
-    if (p >= s.size()) throw std::runtime_error("MiniJson: unexpected end");
+  static MiniJson from(const nlohmann::ordered_json& j) {
     MiniJson v;
-    const char c = s[p];
-    if (c == '{') {
-      v.kind = Object;
-      ++p;
-      skip_ws(s, p);
-      if (p < s.size() && s[p] == '}') {
-        ++p;
-        return v;
-      }
-      while (true) {
-        std::string k = parse_string(s, p);
-        expect(s, p, ':');
-        v.obj.emplace_back(k, parse_value(s, p));
-        skip_ws(s, p);
-        if (p < s.size() && s[p] == ',') {
-          ++p;
-          continue;
-        }
-        expect(s, p, '}');
-        return v;
-      }
-    }
-    if (c == '[') {
-      v.kind = Array;
-      ++p;
-      skip_ws(s, p);
-      if (p < s.size() && s[p] == ']') {
-        ++p;
-        return v;
-      }
-      while (true) {
-        v.arr.push_back(parse_value(s, p));
-        skip_ws(s, p);
-        if (p < s.size() && s[p] == ',') {
-          ++p;
-          continue;
-        }
-        expect(s, p, ']');
-        return v;
-      }
-    }
-    if (c == '"') {
+    if (j.is_boolean()) {
+      v.kind = Bool;
+      v.b = j.get<bool>();
+    } else if (j.is_number()) {
+      v.kind = Number;
+      v.num = j.get<double>();
+    } else if (j.is_string()) {
       v.kind = String;
-      v.str = parse_string(s, p);
-      return v;
+      v.str = j.get<std::string>();
+    } else if (j.is_object()) {
+      v.kind = Object;
+      for (const auto& [k, e] : j.items()) v.obj.emplace_back(k, from(e));
+    } else if (j.is_array()) {
+      v.kind = Array;
+      for (const auto& e : j) v.arr.push_back(from(e));
     }
-    if (s.compare(p, 4, "true") == 0) {
-      v.kind = Bool;
-      v.b = true;
-      p += 4;
-      return v;
-    }
-    if (s.compare(p, 5, "false") == 0) {
-      v.kind = Bool;
-      p += 5;
-      return v;
-    }
-    if (s.compare(p, 4, "null") == 0) {
-      p += 4;
-      return v;
-    }
-    const char* begin = s.c_str() + p;
-    char* end = nullptr;
-    v.num = std::strtod(begin, &end);
-    if (end == begin) throw std::runtime_error("MiniJson: bad token at " + std::to_string(p));
-    v.kind = Number;
-    p += static_cast<size_t>(end - begin);
     return v;
   }
 };

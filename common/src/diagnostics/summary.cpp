@@ -35,17 +35,17 @@ Json build_summary(const SummaryInputs& in) {
   const auto si = ts.column("si");
   const auto A = ts.column("lateral_rms");
   j["t_end_s"] = t.back();
-  j["si.initial"] = si.front();
+  j["si"]["initial"] = si.front();
   const size_t imax = static_cast<size_t>(std::max_element(si.begin(), si.end()) - si.begin());
-  j["si.max"] = si[imax];
-  j["si.t_max_s"] = t[imax];
-  j["si.final"] = tail_mean(t, si, fraction);
+  j["si"]["max"] = si[imax];
+  j["si"]["t_max_s"] = t[imax];
+  j["si"]["final"] = tail_mean(t, si, fraction);
   const auto onset = detect_onset(t, A, threshold);
   j["unstable"] = onset.has_value();
   j["onset_threshold"] = threshold;
   j["onset_time_s"] = onset ? Json(onset->time) : Json(nullptr);
-  j["lateral_rms.max"] = *std::max_element(A.begin(), A.end());
-  j["lateral_rms.final"] = tail_mean(t, A, fraction);
+  j["lateral_rms"]["max"] = *std::max_element(A.begin(), A.end());
+  j["lateral_rms"]["final"] = tail_mean(t, A, fraction);
 
   // Wavelengths from the space-time diagram: at onset, and averaged over the final window
   // (only rows that carry lateral structure above the onset threshold count).
@@ -85,7 +85,7 @@ Json build_summary(const SummaryInputs& in) {
   }
   j["max_transverse_speed_over_mean_downslope"] = ratio;
   j["mean_downslope_speed_m_s"] = v_mean;
-  if (ts.has("vrms")) j["vrms.final_m_s"] = tail_mean(t, ts.column("vrms"), fraction);
+  if (ts.has("vrms")) j["vrms"]["final_m_s"] = tail_mean(t, ts.column("vrms"), fraction);
   j["final_window_fraction"] = fraction;
   j["wall_time_s"] = in.wall_time_s;
   return j;

@@ -195,24 +195,24 @@ int run_channel(const Case& c, const RunOptions& opt) {
   s["seed"] = c.integer("initial.seed");
   s["interrupted"] = interrupted;
   s["calibration"] = model.calibration.describe();
-  s["grid.nx"] = g.nx;
-  s["grid.nz"] = g.nz;
-  s["channel.length_m"] = L;
-  s["channel.y_end_m"] = station_y.back();
-  s["channel.stations"] = static_cast<double>(station_y.size() - 1);
-  s["channel.velocity"] = c.str("channel.velocity");
+  s["grid"]["nx"] = g.nx;
+  s["grid"]["nz"] = g.nz;
+  s["channel"]["length_m"] = L;
+  s["channel"]["y_end_m"] = station_y.back();
+  s["channel"]["stations"] = station_y.size() - 1;
+  s["channel"]["velocity"] = c.str("channel.velocity");
   s["base_flow"] = model.base->name();
-  s["carrier.v_mean_m_s"] = carrier.v_mean;
-  s["carrier.v_min_m_s"] = carrier.v_min;
-  s["carrier.v_max_m_s"] = carrier.v_max;
-  s["assumptions.side_walls"] = std::string(kSideWalls);
-  s["assumptions.W_over_H"] = g.W / H;
-  s["assumptions.carrier"] = std::string(
+  s["carrier"]["v_mean_m_s"] = carrier.v_mean;
+  s["carrier"]["v_min_m_s"] = carrier.v_min;
+  s["carrier"]["v_max_m_s"] = carrier.v_max;
+  s["assumptions"]["side_walls"] = std::string(kSideWalls);
+  s["assumptions"]["W_over_H"] = g.W / H;
+  s["assumptions"]["carrier"] = std::string(
       "v(x, z) of the inlet base flow, frozen along y; closures and viscosity follow the local c");
-  s["si.inlet"] = pos.si_inlet;
-  s["si.plateau"] = pos.si_plateau;
-  s["si.plateau_y_m"] = pos.si_plateau_y_m;
-  s["si.plateau_reached"] = pos.si_plateau_reached;
+  s["si"]["inlet"] = pos.si_inlet;
+  s["si"]["plateau"] = pos.si_plateau;
+  s["si"]["plateau_y_m"] = pos.si_plateau_y_m;
+  s["si"]["plateau_reached"] = pos.si_plateau_reached;
   s["segregation_y_m"] = at(pos.segregation_y_m);
   s["segregation_y_over_d"] = over_d(pos.segregation_y_m);
   s["onset_threshold"] = threshold;
@@ -220,9 +220,9 @@ int run_channel(const Case& c, const RunOptions& opt) {
   s["onset_y_over_d"] = over_d(pos.onset_y_m);
   s["bands_y_m"] = at(pos.bands_y_m);
   s["bands_y_over_d"] = over_d(pos.bands_y_m);
-  s["bands.count_established"] = pos.bands_count;
-  s["bands.persistence_stations"] = kBandPersistence;
-  s["bands.final_count"] = series.column("band_count").back();
+  s["bands"]["count_established"] = pos.bands_count;
+  s["bands"]["persistence_stations"] = kBandPersistence;
+  s["bands"]["final_count"] = series.column("band_count").back();
   {
     Json wl = nullptr;
     if (pos.onset_station) {
@@ -233,17 +233,17 @@ int run_channel(const Case& c, const RunOptions& opt) {
   }
   {
     const auto A = series.column("lateral_rms");
-    s["lateral_rms.max"] = *std::max_element(A.begin(), A.end());
+    s["lateral_rms"]["max"] = *std::max_element(A.begin(), A.end());
   }
-  s["mass.large_flux_rel_error_max"] = max_flux_error;
+  s["mass"]["large_flux_rel_error_max"] = max_flux_error;
   {
     const auto cmin = series.column("c_min"), cmax = series.column("c_max");
-    s["bounds.c_min"] = *std::min_element(cmin.begin(), cmin.end());
-    s["bounds.c_max"] = *std::max_element(cmax.begin(), cmax.end());
+    s["bounds"]["c_min"] = *std::min_element(cmin.begin(), cmin.end());
+    s["bounds"]["c_max"] = *std::max_element(cmax.begin(), cmax.end());
   }
   const auto st = integ.stats();
-  s["integrator.steps"] = static_cast<double>(st.steps);
-  s["stokes.solves"] = static_cast<double>(model.flow.stats().solves);
+  s["integrator"]["steps"] = st.steps;
+  s["stokes"]["solves"] = model.flow.stats().solves;
   s["wall_time_s"] = wall();
   out.finish(s, false);
   make_figures(dir.path(), "plot_channel.py");

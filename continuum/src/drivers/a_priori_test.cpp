@@ -517,7 +517,7 @@ int run_a_priori(const std::string& run_dir, const std::vector<std::string>& set
       Json r = Json::object();
       r[std::string(what) + "_lo"] = b.lo;
       r[std::string(what) + "_hi"] = b.hi;
-      r["cells"] = static_cast<double>(b.cells);
+      r["cells"] = b.cells;
       r["drift_run_m_s"] = b.run_mean();
       r["drift_run_standard_error_m_s"] = b.run_standard_error();
       r["drift_continuum_m_s"] = b.continuum_mean();

@@ -74,10 +74,10 @@ std::vector<diag::Band> counted_bands(const std::vector<double>& c_bar, double W
 // history): merge events of the large-rich bands, with SI from the time series.
 void add_convection_summary(Json& s, const std::optional<diag::RollReport>& rolls, const diag::SpaceTime& st,
                             const TimeSeries& series, double threshold) {
-  s["rolls.final_count"] = rolls ? Json(rolls->count()) : Json(nullptr);
-  s["rolls.final_alternating"] = rolls ? Json(rolls->alternating) : Json(nullptr);
-  s["rolls.final_strength_max_m2_s"] = rolls ? Json(rolls->max_strength_m2_s) : Json(nullptr);
-  s["rolls.final_streamfunction_residual"] = rolls ? Json(rolls->residual) : Json(nullptr);
+  s["rolls"]["final_count"] = rolls ? Json(rolls->count()) : Json(nullptr);
+  s["rolls"]["final_alternating"] = rolls ? Json(rolls->alternating) : Json(nullptr);
+  s["rolls"]["final_strength_max_m2_s"] = rolls ? Json(rolls->max_strength_m2_s) : Json(nullptr);
+  s["rolls"]["final_streamfunction_residual"] = rolls ? Json(rolls->residual) : Json(nullptr);
   const auto t = series.column("t"), si = series.column("si");
   auto si_at = [&](double tt) -> std::optional<double> {
     for (size_t j = 0; j < t.size(); ++j)
@@ -91,26 +91,26 @@ void add_convection_summary(Json& s, const std::optional<diag::RollReport>& roll
     final_bands = counted_bands(st.rows()[r], st.W(), threshold, onset_seen);
     if (onset_seen) tracker.add(st.times()[r], st.rows()[r], si_at(st.times()[r]));
   }
-  s["bands.final_count"] = static_cast<double>(final_bands.size());
-  s["bands.final_wavelength_m"] = final_bands.empty() ? Json(nullptr) : Json(diag::band_wavelength(final_bands, st.W()));
-  s["bands.merge_count"] = static_cast<double>(tracker.merges().size());
-  s["bands.births"] = static_cast<double>(tracker.births());
-  s["bands.deaths"] = static_cast<double>(tracker.deaths());
+  s["bands"]["final_count"] = final_bands.size();
+  s["bands"]["final_wavelength_m"] = final_bands.empty() ? Json(nullptr) : Json(diag::band_wavelength(final_bands, st.W()));
+  s["bands"]["merge_count"] = tracker.merges().size();
+  s["bands"]["births"] = tracker.births();
+  s["bands"]["deaths"] = tracker.deaths();
   Json times = Json::array(), events = Json::array();
   for (const auto& e : tracker.merges()) {
     times.push_back(e.time_s);
     Json ev = Json::object();
     ev["time_s"] = e.time_s;
     ev["previous_time_s"] = e.previous_time_s;
-    ev["merged"] = static_cast<double>(e.merged_ids.size());
+    ev["merged"] = e.merged_ids.size();
     ev["count_before"] = e.count_before;
     ev["count_after"] = e.count_after;
-    ev["si_before"] = Json::opt(e.si_before);
-    ev["si_after"] = Json::opt(e.si_after);
+    ev["si_before"] = e.si_before;
+    ev["si_after"] = e.si_after;
     events.push_back(ev);
   }
-  s["bands.merge_times_s"] = times;
-  s["bands.merges"] = events;
+  s["bands"]["merge_times_s"] = times;
+  s["bands"]["merges"] = events;
 }
 
 // Memory guard: the direct Stokes solve of N = 3 nx nz unknowns needs O(N^1.5) fill;
@@ -447,47 +447,47 @@ int run_continuum(const Case& c, const RunOptions& opt) {
     MPI_Allgather(&mine, 1, MPI_LONG, held.data(), 1, MPI_LONG, MPI_COMM_WORLD);
     Json cells = Json::array();
     for (long n : held) cells.push_back(static_cast<double>(n));
-    s["transport.distributed"] = static_cast<bool>(model.slab);
-    s["transport.cells_per_rank"] = cells;
+    s["transport"]["distributed"] = static_cast<bool>(model.slab);
+    s["transport"]["cells_per_rank"] = cells;
   }
   {
     Json w = Json::array();
     for (const auto& x : extrapolation) w.push_back(x);
     s["calibration_extrapolation"] = w;
   }
-  s["grid.nx"] = g.nx;
-  s["grid.nz"] = g.nz;
+  s["grid"]["nx"] = g.nx;
+  s["grid"]["nz"] = g.nz;
   s["coupling"] = c.str("continuum.coupling");
   s["base_flow"] = need_base ? base->name() : std::string("none");
   if (need_base) s["I_theta"] = flow.base_state().I;
   if (const auto* full = dynamic_cast<const FullBaseFlow*>(base.get())) {
     const FullBaseFlowReport r = full->report();
-    s["base_solver.solves"] = static_cast<double>(r.solves);
-    s["base_solver.cached"] = static_cast<double>(r.cached);
-    s["base_solver.mean_newton_iterations"] = static_cast<double>(r.total_newton_iterations) / std::max(1L, r.solves);
-    s["base_solver.seconds"] = r.total_seconds;
+    s["base_solver"]["solves"] = r.solves;
+    s["base_solver"]["cached"] = r.cached;
+    s["base_solver"]["mean_newton_iterations"] = static_cast<double>(r.total_newton_iterations) / std::max(1L, r.solves);
+    s["base_solver"]["seconds"] = r.total_seconds;
   }
-  s["integrator.steps"] = static_cast<double>(steps_done);
-  s["stokes.solver"] = flow.solver().last_report().method;
-  s["stokes.solves"] = static_cast<double>(solves_before + flow.stats().solves);
+  s["integrator"]["steps"] = steps_done;
+  s["stokes"]["solver"] = flow.solver().last_report().method;
+  s["stokes"]["solves"] = solves_before + flow.stats().solves;
   const double ns = static_cast<double>(std::max<long>(1, flow.stats().solves));
-  s["stokes.mean_iterations"] = static_cast<double>(flow.stats().iterations) / ns;
-  s["stokes.mean_solve_s"] = flow.stats().seconds / ns;
-  s["mass.large_volume_rel_error_final"] = series.column("large_volume_rel_error").back();
+  s["stokes"]["mean_iterations"] = static_cast<double>(flow.stats().iterations) / ns;
+  s["stokes"]["mean_solve_s"] = flow.stats().seconds / ns;
+  s["mass"]["large_volume_rel_error_final"] = series.column("large_volume_rel_error").back();
   {
     auto cmax = series.column("c_max");
-    s["bounds.c_max"] = *std::max_element(cmax.begin(), cmax.end());
+    s["bounds"]["c_max"] = *std::max_element(cmax.begin(), cmax.end());
     auto cmin = series.column("c_min");
-    s["bounds.c_min"] = *std::min_element(cmin.begin(), cmin.end());
+    s["bounds"]["c_min"] = *std::min_element(cmin.begin(), cmin.end());
   }
-  s["surface_deflection.rms_final_m"] = surf_n ? Json(surf_amp_sum / surf_n) : Json(nullptr);
-  s["surface_deflection.corr_with_c_bar"] = surf_n ? Json(surf_corr_sum / surf_n) : Json(nullptr);
-  s["surface_deflection.band_dip_final_m"] = surf_n ? Json(surf_dip_sum / surf_n) : Json(nullptr);
+  s["surface_deflection"]["rms_final_m"] = surf_n ? Json(surf_amp_sum / surf_n) : Json(nullptr);
+  s["surface_deflection"]["corr_with_c_bar"] = surf_n ? Json(surf_corr_sum / surf_n) : Json(nullptr);
+  s["surface_deflection"]["band_dip_final_m"] = surf_n ? Json(surf_dip_sum / surf_n) : Json(nullptr);
   // The flux balance of large grains over the final window (transport/flux_balance.hpp).
-  s["flux_balance.convective_final_m2_s"] = flux_n ? Json(flux_sum[0] / flux_n) : Json(nullptr);
-  s["flux_balance.segregation_final_m2_s"] = flux_n ? Json(flux_sum[1] / flux_n) : Json(nullptr);
-  s["flux_balance.diffusive_final_m2_s"] = flux_n ? Json(flux_sum[2] / flux_n) : Json(nullptr);
-  s["flux_balance.convective_fraction_final"] =
+  s["flux_balance"]["convective_final_m2_s"] = flux_n ? Json(flux_sum[0] / flux_n) : Json(nullptr);
+  s["flux_balance"]["segregation_final_m2_s"] = flux_n ? Json(flux_sum[1] / flux_n) : Json(nullptr);
+  s["flux_balance"]["diffusive_final_m2_s"] = flux_n ? Json(flux_sum[2] / flux_n) : Json(nullptr);
+  s["flux_balance"]["convective_fraction_final"] =
       flux_n && flux_sum[1] != 0 ? Json(-flux_sum[0] / flux_sum[1]) : Json(nullptr);
   add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
   out.finish(s);
