@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unsupported/Eigen/LevenbergMarquardt>
+
 namespace granrt::calibration {
 
 namespace {
@@ -84,41 +86,23 @@ FitResult weighted_least_squares(const std::string& what, const std::vector<std:
   Eigen::VectorXd q = p0;
   for (int j = 0; j < k; ++j)
     if (pos[static_cast<size_t>(j)]) q[j] = std::log(p0[j]);
-  Eigen::VectorXd r = r_of_q(q);
-  if (!finite(r)) reject("model is not finite at the starting point");
-  double chi2 = r.squaredNorm();
-  double lambda = 1e-3;
-  int it = 0;
-  for (; it < opt.max_iterations; ++it) {
-    const Eigen::MatrixXd J = jacobian(r_of_q, q, n);  // d r / d q
-    const Eigen::MatrixXd A = J.transpose() * J;
-    const Eigen::VectorXd g = -J.transpose() * r;
-    bool accepted = false;
-    double chi2_new = chi2;
-    Eigen::VectorXd q_new = q;
-    for (int tries = 0; tries < 40 && !accepted; ++tries) {
-      Eigen::MatrixXd M = A;
-      for (int j = 0; j < k; ++j) M(j, j) += lambda * std::max(A(j, j), 1e-30);
-      const Eigen::VectorXd dq = M.ldlt().solve(g);
-      q_new = q + dq;
-      const Eigen::VectorXd r_new = r_of_q(q_new);
-      chi2_new = finite(r_new) ? r_new.squaredNorm() : std::numeric_limits<double>::infinity();
-      if (chi2_new <= chi2) {
-        accepted = true;
-        r = r_new;
-        lambda = std::max(lambda / 10.0, 1e-12);
-      } else {
-        lambda *= 10.0;
-      }
-    }
-    if (!accepted) break;  // no descent possible: at the minimum to round-off
-    const double dchi = chi2 - chi2_new;
-    const double dq_rel = (q_new - q).norm() / std::max(q.norm(), 1e-12);
-    q = q_new;
-    chi2 = chi2_new;
-    if (dchi <= opt.tolerance * std::max(chi2, 1e-300) && dq_rel < 1e-8) break;
-    if (chi2 == 0.0) break;
-  }
+  if (!finite(r_of_q(q))) reject("model is not finite at the starting point");
+  // MINPACK's Levenberg–Marquardt on r(q) with our central-difference Jacobian; a trial step
+  // where the model is not finite counts as a failed step (the trust region shrinks).
+  struct Residuals : Eigen::DenseFunctor<double> {
+    const decltype(r_of_q)& r_of;
+    Residuals(const decltype(r_of_q)& f, int k, int n) : DenseFunctor(k, n), r_of(f) {}
+    int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& r) const { r = r_of(x); return 0; }
+    int df(const Eigen::VectorXd& x, Eigen::MatrixXd& J) const { J = jacobian(r_of, x, values()); return 0; }
+  } residuals(r_of_q, k, n);
+  Eigen::LevenbergMarquardt<Residuals> lm(residuals);
+  // It also stops where chi2 no longer falls beyond round-off: along a direction the data do
+  // not constrain (a C_p running to infinity) that is before the sensitivity vanishes exactly.
+  lm.setFtol(opt.tolerance);
+  lm.setXtol(1e-10);
+  lm.setMaxfev(opt.max_iterations);
+  lm.minimize(q);
+  const int it = static_cast<int>(lm.iterations());
 
   FitResult res;
   res.what = what;

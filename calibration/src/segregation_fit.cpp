@@ -94,6 +94,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
     cf.candidate = cand;
     const auto names = parameter_names(cand);
     const std::string what = "segregation " + cand.label();
+    bool cp_unbounded = false;  // the fitted C_p lies past its admissible maximum
     try {
       if (!any_size)
         throw FitRejected("fit '" + what + "' rejected: C_size needs runs with size ratio R_d != 1 (none given)");
@@ -146,6 +147,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
             const bool lo = spec.min_inclusive ? v >= spec.min : v > spec.min;
             const bool hi = spec.max_inclusive ? v <= spec.max : v < spec.max;
             if (!lo || !hi) {
+              cp_unbounded = cp_unbounded || (names[j] == "C_p" && !hi);
               std::ostringstream os;
               os << (outside.empty() ? "" : ", ") << names[j] << " = " << v << " +- " << cf.fit.std_errors[static_cast<int>(j)]
                  << " not in " << (spec.min_inclusive ? "[" : "(") << spec.min << ", " << spec.max
@@ -159,7 +161,10 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
       cf.ok = true;
     } catch (const FitRejected& e) {
       cf.rejected = e.what();
-      if (cand.pressure_weakening && cf.rejected.find("parameter 'C_p' (zero sensitivity)") != std::string::npos)
+      // C_p running to infinity shows as a vanishing sensitivity or, when the iteration stops
+      // earlier on the flat chi2, as a C_p past its admissible maximum: either way w_s does not feel p.
+      if (cand.pressure_weakening &&
+          (cp_unbounded || cf.rejected.find("parameter 'C_p' (zero sensitivity)") != std::string::npos))
         cf.rejected = "fit '" + what +
                       "' rejected: no pressure weakening in the data (C_p runs to infinity: w_s does not depend on p "
                       "over the pressure range covered)";

@@ -4,10 +4,10 @@
 //
 //   minimise  chi2(p) = sum_i r_i(p)^2,   r_i = (y_i - f_i(p)) / sigma_i
 //
-// Steps: (J^T J + lambda diag(J^T J)) dp = J^T r, lambda lowered after an accepted
-// step and raised after a rejected one (Marquardt 1963). J = d r / d p by central
-// differences. Parameters flagged `positive` are optimised as ln p (they cannot
-// cross zero), the covariance is always reported for p itself.
+// Steps: Eigen's Levenberg–Marquardt (the MINPACK trust-region form, Moré 1978: the
+// damping follows the step's agreement with the linear model, columns scaled by the
+// norms of J). J = d r / d p by central differences. Parameters flagged `positive` are
+// optimised as ln p (they cannot cross zero), the covariance is always reported for p itself.
 //
 // Statistics at the optimum (J evaluated in p):
 //   s^2   = chi2 / (n - k)                       residual variance (reduced chi^2)
@@ -38,8 +38,8 @@ class FitRejected : public InputError {
 };
 
 struct LeastSquaresOptions {
-  int max_iterations = 500;
-  double tolerance = 1e-12;        ///< relative change of chi2 (and of p) that ends the iteration
+  int max_iterations = 500;        ///< model evaluations of the iteration, at most
+  double tolerance = 1e-12;        ///< relative reduction of chi2 that ends the iteration
   double max_condition = 1e7;      ///< of the column-normalised Jacobian
   int min_points = -1;             ///< -1: k + 1
   bool scale_by_residual_variance = true;
