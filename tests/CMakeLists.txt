@@ -1,6 +1,8 @@
 # Every tests/<area>/test_*.cpp becomes one GoogleTest executable; CTest
 # discovers its cases. Tests check physics, never timing.
 include(GoogleTest)
+set(GRANRT_LONG_TESTS dem_test_chute_bagnold dem_test_lammps_ensemble dem_test_chute_flow
+    calibration_test_calibration_suite calibration_test_run_calibrate continuum_test_continuum_mpi)
 file(GLOB GRANRT_TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area ${GRANRT_TEST_AREAS})
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area})
@@ -29,6 +31,12 @@ foreach(area ${GRANRT_TEST_AREAS})
       # from the harness, so that a hang fails the test instead of stalling the suite.
       if(name STREQUAL "test_mpi_rank_failure")
         list(APPEND expectation TIMEOUT 240)
+      endif()
+      # The seed-ensemble physics runs take minutes each: CTest starts them first (COST), so that on
+      # two cores they run beside the short tests instead of at the end of the suite. ctest learns
+      # the costs of a build directory it has run before; a fresh clone (CI) has none.
+      if(target IN_LIST GRANRT_LONG_TESTS)
+        list(APPEND expectation COST 1000)
       endif()
       gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_BINARY_DIR} DISCOVERY_TIMEOUT 60
                            PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE" ${expectation})
