@@ -31,7 +31,7 @@ const std::vector<CommandSpec>& commands() {
       {"map", "granrt map CASE.toml --vary KEY=START:STOP:N [--vary ...] [--method linear|nonlinear] [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
        "Parametric instability map over one or two case keys.",
        {"--vary", "--method", "--set", "--out", "--force", "--quiet"}, 1, 1},
-      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] [--until SECONDS] [--cells [--from SECONDS]] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
+      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] [--until SECONDS] [--cells] [--from SECONDS] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
        "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
        {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--until", "--cells", "--from", "--force", "--quiet"}, 0, -1},
       {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--window SECONDS] [--out DIR] [--force]",
@@ -104,7 +104,8 @@ std::string command_help(const CommandSpec& c) {
   if (has("--cells"))
     os << "  --cells              segregation samples from the per-cell species drift of the field snapshots\n"
           "                       (valid in plumes and rolls; docs/calibration.md)\n";
-  if (has("--from")) os << "  --from SECONDS       with --cells: only the snapshots at t >= SECONDS; with --fit packing: only the outputs at t >= SECONDS\n";
+  if (has("--from")) os << "  --from SECONDS       with --cells: only the snapshots at t >= SECONDS; with --fit packing: only the outputs at t >= SECONDS;\n"
+                           "                       with --fit segregation (layers): only the layer drifts at t >= SECONDS (a column's late state)\n";
   if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
   if (has("--quiet")) os << "  --quiet              no progress lines\n";
   if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";
@@ -279,8 +280,9 @@ Args parse(int argc, char** argv) {
       throw InputError("granrt calibrate: --fit, --base, --law and --until go with run directories, not with --suite");
     if (!a.suite.empty() && (a.cells || a.from_s >= 0))
       throw InputError("granrt calibrate: --cells and --from go with run directories, not with --suite");
-    if (a.from_s >= 0 && !a.cells && a.fit_list.find("packing") == std::string::npos)
-      throw InputError("granrt calibrate: --from needs --cells or --fit packing");
+    if (a.from_s >= 0 && !a.cells && a.fit_list.find("packing") == std::string::npos &&
+        a.fit_list.find("segregation") == std::string::npos)
+      throw InputError("granrt calibrate: --from needs --cells, --fit packing or --fit segregation");
     if (a.from_s >= 0 && a.until_s > 0 && !(a.until_s > a.from_s))
       throw InputError("granrt calibrate: --until must be later than --from");
     if (!a.base_calibration.empty() && a.fit_list.empty())

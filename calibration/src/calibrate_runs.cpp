@@ -79,6 +79,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   rep.fitted = opt.fit;
   SampleOptions sample_opt = opt.samples;
   if (!do_rheology) sample_opt.require_steady = false;  // only local samples are fitted
+  if (!opt.segregation_from_cells && !packing_from_history) sample_opt.segregation_from_s = opt.from_s;
   std::vector<DemRunData> runs;
   for (const auto& d : dirs) {
     runs.push_back(load_dem_run(d));
@@ -99,6 +100,12 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       for (double dl : large_diameters)
         if (std::abs(r.material.d_small - dl) <= 1e-6 * dl) phase = 1.0;
     RunSamples s = extract_samples(r, phase, sample_opt);
+    if (sample_opt.segregation_from_s > 0 && do_segregation && !r.single_species()) {
+      std::ostringstream os;
+      os << "run " << r.dir << ": layer segregation samples at t >= " << sample_opt.segregation_from_s << " s only (--from; "
+         << s.segregation.size() << " samples)";
+      rep.notes.push_back(os.str());
+    }
     if (packing_from_history) {
       PackingSampleOptions po;
       po.from_s = opt.from_s;

@@ -328,7 +328,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
       }
     for (size_t k = 1; k < L.n_out; ++k) {
       const double dt = L.interval[k];
-      if (!(dt > 0)) continue;
+      if (!(dt > 0) || L.t[k] < opt.segregation_from_s - 1e-9) continue;
       for (size_t j : s.core_layers) {
         const double nl_ = L.at("large/count", k - 1, j), ns = L.at("small/count", k - 1, j);
         if (nl_ < 2 || ns < 2) continue;

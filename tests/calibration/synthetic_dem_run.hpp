@@ -61,6 +61,10 @@ struct SyntheticRunSpec {
   double vx_noise = 0.01;
   /// sigma_zz / p of the layers (an anisotropic stress: the DEM columns have ~1.07).
   double szz_over_p = 1.0;
+  /// A drift that ages: before early_until_s (s) the species drift is early_factor x the law's
+  /// (a column's transient segregates faster than its late state at the same local c, gammadot, p).
+  double early_factor = 1.0;
+  double early_until_s = 0.0;
 };
 
 inline void write_synthetic_run(const std::string& dir, Case cs, const SyntheticRunSpec& spec,
@@ -128,7 +132,7 @@ inline void write_synthetic_run(const std::string& dir, Case cs, const Synthetic
       L["small/count"][idx] = n_s;
       L["all/count"][idx] = n_l + n_s;
       if (k == 0) continue;
-      const double ws = single ? 0.0 : truth.seg.w_s(c, gd, p, m);
+      const double ws = (single ? 0.0 : truth.seg.w_s(c, gd, p, m)) * (t[static_cast<size_t>(k)] <= spec.early_until_s + 1e-12 ? spec.early_factor : 1.0);
       const double Dx = truth.kappa_x * gd * d_bar * d_bar, Dz = truth.kappa_z * gd * d_bar * d_bar;
       const int sub = 8;
       double sum[3][2] = {{0, 0}, {0, 0}, {0, 0}}, sq[3][2] = {{0, 0}, {0, 0}, {0, 0}};

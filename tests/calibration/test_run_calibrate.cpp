@@ -433,3 +433,58 @@ TEST_F(RunCalibrate, PackingFromTheLayerHistoryOfUnsteadyFlows) {
     EXPECT_NE(std::string(e.what()).find("phi_method 'centre'"), std::string::npos) << e.what();
   }
 }
+
+// --from with the layer segregation samples: columns whose drift was 3x the law's over the
+// first 5 s (a transient that segregates faster than the late state at the same local c,
+// gammadot, p). Fitted over the whole run, C_size comes out biased high by many standard
+// errors; from t >= 5 s on, the late law is recovered within 4 standard errors, with only the
+// late samples and a note that says so.
+// (Not on the fixture: it needs only its own four runs.)
+TEST(RunCalibrateFrom, KeepsOnlyTheLateLayerDriftsOfAnAgeingColumn) {
+  const fs::path root = fs::temp_directory_path() / ("granrt_calib_ageing_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const SyntheticTruth truth_;
+  std::vector<std::string> runs;
+  unsigned seed = 700;
+  for (double R : {1.0, 2.0})
+    for (double c : {0.4, 0.6}) {
+      SyntheticRunSpec s;
+      s.overrides = base_overrides();
+      s.overrides.push_back("geometry.theta_deg=25");
+      s.overrides.push_back("material.density_ratio=" + fmt(R));
+      s.overrides.push_back("initial.large_fraction=" + fmt(c));
+      s.overrides.push_back("initial.seed=" + std::to_string(seed));
+      s.c_slope = 0.8;
+      s.early_factor = 3.0;
+      s.early_until_s = 5.0;
+      s.seed = seed++;
+      const std::string d = (root / ("seg_" + fmt(R) + "_" + fmt(c))).string();
+      write_synthetic_run(d, s, truth_);
+      runs.push_back(d);
+    }
+  CalibrationOptions opt;
+  opt.fit = parse_fit_list("segregation");
+  opt.base = "default";
+  opt.segregation_law = "fan/d_small";
+  const CalibrationReport all = calibrate_runs(runs, opt);
+  opt.from_s = 5.0;
+  const CalibrationReport late = calibrate_runs(runs, opt);
+  auto entry = [](const CalibrationReport& r, const char* k) { return r.results.entries.at(k); };
+  const auto all_size = entry(all, "segregation.C_size"), late_size = entry(late, "segregation.C_size");
+  EXPECT_GT(all_size.value - truth_.seg.C_size, 10 * all_size.std_error)
+      << "whole run: C_size " << all_size.value << " +- " << all_size.std_error << ", late truth " << truth_.seg.C_size;
+  for (const char* k : {"segregation.C_size", "segregation.C_dens"}) {
+    const auto e = entry(late, k);
+    const double truth = std::string(k) == "segregation.C_size" ? truth_.seg.C_size : truth_.seg.C_dens;
+    EXPECT_LT(std::abs(e.value - truth), 4 * e.std_error) << k << " = " << e.value << " +- " << e.std_error << ", true " << truth;
+  }
+  size_t n_all = 0, n_late = 0;
+  for (const auto& r : all.runs) n_all += r.segregation.size();
+  for (const auto& r : late.runs) n_late += r.segregation.size();
+  // Outputs every 0.25 s to 10 s: the intervals ending at t >= 5 s are 21 of the 40.
+  EXPECT_NEAR(static_cast<double>(n_late) / static_cast<double>(n_all), 21.0 / 40.0, 0.02);
+  bool noted = false;
+  for (const auto& n : late.notes) noted = noted || n.find("layer segregation samples at t >= 5 s only") != std::string::npos;
+  EXPECT_TRUE(noted);
+  fs::remove_all(root);
+}

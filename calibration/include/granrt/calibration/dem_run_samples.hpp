@@ -67,6 +67,10 @@ struct SampleOptions {
   /// and the segregation samples' p = sigma_zz. false: p = trace / 3, mu = tau / p and I as the
   /// DEM layers record them (sigma_zz / p ~ 1.07 in the segregating columns).
   bool normal_stress_pressure = true;
+  /// The layer segregation samples only from the output intervals that end at t >= this (s):
+  /// a column's late, segregated state alone (its drift at a fixed local state falls along the
+  /// run: docs/calibration.md §11), without the spin-up and the transient.
+  double segregation_from_s = 0;
 };
 
 struct DemRunData {
