@@ -12,10 +12,14 @@ target_include_directories(granrt_benchmark_references PUBLIC ${CMAKE_CURRENT_SO
 target_link_libraries(granrt_benchmark_references PUBLIC granrt_continuum granrt_common PRIVATE granrt_warnings)
 
 # The one driver: runs a folder's case with the granrt binary and compares against its reference.
+# Its reader, references and measures are a library of their own, which tests/benchmarks links
+# (included there as "driver/<file>.hpp").
 file(GLOB GRANRT_BENCHMARK_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/driver/*.cpp)
-add_executable(granrt_benchmark ${GRANRT_BENCHMARK_DRIVER_SOURCES})
-target_include_directories(granrt_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/driver)
-target_link_libraries(granrt_benchmark PRIVATE granrt_benchmark_references granrt_common granrt_warnings)
+list(FILTER GRANRT_BENCHMARK_DRIVER_SOURCES EXCLUDE REGEX "/benchmark_driver\\.cpp$")
+add_library(granrt_benchmark_driver STATIC ${GRANRT_BENCHMARK_DRIVER_SOURCES})
+target_link_libraries(granrt_benchmark_driver PUBLIC granrt_benchmark_references granrt_common PRIVATE granrt_warnings)
+add_executable(granrt_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/driver/benchmark_driver.cpp)
+target_link_libraries(granrt_benchmark PRIVATE granrt_benchmark_driver granrt_warnings)
 add_dependencies(granrt_benchmark granrt)
 
 # One CTest per folder holding a tolerances.toml: benchmark.<name>. A folder whose tolerances.toml

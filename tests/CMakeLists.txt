@@ -16,6 +16,13 @@ foreach(area ${GRANRT_TEST_AREAS})
       target_compile_definitions(${target} PRIVATE
         GRANRT_SOURCE_DIR="${CMAKE_SOURCE_DIR}" GRANRT_BINARY="$<TARGET_FILE:granrt>")
       add_dependencies(${target} granrt)
+      # The benchmark driver's own tests (tests/benchmarks): its reader, references and measures,
+      # and the driver executable itself, run on synthetic folders with a stand-in for granrt.
+      if(area STREQUAL "benchmarks")
+        target_link_libraries(${target} PRIVATE granrt_benchmark_driver)
+        target_compile_definitions(${target} PRIVATE GRANRT_BENCHMARK_DRIVER="$<TARGET_FILE:granrt_benchmark>")
+        add_dependencies(${target} granrt_benchmark)
+      endif()
       # One ENVIRONMENT entry: gtest_discover_tests splits a list value into separate properties
       # (mpirun as root is allowed by the Makefile's exports, which ctest inherits).
       # A benchmark the model does not meet yet (test_*_known_failing.cpp): its assertions fail,

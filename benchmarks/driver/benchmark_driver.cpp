@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
       const double v = run_measure(q.measure, run, b.dir, q.input);
       const ReferenceValue r = reference_value(b, q, resolved);
       const double diff = v - r.value, tol = q.tolerance(r.value);
-      const bool pass = std::isfinite(v) && std::fabs(diff) <= tol;
+      const bool pass = q.passes(v, r.value);
       failed += !pass;
       std::printf("[benchmark %s] %-32s %14.6e %14.6e %+12.3e %12.3e  %s\n", tag, q.name.c_str(), v, r.value, diff, tol,
                   pass ? "PASS" : "FAIL");

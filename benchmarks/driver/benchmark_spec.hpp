@@ -24,6 +24,8 @@ struct QuantitySpec {
   double absolute = 0, relative = 0;  ///< |value - reference| <= absolute + relative |reference|
   std::string why;       ///< the one-line justification of the tolerance (required)
   double tolerance(double reference_value) const;
+  /// The verdict: a finite value within tolerance(reference_value) of the reference (the edge passes).
+  bool passes(double value, double reference_value) const;
 };
 
 struct BenchmarkSpec {
@@ -35,8 +37,9 @@ struct BenchmarkSpec {
   std::vector<QuantitySpec> quantities;
 };
 
-/// Reads DIR/tolerances.toml; throws granrt::InputError naming the key for a malformed entry
-/// (a tolerance without a justification, a reference of unknown kind, ...).
+/// Reads DIR/tolerances.toml; throws granrt::InputError naming the file, the quantity and the key
+/// for a malformed entry (an unknown key, a missing reference, a tolerance that is not positive or
+/// has no justification, a reference of unknown kind, invalid TOML).
 BenchmarkSpec read_benchmark_spec(const std::filesystem::path& dir);
 
 }  // namespace granrt::benchmarks
