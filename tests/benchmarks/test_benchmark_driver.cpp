@@ -151,7 +151,8 @@ TEST_F(BenchmarkDriver, KnownFailingBenchmarkPassesCTestOnlyWithItsFailVerdict) 
 TEST_F(BenchmarkDriver, AFailedRunExitsTwoWithTheRunsOutput) {
   const std::string dir = folder("diverging", 0.7, 1.5, "known_failing = \"not met\"");
   testsupport::spit(dir + "/fail", "");
-  const Result r = run(dir);
+  // --out in the test's directory: the driver keeps a failed run's log beside the run.
+  const Result r = run(dir, "--out '" + tmp_ / "diverged" + "'");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, "granrt exited with 1")) << r.output;
   EXPECT_TRUE(contains(r.output, "granrt stand-in: diverged at t = 3 s")) << r.output;
