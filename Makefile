@@ -10,7 +10,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=1
 export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 export OMPI_MCA_rmaps_base_oversubscribe=1
 
-.PHONY: all deps configure build demo test test-ctest test-sanitize test-fuzz bench clean docs-check
+.PHONY: all deps configure build demo test test-ctest test-sanitize test-fuzz bench clean
 
 all: build
 
