@@ -9,6 +9,7 @@
 #include <numbers>
 #include <tuple>
 #include <set>
+#include <optional>
 #include <sstream>
 
 #include "granrt/atomic_file.hpp"
@@ -75,6 +76,10 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   const bool every_closure = do_rheology && do_diffusion && do_segregation;
   if (!every_closure && opt.base.empty())
     throw InputError("granrt calibrate: --fit without every closure needs --base CALIBRATION for the others");
+  // The calibration the closures not fitted here come from (and, without rheology, the mu(I) that
+  // places the packing): read once, before any run.
+  const std::optional<continuum::CalibrationFile> base =
+      opt.base.empty() ? std::nullopt : std::optional<continuum::CalibrationFile>(continuum::load_calibration(opt.base));
   CalibrationReport rep;
   rep.fitted = opt.fit;
   SampleOptions sample_opt = opt.samples;
@@ -219,9 +224,8 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     if (do_rheology) {
       ms = rep.mu_of_i.fit.value("mu_s"), m2 = rep.mu_of_i.fit.value("mu_2"), I0 = rep.mu_of_i.fit.value("I_0");
     } else {
-      const continuum::CalibrationFile base = continuum::load_calibration(opt.base);
-      ms = base.entries.at("rheology.mu_s").value, m2 = base.entries.at("rheology.mu_2").value,
-      I0 = base.entries.at("rheology.I_0").value;
+      ms = base->entries.at("rheology.mu_s").value, m2 = base->entries.at("rheology.mu_2").value,
+      I0 = base->entries.at("rheology.I_0").value;
     }
     if (!rep.packing_fit.dilatancy) {
       rep.I_ref = rep.packing_fit.I_min;
@@ -344,12 +348,11 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   }
   }
   // Closures not fitted here: copied from the base calibration, value, stderr and provenance.
-  if (!opt.base.empty() && !every_closure) {
-    const continuum::CalibrationFile base = continuum::load_calibration(opt.base);
-    const std::string from = "calibration '" + base.name + "' (" + repository_relative(base.path) + ", fnv1a " +
-                             base.content_hash + ")";
+  if (base && !every_closure) {
+    const std::string from = "calibration '" + base->name + "' (" + repository_relative(base->path) + ", fnv1a " +
+                             base->content_hash + ")";
     auto copy = [&](const std::string& prefix) {
-      for (const auto& [name, e] : base.entries)
+      for (const auto& [name, e] : base->entries)
         if (name.rfind(prefix, 0) == 0) {
           continuum::CalibrationEntry c = e;
           c.provenance = "from " + from + "; its provenance there";
@@ -361,11 +364,11 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     if (!do_diffusion) copy("diffusion.");
     if (!do_segregation) {
       copy("segregation.");
-      res.segregation_law = base.settings.at("segregation.law");
-      res.segregation_length = base.settings.at("segregation.length_scale");
-      res.pressure_weakening = base.settings.at("segregation.pressure_weakening") == "true";
-      res.inertial_dependence = base.settings.at("segregation.inertial_dependence") == "true";
-      res.weaken_size_only = base.settings.at("segregation.pressure_weakens") == "size";
+      res.segregation_law = base->settings.at("segregation.law");
+      res.segregation_length = base->settings.at("segregation.length_scale");
+      res.pressure_weakening = base->settings.at("segregation.pressure_weakening") == "true";
+      res.inertial_dependence = base->settings.at("segregation.inertial_dependence") == "true";
+      res.weaken_size_only = base->settings.at("segregation.pressure_weakens") == "size";
       res.law_source = "from " + from;
     }
     std::string kept;
