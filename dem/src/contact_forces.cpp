@@ -32,12 +32,15 @@ namespace {
 
 // Near-list margin s_near over the smallest particle diameter (see avx512_thread).
 constexpr double kNearOverD = 0.1;
+// fr: 1 where the second particle of the pair is frozen (base or lid: m_eff = m_first).
 struct CoefTable {
   double kn[kNumSpecies * kNumSpecies], gn[kNumSpecies * kNumSpecies], kt[kNumSpecies * kNumSpecies],
-      ikt[kNumSpecies * kNumSpecies], gt[kNumSpecies * kNumSpecies], mu[kNumSpecies * kNumSpecies];
+      ikt[kNumSpecies * kNumSpecies], gt[kNumSpecies * kNumSpecies], mu[kNumSpecies * kNumSpecies],
+      fr[kNumSpecies * kNumSpecies];
   explicit CoefTable(const PairCoefficients& c) {
     for (int k = 0; k < kNumSpecies * kNumSpecies; ++k) {
       const PairCoefficient& q = c.data()[k];
+      fr[k] = k % kNumSpecies == kBase ? 1.0 : 0.0;
       kn[k] = q.k_n;
       gn[k] = q.gamma_n;
       kt[k] = q.k_t;
@@ -64,6 +67,25 @@ bool better(double d, std::int64_t k, double best, std::int64_t best_k) {
 // The contact law's coefficients of species pair c.
 contact::ContactCoefficients<double> coefficients(const CoefTable& C, int c) {
   return {C.kn[c], C.gn[c], C.kt[c], C.ikt[c], C.gt[c], C.mu[c]};
+}
+
+// r_eff and m_eff of a sphere pair (contact/contact_partners.hpp); `frozen`: the second
+// particle is base or lid. Only for models whose normal law reads them.
+template <class Model>
+contact::ContactPartners<double> sphere_partners(double r_first, double r_second, double rsum, double m_first,
+                                                 double m_second, bool frozen) {
+  if constexpr (contact::NormalLaw<Model::normal>::kUsesPartners)
+    return {r_first * r_second / rsum, frozen ? m_first : m_first * m_second / (m_first + m_second)};
+  else
+    return {0.0, 0.0};
+}
+// The floor (and lid): a frozen flat partner.
+template <class Model>
+contact::ContactPartners<double> wall_partners(double radius, double mass) {
+  if constexpr (contact::NormalLaw<Model::normal>::kUsesPartners)
+    return {radius, mass};
+  else
+    return {0.0, 0.0};
 }
 
 // One pair seen from particle i (separation dx = r_i - r_j + shift, r2 = |dx|^2 <
@@ -129,7 +151,7 @@ struct Sweep {
 
 // Particle i's pairs as first particle are summed in (s.fx ...), its pairs as second
 // particle in SX[i] ...: add them, the floor and gravity, store the force and torque.
-template <bool update>
+template <bool update, class Model>
 inline void finish_particle(const Pass& P, Sweep& s, std::size_t i) {
   const CoefTable& C = *P.C;
   const double zi = P.Z[i], ri = P.R[i];
@@ -142,7 +164,8 @@ inline void finish_particle(const Pass& P, Sweep& s, std::size_t i) {
     const double v[3] = {P.VX[i], P.VY[i], P.VZ[i]};
     double h[3] = {P.HWX[i], P.HWY[i], P.HWZ[i]};
     contact::FloorContact<double> o;
-    contact::floor_contact<update>(ri, delta, v, P.WX[i], P.WY[i], h, P.dt, coefficients(C, c), o);
+    contact::floor_contact<update, Model>(ri, delta, v, P.WX[i], P.WY[i], h, P.dt, coefficients(C, c),
+                                      wall_partners<Model>(ri, P.M[i]), o);
     if constexpr (update) {
       P.HWX[i] = h[0];
       P.HWY[i] = h[1];
@@ -175,7 +198,7 @@ inline void finish_particle(const Pass& P, Sweep& s, std::size_t i) {
 }
 
 // The portable pass (any x86-64 / other CPU): pair by pair, the reference order.
-template <bool update>
+template <bool update, class Model>
 void scalar_thread(const Pass& P, Sweep& sw) {
   const CoefTable& C = *P.C;
   const std::size_t lo = sw.lo, hi = sw.hi;
@@ -207,8 +230,9 @@ void scalar_thread(const Pass& P, Sweep& sw) {
       const double rw_j[3] = {rj * WX[j], rj * WY[j], rj * WZ[j]};
       double h[3] = {-HX[k], -HY[k], -HZ[k]};  // stored as seen from the first particle
       PairOut o;
-      contact::sphere_contact<update>(dx, dy, dz, r2, rsum, vr, rw_a, rw_j, h, dt,
-                                      coefficients(C, S[a] * kNumSpecies + S[j]), o);
+      const int c = S[a] * kNumSpecies + S[j];
+      contact::sphere_contact<update, Model>(dx, dy, dz, r2, rsum, vr, rw_a, rw_j, h, dt, coefficients(C, c),
+                                         sphere_partners<Model>(rj, ra, rsum, P.M[j], P.M[a], C.fr[c] > 0), o);
       // o.f = -F_first exactly: adding it is the chain's "minus F_first".
       const double lj = contact::lever_arm(rj, o.delta);
       sx += o.f[0];
@@ -252,7 +276,9 @@ void scalar_thread(const Pass& P, Sweep& sw) {
       const double rw_j[3] = {rj * WX[j], rj * WY[j], rj * WZ[j]};
       double h[3] = {HX[k], HY[k], HZ[k]};
       PairOut o;
-      contact::sphere_contact<update>(dx, dy, dz, r2, rsum, vr, rw_i, rw_j, h, dt, coefficients(C, si + S[j]), o);
+      const int c = si + S[j];
+      contact::sphere_contact<update, Model>(dx, dy, dz, r2, rsum, vr, rw_i, rw_j, h, dt, coefficients(C, c),
+                                         sphere_partners<Model>(ri, rj, rsum, P.M[i], P.M[j], C.fr[c] > 0), o);
       if constexpr (update) {
         P.NX[k] = h[0];
         P.NY[k] = h[1];
@@ -289,7 +315,7 @@ void scalar_thread(const Pass& P, Sweep& sw) {
     sw.tx = txi;
     sw.ty = tyi;
     sw.tz = tzi;
-    finish_particle<update>(P, sw, i);
+    finish_particle<update, Model>(P, sw, i);
   }
 }
 
@@ -380,7 +406,7 @@ GRANRT_AVX512_INLINE Table9 table9(const double* v) {
 GRANRT_AVX512_INLINE __m512d lookup(const Table9& t, __m512i idx) { return _mm512_permutex2var_pd(t.lo, idx, t.hi); }
 
 struct VecCoef {
-  Table9 kn, gn, kt, ikt, gt, mu;
+  Table9 kn, gn, kt, ikt, gt, mu, fr;
 };
 
 // Eight doubles base[idx[0..7]]: scalar loads and inserts, three times faster than
@@ -418,7 +444,7 @@ GRANRT_AVX512_INLINE __m512d gather8_masked(const double* base, const std::int32
 // each set of near lists is made with or without them by measurement (choose_ghosts).
 constexpr std::int32_t kGhostBit = std::numeric_limits<std::int32_t>::min();
 struct GhostView {
-  const double *X, *Y, *Z, *VX, *VY, *VZ, *WX, *WY, *WZ, *R;
+  const double *X, *Y, *Z, *VX, *VY, *VZ, *WX, *WY, *WZ, *R, *M;
 };
 
 // base[idx[l]], or ghost[idx[l] & ~kGhostBit] for the lanes whose index has kGhostBit:
@@ -482,7 +508,7 @@ GRANRT_AVX512_INLINE __m512d load_first(const RunLoad& r, const double* base, co
 // (owned pairs). The springs come in b.h* (read by (A)) and leave there advanced.
 // `ghosts`: a near-list pass with the thread's ghosts gh (b.i of boundary pairs are ghost
 // slots, b.j of owned pairs may carry kGhostBit).
-template <bool update, bool sorted, bool ghosts>
+template <bool update, bool sorted, bool ghosts, class Model>
 GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b, const GhostView* gh) {
   const int n = b.n;
   for (int q = n; q < ((n + 7) & ~7); ++q) {  // pad the last group with copies of the last contact
@@ -521,13 +547,20 @@ GRANRT_AVX512_FN void batch_law(const Pass& P, const VecCoef& T, Batch& b, const
                      GRANRT_FIRST(VZ) - GRANRT_SECOND(VZ)};
     const V rw_first[3] = {ri * GRANRT_FIRST(WX), ri * GRANRT_FIRST(WY), ri * GRANRT_FIRST(WZ)};
     const V rw_second[3] = {rj * GRANRT_SECOND(WX), rj * GRANRT_SECOND(WY), rj * GRANRT_SECOND(WZ)};
+    const V rsum = ri + rj;
+    contact::ContactPartners<V> partners;  // as sphere_partners (the portable pass)
+    if constexpr (contact::avx512::NormalLaw<Model::normal>::kUsesPartners) {
+      const V mi = GRANRT_FIRST(M), mj = GRANRT_SECOND(M);
+      partners.r_eff = ri * rj / rsum;
+      partners.m_eff = select(V(lookup(T.fr, vc)) > V(0.0), mi, mi * mj / (mi + mj));
+    }
 #undef GRANRT_FIRST
 #undef GRANRT_SECOND
     V h[3] = {V(_mm512_load_pd(b.h0 + g)), V(_mm512_load_pd(b.h1 + g)), V(_mm512_load_pd(b.h2 + g))};
     const contact::ContactCoefficients<V> k{V(lookup(T.kn, vc)), V(lookup(T.gn, vc)), V(lookup(T.kt, vc)),
                                             V(lookup(T.ikt, vc)), V(lookup(T.gt, vc)), V(lookup(T.mu, vc))};
     contact::avx512::SphereContact<V> o;
-    contact::avx512::sphere_contact<update>(dx, dy, dz, r2, ri + rj, vr, rw_first, rw_second, h, vdt, k, o);
+    contact::avx512::sphere_contact<update, Model>(dx, dy, dz, r2, rsum, vr, rw_first, rw_second, h, vdt, k, partners, o);
     _mm512_store_pd(b.f0 + g, o.f[0].v);
     _mm512_store_pd(b.f1 + g, o.f[1].v);
     _mm512_store_pd(b.f2 + g, o.f[2].v);
@@ -651,7 +684,7 @@ inline void batch_second_sums(const Pass& P, const Batch& b, Scratch::PairSet& b
 // After the sweep: F* T* hold the first-particle sums of [lo, hi). Add the second-
 // particle sums, and gravity, eight particles at a time; particles touching the floor
 // are finished by finish_particle (same order: first, second, floor, gravity).
-template <bool update>
+template <bool update, class Model>
 GRANRT_AVX512_FN void finish_range(const Pass& P, Sweep& sw) {
   const __m512d g0 = _mm512_set1_pd(P.g[0]), g1 = _mm512_set1_pd(P.g[1]), g2 = _mm512_set1_pd(P.g[2]);
   const __m512d zero = _mm512_setzero_pd();
@@ -694,19 +727,19 @@ GRANRT_AVX512_FN void finish_range(const Pass& P, Sweep& sw) {
       sw.tx = P.TX[u];
       sw.ty = P.TY[u];
       sw.tz = P.TZ[u];
-      finish_particle<update>(P, sw, u);
+      finish_particle<update, Model>(P, sw, u);
     }
   }
 }
 
 // (B) and (C) on the batch, then empty it.
-template <bool update, bool owned, bool ghosts>
+template <bool update, bool owned, bool ghosts, class Model>
 GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw, Scratch& sc, const GhostView* gh) {
   GRANRT_PROF_START(t0);
 #ifdef GRANRT_DEM_PROFILE
   if (kprof) kprof->contacts += static_cast<unsigned long long>(b.n);
 #endif
-  batch_law<update, owned, ghosts>(P, T, b, gh);
+  batch_law<update, owned, ghosts, Model>(P, T, b, gh);
   GRANRT_PROF_ADD(law, t0);
   if constexpr (owned) batch_sums<update>(P, b, sw, sc);
   else batch_second_sums<update>(P, b, sc.near_bnd);
@@ -720,7 +753,7 @@ GRANRT_AVX512_FN void flush(const Pass& P, const VecCoef& T, Batch& b, Sweep& sw
 // With `rec`, the pairs closer than R_i + R_j + s_near are also appended to *rec (the
 // near list that later steps sweep instead, see avx512_thread). `ghosts`: the other ranges'
 // particles are read from gh (near-list passes with several threads).
-template <bool update, bool owned, bool ghosts>
+template <bool update, bool owned, bool ghosts, class Model>
 GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::int32_t* I, const std::int32_t* Jp,
                                   const std::uint8_t* CD, const std::uint8_t* SPp, const std::int32_t* K,
                                   std::int64_t k0, std::int64_t count, Batch& b, Sweep& sw, Scratch& sc,
@@ -874,9 +907,9 @@ GRANRT_AVX512_FN void sweep_pairs(const Pass& P, const VecCoef& T, const std::in
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.c + at), _mm256_maskz_compress_epi32(m, sp));
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.k + at), _mm256_maskz_compress_epi32(m, vk));
     b.n = at + __builtin_popcount(m);
-    if (b.n >= Batch::kFlush) flush<update, owned, ghosts>(P, T, b, sw, sc, gh);
+    if (b.n >= Batch::kFlush) flush<update, owned, ghosts, Model>(P, T, b, sw, sc, gh);
   }
-  if (b.n > 0) flush<update, owned, ghosts>(P, T, b, sw, sc, gh);
+  if (b.n > 0) flush<update, owned, ghosts, Model>(P, T, b, sw, sc, gh);
 }
 
 // Largest squared displacement of the particles [lo, hi) since the near lists were made
@@ -933,12 +966,14 @@ void build_ghosts(const Pass& P, const Sweep& sw, Scratch& sc) {
   sc.ghost.assign(Scratch::kGhostFields * sc.gcap + 8, 0.0);
   sc.gin_src.assign(sc.gcap, 0);
   double* gr = sc.ghost_field(9);
+  double* gm = sc.ghost_field(10);  // masses: read only by laws with partners (hertz)
   for (int u = 0; u < team; ++u) {
     const auto& v = in[static_cast<std::size_t>(u)];
     const std::size_t o = static_cast<std::size_t>(sc.gin_off[static_cast<std::size_t>(u)]);
     for (std::size_t q = 0; q < v.size(); ++q) {
       sc.gin_src[o + q] = v[q];
       gr[o + q] = P.R[v[q]];
+      gm[o + q] = P.M[v[q]];
     }
   }
   auto slot = [&](std::int32_t a) {
@@ -985,9 +1020,10 @@ GRANRT_AVX512_FN void pack_ghosts(const Pass& P, std::vector<Scratch>& all, int 
 // makes near lists. All threads make them in the same pass and use them while no
 // particle anywhere has moved too far (one decision, taken after the drift barrier).
 
-template <bool update>
+template <bool update, class Model>
 GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool near_ok) {
   VecCoef T;
+  T.fr = table9(P.C->fr);
   T.kn = table9(P.C->kn);
   T.gn = table9(P.C->gn);
   T.kt = table9(P.C->kt);
@@ -1022,23 +1058,23 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
     if (P.ghosts_used) {
       const double* f[Scratch::kGhostFields];
       for (std::size_t q = 0; q < Scratch::kGhostFields; ++q) f[q] = sc.ghost_field(q);
-      gv = {f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9]};
+      gv = {f[0], f[1], f[2], f[3], f[4], f[5], f[6], f[7], f[8], f[9], f[10]};
       gh = &gv;
     }
     auto& nb = sc.near_bnd;
     if (nb.n > 0 && gh)
-      sweep_pairs<update, false, true>(P, T, nb.i.data(), nb.j.data(), nb.code.data(), nb.sp.data(), nb.k.data(), 0,
+      sweep_pairs<update, false, true, Model>(P, T, nb.i.data(), nb.j.data(), nb.code.data(), nb.sp.data(), nb.k.data(), 0,
                                        static_cast<std::int64_t>(nb.n), b, sw, sc, nullptr, 0.0, true, gh);
     else if (nb.n > 0)
-      sweep_pairs<update, false, false>(P, T, nb.i.data(), nb.j.data(), nb.code.data(), nb.sp.data(), nb.k.data(), 0,
+      sweep_pairs<update, false, false, Model>(P, T, nb.i.data(), nb.j.data(), nb.code.data(), nb.sp.data(), nb.k.data(), 0,
                                         static_cast<std::int64_t>(nb.n), b, sw, sc, nullptr, 0.0, true);
     GRANRT_PROF_ADD(boundary, t0);
     auto& no = sc.near_own;
     if (no.n > 0 && gh)
-      sweep_pairs<update, true, true>(P, T, no.i.data(), no.j.data(), no.code.data(), no.sp.data(), no.k.data(), 0,
+      sweep_pairs<update, true, true, Model>(P, T, no.i.data(), no.j.data(), no.code.data(), no.sp.data(), no.k.data(), 0,
                                       static_cast<std::int64_t>(no.n), b, sw, sc, nullptr, 0.0, false, gh);
     else if (no.n > 0)
-      sweep_pairs<update, true, false>(P, T, no.i.data(), no.j.data(), no.code.data(), no.sp.data(), no.k.data(), 0,
+      sweep_pairs<update, true, false, Model>(P, T, no.i.data(), no.j.data(), no.code.data(), no.sp.data(), no.k.data(), 0,
                                        static_cast<std::int64_t>(no.n), b, sw, sc, nullptr, 0.0);
     GRANRT_PROF_ADD(sweep, t0);
   } else {
@@ -1066,13 +1102,13 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
         }
     GRANRT_PROF_ADD(collect, t0);
     if (!sc.i.empty())
-      sweep_pairs<update, false, false>(P, T, sc.i.data(), sc.j.data(), sc.code.data(), sc.sp.data(), sc.k.data(), 0,
+      sweep_pairs<update, false, false, Model>(P, T, sc.i.data(), sc.j.data(), sc.code.data(), sc.sp.data(), sc.k.data(), 0,
                                  static_cast<std::int64_t>(sc.i.size()), b, sw, sc, update ? &sc.near_bnd : nullptr,
                                  s_near);
     GRANRT_PROF_ADD(boundary, t0);
     // (2) The owned pairs in list order.
     const std::int64_t k0 = P.OFF[lo], k1 = P.OFF[hi];
-    sweep_pairs<update, true, false>(P, T, P.F + k0, P.J + k0, P.CODE + k0, P.SP + k0, nullptr, k0, k1 - k0, b, sw, sc,
+    sweep_pairs<update, true, false, Model>(P, T, P.F + k0, P.J + k0, P.CODE + k0, P.SP + k0, nullptr, k0, k1 - k0, b, sw, sc,
                               update ? &sc.near_own : nullptr, s_near);
     GRANRT_PROF_ADD(sweep, t0);
     if constexpr (update) {  // the reference positions of the owned range (and base, lid)
@@ -1089,7 +1125,7 @@ GRANRT_AVX512_FN void avx512_thread(const Pass& P, Sweep& sw, Scratch& sc, bool 
 #endif
     }
   }
-  finish_range<update>(P, sw);
+  finish_range<update, Model>(P, sw);
   GRANRT_PROF_ADD(finish, t0);
 }
 
@@ -1478,14 +1514,18 @@ bool ContactForces::run(Particles& p, const NeighborList& list, ContactHistory& 
       timespec tk0, tk1;  // thread CPU time: the balance without the preemption of a loaded machine
       clock_gettime(CLOCK_THREAD_CPUTIME_ID, &tk0);
 #endif
-      if (vec) avx512_thread<update>(P, sw, scratch_[static_cast<std::size_t>(t)], near_ok);
-      else scalar_thread<update>(P, sw);
+      // The one choice of the contact law in the pass: each model is its own instantiation.
+      contact::with_model(coef.model(), [&](auto model) {
+        using Model = decltype(model);
+        if (vec) avx512_thread<update, Model>(P, sw, scratch_[static_cast<std::size_t>(t)], near_ok);
+        else scalar_thread<update, Model>(P, sw);
+      });
 #ifdef GRANRT_DEM_PROFILE
       clock_gettime(CLOCK_THREAD_CPUTIME_ID, &tk1);
       if (kprof) kprof->cpu_ns += static_cast<unsigned long long>((tk1.tv_sec - tk0.tv_sec) * 1000000000LL + (tk1.tv_nsec - tk0.tv_nsec));
 #endif
 #else
-      scalar_thread<update>(P, sw);
+      contact::with_model(coef.model(), [&](auto model) { scalar_thread<update, decltype(model)>(P, sw); });
 #endif
       ForceStats& st = sw.st;
       if (sw.floor_max > st.max_overlap) {

@@ -39,13 +39,29 @@ class Text {
 
 long long steps_of(double t, double dt) { return std::max(0LL, static_cast<long long>(std::llround(t / dt))); }
 
-/// `hooke k_n gamma_n tangential linear_history k_t x_gamma_t mu damping velocity`.
-std::string granular_model(const PairCoefficient& q) {
+/// The pair granular sub-model keywords of the case's contact law (contact/contact_model.hpp):
+///   hooke k_n gamma_n | hertz k_n e'            (e': the tsuji input giving eta, tsuji_damping.hpp)
+///   tangential linear_history k_t x_gamma_t mu | tangential linear_nohistory x_gamma_t mu
+///   damping velocity (hooke: absolute gamma_n) | damping tsuji (hertz)
+std::string granular_model(const PairCoefficient& q, const contact::ContactModel& m) {
   char buf[512];
-  const double xg = q.gamma_n > 0 ? q.gamma_t / q.gamma_n : 0.0;
-  std::snprintf(buf, sizeof buf, "hooke %.17g %.17g tangential linear_history %.17g %.17g %.17g damping velocity", q.k_n,
-                q.gamma_n, q.k_t, xg, q.mu);
-  return buf;
+  std::string s;
+  if (m.normal == contact::NormalModel::kHertz) {
+    if (!std::isfinite(q.tsuji_input))
+      throw InputError("LAMMPS export: the hertz damping eta = " + std::to_string(q.gamma_n) +
+                       " of key 'material.restitution' is below the range of LAMMPS's tsuji polynomial");
+    std::snprintf(buf, sizeof buf, "hertz %.17g %.17g", q.k_n, q.tsuji_input);
+  } else {
+    std::snprintf(buf, sizeof buf, "hooke %.17g %.17g", q.k_n, q.gamma_n);
+  }
+  s = buf;
+  if (m.tangential == contact::TangentialModel::kLinearNoHistory)
+    std::snprintf(buf, sizeof buf, " tangential linear_nohistory %.17g %.17g", q.x_gamma_t, q.mu);
+  else
+    std::snprintf(buf, sizeof buf, " tangential linear_history %.17g %.17g %.17g", q.k_t, q.x_gamma_t, q.mu);
+  s += buf;
+  s += m.normal == contact::NormalModel::kHertz ? " damping tsuji" : " damping velocity";
+  return s;
 }
 
 LammpsBox export_box(const Engine& e) {
@@ -102,6 +118,7 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
     t("neighbor %.17g %s\n", skin, o.neighbor_style.c_str());
     t("neigh_modify delay 0 every 1 check yes exclude type 3 3\n");
   };
+  const contact::ContactModel& model = p.coefficients.model();
   auto pair_lines = [&](Text& t) {
     t("pair_style granular\n");
     for (int a = 0; a < kNumSpecies; ++a)
@@ -110,17 +127,19 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
         // coefficient: the small-base one (never evaluated).
         const PairCoefficient& q = (a == kBase && b == kBase) ? p.coefficients(kSmall, kBase) : p.coefficients(a, b);
         t("pair_coeff %d %d %s%s\n", lammps_type(static_cast<std::int8_t>(a)), lammps_type(static_cast<std::int8_t>(b)),
-          granular_model(q).c_str(), (a == kBase && b == kBase) ? "  # excluded" : "");
+          granular_model(q, model).c_str(), (a == kBase && b == kBase) ? "  # excluded" : "");
       }
   };
   auto floor_and_integration_lines = [&](Text& t) {
     if (p.floor) {
       t("# Flat frictional floor at the base's centre plane, felt by moving particles only.\n");
       t("fix floor_small small wall/gran granular %s zplane 0.0 NULL\n",
-        granular_model(p.coefficients(kSmall, kBase)).c_str());
+        granular_model(p.coefficients(kSmall, kBase), model).c_str());
       t("fix floor_large large wall/gran granular %s zplane 0.0 NULL\n",
-        granular_model(p.coefficients(kLarge, kBase)).c_str());
+        granular_model(p.coefficients(kLarge, kBase), model).c_str());
     }
+    if (model.normal == contact::NormalModel::kHertz)  // Tsuji damping reads m_eff (contact/contact_partners.hpp)
+      t("fix freeze_base base freeze  # base = infinite mass: pair granular takes m_eff = m_moving for base contacts\n");
     t("fix integrate flow nve/sphere  # the base is never integrated: frozen\n\n");
     t("thermo_style custom step time atoms ke cpu\nthermo_modify norm no\nthermo %lld\n", thermo);
   };
@@ -185,9 +204,15 @@ void write_lammps_deck(const Engine& e, const Case& c, const std::string& dir, c
     skin / p.species[kSmall].diameter);
   neighbour_lines(d);
   d("\n");
-  d("# Linear spring-dashpot + Cundall-Strack spring with Coulomb limit, per species pair\n");
-  d("# (t_c = %.6g s, e = %.6g at nominal masses; base = infinite mass). Absolute damping.\n", p.contact_time,
-    p.restitution);
+  if (model.normal == contact::NormalModel::kHertz)
+    d("# Hertz spring with Tsuji damping (restitution e = %.6g at every speed; LAMMPS's tsuji input is the e'\n"
+      "# whose polynomial gives granrt's exact eta), t_c = %.6g s at nominal masses and the reference speed;\n",
+      p.restitution, p.contact_time);
+  else
+    d("# Linear spring-dashpot (t_c = %.6g s, e = %.6g at nominal masses; absolute damping);\n", p.contact_time,
+      p.restitution);
+  d("# tangential: %s with Coulomb limit, per species pair (base = infinite mass).\n",
+    model.tangential == contact::TangentialModel::kLinearNoHistory ? "viscous, no history" : "Cundall-Strack spring");
   pair_lines(d);
   d("\ntimestep %.17g\n", dt);
   floor_and_integration_lines(d);

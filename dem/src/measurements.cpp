@@ -48,25 +48,31 @@ double elastic_energy(const Particles& p, const NeighborList& list, const Contac
                       const PairCoefficients& coef, bool floor) {
   const auto sx = box.shift_x(), sy = box.shift_y();
   double e = 0;
-  for (std::size_t k = 0; k < list.pairs(); ++k) {
-    const int i = list.first()[k], j = list.second()[k];
-    const double dx = p.x[i] - p.x[j] + sx[list.shift_code()[k]];
-    const double dy = p.y[i] - p.y[j] + sy[list.shift_code()[k]];
-    const double dz = p.z[i] - p.z[j];
-    const double delta = p.radius[i] + p.radius[j] - std::sqrt(dx * dx + dy * dy + dz * dz);
-    if (delta <= 0) continue;
-    const PairCoefficient& c = coef(p.species[i], p.species[j]);
-    const double xi[3] = {hist.xi_x[k], hist.xi_y[k], hist.xi_z[k]};
-    e += contact::NormalContactLaw::energy(c.k_n, delta) + contact::TangentialContactLaw::energy(c.k_t, xi);
-  }
-  if (floor)
-    for (std::size_t i = 0; i < p.n_moving; ++i) {
-      const double delta = p.radius[i] - p.z[i];
+  // The case's laws (contact/contact_model.hpp), chosen once for the sum.
+  contact::with_model(coef.model(), [&](auto model) {
+    using Normal = contact::NormalLaw<decltype(model)::normal>;
+    using Tangential = contact::TangentialLaw<decltype(model)::tangential>;
+    for (std::size_t k = 0; k < list.pairs(); ++k) {
+      const int i = list.first()[k], j = list.second()[k];
+      const double dx = p.x[i] - p.x[j] + sx[list.shift_code()[k]];
+      const double dy = p.y[i] - p.y[j] + sy[list.shift_code()[k]];
+      const double dz = p.z[i] - p.z[j];
+      const double rsum = p.radius[i] + p.radius[j];
+      const double delta = rsum - std::sqrt(dx * dx + dy * dy + dz * dz);
       if (delta <= 0) continue;
-      const PairCoefficient& c = coef(p.species[i], kBase);
-      const double xi[3] = {p.hwx[i], p.hwy[i], p.hwz[i]};
-      e += contact::NormalContactLaw::energy(c.k_n, delta) + contact::TangentialContactLaw::energy(c.k_t, xi);
+      const PairCoefficient& c = coef(p.species[i], p.species[j]);
+      const double xi[3] = {hist.xi_x[k], hist.xi_y[k], hist.xi_z[k]};
+      e += Normal::energy(c.k_n, p.radius[i] * p.radius[j] / rsum, delta) + Tangential::energy(c.k_t, xi);
     }
+    if (floor)
+      for (std::size_t i = 0; i < p.n_moving; ++i) {
+        const double delta = p.radius[i] - p.z[i];
+        if (delta <= 0) continue;
+        const PairCoefficient& c = coef(p.species[i], kBase);
+        const double xi[3] = {p.hwx[i], p.hwy[i], p.hwz[i]};
+        e += Normal::energy(c.k_n, p.radius[i], delta) + Tangential::energy(c.k_t, xi);
+      }
+  });
   return e;
 }
 

@@ -34,12 +34,29 @@ DemParameters DemParameters::from_case(const Case& c) {
   p.dt = c.real("dem.dt_over_contact_time") * p.contact_time;
   const double kt_over_kn = c.real("dem.kt_over_kn");
   const double tdamp = c.real("dem.tangential_damping");
-  if (c.str("dem.stiffness") == "explicit")
+  const bool explicit_stiffness = c.str("dem.stiffness") == "explicit";
+  // The contact sub-models (contact/contact_model.hpp); the schema has checked the names.
+  const auto normal = contact::normal_model(c.str("dem.contact.normal"));
+  const auto tangential = contact::tangential_model(c.str("dem.contact.tangential"));
+  if (!normal) throw InputError("key 'dem.contact.normal' = \"" + c.str("dem.contact.normal") + "\" is not a normal contact law");
+  if (!tangential)
+    throw InputError("key 'dem.contact.tangential' = \"" + c.str("dem.contact.tangential") +
+                     "\" is not a tangential contact law");
+  if (*normal == contact::NormalModel::kHertz)
+    p.coefficients = PairCoefficients::hertz(p.species, p.contact_time, explicit_stiffness ? c.real("dem.k_n") : 0.0,
+                                             p.restitution, c.real("dem.contact.reference_speed"), p.friction,
+                                             kt_over_kn, tdamp);
+  else if (explicit_stiffness)
     p.coefficients = PairCoefficients::explicit_values(p.species, c.real("dem.k_n"), c.real("dem.gamma_n"), p.friction,
                                                        kt_over_kn, tdamp);
   else
     p.coefficients =
         PairCoefficients::from_contact_time(p.species, p.contact_time, p.restitution, p.friction, kt_over_kn, tdamp);
+  // Without a spring the tangential force is the viscous one alone (linear_nohistory_tangential_law.hpp).
+  if (*tangential == contact::TangentialModel::kLinearNoHistory && !(tdamp > 0))
+    throw InputError("key 'dem.contact.tangential' = \"linear_nohistory\" with dem.tangential_damping = 0: no "
+                     "tangential force at all (that law's friction is viscous); set dem.tangential_damping > 0");
+  p.coefficients.set_tangential_model(*tangential);
 
   p.skin = c.real("dem.skin") * d;
   p.sort_interval = c.integer("dem.sort_interval");
@@ -95,7 +112,7 @@ void DemParameters::validate(bool allow_unstable_dt) const {
     throw InputError(m.str());
   }
   if (!(dt > 0)) throw InputError("dem: time step must be positive");
-  const double omega = coefficients.max_angular_frequency(species);
+  const double omega = coefficients.max_angular_frequency(species, max_overlap);
   if (omega * dt >= 2.0 && !allow_unstable_dt) {
     std::ostringstream m;
     m << "dem: dt = " << dt << " s is above the velocity-Verlet stability limit 2/omega_max = " << 2.0 / omega

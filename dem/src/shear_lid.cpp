@@ -47,16 +47,23 @@ double apply_ceiling(ShearLid& lid, Particles& p, const PairCoefficients& coef) 
   if (!lid.active()) return 0.0;
   const double zc = lid.height(p);
   double reaction = 0;
-  for (std::size_t i = 0; i < p.n_moving; ++i) {
-    const double delta = p.z[i] + p.radius[i] - zc;
-    if (delta <= 0) continue;
-    const PairCoefficient& c = coef(p.species[i], kBase);
-    // Normal n = -z (from the ceiling into the grain); v_n is the grain's velocity along n.
-    const double fn = contact::NormalContactLaw::force(c.k_n, c.gamma_n, delta, -(p.vz[i] - lid.w));
-    p.fz[i] -= fn;
-    reaction += fn;
-    ++lid.ceiling_contacts;
-  }
+  // The case's normal law, chosen once for the sweep; the ceiling is a frozen flat partner.
+  contact::with_model(coef.model(), [&](auto model) {
+    using Normal = contact::NormalLaw<decltype(model)::normal>;
+    for (std::size_t i = 0; i < p.n_moving; ++i) {
+      const double delta = p.z[i] + p.radius[i] - zc;
+      if (delta <= 0) continue;
+      const PairCoefficient& c = coef(p.species[i], kBase);
+      const contact::ContactCoefficients<double> k{c.k_n, c.gamma_n, c.k_t, 0.0, c.gamma_t, c.mu};
+      double gamma_t;
+      // Normal n = -z (from the ceiling into the grain); v_n is the grain's velocity along n.
+      const double fn = Normal::force(k, contact::ContactPartners<double>{p.radius[i], p.mass[i]}, delta,
+                                      -(p.vz[i] - lid.w), gamma_t);
+      p.fz[i] -= fn;
+      reaction += fn;
+      ++lid.ceiling_contacts;
+    }
+  });
   return reaction;
 }
 

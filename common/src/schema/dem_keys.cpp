@@ -3,15 +3,35 @@
 
 namespace granrt {
 void add_dem_keys(Schema& s) {
-  auto& tc = s.real("dem.contact_time", 1e-4, "s", "Binary contact duration t_c at nominal size (all pairs)", 0.0, 1.0);
+  auto& tc = s.real("dem.contact_time", 1e-4, "s", "Binary contact duration t_c at nominal size (all pairs; hertz: at contact.reference_speed)", 0.0, 1.0);
   tc.min_inclusive = false;
   auto& dt = s.real("dem.dt_over_contact_time", 0.02, "-", "Time step as a fraction of t_c (0.02 = t_c/50)", 0.0, 1.0);
   dt.min_inclusive = false;
   s.choice("dem.stiffness", "from_contact_time", {"from_contact_time", "explicit"},
            "Pair coefficients from t_c and e with each pair's effective mass, or k_n and gamma_n given directly");
-  auto& kn = s.real("dem.k_n", 7.32e4, "N/m", "Normal stiffness for stiffness = \"explicit\" (every pair)", 0.0, 1e12);
+  auto& kn = s.real("dem.k_n", 7.32e4, "N/m",
+                    "Normal stiffness for stiffness = \"explicit\" (every pair); for contact.normal = \"hertz\" in Pa, "
+                    "the k_n of F_n = k_n sqrt(r_eff delta) delta (LAMMPS hertz)",
+                    0.0, 1e12);
   kn.min_inclusive = false;
-  s.real("dem.gamma_n", 0.206, "kg/s", "Normal damping for stiffness = \"explicit\" (every pair)", 0.0, 1e9);
+  s.real("dem.gamma_n", 0.206, "kg/s",
+         "Normal damping for stiffness = \"explicit\" (every pair; hooke only: hertz damping follows from "
+         "material.restitution)",
+         0.0, 1e9);
+  // The contact sub-models, named as LAMMPS pair granular's (dem/include/granrt/dem/contact/).
+  s.choice("dem.contact.normal", "hooke", {"hooke", "hertz"},
+           "Normal contact law: hooke = linear spring-dashpot F_n = k_n delta - gamma_n v_n; hertz = Hertz spring with "
+           "Tsuji damping F_n = k_n a delta - eta sqrt(m_eff k_n a) v_n, a = sqrt(r_eff delta) (restitution independent of "
+           "the impact speed, contact time ~ v^-1/5: contact_time holds at contact.reference_speed)");
+  s.choice("dem.contact.tangential", "linear_history", {"linear_history", "linear_nohistory"},
+           "Tangential contact law: linear_history = spring k_t with damping and Coulomb limit (Cundall-Strack); "
+           "linear_nohistory = viscous gamma_t v_t capped at mu F_n, no spring (needs tangential_damping > 0)");
+  auto& vr = s.real("dem.contact.reference_speed", 1.0, "m/s",
+                    "contact.normal = \"hertz\": impact speed at which a binary collision at nominal size lasts "
+                    "contact_time (slower ones last longer); also sets k_t = kt_over_kn times the secant normal "
+                    "stiffness at that collision's largest overlap",
+                    0.0, 1000.0);
+  vr.min_inclusive = false;
   s.real("dem.kt_over_kn", 2.0 / 7.0, "-", "Tangential over normal stiffness", 0.0, 10.0);
   s.real("dem.tangential_damping", 0.0, "-", "Tangential damping as a fraction of gamma_n (0 = none)", 0.0, 10.0);
   s.real("dem.base_compacity", 0.57, "-", "Areal compacity of the rough base monolayer", 0.0, 0.9);

@@ -154,8 +154,8 @@ class ContactForces {
     // Boundary ghosts (near-list passes with several threads; see contact_forces.cpp): the
     // state of the other ranges' particles this thread reads, copied there by their owners
     // right after their drift, in kGhostFields arrays of gcap entries (x, y, z, v, omega;
-    // the radius, which never changes, is filled once by this thread).
-    static constexpr std::size_t kGhostFields = 10;
+    // the radius and the mass, which never change, are filled once by this thread).
+    static constexpr std::size_t kGhostFields = 11;
     std::vector<double> ghost;          // kGhostFields * gcap doubles, plus room to align to 64 bytes
     std::size_t gcap = 0;
     std::vector<std::int32_t> gin_off;  // owner u's block: slots [gin_off[u], gin_off[u] + gin_cnt[u])

@@ -1,4 +1,4 @@
-// Cundall–Strack tangential law with history and a Coulomb limit (model.md §2):
+// Cundall–Strack tangential law with history and a Coulomb limit, `linear_history` (model.md §2):
 //   xi <- xi projected onto the contact plane, rescaled to its previous length
 //   xi <- xi + v_t dt                               (spring, m)
 //   F_t = -k_t xi - gamma_t v_t                     (N)
@@ -12,7 +12,9 @@
 #error "part of the contact law: include granrt/dem/contact/contact_law.hpp"
 #endif
 
-struct TangentialContactLaw {
+template <>
+struct TangentialLaw<TangentialModel::kLinearHistory> {
+  static constexpr bool kHasHistory = true;  // the spring xi is state (contact_history.hpp)
   /// The Coulomb limit mu |F_n| of the tangential force (N).
   template <class L>
   static GRANRT_CONTACT_INLINE L coulomb_limit(L mu, L f_n) {
@@ -60,4 +62,5 @@ struct TangentialContactLaw {
     return 0.5 * k_t * (xi[0] * xi[0] + xi[1] * xi[1] + xi[2] * xi[2]);
   }
 };
+using LinearHistoryTangentialLaw = TangentialLaw<TangentialModel::kLinearHistory>;
 
