@@ -1,7 +1,8 @@
 // The contact law (dem/include/granrt/dem/contact/contact_law.hpp) through its two lanes: random contacts
 // evaluated one at a time with double and eight at a time with the AVX-512 lane must give
 // the same forces, torques, overlaps and advanced springs bit for bit (memcmp, so that even
-// the sign of a zero counts). Sticking and slipping contacts, new springs (zero), springs
+// the sign of a zero counts), for every contact model (hooke and hertz normal laws, each with
+// linear_history and linear_nohistory). Sticking and slipping contacts, new springs (zero), springs
 // along the normal (nothing left in the plane after the projection), k_t = 0 and mu = 0
 // are all among them, and mixed within groups of eight. Skipped, saying so, on CPUs
 // without AVX-512, where the vector lane cannot run.
@@ -23,7 +24,7 @@ constexpr double kDt = 2e-6;  // s
 
 // Inputs of one set of contacts, one array per quantity (as the force pass's batches).
 struct Inputs {
-  std::vector<double> dx, dy, dz, r2, ri, rj, vr[3], rwi[3], rwj[3], h[3], w[2], kn, gn, kt, ikt, gt, mu;
+  std::vector<double> dx, dy, dz, r2, ri, rj, mi, mj, vr[3], rwi[3], rwj[3], h[3], w[2], kn, gn, kt, ikt, gt, mu;
 };
 // Outputs: the pair (force, c, overlap, torques, spring) and the floor seen by the first sphere.
 struct Outputs {
@@ -63,6 +64,8 @@ Inputs random_contacts(std::uint64_t seed) {
     in.r2.push_back(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     in.ri.push_back(ri);
     in.rj.push_back(rj);
+    in.mi.push_back(1e-5 + 1e-4 * u(rng));  // kg
+    in.mj.push_back(1e-5 + 1e-4 * u(rng));
     for (int a = 0; a < 3; ++a) {
       in.vr[a].push_back(s(rng));                // m/s
       in.rwi[a].push_back(ri * 200.0 * s(rng));  // R w, m/s
@@ -101,18 +104,31 @@ Inputs random_contacts(std::uint64_t seed) {
   return in;
 }
 
-template <bool update>
+// Coefficients of contact q for the model's normal law: hooke's k_n (N/m) as drawn, hertz's
+// k_n (Pa) scaled so that the force is alike at an overlap of 1e-5 m (k_n sqrt(r_eff 1e-5)).
+template <class Model>
+double normal_stiffness(const Inputs& in, int q) {
+  if constexpr (Model::normal == NormalModel::kHertz)
+    return in.kn[q] / std::sqrt(in.ri[q] * in.rj[q] / (in.ri[q] + in.rj[q]) * 1e-5);
+  else
+    return in.kn[q];
+}
+
+template <bool update, class Model>
 Outputs scalar_lane(const Inputs& in) {
   Outputs o;
   resize(o);
   for (int q = 0; q < kContacts; ++q) {
-    const ContactCoefficients<double> k{in.kn[q], in.gn[q], in.kt[q], in.ikt[q], in.gt[q], in.mu[q]};
+    const ContactCoefficients<double> k{normal_stiffness<Model>(in, q), in.gn[q], in.kt[q], in.ikt[q], in.gt[q],
+                                        in.mu[q]};
+    const double rsum = in.ri[q] + in.rj[q];
+    const ContactPartners<double> pair{in.ri[q] * in.rj[q] / rsum, in.mi[q] * in.mj[q] / (in.mi[q] + in.mj[q])};
     const double vr[3] = {in.vr[0][q], in.vr[1][q], in.vr[2][q]};
     const double rwi[3] = {in.rwi[0][q], in.rwi[1][q], in.rwi[2][q]};
     const double rwj[3] = {in.rwj[0][q], in.rwj[1][q], in.rwj[2][q]};
     double h[3] = {in.h[0][q], in.h[1][q], in.h[2][q]};
     SphereContact<double> c;
-    sphere_contact<update>(in.dx[q], in.dy[q], in.dz[q], in.r2[q], in.ri[q] + in.rj[q], vr, rwi, rwj, h, kDt, k, c);
+    sphere_contact<update, Model>(in.dx[q], in.dy[q], in.dz[q], in.r2[q], rsum, vr, rwi, rwj, h, kDt, k, pair, c);
     const double li = lever_arm(in.ri[q], c.delta), lj = lever_arm(in.rj[q], c.delta);
     for (int a = 0; a < 3; ++a) {
       o.f[a][q] = c.f[a];
@@ -125,7 +141,8 @@ Outputs scalar_lane(const Inputs& in) {
     // The first sphere on the floor, as deep as in the pair.
     double hf[3] = {in.h[0][q], in.h[1][q], 0.0};
     FloorContact<double> fc;
-    floor_contact<update>(in.ri[q], c.delta, vr, in.w[0][q], in.w[1][q], hf, kDt, k, fc);
+    floor_contact<update, Model>(in.ri[q], c.delta, vr, in.w[0][q], in.w[1][q], hf, kDt, k,
+                                 ContactPartners<double>{in.ri[q], in.mi[q]}, fc);
     for (int a = 0; a < 3; ++a) {
       o.floor_ft[a][q] = fc.f_t[a];
       o.floor_h[a][q] = hf[a];
@@ -154,22 +171,27 @@ GRANRT_AVX512_INLINE Avx512Lane at(const std::vector<double>& v, int g) {
 }
 GRANRT_AVX512_INLINE void put(std::vector<double>& v, int g, Avx512Lane x) { _mm512_storeu_pd(v.data() + g, x.v); }
 
-template <bool update>
+template <bool update, class Model>
 GRANRT_AVX512_FN Outputs vector_lane(const Inputs& in) {
   using V = Avx512Lane;
   Outputs o;
   resize(o);
   const V dt(kDt), zero(0.0);
+  std::vector<double> kn(kContacts);
+  for (int q = 0; q < kContacts; ++q) kn[q] = normal_stiffness<Model>(in, q);
   for (int g = 0; g < kContacts; g += 8) {
-    const ContactCoefficients<V> k{at(in.kn, g),  at(in.gn, g), at(in.kt, g),
+    const ContactCoefficients<V> k{at(kn, g),  at(in.gn, g), at(in.kt, g),
                                    at(in.ikt, g), at(in.gt, g), at(in.mu, g)};
     const V vr[3] = {at(in.vr[0], g), at(in.vr[1], g), at(in.vr[2], g)};
     const V rwi[3] = {at(in.rwi[0], g), at(in.rwi[1], g), at(in.rwi[2], g)};
     const V rwj[3] = {at(in.rwj[0], g), at(in.rwj[1], g), at(in.rwj[2], g)};
     V h[3] = {at(in.h[0], g), at(in.h[1], g), at(in.h[2], g)};
-    const V ri = at(in.ri, g), rj = at(in.rj, g);
+    const V ri = at(in.ri, g), rj = at(in.rj, g), mi = at(in.mi, g), mj = at(in.mj, g);
+    const V rsum = ri + rj;
+    const ContactPartners<V> pair{ri * rj / rsum, mi * mj / (mi + mj)};
     avx512::SphereContact<V> c;
-    avx512::sphere_contact<update>(at(in.dx, g), at(in.dy, g), at(in.dz, g), at(in.r2, g), ri + rj, vr, rwi, rwj, h, dt, k, c);
+    avx512::sphere_contact<update, Model>(at(in.dx, g), at(in.dy, g), at(in.dz, g), at(in.r2, g), rsum, vr, rwi, rwj, h,
+                                          dt, k, pair, c);
     const V li = avx512::lever_arm(ri, c.delta), lj = avx512::lever_arm(rj, c.delta);
     for (int a = 0; a < 3; ++a) {
       put(o.f[a], g, c.f[a]);
@@ -181,7 +203,8 @@ GRANRT_AVX512_FN Outputs vector_lane(const Inputs& in) {
     put(o.delta, g, c.delta);
     V hf[3] = {at(in.h[0], g), at(in.h[1], g), zero};
     avx512::FloorContact<V> fc;
-    avx512::floor_contact<update>(ri, c.delta, vr, at(in.w[0], g), at(in.w[1], g), hf, dt, k, fc);
+    avx512::floor_contact<update, Model>(ri, c.delta, vr, at(in.w[0], g), at(in.w[1], g), hf, dt, k,
+                                         ContactPartners<V>{ri, mi}, fc);
     for (int a = 0; a < 3; ++a) {
       put(o.floor_ft[a], g, fc.f_t[a]);
       put(o.floor_h[a], g, hf[a]);
@@ -253,6 +276,14 @@ int slipping(const Inputs& in, const Outputs& o) {
   return n;
 }
 
+// f(ModelTag<N, T>{}) for every contact model.
+template <class F>
+void with_every_model(F&& f) {
+  for (NormalModel n : {NormalModel::kHooke, NormalModel::kHertz})
+    for (TangentialModel t : {TangentialModel::kLinearHistory, TangentialModel::kLinearNoHistory})
+      with_model(ContactModel{n, t}, f);
+}
+
 }  // namespace
 
 TEST(ContactLaw, ScalarAndAvx512LanesAreBitIdentical) {
@@ -263,14 +294,18 @@ TEST(ContactLaw, ScalarAndAvx512LanesAreBitIdentical) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const Inputs in = random_contacts(seed);
-    const Outputs s = scalar_lane<true>(in), v = vector_lane<true>(in);
-    expect_same(s, v);
-    // Both branches of the Coulomb limit are exercised, mixed within groups of eight.
-    const int slips = slipping(in, s);
-    EXPECT_GT(slips, kContacts / 10);
-    EXPECT_LT(slips, kContacts - kContacts / 10);
-    SCOPED_TRACE("without the spring update");
-    expect_same(scalar_lane<false>(in), vector_lane<false>(in));
+    with_every_model([&](auto model) {
+      using Model = decltype(model);
+      SCOPED_TRACE(std::string("model ") + keyword(Model::normal) + " + " + keyword(Model::tangential));
+      const Outputs s = scalar_lane<true, Model>(in), v = vector_lane<true, Model>(in);
+      expect_same(s, v);
+      // Both branches of the Coulomb limit are exercised, mixed within groups of eight.
+      const int slips = slipping(in, s);
+      EXPECT_GT(slips, kContacts / 10);
+      EXPECT_LT(slips, kContacts - kContacts / 10);
+      SCOPED_TRACE("without the spring update");
+      expect_same(scalar_lane<false, Model>(in), vector_lane<false, Model>(in));
+    });
   }
 #endif
 }

@@ -53,6 +53,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <random>
@@ -149,71 +150,44 @@ double pdiff(double a, double b, double period) {
 
 granrt::diag::ParticleFrame frame_of(const Engine& e, double t) { return particle_frame(e, t); }
 
-class LammpsCrosscheck : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    if (!on_path("lmp")) return;
-    dir_ = (fs::temp_directory_path() / ("granrt_lammps_crosscheck_" + std::to_string(getpid()))).string();
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    case_ = new granrt::Case(tiny_case());
-    Engine e(*case_);
-    e.prepare();
-    LammpsDeckOptions o = lammps_deck_options(*case_);
-    o.trace_steps = kTraceSteps;
-    write_lammps_deck(e, *case_, dir_, o);
-    // GRANRT_LMP_COMMAND runs the deck another way, e.g. "mpirun -np 2 lmp" (the ranks decompose x, y).
-    const char* lmp = std::getenv("GRANRT_LMP_COMMAND");
-    const std::string cmd = "cd '" + dir_ + "' && " + (lmp ? lmp : "lmp") + " -in in.granrt -log log.lammps -screen none";
-    lmp_status_ = std::system(cmd.c_str());
+/// granrt engine started from the exported data file (resolved case from the directory);
+/// a replica (kReplicas) when given.
+std::unique_ptr<Engine> granrt_from_export(const std::string& dir, const Replica* replica = nullptr) {
+  const std::string toml = (fs::path(dir) / "case.resolved.toml").string();
+  granrt::Case c = granrt::parse_case_text(granrt::read_file(toml), toml);
+  if (replica && replica->sort_interval >= 0) c.set("dem.sort_interval", replica->sort_interval);
+  if (replica && replica->skin_d > 0) c.set("dem.skin", replica->skin_d);
+  auto e = std::make_unique<Engine>(c);
+  LammpsData d = read_lammps_data((fs::path(dir) / "data.granrt").string());
+  if (replica && replica->ulp_seed > 0) {
+    std::mt19937_64 gen(1000 + replica->ulp_seed);
+    for (LammpsAtom& a : d.atoms)
+      if (a.type != 3)
+        for (double& x : a.x) x = std::nextafter(x, (gen() & 1) ? 1e300 : -1e300);
   }
-  static void TearDownTestSuite() {
-    if (!dir_.empty() && std::getenv("GRANRT_KEEP_LAMMPS_CROSSCHECK") == nullptr) fs::remove_all(dir_);
-    delete case_;
-    case_ = nullptr;
-  }
-  void SetUp() override {
-    if (!on_path("lmp"))
-      GTEST_SKIP() << "LAMMPS cross-check skipped: `lmp` is not on PATH (Debian: apt-get install lammps)";
-    ASSERT_EQ(lmp_status_, 0) << "lmp failed in " << dir_ << " (see log.lammps there)";
-  }
+  load_lammps_data(*e, d);
+  e->set_gravity(slope_gravity(e->parameters().gravity, e->parameters().theta));
+  return e;
+}
 
-  /// granrt engine started from the exported data file (resolved case from the directory);
-  /// a replica (kReplicas) when given.
-  static std::unique_ptr<Engine> engine_from_export(const Replica* replica = nullptr) {
-    const std::string toml = (fs::path(dir_) / "case.resolved.toml").string();
-    granrt::Case c = granrt::parse_case_text(granrt::read_file(toml), toml);
-    if (replica && replica->sort_interval >= 0) c.set("dem.sort_interval", replica->sort_interval);
-    if (replica && replica->skin_d > 0) c.set("dem.skin", replica->skin_d);
-    auto e = std::make_unique<Engine>(c);
-    LammpsData d = read_lammps_data((fs::path(dir_) / "data.granrt").string());
-    if (replica && replica->ulp_seed > 0) {
-      std::mt19937_64 gen(1000 + replica->ulp_seed);
-      for (LammpsAtom& a : d.atoms)
-        if (a.type != 3)
-          for (double& x : a.x) x = std::nextafter(x, (gen() & 1) ? 1e300 : -1e300);
-    }
-    load_lammps_data(*e, d);
-    e->set_gravity(slope_gravity(e->parameters().gravity, e->parameters().theta));
-    return e;
-  }
+/// Item 1 of the header on an exported directory `dir` whose deck traced kTraceSteps steps.
+void expect_round_off_agreement(const std::string& dir) {
+  auto e = granrt_from_export(dir);
 
-
-  static inline std::string dir_;
-  static inline granrt::Case* case_ = nullptr;
-  static inline int lmp_status_ = -1;
-};
-
-TEST_F(LammpsCrosscheck, PerParticleStateAgreesToRoundOffForTheFirstSteps) {
-  auto e = engine_from_export();
   const DemParameters& p = e->parameters();
-  const auto trace = read_trace((fs::path(dir_) / "dump.trace").string());
+  const auto trace = read_trace((fs::path(dir) / "dump.trace").string());
   ASSERT_EQ(trace.size(), static_cast<std::size_t>(kTraceSteps + 1)) << "dump.trace should hold steps 0.." << kTraceSteps;
 
   const double eps = std::ldexp(1.0, -52);
   double X = std::max(p.W, p.L), kn_max = 0, m_min = 1e300, I_min = 1e300, r_max = p.max_radius(), v_max = 0;
+  // hertz: k_n,max is the largest tangent stiffness dF_n/d delta = 3/2 k_n sqrt(r_eff delta) up to the
+  // overlap at which the run aborts (dem.max_overlap), with r_eff = r_max (the floor's).
+  const bool hertz = p.coefficients.model().normal == granrt::dem::contact::NormalModel::kHertz;
   for (int a = 0; a < kNumSpecies; ++a)
-    for (int b = 0; b < kNumSpecies; ++b) kn_max = std::max(kn_max, p.coefficients(a, b).k_n);
+    for (int b = 0; b < kNumSpecies; ++b) {
+      const double k_n = p.coefficients(a, b).k_n;
+      kn_max = std::max(kn_max, hertz ? 1.5 * k_n * std::sqrt(r_max * p.max_overlap) : k_n);
+    }
   for (std::size_t i = 0; i < e->n_moving(); ++i) {
     m_min = std::min(m_min, e->particles().mass[i]);
     I_min = std::min(I_min, 1.0 / e->particles().inv_inertia[i]);
@@ -265,6 +239,85 @@ TEST_F(LammpsCrosscheck, PerParticleStateAgreesToRoundOffForTheFirstSteps) {
     EXPECT_LE(dtm, n * T_tol) << "torques differ at step " << s;
   }
   std::printf("largest difference/tolerance %.3g (%s, step %lld)\n", worst_ratio, worst_what.c_str(), worst_step);
+}
+
+class LammpsCrosscheck : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!on_path("lmp")) return;
+    dir_ = (fs::temp_directory_path() / ("granrt_lammps_crosscheck_" + std::to_string(getpid()))).string();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    case_ = new granrt::Case(tiny_case());
+    Engine e(*case_);
+    e.prepare();
+    LammpsDeckOptions o = lammps_deck_options(*case_);
+    o.trace_steps = kTraceSteps;
+    write_lammps_deck(e, *case_, dir_, o);
+    // GRANRT_LMP_COMMAND runs the deck another way, e.g. "mpirun -np 2 lmp" (the ranks decompose x, y).
+    const char* lmp = std::getenv("GRANRT_LMP_COMMAND");
+    const std::string cmd = "cd '" + dir_ + "' && " + (lmp ? lmp : "lmp") + " -in in.granrt -log log.lammps -screen none";
+    lmp_status_ = std::system(cmd.c_str());
+  }
+  static void TearDownTestSuite() {
+    if (!dir_.empty() && std::getenv("GRANRT_KEEP_LAMMPS_CROSSCHECK") == nullptr) fs::remove_all(dir_);
+    delete case_;
+    case_ = nullptr;
+  }
+  void SetUp() override {
+    if (!on_path("lmp"))
+      GTEST_SKIP() << "LAMMPS cross-check skipped: `lmp` is not on PATH (Debian: apt-get install lammps)";
+    ASSERT_EQ(lmp_status_, 0) << "lmp failed in " << dir_ << " (see log.lammps there)";
+  }
+
+  static std::unique_ptr<Engine> engine_from_export(const Replica* replica = nullptr) {
+    return granrt_from_export(dir_, replica);
+  }
+
+  /// Item 1 for another contact law: the fixture's exported bed (granrt-prepared, hooke) in an
+  /// engine of the case changed by `change`, exported again into its own directory, LAMMPS running
+  /// only the traced steps.
+  static void expect_round_off_agreement_with(const char* what, const std::function<void(granrt::Case&)>& change) {
+    const std::string dir = dir_ + "_" + what;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    granrt::Case c = *case_;
+    change(c);
+    Engine e(c);
+    load_lammps_data(e, read_lammps_data((fs::path(dir_) / "data.granrt").string()));
+    e.set_gravity(slope_gravity(e.parameters().gravity, e.parameters().theta));
+    c.set("run.t_end", static_cast<double>(kTraceSteps) * e.parameters().dt);
+    c.set("run.output_interval", c.real("run.t_end"));
+    LammpsDeckOptions o = lammps_deck_options(c);
+    o.trace_steps = kTraceSteps;
+    o.dumps = false;
+    write_lammps_deck(e, c, dir, o);
+    const char* lmp = std::getenv("GRANRT_LMP_COMMAND");
+    const std::string cmd = "cd '" + dir + "' && " + (lmp ? lmp : "lmp") + " -in in.granrt -log log.lammps -screen none";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << "lmp failed in " << dir << " (see log.lammps there)";
+    expect_round_off_agreement(dir);
+    if (std::getenv("GRANRT_KEEP_LAMMPS_CROSSCHECK") == nullptr) fs::remove_all(dir);
+  }
+
+  static inline std::string dir_;
+  static inline granrt::Case* case_ = nullptr;
+  static inline int lmp_status_ = -1;
+};
+
+TEST_F(LammpsCrosscheck, PerParticleStateAgreesToRoundOffForTheFirstSteps) { expect_round_off_agreement(dir_); }
+
+// Item 1 for the other contact sub-models (contact/contact_model.hpp): dem.contact.normal = "hertz"
+// (LAMMPS `hertz ... damping tsuji`), and dem.contact.tangential = "linear_nohistory" (viscous,
+// tangential_damping 0.5).
+TEST_F(LammpsCrosscheck, HertzPerParticleStateAgreesToRoundOffForTheFirstSteps) {
+  expect_round_off_agreement_with("hertz", [](granrt::Case& c) { c.set("dem.contact.normal", std::string("hertz")); });
+}
+
+TEST_F(LammpsCrosscheck, LinearNoHistoryPerParticleStateAgreesToRoundOffForTheFirstSteps) {
+  expect_round_off_agreement_with("nohistory", [](granrt::Case& c) {
+    c.set("dem.contact.tangential", std::string("linear_nohistory"));
+    c.set("dem.tangential_damping", 0.5);
+  });
 }
 
 TEST_F(LammpsCrosscheck, MeanVelocityAndSegregationIndexAgreeStatistically) {

@@ -18,20 +18,6 @@ void add_dem_keys(Schema& s) {
          "Normal damping for stiffness = \"explicit\" (every pair; hooke only: hertz damping follows from "
          "material.restitution)",
          0.0, 1e9);
-  // The contact sub-models, named as LAMMPS pair granular's (dem/include/granrt/dem/contact/).
-  s.choice("dem.contact.normal", "hooke", {"hooke", "hertz"},
-           "Normal contact law: hooke = linear spring-dashpot F_n = k_n delta - gamma_n v_n; hertz = Hertz spring with "
-           "Tsuji damping F_n = k_n a delta - eta sqrt(m_eff k_n a) v_n, a = sqrt(r_eff delta) (restitution independent of "
-           "the impact speed, contact time ~ v^-1/5: contact_time holds at contact.reference_speed)");
-  s.choice("dem.contact.tangential", "linear_history", {"linear_history", "linear_nohistory"},
-           "Tangential contact law: linear_history = spring k_t with damping and Coulomb limit (Cundall-Strack); "
-           "linear_nohistory = viscous gamma_t v_t capped at mu F_n, no spring (needs tangential_damping > 0)");
-  auto& vr = s.real("dem.contact.reference_speed", 1.0, "m/s",
-                    "contact.normal = \"hertz\": impact speed at which a binary collision at nominal size lasts "
-                    "contact_time (slower ones last longer); also sets k_t = kt_over_kn times the secant normal "
-                    "stiffness at that collision's largest overlap",
-                    0.0, 1000.0);
-  vr.min_inclusive = false;
   s.real("dem.kt_over_kn", 2.0 / 7.0, "-", "Tangential over normal stiffness", 0.0, 10.0);
   s.real("dem.tangential_damping", 0.0, "-", "Tangential damping as a fraction of gamma_n (0 = none)", 0.0, 10.0);
   s.real("dem.base_compacity", 0.57, "-", "Areal compacity of the rough base monolayer", 0.0, 0.9);
@@ -76,5 +62,19 @@ void add_dem_keys(Schema& s) {
   si.min_inclusive = false;
   s.real("dem.lid_compacity", 0.7, "-", "cell = \"shear\": areal compacity of the lid monolayer (small grains)", 0.3, 0.85);
   s.boolean("dem.allow_unstable_dt", false, "Accept a time step above the Verlet stability limit of the stiffest pair");
+  // The contact sub-models, named as LAMMPS pair granular's (dem/include/granrt/dem/contact/).
+  s.choice("dem.contact.normal", "hooke", {"hooke", "hertz"},
+           "Normal contact law: hooke = linear spring-dashpot F_n = k_n delta - gamma_n v_n; hertz = Hertz spring with "
+           "Tsuji damping F_n = k_n a delta - eta sqrt(m_eff k_n a) v_n, a = sqrt(r_eff delta) (restitution independent of "
+           "the impact speed, contact time ~ v^-1/5: contact_time holds at contact.reference_speed)");
+  s.choice("dem.contact.tangential", "linear_history", {"linear_history", "linear_nohistory"},
+           "Tangential contact law: linear_history = spring k_t with damping and Coulomb limit (Cundall-Strack); "
+           "linear_nohistory = viscous gamma_t v_t capped at mu F_n, no spring (needs tangential_damping > 0)");
+  auto& vr = s.real("dem.contact.reference_speed", 1.0, "m/s",
+                    "contact.normal = \"hertz\": impact speed at which a binary collision at nominal size lasts "
+                    "contact_time (slower ones last longer); also sets k_t = kt_over_kn times the secant normal "
+                    "stiffness at that collision's largest overlap",
+                    0.0, 1000.0);
+  vr.min_inclusive = false;
 }
 }  // namespace granrt
