@@ -202,6 +202,18 @@ TEST_F(Cli, OutOfRangeValueNamesKeyAndRange) {
                    {"material.restitution", "(0, 1]"});
 }
 
+// The DEM contact sub-models (dem.contact.*): an unknown law, a law without any tangential force,
+// a reference speed out of range and a restitution the hertz (Tsuji) damping cannot reach.
+TEST_F(Cli, BadContactLawNamesTheKey) {
+  expect_bad_input(granrt({"dem", "ok.toml", "--set", "dem.contact.normal=hetz"}), {"dem.contact.normal", "hertz"});
+  expect_bad_input(granrt({"dem", "ok.toml", "--set", "dem.contact.tangential=linear_nohistory"}),
+                   {"dem.contact.tangential", "dem.tangential_damping"});
+  expect_bad_input(granrt({"dem", "ok.toml", "--set", "dem.contact.reference_speed=0"}),
+                   {"dem.contact.reference_speed", "(0, 1000]"});
+  expect_bad_input(granrt({"dem", "ok.toml", "--set", "dem.contact.normal=hertz", "--set", "material.restitution=0.001"}),
+                   {"material.restitution", "hertz"});
+}
+
 TEST_F(Cli, UnknownKeyInCaseFile) {
   spit(tmp / "unk.toml", "[geometry]\nthetadeg = 24\n");
   expect_bad_input(granrt({"continuum", "unk.toml"}), {"'geometry.thetadeg'", "'geometry.theta_deg'"});

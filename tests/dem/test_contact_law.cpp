@@ -13,7 +13,11 @@
 #include <random>
 #include <vector>
 
+#include "granrt/case.hpp"
 #include "granrt/dem/contact/contact_law.hpp"
+#include "granrt/dem/engine.hpp"
+#include "granrt/dem/parameters.hpp"
+#include "granrt/dem/tsuji_damping.hpp"
 
 using namespace granrt::dem::contact;
 
@@ -318,4 +322,159 @@ TEST(ContactLaw, NoFusedMultiplyAddInEitherLane) {
   multiply_subtract(a, b, c, out);
   for (int l = 0; l < 9; ++l) EXPECT_EQ(out[l], 0.0) << (l == 0 ? "scalar" : "vector lane ") << l << ": fused";
 #endif
+}
+
+// ---------------------------------------------------------------------------------------
+// The physics of the sub-models beyond hooke + linear_history (contact/hertz_normal_law.hpp,
+// contact/linear_nohistory_tangential_law.hpp, pair_coefficients.hpp, tsuji_damping.hpp).
+
+namespace {
+
+constexpr double kUnitRoundoff = 0x1p-53;
+
+// A pair at rest but for the normal speed v_n: the normal force of the law.
+template <NormalModel N>
+double normal_force(const ContactCoefficients<double>& k, const ContactPartners<double>& p, double delta, double v_n,
+                    double& gamma_t) {
+  return NormalLaw<N>::force(k, p, delta, v_n, gamma_t);
+}
+
+}  // namespace
+
+// F_n = k_n a delta - eta sqrt(m_eff k_n a) v_n with a = sqrt(r_eff delta): the value against the
+// formula in long double (7 roundings of terms of one sign: relative error below 7 u), and the
+// elastic part's delta^{3/2}: quadrupling delta multiplies it by exactly 8 (sqrt(4 x) = 2 sqrt(x) in
+// IEEE arithmetic), doubling it by 2^{3/2} to the rounding of the ratio (4 u).
+TEST(HertzNormalLaw, ForceValueAndThreeHalvesPowerScaling) {
+  const ContactCoefficients<double> k{2.5e8, 0.23, 0.0, 0.0, 0.4, 0.5};  // k_n Pa, eta, -, -, x_gamma_t, mu
+  const ContactPartners<double> p{1.5e-3, 7.4e-5};                        // r_eff m, m_eff kg
+  const double delta = 1.3e-5, v_n = -0.21;
+  double gamma_t = 0;
+  const double f = normal_force<NormalModel::kHertz>(k, p, delta, v_n, gamma_t);
+  const long double a = std::sqrt(static_cast<long double>(p.r_eff) * delta);
+  const long double damping = static_cast<long double>(k.gamma_n) * std::sqrt(p.m_eff * k.k_n * a);
+  const long double expected = k.k_n * a * delta - damping * v_n;
+  EXPECT_NEAR(f, static_cast<double>(expected), 7 * kUnitRoundoff * static_cast<double>(expected));
+  EXPECT_NEAR(gamma_t, static_cast<double>(k.gamma_t * damping), 6 * kUnitRoundoff * static_cast<double>(k.gamma_t * damping))
+      << "tangential damping = x_gamma_t times the contact's normal damping";
+  double g;
+  const double f1 = normal_force<NormalModel::kHertz>(k, p, delta, 0.0, g);
+  EXPECT_EQ(normal_force<NormalModel::kHertz>(k, p, 4 * delta, 0.0, g), 8 * f1);
+  EXPECT_NEAR(normal_force<NormalModel::kHertz>(k, p, 2 * delta, 0.0, g) / f1, std::sqrt(8.0), 4 * kUnitRoundoff * std::sqrt(8.0));
+  // hooke for comparison: linear in delta, constant tangential damping
+  EXPECT_EQ(normal_force<NormalModel::kHooke>(k, p, 4 * delta, 0.0, g), 4 * normal_force<NormalModel::kHooke>(k, p, delta, 0.0, g));
+  EXPECT_EQ(g, k.gamma_t);
+}
+
+namespace {
+
+struct Collision {
+  double restitution = 0, duration = 0;
+};
+
+// A head-on collision of two small grains of nominal size at relative speed v (m/s), centre of
+// mass at rest, in an engine of the case's hertz contact, measured as tests/dem/test_collision.cpp
+// does: the free-flight lines of the surface gap before and after the contact give the speeds in
+// and out and, by their zero crossings, the contact's start and end.
+Collision hertz_collision(const granrt::dem::DemParameters& par, double v) {
+  using namespace granrt::dem;
+  Engine e(par);
+  const double r = 0.5 * par.species[kSmall].diameter;
+  const double c = 10 * par.species[kSmall].diameter;
+  const double sep = 2 * r + 0.3 * v * par.dt;  // contact within the first step
+  e.add_particle(kSmall, r, {c + 0.5 * sep, c, c}, {-0.5 * v, 0, 0});
+  e.add_particle(kSmall, r, {c - 0.5 * sep, c, c}, {0.5 * v, 0, 0});
+  const Particles& p = e.particles();
+  auto gap = [&] { return std::fabs(p.x[0] - p.x[1]) - p.radius[0] - p.radius[1]; };
+  std::vector<double> t{0.0}, s{gap()};
+  std::size_t first_free_out = 0;
+  while (first_free_out == 0 || t.size() < first_free_out + 2) {
+    e.step(1);
+    t.push_back(e.time());
+    s.push_back(gap());
+    if (first_free_out == 0 && s.size() > 2 && s.back() > 0) first_free_out = s.size() - 1;
+    if (t.size() > 1000000) {
+      ADD_FAILURE() << "collision never ended";
+      return {};
+    }
+  }
+  const std::size_t m = first_free_out;
+  const double vout = (s[m + 1] - s[m]) / (t[m + 1] - t[m]);
+  const double t_in = -s[0] / (-v), t_out = t[m] - s[m] / vout;
+  return {vout / v, t_out - t_in};
+}
+
+granrt::dem::DemParameters hertz_pair(double dt_over_contact_time) {
+  granrt::Case c;
+  c.set("geometry.W", 20.0);
+  c.set("geometry.L", 20.0);
+  c.set("dem.threads", 1LL);
+  c.set("dem.contact.normal", std::string("hertz"));
+  c.set("dem.dt_over_contact_time", dt_over_contact_time);
+  granrt::dem::DemParameters p = granrt::dem::DemParameters::from_case(c);
+  p.rough_base = false;
+  p.floor = false;
+  return p;
+}
+
+}  // namespace
+
+// Tsuji damping makes the restitution independent of the impact speed, and the contact time
+// scale as v^{-1/5} (tsuji_damping.hpp): at v_ref = dem.contact.reference_speed the collision lasts
+// dem.contact_time, at v_ref / 10 it lasts 10^{1/5} = 1.585 times longer, both with e = material.restitution.
+// Discretisation bound (velocity Verlet, as the engine): the elastic and damping forces both vanish at
+// delta = 0, so there is no dashpot jump as with hooke; the step straddling the start and the one
+// straddling the end apply at most F(v dt) for a whole step: in the scaled collision (tsuji_damping.hpp,
+// step h = dt / T) an impulse error of h^{5/2} + eta h^{5/4} each, relative to the speed; plus the
+// Verlet phase error (pi dt / t_c)^2 / 24 of the oscillation. The duration: the force of the straddling
+// steps misplaces the start and the end of the contact by less than one step each, |d t_c| < dt, plus
+// the phase error.
+TEST(HertzCollision, RestitutionIndependentOfImpactSpeedAndDurationScalesAsSpeedToMinusOneFifth) {
+  const double dt_over_tc = 0.02;  // the case default: t_c(v_ref) / 50
+  const granrt::dem::DemParameters par = hertz_pair(dt_over_tc);
+  const double e_req = par.restitution, t_ref = par.contact_time, v_ref = 1.0;
+  const double eta = par.coefficients(granrt::dem::kSmall, granrt::dem::kSmall).gamma_n;
+  const granrt::dem::TsujiCollision scaled = granrt::dem::tsuji_collision(eta);
+  for (double v : {v_ref, 0.1 * v_ref}) {
+    SCOPED_TRACE("impact speed " + std::to_string(v) + " m/s");
+    const Collision c = hertz_collision(par, v);
+    const double t_expected = t_ref * std::pow(v / v_ref, -0.2);
+    const double h = par.dt / (t_expected / scaled.duration);
+    const double bound = 2 * (std::pow(h, 2.5) + eta * std::pow(h, 1.25)) + std::pow(M_PI * par.dt / t_expected, 2) / 24;
+    std::printf("[hertz collision] v = %.3g m/s: e = %.6f (requested %.6f, rel. err %+.2e; bound %.2e), t_c = %.6e s "
+                "(expected %.6e, rel. err %+.2e)\n",
+                v, c.restitution, e_req, c.restitution / e_req - 1, bound, c.duration, t_expected,
+                c.duration / t_expected - 1);
+    EXPECT_LE(std::fabs(c.restitution / e_req - 1), bound);
+    EXPECT_LE(std::fabs(c.duration / t_expected - 1), par.dt / t_expected + std::pow(M_PI * par.dt / t_expected, 2) / 24);
+  }
+}
+
+// linear_nohistory has no memory: F_t = -min(mu |F_n|, gamma_t |v_t|) v_t / |v_t| from this instant's
+// v_t alone, and the spring is neither read nor written. A contact sliding for a step and then at
+// rest carries no tangential force, where linear_history keeps its spring's -k_t xi.
+TEST(LinearNoHistoryTangentialLaw, NoTangentialForceMemory) {
+  const double n[3] = {0.0, 0.0, 1.0}, dt = 2e-6;
+  const double k_t = 2e4, gamma_t = 0.05, f_crit = 0.3;  // N/m, kg/s, N
+  const double sliding[3] = {0.4, -0.3, 0.0}, at_rest[3] = {0.0, 0.0, 0.0};  // m/s
+  double xi[3] = {0.0, 0.0, 0.0}, f[3];
+  LinearNoHistoryTangentialLaw::apply<true>(n, sliding, xi, dt, k_t, 1 / k_t, gamma_t, f_crit, f);
+  // below the Coulomb limit (gamma_t |v_t| = 0.025 N): purely viscous
+  for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(f[a], -gamma_t * sliding[a]);
+  EXPECT_EQ(xi[0], 0.0);
+  EXPECT_EQ(xi[1], 0.0);
+  EXPECT_EQ(xi[2], 0.0);
+  LinearNoHistoryTangentialLaw::apply<true>(n, at_rest, xi, dt, k_t, 1 / k_t, gamma_t, f_crit, f);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(f[a], 0.0) << "component " << a;
+  // a fast slide: capped at mu |F_n|, along -v_t
+  const double fast[3] = {40.0, -30.0, 0.0};
+  LinearNoHistoryTangentialLaw::apply<true>(n, fast, xi, dt, k_t, 1 / k_t, gamma_t, f_crit, f);
+  EXPECT_DOUBLE_EQ(std::hypot(f[0], f[1], f[2]), f_crit);
+  EXPECT_DOUBLE_EQ(f[0] / f[1], fast[0] / fast[1]);
+  EXPECT_LT(f[0] * fast[0], 0.0);
+  // linear_history, same sequence: the spring stretched by the slide still pulls back at rest
+  double h[3] = {0.0, 0.0, 0.0}, g[3];
+  LinearHistoryTangentialLaw::apply<true>(n, sliding, h, dt, k_t, 1 / k_t, gamma_t, f_crit, g);
+  LinearHistoryTangentialLaw::apply<true>(n, at_rest, h, dt, k_t, 1 / k_t, gamma_t, f_crit, g);
+  for (int a = 0; a < 2; ++a) EXPECT_DOUBLE_EQ(g[a], -k_t * sliding[a] * dt) << "component " << a;
 }

@@ -10,7 +10,8 @@
 //   - the layer statistics in data.h5 (mean-square displacements need the displacement
 //     reference carried through the checkpoint);
 //   - the per-cell species drift of the first interval after the restart (the same reference).
-// A restart with a changed physical key is refused (exit 2, the key named).
+// A restart with a changed physical key is refused (exit 2, the key named), the contact law
+// (dem.contact.*) among them.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -122,6 +123,17 @@ TEST(DemRestart, ChangedPhysicsIsRefusedBeforeWriting) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("geometry.theta_deg"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "rest"));
+  // The contact law is part of the checkpoint's resolved case: another law is refused too.
+  // (linear_nohistory needs tangential damping: that key differs too, the law's must be named.)
+  for (const std::string key : {"dem.contact.normal", "dem.contact.tangential"}) {
+    const bool nohistory = key == "dem.contact.tangential";
+    const auto q = run_granrt(tmp.path(), {"dem", "half.toml", "--set", key + (nohistory ? "=linear_nohistory" : "=hertz"),
+                                           "--set", std::string("dem.tangential_damping=") + (nohistory ? "0.5" : "0"),
+                                           "--restart", ck, "--out", "rest", "--quiet"});
+    EXPECT_EQ(q.status, 2) << q.err;
+    EXPECT_NE(q.err.find(key), std::string::npos) << q.err;
+    EXPECT_FALSE(fs::exists(tmp / "rest"));
+  }
 }
 
 // The DEM never reads continuum.*, stability.* or map.* (granrt::keys_unread_by): a restart may
