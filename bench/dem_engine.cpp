@@ -15,11 +15,12 @@
 //
 //   bench_dem_engine [--steps N] [--repeats R] [--spinup S] [--export DIR] [--lammps-steps M]
 //                    [--skin-d S] [--neighbor bin|multi] [--granrt-skin-d S] [--from-data FILE]
-//                    [--threads 1|2|1,2]
+//                    [--threads 1|2|1,2] [--contact-normal hooke|hertz]
 // --from-data starts from a data file written by an earlier --export (no preparation, no
 // spin-up; springs start at zero), for quick timing experiments.
 // --granrt-skin-d sets granrt's Verlet skin (default: the case default dem.skin).
 // --threads: the thread counts timed (default 1,2).
+// --contact-normal: the normal contact law (dem.contact.normal; default hooke, the paper's).
 // --probe: only print the core-to-core round trip (below) and exit.
 // Machine-readable lines start with "granrt threads=", "export moving=" and "core_to_core".
 //
@@ -113,7 +114,7 @@ void print_probe(const char* when) {
 int main(int argc, char** argv) {
   long long steps = 5000, spinup = 10000, lammps_steps = 2000;
   int repeats = 3;
-  std::string export_dir, neighbor = kLammpsNeighborStyle, from_data;
+  std::string export_dir, neighbor = kLammpsNeighborStyle, from_data, contact_normal = "hooke";
   double granrt_skin_d = 0;
   std::vector<int> thread_counts = {1, 2};
   double skin_d = kLammpsSkinOverD;
@@ -134,6 +135,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[a], "--neighbor")) neighbor = val();
     else if (!std::strcmp(argv[a], "--granrt-skin-d")) granrt_skin_d = std::atof(val());
     else if (!std::strcmp(argv[a], "--from-data")) from_data = val();
+    else if (!std::strcmp(argv[a], "--contact-normal")) contact_normal = val();
     else if (!std::strcmp(argv[a], "--probe")) {
       print_probe("");
       return 0;
@@ -159,6 +161,7 @@ int main(int argc, char** argv) {
   c.set("dem.placement_fraction", 0.45);
   c.set("dem.settle_ke_threshold", 1e-6);
   if (granrt_skin_d > 0) c.set("dem.skin", granrt_skin_d);
+  c.set("dem.contact.normal", contact_normal);
   const DemParameters paper = DemParameters::from_case(c);
   std::printf("granrt skin %.3g d, sort interval %lld steps\n", paper.skin / paper.species[kSmall].diameter,
               paper.sort_interval);

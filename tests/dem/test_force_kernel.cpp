@@ -1,7 +1,9 @@
 // The AVX-512 force kernel (and drift, and neighbour scan) against the portable code:
 // the same IEEE operations in the same order, so the states must agree bit for bit
-// (memcmp of every double, so that even the sign of a zero counts). Skipped on CPUs
-// without AVX-512, where only the portable kernel exists.
+// (memcmp of every double, so that even the sign of a zero counts), for the default contact
+// law and for hertz with linear_nohistory (the other instantiation of every kernel; its masses
+// also come through the boundary ghosts, forced on). Skipped on CPUs without AVX-512, where only
+// the portable kernel exists.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -12,8 +14,13 @@ using namespace granrt::dem;
 
 namespace {
 
-DemParameters chute(int threads) {
+DemParameters chute(int threads, bool hertz_nohistory = false) {
   granrt::Case c;
+  if (hertz_nohistory) {
+    c.set("dem.contact.normal", std::string("hertz"));
+    c.set("dem.contact.tangential", std::string("linear_nohistory"));
+    c.set("dem.tangential_damping", 0.5);
+  }
   c.set("geometry.W", 8.0);
   c.set("geometry.L", 8.0);
   c.set("geometry.H", 4.0);
@@ -39,9 +46,9 @@ struct KernelRun {
   StepCounters k;
 };
 
-KernelRun run_from(const EngineState& s, int threads, bool vector, long long steps) {
+KernelRun run_from(const EngineState& s, int threads, bool vector, long long steps, bool hertz_nohistory) {
   ContactForces::set_vector_kernel(vector);
-  Engine e(chute(threads));
+  Engine e(chute(threads, hertz_nohistory));
   e.restore(s);
   e.step(steps);
   ContactForces::set_vector_kernel(true);
@@ -67,10 +74,17 @@ TEST(ForceKernel, VectorAndPortableKernelsAreBitIdentical) {
   prep.prepare();
   prep.step(200);
   const EngineState s = prep.state();
+  for (const bool hertz_nohistory : {false, true})
   for (int threads : {1, 2}) {
-    // 3000 steps: list rebuilds and a re-sort happen on the way (checked below).
-    const KernelRun a = run_from(s, threads, true, 3000), b = run_from(s, threads, false, 3000);
-    SCOPED_TRACE("threads " + std::to_string(threads));
+    // 3000 steps (1500 for the other law, which starts from the same bed, prepared with the default
+    // law): list rebuilds and a re-sort happen on the way (checked below).
+    if (hertz_nohistory) ContactForces::set_ghost_mode(ContactForces::GhostMode::kOn);
+    const long long steps = hertz_nohistory ? 1500 : 3000;  // still a re-sort and list rebuilds
+    const KernelRun a = run_from(s, threads, true, steps, hertz_nohistory),
+                    b = run_from(s, threads, false, steps, hertz_nohistory);
+    ContactForces::set_ghost_mode(ContactForces::GhostMode::kAuto);
+    SCOPED_TRACE(std::string(hertz_nohistory ? "hertz + linear_nohistory" : "hooke + linear_history") + ", threads " +
+                 std::to_string(threads));
     EXPECT_GT(a.k.list_builds, s.list_builds + 1);
     EXPECT_GT(a.k.contacts, 0);
     EXPECT_EQ(a.k.contacts, b.k.contacts);

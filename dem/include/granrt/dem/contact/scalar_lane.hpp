@@ -1,7 +1,7 @@
 #pragma once
 // The scalar lane of the contact law: one contact, in a double.
 //
-// The contact law (contact_law.hpp: normal_contact_law.hpp, tangential_contact_law.hpp,
+// The contact law (contact_law.hpp: the normal and tangential sub-model files,
 // sphere_contact.hpp, floor_contact.hpp in this folder) is written once, as templates
 // over a lane type L:
 // L = double here (the portable force pass, the floor, the shear lid), L = Avx512Lane
