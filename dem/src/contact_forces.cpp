@@ -165,7 +165,7 @@ inline void finish_particle(const Pass& P, Sweep& s, std::size_t i) {
     double h[3] = {P.HWX[i], P.HWY[i], P.HWZ[i]};
     contact::FloorContact<double> o;
     contact::floor_contact<update, Model>(ri, delta, v, P.WX[i], P.WY[i], h, P.dt, coefficients(C, c),
-                                      wall_partners<Model>(ri, P.M[i]), o);
+                                          wall_partners<Model>(ri, P.M[i]), o);
     if constexpr (update) {
       P.HWX[i] = h[0];
       P.HWY[i] = h[1];
@@ -232,7 +232,7 @@ void scalar_thread(const Pass& P, Sweep& sw) {
       PairOut o;
       const int c = S[a] * kNumSpecies + S[j];
       contact::sphere_contact<update, Model>(dx, dy, dz, r2, rsum, vr, rw_a, rw_j, h, dt, coefficients(C, c),
-                                         sphere_partners<Model>(rj, ra, rsum, P.M[j], P.M[a], C.fr[c] > 0), o);
+                                             sphere_partners<Model>(rj, ra, rsum, P.M[j], P.M[a], C.fr[c] > 0), o);
       // o.f = -F_first exactly: adding it is the chain's "minus F_first".
       const double lj = contact::lever_arm(rj, o.delta);
       sx += o.f[0];
@@ -278,7 +278,7 @@ void scalar_thread(const Pass& P, Sweep& sw) {
       PairOut o;
       const int c = si + S[j];
       contact::sphere_contact<update, Model>(dx, dy, dz, r2, rsum, vr, rw_i, rw_j, h, dt, coefficients(C, c),
-                                         sphere_partners<Model>(ri, rj, rsum, P.M[i], P.M[j], C.fr[c] > 0), o);
+                                             sphere_partners<Model>(ri, rj, rsum, P.M[i], P.M[j], C.fr[c] > 0), o);
       if constexpr (update) {
         P.NX[k] = h[0];
         P.NY[k] = h[1];
