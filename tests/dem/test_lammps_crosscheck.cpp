@@ -40,6 +40,10 @@
 //    Q = mean downslope velocity and SI (both from diag::analyze_frame, the same code for
 //    both engines): |Q_lammps - Q_granrt| <= 3 max_r |Q_r - Q_granrt| + 1e-9 |Q_granrt| + 1e-12,
 //    the last terms covering the first outputs, where all differences are still round-off.
+// 1b. Item 1 for the other contact sub-models (contact/contact_model.hpp) on the same bed:
+//    dem.contact.normal = "hertz" (LAMMPS `hertz ... damping tsuji`, fix freeze on the base) and
+//    dem.contact.tangential = "linear_nohistory"; LAMMPS runs only the traced steps (~2 s each). For
+//    hertz k_n,max is the largest tangent stiffness 3/2 k_n sqrt(r_eff delta) up to dem.max_overlap.
 // 3. export_lammps writes the contract files and refuses a non-empty directory (no lmp needed).
 // 1 and 2 are skipped (with a message) when `lmp` is not on PATH. About 30 s on 2 cores (13 granrt runs of the statistical check: ~4 s).
 #include <gtest/gtest.h>
