@@ -1,7 +1,8 @@
 // The contact law (dem/include/granrt/dem/contact/contact_law.hpp) through its two lanes: random contacts
 // evaluated one at a time with double and eight at a time with the AVX-512 lane must give
 // the same forces, torques, overlaps and advanced springs bit for bit (memcmp, so that even
-// the sign of a zero counts). Sticking and slipping contacts, new springs (zero), springs
+// the sign of a zero counts), for every contact model (hooke and hertz normal laws, each with
+// linear_history and linear_nohistory). Sticking and slipping contacts, new springs (zero), springs
 // along the normal (nothing left in the plane after the projection), k_t = 0 and mu = 0
 // are all among them, and mixed within groups of eight. Skipped, saying so, on CPUs
 // without AVX-512, where the vector lane cannot run.
@@ -12,7 +13,11 @@
 #include <random>
 #include <vector>
 
+#include "granrt/case.hpp"
 #include "granrt/dem/contact/contact_law.hpp"
+#include "granrt/dem/engine.hpp"
+#include "granrt/dem/parameters.hpp"
+#include "granrt/dem/tsuji_damping.hpp"
 
 using namespace granrt::dem::contact;
 
@@ -23,7 +28,7 @@ constexpr double kDt = 2e-6;  // s
 
 // Inputs of one set of contacts, one array per quantity (as the force pass's batches).
 struct Inputs {
-  std::vector<double> dx, dy, dz, r2, ri, rj, vr[3], rwi[3], rwj[3], h[3], w[2], kn, gn, kt, ikt, gt, mu;
+  std::vector<double> dx, dy, dz, r2, ri, rj, mi, mj, vr[3], rwi[3], rwj[3], h[3], w[2], kn, gn, kt, ikt, gt, mu;
 };
 // Outputs: the pair (force, c, overlap, torques, spring) and the floor seen by the first sphere.
 struct Outputs {
@@ -63,6 +68,8 @@ Inputs random_contacts(std::uint64_t seed) {
     in.r2.push_back(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
     in.ri.push_back(ri);
     in.rj.push_back(rj);
+    in.mi.push_back(1e-5 + 1e-4 * u(rng));  // kg
+    in.mj.push_back(1e-5 + 1e-4 * u(rng));
     for (int a = 0; a < 3; ++a) {
       in.vr[a].push_back(s(rng));                // m/s
       in.rwi[a].push_back(ri * 200.0 * s(rng));  // R w, m/s
@@ -101,18 +108,31 @@ Inputs random_contacts(std::uint64_t seed) {
   return in;
 }
 
-template <bool update>
+// Coefficients of contact q for the model's normal law: hooke's k_n (N/m) as drawn, hertz's
+// k_n (Pa) scaled so that the force is alike at an overlap of 1e-5 m (k_n sqrt(r_eff 1e-5)).
+template <class Model>
+double normal_stiffness(const Inputs& in, int q) {
+  if constexpr (Model::normal == NormalModel::kHertz)
+    return in.kn[q] / std::sqrt(in.ri[q] * in.rj[q] / (in.ri[q] + in.rj[q]) * 1e-5);
+  else
+    return in.kn[q];
+}
+
+template <bool update, class Model>
 Outputs scalar_lane(const Inputs& in) {
   Outputs o;
   resize(o);
   for (int q = 0; q < kContacts; ++q) {
-    const ContactCoefficients<double> k{in.kn[q], in.gn[q], in.kt[q], in.ikt[q], in.gt[q], in.mu[q]};
+    const ContactCoefficients<double> k{normal_stiffness<Model>(in, q), in.gn[q], in.kt[q], in.ikt[q], in.gt[q],
+                                        in.mu[q]};
+    const double rsum = in.ri[q] + in.rj[q];
+    const ContactPartners<double> pair{in.ri[q] * in.rj[q] / rsum, in.mi[q] * in.mj[q] / (in.mi[q] + in.mj[q])};
     const double vr[3] = {in.vr[0][q], in.vr[1][q], in.vr[2][q]};
     const double rwi[3] = {in.rwi[0][q], in.rwi[1][q], in.rwi[2][q]};
     const double rwj[3] = {in.rwj[0][q], in.rwj[1][q], in.rwj[2][q]};
     double h[3] = {in.h[0][q], in.h[1][q], in.h[2][q]};
     SphereContact<double> c;
-    sphere_contact<update>(in.dx[q], in.dy[q], in.dz[q], in.r2[q], in.ri[q] + in.rj[q], vr, rwi, rwj, h, kDt, k, c);
+    sphere_contact<update, Model>(in.dx[q], in.dy[q], in.dz[q], in.r2[q], rsum, vr, rwi, rwj, h, kDt, k, pair, c);
     const double li = lever_arm(in.ri[q], c.delta), lj = lever_arm(in.rj[q], c.delta);
     for (int a = 0; a < 3; ++a) {
       o.f[a][q] = c.f[a];
@@ -125,7 +145,8 @@ Outputs scalar_lane(const Inputs& in) {
     // The first sphere on the floor, as deep as in the pair.
     double hf[3] = {in.h[0][q], in.h[1][q], 0.0};
     FloorContact<double> fc;
-    floor_contact<update>(in.ri[q], c.delta, vr, in.w[0][q], in.w[1][q], hf, kDt, k, fc);
+    floor_contact<update, Model>(in.ri[q], c.delta, vr, in.w[0][q], in.w[1][q], hf, kDt, k,
+                                 ContactPartners<double>{in.ri[q], in.mi[q]}, fc);
     for (int a = 0; a < 3; ++a) {
       o.floor_ft[a][q] = fc.f_t[a];
       o.floor_h[a][q] = hf[a];
@@ -154,22 +175,27 @@ GRANRT_AVX512_INLINE Avx512Lane at(const std::vector<double>& v, int g) {
 }
 GRANRT_AVX512_INLINE void put(std::vector<double>& v, int g, Avx512Lane x) { _mm512_storeu_pd(v.data() + g, x.v); }
 
-template <bool update>
+template <bool update, class Model>
 GRANRT_AVX512_FN Outputs vector_lane(const Inputs& in) {
   using V = Avx512Lane;
   Outputs o;
   resize(o);
   const V dt(kDt), zero(0.0);
+  std::vector<double> kn(kContacts);
+  for (int q = 0; q < kContacts; ++q) kn[q] = normal_stiffness<Model>(in, q);
   for (int g = 0; g < kContacts; g += 8) {
-    const ContactCoefficients<V> k{at(in.kn, g),  at(in.gn, g), at(in.kt, g),
+    const ContactCoefficients<V> k{at(kn, g),  at(in.gn, g), at(in.kt, g),
                                    at(in.ikt, g), at(in.gt, g), at(in.mu, g)};
     const V vr[3] = {at(in.vr[0], g), at(in.vr[1], g), at(in.vr[2], g)};
     const V rwi[3] = {at(in.rwi[0], g), at(in.rwi[1], g), at(in.rwi[2], g)};
     const V rwj[3] = {at(in.rwj[0], g), at(in.rwj[1], g), at(in.rwj[2], g)};
     V h[3] = {at(in.h[0], g), at(in.h[1], g), at(in.h[2], g)};
-    const V ri = at(in.ri, g), rj = at(in.rj, g);
+    const V ri = at(in.ri, g), rj = at(in.rj, g), mi = at(in.mi, g), mj = at(in.mj, g);
+    const V rsum = ri + rj;
+    const ContactPartners<V> pair{ri * rj / rsum, mi * mj / (mi + mj)};
     avx512::SphereContact<V> c;
-    avx512::sphere_contact<update>(at(in.dx, g), at(in.dy, g), at(in.dz, g), at(in.r2, g), ri + rj, vr, rwi, rwj, h, dt, k, c);
+    avx512::sphere_contact<update, Model>(at(in.dx, g), at(in.dy, g), at(in.dz, g), at(in.r2, g), rsum, vr, rwi, rwj, h,
+                                          dt, k, pair, c);
     const V li = avx512::lever_arm(ri, c.delta), lj = avx512::lever_arm(rj, c.delta);
     for (int a = 0; a < 3; ++a) {
       put(o.f[a], g, c.f[a]);
@@ -181,7 +207,8 @@ GRANRT_AVX512_FN Outputs vector_lane(const Inputs& in) {
     put(o.delta, g, c.delta);
     V hf[3] = {at(in.h[0], g), at(in.h[1], g), zero};
     avx512::FloorContact<V> fc;
-    avx512::floor_contact<update>(ri, c.delta, vr, at(in.w[0], g), at(in.w[1], g), hf, dt, k, fc);
+    avx512::floor_contact<update, Model>(ri, c.delta, vr, at(in.w[0], g), at(in.w[1], g), hf, dt, k,
+                                         ContactPartners<V>{ri, mi}, fc);
     for (int a = 0; a < 3; ++a) {
       put(o.floor_ft[a], g, fc.f_t[a]);
       put(o.floor_h[a], g, hf[a]);
@@ -253,6 +280,14 @@ int slipping(const Inputs& in, const Outputs& o) {
   return n;
 }
 
+// f(ModelTag<N, T>{}) for every contact model.
+template <class F>
+void with_every_model(F&& f) {
+  for (NormalModel n : {NormalModel::kHooke, NormalModel::kHertz})
+    for (TangentialModel t : {TangentialModel::kLinearHistory, TangentialModel::kLinearNoHistory})
+      with_model(ContactModel{n, t}, f);
+}
+
 }  // namespace
 
 TEST(ContactLaw, ScalarAndAvx512LanesAreBitIdentical) {
@@ -263,14 +298,18 @@ TEST(ContactLaw, ScalarAndAvx512LanesAreBitIdentical) {
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const Inputs in = random_contacts(seed);
-    const Outputs s = scalar_lane<true>(in), v = vector_lane<true>(in);
-    expect_same(s, v);
-    // Both branches of the Coulomb limit are exercised, mixed within groups of eight.
-    const int slips = slipping(in, s);
-    EXPECT_GT(slips, kContacts / 10);
-    EXPECT_LT(slips, kContacts - kContacts / 10);
-    SCOPED_TRACE("without the spring update");
-    expect_same(scalar_lane<false>(in), vector_lane<false>(in));
+    with_every_model([&](auto model) {
+      using Model = decltype(model);
+      SCOPED_TRACE(std::string("model ") + keyword(Model::normal) + " + " + keyword(Model::tangential));
+      const Outputs s = scalar_lane<true, Model>(in), v = vector_lane<true, Model>(in);
+      expect_same(s, v);
+      // Both branches of the Coulomb limit are exercised, mixed within groups of eight.
+      const int slips = slipping(in, s);
+      EXPECT_GT(slips, kContacts / 10);
+      EXPECT_LT(slips, kContacts - kContacts / 10);
+      SCOPED_TRACE("without the spring update");
+      expect_same(scalar_lane<false, Model>(in), vector_lane<false, Model>(in));
+    });
   }
 #endif
 }
@@ -283,4 +322,159 @@ TEST(ContactLaw, NoFusedMultiplyAddInEitherLane) {
   multiply_subtract(a, b, c, out);
   for (int l = 0; l < 9; ++l) EXPECT_EQ(out[l], 0.0) << (l == 0 ? "scalar" : "vector lane ") << l << ": fused";
 #endif
+}
+
+// ---------------------------------------------------------------------------------------
+// The physics of the sub-models beyond hooke + linear_history (contact/hertz_normal_law.hpp,
+// contact/linear_nohistory_tangential_law.hpp, pair_coefficients.hpp, tsuji_damping.hpp).
+
+namespace {
+
+constexpr double kUnitRoundoff = 0x1p-53;
+
+// A pair at rest but for the normal speed v_n: the normal force of the law.
+template <NormalModel N>
+double normal_force(const ContactCoefficients<double>& k, const ContactPartners<double>& p, double delta, double v_n,
+                    double& gamma_t) {
+  return NormalLaw<N>::force(k, p, delta, v_n, gamma_t);
+}
+
+}  // namespace
+
+// F_n = k_n a delta - eta sqrt(m_eff k_n a) v_n with a = sqrt(r_eff delta): the value against the
+// formula in long double (7 roundings of terms of one sign: relative error below 7 u), and the
+// elastic part's delta^{3/2}: quadrupling delta multiplies it by exactly 8 (sqrt(4 x) = 2 sqrt(x) in
+// IEEE arithmetic), doubling it by 2^{3/2} to the rounding of the ratio (4 u).
+TEST(HertzNormalLaw, ForceValueAndThreeHalvesPowerScaling) {
+  const ContactCoefficients<double> k{2.5e8, 0.23, 0.0, 0.0, 0.4, 0.5};  // k_n Pa, eta, -, -, x_gamma_t, mu
+  const ContactPartners<double> p{1.5e-3, 7.4e-5};                        // r_eff m, m_eff kg
+  const double delta = 1.3e-5, v_n = -0.21;
+  double gamma_t = 0;
+  const double f = normal_force<NormalModel::kHertz>(k, p, delta, v_n, gamma_t);
+  const long double a = std::sqrt(static_cast<long double>(p.r_eff) * delta);
+  const long double damping = static_cast<long double>(k.gamma_n) * std::sqrt(p.m_eff * k.k_n * a);
+  const long double expected = k.k_n * a * delta - damping * v_n;
+  EXPECT_NEAR(f, static_cast<double>(expected), 7 * kUnitRoundoff * static_cast<double>(expected));
+  EXPECT_NEAR(gamma_t, static_cast<double>(k.gamma_t * damping), 6 * kUnitRoundoff * static_cast<double>(k.gamma_t * damping))
+      << "tangential damping = x_gamma_t times the contact's normal damping";
+  double g;
+  const double f1 = normal_force<NormalModel::kHertz>(k, p, delta, 0.0, g);
+  EXPECT_EQ(normal_force<NormalModel::kHertz>(k, p, 4 * delta, 0.0, g), 8 * f1);
+  EXPECT_NEAR(normal_force<NormalModel::kHertz>(k, p, 2 * delta, 0.0, g) / f1, std::sqrt(8.0), 4 * kUnitRoundoff * std::sqrt(8.0));
+  // hooke for comparison: linear in delta, constant tangential damping
+  EXPECT_EQ(normal_force<NormalModel::kHooke>(k, p, 4 * delta, 0.0, g), 4 * normal_force<NormalModel::kHooke>(k, p, delta, 0.0, g));
+  EXPECT_EQ(g, k.gamma_t);
+}
+
+namespace {
+
+struct Collision {
+  double restitution = 0, duration = 0;
+};
+
+// A head-on collision of two small grains of nominal size at relative speed v (m/s), centre of
+// mass at rest, in an engine of the case's hertz contact, measured as tests/dem/test_collision.cpp
+// does: the free-flight lines of the surface gap before and after the contact give the speeds in
+// and out and, by their zero crossings, the contact's start and end.
+Collision hertz_collision(const granrt::dem::DemParameters& par, double v) {
+  using namespace granrt::dem;
+  Engine e(par);
+  const double r = 0.5 * par.species[kSmall].diameter;
+  const double c = 10 * par.species[kSmall].diameter;
+  const double sep = 2 * r + 0.3 * v * par.dt;  // contact within the first step
+  e.add_particle(kSmall, r, {c + 0.5 * sep, c, c}, {-0.5 * v, 0, 0});
+  e.add_particle(kSmall, r, {c - 0.5 * sep, c, c}, {0.5 * v, 0, 0});
+  const Particles& p = e.particles();
+  auto gap = [&] { return std::fabs(p.x[0] - p.x[1]) - p.radius[0] - p.radius[1]; };
+  std::vector<double> t{0.0}, s{gap()};
+  std::size_t first_free_out = 0;
+  while (first_free_out == 0 || t.size() < first_free_out + 2) {
+    e.step(1);
+    t.push_back(e.time());
+    s.push_back(gap());
+    if (first_free_out == 0 && s.size() > 2 && s.back() > 0) first_free_out = s.size() - 1;
+    if (t.size() > 1000000) {
+      ADD_FAILURE() << "collision never ended";
+      return {};
+    }
+  }
+  const std::size_t m = first_free_out;
+  const double vout = (s[m + 1] - s[m]) / (t[m + 1] - t[m]);
+  const double t_in = -s[0] / (-v), t_out = t[m] - s[m] / vout;
+  return {vout / v, t_out - t_in};
+}
+
+granrt::dem::DemParameters hertz_pair(double dt_over_contact_time) {
+  granrt::Case c;
+  c.set("geometry.W", 20.0);
+  c.set("geometry.L", 20.0);
+  c.set("dem.threads", 1LL);
+  c.set("dem.contact.normal", std::string("hertz"));
+  c.set("dem.dt_over_contact_time", dt_over_contact_time);
+  granrt::dem::DemParameters p = granrt::dem::DemParameters::from_case(c);
+  p.rough_base = false;
+  p.floor = false;
+  return p;
+}
+
+}  // namespace
+
+// Tsuji damping makes the restitution independent of the impact speed, and the contact time
+// scale as v^{-1/5} (tsuji_damping.hpp): at v_ref = dem.contact.reference_speed the collision lasts
+// dem.contact_time, at v_ref / 10 it lasts 10^{1/5} = 1.585 times longer, both with e = material.restitution.
+// Discretisation bound (velocity Verlet, as the engine): the elastic and damping forces both vanish at
+// delta = 0, so there is no dashpot jump as with hooke; the step straddling the start and the one
+// straddling the end apply at most F(v dt) for a whole step: in the scaled collision (tsuji_damping.hpp,
+// step h = dt / T) an impulse error of h^{5/2} + eta h^{5/4} each, relative to the speed; plus the
+// Verlet phase error (pi dt / t_c)^2 / 24 of the oscillation. The duration: the force of the straddling
+// steps misplaces the start and the end of the contact by less than one step each, |d t_c| < dt, plus
+// the phase error.
+TEST(HertzCollision, RestitutionIndependentOfImpactSpeedAndDurationScalesAsSpeedToMinusOneFifth) {
+  const double dt_over_tc = 0.02;  // the case default: t_c(v_ref) / 50
+  const granrt::dem::DemParameters par = hertz_pair(dt_over_tc);
+  const double e_req = par.restitution, t_ref = par.contact_time, v_ref = 1.0;
+  const double eta = par.coefficients(granrt::dem::kSmall, granrt::dem::kSmall).gamma_n;
+  const granrt::dem::TsujiCollision scaled = granrt::dem::tsuji_collision(eta);
+  for (double v : {v_ref, 0.1 * v_ref}) {
+    SCOPED_TRACE("impact speed " + std::to_string(v) + " m/s");
+    const Collision c = hertz_collision(par, v);
+    const double t_expected = t_ref * std::pow(v / v_ref, -0.2);
+    const double h = par.dt / (t_expected / scaled.duration);
+    const double bound = 2 * (std::pow(h, 2.5) + eta * std::pow(h, 1.25)) + std::pow(M_PI * par.dt / t_expected, 2) / 24;
+    std::printf("[hertz collision] v = %.3g m/s: e = %.6f (requested %.6f, rel. err %+.2e; bound %.2e), t_c = %.6e s "
+                "(expected %.6e, rel. err %+.2e)\n",
+                v, c.restitution, e_req, c.restitution / e_req - 1, bound, c.duration, t_expected,
+                c.duration / t_expected - 1);
+    EXPECT_LE(std::fabs(c.restitution / e_req - 1), bound);
+    EXPECT_LE(std::fabs(c.duration / t_expected - 1), par.dt / t_expected + std::pow(M_PI * par.dt / t_expected, 2) / 24);
+  }
+}
+
+// linear_nohistory has no memory: F_t = -min(mu |F_n|, gamma_t |v_t|) v_t / |v_t| from this instant's
+// v_t alone, and the spring is neither read nor written. A contact sliding for a step and then at
+// rest carries no tangential force, where linear_history keeps its spring's -k_t xi.
+TEST(LinearNoHistoryTangentialLaw, NoTangentialForceMemory) {
+  const double n[3] = {0.0, 0.0, 1.0}, dt = 2e-6;
+  const double k_t = 2e4, gamma_t = 0.05, f_crit = 0.3;  // N/m, kg/s, N
+  const double sliding[3] = {0.4, -0.3, 0.0}, at_rest[3] = {0.0, 0.0, 0.0};  // m/s
+  double xi[3] = {0.0, 0.0, 0.0}, f[3];
+  LinearNoHistoryTangentialLaw::apply<true>(n, sliding, xi, dt, k_t, 1 / k_t, gamma_t, f_crit, f);
+  // below the Coulomb limit (gamma_t |v_t| = 0.025 N): purely viscous
+  for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(f[a], -gamma_t * sliding[a]);
+  EXPECT_EQ(xi[0], 0.0);
+  EXPECT_EQ(xi[1], 0.0);
+  EXPECT_EQ(xi[2], 0.0);
+  LinearNoHistoryTangentialLaw::apply<true>(n, at_rest, xi, dt, k_t, 1 / k_t, gamma_t, f_crit, f);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(f[a], 0.0) << "component " << a;
+  // a fast slide: capped at mu |F_n|, along -v_t
+  const double fast[3] = {40.0, -30.0, 0.0};
+  LinearNoHistoryTangentialLaw::apply<true>(n, fast, xi, dt, k_t, 1 / k_t, gamma_t, f_crit, f);
+  EXPECT_DOUBLE_EQ(std::hypot(f[0], f[1], f[2]), f_crit);
+  EXPECT_DOUBLE_EQ(f[0] / f[1], fast[0] / fast[1]);
+  EXPECT_LT(f[0] * fast[0], 0.0);
+  // linear_history, same sequence: the spring stretched by the slide still pulls back at rest
+  double h[3] = {0.0, 0.0, 0.0}, g[3];
+  LinearHistoryTangentialLaw::apply<true>(n, sliding, h, dt, k_t, 1 / k_t, gamma_t, f_crit, g);
+  LinearHistoryTangentialLaw::apply<true>(n, at_rest, h, dt, k_t, 1 / k_t, gamma_t, f_crit, g);
+  for (int a = 0; a < 2; ++a) EXPECT_DOUBLE_EQ(g[a], -k_t * sliding[a] * dt) << "component " << a;
 }
