@@ -97,7 +97,7 @@ std::string command_help(const CommandSpec& c) {
     os << "  --window SECONDS     time window of the averaged rolls and bands and of the windowed growth rates (default 5 s)\n";
   if (has("--every")) os << "  --every SECONDS      spacing of the test intervals' starts (default: the window, back to back)\n";
   if (has("--fit")) os << "  --fit LIST           closures to fit from these runs: rheology,packing,diffusion,segregation (default rheology,diffusion,segregation; packing alone: phi(c, I) from the layer history, unsteady flows allowed)\n";
-  if (has("--base")) os << "  --base CALIBRATION   with --fit: the calibration (default, study or a file) the other closures come from\n";
+  if (has("--base")) os << "  --base CALIBRATION   with --fit: the calibration (a name in calibration/, e.g. default, study, columns, or a file) the other closures come from\n";
   if (has("--law")) os << "  --law LABEL          write this segregation law (e.g. fan/d_bar/inertial) instead of the AICc choice\n";
   if (has("--until"))
     os << "  --until SECONDS      only the outputs at t <= SECONDS of every run (an instability run before its bands form)\n";

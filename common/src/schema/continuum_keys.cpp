@@ -6,8 +6,8 @@ void add_continuum_keys(Schema& s) {
   s.integer("continuum.nx", 128, "-", "Finite-volume cells across x", 4, 16384);
   s.integer("continuum.nz", 32, "-", "Finite-volume cells along z", 4, 16384);
   s.string("continuum.calibration", "default",
-           "Closure file: \"default\" (calibration/default.toml, literature values), \"study\" (calibration/study.toml, "
-           "measured by granrt calibrate for the study's materials) or a path");
+           "Closure file: a name NAME for calibration/NAME.toml (\"default\": literature values, \"study\": measured by "
+           "granrt calibrate for the study's materials, or any other file kept there, e.g. \"columns\") or a path");
   s.choice("continuum.top_bc", "free_slip", {"free_slip", "no_slip"}, "Tangential condition at the top (w = 0 always)");
   s.choice("continuum.bottom_bc", "no_slip", {"no_slip", "free_slip"}, "Tangential condition at the base (w = 0 always)");
   s.choice("continuum.base_flow", "column", {"column", "full"},

@@ -274,7 +274,11 @@ static std::string exe_dir() {
   return fs::path(buf).parent_path().string();
 }
 
-bool is_shipped_calibration_name(const std::string& s) { return s == "default" || s == "study"; }
+// A bare name (no directory, no .toml) is a calibration kept in the repository's calibration/;
+// anything else is a path.
+bool is_shipped_calibration_name(const std::string& s) {
+  return !s.empty() && s.find('/') == std::string::npos && !fs::path(s).has_extension();
+}
 
 std::string named_calibration_path(const std::string& name) {
   const std::string file = name + ".toml";

@@ -76,9 +76,9 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
 /// <exe>/../share/granrt/calibration/default.toml (installed). InputError listing
 /// the places searched if none exists.
 std::string default_calibration_path();
-/// The same search for a shipped calibration <name>.toml ("default" or "study").
+/// The same search for a shipped calibration <name>.toml ("default", "study", "columns", ...).
 std::string named_calibration_path(const std::string& name);
-/// True for the names named_calibration_path() resolves.
+/// True for the names named_calibration_path() resolves: a bare name, no '/' and no extension.
 bool is_shipped_calibration_name(const std::string& s);
 
 /// Specification of every numeric entry (name, units, range): used by the
