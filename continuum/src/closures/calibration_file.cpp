@@ -274,10 +274,12 @@ static std::string exe_dir() {
   return fs::path(buf).parent_path().string();
 }
 
-// A bare name (no directory, no .toml) is a calibration kept in the repository's calibration/;
-// anything else is a path.
+// A bare name (no directory, no extension) that names nothing here is a calibration kept in the
+// repository's calibration/; anything else is a path (an existing file or directory of that name
+// wins, so its own message says what is wrong with it).
 bool is_shipped_calibration_name(const std::string& s) {
-  return !s.empty() && s.find('/') == std::string::npos && !fs::path(s).has_extension();
+  std::error_code ec;
+  return !s.empty() && s.find('/') == std::string::npos && !fs::path(s).has_extension() && !fs::exists(s, ec);
 }
 
 std::string named_calibration_path(const std::string& name) {
@@ -295,8 +297,8 @@ std::string named_calibration_path(const std::string& name) {
   for (const auto& c : candidates)
     if (fs::is_regular_file(c)) return c;
   std::string list;
-  for (const auto& c : candidates) list += "\n  " + c;
-  throw InputError("continuum.calibration = \"" + name + "\": calibration/" + file + " not found; searched:" + list);
+  for (const auto& c : candidates) list += (list.empty() ? "" : ", ") + c;
+  throw InputError("continuum.calibration = \"" + name + "\": calibration/" + file + " not found (searched: " + list + ")");
 }
 
 std::string default_calibration_path() { return named_calibration_path("default"); }
