@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Is the columns' segregation drift a function of the local gradient? (docs/calibration.md §14)
 
-usage: drift_gradient_fit.py   (from the repository root; reads the two R_rho = 1.5 columns)
+usage: drift_gradient_fit.py [RUN=WINDOWS ...]   (from the repository root; default: the two R_rho = 1.5 columns)
 
 Bins the layer drift w_s of the homogeneous and the two-layer (segregated) start by c and time
 window (scripts/column_layer_history.py) and fits, weighted by the bins' standard errors,
@@ -24,9 +24,11 @@ def rows(run, wins):
             pts.append((0.5*(lo+hi), float(v[0]), float(v[1]), float(v[2]), w, run))
     return pts
 P=[]
-for run,w in [('cases/closure/reference/column_H20_R1.5/run','1:5,5:12,12:25,25:61'),('cases/closure/reference/column_H20_R1.5_two_layer/run','2:6,6:12,12:25,25:61')]:
+# RUN=WINDOWS pairs on the command line; default the R_rho = 1.5 mixed and segregated starts.
+pairs=[a.split('=',1) for a in sys.argv[1:]] or [('cases/closure/reference/column_H20_R1.5/run','1:5,5:12,12:25,25:61'),('cases/closure/reference/column_H20_R1.5_two_layer/run','2:6,6:12,12:25,25:61')]
+for run,w in pairs:
     P+=rows(run,w)
-P=np.array([(p[0],p[1],p[2],p[3],p[4],0 if 'two_layer' not in p[5] else 1) for p in P])
+P=np.array([(p[0],p[1],p[2],p[3],p[4],0) for p in P])
 c,w,s,g,win,tl=P.T
 def fit(X):
     W=1/s**2
