@@ -264,7 +264,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     throw FitRejected("fit 'segregation' rejected: no segregation samples (the runs need both species, R_d or R_rho != 1, "
                       "and layers with " + std::to_string(sample_opt.c_min) + " < c < " +
                       std::to_string(1 - opt.samples.c_min) + ")");
-  if (do_segregation) rep.segregation_fit = fit_segregation(rep.segregation, all_segregation_candidates(), opt.lsq);
+  if (do_segregation) rep.segregation_fit = fit_segregation(rep.segregation, all_segregation_candidates(opt.collective_candidates), opt.lsq);
   const int aicc_best = do_segregation ? rep.segregation_fit.best : -1;
   if (do_segregation && !opt.segregation_law.empty()) {
     auto& f = rep.segregation_fit;
@@ -334,7 +334,8 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
       first = false;
     }
     fr << "}";
-    for (const auto& n : ch.fit.names) res.entries["segregation." + n] = measured(ch.fit, n, fr.str(), prov);
+    for (const auto& n : ch.fit.names)
+      res.entries[(n == "kappa_collective" ? "diffusion." : "segregation.") + n] = measured(ch.fit, n, fr.str(), prov);
     std::ostringstream ls;
     ls.precision(5);
     if (rep.segregation_fit.best == aicc_best)
@@ -351,9 +352,12 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   if (base && !every_closure) {
     const std::string from = "calibration '" + base->name + "' (" + repository_relative(base->path) + ", fnv1a " +
                              base->content_hash + ")";
+    // diffusion.kappa_collective is fitted with the segregation law (segregation_fit.hpp): it
+    // goes with the segregation entries, whichever of the two sections is refitted.
     auto copy = [&](const std::string& prefix) {
       for (const auto& [name, e] : base->entries)
-        if (name.rfind(prefix, 0) == 0) {
+        if ((name.rfind(prefix, 0) == 0 && name != "diffusion.kappa_collective") ||
+            (prefix == "segregation." && name == "diffusion.kappa_collective")) {
           continuum::CalibrationEntry c = e;
           c.provenance = "from " + from + "; its provenance there";
           res.entries[name] = c;
@@ -550,7 +554,7 @@ Json CalibrationReport::figures_json() const {
         const double l = ch.candidate.length == continuum::SegregationLength::d_small ? m.d_small : m.d_bar(a->c);
         const double sc = (1 - a->c) * a->gammadot * l;
         c.push_back(a->c);
-        S.push_back(a->w_rel / sc);
+        S.push_back(ch.segregation_part(*a) / sc);  // less the fitted gradient term: the drift w_s explains
         e.push_back(a->w_err / sc);
         pp.push_back(a->p);
       }

@@ -18,7 +18,7 @@ using continuum::SegregationVelocity;
 std::string SegregationCandidate::label() const {
   return std::string(continuum::to_string(law)) + "/" + continuum::to_string(length) +
          (pressure_weakening ? (weaken_size_only ? "/pressure_size" : "/pressure") : "") +
-         (inertial_dependence ? "/inertial" : "");
+         (inertial_dependence ? "/inertial" : "") + (collective ? "/collective" : "");
 }
 
 static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
@@ -33,7 +33,19 @@ static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
   }
   if (c.pressure_weakening) n.push_back("C_p");
   if (c.inertial_dependence) n.push_back("n_I");
+  if (c.collective) n.push_back("kappa_collective");  // last: the calibration file's diffusion section
   return n;
+}
+
+static double kappa_collective_of(const SegregationCandidate& c, const Eigen::VectorXd& q) {
+  return c.collective ? q[q.size() - 1] : 0.0;
+}
+
+// The drift's gradient term, kappa_collective gammadot d_bar^2 dc/dz (1 - c) (closures/diffusivity.hpp).
+static double gradient_drift(double kappa_c, const SegregationSample& a) {
+  if (kappa_c == 0.0) return 0.0;
+  const double d = a.material.d_bar(a.c);
+  return kappa_c * a.gammadot * d * d * a.dc_dz * (1.0 - a.c);
 }
 
 static SegregationVelocity make_closure(const SegregationCandidate& c, const Eigen::VectorXd& q) {
@@ -62,13 +74,19 @@ static SegregationVelocity make_closure(const SegregationCandidate& c, const Eig
 }
 
 SegregationVelocity SegregationCandidateFit::closure() const { return make_closure(candidate, fit.values); }
+double SegregationCandidateFit::kappa_collective() const { return kappa_collective_of(candidate, fit.values); }
+double SegregationCandidateFit::segregation_part(const SegregationSample& a) const {
+  return a.w_rel + gradient_drift(kappa_collective(), a);
+}
 
-std::vector<SegregationCandidate> all_segregation_candidates() {
+std::vector<SegregationCandidate> all_segregation_candidates(bool with_collective) {
   std::vector<SegregationCandidate> out;
   for (auto law : {SegregationLaw::fan, SegregationLaw::duan, SegregationLaw::asymmetric})
     for (int pw = 0; pw < 3; ++pw)  // none, both terms, size term only
       for (auto len : {SegregationLength::d_small, SegregationLength::d_bar})
-        for (bool inertial : {false, true}) out.push_back({law, len, pw > 0, inertial, pw == 2});
+        for (bool inertial : {false, true})
+          for (bool collective : {false, true})
+            if (!collective || with_collective) out.push_back({law, len, pw > 0, inertial, pw == 2, collective});
   return out;
 }
 
@@ -76,7 +94,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
                                const std::vector<SegregationCandidate>& candidates, const LeastSquaresOptions& opt) {
   const int n = static_cast<int>(samples.size());
   Eigen::VectorXd y(n), s(n);
-  bool any_size = false, any_dens = false;
+  bool any_size = false, any_dens = false, every_gradient = true;
   double p_min = 1e300, p_max = 0;
   for (int i = 0; i < n; ++i) {
     const auto& a = samples[static_cast<size_t>(i)];
@@ -86,6 +104,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
     any_dens = any_dens || std::abs(std::log(a.material.density_ratio)) > 1e-12;
     p_min = std::min(p_min, a.p);
     p_max = std::max(p_max, a.p);
+    every_gradient = every_gradient && std::isfinite(a.dc_dz);
   }
   SegregationFit out;
   std::string reasons;
@@ -101,12 +120,17 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
       if (!any_dens)
         throw FitRejected("fit '" + what +
                           "' rejected: C_dens needs runs with density ratio R_rho != 1 (every sample has R_rho = 1)");
+      if (cand.collective && !every_gradient)
+        throw FitRejected("fit '" + what +
+                          "' rejected: the gradient term needs dc/dz at every sample (the layer samples carry it, the "
+                          "per-cell drift does not)");
       auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
         const SegregationVelocity sv = make_closure(cand, q);
+        const double kc = kappa_collective_of(cand, q);
         Eigen::VectorXd m(n);
         for (int i = 0; i < n; ++i) {
           const auto& a = samples[static_cast<size_t>(i)];
-          m[i] = sv.w_s(a.c, a.gammadot, a.p, a.material) * (1.0 - a.c);
+          m[i] = sv.w_s(a.c, a.gammadot, a.p, a.material) * (1.0 - a.c) - gradient_drift(kc, a);
         }
         return m;
       };
@@ -130,19 +154,20 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
           }
           if (cand.pressure_weakening) p0[j++] = cp;
           if (cand.inertial_dependence) p0[j++] = 0.0;
+          if (cand.collective) p0[j++] = 0.0;
           starts.push_back(p0);
           if (cand.law != SegregationLaw::asymmetric) break;
         }
         if (!cand.pressure_weakening) break;
       }
       std::vector<bool> positive(names.size(), false);
-      if (cand.pressure_weakening) positive[cand.inertial_dependence ? names.size() - 2 : names.size() - 1] = true;
+      for (size_t j = 0; j < names.size(); ++j) positive[j] = names[j] == "C_p";
       cf.fit = weighted_least_squares_multistart(what, names, y, s, model, starts, positive, opt);
       // A law whose coefficients the calibration file cannot hold is not a usable result.
       std::string outside;
       for (size_t j = 0; j < names.size(); ++j)
         for (const auto& spec : continuum::calibration_entry_specs())
-          if (spec.name == "segregation." + names[j]) {
+          if (spec.name == "segregation." + names[j] || spec.name == "diffusion." + names[j]) {
             const double v = cf.fit.values[static_cast<int>(j)];
             const bool lo = spec.min_inclusive ? v >= spec.min : v > spec.min;
             const bool hi = spec.max_inclusive ? v <= spec.max : v < spec.max;
@@ -246,7 +271,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
       const int b = std::clamp(static_cast<int>(a->c * nb), 0, nb - 1);
       const double wgt = scale * scale / (a->w_err * a->w_err);
       sw[static_cast<size_t>(b)] += wgt;
-      sww[static_cast<size_t>(b)] += wgt * a->w_rel / scale;
+      sww[static_cast<size_t>(b)] += wgt * ch.segregation_part(*a) / scale;
     }
     double prev_c = -1, prev_v = 0;
     for (int b = 0; b < nb && !sc.measured; ++b) {

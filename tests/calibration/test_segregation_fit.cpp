@@ -223,3 +223,78 @@ TEST(SegregationFit, CoefficientsOutsideTheFileRangeAreNotUsable) {
     EXPECT_NE(w.find("not in [0, 5]"), std::string::npos) << w;
   }
 }
+
+// The collective-diffusion term (closures/diffusivity.hpp): a drift that also runs down the
+// gradient, w_l - w_small = w_s - kappa_collective gammadot d_bar^2 dc/dz. Samples with a
+// gradient uncorrelated with c (as the two starts of a column give): kappa_collective and the
+// law are recovered and the "/collective" candidate is chosen; without the term in the truth,
+// the fit finds kappa_collective consistent with 0 and AICc keeps the plain law.
+namespace {
+std::vector<SegregationSample> with_gradient(const SegregationVelocity& truth, double kappa_c, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto out = samples(truth, rng, 0.05);
+  for (auto& a : out) {
+    a.dc_dz = (U(rng) - 0.3) * 40.0;  // 1/m: -0.07 to +0.17 per d_small, both signs
+    const double d = a.material.d_bar(a.c);
+    a.w_rel -= kappa_c * a.gammadot * d * d * a.dc_dz * (1.0 - a.c);
+  }
+  return out;
+}
+}  // namespace
+
+TEST(SegregationFit, CollectiveDiffusivityIsRecoveredFromTheDriftsGradientPart) {
+  std::mt19937_64 rng(17);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  const double kappa_c = 0.08;
+  const auto s = with_gradient(t, kappa_c, rng);
+  const SegregationFit f = fit_segregation(s, all_segregation_candidates(true));
+  const auto& ch = f.chosen();
+  EXPECT_TRUE(ch.candidate.collective) << ch.candidate.label();
+  EXPECT_LT(std::abs(ch.kappa_collective() - kappa_c), 4 * ch.fit.std_error("kappa_collective"))
+      << ch.kappa_collective() << " +- " << ch.fit.std_error("kappa_collective");
+  EXPECT_LT(ch.fit.std_error("kappa_collective"), 0.2 * kappa_c);  // determined, not merely allowed
+  if (ch.candidate.label() == "fan/d_small/collective") expect_recovered(ch.fit, t);
+  // The fitted gradient part removed, what is left is w_s (1 - c) of the truth.
+  for (size_t i = 0; i < s.size(); i += 37) {
+    const auto& a = s[i];
+    EXPECT_NEAR(ch.segregation_part(a), t.w_s(a.c, a.gammadot, a.p, a.material) * (1 - a.c), 5 * a.w_err);
+  }
+  // Without the gradient term the same data are fitted far worse.
+  for (const auto& cf : f.candidates)
+    if (cf.ok && cf.candidate.label() == "fan/d_small") {
+      EXPECT_GT(cf.fit.aicc(), ch.fit.aicc() + 10);
+    }
+}
+
+TEST(SegregationFit, NoGradientTermInTheTruthKeepsThePlainLaw) {
+  std::mt19937_64 rng(19);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  const SegregationFit f = fit_segregation(with_gradient(t, 0.0, rng), all_segregation_candidates(true));
+  EXPECT_FALSE(f.chosen().candidate.collective) << f.chosen().candidate.label();
+  for (const auto& cf : f.candidates)
+    if (cf.ok && cf.candidate.label() == "fan/d_small/collective") {
+      EXPECT_LT(std::abs(cf.kappa_collective()), 4 * cf.fit.std_error("kappa_collective"));
+    }
+}
+
+TEST(SegregationFit, GradientTermNeedsTheGradientAtEverySample) {
+  std::mt19937_64 rng(23);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  auto s = with_gradient(t, 0.05, rng);
+  s.front().dc_dz = std::numeric_limits<double>::quiet_NaN();  // a per-cell drift sample
+  const SegregationFit f = fit_segregation(s, all_segregation_candidates(true));
+  EXPECT_EQ(f.candidates.size(), 72u);
+  EXPECT_EQ(all_segregation_candidates().size(), 36u);
+  for (const auto& cf : f.candidates)
+    if (cf.candidate.collective) {
+      EXPECT_FALSE(cf.ok);
+      EXPECT_NE(cf.rejected.find("needs dc/dz at every sample"), std::string::npos) << cf.rejected;
+    }
+  EXPECT_FALSE(f.chosen().candidate.collective);
+}

@@ -124,3 +124,21 @@ TEST(CalibrationFile, ExtrapolationBeyondTheFittedRangeIsNamed) {
   const auto def = granrt::continuum::load_calibration("default");
   EXPECT_TRUE(granrt::continuum::extrapolation_warnings(def, 5.0, 1e6).empty());
 }
+
+// diffusion.kappa_collective is optional (absent = 0, as in every file written before it
+// existed); uphill values are admitted while D_z = (kappa_z + kappa_collective c (1 - c)) gammadot
+// d_bar^2 stays positive at every c, and refused, naming the entry, where it would not.
+TEST(CalibrationFile, CollectiveDiffusivityIsOptionalAndKeepsDzPositive) {
+  EXPECT_DOUBLE_EQ(load_calibration("default").diffusivity.kappa_collective, 0.0);
+  auto with = [](double v) {
+    std::ostringstream s;
+    s << default_text() << "\n[diffusion.kappa_collective]\nvalue = " << v
+      << "\nstderr = 0.01\nunits = \"-\"\nsource = \"test\"\nprovenance = \"test\"\n";
+    return s.str();
+  };
+  EXPECT_DOUBLE_EQ(parse_calibration_text(with(0.08), "edited.toml").diffusivity.kappa_collective, 0.08);
+  EXPECT_DOUBLE_EQ(parse_calibration_text(with(-0.1), "edited.toml").diffusivity.kappa_collective, -0.1);  // 0.04 - 0.025 > 0
+  const std::string err = error_of(with(-0.2));  // 0.04 - 0.05 < 0 at c = 1/2
+  EXPECT_NE(err.find("diffusion.kappa_collective"), std::string::npos) << err;
+  EXPECT_NE(err.find("negative at c = 1/2"), std::string::npos) << err;
+}

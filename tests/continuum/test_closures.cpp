@@ -204,4 +204,21 @@ TEST(Diffusivity, ShearRateTimesMixtureDiameterSquared) {
   const double dbar = 0.25 * 12e-3 + 0.75 * 6e-3;
   EXPECT_DOUBLE_EQ(D.D_x(0.25, 8.0, m), 0.04 * 8.0 * dbar * dbar);
   EXPECT_DOUBLE_EQ(D.D_z(0.25, 8.0, m), 0.02 * 8.0 * dbar * dbar);
+  EXPECT_DOUBLE_EQ(D.dDz_dc(0.25, 8.0, m), 0.02 * 8.0 * 2 * dbar * 6e-3);
+}
+
+// The collective part of D_z vanishes in both pure phases, weighs c (1 - c) in between, and its
+// derivative (the linear stability's dD_z/dc) matches a centred difference of D_z.
+TEST(Diffusivity, CollectivePartWeighsCTimesOneMinusC) {
+  Material m;
+  Diffusivity D{0.04, 0.03, -0.05};
+  Diffusivity self{0.04, 0.03, 0.0};
+  for (double c : {0.0, 1.0}) EXPECT_DOUBLE_EQ(D.D_z(c, 8.0, m), self.D_z(c, 8.0, m));
+  const double dbar = m.d_bar(0.4);
+  EXPECT_NEAR(D.D_z(0.4, 8.0, m), (0.03 - 0.05 * 0.24) * 8.0 * dbar * dbar, 1e-18);
+  EXPECT_DOUBLE_EQ(D.D_x(0.4, 8.0, m), self.D_x(0.4, 8.0, m));  // measured along z only
+  for (double c : {0.05, 0.3, 0.5, 0.77, 0.95}) {
+    const double h = 1e-5, fd = (D.D_z(c + h, 8.0, m) - D.D_z(c - h, 8.0, m)) / (2 * h);
+    EXPECT_NEAR(D.dDz_dc(c, 8.0, m), fd, 1e-7 * std::fabs(fd) + 1e-16) << c;
+  }
 }

@@ -64,6 +64,7 @@ bool calibration_entry_used(const std::string& name, const std::string& segregat
   if (name == "segregation.C_size_c" || name == "segregation.C_dens_c") return segregation_law == "duan";
   if (name == "segregation.beta_size" || name == "segregation.beta_dens") return segregation_law == "asymmetric";
   if (name == "segregation.C_p") return pressure_weakening;
+  if (name == "diffusion.kappa_collective") return false;  // optional: absent means 0
   return true;
 }
 
@@ -85,6 +86,9 @@ const std::vector<CalibrationEntrySpec>& calibration_entry_specs() {
       {"segregation.n_I", "-", -5.0, 5.0, true, true, "inertial-number exponent: w_s ∝ (I / 0.1)^(-n_I)"},
       {"diffusion.kappa_x", "-", 0.0, 10.0, true, true, "diffusivity coefficient across the flow: D_x = kappa_x gammadot d_bar^2"},
       {"diffusion.kappa_z", "-", 0.0, 10.0, true, true, "diffusivity coefficient normal to the bed: D_z = kappa_z gammadot d_bar^2"},
+      {"diffusion.kappa_collective", "-", -10.0, 10.0, true, true,
+       "collective diffusivity normal to the bed: D_z = (kappa_z + kappa_collective c (1 - c)) gammadot d_bar^2, "
+       "kappa_z + kappa_collective / 4 > 0 (optional, 0)"},
       {"viscosity.factor", "-", 0.0, 1e6, false, true, "transverse viscosity over the secant mu(I) viscosity"},
       {"viscosity.surface_layer", "d_bar", 0.0, 10.0, false, true, "free-surface regularisation depth of the viscosity"},
   };
@@ -261,7 +265,13 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   s.inertial_dependence = inertial;
   s.weaken_size_only = weakens == "size";
   s.n_I = val("segregation.n_I", 0.0);
-  cal.diffusivity = {val("diffusion.kappa_x", 0), val("diffusion.kappa_z", 0)};
+  cal.diffusivity = {val("diffusion.kappa_x", 0), val("diffusion.kappa_z", 0), val("diffusion.kappa_collective", 0)};
+  // Uphill (negative) collective diffusion is admissible while D_z stays positive at every c
+  // (its minimum is at c = 1/2): else the transport equation is ill-posed.
+  if (cal.diffusivity.kappa_collective < 0 && !(cal.diffusivity.kappa_z + 0.25 * cal.diffusivity.kappa_collective > 0))
+    fail("diffusion.kappa_collective", "kappa_z + kappa_collective / 4 = " +
+                                           std::to_string(cal.diffusivity.kappa_z + 0.25 * cal.diffusivity.kappa_collective) +
+                                           " <= 0: D_z would be negative at c = 1/2");
   cal.viscosity = {val("viscosity.factor", 1.0), val("viscosity.surface_layer", 0.5)};
   return cal;
 }

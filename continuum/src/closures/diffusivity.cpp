@@ -1,4 +1,4 @@
-// Shear-induced diffusivity (see closures/diffusivity.hpp).
+// Shear-induced and collective diffusivity (see closures/diffusivity.hpp).
 #include "granrt/continuum/closures/diffusivity.hpp"
 
 #include "granrt/continuum/closures/material.hpp"
@@ -11,7 +11,12 @@ double Diffusivity::D_x(double c, double gammadot, const Material& m) const {
 }
 double Diffusivity::D_z(double c, double gammadot, const Material& m) const {
   const double d = m.d_bar(c);
-  return kappa_z * gammadot * d * d;
+  return (kappa_z + kappa_collective * c * (1.0 - c)) * gammadot * d * d;
+}
+double Diffusivity::dDz_dc(double c, double gammadot, const Material& m) const {
+  const double d = m.d_bar(c), dd_dc = m.d_bar(1.0) - m.d_bar(0.0);  // d_bar is linear in c
+  const double k = kappa_z + kappa_collective * c * (1.0 - c), dk_dc = kappa_collective * (1.0 - 2.0 * c);
+  return gammadot * (dk_dc * d * d + 2.0 * k * d * dd_dc);
 }
 
 }  // namespace granrt::continuum

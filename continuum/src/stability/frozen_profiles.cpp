@@ -211,8 +211,8 @@ FrozenProfiles freeze_profiles(const ColumnModel& model, const ColumnProfile& pr
       } else {
         f.Dz(j) = dif.D_z(c, gd, m);
         f.Dx(j) = dif.D_x(c, gd, m);
-        const double hc = 1e-4, hg = 1e-3 * gd_scale;
-        f.dDz_dc(j) = (dif.D_z(c + hc, gd, m) - dif.D_z(c - hc, gd, m)) / (2 * hc);  // quadratic in c: exact
+        const double hg = 1e-3 * gd_scale;
+        f.dDz_dc(j) = dif.dDz_dc(c, gd, m);
         f.dDz_dgd(j) = (dif.D_z(c, gd + hg, m) - dif.D_z(c, gd - hg, m)) / (2 * hg);  // linear in gammadot
       }
     }

@@ -66,6 +66,9 @@ struct CalibrationOptions {
   /// the per-cell displacement variance of the same snapshots (cell_diffusion_samples).
   bool segregation_from_cells = false;
   double from_s = 0;
+  /// Also the segregation laws with a collective-diffusion (gradient) term in the layer drift
+  /// (all_segregation_candidates(true); the fitted kappa_collective goes to the diffusion section).
+  bool collective_candidates = false;
 };
 
 /// Parse the --fit list ("segregation,diffusion"): InputError naming an unknown closure.

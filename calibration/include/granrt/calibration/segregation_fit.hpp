@@ -22,6 +22,12 @@
 //     or of the size term alone ("/pressure_size"): the density term wins at depth
 //   + inertial-number dependence: w_s -> w_s (I / 0.1)^(-n_I)
 //   l = d_small or d_bar.
+//   + collective diffusion ("/collective"): the drift also runs down the gradient,
+//          w_l - w_small = w_s - kappa_collective gammadot d_bar^2 dc/dz
+//     (closures/diffusivity.hpp; docs/calibration.md §15). Only the layer samples carry
+//     dc/dz: their drift is a Lagrangian displacement, which holds no Fickian part, so the
+//     gradient term is a diffusivity beyond the self-diffusivity, not the self-diffusion
+//     counted twice. The fitted kappa_collective is written as diffusion.kappa_collective.
 //
 // Every candidate (law x weakening x length scale) is fitted by weighted least squares
 // and ranked by AICc = n ln(chi2/n) + 2k + 2k(k+1)/(n-k-1). The chosen law: among the
@@ -34,6 +40,7 @@
 // rejected too: the continuum could not use it. Sign change: for the chosen law and each
 // material, c* with w_s(c*) = 0 in (0, 1) and its delta-method stderr; and the
 // concentration where the binned measured w_s changes sign.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -52,6 +59,8 @@ struct SegregationSample {
   double p = 0;         ///< mixture pressure, Pa
   double w_rel = 0;     ///< w_l - w_mix = (1 - c)(w_l - w_small), m/s
   double w_err = 0;     ///< standard error of w_rel, m/s
+  /// dc/dz at the sample (1/m); NaN where the sample carries none (the per-cell drift)
+  double dc_dz = std::numeric_limits<double>::quiet_NaN();
   continuum::Material material;  ///< R_d, R_rho, d, rho_s, g of the run
   std::string origin;
 };
@@ -62,7 +71,8 @@ struct SegregationCandidate {
   bool pressure_weakening = false;
   bool inertial_dependence = false;
   bool weaken_size_only = false;  ///< with pressure_weakening: the size term alone ("/pressure_size")
-  std::string label() const;  ///< e.g. "duan/d_bar/pressure", "asymmetric/d_small/pressure/inertial"
+  bool collective = false;        ///< a gradient (collective-diffusion) term in the drift ("/collective")
+  std::string label() const;  ///< e.g. "duan/d_bar/pressure", "asymmetric/d_small/pressure/inertial/collective"
 };
 
 struct SegregationCandidateFit {
@@ -71,6 +81,9 @@ struct SegregationCandidateFit {
   std::string rejected;  ///< reason when !ok
   FitResult fit;         ///< parameters C_size, C_dens [, C_size_c, C_dens_c | beta_size, beta_dens] [, C_p] [, n_I]
   continuum::SegregationVelocity closure() const;  ///< the fitted closure
+  double kappa_collective() const;                 ///< the fitted collective diffusivity (0 without "/collective")
+  /// The sample's drift w_l - w_mix less the fitted gradient term: what w_s (1 - c) should match.
+  double segregation_part(const SegregationSample& a) const;
 };
 
 struct SignChange {
@@ -88,9 +101,11 @@ struct SegregationFit {
   const SegregationCandidateFit& chosen() const { return candidates.at(static_cast<size_t>(best)); }
 };
 
-/// All 36 candidates (3 laws x length scale x {no, both-term, size-term} pressure weakening x
-/// inertial dependence) by default.
-std::vector<SegregationCandidate> all_segregation_candidates();
+/// The 36 candidates (3 laws x length scale x {no, both-term, size-term} pressure weakening x
+/// inertial dependence), and with `collective` each also with the gradient term (72). The
+/// gradient term is opt-in: on the DEM columns AICc chooses it while the column it predicts
+/// is worse (docs/calibration.md §15).
+std::vector<SegregationCandidate> all_segregation_candidates(bool collective = false);
 
 /// Fit the candidates; FitRejected if every one is rejected (reasons joined).
 SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
