@@ -343,12 +343,13 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
         a.p = 0.5 * (L.at(pq, k - 1, j) + L.at(pq, k, j));
         a.w_rel = (1.0 - c) * (ml - ms) / dt;
         a.w_err = (1.0 - c) * std::sqrt(vl / nl_ + vs / ns) / dt;
-        // dc/dz by centred differences over the neighbouring layers, at the interval's two ends
-        // (the collective-diffusion term of the drift, segregation_fit.hpp).
-        if (j > 0 && j + 1 < L.n_layers) {
-          auto grad = [&](size_t kk) { return (L.at("all/c", kk, j + 1) - L.at("all/c", kk, j - 1)) / (L.z[j + 1] - L.z[j - 1]); };
-          a.dc_dz = 0.5 * (grad(k - 1) + grad(k));
-        }
+        // dc/dz by centred differences over the neighbouring layers at the interval's start (the
+        // collective-diffusion term of the drift, segregation_fit.hpp). Not at its end: grains of
+        // this layer that drift up raise c above and lower it below, so the end-state gradient
+        // carries the very displacement noise it would be regressed against (a bias of the sign
+        // of an uphill diffusivity, as large as the effect; docs/calibration.md §15).
+        if (j > 0 && j + 1 < L.n_layers)
+          a.dc_dz = (L.at("all/c", k - 1, j + 1) - L.at("all/c", k - 1, j - 1)) / (L.z[j + 1] - L.z[j - 1]);
         if (!(a.w_err > 0) || !(a.gammadot > 0)) continue;
         a.material = m;
         a.origin = run.dir + " layer " + std::to_string(j) + " output " + std::to_string(k);

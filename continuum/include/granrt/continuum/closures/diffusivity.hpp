@@ -8,13 +8,14 @@
 // kappa_x (across the flow) and kappa_z (normal to the bed) are the species' self-diffusion,
 // measured from their mean-square displacements (docs/calibration.md); default 0.04 for both.
 //
-// kappa_collective: in the segregating DEM columns the grains' mean drift (their Lagrangian
-// displacement, which carries no Fickian part) also runs down the concentration gradient,
+// kappa_collective: a part of the grains' mean drift (their Lagrangian displacement, which
+// carries no Fickian part) that runs down the concentration gradient,
 //   w_l - w_small = w_s - kappa_collective gammadot d_bar^2 dc/dz,
-// a drift that is largest far from the balance, from either side (docs/calibration.md §14-§15).
-// In the flux F = c (1 - c)(w_l - w_small) - D_self dc/dz it is a diffusivity beyond the
-// self-diffusivity, vanishing in either pure phase. Measured only along z; default 0 (absent
-// from older calibration files).
+// is, in the flux F = c (1 - c)(w_l - w_small) - D_self dc/dz, a diffusivity beyond the
+// self-diffusivity that vanishes in either pure phase. Fitted with the segregation law
+// (granrt calibrate --collective); along z only. In the DEM columns it comes out small and
+// uphill and changes nothing the columns show (docs/calibration.md §15): default 0, absent
+// from the shipped calibrations.
 #include "granrt/continuum/closures/material.hpp"
 
 namespace granrt::continuum {
