@@ -12,6 +12,12 @@ endif()
 
 option(GRANRT_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(GRANRT_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
+# Unity (jumbo) build of the libraries outside the DEM's hot paths: the heavy headers (toml11,
+# Eigen, PETSc, HDF5) are parsed once per batch of 8 sources instead of once per source, which
+# is most of a from-scratch build (the CI budget, docs/reliability.md). The DEM library is left
+# out so that its kernels compile exactly as benchmarked. OFF gives one object per source (a
+# faster edit-compile cycle on one file).
+option(GRANRT_UNITY_BUILD "Unity-build the common, closure, continuum and calibration libraries" ON)
 
 include(cmake/Dependencies.cmake)
 
@@ -43,6 +49,10 @@ add_subdirectory(continuum)
 add_subdirectory(dem)
 add_subdirectory(calibration)
 add_subdirectory(app)
+if(GRANRT_UNITY_BUILD)
+  set_target_properties(granrt_common granrt_closures granrt_continuum granrt_calibration
+    PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+endif()
 
 enable_testing()
 add_subdirectory(benchmarks)

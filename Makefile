@@ -34,10 +34,14 @@ test: test-ctest
 	@SANITIZE_AREAS="$(CI_SANITIZE_AREAS)" JOBS=$(JOBS) bash scripts/ci-sanitize.sh
 	@FUZZ_SECONDS=$(CI_FUZZ_SECONDS) JOBS=$(JOBS) bash scripts/ci-fuzz.sh
 
+# The known-failing benchmarks run once, verbose, for their numbers: ctest passes them while the
+# model misses their criteria (WILL_FAIL, or the driver's FAIL verdict) and fails them if one is met.
 test-ctest: build
-	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
-	@echo "== known-failing benchmarks (expected to fail; their numbers) =="
-	@cd $(BUILD) && ctest -L known-failing -V 2>&1 | grep -E "\[closure|\[restart|\[benchmark|Failure|actual|Test +#" || true
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE known-failing
+	@echo "== known-failing benchmarks (the model misses their criteria; their numbers) =="
+	@cd $(BUILD) && { ctest -L known-failing -V -j $(JOBS) > known-failing.log 2>&1; rc=$$?; \
+	  grep -E "\[closure|\[restart|\[benchmark|Failure|actual|Test +#" known-failing.log; \
+	  [ $$rc = 0 ] || { tail -n 60 known-failing.log; exit $$rc; }; }
 
 # Full scope: every test area under ASan + UBSan (MPI/PETSc leaks suppressed), 5 min per fuzz harness.
 test-sanitize: deps

@@ -84,7 +84,9 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
   rep.fitted = opt.fit;
   SampleOptions sample_opt = opt.samples;
   if (!do_rheology) sample_opt.require_steady = false;  // only local samples are fitted
-  if (!opt.segregation_from_cells && !packing_from_history) sample_opt.segregation_from_s = opt.from_s;
+  // --from restricts every layer sample fitted here: the packing history and the layer drifts
+  // (with --cells the drift comes from the snapshots, restricted there).
+  if (!opt.segregation_from_cells) sample_opt.segregation_from_s = opt.from_s;
   std::vector<DemRunData> runs;
   for (const auto& d : dirs) {
     runs.push_back(load_dem_run(d));

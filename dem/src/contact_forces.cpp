@@ -1,6 +1,7 @@
 // Contact force pass (see contact_forces.hpp for the law and the summation order).
 // Units: positions m, velocities m/s, forces N, torques N m.
 #include "granrt/dem/contact_forces.hpp"
+#include "granrt/dem/thread_count.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -50,15 +51,6 @@ struct CoefTable {
     }
   }
 };
-
-int thread_count(int threads) {
-#ifdef _OPENMP
-  return threads > 0 ? threads : omp_get_max_threads();
-#else
-  (void)threads;
-  return 1;
-#endif
-}
 
 bool better(double d, std::int64_t k, double best, std::int64_t best_k) {
   return d > best || (d == best && k < best_k);

@@ -1,5 +1,6 @@
 // Velocity Verlet half-kicks and drift (see integrator.hpp). Units: s, m, m/s, rad/s.
 #include "granrt/dem/integrator.hpp"
+#include "granrt/dem/thread_count.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -26,15 +27,6 @@ struct StateView {
         TX(p.tx.data()), TY(p.ty.data()), TZ(p.tz.data()), IM(p.inv_mass.data()), II(p.inv_inertia.data()),
         X0(p.x0.data()), Y0(p.y0.data()), Z0(p.z0.data()) {}
 };
-
-int thread_count(int threads) {
-#ifdef _OPENMP
-  return threads > 0 ? threads : omp_get_max_threads();
-#else
-  (void)threads;
-  return 1;
-#endif
-}
 
 #if GRANRT_DEM_AVX512
 // kick_drift_range eight particles at a time: the same element-wise operations in the

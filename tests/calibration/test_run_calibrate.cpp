@@ -486,5 +486,12 @@ TEST(RunCalibrateFrom, KeepsOnlyTheLateLayerDriftsOfAnAgeingColumn) {
   bool noted = false;
   for (const auto& n : late.notes) noted = noted || n.find("layer segregation samples at t >= 5 s only") != std::string::npos;
   EXPECT_TRUE(noted);
+  // With the packing fitted from the same layer history, --from restricts both.
+  opt.fit = parse_fit_list("packing,segregation");
+  const CalibrationReport both = calibrate_runs(runs, opt);
+  size_t n_both = 0;
+  for (const auto& r : both.runs) n_both += r.segregation.size();
+  EXPECT_EQ(n_both, n_late);
+  EXPECT_DOUBLE_EQ(entry(both, "segregation.C_size").value, late_size.value);
   fs::remove_all(root);
 }

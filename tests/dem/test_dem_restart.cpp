@@ -10,7 +10,8 @@
 //   - the layer statistics in data.h5 (mean-square displacements need the displacement
 //     reference carried through the checkpoint);
 //   - the per-cell species drift of the first interval after the restart (the same reference).
-// A restart with a changed physical key is refused (exit 2, the key named), the contact law
+// The same for each contact sub-model (Hertz normal law; tangential law without history). A
+// restart with a changed physical key is refused (exit 2, the key named), the contact law
 // (dem.contact.*) among them.
 #include <gtest/gtest.h>
 
@@ -47,20 +48,23 @@ void expect_same_datasets(const std::string& a, const std::string& b, const std:
   for (const auto& n : ints) EXPECT_EQ(fa.read_int64(n), fb.read_int64(n)) << n;
 }
 
-}  // namespace
-
-TEST(DemRestart, RunToTwoTEqualsRunToTPlusRestart) {
+// The whole comparison, for the contact law that `sets` (--set KEY=VALUE, applied to all three runs) selects.
+void expect_restart_bit_identical(const std::vector<std::string>& sets) {
   TempDir tmp;
   spit(tmp / "full.toml", tiny_case(2 * kT, kOut));
   spit(tmp / "half.toml", tiny_case(kT, kOut));
-  const auto full = run_granrt(tmp.path(), {"dem", "full.toml", "--out", "full", "--quiet"});
+  auto args = [&](std::vector<std::string> a) {
+    for (const auto& kv : sets) a.insert(a.end(), {"--set", kv});
+    return a;
+  };
+  const auto full = run_granrt(tmp.path(), args({"dem", "full.toml", "--out", "full", "--quiet"}));
   ASSERT_EQ(full.status, 0) << full.err;
-  const auto half = run_granrt(tmp.path(), {"dem", "half.toml", "--out", "half", "--quiet"});
+  const auto half = run_granrt(tmp.path(), args({"dem", "half.toml", "--out", "half", "--quiet"}));
   ASSERT_EQ(half.status, 0) << half.err;
   const std::string ck = newest_checkpoint(tmp / "half");
   ASSERT_FALSE(ck.empty());
   // The restart extends run.t_end (allowed) and continues into a new directory.
-  const auto rest = run_granrt(tmp.path(), {"dem", "full.toml", "--restart", ck, "--out", "rest", "--quiet"});
+  const auto rest = run_granrt(tmp.path(), args({"dem", "full.toml", "--restart", ck, "--out", "rest", "--quiet"}));
   ASSERT_EQ(rest.status, 0) << rest.err;
 
   const auto a = csv_cells(slurp(tmp / "full/timeseries.csv"));
@@ -111,6 +115,17 @@ TEST(DemRestart, RunToTwoTEqualsRunToTPlusRestart) {
   }
   expect_same_datasets(tmp / "full/fields/000004.h5", tmp / "rest/fields/000000.h5",
                        {"/w_large", "/w_small", "/n_large", "/n_small", "/c"}, {});
+}
+
+}  // namespace
+
+TEST(DemRestart, RunToTwoTEqualsRunToTPlusRestart) { expect_restart_bit_identical({}); }
+
+// The other contact sub-models (dem/contact/): Hertz's overlap-dependent stiffness and damping,
+// and the tangential law without springs (nothing of the pair history to carry).
+TEST(DemRestart, HertzNormalLawRestartsBitIdentical) { expect_restart_bit_identical({"dem.contact.normal=hertz"}); }
+TEST(DemRestart, NoHistoryTangentialLawRestartsBitIdentical) {
+  expect_restart_bit_identical({"dem.contact.tangential=linear_nohistory", "dem.tangential_damping=0.5"});
 }
 
 TEST(DemRestart, ChangedPhysicsIsRefusedBeforeWriting) {

@@ -1,5 +1,6 @@
 // Bands of the depth-averaged concentration and their tracking over time (definitions in bands.hpp).
 #include "granrt/diagnostics/bands.hpp"
+#include "granrt/diagnostics/field.hpp"  // periodic_column
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +9,6 @@
 namespace granrt::diag {
 
 namespace {
-
-int wrap(int i, int n) { return ((i % n) + n) % n; }
 
 double wrap_x(double x, double W) {
   x = std::fmod(x, W);
@@ -77,7 +76,7 @@ std::vector<Band> find_bands(const std::vector<double>& c_bar, double W, const B
   int start = -1;
   for (int a = 0; a < m; ++a)
     if (s[static_cast<size_t>(labelled[static_cast<size_t>(a)])] !=
-        s[static_cast<size_t>(labelled[static_cast<size_t>(wrap(a - 1, m))])]) {
+        s[static_cast<size_t>(labelled[static_cast<size_t>(periodic_column(a - 1, m))])]) {
       start = a;
       break;
     }
@@ -108,7 +107,7 @@ std::vector<Band> find_bands(const std::vector<double>& c_bar, double W, const B
     const double mid = 0.5 * (a + b + 1) * dx;  // middle of the gap between the two cell centres
     double best = mid, best_dist = std::numeric_limits<double>::infinity();
     for (int j = a; j < b; ++j) {
-      const double d0 = d[static_cast<size_t>(wrap(j, n))], d1 = d[static_cast<size_t>(wrap(j + 1, n))];
+      const double d0 = d[static_cast<size_t>(periodic_column(j, n))], d1 = d[static_cast<size_t>(periodic_column(j + 1, n))];
       double x = 0;
       if (d0 == 0) x = (j + 0.5) * dx;
       else if (d0 * d1 < 0) x = (j + 0.5 + d0 / (d0 - d1)) * dx;
@@ -128,10 +127,10 @@ std::vector<Band> find_bands(const std::vector<double>& c_bar, double W, const B
     b.width_m = hi - lo;
     b.centre_m = wrap_x(0.5 * (lo + hi), W);
     for (int j = runs[r].first; j <= runs[r].last; ++j) {
-      const double v = std::fabs(d[static_cast<size_t>(wrap(j, n))]);
+      const double v = std::fabs(d[static_cast<size_t>(periodic_column(j, n))]);
       if (v > b.amplitude) {
         b.amplitude = v;
-        b.peak_m = (wrap(j, n) + 0.5) * dx;
+        b.peak_m = (periodic_column(j, n) + 0.5) * dx;
       }
     }
     out.push_back(b);

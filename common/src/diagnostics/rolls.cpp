@@ -15,8 +15,6 @@ void check_same_grid(const Field& u, const Field& w) {
     throw std::invalid_argument("rolls: u and w must be on the same grid");
 }
 
-int wrap(int i, int n) { return ((i % n) + n) % n; }
-
 // Offset (in cells, |s| <= 1/2) and value of the extremum of the parabola through (-1, fm), (0, f0), (1, fp).
 void parabola(double fm, double f0, double fp, double& s, double& value) {
   const double curv = fm - 2.0 * f0 + fp;
@@ -48,7 +46,7 @@ Streamfunction streamfunction(const Field& u, const Field& w) {
   double mis = 0, speed = 0;
   for (int k = 0; k < g.nz; ++k)
     for (int i = 0; i < g.nx; ++i) {
-      const double dpsi_dx = (s.psi(wrap(i + 1, g.nx), k) - s.psi(wrap(i - 1, g.nx), k)) / (2.0 * dx);
+      const double dpsi_dx = (s.psi(periodic_column(i + 1, g.nx), k) - s.psi(periodic_column(i - 1, g.nx), k)) / (2.0 * dx);
       const double r = w(i, k) + dpsi_dx;
       mis += r * r;
       speed += u(i, k) * u(i, k) + w(i, k) * w(i, k);
@@ -64,7 +62,7 @@ Field vorticity(const Field& u, const Field& w) {
   const double dz = g.dz(), dx = g.dx();
   for (int k = 0; k < g.nz; ++k)
     for (int i = 0; i < g.nx; ++i) {
-      const double dw_dx = (w(wrap(i + 1, g.nx), k) - w(wrap(i - 1, g.nx), k)) / (2.0 * dx);
+      const double dw_dx = (w(periodic_column(i + 1, g.nx), k) - w(periodic_column(i - 1, g.nx), k)) / (2.0 * dx);
       double du_dz = 0;
       if (g.nz >= 3) {
         if (k == 0) du_dz = (-3.0 * u(i, 0) + 4.0 * u(i, 1) - u(i, 2)) / (2.0 * dz);
@@ -121,7 +119,7 @@ RollReport find_rolls(const Field& u, const Field& w, const RollOptions& opt) {
           best_i = i;
           best_k = k;
         }
-        const int ni[4] = {wrap(i + 1, g.nx), wrap(i - 1, g.nx), i, i};
+        const int ni[4] = {periodic_column(i + 1, g.nx), periodic_column(i - 1, g.nx), i, i};
         const int nk[4] = {k, k, k + 1, k - 1};
         for (int q = 0; q < 4; ++q) {
           if (nk[q] < 0 || nk[q] >= g.nz) continue;
@@ -135,7 +133,7 @@ RollReport find_rolls(const Field& u, const Field& w, const RollOptions& opt) {
       // Centre: the extremum cell, refined by parabolas in x (periodic) and in z (interior rows).
       const double f0 = psi(best_i, best_k);
       double sx = 0, vx = f0, sz = 0, vz = f0;
-      if (g.nx >= 3) parabola(psi(wrap(best_i - 1, g.nx), best_k), f0, psi(wrap(best_i + 1, g.nx), best_k), sx, vx);
+      if (g.nx >= 3) parabola(psi(periodic_column(best_i - 1, g.nx), best_k), f0, psi(periodic_column(best_i + 1, g.nx), best_k), sx, vx);
       if (best_k > 0 && best_k < g.nz - 1) parabola(psi(best_i, best_k - 1), f0, psi(best_i, best_k + 1), sz, vz);
       r.strength_m2_s = f0 + (vx - f0) + (vz - f0);
       double x = g.x(best_i) + sx * g.dx();

@@ -18,7 +18,8 @@ namespace granrt::continuum {
 using petsc::check;
 using petsc::OptionsScope;
 
-namespace {
+// Named, not anonymous: the face types are members of FullBaseFlow::Impl (-Wsubobject-linkage in a unity build).
+namespace full_base_flow_detail {
 
 /// One cell's coefficient in a face gradient g = sum_t (cx_t, cz_t) v_{j_t}.
 struct Term {
@@ -56,7 +57,8 @@ double mean_sqrt(double p1, double p2) {
   return a + b > 0.0 ? (2.0 / 3.0) * (a * a + a * b + b * b) / (a + b) : 0.0;
 }
 
-}  // namespace
+}  // namespace full_base_flow_detail
+using namespace full_base_flow_detail;
 
 struct FullBaseFlow::Impl {
   diag::Grid grid;

@@ -29,7 +29,7 @@ namespace granrt::continuum {
 
 namespace {
 
-const std::vector<std::string> kColumns = {
+const std::vector<std::string> kChannelColumns = {
     "y", "t_mean_s", "si", "lateral_rms", "vrms", "max_transverse_speed", "c_min", "c_max", "large_flux_m3_s",
     "large_flux_rel_error", "band_count", "dy", "steps", "stokes_solves", "wall_s"};
 
@@ -108,7 +108,7 @@ int run_channel(const Case& c, const RunOptions& opt) {
 
   // 3.–4. March and stations ---------------------------------------------------------------
   RunOutput out(dir, c, g, "channel");
-  TimeSeries series(kColumns);
+  TimeSeries series(kChannelColumns);
   diag::SpaceTime spacetime(g.W);  // c_bar(x, y): its "t" axis is y (m)
   std::vector<double> station_y, surface;  // surface: c of the top cells, one row of nx per station
   const double threshold = c.real("diagnostics.onset_threshold");

@@ -43,7 +43,7 @@ namespace granrt::continuum {
 
 namespace {
 
-const std::vector<std::string> kColumns = {
+const std::vector<std::string> kTimeSeriesColumns = {
     "t", "si", "lateral_rms", "vrms", "max_transverse_speed", "mean_downslope_speed", "c_min", "c_max",
     "large_volume_rel_error", "surface_deflection_rms", "roll_count", "roll_strength_max_m2_s", "band_count",
     "flux_convective_m2_s", "flux_segregation_m2_s", "flux_diffusive_m2_s", "convective_fraction", "dt",
@@ -234,7 +234,7 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   }
   double t = start.t0, dt_hint = 0.0;
   std::vector<double> c0 = start.c.v;
-  TimeSeries series(kColumns);
+  TimeSeries series(kTimeSeriesColumns);
   diag::SpaceTime spacetime(g.W);
   long steps_before = 0, solves_before = 0, iters_before = 0;
   if (!opt.restart.empty()) {

@@ -19,6 +19,9 @@ struct Grid {
   size_t index(int i, int k) const { return static_cast<size_t>(i) + static_cast<size_t>(nx) * k; }
 };
 
+/// Column index i taken periodically into [0, n) (x is periodic across the flow).
+inline int periodic_column(int i, int n) { return ((i % n) + n) % n; }
+
 struct Field {
   Grid grid;
   std::vector<double> v;
