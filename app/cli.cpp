@@ -108,7 +108,7 @@ std::string command_help(const CommandSpec& c) {
                            "                       with --fit segregation (layers): only the layer drifts at t >= SECONDS (a column's late state)\n";
   if (has("--collective"))
     os << "  --collective         also fit the laws with a collective-diffusion (gradient) term in the layer drift\n"
-          "                       (diffusion.kappa_collective; docs/calibration.md §15: chosen by AICc on the columns, it predicts them worse)\n";
+          "                       (diffusion.kappa_collective; docs/calibration.md §15: chosen by AICc on the columns, it predicts them no better)\n";
   if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
   if (has("--quiet")) os << "  --quiet              no progress lines\n";
   if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";

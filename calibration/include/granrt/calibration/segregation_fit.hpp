@@ -103,8 +103,8 @@ struct SegregationFit {
 
 /// The 36 candidates (3 laws x length scale x {no, both-term, size-term} pressure weakening x
 /// inertial dependence), and with `collective` each also with the gradient term (72). The
-/// gradient term is opt-in: on the DEM columns AICc chooses it while the column it predicts
-/// is worse (docs/calibration.md §15).
+/// gradient term is opt-in: on the DEM columns AICc chooses it while the columns it predicts
+/// are no better (docs/calibration.md §15).
 std::vector<SegregationCandidate> all_segregation_candidates(bool collective = false);
 
 /// Fit the candidates; FitRejected if every one is rejected (reasons joined).
