@@ -326,9 +326,26 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
         }
         pooled[{j, sp}] = w > 0 ? std::max(sum / w, 0.0) : 0.0;
       }
+    // The column's segregation index at each interval's middle (the column term of the law,
+    // segregation_fit.hpp): the run's SI of timeseries.csv, which for laterally averaged layers
+    // is the SI of their mean profile.
+    std::vector<double> si_t, si_v;
+    if (run.series.has("si")) {
+      si_t = run.series.column("t");
+      si_v = run.series.column("si");
+    }
+    auto column_si_at = [&](double t) {
+      if (si_t.size() < 2 || t < si_t.front() - 1e-9 || t > si_t.back() + 1e-9) return std::nan("");
+      const size_t b = static_cast<size_t>(std::lower_bound(si_t.begin(), si_t.end(), t) - si_t.begin());
+      if (b == 0) return si_v.front();
+      if (b >= si_t.size()) return si_v.back();
+      const double f = (t - si_t[b - 1]) / (si_t[b] - si_t[b - 1]);
+      return si_v[b - 1] + f * (si_v[b] - si_v[b - 1]);
+    };
     for (size_t k = 1; k < L.n_out; ++k) {
       const double dt = L.interval[k];
       if (!(dt > 0) || L.t[k] < opt.segregation_from_s - 1e-9) continue;
+      const double si_mid = column_si_at(L.t[k] - 0.5 * dt);
       for (size_t j : s.core_layers) {
         const double nl_ = L.at("large/count", k - 1, j), ns = L.at("small/count", k - 1, j);
         if (nl_ < 2 || ns < 2) continue;
@@ -350,6 +367,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
         // of an uphill diffusivity, as large as the effect; docs/calibration.md §15).
         if (j > 0 && j + 1 < L.n_layers)
           a.dc_dz = (L.at("all/c", k - 1, j + 1) - L.at("all/c", k - 1, j - 1)) / (L.z[j + 1] - L.z[j - 1]);
+        a.column_si = si_mid;
         if (!(a.w_err > 0) || !(a.gammadot > 0)) continue;
         a.material = m;
         a.origin = run.dir + " layer " + std::to_string(j) + " output " + std::to_string(k);

@@ -18,7 +18,7 @@ using continuum::SegregationVelocity;
 std::string SegregationCandidate::label() const {
   return std::string(continuum::to_string(law)) + "/" + continuum::to_string(length) +
          (pressure_weakening ? (weaken_size_only ? "/pressure_size" : "/pressure") : "") +
-         (inertial_dependence ? "/inertial" : "") + (collective ? "/collective" : "");
+         (inertial_dependence ? "/inertial" : "") + (column_si ? "/column_si" : "") + (collective ? "/collective" : "");
 }
 
 static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
@@ -33,6 +33,7 @@ static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
   }
   if (c.pressure_weakening) n.push_back("C_p");
   if (c.inertial_dependence) n.push_back("n_I");
+  if (c.column_si) n.push_back("C_SI");
   if (c.collective) n.push_back("kappa_collective");  // last: the calibration file's diffusion section
   return n;
 }
@@ -70,23 +71,27 @@ static SegregationVelocity make_closure(const SegregationCandidate& c, const Eig
   s.C_p = c.pressure_weakening ? q[j++] : 1.0;
   s.inertial_dependence = c.inertial_dependence;
   s.n_I = c.inertial_dependence ? q[j++] : 0.0;
+  s.C_SI = c.column_si ? q[j++] : 0.0;
   return s;
 }
 
 SegregationVelocity SegregationCandidateFit::closure() const { return make_closure(candidate, fit.values); }
 double SegregationCandidateFit::kappa_collective() const { return kappa_collective_of(candidate, fit.values); }
 double SegregationCandidateFit::segregation_part(const SegregationSample& a) const {
-  return a.w_rel + gradient_drift(kappa_collective(), a);
+  const double column = candidate.column_si ? closure().column_drift(a.column_si, a.material) * (1.0 - a.c) : 0.0;
+  return a.w_rel + gradient_drift(kappa_collective(), a) - column;
 }
 
-std::vector<SegregationCandidate> all_segregation_candidates(bool with_collective) {
+std::vector<SegregationCandidate> all_segregation_candidates(bool with_collective, bool with_column_si) {
   std::vector<SegregationCandidate> out;
   for (auto law : {SegregationLaw::fan, SegregationLaw::duan, SegregationLaw::asymmetric})
     for (int pw = 0; pw < 3; ++pw)  // none, both terms, size term only
       for (auto len : {SegregationLength::d_small, SegregationLength::d_bar})
         for (bool inertial : {false, true})
-          for (bool collective : {false, true})
-            if (!collective || with_collective) out.push_back({law, len, pw > 0, inertial, pw == 2, collective});
+          for (bool column_si : {false, true})
+            for (bool collective : {false, true})
+              if ((!collective || with_collective) && (!column_si || with_column_si))
+                out.push_back({law, len, pw > 0, inertial, pw == 2, collective, column_si});
   return out;
 }
 
@@ -94,7 +99,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
                                const std::vector<SegregationCandidate>& candidates, const LeastSquaresOptions& opt) {
   const int n = static_cast<int>(samples.size());
   Eigen::VectorXd y(n), s(n);
-  bool any_size = false, any_dens = false, every_gradient = true;
+  bool any_size = false, any_dens = false, every_gradient = true, every_column_si = true;
   double p_min = 1e300, p_max = 0;
   for (int i = 0; i < n; ++i) {
     const auto& a = samples[static_cast<size_t>(i)];
@@ -105,6 +110,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
     p_min = std::min(p_min, a.p);
     p_max = std::max(p_max, a.p);
     every_gradient = every_gradient && std::isfinite(a.dc_dz);
+    every_column_si = every_column_si && std::isfinite(a.column_si);
   }
   SegregationFit out;
   std::string reasons;
@@ -124,13 +130,18 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
         throw FitRejected("fit '" + what +
                           "' rejected: the gradient term needs dc/dz at every sample (the layer samples carry it, the "
                           "per-cell drift does not)");
+      if (cand.column_si && !every_column_si)
+        throw FitRejected("fit '" + what +
+                          "' rejected: the column term needs the column's SI at every sample (the layer samples of a "
+                          "run with an 'si' column in timeseries.csv carry it, the per-cell drift does not)");
       auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
         const SegregationVelocity sv = make_closure(cand, q);
         const double kc = kappa_collective_of(cand, q);
         Eigen::VectorXd m(n);
         for (int i = 0; i < n; ++i) {
           const auto& a = samples[static_cast<size_t>(i)];
-          m[i] = sv.w_s(a.c, a.gammadot, a.p, a.material) * (1.0 - a.c) - gradient_drift(kc, a);
+          const double column = cand.column_si ? sv.column_drift(a.column_si, a.material) : 0.0;
+          m[i] = (sv.w_s(a.c, a.gammadot, a.p, a.material) + column) * (1.0 - a.c) - gradient_drift(kc, a);
         }
         return m;
       };
@@ -154,6 +165,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
           }
           if (cand.pressure_weakening) p0[j++] = cp;
           if (cand.inertial_dependence) p0[j++] = 0.0;
+          if (cand.column_si) p0[j++] = 0.0;
           if (cand.collective) p0[j++] = 0.0;
           starts.push_back(p0);
           if (cand.law != SegregationLaw::asymmetric) break;

@@ -6,20 +6,40 @@
 
 namespace granrt::diag {
 
+namespace {
+// Solid volumes and first moments of the two species; SI = 2 (z_large - z_small) / H.
+struct SpeciesMoments {
+  double vl = 0, vs = 0, zl = 0, zs = 0;
+  void add(double solid, double c, double z) {
+    const double large = solid * c, small = solid * (1.0 - c);
+    vl += large;
+    vs += small;
+    zl += large * z;
+    zs += small * z;
+  }
+  double index(double H) const {
+    if (vl <= 0 || vs <= 0) return 0.0;  // one species absent: no segregation to measure
+    return 2.0 * (zl / vl - zs / vs) / H;
+  }
+};
+}  // namespace
+
 double segregation_index(const Field& c, const Field* phi) {
   const Grid& g = c.grid;
-  double vl = 0, vs = 0, zl = 0, zs = 0;
+  SpeciesMoments m;
   for (int k = 0; k < g.nz; ++k)
-    for (int i = 0; i < g.nx; ++i) {
-      const double w = phi ? (*phi)(i, k) : 1.0;  // solid volume per cell (up to dx dz)
-      const double large = w * c(i, k), small = w * (1.0 - c(i, k));
-      vl += large;
-      vs += small;
-      zl += large * g.z(k);
-      zs += small * g.z(k);
-    }
-  if (vl <= 0 || vs <= 0) return 0.0;  // one species absent: no segregation to measure
-  return 2.0 * (zl / vl - zs / vs) / g.H;
+    for (int i = 0; i < g.nx; ++i) m.add(phi ? (*phi)(i, k) : 1.0, c(i, k), g.z(k));  // solid volume per cell (up to dx dz)
+  return m.index(g.H);
+}
+
+std::vector<double> column_segregation_index(const Field& c, const Field* phi) {
+  const Grid& g = c.grid;
+  std::vector<SpeciesMoments> m(static_cast<size_t>(g.nx));
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) m[static_cast<size_t>(i)].add(phi ? (*phi)(i, k) : 1.0, c(i, k), g.z(k));
+  std::vector<double> si(static_cast<size_t>(g.nx));
+  for (int i = 0; i < g.nx; ++i) si[static_cast<size_t>(i)] = m[static_cast<size_t>(i)].index(g.H);
+  return si;
 }
 
 double segregation_index(const std::vector<double>& z, const std::vector<double>& volume,

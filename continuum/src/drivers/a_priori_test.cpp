@@ -280,11 +280,25 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
         const diag::Field zeta = diag::sample_by_solid_height(zeta_c, phi0, 0.0, 1.0);
         // The law at the run's own local shear rate and normal stress (calibration/cell_drift_samples.hpp).
         const bool law_here = s0.fields.count("v") && s0.fields.count("szz");
+        const SegregationVelocity& law = model.calibration.segregation;
+        // The law's column term reads the column's SI: that of the state mapped on the continuum grid.
+        std::vector<double> column_drift;
+        if (law_here && law.has_column_term()) {
+          const diag::Field cm = mapped(s0);
+          diag::Field phi_m(cm.grid);
+          for (size_t q = 0; q < cm.v.size(); ++q) phi_m.v[q] = model.calibration.packing.phi(std::clamp(cm.v[q], 0.0, 1.0));
+          for (double si : diag::column_segregation_index(cm, &phi_m)) column_drift.push_back(law.column_drift(si, model.material));
+        }
         auto law_at = [&](int i, int k) {
           if (!law_here) return 0.0;
           const double gd = diag::shear_rate(s0.fields.at("v"), i, k);
           const double p = std::max(0.0, s0.fields.at("szz")(i, k));
-          return model.calibration.segregation.w_s(std::clamp(c0(i, k), 0.0, 1.0), gd, p, model.material);
+          double w = law.w_s(std::clamp(c0(i, k), 0.0, 1.0), gd, p, model.material);
+          if (!column_drift.empty()) {
+            const int nxc = static_cast<int>(column_drift.size());
+            w += column_drift[static_cast<size_t>(std::min(nxc - 1, static_cast<int>(rg.x(i) / rg.W * nxc)))];
+          }
+          return w;
         };
         if (law_here) iv.drift_law_defined = true;
         double sw = 0, swd = 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "granrt/diagnostics/segregation.hpp"
 #include "granrt/errors.hpp"
 
 namespace granrt::continuum::stability {
@@ -194,12 +195,23 @@ FrozenProfiles freeze_profiles(const ColumnModel& model, const ColumnProfile& pr
 
   const Material& m = model.material;
   const SegregationVelocity& seg = model.calibration.segregation;
+  // The column's SI, weighted by the base flow's solid fraction as the continuum weights it.
+  auto column_si = [&](const std::vector<double>& cells_c, const BaseFlowState& st) {
+    diag::Field cf(diag::Grid{1, nz, 1.0, H}), ph(cf.grid);
+    cf.v = cells_c;
+    ph.v = st.phi;
+    return diag::segregation_index(cf, &ph);
+  };
+  const bool column_term = model.switches.segregation && seg.has_column_term();
+  f.si = column_si(cb, s0);
+  const double ws_column = column_term ? seg.column_drift(f.si, m) : 0.0;
+  if (column_term) f.dws_dsi = seg.dcolumn_drift_dsi(f.si, m);
   const Diffusivity& dif = model.calibration.diffusivity;
   const double gd_scale = std::max(f.gammadot.maxCoeff(), 1e-30), p_scale = std::max(f.p.maxCoeff(), 1e-30);
   for (Eigen::Index j = 0; j < n; ++j) {
     const double c = f.c(j), gd = f.gammadot(j), p = f.p(j);
     if (model.switches.segregation) {
-      f.ws(j) = seg.w_s(c, gd, p, m);
+      f.ws(j) = seg.w_s(c, gd, p, m) + ws_column;
       f.dws_dc(j) = seg.dws_dc(c, gd, p, m);
       const double hg = 1e-3 * gd_scale, hp = 1e-4 * p_scale;
       f.dws_dgd(j) = (seg.w_s(c, gd + hg, p, m) - seg.w_s(c, gd - hg, p, m)) / (2 * hg);
@@ -222,6 +234,7 @@ FrozenProfiles freeze_profiles(const ColumnModel& model, const ColumnProfile& pr
   if (!need_response) return f;
   // Finite-difference Jacobian of the discrete base flow with respect to each cell.
   Eigen::MatrixXd Jg(nz + 1, nz), Jp(nz + 1, nz);
+  Eigen::RowVectorXd Jsi = Eigen::RowVectorXd::Zero(nz);
   BaseFlowState s1;
   std::vector<double> cp = cb;
   for (int k = 0; k < nz; ++k) {
@@ -235,11 +248,17 @@ FrozenProfiles freeze_profiles(const ColumnModel& model, const ColumnProfile& pr
       Jg(q, k) = (s1.gammadot_face[qq] - s0.gammadot_face[qq]) / dc;
       Jp(q, k) = (s1.p_face[qq] - s0.p_face[qq]) / dc;
     }
+    if (column_term) {
+      cp[kk] = cb[kk] + dc;
+      Jsi(k) = (column_si(cp, s1) - f.si) / dc;
+      cp[kk] = cb[kk];
+    }
   }
   const Eigen::MatrixXd to_cells = f.grid.interpolation(zc);  // nz x n
   const Eigen::MatrixXd from_faces = cubic_matrix(zf, z);      // n x (nz + 1)
   f.G = from_faces * (Jg * to_cells);
   f.P = from_faces * (Jp * to_cells);
+  if (column_term) f.S = Jsi * to_cells;
   return f;
 }
 

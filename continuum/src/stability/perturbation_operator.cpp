@@ -23,6 +23,8 @@ PerturbationOperator::PerturbationOperator(const FrozenProfiles& b) : base_(b) {
   Eigen::MatrixXd Q = Eigen::MatrixXd(qc.asDiagonal()) - b.Dz.asDiagonal() * D1;
   if (qg.cwiseAbs().maxCoeff() > 0) Q += qg.asDiagonal() * b.G;
   if (qp.cwiseAbs().maxCoeff() > 0) Q += qp.asDiagonal() * b.P;
+  // The column term of w_s reads the column's SI: a rank-one, non-local part of the flux.
+  if (b.dws_dsi != 0.0 && b.S.size() == n) Q += (cc * b.dws_dsi).matrix() * b.S;
   A0_ = -D1 * Q;
   D1eta_D1_ = D1 * b.eta.asDiagonal() * D1;
 

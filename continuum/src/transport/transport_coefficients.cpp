@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "granrt/case.hpp"
+#include "granrt/diagnostics/segregation.hpp"
 
 namespace granrt::continuum {
 
@@ -68,12 +69,25 @@ void ClosureCoefficients::operator()(const std::vector<double>& c, double, Trans
   const bool c_dependent_ws = sw_.segregation && (seg_.law != SegregationLaw::fan || seg_.inertial_dependence);
   if (c_dependent_ws) out.ws_rate.assign(out.ws.size(), 0.0);
   else out.ws_rate.clear();
+  // The column term of w_s: SI of each column, solid-volume weighted like the run's SI
+  // (closures/segregation_velocity.hpp; docs/calibration.md §16).
+  std::vector<double> column_shift;
+  if (sw_.segregation && seg_.has_column_term()) {
+    diag::Field c_field(g_), phi(g_);
+    c_field.v = c;
+    phi.v = state_.phi;
+    const std::vector<double> si = diag::column_segregation_index(c_field, &phi);
+    column_shift.resize(si.size());
+    for (size_t i = 0; i < si.size(); ++i) column_shift[i] = seg_.column_drift(si[i], m_);
+  }
   // z-faces (interior only; the walls carry no flux).
   for (int k = 1; k < nz; ++k)
     for (int i = 0; i < nx; ++i) {
       const size_t f = i + static_cast<size_t>(nx) * k;
       const double cf = 0.5 * (c[g_.index(i, k - 1)] + c[g_.index(i, k)]);
-      if (sw_.segregation) out.ws[f] = seg_.w_s(cf, state_.gammadot_face[f], state_.p_face[f], m_);
+      if (sw_.segregation)
+        out.ws[f] = seg_.w_s(cf, state_.gammadot_face[f], state_.p_face[f], m_) +
+                    (column_shift.empty() ? 0.0 : column_shift[static_cast<size_t>(i)]);
       if (c_dependent_ws)
         out.ws_rate[f] =
             std::fabs(out.ws[f]) + 0.25 * std::fabs(seg_.dws_dc(cf, state_.gammadot_face[f], state_.p_face[f], m_));

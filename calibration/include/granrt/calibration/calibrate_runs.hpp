@@ -69,6 +69,7 @@ struct CalibrationOptions {
   /// Also the segregation laws with a collective-diffusion (gradient) term in the layer drift
   /// (all_segregation_candidates(true); the fitted kappa_collective goes to the diffusion section).
   bool collective_candidates = false;
+  bool column_si_candidates = false;  ///< also the laws with the column term (segregation_fit.hpp)
 };
 
 /// Parse the --fit list ("segregation,diffusion"): InputError naming an unknown closure.

@@ -28,6 +28,10 @@
 //     dc/dz: their drift is a Lagrangian displacement, which holds no Fickian part, so the
 //     gradient term is a diffusivity beyond the self-diffusivity, not the self-diffusion
 //     counted twice. The fitted kappa_collective is written as diffusion.kappa_collective.
+//   + column term ("/column_si"): the drift falls as the whole column separates,
+//          w_s -> w_s + C_SI sqrt(g d_small) ln(1 - SI_col)
+//     (closures/segregation_velocity.hpp; docs/calibration.md §16), SI_col the run's SI over
+//     the sample's interval (the layer samples carry it; the per-cell drift does not).
 //
 // Every candidate (law x weakening x length scale) is fitted by weighted least squares
 // and ranked by AICc = n ln(chi2/n) + 2k + 2k(k+1)/(n-k-1). The chosen law: among the
@@ -61,6 +65,8 @@ struct SegregationSample {
   double w_err = 0;     ///< standard error of w_rel, m/s
   /// dc/dz at the sample (1/m); NaN where the sample carries none (the per-cell drift)
   double dc_dz = std::numeric_limits<double>::quiet_NaN();
+  /// The column's segregation index over the sample's interval; NaN where the sample carries none
+  double column_si = std::numeric_limits<double>::quiet_NaN();
   continuum::Material material;  ///< R_d, R_rho, d, rho_s, g of the run
   std::string origin;
 };
@@ -72,7 +78,8 @@ struct SegregationCandidate {
   bool inertial_dependence = false;
   bool weaken_size_only = false;  ///< with pressure_weakening: the size term alone ("/pressure_size")
   bool collective = false;        ///< a gradient (collective-diffusion) term in the drift ("/collective")
-  std::string label() const;  ///< e.g. "duan/d_bar/pressure", "asymmetric/d_small/pressure/inertial/collective"
+  bool column_si = false;         ///< the column term C_SI sqrt(g d_small) ln(1 - SI_col) ("/column_si")
+  std::string label() const;  ///< e.g. "duan/d_bar/pressure", "asymmetric/d_small/pressure/inertial/column_si"
 };
 
 struct SegregationCandidateFit {
@@ -102,10 +109,11 @@ struct SegregationFit {
 };
 
 /// The 36 candidates (3 laws x length scale x {no, both-term, size-term} pressure weakening x
-/// inertial dependence), and with `collective` each also with the gradient term (72). The
-/// gradient term is opt-in: on the DEM columns AICc chooses it while the columns it predicts
-/// are no better (docs/calibration.md §15).
-std::vector<SegregationCandidate> all_segregation_candidates(bool collective = false);
+/// inertial dependence); with `collective` each also with the gradient term, with `column_si`
+/// each also with the column term (x2 each). Both are opt-in: the gradient term because on the
+/// DEM columns AICc chooses it while the columns it predicts are no better (docs/calibration.md
+/// §15), the column term because it needs the column's SI at every sample (§16).
+std::vector<SegregationCandidate> all_segregation_candidates(bool collective = false, bool column_si = false);
 
 /// Fit the candidates; FitRejected if every one is rejected (reasons joined).
 SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,

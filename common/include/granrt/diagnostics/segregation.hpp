@@ -11,6 +11,11 @@ namespace granrt::diag {
 /// (solid fraction, same grid) weights the solid volume per cell; nullptr = uniform.
 double segregation_index(const Field& c, const Field* phi = nullptr);
 
+/// SI of each column i of the field (nx values), the same index over that column alone: the
+/// column closure of the segregation velocity (closures/segregation_velocity.hpp) and a
+/// diagnostic of bands. A column holding one species only has SI 0.
+std::vector<double> column_segregation_index(const Field& c, const Field* phi = nullptr);
+
 /// SI from particles: heights z (m, from the bed), solid volumes, species flags.
 double segregation_index(const std::vector<double>& z, const std::vector<double>& volume,
                          const std::vector<bool>& is_large, double H);

@@ -11,6 +11,7 @@
 //   eta0                        factor * regularised secant viscosity (cell centres, cubic),
 //                               or the constant viscosity_value                             Pa s
 //   w_s0, dw_s/dc|_{gd,p}       SegregationVelocity::w_s, ::dws_dc                          m/s
+//                               (+ the column term column_drift(SI0) when C_SI != 0)
 //   dw_s/dgammadot, dw_s/dp     central differences of SegregationVelocity::w_s (exact to
 //                               round-off for the linear-in-gammadot laws)
 //   D_z0, D_x0, dD_z/dc, dD_z/dgammadot   Diffusivity (or the constant diffusivity_value)   m^2/s
@@ -18,6 +19,8 @@
 // the local column, so a concentration perturbation changes the shear rate and the overburden:
 // p' = g cos(theta) int_z^H rho_c c' dz' is non-local):
 //   gammadot' = G c',   p' = P c'     (nodes x nodes matrices)
+//   SI_col' = S c'                    (1 x nodes: the column's segregation index, which the
+//                                      column term of w_s reads, is an integral over the column)
 // obtained from the base-flow code itself: a one-sided finite-difference Jacobian of
 // ColumnBaseFlow::compute with respect to each cell (relative accuracy ~1e-7), sandwiched
 // between the interpolation node -> cell centre (barycentric) and face -> node (cubic).
@@ -56,6 +59,9 @@ struct FrozenProfiles {
   Eigen::VectorXd ws, dws_dc, dws_dgd, dws_dp, Dz, dDz_dc, dDz_dgd, Dx;
   Eigen::MatrixXd G;    ///< gammadot' = G c'   (1/s per unit c)
   Eigen::MatrixXd P;    ///< p' = P c'          (Pa per unit c)
+  double si = 0;        ///< the column's segregation index SI0 (solid-volume weighted)
+  double dws_dsi = 0;   ///< d w_s / d SI_col of the column term (m/s; 0 without it)
+  Eigen::RowVectorXd S; ///< SI_col' = S c' (per unit c; empty without the column term)
   double g_z = 0;       ///< -g cos(theta), m/s^2
   WallBc bottom = WallBc::no_slip, top = WallBc::free_slip;
   bool segregation = false, diffusion = false;
