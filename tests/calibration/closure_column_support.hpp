@@ -97,12 +97,19 @@ struct ClosureResult {
   ColumnRun central;
 };
 
+// The calibration under test: calibration/columns_si.toml, the segregation law with the column
+// term fitted to the three 20 d columns started mixed (R_rho = 1, 1.5, 2; docs/calibration.md §16),
+// so R_rho = 1.25 is a prediction. GRANRT_CLOSURE_CALIBRATION=FILE evaluates another one (e.g.
+// calibration/study.toml, whose numbers docs/results.md §2 keeps).
+inline std::string closure_calibration() {
+  const char* other = std::getenv("GRANRT_CLOSURE_CALIBRATION");
+  return other ? std::string(other) : (kSource / "calibration/columns_si.toml").string();
+}
+
 ClosureResult closure(const std::string& name, const std::string& case_file) {
   const fs::path ref = kSource / "cases/closure/reference" / name;
   const Table si = read_csv(ref / "si.csv"), prof = read_csv(ref / "profile.csv");
-  // The study calibration; GRANRT_CLOSURE_CALIBRATION=FILE evaluates another one (a candidate).
-  const char* other = std::getenv("GRANRT_CLOSURE_CALIBRATION");
-  const std::string cal = other ? std::string(other) : (kSource / "calibration/study.toml").string();
+  const std::string cal = closure_calibration();
   const granrt::Case c = granrt::load_case((kSource / case_file).string(), {"continuum.calibration=" + cal});
   std::printf("[closure %s] calibration %s\n", name.c_str(), cal.c_str());
   std::vector<double> t, si_d;
@@ -197,8 +204,7 @@ struct RestartResult {
 
 [[maybe_unused]] RestartResult closure_from_dem_state(const std::string& column, const std::string& case_file, double t0) {
   const fs::path ref = kSource / "cases/closure/reference" / column;
-  const char* other = std::getenv("GRANRT_CLOSURE_CALIBRATION");
-  const std::string cal = other ? std::string(other) : (kSource / "calibration/study.toml").string();
+  const std::string cal = closure_calibration();
   const granrt::Case c = granrt::load_case((kSource / case_file).string(), {"continuum.calibration=" + cal});
   // DEM layers at t0: concentration and solid fraction per d-thick layer (overlap volumes).
   granrt::H5File h5((ref / "run/data.h5").string(), granrt::H5File::Mode::Read);
@@ -271,3 +277,10 @@ inline void check_well_defined(const ClosureResult& r) {
   }
 }
 
+// The closure criteria (cases/closure/README.md): SI_dem inside the continuum's calibration band,
+// t_1/2 within 25 %, core c(z) rms <= 0.1.
+inline void expect_criteria(const ClosureResult& r) {
+  EXPECT_LE(r.max_excess, 0.0) << "SI_dem outside the calibration band";
+  EXPECT_LE(std::fabs(r.t_half_cont / r.t_half_dem - 1.0), 0.25) << "t_1/2 continuum/DEM = " << r.t_half_cont / r.t_half_dem;
+  EXPECT_LE(r.profile_rms, 0.1) << "core profile rms difference";
+}
