@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <set>
 
 #include "granrt/calibration/segregation_fit.hpp"
 
@@ -297,4 +299,113 @@ TEST(SegregationFit, GradientTermNeedsTheGradientAtEverySample) {
       EXPECT_NE(cf.rejected.find("needs dc/dz at every sample"), std::string::npos) << cf.rejected;
     }
   EXPECT_FALSE(f.chosen().candidate.collective);
+}
+
+// The column term ("/column_si", closures/segregation_velocity.hpp; docs/calibration.md §16): the
+// drift falls as the whole column separates, w_s -> w_s + C_SI sqrt(g d_small) ln(1 - SI_col).
+// Samples with the column's SI spread over 0.1..0.9, drawn independently of c and gammadot (as
+// samples of many intervals of several columns give): C_SI and the law are recovered and the
+// "/column_si" candidate is chosen; without the term in the truth AICc keeps the plain law.
+namespace {
+std::vector<SegregationSample> with_column_si(const SegregationVelocity& truth, double C_SI, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto out = samples(truth, rng, 0.05);
+  SegregationVelocity column;
+  column.C_SI = C_SI;
+  for (auto& a : out) {
+    a.column_si = 0.1 + 0.8 * U(rng);
+    a.w_rel += column.column_drift(a.column_si, a.material) * (1.0 - a.c);  // w_l - w_mix = w_s (1 - c)
+  }
+  return out;
+}
+}  // namespace
+
+TEST(SegregationFit, ColumnTermCoefficientIsRecovered) {
+  std::mt19937_64 rng(29);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  const double C_SI = 0.01;
+  const auto s = with_column_si(t, C_SI, rng);
+  const SegregationFit f = fit_segregation(s, all_segregation_candidates(false, true));
+  const auto& ch = f.chosen();
+  EXPECT_TRUE(ch.candidate.column_si) << ch.candidate.label();
+  EXPECT_FALSE(ch.candidate.collective) << ch.candidate.label();
+  EXPECT_NE(ch.candidate.label().find("/column_si"), std::string::npos) << ch.candidate.label();
+  const double v = ch.fit.value("C_SI"), se = ch.fit.std_error("C_SI");
+  std::printf("[column term] chosen %s: C_SI = %.5f +- %.5f (truth %.3f)\n", ch.candidate.label().c_str(), v, se, C_SI);
+  EXPECT_LT(std::abs(v - C_SI), 4 * se) << v << " +- " << se;
+  EXPECT_LT(se, 0.2 * C_SI);  // determined, not merely allowed
+  EXPECT_DOUBLE_EQ(ch.closure().C_SI, v);  // the fitted closure carries it
+  if (ch.candidate.label() == "fan/d_small/column_si") expect_recovered(ch.fit, t);
+  // The fitted column part removed, what is left is w_s (1 - c) of the truth's local law.
+  for (size_t i = 0; i < s.size(); i += 37) {
+    const auto& a = s[i];
+    EXPECT_NEAR(ch.segregation_part(a), t.w_s(a.c, a.gammadot, a.p, a.material) * (1 - a.c), 5 * a.w_err) << i;
+  }
+  // Without the column term the same data are fitted far worse.
+  for (const auto& cf : f.candidates)
+    if (cf.ok && cf.candidate.label() == "fan/d_small") {
+      EXPECT_GT(cf.fit.aicc(), ch.fit.aicc() + 10);
+    }
+}
+
+TEST(SegregationFit, NoColumnTermInTheTruthKeepsThePlainLaw) {
+  std::mt19937_64 rng(31);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  const SegregationFit f = fit_segregation(with_column_si(t, 0.0, rng), all_segregation_candidates(false, true));
+  EXPECT_FALSE(f.chosen().candidate.column_si) << f.chosen().candidate.label();
+  bool seen = false;
+  for (const auto& cf : f.candidates)
+    if (cf.ok && cf.candidate.label() == "fan/d_small/column_si") {
+      seen = true;
+      EXPECT_LT(std::abs(cf.fit.value("C_SI")), 4 * cf.fit.std_error("C_SI"));
+    }
+  EXPECT_TRUE(seen);
+}
+
+TEST(SegregationFit, ColumnTermNeedsTheColumnSiAtEverySample) {
+  std::mt19937_64 rng(37);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  auto s = with_column_si(t, 0.01, rng);
+  s.front().column_si = std::numeric_limits<double>::quiet_NaN();  // a per-cell drift sample
+  const SegregationFit f = fit_segregation(s, all_segregation_candidates(false, true));
+  EXPECT_EQ(f.candidates.size(), 72u);
+  int rejected = 0;
+  for (const auto& cf : f.candidates)
+    if (cf.candidate.column_si) {
+      ++rejected;
+      EXPECT_FALSE(cf.ok) << cf.candidate.label();
+      EXPECT_NE(cf.rejected.find("column's SI"), std::string::npos) << cf.rejected;
+      EXPECT_NE(cf.rejected.find(cf.candidate.label()), std::string::npos) << cf.rejected;
+    }
+  EXPECT_EQ(rejected, 36);
+  EXPECT_FALSE(f.chosen().candidate.column_si);
+}
+
+// The candidate lists: the column term doubles them, alone or with the gradient term; every label
+// is distinct and names the terms it holds, and the column term's parameter is C_SI.
+TEST(SegregationFit, ColumnTermDoublesTheCandidates) {
+  EXPECT_EQ(all_segregation_candidates(false, false).size(), 36u);
+  EXPECT_EQ(all_segregation_candidates(true, false).size(), 72u);
+  EXPECT_EQ(all_segregation_candidates(false, true).size(), 72u);
+  const auto all = all_segregation_candidates(true, true);
+  EXPECT_EQ(all.size(), 144u);
+  std::set<std::string> labels;
+  int column = 0, both = 0;
+  for (const auto& c : all) {
+    labels.insert(c.label());
+    EXPECT_EQ(c.column_si, c.label().find("/column_si") != std::string::npos) << c.label();
+    EXPECT_EQ(c.collective, c.label().find("/collective") != std::string::npos) << c.label();
+    column += c.column_si;
+    both += c.column_si && c.collective;
+  }
+  EXPECT_EQ(labels.size(), 144u);
+  EXPECT_EQ(column, 72);
+  EXPECT_EQ(both, 36);
+  for (const auto& c : all_segregation_candidates(false, false)) EXPECT_FALSE(c.column_si) << c.label();
 }

@@ -618,3 +618,34 @@ TEST_F(Cli, CalibrateFitAndBaseOptionsAreChecked) {
   expect_bad_input(granrt({"calibrate", "--suite", "s.toml", "--out", "x.toml", "--until", "10"}), {"--until", "--suite"});
   EXPECT_FALSE(fs::exists(tmp / "x.toml"));
 }
+
+// --column-si (the column term of the layer segregation fit): the per-cell drift carries no column
+// SI and the suite and a --fit list without segregation fit no layer law, so each combination is
+// refused before any run is read (exit 2, one line naming --column-si); its "/column_si" labels are
+// known to --law, in the order the candidates name them.
+TEST_F(Cli, CalibrateColumnSiNeedsTheLayerSegregationFit) {
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--cells", "--column-si"}), {"--column-si", "--cells"});
+  expect_bad_input(granrt({"calibrate", "--suite", "s.toml", "--out", "x.toml", "--column-si"}), {"--column-si"});
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--fit", "diffusion", "--base", "default", "--column-si"}),
+                   {"--column-si", "segregation among --fit"});
+  // Accepted options: the refusal is then the missing run directory, not the option or the label.
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--column-si"},
+                                                std::vector<std::string>{"--column-si", "--collective"},
+                                                std::vector<std::string>{"--fit", "segregation", "--base", "default", "--column-si"},
+                                                std::vector<std::string>{"--law", "fan/d_small/column_si"},
+                                                std::vector<std::string>{"--law", "duan/d_bar/column_si/collective"}}) {
+    std::vector<std::string> args = {"calibrate", "runA", "--out", "x.toml"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = granrt(args);
+    expect_bad_input(r, {"runA", "does not exist"});
+    EXPECT_FALSE(contains(r.err, "--column-si")) << r.err;
+    EXPECT_FALSE(contains(r.err, "--law")) << r.err;
+  }
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--law", "fan/d_small/collective/column_si"}),
+                   {"--law", "fan/d_small/collective/column_si", "fan/d_small/column_si/collective"});
+  const Result help = granrt({"calibrate", "--help"});
+  EXPECT_EQ(help.status, 0) << help.err;
+  EXPECT_TRUE(contains(help.out, "--column-si")) << help.out;
+  EXPECT_TRUE(contains(help.out, "segregation.C_SI")) << help.out;
+  EXPECT_FALSE(fs::exists(tmp / "x.toml"));
+}

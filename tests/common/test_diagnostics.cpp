@@ -168,6 +168,76 @@ TEST(SegregationIndex, GridAndParticlesAgreeOnTheSameColumn) {
   EXPECT_NEAR(segregation_index(c), segregation_index(z, vol, large, g.H), 1e-12);
 }
 
+// Per-column SI (the column term of the segregation velocity reads it): each column alone, with
+// the same definition as segregation_index. Grid nz = 4, z_k = (k + 1/2) H/4. By hand:
+//   column 0: c = 1/2 everywhere                 -> z_l = z_s           -> SI = 0
+//   column 1: c = (0, 0, 1, 1) (large on top)    -> z_l = 3H/4, z_s = H/4 -> SI = 2 (H/2) / H = 1
+//   column 2: c = (1, 1, 0, 0) (reversed)        -> SI = -1
+//   column 3: c = (0, 1/2, 1/2, 1)               -> z_l = (3/16 + 5/16 + 7/8) H / 2 = 11H/16,
+//                                                   z_s = (1/8 + 3/16 + 5/16) H / 2 = 5H/16  -> SI = 3/4
+TEST(SegregationIndex, ColumnIndexIsTheIndexOfEachColumnAlone) {
+  const Grid g = make_grid(4, 4, 0.8, 0.2);
+  const double prof[4][4] = {{0.5, 0.5, 0.5, 0.5}, {0, 0, 1, 1}, {1, 1, 0, 0}, {0, 0.5, 0.5, 1}};
+  Field c(g), phi(g);
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      c(i, k) = prof[i][k];
+      phi(i, k) = 0.5 + 0.03 * k + 0.02 * i;  // varies along z and across the columns
+    }
+  const std::vector<double> si = column_segregation_index(c);
+  ASSERT_EQ(si.size(), 4u);
+  EXPECT_NEAR(si[0], 0.0, 1e-12);
+  EXPECT_NEAR(si[1], 1.0, 1e-12);
+  EXPECT_NEAR(si[2], -1.0, 1e-12);
+  EXPECT_NEAR(si[2], -si[1], 1e-12);
+  EXPECT_NEAR(si[3], 0.75, 1e-12);
+  // The same as segregation_index of a one-column field holding that column (with and without phi).
+  const std::vector<double> si_phi = column_segregation_index(c, &phi);
+  ASSERT_EQ(si_phi.size(), 4u);
+  for (int i = 0; i < g.nx; ++i) {
+    const Grid g1 = make_grid(1, g.nz, g.dx(), g.H);
+    Field c1(g1), phi1(g1);
+    for (int k = 0; k < g.nz; ++k) {
+      c1(0, k) = c(i, k);
+      phi1(0, k) = phi(i, k);
+    }
+    EXPECT_NEAR(si[static_cast<size_t>(i)], segregation_index(c1), 1e-12) << "column " << i;
+    EXPECT_NEAR(si_phi[static_cast<size_t>(i)], segregation_index(c1, &phi1), 1e-12) << "column " << i;
+  }
+  // Solid weighting of column 1 by hand: large at k = 2, 3, small at k = 0, 1, weights phi(1, k).
+  {
+    const double w[4] = {phi(1, 0), phi(1, 1), phi(1, 2), phi(1, 3)};
+    const double zl = (w[2] * g.z(2) + w[3] * g.z(3)) / (w[2] + w[3]), zs = (w[0] * g.z(0) + w[1] * g.z(1)) / (w[0] + w[1]);
+    EXPECT_NEAR(si_phi[1], 2.0 * (zl - zs) / g.H, 1e-12);
+  }
+  // Mixed stays 0 whatever the weights; a column of one species only is 0 by convention.
+  EXPECT_NEAR(si_phi[0], 0.0, 1e-12);
+  Field one(g, 0.5);
+  for (int k = 0; k < g.nz; ++k) one(2, k) = 1.0;
+  EXPECT_EQ(column_segregation_index(one)[2], 0.0);
+}
+
+// Every column the same profile (and the same phi(z)): each column's SI is the global SI.
+TEST(SegregationIndex, EqualColumnsEachHaveTheGlobalIndex) {
+  const Grid g = make_grid(5, 12, 1.0, 0.3);
+  Field c(g), phi(g);
+  for (int k = 0; k < g.nz; ++k)
+    for (int i = 0; i < g.nx; ++i) {
+      c(i, k) = 0.5 + 0.4 * std::tanh((g.z(k) - 0.4 * g.H) / (0.1 * g.H));
+      phi(i, k) = 0.62 - 0.01 * k;
+    }
+  const double global = segregation_index(c), global_phi = segregation_index(c, &phi);
+  EXPECT_GT(global, 0.3);  // a non-trivial, partly segregated profile
+  EXPECT_NE(global, global_phi);
+  const auto si = column_segregation_index(c), si_phi = column_segregation_index(c, &phi);
+  ASSERT_EQ(si.size(), 5u);
+  ASSERT_EQ(si_phi.size(), 5u);
+  for (size_t i = 0; i < si.size(); ++i) {
+    EXPECT_NEAR(si[i], global, 1e-12) << i;
+    EXPECT_NEAR(si_phi[i], global_phi, 1e-12) << i;
+  }
+}
+
 // ---- depth average and lateral rms ----------------------------------------------
 
 TEST(DepthAverage, PlainAndSolidWeighted) {

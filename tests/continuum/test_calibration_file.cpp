@@ -142,3 +142,31 @@ TEST(CalibrationFile, CollectiveDiffusivityIsOptionalAndKeepsDzPositive) {
   EXPECT_NE(err.find("diffusion.kappa_collective"), std::string::npos) << err;
   EXPECT_NE(err.find("negative at c = 1/2"), std::string::npos) << err;
 }
+
+// segregation.C_SI (the column term of w_s, closures/segregation_velocity.hpp) is optional:
+// absent = 0 (every file written before it existed, default.toml among them: no column term),
+// a value in [-1, 1] loads into the closure, and one outside is refused naming the entry.
+TEST(CalibrationFile, ColumnTermCoefficientIsOptionalAndRangeChecked) {
+  const CalibrationFile def = load_calibration("default");
+  EXPECT_EQ(def.segregation.C_SI, 0.0);
+  EXPECT_FALSE(def.segregation.has_column_term());
+  EXPECT_EQ(parse_calibration_text(default_text(), "edited.toml").segregation.C_SI, 0.0);
+  auto with = [](double v) {
+    std::ostringstream s;
+    s << default_text() << "\n[segregation.C_SI]\nvalue = " << v
+      << "\nstderr = 0.001\nunits = \"-\"\nsource = \"test\"\nprovenance = \"test\"\n";
+    return s.str();
+  };
+  const CalibrationFile cal = parse_calibration_text(with(0.007), "edited.toml");
+  EXPECT_DOUBLE_EQ(cal.segregation.C_SI, 0.007);
+  EXPECT_TRUE(cal.segregation.has_column_term());
+  EXPECT_DOUBLE_EQ(cal.segregation.C_size, def.segregation.C_size);  // the rest of the law untouched
+  EXPECT_DOUBLE_EQ(parse_calibration_text(with(-1.0), "edited.toml").segregation.C_SI, -1.0);  // inclusive ends
+  EXPECT_DOUBLE_EQ(parse_calibration_text(with(1.0), "edited.toml").segregation.C_SI, 1.0);
+  for (double bad : {1.5, -1.5}) {
+    const std::string err = error_of(with(bad));
+    EXPECT_NE(err.find("segregation.C_SI"), std::string::npos) << bad << ": " << err;
+    EXPECT_NE(err.find("out of range"), std::string::npos) << err;
+    EXPECT_NE(err.find("edited.toml"), std::string::npos) << err;
+  }
+}

@@ -222,3 +222,49 @@ TEST(Diffusivity, CollectivePartWeighsCTimesOneMinusC) {
     EXPECT_NEAR(D.dDz_dc(c, 8.0, m), fd, 1e-7 * std::fabs(fd) + 1e-16) << c;
   }
 }
+
+// The column term of w_s (closures/segregation_velocity.hpp; docs/calibration.md §16):
+//   column_drift(SI) = C_SI sqrt(g d_small) ln(1 - max(SI, 0)),  1 - SI clamped to >= 1e-3.
+// Zero without the term and for a mixed or reversed column; the formula itself at SI = 1/2 (from
+// the Material's g and d_small, not from the code's constants); finite and flat past the clamp;
+// its derivative against a central difference; and it is additive: the local law w_s is unchanged.
+TEST(SegregationVelocity, ColumnTermIsCsiSqrtGdLogOneMinusSi) {
+  Material m;
+  m.d_small = 4e-3;  // not the default: the term must read the Material
+  m.gravity = 9.7;
+  SegregationVelocity off, s;
+  s.C_SI = 0.01;
+  EXPECT_FALSE(off.has_column_term());
+  EXPECT_TRUE(s.has_column_term());
+  // C_SI = 0: no term at any SI, and no derivative.
+  for (double si : {-0.5, 0.0, 0.3, 0.9, 1.0}) {
+    EXPECT_EQ(off.column_drift(si, m), 0.0) << si;
+    EXPECT_EQ(off.dcolumn_drift_dsi(si, m), 0.0) << si;
+  }
+  // SI <= 0 (mixed, or reversed: max(SI, 0) = 0): ln 1 = 0.
+  for (double si : {-1.0, -0.4, 0.0}) EXPECT_EQ(s.column_drift(si, m), 0.0) << si;
+  // The formula at SI = 1/2: C_SI sqrt(g d_small) ln(1/2) < 0 (C_SI > 0 slows a separated column).
+  const double v = std::sqrt(9.7 * 4e-3);
+  EXPECT_NEAR(s.column_drift(0.5, m), 0.01 * v * std::log(0.5), 1e-15);
+  EXPECT_LT(s.column_drift(0.5, m), 0.0);
+  // Clamp: 1 - SI >= 1e-3, so every SI >= 1 - 1e-3 gives C_SI sqrt(g d) ln(1e-3), finite.
+  const double clamped = 0.01 * v * std::log(1e-3);
+  for (double si : {1.0 - 1e-3, 1.0 - 1e-4, 1.0, 1.5}) {
+    EXPECT_TRUE(std::isfinite(s.column_drift(si, m))) << si;
+    EXPECT_NEAR(s.column_drift(si, m), clamped, 1e-15) << si;
+  }
+  // The derivative against a central difference (relative truncation h^2 / (3 (1 - SI)^2) < 1e-9 here).
+  for (double si : {0.3, 0.8}) {
+    const double h = 1e-5, fd = (s.column_drift(si + h, m) - s.column_drift(si - h, m)) / (2 * h);
+    EXPECT_NEAR(s.dcolumn_drift_dsi(si, m), fd, 1e-6 * std::fabs(fd)) << si;
+    EXPECT_NEAR(s.dcolumn_drift_dsi(si, m), -0.01 * v / (1.0 - si), 1e-15) << si;  // d/dSI ln(1 - SI) = -1/(1 - SI)
+  }
+  // Flat where clamped or where max(SI, 0) = 0.
+  EXPECT_EQ(s.dcolumn_drift_dsi(1.0, m), 0.0);
+  EXPECT_EQ(s.dcolumn_drift_dsi(-0.2, m), 0.0);
+  // Additive and non-local: the local law w_s(c, gammadot, p) does not contain it.
+  for (double c : {0.1, 0.5, 0.9}) {
+    EXPECT_EQ(s.w_s(c, 5.0, 200.0, m), off.w_s(c, 5.0, 200.0, m)) << c;
+    EXPECT_EQ(s.dws_dc(c, 5.0, 200.0, m), off.dws_dc(c, 5.0, 200.0, m)) << c;
+  }
+}

@@ -3,6 +3,8 @@
 //  - resolution convergence of sigma_max with n_cheb on a segregated (unstable) base state;
 //  - the base column conserves the large-grain volume (it is the continuum's FV scheme);
 //  - the onset integral is exact for constant and linear sigma_max(t);
+//  - the column term of w_s (C_SI != 0): frozen profiles, the SI response S, and the rank-one part
+//    of the linearised flux against the continuum's FV right-hand side;
 //  - bad input: wavelength range, theta outside the steady-flow range -> InputError;
 //  - `granrt stability` writes the run-directory contract.
 #include <gtest/gtest.h>
@@ -12,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 
@@ -20,6 +23,7 @@
 #include "granrt/continuum/closures/calibration_file.hpp"
 #include "granrt/continuum/stability/base_state.hpp"
 #include "granrt/continuum/transport/transport_operator.hpp"
+#include "granrt/diagnostics/segregation.hpp"
 #include "granrt/continuum/stability/linear_map_point.hpp"
 #include "granrt/continuum/stability/stability_analysis.hpp"
 #include "granrt/continuum/stability/stability_run.hpp"
@@ -49,6 +53,36 @@ granrt::Case self_induced(const std::vector<std::string>& extra) {
                                    "stability.base_nz=100", "continuum.calibration=default"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return granrt::load_case(source("cases/self_induced_H20_R1.5.toml"), sets);
+}
+
+/// The continuum's own right-hand side of a column (segregation and advection with no transverse
+/// flow, plus diffusion) with the closures `coef`, at the cells cc.
+std::vector<double> continuum_column_rhs(const granrt::continuum::ClosureCoefficients& coef, const granrt::diag::Grid& g,
+                                         const std::vector<double>& cc) {
+  granrt::continuum::TransportOperator T(g);
+  granrt::continuum::FaceVelocity uw(g);
+  granrt::continuum::TransportCoefficients tc;
+  coef(cc, 0.0, tc);
+  std::vector<double> a, b;
+  T.explicit_rhs(cc, uw, tc.ws, a);
+  T.diffusion_rhs(cc, tc.Dx, tc.Dz, b);
+  for (size_t q = 0; q < a.size(); ++q) a[q] += b[q];
+  return a;
+}
+
+/// The cells c0 +- eps chat(z_k) of a column, and the cell centres z_k (central differences).
+struct PerturbedCells {
+  std::vector<double> plus, minus, z;
+};
+PerturbedCells perturbed_cells(const granrt::diag::Grid& g, const std::vector<double>& c0,
+                               const std::function<double(double)>& chat, double eps) {
+  PerturbedCells p{c0, c0, {}};
+  for (int k = 0; k < g.nz; ++k) {
+    p.plus[static_cast<size_t>(k)] += eps * chat(g.z(k));
+    p.minus[static_cast<size_t>(k)] -= eps * chat(g.z(k));
+    p.z.push_back(g.z(k));
+  }
+  return p;
 }
 
 }  // namespace
@@ -252,26 +286,10 @@ TEST(StabilityPhysics, LinearisedColumnIsDerivativeOfContinuumRHS) {
     // Nonlinear FV right-hand side of the continuum, differentiated by central differences.
     const auto& g = col.grid();
     granrt::continuum::ClosureCoefficients coef(g, model.material, model.calibration, model.base_flow(nz), model.switches);
-    granrt::continuum::TransportOperator T(g);
-    granrt::continuum::FaceVelocity uw(g);
-    auto rhs = [&](const std::vector<double>& cc) {
-      granrt::continuum::TransportCoefficients tc;
-      coef(cc, 0.0, tc);
-      std::vector<double> a, b;
-      T.explicit_rhs(cc, uw, tc.ws, a);
-      T.diffusion_rhs(cc, tc.Dx, tc.Dz, b);
-      for (size_t q = 0; q < a.size(); ++q) a[q] += b[q];
-      return a;
-    };
     const double eps = 1e-5;
-    std::vector<double> cp = col.c(), cm = col.c(), zc;
-    for (int k = 0; k < nz; ++k) {
-      cp[static_cast<size_t>(k)] += eps * chat(g.z(k));
-      cm[static_cast<size_t>(k)] -= eps * chat(g.z(k));
-      zc.push_back(g.z(k));
-    }
-    const auto rp = rhs(cp), rm = rhs(cm);
-    const Eigen::VectorXd lin_cells = fp.grid.interpolation(zc) * lin;
+    const PerturbedCells pc = perturbed_cells(g, col.c(), chat, eps);
+    const auto rp = continuum_column_rhs(coef, g, pc.plus), rm = continuum_column_rhs(coef, g, pc.minus);
+    const Eigen::VectorXd lin_cells = fp.grid.interpolation(pc.z) * lin;
     double num = 0, den = 0;
     for (int k = 0; k < nz; ++k) {
       if (g.z(k) < 0.1 * H || g.z(k) > 0.9 * H) continue;  // walls: boundary rows differ by construction
@@ -284,4 +302,154 @@ TEST(StabilityPhysics, LinearisedColumnIsDerivativeOfContinuumRHS) {
   }
   EXPECT_LT(errs[1], 0.6 * errs[0]);
   EXPECT_LT(errs[1], 0.05);
+}
+
+// The column term of w_s (C_SI != 0) in the frozen profiles: w_s0 = w_s(c0, gammadot0, p0) +
+// column_drift(SI0) at every node, dws_dsi = dcolumn_drift_dsi(SI0), and SI' = S c' is the
+// derivative of the column's SI (solid-volume weighted by the base flow's phi, which moves with c)
+// with respect to the node values. With C_SI = 0: no S, dws_dsi = 0, and the same profiles otherwise.
+TEST(StabilityPhysics, ColumnTermFrozenProfilesAndSiResponse) {
+  const auto c = self_induced({});
+  const auto model0 = st::ColumnModel::from_case(c);
+  ASSERT_EQ(model0.calibration.segregation.C_SI, 0.0);
+  auto model1 = model0;
+  model1.calibration.segregation.C_SI = 0.01;
+  const int nz = 200;
+  st::BaseColumn col(c, model0, nz);
+  col.advance(10.0);
+  const auto prof = st::profile_from_cells(col.grid(), col.c());
+  st::FreezeOptions fo;
+  fo.n_cheb = 64;
+  const auto f0 = st::freeze_profiles(model0, prof, 10.0, fo, &col.c());
+  const auto f1 = st::freeze_profiles(model1, prof, 10.0, fo, &col.c());
+  const Eigen::Index n = f1.grid.points();
+  const auto& m = model1.material;
+  const auto& seg = model1.calibration.segregation;
+  // SI0: the base column's own SI (phi(c) of the calibration), in (0, 1 - 1e-3): no clamp.
+  EXPECT_NEAR(f1.si, col.segregation_index(), 1e-12);
+  EXPECT_NEAR(f0.si, f1.si, 1e-15);
+  ASSERT_GT(f1.si, 0.05);
+  ASSERT_LT(f1.si, 1.0 - 1e-3);
+  // Without the term.
+  EXPECT_EQ(f0.S.size(), 0);
+  EXPECT_EQ(f0.dws_dsi, 0.0);
+  // With it.
+  ASSERT_EQ(f1.S.size(), n);
+  EXPECT_DOUBLE_EQ(f1.dws_dsi, seg.dcolumn_drift_dsi(f1.si, m));
+  EXPECT_LT(f1.dws_dsi, 0.0);  // C_SI > 0: a further separated column drifts slower
+  const double shift = seg.column_drift(f1.si, m);
+  EXPECT_LT(shift, 0.0);
+  const double wmax = f0.ws.cwiseAbs().maxCoeff();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    EXPECT_NEAR(f1.ws(j), f0.ws(j) + shift, 16 * 2.2e-16 * (wmax + std::abs(shift))) << "node " << j;
+    EXPECT_EQ(f1.dws_dc(j), f0.dws_dc(j)) << "node " << j;  // the local law's derivatives are unchanged
+    EXPECT_EQ(f1.dws_dgd(j), f0.dws_dgd(j)) << "node " << j;
+    EXPECT_EQ(f1.dws_dp(j), f0.dws_dp(j)) << "node " << j;
+  }
+  EXPECT_EQ((f1.G - f0.G).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((f1.P - f0.P).cwiseAbs().maxCoeff(), 0.0);
+  // S against a central difference of the column's SI under a perturbation c' given on the nodes:
+  // the cells get the same perturbation through the grid's node -> cell interpolation (the one S
+  // is built with), and the SI is weighted by the phi of the base flow of the perturbed cells.
+  // S is a one-sided difference with step 1e-7 (frozen_profiles.hpp): each entry carries the
+  // round-off of the SI over that step, ~1e-15 / 1e-7 = 1e-8 absolute (~1e-6 of an entry), so
+  // the sum S c' agrees to 1e-5 of the sum of its terms' magnitudes, sum_j |S_j c'_j| (which is
+  // |S c'| unless the terms cancel). Two perturbations: one lifting the large grains (a large SI
+  // response, no cancellation) and one with little net effect on the SI (cancelling terms).
+  const double H = model1.H;
+  std::vector<double> zc;
+  for (int k = 0; k < nz; ++k) zc.push_back(col.grid().z(k));
+  const Eigen::MatrixXd to_cells = f1.grid.interpolation(zc);
+  const auto flow = model1.base_flow(nz);
+  auto si_of = [&](const std::vector<double>& cells) {
+    granrt::continuum::BaseFlowState s;
+    flow->compute(cells, s);
+    granrt::diag::Field cf(granrt::diag::Grid{1, nz, 1.0, H}), ph(cf.grid);
+    cf.v = cells;
+    ph.v = s.phi;
+    return granrt::diag::segregation_index(cf, &ph);
+  };
+  const std::vector<std::function<double(double)>> perturbations = {
+      [&](double z) { return -0.05 * std::cos(M_PI * z / H); },
+      [&](double z) { return 0.05 * std::cos(2 * M_PI * z / H) + 0.03 * std::sin(3 * M_PI * z / H); }};
+  for (const auto& chat : perturbations) {
+    Eigen::VectorXd ch(n);
+    for (Eigen::Index j = 0; j < n; ++j) ch(j) = chat(f1.grid.z()(j));
+    const double lin = f1.S.dot(ch), terms = f1.S.cwiseAbs().dot(ch.cwiseAbs());
+    const Eigen::VectorXd dcell = to_cells * ch;
+    const double eps = 1e-5;
+    std::vector<double> cp = col.c(), cm = col.c();
+    for (int k = 0; k < nz; ++k) {
+      cp[static_cast<size_t>(k)] += eps * dcell(k);
+      cm[static_cast<size_t>(k)] -= eps * dcell(k);
+    }
+    const double fd = (si_of(cp) - si_of(cm)) / (2 * eps);
+    std::printf("[column term] SI0 = %.4f, S c' = %.8e (sum of |terms| %.3e), central difference %.8e\n", f1.si, lin,
+                terms, fd);
+    ASSERT_NE(fd, 0.0);
+    EXPECT_NEAR(lin, fd, 1e-5 * terms);
+  }
+}
+
+// The rank-one part of the linearised flux (perturbation_operator.cpp): the change of the column
+// operator that C_SI != 0 brings, -D [w_col (1 - 2 c0) c' + c0 (1 - c0) dws_dsi S c'], is the
+// derivative of the change of the continuum's nonlinear FV right-hand side (ClosureCoefficients
+// with and without the column term, same base column), within the bound of
+// LinearisedColumnIsDerivativeOfContinuumRHS (5% of the largest interior value), on a perturbation
+// that lifts the large grains (the SI response is then ~2/3 of the change). Dropping the rank-one
+// part misses by more than ten times the error. The order in nz of that test is not required here:
+// the difference of the two operators is ~10x smaller than either, and its error (~1e-3 of it,
+// measured over nz = 100..1600 and n_cheb = 64..192) sits at the fixed floor of the Chebyshev
+// representation of the base profile and of the difference quotient through the limiter, not on the
+// FV truncation error.
+TEST(StabilityPhysics, ColumnTermLinearisationIsDerivativeOfContinuumRHS) {
+  const auto c = self_induced({});
+  const auto model0 = st::ColumnModel::from_case(c);
+  auto model1 = model0;
+  model1.calibration.segregation.C_SI = 0.01;
+  const double H = model0.H;
+  std::vector<double> errs, errs_local;
+  for (int nz : {200, 400}) {
+    st::BaseColumn col(c, model0, nz);
+    col.advance(10.0);
+    const auto prof = st::profile_from_cells(col.grid(), col.c());
+    st::FreezeOptions fo;
+    fo.n_cheb = 96;
+    const auto f0 = st::freeze_profiles(model0, prof, 10.0, fo, &col.c());
+    const auto f1 = st::freeze_profiles(model1, prof, 10.0, fo, &col.c());
+    auto f1_local = f1;  // the column term's base shift kept, its SI response dropped
+    f1_local.S.resize(0);
+    const st::PerturbationOperator op0(f0), op1(f1), op1_local(f1_local);
+    auto chat = [&](double z) { return -0.05 * std::cos(M_PI * z / H); };  // lifts the large grains: SI' > 0
+    Eigen::VectorXd ch(f1.grid.points());
+    for (Eigen::Index j = 0; j < ch.size(); ++j) ch(j) = chat(f1.grid.z()(j));
+    const Eigen::VectorXd dlin = op1.column_operator() * ch - op0.column_operator() * ch;
+    const Eigen::VectorXd dlin_local = op1_local.column_operator() * ch - op0.column_operator() * ch;
+    const auto& g = col.grid();
+    granrt::continuum::ClosureCoefficients coef0(g, model0.material, model0.calibration, model0.base_flow(nz), model0.switches),
+        coef1(g, model1.material, model1.calibration, model1.base_flow(nz), model1.switches);
+    const double eps = 1e-5;
+    const PerturbedCells pc = perturbed_cells(g, col.c(), chat, eps);
+    const auto rp0 = continuum_column_rhs(coef0, g, pc.plus), rm0 = continuum_column_rhs(coef0, g, pc.minus);
+    const auto rp1 = continuum_column_rhs(coef1, g, pc.plus), rm1 = continuum_column_rhs(coef1, g, pc.minus);
+    const Eigen::MatrixXd to_cells = f1.grid.interpolation(pc.z);
+    const Eigen::VectorXd dlin_cells = to_cells * dlin, dlin_local_cells = to_cells * dlin_local;
+    double num = 0, num_local = 0, den = 0;
+    for (int k = 0; k < nz; ++k) {
+      if (g.z(k) < 0.1 * H || g.z(k) > 0.9 * H) continue;  // walls: boundary rows differ by construction
+      const size_t q = static_cast<size_t>(k);
+      const double dfd = ((rp1[q] - rm1[q]) - (rp0[q] - rm0[q])) / (2 * eps);
+      num = std::max(num, std::abs(dfd - dlin_cells(k)));
+      num_local = std::max(num_local, std::abs(dfd - dlin_local_cells(k)));
+      den = std::max(den, std::abs(dfd));
+    }
+    errs.push_back(num / den);
+    errs_local.push_back(num_local / den);
+    std::printf("[column term linearisation] nz = %d: SI0 = %.4f, max interior error / max = %.3e (without the "
+                "rank-one part %.3e)\n", nz, f1.si, num / den, num_local / den);
+  }
+  for (size_t r = 0; r < errs.size(); ++r) {
+    EXPECT_LT(errs[r], 0.05) << r;
+    EXPECT_GT(errs_local[r], 10 * errs[r]) << r;  // the SI response is checked to better than a tenth of itself
+  }
 }

@@ -11,6 +11,7 @@
 
 #include "granrt/continuum/closures/calibration_file.hpp"
 #include "granrt/continuum/transport/imex_integrator.hpp"
+#include "granrt/diagnostics/segregation.hpp"
 
 using namespace granrt::continuum;
 using granrt::diag::Grid;
@@ -154,4 +155,66 @@ TEST(Transport, AdaptiveIntegrationKeepsBoundsOnASharpFront) {
       EXPECT_LE(hi, 1.0 + opt.atol);
     }
   }
+}
+
+// The column term of w_s (closures/segregation_velocity.hpp): at every interior z-face of column
+// i the closure adds column_drift(SI_i), SI_i the segregation index of column i alone weighted by
+// the base flow's solid fraction, and nothing else changes. Three columns: mixed (SI = 0: no
+// shift), fully separated (SI = 1: the clamped value), and a partly segregated tanh profile
+// (0 < SI < 1, where the phi weighting changes SI, so the check sees which weighting is used).
+TEST(ClosureCoefficients, ColumnTermShiftsEveryInteriorFaceOfAColumnByItsColumnDrift) {
+  const CalibrationFile cal0 = load_calibration("default");
+  ASSERT_EQ(cal0.segregation.C_SI, 0.0);
+  CalibrationFile cal1 = cal0;
+  cal1.segregation.C_SI = 0.01;
+  Material m;
+  m.theta = 23.0 * pi / 180.0;
+  const double d = m.d_small;
+  const Grid g{3, 20, 3 * 4 * d, 20 * d};
+  auto bf = std::make_shared<ColumnBaseFlow>(g, m, cal0.mu_of_i, cal0.packing, cal0.viscosity.surface_layer);
+  const ClosureCoefficients coef0(g, m, cal0, bf, {}), coef1(g, m, cal1, bf, {});
+  std::vector<double> c(g.size());
+  for (int k = 0; k < g.nz; ++k) {
+    c[g.index(0, k)] = 0.5;
+    c[g.index(1, k)] = g.z(k) > 0.5 * g.H ? 1.0 : 0.0;
+    c[g.index(2, k)] = 0.5 + 0.45 * std::tanh((g.z(k) - 0.5 * g.H) / (3 * d));
+  }
+  TransportCoefficients t0, t1;
+  coef0(c, 0.0, t0);
+  coef1(c, 0.0, t1);
+  // The expected SI: the base flow of this c, its phi as the weights.
+  BaseFlowState st;
+  bf->compute(c, st);
+  granrt::diag::Field cf(g), phi(g);
+  cf.v = c;
+  phi.v = st.phi;
+  const std::vector<double> si = granrt::diag::column_segregation_index(cf, &phi);
+  ASSERT_EQ(si.size(), 3u);
+  EXPECT_NEAR(si[0], 0.0, 1e-12);
+  EXPECT_NEAR(si[1], 1.0, 1e-12);  // pure phases: phi uniform within each, z_l - z_s = H/2
+  EXPECT_GT(si[2], 0.2);
+  EXPECT_LT(si[2], 0.99);
+  const SegregationVelocity& seg = cal1.segregation;
+  const double expected[3] = {seg.column_drift(si[0], m), seg.column_drift(si[1], m), seg.column_drift(si[2], m)};
+  EXPECT_EQ(expected[0], 0.0);
+  EXPECT_NEAR(expected[1], 0.01 * std::sqrt(m.gravity * d) * std::log(1e-3), 1e-15);  // clamped
+  // The phi weighting matters for column 2: the unweighted SI would shift w_s by a different amount.
+  const double unweighted = seg.column_drift(granrt::diag::column_segregation_index(cf)[2], m);
+  EXPECT_GT(std::fabs(unweighted - expected[2]), 1e-9) << "the check cannot tell the weightings apart";
+  double wmax = 0;
+  for (double w : t0.ws) wmax = std::max(wmax, std::fabs(w));
+  const double tol = 64 * eps * (wmax + std::fabs(expected[1]));  // round-off of one addition
+  for (int i = 0; i < g.nx; ++i) {
+    for (int k = 1; k < g.nz; ++k) {
+      const size_t f = static_cast<size_t>(i) + static_cast<size_t>(g.nx) * k;
+      EXPECT_NEAR(t1.ws[f] - t0.ws[f], expected[i], tol) << "column " << i << " face " << k;
+      EXPECT_EQ(t1.Dz[f], t0.Dz[f]);  // the term is in w_s only
+    }
+    // The walls carry no flux: nothing stored there either.
+    for (int k : {0, g.nz}) {
+      const size_t f = static_cast<size_t>(i) + static_cast<size_t>(g.nx) * k;
+      EXPECT_EQ(t1.ws[f], t0.ws[f]) << "column " << i << " wall face " << k;
+    }
+  }
+  EXPECT_EQ(t1.Dx, t0.Dx);
 }
