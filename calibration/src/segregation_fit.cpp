@@ -132,8 +132,8 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
                           "per-cell drift does not)");
       if (cand.column_si && !every_column_si)
         throw FitRejected("fit '" + what +
-                          "' rejected: the column term needs the column's SI at every sample (the layer samples of a "
-                          "run with an 'si' column in timeseries.csv carry it, the per-cell drift does not)");
+                          "' rejected: the column term needs the column's SI at every sample (a layer sample carries it "
+                          "where the run's SI series covers its interval; the per-cell drift does not)");
       auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
         const SegregationVelocity sv = make_closure(cand, q);
         const double kc = kappa_collective_of(cand, q);
