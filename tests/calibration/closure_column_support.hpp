@@ -63,12 +63,49 @@ struct ColumnRun {
   double dz = 0;
 };
 
-// The continuum column on the DEM times; `tweak` perturbs the calibration (envelope runs).
+// The DEM column's state at the layer-history time nearest t0, on the continuum column's nz cells:
+// c per d-thick layer mapped by cumulative solid volume (the DEM bed is dilated and has a rough
+// base: the one mapping the continuum uses to start from a DEM state,
+// diagnostics/solid_volume_map.hpp), then the mapping's small excess of large-grain volume spread
+// over the mixed cells so that the column holds the case's volume.
+struct DemColumnState {
+  double t = 0;
+  std::vector<double> c;
+  double mean_c_mapped = 0, mean_c_case = 0;
+};
+
+DemColumnState dem_column_state(const fs::path& run_dir, const st::BaseColumn& col, double t0) {
+  granrt::H5File h5((run_dir / "data.h5").string(), granrt::H5File::Mode::Read);
+  std::vector<size_t> dims;
+  const std::vector<double> lt = h5.read("layers/t"), cl = h5.read("layers/all/c", &dims), ph = h5.read("layers/all/phi");
+  const size_t nl = dims.at(1);
+  const int nz = static_cast<int>(col.c().size());
+  size_t k0 = 0;
+  for (size_t k = 0; k < lt.size(); ++k)
+    if (std::fabs(lt[k] - t0) < std::fabs(lt[k0] - t0)) k0 = k;
+  granrt::diag::Grid layers_grid{1, static_cast<int>(nl), 1.0, static_cast<double>(nl)};
+  granrt::diag::Field cf(layers_grid), pf(layers_grid);
+  for (size_t j = 0; j < nl; ++j) cf.v[j] = cl[k0 * nl + j], pf.v[j] = ph[k0 * nl + j];
+  DemColumnState s;
+  s.t = lt[k0];
+  s.c = granrt::diag::map_by_solid_volume(cf, pf, {1, nz, 1.0, 1.0}).v;
+  for (double x : col.c()) s.mean_c_case += x / nz;
+  for (double x : s.c) s.mean_c_mapped += x / nz;
+  double w = 0;
+  for (double x : s.c) w += x * (1 - x);
+  for (double& x : s.c) x = std::clamp(x + (s.mean_c_case - s.mean_c_mapped) * nz * x * (1 - x) / w, 0.0, 1.0);
+  return s;
+}
+
+// The continuum column on the DEM times, started from c0 (the DEM's own t = 0 state); `tweak`
+// perturbs the calibration (envelope runs).
 template <class Tweak>
-ColumnRun run_column(const granrt::Case& c, const std::vector<double>& times, int nz, Tweak tweak) {
+ColumnRun run_column(const granrt::Case& c, const std::vector<double>& times, int nz, const std::vector<double>& c0,
+                     Tweak tweak) {
   st::ColumnModel model = st::ColumnModel::from_case(c);
   tweak(model);
   st::BaseColumn col(c, model, nz);
+  col.restart(times.front(), c0);
   ColumnRun r;
   auto mean = [](const std::vector<double>& v) {
     double m = 0;
@@ -106,6 +143,12 @@ inline std::string closure_calibration() {
   return other ? std::string(other) : (kSource / "calibration/columns_si.toml").string();
 }
 
+// The continuum column against the DEM column `name` (cases/closure/reference/NAME: si.csv,
+// profile.csv and run/data.h5), both from the DEM's own state at t = 0. A homogeneous start of
+// ~800 grains is not homogeneous at the column scale: its SI is a placement fluctuation of
+// ±0.065 (88 large grains placed at random over 20 d: σ_SI = 2 σ(Δz_cm) / H), 0.086 for seed 1 and
+// −0.048 for seed 2 of the 8 d boxes. Started uniform instead, the continuum trails the seed-1
+// columns by that offset for the first 10–20 s (docs/calibration.md §17).
 ClosureResult closure(const std::string& name, const std::string& case_file) {
   const fs::path ref = kSource / "cases/closure/reference" / name;
   const Table si = read_csv(ref / "si.csv"), prof = read_csv(ref / "profile.csv");
@@ -118,7 +161,12 @@ ClosureResult closure(const std::string& name, const std::string& case_file) {
     si_d.push_back(r[si.col("si")]);
   }
   const int nz = 200;
-  const ColumnRun central = run_column(c, t, nz, [](st::ColumnModel&) {});
+  const DemColumnState s0 = [&] {
+    const st::ColumnModel m = st::ColumnModel::from_case(c);
+    return dem_column_state(ref / "run", st::BaseColumn(c, m, nz), t.front());
+  }();
+  const std::vector<double>& c0 = s0.c;
+  const ColumnRun central = run_column(c, t, nz, c0, [](st::ColumnModel&) {});
   // Calibration-uncertainty band: every coefficient that sets the segregation rate and the
   // final profile, one at a time at +-2 stderr (the fits' covariances are not in the file).
   std::vector<ColumnRun> band;
@@ -128,25 +176,25 @@ ClosureResult closure(const std::string& name, const std::string& case_file) {
     return it == m0.calibration.entries.end() ? 0.0 : it->second.std_error;
   };
   for (double s : {-2.0, 2.0}) {
-    band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.segregation.C_size += s * se("segregation.C_size"); }));
+    band.push_back(run_column(c, t, nz, c0, [&](st::ColumnModel& m) { m.calibration.segregation.C_size += s * se("segregation.C_size"); }));
     if (c.real("material.density_ratio") != 1.0)
-      band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.segregation.C_dens += s * se("segregation.C_dens"); }));
-    band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.diffusivity.kappa_z += s * se("diffusion.kappa_z"); }));
+      band.push_back(run_column(c, t, nz, c0, [&](st::ColumnModel& m) { m.calibration.segregation.C_dens += s * se("segregation.C_dens"); }));
+    band.push_back(run_column(c, t, nz, c0, [&](st::ColumnModel& m) { m.calibration.diffusivity.kappa_z += s * se("diffusion.kappa_z"); }));
     // The law's shape coefficients, where the law has them (asymmetry exponents, pressure scale).
     const auto& sv = m0.calibration.segregation;
     if (sv.law == granrt::continuum::SegregationLaw::asymmetric) {
-      band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.segregation.beta_size += s * se("segregation.beta_size"); }));
+      band.push_back(run_column(c, t, nz, c0, [&](st::ColumnModel& m) { m.calibration.segregation.beta_size += s * se("segregation.beta_size"); }));
       if (c.real("material.density_ratio") != 1.0)
-        band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) { m.calibration.segregation.beta_dens += s * se("segregation.beta_dens"); }));
+        band.push_back(run_column(c, t, nz, c0, [&](st::ColumnModel& m) { m.calibration.segregation.beta_dens += s * se("segregation.beta_dens"); }));
     }
     if (sv.pressure_weakening)
-      band.push_back(run_column(c, t, nz, [&](st::ColumnModel& m) {
+      band.push_back(run_column(c, t, nz, c0, [&](st::ColumnModel& m) {
         m.calibration.segregation.C_p = std::max(1e-6, m.calibration.segregation.C_p + s * se("segregation.C_p"));
       }));
   }
   ClosureResult r;
   r.central = central;
-  r.offset = si_d.front();
+  r.offset = std::fabs(si_d.front() - central.si.front());  // the mapping's residual at t = 0
   // DEM sample noise: rms of successive differences / sqrt 2 over the last third (slow drift).
   {
     double s2 = 0;
@@ -154,8 +202,10 @@ ClosureResult closure(const std::string& name, const std::string& case_file) {
     for (size_t i = 2 * t.size() / 3 + 1; i < t.size(); ++i, ++n) s2 += std::pow(si_d[i] - si_d[i - 1], 2);
     r.noise = n ? std::sqrt(s2 / n / 2) : 0;
   }
-  std::printf("[closure %s] %zu DEM times to %.1f s; offset SI_dem(0) = %.4f, DEM noise %.4f\n", name.c_str(), t.size(),
-              t.back(), r.offset, r.noise);
+  std::printf("[closure %s] %zu DEM times to %.1f s; from the DEM state at t = %.2f s: SI_dem(0) = %.4f, SI_cont(0) = "
+              "%.4f (mean c mapped %.4f, case %.4f); DEM noise %.4f\n",
+              name.c_str(), t.size(), t.back(), s0.t, si_d.front(), central.si.front(), s0.mean_c_mapped, s0.mean_c_case,
+              r.noise);
   std::printf("[closure %s]     t_s  SI_dem  SI_cont  band_lo  band_hi\n", name.c_str());
   for (size_t i = 0; i < t.size(); ++i) {
     double lo = central.si[i], hi = central.si[i];
@@ -194,7 +244,7 @@ ClosureResult closure(const std::string& name, const std::string& case_file) {
 // The continuum column restarted from the DEM column's state at t0, after the DEM's spin-up from
 // rest (the continuum column starts in steady flow, the DEM column at rest: docs/calibration.md
 // §7). Compares the approach to the plateau from there on, P(t) = (SI(t) - SI(t0)) / (SI_end -
-// SI(t0)) for each model on its own SI, so the DEM's excluded-volume offset drops out.
+// SI(t0)) for each model on its own SI.
 struct RestartResult {
   double t0 = 0;
   double p_half_dem = 0, p_half_cont = 0;  // time after t0 at which P = 1/2
@@ -206,31 +256,15 @@ struct RestartResult {
   const fs::path ref = kSource / "cases/closure/reference" / column;
   const std::string cal = closure_calibration();
   const granrt::Case c = granrt::load_case((kSource / case_file).string(), {"continuum.calibration=" + cal});
-  // DEM layers at t0: concentration and solid fraction per d-thick layer (overlap volumes).
-  granrt::H5File h5((ref / "run/data.h5").string(), granrt::H5File::Mode::Read);
-  std::vector<size_t> dims;
-  const std::vector<double> lt = h5.read("layers/t"), cl = h5.read("layers/all/c", &dims), ph = h5.read("layers/all/phi");
-  const size_t nl = dims.at(1);
-  size_t k0 = 0;
-  for (size_t k = 0; k < lt.size(); ++k)
-    if (std::fabs(lt[k] - t0) < std::fabs(lt[k0] - t0)) k0 = k;
-  // Map by cumulative solid volume (the DEM bed is dilated and has a rough base): the one
-  // mapping the continuum uses to start from a DEM state (diagnostics/solid_volume_map.hpp).
   const int nz = 200;
   st::ColumnModel model = st::ColumnModel::from_case(c);
   st::BaseColumn col(c, model, nz);
-  granrt::diag::Grid layers_grid{1, static_cast<int>(nl), 1.0, static_cast<double>(nl)};
-  granrt::diag::Field cf(layers_grid), pf(layers_grid);
-  for (size_t j = 0; j < nl; ++j) cf.v[j] = cl[k0 * nl + j], pf.v[j] = ph[k0 * nl + j];
-  std::vector<double> c0 = granrt::diag::map_by_solid_volume(cf, pf, {1, nz, 1.0, 1.0}).v;
+  const DemColumnState s0 = dem_column_state(ref / "run", col, t0);
   RestartResult r;
-  r.t0 = lt[k0];
-  for (double x : col.c()) r.mean_c_case += x / nz;
-  for (double x : c0) r.mean_c_mapped += x / nz;
-  // Conserve the case's large-grain volume: spread the mapping's small excess over mixed cells.
-  double w = 0;
-  for (double x : c0) w += x * (1 - x);
-  for (double& x : c0) x = std::clamp(x + (r.mean_c_case - r.mean_c_mapped) * nz * x * (1 - x) / w, 0.0, 1.0);
+  r.t0 = s0.t;
+  r.mean_c_mapped = s0.mean_c_mapped;
+  r.mean_c_case = s0.mean_c_case;
+  const std::vector<double>& c0 = s0.c;
   col.restart(r.t0, c0);
   const Table si = read_csv(ref / "si.csv");
   std::vector<double> t, sd, sc;
@@ -260,7 +294,7 @@ struct RestartResult {
 }  // namespace
 
 // The comparison is well defined: finite, the continuum column conserves the large-grain volume,
-// its SI rises monotonically to a plateau inside [0, 1].
+// its SI rises monotonically to a plateau inside [-1, 1] (a start from a DEM state may have SI < 0).
 inline void check_well_defined(const ClosureResult& r) {
   EXPECT_TRUE(std::isfinite(r.max_abs_diff));
   EXPECT_TRUE(std::isfinite(r.t_half_dem));
@@ -269,7 +303,7 @@ inline void check_well_defined(const ClosureResult& r) {
   EXPECT_GT(r.t_half_cont, 0.0);
   EXPECT_NEAR(r.central.mean_c1, r.central.mean_c0, 1e-9);
   for (size_t i = 0; i < r.central.si.size(); ++i) {
-    EXPECT_GE(r.central.si[i], 0.0);
+    EXPECT_GE(r.central.si[i], -1.0);
     EXPECT_LE(r.central.si[i], 1.0);
     if (i > 0) {
       EXPECT_GE(r.central.si[i], r.central.si[i - 1] - 1e-6) << "SI of the continuum column falls at sample " << i;

@@ -1,24 +1,27 @@
 // Closure criteria (cases/closure/README.md) the calibrated continuum column does not meet yet,
-// with calibration/columns_si.toml (closure_column_support.hpp; R_rho = 1 and the R_rho = 1.25
-// prediction meet them: test_closure_column.cpp):
+// with calibration/columns_si.toml (closure_column_support.hpp; R_rho = 1, the R_rho = 1.25
+// prediction and the R_rho = 1.5 columns meet them: test_closure_column.cpp). Both sides start
+// from the DEM column's state at t = 0.
 //
-// R_rho = 1.5 (H = 20 d, paper stiffness): SI inside the calibration band (widened by the DEM's
-// offset and 3x its noise), t_1/2 within 25 %, core c(z) rms <= 0.1.
+// R_rho = 2 (H = 20 d, paper stiffness, a fitted column): SI inside the calibration band, t_1/2
+// within 25 %, core c(z) rms <= 0.1.
 //
 // Restart: the continuum column from the DEM state at t0 = 15 s (after the DEM spin-up), the
 // approach to the plateau on the same clock.
 //
-// KNOWN-FAILING: at R_rho = 1.5 the plateau, the band and the profile are met, but the continuum
-// reaches half its segregation 37 % later than the DEM (8.33 s against 6.07 s), and from the
-// spun-up state it approaches the plateau 1.9x slower (docs/calibration.md §16: the drift of the
-// nearly mixed column is still above the law). CTest runs this executable with WILL_FAIL and the label known-failing
+// KNOWN-FAILING: at R_rho = 2 the plateau (0.531 against 0.536), the band and the profile (0.060)
+// are met, but the continuum reaches half its segregation 38 % later than the DEM (8.96 s against
+// 6.50 s): the early drift of the nearly mixed column falls with R_rho faster in the law than in
+// the DEM (t_1/2 ratio 0.98 / 1.08 / 1.19 / 1.38 at R_rho = 1 / 1.25 / 1.5 / 2;
+// docs/calibration.md §17). From the spun-up state at 15 s R_rho = 1.5 approaches the plateau 1.9x
+// slower. CTest runs this executable with WILL_FAIL and the label known-failing
 // (tests/CMakeLists.txt: files named *_known_failing.cpp), so CI stays green while the claim is
 // not met, prints the numbers every run, and turns red the day the criteria pass (then remove the
 // suffix).
 #include "closure_column_support.hpp"
 
-TEST(ClosureColumnKnownFailing, DensityRatioOnePointFiveMeetsTheCriteria) {
-  expect_criteria(closure("R1.5_tc1e-4", "cases/closure/column_H20_R1.5.toml"));
+TEST(ClosureColumnKnownFailing, DensityRatioTwoMeetsTheCriteria) {
+  expect_criteria(closure("column_H20_R2", "cases/closure/column_H20_R2.toml"));
 }
 
 // From the DEM's state after its spin-up (t0 = 15 s: the core shear rate has reached ~90 % of its
