@@ -18,7 +18,7 @@ using continuum::SegregationVelocity;
 std::string SegregationCandidate::label() const {
   return std::string(continuum::to_string(law)) + "/" + continuum::to_string(length) +
          (pressure_weakening ? (weaken_size_only ? "/pressure_size" : "/pressure") : "") +
-         (inertial_dependence ? "/inertial" : "") + (column_si ? "/column_si" : "") + (collective ? "/collective" : "");
+         (inertial_dependence ? "/inertial" : "") + (column_si ? (column_si_rho ? "/column_si_rho" : "/column_si") : "") + (collective ? "/collective" : "");
 }
 
 static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
@@ -34,6 +34,7 @@ static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
   if (c.pressure_weakening) n.push_back("C_p");
   if (c.inertial_dependence) n.push_back("n_I");
   if (c.column_si) n.push_back("C_SI");
+  if (c.column_si && c.column_si_rho) n.push_back("C_SI_rho");
   if (c.collective) n.push_back("kappa_collective");  // last: the calibration file's diffusion section
   return n;
 }
@@ -72,6 +73,7 @@ static SegregationVelocity make_closure(const SegregationCandidate& c, const Eig
   s.inertial_dependence = c.inertial_dependence;
   s.n_I = c.inertial_dependence ? q[j++] : 0.0;
   s.C_SI = c.column_si ? q[j++] : 0.0;
+  s.C_SI_rho = c.column_si && c.column_si_rho ? q[j++] : 0.0;
   return s;
 }
 
@@ -88,10 +90,10 @@ std::vector<SegregationCandidate> all_segregation_candidates(bool with_collectiv
     for (int pw = 0; pw < 3; ++pw)  // none, both terms, size term only
       for (auto len : {SegregationLength::d_small, SegregationLength::d_bar})
         for (bool inertial : {false, true})
-          for (bool column_si : {false, true})
+          for (int column = 0; column < 3; ++column)  // none, one strength, strength growing with ln R_rho
             for (bool collective : {false, true})
-              if ((!collective || with_collective) && (!column_si || with_column_si))
-                out.push_back({law, len, pw > 0, inertial, pw == 2, collective, column_si});
+              if ((!collective || with_collective) && (column == 0 || with_column_si))
+                out.push_back({law, len, pw > 0, inertial, pw == 2, collective, column > 0, column == 2});
   return out;
 }
 
@@ -101,6 +103,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
   Eigen::VectorXd y(n), s(n);
   bool any_size = false, any_dens = false, every_gradient = true, every_column_si = true;
   double p_min = 1e300, p_max = 0;
+  std::vector<double> density_ratios;  // distinct, for the column term's density-ratio slope
   for (int i = 0; i < n; ++i) {
     const auto& a = samples[static_cast<size_t>(i)];
     y[i] = a.w_rel;
@@ -111,6 +114,9 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
     p_max = std::max(p_max, a.p);
     every_gradient = every_gradient && std::isfinite(a.dc_dz);
     every_column_si = every_column_si && std::isfinite(a.column_si);
+    const double r = a.material.density_ratio;
+    if (std::none_of(density_ratios.begin(), density_ratios.end(), [r](double q) { return std::abs(q - r) < 1e-9 * r; }))
+      density_ratios.push_back(r);
   }
   SegregationFit out;
   std::string reasons;
@@ -134,6 +140,10 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
         throw FitRejected("fit '" + what +
                           "' rejected: the column term needs the column's SI at every sample (a layer sample carries it "
                           "where the run's SI series covers its interval; the per-cell drift does not)");
+      if (cand.column_si_rho && density_ratios.size() < 2)
+        throw FitRejected("fit '" + what +
+                          "' rejected: the column term's density-ratio slope C_SI_rho needs runs at two or more density "
+                          "ratios (all samples have R_rho = " + std::to_string(density_ratios.empty() ? 1.0 : density_ratios[0]) + ")");
       auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
         const SegregationVelocity sv = make_closure(cand, q);
         const double kc = kappa_collective_of(cand, q);

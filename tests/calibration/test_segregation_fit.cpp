@@ -374,7 +374,7 @@ TEST(SegregationFit, ColumnTermNeedsTheColumnSiAtEverySample) {
   auto s = with_column_si(t, 0.01, rng);
   s.front().column_si = std::numeric_limits<double>::quiet_NaN();  // a per-cell drift sample
   const SegregationFit f = fit_segregation(s, all_segregation_candidates(false, true));
-  EXPECT_EQ(f.candidates.size(), 72u);
+  EXPECT_EQ(f.candidates.size(), 108u);
   int rejected = 0;
   for (const auto& cf : f.candidates)
     if (cf.candidate.column_si) {
@@ -383,29 +383,89 @@ TEST(SegregationFit, ColumnTermNeedsTheColumnSiAtEverySample) {
       EXPECT_NE(cf.rejected.find("column's SI"), std::string::npos) << cf.rejected;
       EXPECT_NE(cf.rejected.find(cf.candidate.label()), std::string::npos) << cf.rejected;
     }
-  EXPECT_EQ(rejected, 36);
+  EXPECT_EQ(rejected, 72);
   EXPECT_FALSE(f.chosen().candidate.column_si);
 }
 
-// The candidate lists: the column term doubles them, alone or with the gradient term; every label
-// is distinct and names the terms it holds, and the column term's parameter is C_SI.
-TEST(SegregationFit, ColumnTermDoublesTheCandidates) {
+// The candidate lists: the column term (of one strength, or of a strength growing with ln R_rho)
+// triples them, alone or with the gradient term; every label is distinct and names the terms it
+// holds.
+TEST(SegregationFit, ColumnTermTriplesTheCandidates) {
   EXPECT_EQ(all_segregation_candidates(false, false).size(), 36u);
   EXPECT_EQ(all_segregation_candidates(true, false).size(), 72u);
-  EXPECT_EQ(all_segregation_candidates(false, true).size(), 72u);
+  EXPECT_EQ(all_segregation_candidates(false, true).size(), 108u);
   const auto all = all_segregation_candidates(true, true);
-  EXPECT_EQ(all.size(), 144u);
+  EXPECT_EQ(all.size(), 216u);
   std::set<std::string> labels;
-  int column = 0, both = 0;
+  int column = 0, rho = 0, both = 0;
   for (const auto& c : all) {
     labels.insert(c.label());
     EXPECT_EQ(c.column_si, c.label().find("/column_si") != std::string::npos) << c.label();
+    EXPECT_EQ(c.column_si_rho, c.label().find("/column_si_rho") != std::string::npos) << c.label();
+    EXPECT_TRUE(c.column_si || !c.column_si_rho) << c.label();
     EXPECT_EQ(c.collective, c.label().find("/collective") != std::string::npos) << c.label();
     column += c.column_si;
+    rho += c.column_si_rho;
     both += c.column_si && c.collective;
   }
-  EXPECT_EQ(labels.size(), 144u);
-  EXPECT_EQ(column, 72);
-  EXPECT_EQ(both, 36);
+  EXPECT_EQ(labels.size(), 216u);
+  EXPECT_EQ(column, 144);
+  EXPECT_EQ(rho, 72);
+  EXPECT_EQ(both, 72);
   for (const auto& c : all_segregation_candidates(false, false)) EXPECT_FALSE(c.column_si) << c.label();
+}
+
+// The column term's strength growing with the density ratio ("/column_si_rho"):
+// w_s -> w_s + (C_SI + C_SI_rho ln R_rho) sqrt(g d_small) ln(1 - SI_col). With a truth whose
+// strength is 0.004 at R_rho = 1 and 0.004 + 0.01 ln 2 at R_rho = 2 (samples at 1, 1.5, 2), both
+// coefficients are recovered and the growing form is chosen over the one-strength form; with one
+// density ratio alone the slope is not identifiable and its candidates are refused, naming why.
+TEST(SegregationFit, ColumnTermDensityRatioSlopeIsRecovered) {
+  std::mt19937_64 rng(41);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto s = samples(t, rng, 0.05);
+  SegregationVelocity column;
+  column.C_SI = 0.004;
+  column.C_SI_rho = 0.01;
+  for (auto& a : s) {
+    a.column_si = 0.1 + 0.8 * U(rng);
+    a.w_rel += column.column_drift(a.column_si, a.material) * (1.0 - a.c);
+  }
+  const SegregationFit f = fit_segregation(s, all_segregation_candidates(false, true));
+  const auto& ch = f.chosen();
+  std::printf("[column term, slope in ln R_rho] chosen %s\n", ch.candidate.label().c_str());
+  EXPECT_TRUE(ch.candidate.column_si_rho) << ch.candidate.label();
+  const double a = ch.fit.value("C_SI"), sa = ch.fit.std_error("C_SI");
+  const double b = ch.fit.value("C_SI_rho"), sb = ch.fit.std_error("C_SI_rho");
+  std::printf("[column term, slope in ln R_rho] C_SI = %.5f +- %.5f (truth 0.004), C_SI_rho = %.5f +- %.5f (truth 0.01)\n", a,
+              sa, b, sb);
+  EXPECT_LT(std::abs(a - 0.004), 4 * sa);
+  EXPECT_LT(std::abs(b - 0.01), 4 * sb);
+  EXPECT_LT(sb, 0.3 * 0.01);
+  EXPECT_DOUBLE_EQ(ch.closure().C_SI_rho, b);
+  Material m2;
+  m2.density_ratio = 2.0;
+  EXPECT_NEAR(ch.closure().column_coefficient(m2), a + b * std::log(2.0), 1e-15);
+  // The one-strength law on the same data is worse by AICc.
+  for (const auto& cf : f.candidates)
+    if (cf.ok && cf.candidate.label() == ch.candidate.label().substr(0, ch.candidate.label().size() - 4)) {
+      EXPECT_GT(cf.fit.aicc(), ch.fit.aicc() + 10) << cf.candidate.label();
+    }
+  // One density ratio: the slope's candidates are refused, naming why (at one mixture C_size and
+  // C_dens are not separable either, so every candidate is refused and the fit throws).
+  auto one = samples(t, rng, 0.05, {1.5});
+  for (auto& x : one) x.column_si = 0.1 + 0.8 * U(rng);
+  std::string why;
+  try {
+    fit_segregation(one, all_segregation_candidates(false, true));
+  } catch (const FitRejected& e) {
+    why = e.what();
+  }
+  EXPECT_NE(why.find("asymmetric/d_small/pressure/inertial/column_si_rho' rejected: the column term's density-ratio slope "
+                     "C_SI_rho needs runs at two or more density ratios"),
+            std::string::npos)
+      << why.substr(0, 400);
 }

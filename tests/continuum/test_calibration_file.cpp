@@ -170,3 +170,23 @@ TEST(CalibrationFile, ColumnTermCoefficientIsOptionalAndRangeChecked) {
     EXPECT_NE(err.find("edited.toml"), std::string::npos) << err;
   }
 }
+
+// segregation.C_SI_rho (the column term's density-ratio slope) is optional the same way: absent =
+// 0, a value in [-1, 1] loads, one outside is refused naming the entry.
+TEST(CalibrationFile, ColumnTermDensityRatioSlopeIsOptionalAndRangeChecked) {
+  EXPECT_EQ(load_calibration("default").segregation.C_SI_rho, 0.0);
+  auto with = [](double v) {
+    std::ostringstream s;
+    s << default_text() << "\n[segregation.C_SI_rho]\nvalue = " << v
+      << "\nstderr = 0.001\nunits = \"-\"\nsource = \"test\"\nprovenance = \"test\"\n";
+    return s.str();
+  };
+  const CalibrationFile cal = parse_calibration_text(with(0.003), "edited.toml");
+  EXPECT_DOUBLE_EQ(cal.segregation.C_SI_rho, 0.003);
+  EXPECT_TRUE(cal.segregation.has_column_term());
+  for (double bad : {1.5, -1.5}) {
+    const std::string err = error_of(with(bad));
+    EXPECT_NE(err.find("segregation.C_SI_rho"), std::string::npos) << bad << ": " << err;
+    EXPECT_NE(err.find("out of range"), std::string::npos) << err;
+  }
+}

@@ -268,3 +268,28 @@ TEST(SegregationVelocity, ColumnTermIsCsiSqrtGdLogOneMinusSi) {
     EXPECT_EQ(s.dws_dc(c, 5.0, 200.0, m), off.dws_dc(c, 5.0, 200.0, m)) << c;
   }
 }
+
+// The column term's strength grows with the density ratio when C_SI_rho != 0:
+// C_col = C_SI + C_SI_rho ln R_rho, the drift and its derivative scaled by it, one strength for
+// every mixture when C_SI_rho = 0, and the term present when either coefficient is.
+TEST(SegregationVelocity, ColumnTermStrengthGrowsWithLnDensityRatio) {
+  Material m1, m2;
+  m1.density_ratio = 1.0;
+  m2.density_ratio = 2.0;
+  SegregationVelocity s;
+  s.C_SI = 0.004;
+  s.C_SI_rho = 0.01;
+  EXPECT_DOUBLE_EQ(s.column_coefficient(m1), 0.004);
+  EXPECT_NEAR(s.column_coefficient(m2), 0.004 + 0.01 * std::log(2.0), 1e-15);
+  const double v = std::sqrt(m2.gravity * m2.d_small);
+  EXPECT_NEAR(s.column_drift(0.5, m2), (0.004 + 0.01 * std::log(2.0)) * v * std::log(0.5), 1e-15);
+  EXPECT_NEAR(s.dcolumn_drift_dsi(0.5, m2), -(0.004 + 0.01 * std::log(2.0)) * v / 0.5, 1e-15);
+  SegregationVelocity slope_only;
+  slope_only.C_SI_rho = 0.01;
+  EXPECT_TRUE(slope_only.has_column_term());
+  EXPECT_EQ(slope_only.column_drift(0.5, m1), 0.0);  // ln 1 = 0: no term for equal densities
+  EXPECT_LT(slope_only.column_drift(0.5, m2), 0.0);
+  SegregationVelocity flat;
+  flat.C_SI = 0.004;
+  EXPECT_DOUBLE_EQ(flat.column_coefficient(m1), flat.column_coefficient(m2));
+}

@@ -66,6 +66,7 @@ bool calibration_entry_used(const std::string& name, const std::string& segregat
   if (name == "segregation.C_p") return pressure_weakening;
   if (name == "diffusion.kappa_collective") return false;  // optional: absent means 0
   if (name == "segregation.C_SI") return false;             // optional: absent means 0
+  if (name == "segregation.C_SI_rho") return false;         // optional: absent means 0
   return true;
 }
 
@@ -88,6 +89,8 @@ const std::vector<CalibrationEntrySpec>& calibration_entry_specs() {
       {"segregation.C_SI", "-", -1.0, 1.0, true, true,
        "column term: w_s += C_SI sqrt(g d_small) ln(1 - SI_col), SI_col the column's segregation index "
        "(optional, 0)"},
+      {"segregation.C_SI_rho", "-", -1.0, 1.0, true, true,
+       "density-ratio slope of the column term: its strength is C_SI + C_SI_rho ln R_rho (optional, 0)"},
       {"diffusion.kappa_x", "-", 0.0, 10.0, true, true, "diffusivity coefficient across the flow: D_x = kappa_x gammadot d_bar^2"},
       {"diffusion.kappa_z", "-", 0.0, 10.0, true, true, "diffusivity coefficient normal to the bed: D_z = kappa_z gammadot d_bar^2"},
       {"diffusion.kappa_collective", "-", -10.0, 10.0, true, true,
@@ -270,6 +273,7 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   s.weaken_size_only = weakens == "size";
   s.n_I = val("segregation.n_I", 0.0);
   s.C_SI = val("segregation.C_SI", 0.0);
+  s.C_SI_rho = val("segregation.C_SI_rho", 0.0);
   cal.diffusivity = {val("diffusion.kappa_x", 0), val("diffusion.kappa_z", 0), val("diffusion.kappa_collective", 0)};
   // Uphill (negative) collective diffusion is admissible while D_z stays positive at every c
   // (its minimum is at c = 1/2): else the transport equation is ill-posed.

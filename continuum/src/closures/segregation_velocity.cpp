@@ -110,17 +110,23 @@ double SegregationVelocity::dws_dc(double c, double gammadot, double p, const Ma
   return gammadot * ((dl * bracket + l * dbracket) * fi.v + l * bracket * fi.dv);
 }
 
+double SegregationVelocity::column_coefficient(const Material& m) const {
+  return C_SI_rho == 0.0 ? C_SI : C_SI + C_SI_rho * std::log(m.density_ratio);
+}
+
 double SegregationVelocity::column_drift(double si_column, const Material& m) const {
-  if (C_SI == 0.0) return 0.0;
+  const double C = column_coefficient(m);
+  if (C == 0.0) return 0.0;
   const double gap = std::max(1.0 - std::max(si_column, 0.0), kColumnGapMin);
-  return C_SI * std::sqrt(m.gravity * m.d_small) * std::log(gap);
+  return C * std::sqrt(m.gravity * m.d_small) * std::log(gap);
 }
 
 double SegregationVelocity::dcolumn_drift_dsi(double si_column, const Material& m) const {
-  if (C_SI == 0.0 || si_column < 0.0) return 0.0;
+  const double C = column_coefficient(m);
+  if (C == 0.0 || si_column < 0.0) return 0.0;
   const double gap = 1.0 - si_column;
   if (gap < kColumnGapMin) return 0.0;  // clamped
-  return -C_SI * std::sqrt(m.gravity * m.d_small) / gap;
+  return -C * std::sqrt(m.gravity * m.d_small) / gap;
 }
 
 const char* to_string(SegregationLaw law) {

@@ -79,6 +79,7 @@ struct SegregationCandidate {
   bool weaken_size_only = false;  ///< with pressure_weakening: the size term alone ("/pressure_size")
   bool collective = false;        ///< a gradient (collective-diffusion) term in the drift ("/collective")
   bool column_si = false;         ///< the column term C_SI sqrt(g d_small) ln(1 - SI_col) ("/column_si")
+  bool column_si_rho = false;     ///< with column_si: its strength C_SI + C_SI_rho ln R_rho ("/column_si_rho")
   std::string label() const;  ///< e.g. "duan/d_bar/pressure", "asymmetric/d_small/pressure/inertial/column_si"
 };
 
@@ -109,8 +110,8 @@ struct SegregationFit {
 };
 
 /// The 36 candidates (3 laws x length scale x {no, both-term, size-term} pressure weakening x
-/// inertial dependence); with `collective` each also with the gradient term, with `column_si`
-/// each also with the column term (x2 each). Both are opt-in: the gradient term because on the
+/// inertial dependence); with `collective` each also with the gradient term (x2), with `column_si`
+/// each also with the column term, of one strength or of a strength C_SI + C_SI_rho ln R_rho (x3). Both are opt-in: the gradient term because on the
 /// DEM columns AICc chooses it while the columns it predicts are no better (docs/calibration.md
 /// §15), the column term because it needs the column's SI at every sample (§16).
 std::vector<SegregationCandidate> all_segregation_candidates(bool collective = false, bool column_si = false);

@@ -42,9 +42,11 @@
 //
 //   optional column term (the drift falls as the whole column separates; a non-local closure
 //          measured in the DEM columns, docs/calibration.md §16):
-//          w_s -> w_s + C_SI sqrt(g d_small) ln(1 - SI_col),  SI_col = max(SI of the column, 0)
+//          w_s -> w_s + C_col sqrt(g d_small) ln(1 - SI_col),  SI_col = max(SI of the column, 0),
+//          C_col = C_SI + C_SI_rho ln R_rho (the strength grows with the density ratio in the DEM
+//          columns, docs/calibration.md §16–17; C_SI_rho = 0 is one strength for every mixture)
 //          with SI_col the segregation index of the column the face belongs to
-//          (diagnostics/segregation.hpp) and 1 - SI_col clamped to >= 1e-3. C_SI >= 0 slows
+//          (diagnostics/segregation.hpp) and 1 - SI_col clamped to >= 1e-3. C_col >= 0 slows
 //          the drift of a separated column; it is additive (not proportional to gammadot),
 //          as the DEM columns show. w_s(c, gammadot, p) below is the local law without it;
 //          callers that know the column add column_drift(SI_col).
@@ -74,7 +76,8 @@ struct SegregationVelocity {
   bool weaken_size_only = false;  ///< pressure weakens the size term only (density term unweakened)
   bool inertial_dependence = false;
   double n_I = 0.0;        ///< inertial-number exponent: w_s ∝ (I / I_ref)^(-n_I), -
-  double C_SI = 0.0;       ///< column term: w_s += C_SI sqrt(g d_small) ln(1 - SI_col), -
+  double C_SI = 0.0;       ///< column term: w_s += (C_SI + C_SI_rho ln R_rho) sqrt(g d_small) ln(1 - SI_col), -
+  double C_SI_rho = 0.0;   ///< density-ratio slope of the column term's strength, -
   static constexpr double I_ref = 0.1, I_min = 1e-3, I_max = 10.0;
   static constexpr double kColumnGapMin = 1e-3;  ///< lower clamp of 1 - SI_col
 
@@ -86,11 +89,13 @@ struct SegregationVelocity {
   }
   /// d w_s / d c at fixed gammadot and p (m/s), for the linear stability analysis.
   double dws_dc(double c, double gammadot, double p, const Material& m) const;
-  /// The column term C_SI sqrt(g d_small) ln(1 - SI_col) (m/s, <= 0 for C_SI >= 0); 0 when C_SI = 0.
+  /// The strength of the column term for the mixture m: C_SI + C_SI_rho ln R_rho, -.
+  double column_coefficient(const Material& m) const;
+  /// The column term C_col sqrt(g d_small) ln(1 - SI_col) (m/s, <= 0 for C_col >= 0); 0 when C_col = 0.
   double column_drift(double si_column, const Material& m) const;
   /// Its derivative with respect to SI_col (m/s), for the linear stability.
   double dcolumn_drift_dsi(double si_column, const Material& m) const;
-  bool has_column_term() const { return C_SI != 0.0; }
+  bool has_column_term() const { return C_SI != 0.0 || C_SI_rho != 0.0; }
   /// The dimensionless S(c) = w_s / (gammadot l) without pressure weakening.
   double S(double c, const Material& m) const;
   /// dS/dc.
