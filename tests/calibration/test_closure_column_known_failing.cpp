@@ -13,8 +13,8 @@
 // are met, but the continuum reaches half its segregation 38 % later than the DEM (8.96 s against
 // 6.50 s): the early drift of the nearly mixed column falls with R_rho faster in the law than in
 // the DEM (t_1/2 ratio 0.98 / 1.08 / 1.19 / 1.38 at R_rho = 1 / 1.25 / 1.5 / 2;
-// docs/calibration.md §17). From the spun-up state at 15 s R_rho = 1.5 approaches the plateau 1.9x
-// slower. CTest runs this executable with WILL_FAIL and the label known-failing
+// docs/calibration.md §17). From the spun-up state at 15 s the half-approach time scatters from
+// 0.53x (R_rho = 2) to 1.92x (R_rho = 1.5, seed 1). CTest runs this executable with WILL_FAIL and the label known-failing
 // (tests/CMakeLists.txt: files named *_known_failing.cpp), so CI stays green while the claim is
 // not met, prints the numbers every run, and turns red the day the criteria pass (then remove the
 // suffix).
@@ -25,10 +25,14 @@ TEST(ClosureColumnKnownFailing, DensityRatioTwoMeetsTheCriteria) {
 }
 
 // From the DEM's state after its spin-up (t0 = 15 s: the core shear rate has reached ~90 % of its
-// steady value), the continuum column should approach the DEM's plateau on the DEM's clock
-// (R_rho = 1 does: ratio 1.15; R_rho = 1.5 does not: 1.9).
+// steady value), the continuum column should approach the DEM's plateau on the DEM's clock: the
+// time to half of the remaining approach within 25 %, in every DEM column. The remaining approach
+// is small (0.08–0.33 in SI) against the DEM's plateau noise, so the ratio scatters between columns
+// of one case (R_rho = 1.5: 1.92 / 0.87 / 1.59 for seeds 1, 2 and the 16 d box); R_rho = 1, 1.25
+// and H30 meet it (1.15, 1.16, 1.12), R_rho = 2 is fast (0.53).
 TEST(ClosureColumnKnownFailing, FromTheSpunUpDemStateTheClockAgrees) {
-  for (const char* col : {"column_H20_R1", "column_H20_R1.5"}) {
+  for (const char* col : {"column_H20_R1", "column_H20_R1.25", "column_H20_R1.5", "column_H20_R1.5_seed2", "column_H20_R1.5_W16",
+                          "column_H20_R2", "column_H30_R1.5"}) {
     const RestartResult r = closure_from_dem_state(col, std::string("cases/closure/") + col + ".toml", 15.0);
     EXPECT_LE(std::fabs(r.p_half_cont / r.p_half_dem - 1.0), 0.25) << col;
   }
