@@ -143,6 +143,14 @@ TEST(CalibrationFile, CollectiveDiffusivityIsOptionalAndKeepsDzPositive) {
   EXPECT_NE(err.find("negative at c = 1/2"), std::string::npos) << err;
 }
 
+// default.toml's text with one more entry NAME = v (an optional coefficient it does not carry).
+static std::string default_text_with_entry(const std::string& name, double v) {
+  std::ostringstream s;
+  s << default_text() << "\n[" << name << "]\nvalue = " << v
+    << "\nstderr = 0.001\nunits = \"-\"\nsource = \"test\"\nprovenance = \"test\"\n";
+  return s.str();
+}
+
 // segregation.C_SI (the column term of w_s, closures/segregation_velocity.hpp) is optional:
 // absent = 0 (every file written before it existed, default.toml among them: no column term),
 // a value in [-1, 1] loads into the closure, and one outside is refused naming the entry.
@@ -151,12 +159,7 @@ TEST(CalibrationFile, ColumnTermCoefficientIsOptionalAndRangeChecked) {
   EXPECT_EQ(def.segregation.C_SI, 0.0);
   EXPECT_FALSE(def.segregation.has_column_term());
   EXPECT_EQ(parse_calibration_text(default_text(), "edited.toml").segregation.C_SI, 0.0);
-  auto with = [](double v) {
-    std::ostringstream s;
-    s << default_text() << "\n[segregation.C_SI]\nvalue = " << v
-      << "\nstderr = 0.001\nunits = \"-\"\nsource = \"test\"\nprovenance = \"test\"\n";
-    return s.str();
-  };
+  auto with = [](double v) { return default_text_with_entry("segregation.C_SI", v); };
   const CalibrationFile cal = parse_calibration_text(with(0.007), "edited.toml");
   EXPECT_DOUBLE_EQ(cal.segregation.C_SI, 0.007);
   EXPECT_TRUE(cal.segregation.has_column_term());
@@ -175,12 +178,7 @@ TEST(CalibrationFile, ColumnTermCoefficientIsOptionalAndRangeChecked) {
 // 0, a value in [-1, 1] loads, one outside is refused naming the entry.
 TEST(CalibrationFile, ColumnTermDensityRatioSlopeIsOptionalAndRangeChecked) {
   EXPECT_EQ(load_calibration("default").segregation.C_SI_rho, 0.0);
-  auto with = [](double v) {
-    std::ostringstream s;
-    s << default_text() << "\n[segregation.C_SI_rho]\nvalue = " << v
-      << "\nstderr = 0.001\nunits = \"-\"\nsource = \"test\"\nprovenance = \"test\"\n";
-    return s.str();
-  };
+  auto with = [](double v) { return default_text_with_entry("segregation.C_SI_rho", v); };
   const CalibrationFile cal = parse_calibration_text(with(0.003), "edited.toml");
   EXPECT_DOUBLE_EQ(cal.segregation.C_SI_rho, 0.003);
   EXPECT_TRUE(cal.segregation.has_column_term());
