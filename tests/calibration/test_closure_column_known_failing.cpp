@@ -3,8 +3,8 @@
 // prediction and the R_rho = 1.5 columns meet them: test_closure_column.cpp). Both sides start
 // from the DEM column's state at t = 0.
 //
-// R_rho = 2 (H = 20 d, paper stiffness, a fitted column): SI inside the calibration band, t_1/2
-// within 25 %, core c(z) rms <= 0.1.
+// R_rho = 2 (H = 20 d, paper stiffness, a fitted column), and R_rho = 1.5 at 27 deg (a prediction):
+// SI inside the calibration band, t_1/2 within 25 %, core c(z) rms <= 0.1.
 //
 // Restart: the continuum column from the DEM state at t0 = 15 s (after the DEM spin-up), the
 // approach to the plateau on the same clock.
@@ -22,6 +22,15 @@
 
 TEST(ClosureColumnKnownFailing, DensityRatioTwoMeetsTheCriteria) {
   expect_criteria(closure("column_H20_R2", "cases/closure/column_H20_R2.toml"));
+}
+
+// The slope: the same column at 27 deg (every fitted column ran at 25 deg). The law's inertial-
+// number dependence (n_I = 0.88, measured within the 25 deg columns) predicted a clock nearly
+// independent of the slope; the DEM halves its t_1/2 (3.99 s against 6.93 s at 25 deg) while the
+// continuum gives 7.60 s (+90 %). The plateau's fall with the slope has the right sign (0.630
+// against the DEM's 0.597). docs/calibration.md §18.
+TEST(ClosureColumnKnownFailing, SteeperSlopeIsPredicted) {
+  expect_criteria(closure("column_H20_R1.5_27deg", "cases/closure/column_H20_R1.5_27deg.toml"));
 }
 
 // From the DEM's state after its spin-up (t0 = 15 s: the core shear rate has reached ~90 % of its
