@@ -24,11 +24,12 @@ TEST(ClosureColumnKnownFailing, DensityRatioTwoMeetsTheCriteria) {
   expect_criteria(closure("column_H20_R2", "cases/closure/column_H20_R2.toml"));
 }
 
-// The slope: the same column at 27 deg (every fitted column ran at 25 deg). The law's inertial-
-// number dependence (n_I = 0.88, measured within the 25 deg columns) predicted a clock nearly
-// independent of the slope; the DEM halves its t_1/2 (3.99 s against 6.93 s at 25 deg) while the
-// continuum gives 7.60 s (+90 %). The plateau's fall with the slope has the right sign (0.630
-// against the DEM's 0.597). docs/calibration.md §18.
+// The slope: the same column at 27 deg (every fitted column ran at 25 deg), a prediction. The DEM
+// halves its t_1/2 (3.99 s against 6.93 s at 25 deg); the continuum gives 7.60 s (+90 %). The
+// DEM's half-time falls inside its ~10 s spin-up from rest, where it segregates faster than the
+// steady law; the continuum's base flow is steady from t = 0. From the DEM's state at 5 s the
+// continuum follows within 0.02 to 16 s. The plateau's fall with the slope has the right sign
+// (0.630 against the DEM's 0.597). docs/calibration.md §18.
 TEST(ClosureColumnKnownFailing, SteeperSlopeIsPredicted) {
   expect_criteria(closure("column_H20_R1.5_27deg", "cases/closure/column_H20_R1.5_27deg.toml"));
 }
