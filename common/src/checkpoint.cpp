@@ -1,10 +1,8 @@
-// Checkpoint cadence, atomic writing, pruning and restart compatibility.
+// Checkpoint writing, pruning and restart compatibility (the cadence: run_loop.cpp).
 #include "granrt/checkpoint.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
 
 #include "granrt/errors.hpp"
 #include "granrt/run_directory.hpp"
@@ -14,29 +12,10 @@ namespace fs = std::filesystem;
 
 namespace granrt {
 
-static double wall_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 Checkpointer::Checkpointer(RunDirectory& dir, const Case& c, std::string solver)
     : dir_(dir), case_(c), solver_(std::move(solver)) {
-  const double dt = c.real("run.checkpoint_interval");
-  next_t_ = dt > 0 ? dt : std::numeric_limits<double>::infinity();
-  last_wall_ = wall_now();
   std::error_code ec;
   if (dir_.writes()) fs::create_directories(dir_.checkpoints_dir(), ec);
-}
-
-void Checkpointer::start_at(double t0) {
-  const double dt = case_.real("run.checkpoint_interval");
-  if (dt > 0)
-    while (next_t_ <= t0 * (1 + 1e-12)) next_t_ += dt;
-}
-
-bool Checkpointer::due(double t) const {
-  if (t >= next_t_ * (1 - 1e-12)) return true;
-  const double w = case_.real("run.checkpoint_wall_s");
-  return w > 0 && wall_now() - last_wall_ >= w;
 }
 
 std::string Checkpointer::write(double t, long long step, const std::function<void(H5File&)>& fill) {
@@ -62,10 +41,6 @@ std::string Checkpointer::write(double t, long long step, const std::function<vo
     if (dir_.writes()) fs::remove(written_.front(), ec);
     written_.erase(written_.begin());
   }
-  const double dt = case_.real("run.checkpoint_interval");
-  if (dt > 0)
-    while (next_t_ <= t * (1 + 1e-12)) next_t_ += dt;
-  last_wall_ = wall_now();
   return path;
 }
 

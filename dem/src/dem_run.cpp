@@ -20,10 +20,9 @@
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/h5_file.hpp"
-#include "granrt/progress.hpp"
 #include "granrt/run_directory.hpp"
+#include "granrt/run_loop.hpp"
 #include "granrt/run_output.hpp"
-#include "granrt/signals.hpp"
 
 namespace granrt::dem {
 
@@ -133,12 +132,10 @@ int run_dem(const Case& c, const RunOptions& opt) {
   const double d = par.species[kSmall].diameter;
   const double sigma = c.real("dem.coarse_grain_width") * d;
   const int n_layers = std::max(1, static_cast<int>(std::lround(grid.H / d)));
-  const double t_end = c.real("run.t_end"), dt_out = c.real("run.output_interval");
+  const double dt_out = c.real("run.output_interval");
   if (!(dt_out > 0)) throw InputError("run.output_interval = " + fmt(dt_out) + " s: must be positive for a DEM run");
-  const long long end_step = std::llround(t_end / par.dt);
   const double snap = c.real("dem.snapshot_interval");
   const long long snap_every = snap > 0 ? std::max<long long>(1, std::llround(snap / dt_out)) : 1;
-  auto output_step = [&](long long k) { return std::min(end_step, std::llround(static_cast<double>(k) * dt_out / par.dt)); };
   if (!opt.restart.empty()) (void)open_checkpoint(opt.restart, c, "dem");
   // A slope steeper than atan(mu_2) has no steady mu(I) flow: the layer accelerates without
   // bound. mu_2 = 0.643 (Jop et al. 2006, calibration/default.toml; DEM spheres of friction
@@ -224,11 +221,12 @@ int run_dem(const Case& c, const RunOptions& opt) {
       fmt(par.H / d) + "d; fields " + std::to_string(grid.nx) + " x " + std::to_string(grid.nz) + ", " +
       std::to_string(n_layers) + " layers");
 
-  // 4.–6. Output loop ------------------------------------------------------------------
+  // 4.–6. Output loop: outputs on the step grid, checkpoints, interrupts (run_loop.hpp) ------
   Checkpointer ckpt(dir, c, "dem");
-  ckpt.start_at(engine.time());
-  install_interrupt_handlers();
-  Progress progress("dem", engine.time(), t_end, c.real("run.progress_interval_s"), opt.quiet, "particle-steps/s");
+  RunLoop::Schedule schedule = RunLoop::Schedule::from_case(c);
+  schedule.step = par.dt;
+  schedule.snapshot_every = snap_every;
+  RunLoop loop({.label = "dem", .rate_unit = "particle-steps/s", .quiet = opt.quiet, .wall = wall}, schedule, dir, ckpt);
   const double n_moving = static_cast<double>(engine.n_moving());
   const long long step0 = engine.steps();
   double step_wall = 0, output_wall = 0;
@@ -317,44 +315,27 @@ int run_dem(const Case& c, const RunOptions& opt) {
     output_wall += std::chrono::duration<double>(Clock::now() - tw).count();
   };
 
-  // Next output index after the current step.
-  long long k = 0;
-  while (output_step(k) <= engine.steps() && output_step(k) < end_step) ++k;
-  if (opt.restart.empty()) record(true);  // t = 0
-  else if (engine.steps() >= end_step) k = -1;  // nothing left to do
-  EngineState last_good = engine.state();
-  bool interrupted = false;
-  try {
-    while (k >= 0 && engine.steps() < end_step) {
-      const long long target = output_step(k);
-      while (engine.steps() < target) {
-        const auto ts = Clock::now();
-        engine.step(std::min(kChunk, target - engine.steps()));
-        step_wall += std::chrono::duration<double>(Clock::now() - ts).count();
-        if (interrupt_requested()) break;
-        if (engine.steps() < target) {
-          last_good = engine.state();
-          if (ckpt.due(engine.time())) write_checkpoint(last_good, engine.time());
-        }
-        progress.update(engine.time(), n_moving * static_cast<double>(engine.steps() - step0),
-                        series.rows() ? "SI " + fmt(series.column("si").back(), "%.3f") + "  v " +
-                                            fmt(series.column("mean_downslope_speed").back(), "%.3g") + " m/s"
-                                      : "");
-      }
-      if (interrupt_requested() && engine.steps() < target) {
-        interrupted = true;
-        break;
-      }
-      record(target == end_step || k % snap_every == 0);
-      last_good = engine.state();
-      ++k;
-      if (interrupt_requested()) {
-        interrupted = true;
-        break;
-      }
-      if (ckpt.due(engine.time()) && engine.steps() < end_step) write_checkpoint(last_good, engine.time());
+  EngineState last_good = engine.state();  // the state a failure's checkpoint keeps
+  RunLoop::Driver driver;
+  driver.now = [&] { return engine.time(); };
+  driver.advance = [&](double t_out) {
+    // One chunk of steps toward the step of output time t_out (dem_run.hpp, step 4).
+    const long long target = std::llround(t_out / par.dt);
+    if (engine.steps() < target) {
+      const auto ts = Clock::now();
+      engine.step(std::min(kChunk, target - engine.steps()));
+      step_wall += std::chrono::duration<double>(Clock::now() - ts).count();
     }
-  } catch (const RunError& e) {
+    if (engine.steps() >= target) return true;
+    last_good = engine.state();
+    return false;
+  };
+  driver.output = [&](bool particle_snapshot) {
+    record(particle_snapshot);
+    last_good = engine.state();
+  };
+  driver.checkpoint = [&] { write_checkpoint(last_good, engine.time()); };
+  driver.failed = [&](const RunError& e) {
     // Keep the last good state: checkpoint, outputs so far and a summary marked failed.
     const double t_good = static_cast<double>(last_good.step) * par.dt;
     write_checkpoint(last_good, t_good);
@@ -365,54 +346,52 @@ int run_dem(const Case& c, const RunOptions& opt) {
     out.finish(s, false);
     throw RunError(std::string(e.what()) + " (last good state at t = " + fmt(t_good, "%.9g") + " s written to " +
                    ckpt.last_path() + ")");
-  }
-  const EngineState final_state = engine.state();
-  write_checkpoint(final_state, engine.time());
-  if (interrupted) out.update(series, spacetime, write_layers);
-
-  // 7. Summary and figures ------------------------------------------------------------
-  const StepCounters cn = engine.counters();
-  diag::SummaryInputs si{"dem", &c, &series, &spacetime, wall(), interrupted};
-  Json s = diag::build_summary(si);
-  s["particles"]["small"] = counts.small;
-  s["particles"]["large"] = counts.large;
-  s["particles"]["base"] = counts.base;
-  s["particles"]["moving"] = n_moving;
-  s["dem"]["dt_s"] = par.dt;
-  s["dem"]["contact_time_s"] = par.contact_time;
-  s["dem"]["steps"] = engine.steps();
-  s["dem"]["steps_this_run"] = engine.steps() - step0;
-  s["dem"]["list_builds"] = cn.list_builds;
-  const double pss = step_wall > 0 ? n_moving * static_cast<double>(engine.steps() - step0) / step_wall : 0.0;
-  s["particle_steps_per_s"] = pss;
-  s["settle_time_s"] = static_cast<double>(cn.prep_steps) * par.dt;
-  s["settle_steps"] = cn.prep_steps;
-  s["max_overlap_over_d"] = max_overlap_run;
-  s["escaped_particles"] = series.rows() ? series.column("escaped").back() : 0.0;
-  s["escaped_particles_max"] = escaped_max;
-  s["profile"]["step_wall_s"] = step_wall;
-  s["profile"]["output_wall_s"] = output_wall;
-  s["profile"]["force_s"] = cn.wall_force_s;
-  s["profile"]["neighbor_s"] = cn.wall_neighbor_s;
-  s["profile"]["integrate_s"] = cn.wall_integrate_s;
-  if (par.shear_cell) {
-    s["shear"]["pressure_Pa"] = par.shear_pressure;
-    s["shear"]["wall_speed_m_s"] = par.shear_wall_speed();
-    s["shear"]["target_inertial_number"] = par.shear_inertial_number;
-  }
-  s["restarted_from"] = opt.restart.empty() ? Json(nullptr) : Json(opt.restart);
-  out.finish(s, !interrupted);
-  dir.log("finished at t = " + fmt(engine.time(), "%.9g") + " s after " + fmt(wall()) + " s wall");
-  if (!opt.quiet)
-    std::cout << "[dem] done: " << dir.path() << "/summary.json  (wall " << Progress::format_duration(wall()) << ", "
-              << engine.steps() - step0 << " steps, " << fmt(pss, "%.3g")
-              << " particle-steps/s)\n";
-  if (interrupted) {
-    std::cerr << "granrt: interrupted by signal " << interrupt_signal() << " at t = " << engine.time()
-              << " s; checkpoint " << ckpt.last_path() << "\n";
-    return kExitRunFailed;
-  }
-  return kExitOk;
+  };
+  driver.work = [&] { return n_moving * static_cast<double>(engine.steps() - step0); };
+  driver.status = [&] {
+    return series.rows() ? "SI " + fmt(series.column("si").back(), "%.3f") + "  v " +
+                               fmt(series.column("mean_downslope_speed").back(), "%.3g") + " m/s"
+                         : std::string();
+  };
+  // 7. Final checkpoint, summary and figures ---------------------------------------------
+  driver.finish = [&](bool interrupted) {
+    write_checkpoint(engine.state(), engine.time());
+    if (interrupted) out.update(series, spacetime, write_layers);
+    const StepCounters cn = engine.counters();
+    diag::SummaryInputs si{"dem", &c, &series, &spacetime, wall(), interrupted};
+    Json s = diag::build_summary(si);
+    s["particles"]["small"] = counts.small;
+    s["particles"]["large"] = counts.large;
+    s["particles"]["base"] = counts.base;
+    s["particles"]["moving"] = n_moving;
+    s["dem"]["dt_s"] = par.dt;
+    s["dem"]["contact_time_s"] = par.contact_time;
+    s["dem"]["steps"] = engine.steps();
+    s["dem"]["steps_this_run"] = engine.steps() - step0;
+    s["dem"]["list_builds"] = cn.list_builds;
+    const double pss = step_wall > 0 ? n_moving * static_cast<double>(engine.steps() - step0) / step_wall : 0.0;
+    s["particle_steps_per_s"] = pss;
+    s["settle_time_s"] = static_cast<double>(cn.prep_steps) * par.dt;
+    s["settle_steps"] = cn.prep_steps;
+    s["max_overlap_over_d"] = max_overlap_run;
+    s["escaped_particles"] = series.rows() ? series.column("escaped").back() : 0.0;
+    s["escaped_particles_max"] = escaped_max;
+    s["profile"]["step_wall_s"] = step_wall;
+    s["profile"]["output_wall_s"] = output_wall;
+    s["profile"]["force_s"] = cn.wall_force_s;
+    s["profile"]["neighbor_s"] = cn.wall_neighbor_s;
+    s["profile"]["integrate_s"] = cn.wall_integrate_s;
+    if (par.shear_cell) {
+      s["shear"]["pressure_Pa"] = par.shear_pressure;
+      s["shear"]["wall_speed_m_s"] = par.shear_wall_speed();
+      s["shear"]["target_inertial_number"] = par.shear_inertial_number;
+    }
+    s["restarted_from"] = opt.restart.empty() ? Json(nullptr) : Json(opt.restart);
+    out.finish(s, !interrupted);
+    dir.log("finished at t = " + fmt(engine.time(), "%.9g") + " s after " + fmt(wall()) + " s wall");
+    return std::to_string(engine.steps() - step0) + " steps, " + fmt(pss, "%.3g") + " particle-steps/s";
+  };
+  return loop.run(driver, opt.restart.empty());
 }
 
 }  // namespace granrt::dem

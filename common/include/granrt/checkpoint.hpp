@@ -1,8 +1,8 @@
 #pragma once
 // Checkpoints: HDF5 files checkpoints/ckpt_<step>.h5 written atomically, with
 // the resolved case, its hash, the solver, step and time as attributes; the
-// solver adds its state datasets. Cadence by simulated time and by wall time;
-// the newest `run.keep_checkpoints` are kept.
+// solver adds its state datasets; the newest `run.keep_checkpoints` are kept. When they
+// are written (by simulated and by wall time) is the run loop's (run_loop.hpp).
 //
 // Restart (`--restart FILE`): the checkpoint's case and the current case may
 // differ only in run.t_end and the output/checkpoint/progress settings; any
@@ -21,11 +21,6 @@ class RunDirectory;
 class Checkpointer {
  public:
   Checkpointer(RunDirectory& dir, const Case& c, std::string solver);
-  /// Due by simulated time (run.checkpoint_interval > 0) or wall time (run.checkpoint_wall_s > 0)?
-  bool due(double t) const;
-  /// A restarted run starts at t0: the next simulated-time checkpoint is the first multiple
-  /// of run.checkpoint_interval after t0 (as in the run that was never stopped).
-  void start_at(double t0);
   /// Write a checkpoint at (t, step); `fill` adds the solver state. Returns its path.
   std::string write(double t, long long step, const std::function<void(H5File&)>& fill);
   const std::string& last_path() const { return last_; }
@@ -34,8 +29,6 @@ class Checkpointer {
   RunDirectory& dir_;
   const Case& case_;
   std::string solver_;
-  double next_t_;
-  double last_wall_;
   std::string last_;
   std::vector<std::string> written_;
 };

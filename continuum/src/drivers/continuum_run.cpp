@@ -34,10 +34,9 @@
 #include "granrt/errors.hpp"
 #include "granrt/fault_injection.hpp"
 #include "granrt/launch.hpp"
-#include "granrt/progress.hpp"
 #include "granrt/run_directory.hpp"
+#include "granrt/run_loop.hpp"
 #include "granrt/run_output.hpp"
-#include "granrt/signals.hpp"
 
 namespace granrt::continuum {
 
@@ -274,13 +273,12 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   auto integ = make_integrator(t, c0, dt_hint);
   const double volume0 = integ->transport().large_volume(start.c.v);
 
-  // 6. Output loop ----------------------------------------------------------------
+  // 6. Output loop: an output every run.output_interval, checkpoints, interrupts (run_loop.hpp) --
   RunOutput out(dir, c, g, "continuum");
   Checkpointer ckpt(dir, c, "continuum");
-  ckpt.start_at(t);
-  install_interrupt_handlers();
-  const double t_end = c.real("run.t_end"), dt_out = c.real("run.output_interval");
-  Progress progress("continuum", t, t_end, c.real("run.progress_interval_s"), quiet, "steps/s");
+  const double t_end = c.real("run.t_end");
+  RunLoop loop({.label = "continuum", .rate_unit = "steps/s", .quiet = quiet, .wall = wall, .on_all_ranks = on_all_ranks},
+               RunLoop::Schedule::from_case(c), dir, ckpt);
   long steps_done = steps_before, integ_steps_base = 0;
   IntegratorStats earlier;  // of the integrators before the last re-creation (GMRES work, for the log)
   std::vector<double> last_good = c0;
@@ -414,48 +412,34 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
     out.update(series, spacetime);
   };
 
-  if (opt.restart.empty()) record(t, c0, true);
-  if (model.slab && !dir.writes()) {
-    // The whole initial state is needed on the output rank only from here on.
-    std::vector<double>().swap(c0);
-    std::vector<double>().swap(last_good);
-  }
-  bool interrupted = false;
-  try {
-    while (t < t_end * (1 - 1e-12)) {
-      const double t_next = std::min(t_end, t + dt_out);
-      integ->advance(t_next);
-      t = integ->time();
-      const auto st = integ->stats();
-      steps_done += st.steps - integ_steps_base;
-      integ_steps_base = st.steps;
-      // The whole state on the output rank (gathered from the slabs when the transport is
-      // distributed; the other ranks keep only their own cells: they write nothing).
-      last_good = integ->output_state();
-      last_good_t = t;
-      record(t, last_good, true);
-      if (dir.writes())
-        progress.update(t, static_cast<double>(steps_done),
-                        "SI " + std::to_string(series.column("si").back()).substr(0, 6) + "  A " +
-                            std::to_string(series.column("lateral_rms").back()).substr(0, 6));
-      if (on_all_ranks(interrupt_requested())) {
-        interrupted = true;
-        break;
-      }
-      if (on_all_ranks(ckpt.due(t)) && t < t_end * (1 - 1e-12)) {
-        const double dt_last = integ->stats().last_dt;
-        write_checkpoint(t, last_good, dt_last);
-        // Restart point: the continuous run re-initialises the integrator exactly as a
-        // restarted run does (same state, time and first step, a fresh Stokes solver state), so
-        // both are identical.
-        flow.reset();
-        earlier.linear_iters += integ->stats().linear_iters;
-        earlier.prec_solves += integ->stats().prec_solves;
-        integ = make_integrator(t, integ->state(), dt_last, true);
-        integ_steps_base = 0;
-      }
-    }
-  } catch (const RunError& e) {
+  RunLoop::Driver driver;
+  driver.now = [&] { return t; };
+  driver.advance = [&](double t_next) {
+    integ->advance(t_next);
+    t = integ->time();
+    const auto st = integ->stats();
+    steps_done += st.steps - integ_steps_base;
+    integ_steps_base = st.steps;
+    // The whole state on the output rank (gathered from the slabs when the transport is
+    // distributed; the other ranks keep only their own cells: they write nothing).
+    last_good = integ->output_state();
+    last_good_t = t;
+    return true;
+  };
+  driver.output = [&](bool snapshot) { record(t, last_good, snapshot); };
+  driver.checkpoint = [&] {
+    const double dt_last = integ->stats().last_dt;
+    write_checkpoint(t, last_good, dt_last);
+    // Restart point: the continuous run re-initialises the integrator exactly as a
+    // restarted run does (same state, time and first step, a fresh Stokes solver state), so
+    // both are identical.
+    flow.reset();
+    earlier.linear_iters += integ->stats().linear_iters;
+    earlier.prec_solves += integ->stats().prec_solves;
+    integ = make_integrator(t, integ->state(), dt_last, true);
+    integ_steps_base = 0;
+  };
+  driver.failed = [&](const RunError& e) {
     // Distributed: first whether every rank failed (collective_failure.hpp). Keep the last good
     // state (the output rank writes it: checkpoint, time series and a summary marked failed), then
     // fail together, or abort the job if the other ranks are blocked.
@@ -474,83 +458,86 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
         std::string(e.what()) + " (last good state at t = " + std::to_string(last_good_t) + " s" + where + ")";
     if (!together) failure->abort_job(what);
     throw RunError(what);
+  };
+  driver.work = [&] { return static_cast<double>(steps_done); };
+  driver.status = [&] {
+    return "SI " + std::to_string(series.column("si").back()).substr(0, 6) + "  A " +
+           std::to_string(series.column("lateral_rms").back()).substr(0, 6);
+  };
+  // 7. Final checkpoint, summary and figures (the output rank; the other ranks hold no time series)
+  driver.finish = [&](bool interrupted) -> std::string {
+    write_checkpoint(t, last_good, integ->stats().last_dt);
+    std::vector<long> held(static_cast<size_t>(launch.world_size));
+    if (distributed) {
+      // What each rank's transport held: its slab's cells, or the whole grid when replicated.
+      long mine = integ->local_length();
+      MPI_Allgather(&mine, 1, MPI_LONG, held.data(), 1, MPI_LONG, MPI_COMM_WORLD);
+    }
+    if (!dir.writes()) return "";
+    diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), interrupted};
+    Json s = diag::build_summary(si);
+    s["calibration"] = cal.describe();
+    s["mpi_ranks"] = launch.world_size;
+    if (distributed) {
+      Json cells = Json::array();
+      for (long n : held) cells.push_back(static_cast<double>(n));
+      s["transport"]["distributed"] = static_cast<bool>(model.slab);
+      s["transport"]["cells_per_rank"] = cells;
+    }
+    {
+      Json w = Json::array();
+      for (const auto& x : extrapolation) w.push_back(x);
+      s["calibration_extrapolation"] = w;
+    }
+    s["grid"]["nx"] = g.nx;
+    s["grid"]["nz"] = g.nz;
+    s["coupling"] = c.str("continuum.coupling");
+    s["base_flow"] = need_base ? base->name() : std::string("none");
+    if (need_base) s["I_theta"] = flow.base_state().I;
+    if (const auto* full = dynamic_cast<const FullBaseFlow*>(base.get())) {
+      const FullBaseFlowReport r = full->report();
+      s["base_solver"]["solves"] = r.solves;
+      s["base_solver"]["cached"] = r.cached;
+      s["base_solver"]["mean_newton_iterations"] = static_cast<double>(r.total_newton_iterations) / std::max(1L, r.solves);
+      s["base_solver"]["seconds"] = r.total_seconds;
+    }
+    s["integrator"]["steps"] = steps_done;
+    s["stokes"]["solver"] = flow.solver().last_report().method;
+    s["stokes"]["solves"] = solves_before + flow.stats().solves;
+    const double ns = static_cast<double>(std::max<long>(1, flow.stats().solves));
+    s["stokes"]["mean_iterations"] = static_cast<double>(flow.stats().iterations) / ns;
+    s["stokes"]["mean_solve_s"] = flow.stats().seconds / ns;
+    s["mass"]["large_volume_rel_error_final"] = series.column("large_volume_rel_error").back();
+    {
+      auto cmax = series.column("c_max");
+      s["bounds"]["c_max"] = *std::max_element(cmax.begin(), cmax.end());
+      auto cmin = series.column("c_min");
+      s["bounds"]["c_min"] = *std::min_element(cmin.begin(), cmin.end());
+    }
+    s["surface_deflection"]["rms_final_m"] = surf_n ? Json(surf_amp_sum / surf_n) : Json(nullptr);
+    s["surface_deflection"]["corr_with_c_bar"] = surf_n ? Json(surf_corr_sum / surf_n) : Json(nullptr);
+    s["surface_deflection"]["band_dip_final_m"] = surf_n ? Json(surf_dip_sum / surf_n) : Json(nullptr);
+    // The flux balance of large grains over the final window (transport/flux_balance.hpp).
+    s["flux_balance"]["convective_final_m2_s"] = flux_n ? Json(flux_sum[0] / flux_n) : Json(nullptr);
+    s["flux_balance"]["segregation_final_m2_s"] = flux_n ? Json(flux_sum[1] / flux_n) : Json(nullptr);
+    s["flux_balance"]["diffusive_final_m2_s"] = flux_n ? Json(flux_sum[2] / flux_n) : Json(nullptr);
+    s["flux_balance"]["convective_fraction_final"] =
+        flux_n && flux_sum[1] != 0 ? Json(-flux_sum[0] / flux_sum[1]) : Json(nullptr);
+    add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
+    out.finish(s);
+    dir.log("transport: " + std::to_string(steps_done - steps_before) + " steps, " +
+            std::to_string(earlier.linear_iters + integ->stats().linear_iters) + " GMRES iterations and " +
+            std::to_string(earlier.prec_solves + integ->stats().prec_solves) +
+            " preconditioner solves in the implicit stages");
+    dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");
+    return std::to_string(steps_done) + " steps, " + std::to_string(flow.stats().solves) + " Stokes solves";
+  };
+  if (model.slab && !dir.writes()) {
+    // The whole state is needed on the output rank only (record() and the checkpoints use it there).
+    std::vector<double>().swap(c0);
+    std::vector<double>().swap(last_good);
   }
-  write_checkpoint(t, last_good, integ->stats().last_dt);
-
-  // 7. Summary and figures (the output rank; the other ranks hold no time series) -------------
-  std::vector<long> held(static_cast<size_t>(launch.world_size));
-  if (distributed) {
-    // What each rank's transport held: its slab's cells, or the whole grid when replicated.
-    long mine = integ->local_length();
-    MPI_Allgather(&mine, 1, MPI_LONG, held.data(), 1, MPI_LONG, MPI_COMM_WORLD);
-  }
-  if (!dir.writes()) return interrupted ? kExitRunFailed : kExitOk;
-  diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), interrupted};
-  Json s = diag::build_summary(si);
-  s["calibration"] = cal.describe();
-  s["mpi_ranks"] = launch.world_size;
-  if (distributed) {
-    Json cells = Json::array();
-    for (long n : held) cells.push_back(static_cast<double>(n));
-    s["transport"]["distributed"] = static_cast<bool>(model.slab);
-    s["transport"]["cells_per_rank"] = cells;
-  }
-  {
-    Json w = Json::array();
-    for (const auto& x : extrapolation) w.push_back(x);
-    s["calibration_extrapolation"] = w;
-  }
-  s["grid"]["nx"] = g.nx;
-  s["grid"]["nz"] = g.nz;
-  s["coupling"] = c.str("continuum.coupling");
-  s["base_flow"] = need_base ? base->name() : std::string("none");
-  if (need_base) s["I_theta"] = flow.base_state().I;
-  if (const auto* full = dynamic_cast<const FullBaseFlow*>(base.get())) {
-    const FullBaseFlowReport r = full->report();
-    s["base_solver"]["solves"] = r.solves;
-    s["base_solver"]["cached"] = r.cached;
-    s["base_solver"]["mean_newton_iterations"] = static_cast<double>(r.total_newton_iterations) / std::max(1L, r.solves);
-    s["base_solver"]["seconds"] = r.total_seconds;
-  }
-  s["integrator"]["steps"] = steps_done;
-  s["stokes"]["solver"] = flow.solver().last_report().method;
-  s["stokes"]["solves"] = solves_before + flow.stats().solves;
-  const double ns = static_cast<double>(std::max<long>(1, flow.stats().solves));
-  s["stokes"]["mean_iterations"] = static_cast<double>(flow.stats().iterations) / ns;
-  s["stokes"]["mean_solve_s"] = flow.stats().seconds / ns;
-  s["mass"]["large_volume_rel_error_final"] = series.column("large_volume_rel_error").back();
-  {
-    auto cmax = series.column("c_max");
-    s["bounds"]["c_max"] = *std::max_element(cmax.begin(), cmax.end());
-    auto cmin = series.column("c_min");
-    s["bounds"]["c_min"] = *std::min_element(cmin.begin(), cmin.end());
-  }
-  s["surface_deflection"]["rms_final_m"] = surf_n ? Json(surf_amp_sum / surf_n) : Json(nullptr);
-  s["surface_deflection"]["corr_with_c_bar"] = surf_n ? Json(surf_corr_sum / surf_n) : Json(nullptr);
-  s["surface_deflection"]["band_dip_final_m"] = surf_n ? Json(surf_dip_sum / surf_n) : Json(nullptr);
-  // The flux balance of large grains over the final window (transport/flux_balance.hpp).
-  s["flux_balance"]["convective_final_m2_s"] = flux_n ? Json(flux_sum[0] / flux_n) : Json(nullptr);
-  s["flux_balance"]["segregation_final_m2_s"] = flux_n ? Json(flux_sum[1] / flux_n) : Json(nullptr);
-  s["flux_balance"]["diffusive_final_m2_s"] = flux_n ? Json(flux_sum[2] / flux_n) : Json(nullptr);
-  s["flux_balance"]["convective_fraction_final"] =
-      flux_n && flux_sum[1] != 0 ? Json(-flux_sum[0] / flux_sum[1]) : Json(nullptr);
-  add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
-  out.finish(s);
-  dir.log("transport: " + std::to_string(steps_done - steps_before) + " steps, " +
-          std::to_string(earlier.linear_iters + integ->stats().linear_iters) + " GMRES iterations and " +
-          std::to_string(earlier.prec_solves + integ->stats().prec_solves) +
-          " preconditioner solves in the implicit stages");
-  dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");
-  if (!quiet) {
-    std::cout << "[continuum] done: " << dir.path() << "/summary.json  (wall " << Progress::format_duration(wall())
-              << ", " << steps_done << " steps, " << flow.stats().solves << " Stokes solves)\n";
-  }
-  if (interrupted) {
-    if (dir.writes()) std::cerr << "granrt: interrupted by signal " << interrupt_signal() << " at t = " << t << " s; checkpoint "
-              << ckpt.last_path() << "\n";
-    return kExitRunFailed;
-  }
-  return kExitOk;
+  return loop.run(driver, opt.restart.empty());
 }
 
 }  // namespace
