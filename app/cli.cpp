@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "commands.hpp"
 #include "granrt/case_schema.hpp"
 #include "granrt/errors.hpp"
 
@@ -15,37 +16,37 @@ const std::vector<CommandSpec>& commands() {
   static const std::vector<CommandSpec> cmds = {
       {"continuum", "granrt continuum CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--quiet] [-- PETSC_OPTIONS]",
        "Run the 2D x-z continuum model (segregation-diffusion-advection + variable-viscosity Stokes).",
-       {"--set", "--out", "--force", "--restart", "--quiet", "--"}, 1, 1},
+       {"--set", "--out", "--force", "--restart", "--quiet", "--"}, 1, 1, cmd::continuum},
       {"channel", "granrt channel CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--quiet] [-- PETSC_OPTIONS]",
        "Steady channel fed with the [initial] mixture: c(x, z) marched along the flow y (docs/channel.md).",
-       {"--set", "--out", "--force", "--quiet", "--"}, 1, 1},
+       {"--set", "--out", "--force", "--quiet", "--"}, 1, 1, cmd::channel},
       {"dem", "granrt dem CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--export-lammps DIR] "
               "[--engine builtin|lammps [--np N] [--launcher CMD] [--prepare-only]] [--quiet]",
        "Run the soft-sphere DEM chute flow with the built-in DEM or LAMMPS (or export it as a LAMMPS deck).",
        {"--set", "--out", "--force", "--restart", "--export-lammps", "--engine", "--np", "--launcher", "--prepare-only",
         "--quiet"},
-       1, 1},
+       1, 1, cmd::dem},
       {"stability", "granrt stability CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
        "Linear stability of the segregating base state: sigma(k, t), fastest wavelength, onset estimate.",
-       {"--set", "--out", "--force", "--quiet"}, 1, 1},
+       {"--set", "--out", "--force", "--quiet"}, 1, 1, cmd::stability},
       {"map", "granrt map CASE.toml --vary KEY=START:STOP:N [--vary ...] [--method linear|nonlinear] [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
        "Parametric instability map over one or two case keys.",
-       {"--vary", "--method", "--set", "--out", "--force", "--quiet"}, 1, 1},
+       {"--vary", "--method", "--set", "--out", "--force", "--quiet"}, 1, 1, cmd::map},
       {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] [--until SECONDS] [--cells] [--from SECONDS] [--collective] [--column-si] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
        "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
-       {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--until", "--cells", "--from", "--collective", "--column-si", "--force", "--quiet"}, 0, -1},
+       {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--until", "--cells", "--from", "--collective", "--column-si", "--force", "--quiet"}, 0, -1, cmd::calibrate},
       {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--window SECONDS] [--out DIR] [--force]",
        "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table with differences, figures.",
-       {"--allow-different", "--time", "--window", "--out", "--force"}, 2, -1},
+       {"--allow-different", "--time", "--window", "--out", "--force"}, 2, -1, cmd::compare},
       {"apriori", "granrt apriori RUN_DIR [--set KEY=VALUE]... [--window SECONDS] [--every SECONDS] [--out DIR] [--force] [--quiet] [-- PETSC_OPTIONS]",
        "A priori test: the continuum's Stokes response and tendencies evaluated on the states of a DEM run (docs/a-priori.md).",
-       {"--set", "--window", "--every", "--out", "--force", "--quiet", "--"}, 1, 1},
+       {"--set", "--window", "--every", "--out", "--force", "--quiet", "--"}, 1, 1, cmd::apriori},
       {"analyze", "granrt analyze RUN_DIR",
        "Recompute summary.json and figures of a run directory from its stored data.",
-       {"--quiet"}, 1, 1},
+       {"--quiet"}, 1, 1, cmd::analyze},
       {"keys", "granrt keys [--markdown]",
        "List every case-file key with its default, unit and allowed range.",
-       {"--markdown"}, 0, 0},
+       {"--markdown"}, 0, 0, cmd::keys},
   };
   return cmds;
 }

@@ -44,13 +44,15 @@ struct Args {
   RunOptions run;
 };
 
-/// Options each subcommand accepts (for parsing and --help).
+/// A subcommand: the options it accepts (for parsing and --help) and what runs it. This table
+/// is the single dispatch of main.cpp.
 struct CommandSpec {
   std::string name;
   std::string usage;
   std::string summary;
   std::vector<std::string> options;  ///< e.g. "--set", "--out", "--force"
   int min_positional, max_positional;  ///< -1 = unbounded
+  int (*run)(const Args&);             ///< the subcommand (commands.hpp); returns the exit status
 };
 
 const std::vector<CommandSpec>& commands();

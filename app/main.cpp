@@ -5,7 +5,6 @@
 #include <new>
 
 #include "cli.hpp"
-#include "commands.hpp"
 #include "parallel_launch.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/version.hpp"
@@ -30,17 +29,7 @@ static int dispatch(int argc, char** argv) {
     return kExitOk;
   }
   cli::refuse_parallel_launch(a.command);
-  if (a.command == "continuum") return cmd::continuum(a);
-  if (a.command == "channel") return cmd::channel(a);
-  if (a.command == "dem") return cmd::dem(a);
-  if (a.command == "stability") return cmd::stability(a);
-  if (a.command == "map") return cmd::map(a);
-  if (a.command == "calibrate") return cmd::calibrate(a);
-  if (a.command == "compare") return cmd::compare(a);
-  if (a.command == "analyze") return cmd::analyze(a);
-  if (a.command == "apriori") return cmd::apriori(a);
-  if (a.command == "keys") return cmd::keys(a);
-  throw InputError("unknown subcommand '" + a.command + "'");
+  return cli::find_command(a.command)->run(a);  // parse() refused an unknown subcommand
 }
 
 int main(int argc, char** argv) {
