@@ -20,7 +20,8 @@
 //      Restart: the engine state, time series, space-time diagram, layer statistics and
 //      their displacement reference are read from the checkpoint; the run continues at
 //      the checkpoint's step into the new run directory.
-//   4. Step to run.t_end. Output k happens at step round(k output_interval / dt)
+//   4. Step to run.t_end (the shared run loop, run_loop.hpp, decides when outputs, checkpoints
+//      and interrupts happen). Output k happens at step round(k output_interval / dt)
 //      (and at the final step): a timeseries.csv row, coarse-grained fields
 //      (fields/NNNNNN.h5: c, phi, rho_star, u, v, w from diag::analyze_frame — the same
 //      reduction as LAMMPS imports — plus the stress sxx, syy, szz, sxy, sxz, syz, p,

@@ -12,6 +12,7 @@
 //   4. Stokes solver for the transverse flow, called by the integrator for each explicit stage
 //   5. ARKODE IMEX integration (diffusion implicit, advection + segregation explicit)
 //   6. every output_interval: diagnostics (shared library), fields, time series, checkpoints
+//      (when: the shared run loop, run_loop.hpp; each output one interval after the previous)
 //   7. summary.json and figures
 // Under mpirun -n P (P <= continuum.nx): one run, distributed over the P ranks in x-slabs of cell
 // columns (transport/column_slab.hpp): each rank integrates its own cells (ARKODE on a parallel
