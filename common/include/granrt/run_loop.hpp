@@ -1,22 +1,25 @@
 #pragma once
-// The time loop every time-marching solver runs (the DEM and the continuum): outputs every
-// run.output_interval up to run.t_end, checkpoints every run.checkpoint_interval of simulated
-// time and run.checkpoint_wall_s of wall time, SIGINT/SIGTERM, the progress line, and the end
-// of the run (final checkpoint, summary, the "[solver] done: ..." line, exit status).
+// The time loop of the DEM and continuum runs: outputs every run.output_interval up to
+// run.t_end, checkpoints every run.checkpoint_interval of simulated time and
+// run.checkpoint_wall_s of wall time, SIGINT/SIGTERM, the progress line, and the end of the
+// run (final checkpoint, summary, the "[solver] done: ..." line, exit status).
 //
 // The sequence (RunLoop::run):
 //   fresh run: output at the start time
 //   until t_end:
-//     advance toward the next output, one chunk at a time; between chunks:
+//     advance toward the next output, one chunk at a time (the DEM: 500 steps; the continuum's
+//     adaptive integrator: the whole interval); between chunks:
 //       interrupted -> stop (no output); checkpoint if due; progress line
-//     output (with snapshot every snapshot_every-th output and at t_end); progress line
+//     output (a snapshot with every snapshot_every-th output and the last); progress line
 //     interrupted -> stop; checkpoint if due (not at t_end: the final one follows)
 //   final checkpoint and summary (the driver's finish), done line, interrupt message
 //   exit 0, or 1 when interrupted (errors.hpp)
+// A failure (RunError) goes to the driver's `failed` (the last good state kept, a summary
+// marked failed), then on to the caller (exit 1).
 //
 // The driver supplies the physics of each step (RunLoop::Driver); the loop owns when they happen.
 // A restarted run continues the schedule of the run that was never stopped: the same outputs
-// and checkpoints at the same times (checkpoint.hpp, "as if never stopped").
+// and checkpoints at the same times, so that a run to 2T and a run to T restarted to 2T agree.
 #include <functional>
 #include <string>
 
