@@ -26,8 +26,8 @@ TEST(ClosureColumnKnownFailing, DensityRatioTwoMeetsTheCriteria) {
 
 // The slope: the same column at 27 deg (every fitted column ran at 25 deg), a prediction. The DEM
 // halves its t_1/2 (3.99 s against 6.93 s at 25 deg); the continuum gives 7.60 s (+90 %). The
-// DEM's half-time falls inside its ~10 s spin-up from rest, where it segregates faster than the
-// steady law; the continuum's base flow is steady from t = 0. From the DEM's state at 5 s the
+// DEM's half-time falls inside its ~10 s spin-up from rest, where the continuum (its base flow
+// steady from t = 0) falls short; why is not located. From the DEM's state at 5 s the
 // continuum follows within 0.02 to 16 s. The plateau's fall with the slope has the right sign
 // (0.630 against the DEM's 0.597). docs/calibration.md §18.
 TEST(ClosureColumnKnownFailing, SteeperSlopeIsPredicted) {
