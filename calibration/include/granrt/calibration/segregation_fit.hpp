@@ -110,9 +110,10 @@ struct SegregationFit {
 };
 
 /// The 36 candidates (3 laws x length scale x {no, both-term, size-term} pressure weakening x
-/// inertial dependence); with `collective` each also with the gradient term (x2), with `column_si`
-/// each also with the column term, of one strength or of a strength C_SI + C_SI_rho ln R_rho (x3). Both are opt-in: the gradient term because on the
-/// DEM columns AICc chooses it while the columns it predicts are no better (docs/calibration.md
+/// inertial dependence); with `collective` each also with the gradient term (x2), with
+/// `column_si` each also with the column term, of one strength or of a strength
+/// C_SI + C_SI_rho ln R_rho (x3). Both are opt-in: the gradient term because on the DEM columns
+/// AICc chooses it while the columns it predicts are no better (docs/calibration.md
 /// §15), the column term because it needs the column's SI at every sample (§16).
 std::vector<SegregationCandidate> all_segregation_candidates(bool collective = false, bool column_si = false);
 

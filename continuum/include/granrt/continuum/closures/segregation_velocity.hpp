@@ -43,8 +43,8 @@
 //   optional column term (the drift falls as the whole column separates; a non-local closure
 //          measured in the DEM columns, docs/calibration.md §16):
 //          w_s -> w_s + C_col sqrt(g d_small) ln(1 - SI_col),  SI_col = max(SI of the column, 0),
-//          C_col = C_SI + C_SI_rho ln R_rho (the strength grows with the density ratio in the DEM
-//          columns, docs/calibration.md §16–17; C_SI_rho = 0 is one strength for every mixture)
+//          C_col = C_SI + C_SI_rho ln R_rho (fitted column by column, the strength grows with the
+//          density ratio, docs/calibration.md §16; on the joint fit AICc keeps C_SI_rho = 0, §17)
 //          with SI_col the segregation index of the column the face belongs to
 //          (diagnostics/segregation.hpp) and 1 - SI_col clamped to >= 1e-3. C_col >= 0 slows
 //          the drift of a separated column; it is additive (not proportional to gammadot),
