@@ -149,7 +149,7 @@ inline std::string closure_calibration() {
 // ±0.065 (88 large grains placed at random over 20 d: σ_SI = 2 σ(Δz_cm) / H), 0.086 for seed 1 and
 // −0.048 for seed 2 of the 8 d boxes. Started uniform instead, the continuum trails the seed-1
 // columns by that offset for the first 10–20 s (docs/calibration.md §17).
-ClosureResult closure(const std::string& name, const std::string& case_file) {
+inline ClosureResult closure(const std::string& name, const std::string& case_file) {
   const fs::path ref = kSource / "cases/closure/reference" / name;
   const Table si = read_csv(ref / "si.csv"), prof = read_csv(ref / "profile.csv");
   const std::string cal = closure_calibration();

@@ -188,3 +188,25 @@ TEST(CalibrationFile, ColumnTermDensityRatioSlopeIsOptionalAndRangeChecked) {
     EXPECT_NE(err.find("out of range"), std::string::npos) << err;
   }
 }
+
+// The basal wall term's entries are optional: absent = no term (C_wall 0, l_wall 1 d_small); values in
+// range load; C_wall outside [-1, 1] and l_wall <= 0 or > 20 are refused naming the entry.
+TEST(CalibrationFile, WallTermIsOptionalAndRangeChecked) {
+  const CalibrationFile def = load_calibration("default");
+  EXPECT_EQ(def.segregation.C_wall, 0.0);
+  EXPECT_EQ(def.segregation.l_wall, 1.0);
+  EXPECT_FALSE(def.segregation.has_wall_term());
+  const CalibrationFile cal = parse_calibration_text(default_text_with_entry("segregation.C_wall", 0.07), "edited.toml");
+  EXPECT_DOUBLE_EQ(cal.segregation.C_wall, 0.07);
+  EXPECT_TRUE(cal.segregation.has_wall_term());
+  EXPECT_DOUBLE_EQ(parse_calibration_text(default_text_with_entry("segregation.l_wall", 0.7), "edited.toml").segregation.l_wall, 0.7);
+  for (double bad : {1.5, -1.5}) {
+    const std::string err = error_of(default_text_with_entry("segregation.C_wall", bad));
+    EXPECT_NE(err.find("segregation.C_wall"), std::string::npos) << bad << ": " << err;
+    EXPECT_NE(err.find("out of range"), std::string::npos) << err;
+  }
+  for (double bad : {0.0, -0.5, 25.0}) {
+    const std::string err = error_of(default_text_with_entry("segregation.l_wall", bad));
+    EXPECT_NE(err.find("segregation.l_wall"), std::string::npos) << bad << ": " << err;
+  }
+}

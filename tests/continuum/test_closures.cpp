@@ -269,6 +269,31 @@ TEST(SegregationVelocity, ColumnTermIsCsiSqrtGdLogOneMinusSi) {
   }
 }
 
+// The basal wall term (closures/segregation_velocity.hpp; docs/calibration.md §19):
+//   wall_drift(zeta) = C_wall sqrt(g d_small) exp(-zeta / (l_wall d_small)).
+// Zero without it; the formula at the base and one decay length up (from the Material's g and
+// d_small); a height below the base counts as the base; additive: the local law is unchanged.
+TEST(SegregationVelocity, WallTermDecaysExponentiallyAboveTheBase) {
+  Material m;
+  m.d_small = 4e-3;
+  m.gravity = 9.7;
+  SegregationVelocity off, s;
+  s.C_wall = 0.08;
+  s.l_wall = 1.5;
+  EXPECT_FALSE(off.has_wall_term());
+  EXPECT_TRUE(s.has_wall_term());
+  for (double z : {0.0, 2e-3, 1e-2}) EXPECT_EQ(off.wall_drift(z, m), 0.0) << z;
+  const double v = 0.08 * std::sqrt(9.7 * 4e-3);
+  EXPECT_NEAR(s.wall_drift(0.0, m), v, 1e-15);
+  EXPECT_NEAR(s.wall_drift(1.5 * 4e-3, m), v / std::exp(1.0), 1e-15);
+  EXPECT_NEAR(s.wall_drift(6e-3, m) / s.wall_drift(12e-3, m), std::exp(6e-3 / 6e-3), 1e-12);
+  EXPECT_EQ(s.wall_drift(-1e-3, m), s.wall_drift(0.0, m));
+  for (double c : {0.1, 0.5, 0.9}) {
+    EXPECT_EQ(s.w_s(c, 5.0, 200.0, m), off.w_s(c, 5.0, 200.0, m)) << c;
+    EXPECT_EQ(s.dws_dc(c, 5.0, 200.0, m), off.dws_dc(c, 5.0, 200.0, m)) << c;
+  }
+}
+
 // The column term's strength grows with the density ratio when C_SI_rho != 0:
 // C_col = C_SI + C_SI_rho ln R_rho, the drift and its derivative scaled by it, one strength for
 // every mixture when C_SI_rho = 0, and the term present when either coefficient is.

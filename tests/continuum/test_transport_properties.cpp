@@ -218,3 +218,40 @@ TEST(ClosureCoefficients, ColumnTermShiftsEveryInteriorFaceOfAColumnByItsColumnD
   }
   EXPECT_EQ(t1.Dx, t0.Dx);
 }
+
+// The basal wall term of w_s (closures/segregation_velocity.hpp): at every interior z-face, at the
+// height z_k = k dz above the base, the closure adds C_wall sqrt(g d_small) exp(-z_k / (l_wall d_small))
+// in every column alike, whatever c is; the walls carry no flux and D is untouched.
+TEST(ClosureCoefficients, WallTermShiftsEachFaceByItsHeightAboveTheBase) {
+  const CalibrationFile cal0 = load_calibration("default");
+  ASSERT_EQ(cal0.segregation.C_wall, 0.0);
+  CalibrationFile cal1 = cal0;
+  cal1.segregation.C_wall = 0.05;
+  cal1.segregation.l_wall = 1.5;
+  Material m;
+  m.theta = 23.0 * pi / 180.0;
+  const double d = m.d_small;
+  const Grid g{2, 20, 2 * 4 * d, 20 * d};
+  auto bf = std::make_shared<ColumnBaseFlow>(g, m, cal0.mu_of_i, cal0.packing, cal0.viscosity.surface_layer);
+  const ClosureCoefficients coef0(g, m, cal0, bf, {}), coef1(g, m, cal1, bf, {});
+  std::vector<double> c(g.size());
+  for (int k = 0; k < g.nz; ++k) c[g.index(0, k)] = 0.5, c[g.index(1, k)] = g.z(k) > 0.5 * g.H ? 0.9 : 0.1;
+  TransportCoefficients t0, t1;
+  coef0(c, 0.0, t0);
+  coef1(c, 0.0, t1);
+  double wmax = 0;
+  for (double w : t0.ws) wmax = std::max(wmax, std::fabs(w));
+  for (int i = 0; i < g.nx; ++i) {
+    for (int k = 1; k < g.nz; ++k) {
+      const size_t f = static_cast<size_t>(i) + static_cast<size_t>(g.nx) * k;
+      const double expected = 0.05 * std::sqrt(m.gravity * d) * std::exp(-k * g.dz() / (1.5 * d));  // from the formula
+      EXPECT_NEAR(t1.ws[f] - t0.ws[f], expected, 64 * eps * (wmax + expected)) << "column " << i << " face " << k;
+      EXPECT_EQ(t1.Dz[f], t0.Dz[f]);
+    }
+    for (int k : {0, g.nz}) {
+      const size_t f = static_cast<size_t>(i) + static_cast<size_t>(g.nx) * k;
+      EXPECT_EQ(t1.ws[f], t0.ws[f]) << "wall face " << k;
+    }
+  }
+  EXPECT_EQ(t1.Dx, t0.Dx);
+}

@@ -67,6 +67,8 @@ bool calibration_entry_used(const std::string& name, const std::string& segregat
   if (name == "diffusion.kappa_collective") return false;  // optional: absent means 0
   if (name == "segregation.C_SI") return false;             // optional: absent means 0
   if (name == "segregation.C_SI_rho") return false;         // optional: absent means 0
+  if (name == "segregation.C_wall") return false;           // optional: absent means 0
+  if (name == "segregation.l_wall") return false;           // optional: absent means 1
   return true;
 }
 
@@ -91,6 +93,10 @@ const std::vector<CalibrationEntrySpec>& calibration_entry_specs() {
        "(optional, 0)"},
       {"segregation.C_SI_rho", "-", -1.0, 1.0, true, true,
        "density-ratio slope of the column term: its strength is C_SI + C_SI_rho ln R_rho (optional, 0)"},
+      {"segregation.C_wall", "-", -1.0, 1.0, true, true,
+       "basal wall term: w_s += C_wall sqrt(g d_small) exp(-zeta / (l_wall d_small)), zeta the height above the base "
+       "(optional, 0)"},
+      {"segregation.l_wall", "-", 0.0, 20.0, false, true, "decay length of the basal wall term over d_small (optional, 1)"},
       {"diffusion.kappa_x", "-", 0.0, 10.0, true, true, "diffusivity coefficient across the flow: D_x = kappa_x gammadot d_bar^2"},
       {"diffusion.kappa_z", "-", 0.0, 10.0, true, true, "diffusivity coefficient normal to the bed: D_z = kappa_z gammadot d_bar^2"},
       {"diffusion.kappa_collective", "-", -10.0, 10.0, true, true,
@@ -274,6 +280,8 @@ CalibrationFile parse_calibration_text(const std::string& text, const std::strin
   s.n_I = val("segregation.n_I", 0.0);
   s.C_SI = val("segregation.C_SI", 0.0);
   s.C_SI_rho = val("segregation.C_SI_rho", 0.0);
+  s.C_wall = val("segregation.C_wall", 0.0);
+  s.l_wall = val("segregation.l_wall", 1.0);
   cal.diffusivity = {val("diffusion.kappa_x", 0), val("diffusion.kappa_z", 0), val("diffusion.kappa_collective", 0)};
   // Uphill (negative) collective diffusion is admissible while D_z stays positive at every c
   // (its minimum is at c = 1/2): else the transport equation is ill-posed.

@@ -129,6 +129,11 @@ double SegregationVelocity::dcolumn_drift_dsi(double si_column, const Material& 
   return -C * std::sqrt(m.gravity * m.d_small) / gap;
 }
 
+double SegregationVelocity::wall_drift(double height_above_base, const Material& m) const {
+  if (C_wall == 0.0) return 0.0;
+  return C_wall * std::sqrt(m.gravity * m.d_small) * std::exp(-std::max(height_above_base, 0.0) / (l_wall * m.d_small));
+}
+
 const char* to_string(SegregationLaw law) {
   switch (law) {
     case SegregationLaw::fan: return "fan";

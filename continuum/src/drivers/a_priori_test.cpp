@@ -294,6 +294,7 @@ std::vector<APrioriInterval> a_priori_intervals(const std::string& run_dir, cons
           const double gd = diag::shear_rate(s0.fields.at("v"), i, k);
           const double p = std::max(0.0, s0.fields.at("szz")(i, k));
           double w = law.w_s(std::clamp(c0(i, k), 0.0, 1.0), gd, p, model.material);
+          w += law.wall_drift(zeta(i, k) * H, model.material);  // the height above the base, solid-volume coordinate
           if (!column_drift.empty()) {
             const int nxc = static_cast<int>(column_drift.size());
             w += column_drift[static_cast<size_t>(std::min(nxc - 1, static_cast<int>(rg.x(i) / rg.W * nxc)))];

@@ -211,7 +211,7 @@ FrozenProfiles freeze_profiles(const ColumnModel& model, const ColumnProfile& pr
   for (Eigen::Index j = 0; j < n; ++j) {
     const double c = f.c(j), gd = f.gammadot(j), p = f.p(j);
     if (model.switches.segregation) {
-      f.ws(j) = seg.w_s(c, gd, p, m) + ws_column;
+      f.ws(j) = seg.w_s(c, gd, p, m) + ws_column + seg.wall_drift(z(j), m);  // the wall term is fixed in z
       f.dws_dc(j) = seg.dws_dc(c, gd, p, m);
       const double hg = 1e-3 * gd_scale, hp = 1e-4 * p_scale;
       f.dws_dgd(j) = (seg.w_s(c, gd + hg, p, m) - seg.w_s(c, gd - hg, p, m)) / (2 * hg);

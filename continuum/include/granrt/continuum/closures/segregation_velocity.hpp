@@ -51,6 +51,14 @@
 //          as the DEM columns show. w_s(c, gammadot, p) below is the local law without it;
 //          callers that know the column add column_drift(SI_col).
 //
+//   optional basal wall term (the rough base expels large grains within ~1-2 d of it, at every
+//          density ratio, slope and time: the drift of the lowest mobile layers of the DEM columns
+//          is 4-7x the local law; docs/calibration.md §7 and §19):
+//          w_s -> w_s + C_wall sqrt(g d_small) exp(-zeta / (l_wall d_small)),
+//          zeta the height above the base (m; the continuum's z, a solid-volume coordinate).
+//          Additive and c-independent like the column term; callers that know the height add
+//          wall_drift(zeta).
+//
 // The length scale l is d (small diameter, as in Schlick 2015 / Xiao 2016) or
 // d_bar (as model.md §4 writes it); selectable because the DEM decides.
 #include <string>
@@ -78,6 +86,8 @@ struct SegregationVelocity {
   double n_I = 0.0;        ///< inertial-number exponent: w_s ∝ (I / I_ref)^(-n_I), -
   double C_SI = 0.0;       ///< column term: w_s += (C_SI + C_SI_rho ln R_rho) sqrt(g d_small) ln(1 - SI_col), -
   double C_SI_rho = 0.0;   ///< density-ratio slope of the column term's strength, -
+  double C_wall = 0.0;     ///< basal wall term: w_s += C_wall sqrt(g d_small) exp(-zeta / (l_wall d_small)), -
+  double l_wall = 1.0;     ///< decay length of the wall term, in d_small, -
   static constexpr double I_ref = 0.1, I_min = 1e-3, I_max = 10.0;
   static constexpr double kColumnGapMin = 1e-3;  ///< lower clamp of 1 - SI_col
 
@@ -96,6 +106,10 @@ struct SegregationVelocity {
   /// Its derivative with respect to SI_col (m/s), for the linear stability.
   double dcolumn_drift_dsi(double si_column, const Material& m) const;
   bool has_column_term() const { return C_SI != 0.0 || C_SI_rho != 0.0; }
+  /// The basal wall term C_wall sqrt(g d_small) exp(-zeta / (l_wall d_small)) (m/s) at the height
+  /// zeta (m) above the base; 0 when C_wall = 0.
+  double wall_drift(double height_above_base, const Material& m) const;
+  bool has_wall_term() const { return C_wall != 0.0; }
   /// The dimensionless S(c) = w_s / (gammadot l) without pressure weakening.
   double S(double c, const Material& m) const;
   /// dS/dc.
