@@ -12,10 +12,21 @@
 //     (mapped by solid volume) against the continuum's, from the same t = 0 state.
 //  3. The basal layers: the drift w_l - w_small of the lowest two mobile layers (6-18 mm above the
 //     base grains' centres) against the law at their own c, gammadot, sigma_zz and column SI,
-//     and what a basal wall term (closures/segregation_velocity.hpp) of that size does a posteriori.
+//     and what a basal wall term (closures/segregation_velocity.hpp) of that size does a posteriori;
+//     the same drift ratio binned by the layers' own inertial number.
+//  4. The base flow's shape: the continuum column with the DEM's steady gammadot(z) (by solid
+//     height) in place of the local mu(I) (Bagnold) profile.
+//  5. Both edges at once, a posteriori: the wall term plus a surface term of the size measured in
+//     3 (added to w_s by this test only; the model has no surface term).
 #include "closure_column_support.hpp"
+#include "granrt/continuum/transport/imex_integrator.hpp"
+#include "granrt/continuum/transport/transport_coefficients.hpp"
+#include "granrt/diagnostics/segregation.hpp"
 
 namespace {
+
+// 100 cells (0.2 d): the t1/2 ratios are those of the closure test's 200 cells within ~1 %.
+constexpr int kBudgetCells = 100;
 
 const std::vector<std::string> kColumns = {"column_H20_R1",         "column_H20_R1.25",    "column_H20_R1.5",
                                            "column_H20_R1.5_seed2", "column_H20_R1.5_W16", "column_H20_R2",
@@ -68,7 +79,7 @@ struct Layers {  // the DEM's layer history (dem/layer_statistics.hpp)
 
 // 1. The base flow's spin-up, imposed from the DEM's measured core shear rate.
 TEST(ClosureColumnBudget, SpinUpOfTheBaseFlowDoesNotCarryTheEarlyClock) {
-  const int nz = 200;
+  const int nz = kBudgetCells;
   for (const std::string& name : kColumns) {
     const Column col = load_column(name);
     const st::ColumnModel m0 = st::ColumnModel::from_case(col.c);
@@ -118,7 +129,7 @@ TEST(ClosureColumnBudget, SpinUpOfTheBaseFlowDoesNotCarryTheEarlyClock) {
 
 // 2. Where the first moment differs: c(z) changes per 1 d layer, the DEM against the continuum.
 TEST(ClosureColumnBudget, FirstMomentOfTheEarlySegregation) {
-  const int nz = 200;
+  const int nz = kBudgetCells;
   for (const std::string& name : kColumns) {
     const Column col = load_column(name);
     const st::ColumnModel m0 = st::ColumnModel::from_case(col.c);
@@ -206,7 +217,7 @@ TEST(ClosureColumnBudget, BasalLayersDriftFasterThanTheLaw) {
   // A posteriori: the wall term at strengths that bracket the excess (0.1 sqrt(g d) e^{-1.5} ≈ 5 mm/s
   // at 1.5 d with l_wall = 1 d). An upward drift added at the base must empty the lowest layer and
   // speed the column up; how much is the measure.
-  const int nz = 200;
+  const int nz = kBudgetCells;
   for (const std::string name : {"column_H20_R1", "column_H20_R1.5", "column_H20_R2", "column_H20_R1.5_27deg"}) {
     const Column col = load_column(name);
     const st::ColumnModel m0 = st::ColumnModel::from_case(col.c);
@@ -227,6 +238,151 @@ TEST(ClosureColumnBudget, BasalLayersDriftFasterThanTheLaw) {
       EXPECT_NEAR(w.mean_c1, w.mean_c0, 1e-9) << name;
     }
     std::printf("\n");
+  }
+}
+
+// 3b. The drift against the law binned by the layer's own inertial number I = gammadot d_bar / sqrt(sigma_zz / rho_p)
+// (rows 3-20, every interval): the law's (I / 0.1)^-n_I is fitted where I is ~0.05-0.3.
+TEST(ClosureColumnBudget, DriftOverLawByInertialNumber) {
+  const double edges[] = {0, 0.1, 0.2, 0.3, 0.45, 0.7, 1.0, 1e9};
+  for (const std::string name : {"column_H20_R1", "column_H20_R1.5", "column_H20_R1.5_W16", "column_H20_R2", "column_H20_R1.5_27deg"}) {
+    const Column col = load_column(name);
+    const st::ColumnModel m = st::ColumnModel::from_case(col.c);
+    const auto& law = m.calibration.segregation;
+    const Table ts = read_csv(col.ref / "run/timeseries.csv");
+    const int it_col = ts.col("t"), si_col = ts.col("si");
+    auto si_at = [&](double tt) {
+      for (const auto& r : ts.rows)
+        if (r[it_col] >= tt) return r[si_col];
+      return ts.rows.back()[si_col];
+    };
+    const Layers lay(col.ref / "run");
+    double sw[7] = {}, swm[7] = {}, swl[7] = {};
+    for (size_t k = 1; k < lay.t.size(); ++k) {
+      if (!(lay.dt[k] > 0)) continue;
+      for (size_t j = 3; j < 21 && j < lay.L; ++j) {
+        const size_t a = (k - 1) * lay.L + j, b = k * lay.L + j;
+        if (lay.nl[a] < 2 || lay.ns[a] < 2) continue;
+        const double c0 = 0.5 * (lay.c[a] + lay.c[b]), g0 = 0.5 * (std::fabs(lay.gd[a]) + std::fabs(lay.gd[b]));
+        if (!(lay.p[a] > 0 && g0 > 0)) continue;
+        const double I = g0 * m.material.d_bar(c0) / std::sqrt(lay.p[a] / m.material.rho_p(c0));
+        int bi = 0;
+        while (bi < 6 && I >= edges[bi + 1]) ++bi;
+        const double w = lay.nl[a] * lay.ns[a] / (lay.nl[a] + lay.ns[a]);
+        sw[bi] += w;
+        swm[bi] += w * (lay.dzl[b] - lay.dzs[b]) / lay.dt[k];
+        swl[bi] += w * (law.w_s(c0, g0, lay.p[a], m.material) +
+                        law.column_drift(std::max(0.0, si_at(lay.t[k] - 0.5 * lay.dt[k])), m.material));
+      }
+    }
+    std::printf("[budget %s] drift / law by the layers' I:", name.c_str());
+    for (int bi = 0; bi < 7; ++bi)
+      if (sw[bi] > 5) std::printf(" I %.2f-%.2f: %.2f/%.2f mm/s (w %.0f);", edges[bi], std::min(edges[bi + 1], 99.0), 1e3 * swm[bi] / sw[bi], 1e3 * swl[bi] / sw[bi], sw[bi]);
+    std::printf("\n");
+    EXPECT_GT(sw[0] + sw[1] + sw[2], 0.0) << name;
+  }
+}
+
+namespace gc = granrt::continuum;
+
+// The column base flow with a measured shear-rate profile gammadot(zeta) in place of the local
+// mu(I) one (p, rho, phi stay the continuum's).
+struct MeasuredShearBaseFlow final : gc::BaseFlow {
+  std::shared_ptr<const gc::ColumnBaseFlow> local;
+  std::vector<double> zeta, gammadot;  // m, 1/s (increasing zeta)
+  double at(double z) const {
+    if (z <= zeta.front()) return gammadot.front();
+    for (size_t j = 1; j < zeta.size(); ++j)
+      if (z <= zeta[j]) {
+        const double a = (z - zeta[j - 1]) / (zeta[j] - zeta[j - 1]);
+        return (1 - a) * gammadot[j - 1] + a * gammadot[j];
+      }
+    return gammadot.back();
+  }
+  void compute(const std::vector<double>& c, gc::BaseFlowState& out) const override {
+    local->compute(c, out);
+    const auto& g = local->grid();
+    for (int k = 0; k < g.nz; ++k) out.gammadot[static_cast<size_t>(k)] = at(g.z(k));
+    for (int k = 0; k <= g.nz; ++k) out.gammadot_face[static_cast<size_t>(k)] = at(k * g.dz());
+  }
+  const granrt::diag::Grid& grid() const override { return local->grid(); }
+  std::string name() const override { return "measured_shear"; }
+};
+
+// The continuum column on the DEM times with a given base flow and an extra drift added to w_s at
+// every interior face (extra(z), m/s); SI weighted like BaseColumn's.
+std::vector<double> column_si_with(const Column& col, const st::ColumnModel& m, std::shared_ptr<const gc::BaseFlow> bf,
+                                   const std::vector<double>& c0, std::function<double(double)> extra) {
+  const int nz = static_cast<int>(c0.size());
+  const granrt::diag::Grid grid{1, nz, m.H, m.H};
+  auto cl = std::make_shared<gc::ClosureCoefficients>(grid, m.material, m.calibration, std::move(bf), m.switches);
+  gc::TransportProblem pb;
+  pb.grid = grid;
+  pb.coefficients = [cl, extra, grid](const std::vector<double>& cc, double tt, gc::TransportCoefficients& out) {
+    (*cl)(cc, tt, out);
+    for (int k = 1; k < grid.nz; ++k) {
+      const double add = extra(k * grid.dz());
+      out.ws[static_cast<size_t>(k)] += add;
+      if (!out.ws_rate.empty()) out.ws_rate[static_cast<size_t>(k)] += std::fabs(add);
+    }
+  };
+  pb.coefficients_depend_on_c = cl->depends_on_c();
+  pb.diffusion = m.switches.diffusion;
+  gc::ImexIntegrator in(std::move(pb), gc::ImexOptions::from_case(col.c));
+  in.initialize(col.t.front(), c0);
+  std::vector<double> si;
+  for (double tt : col.t) {
+    if (tt > in.time()) in.advance(tt);
+    granrt::diag::Field f(grid), phi(grid);
+    for (int k = 0; k < nz; ++k) f(0, k) = in.state()[static_cast<size_t>(k)], phi(0, k) = m.calibration.packing.phi(f(0, k));
+    si.push_back(granrt::diag::segregation_index(f, &phi));
+  }
+  return si;
+}
+
+// 4 and 5.
+TEST(ClosureColumnBudget, MeasuredShearProfileAndBothEdgeTerms) {
+  const int nz = kBudgetCells;
+  for (const std::string name : {"column_H20_R1", "column_H20_R1.5", "column_H20_R2", "column_H20_R1.5_27deg"}) {
+    const Column col = load_column(name);
+    const st::ColumnModel m = st::ColumnModel::from_case(col.c);
+    const DemColumnState s0 = dem_column_state(col.ref / "run", st::BaseColumn(col.c, m, nz), col.t.front());
+    // The DEM's steady (30-60 s) shear rate per layer at the layer's solid height.
+    granrt::H5File h5((col.ref / "run/data.h5").string(), granrt::H5File::Mode::Read);
+    std::vector<size_t> dims;
+    const auto lt = h5.read("layers/t"), gd = h5.read("layers/all/shear_rate", &dims), ph = h5.read("layers/all/phi");
+    const size_t L = dims.at(1);
+    std::vector<double> phi_m(L, 0.0), gd_m(L, 0.0);
+    int n = 0;
+    for (size_t k = 0; k < lt.size(); ++k)
+      if (lt[k] > 30.0) {
+        for (size_t j = 0; j < L; ++j) phi_m[j] += ph[k * L + j], gd_m[j] += std::fabs(gd[k * L + j]);
+        ++n;
+      }
+    ASSERT_GT(n, 0);
+    double S_tot = 0, S = 0;
+    for (double x : phi_m) S_tot += x;
+    auto measured = std::make_shared<MeasuredShearBaseFlow>();
+    measured->local = m.base_flow(nz);
+    for (size_t j = 0; j < L; ++j) {
+      if (phi_m[j] / n > 0.05) measured->zeta.push_back((S + 0.5 * phi_m[j]) / S_tot * m.H), measured->gammadot.push_back(gd_m[j] / n);
+      S += phi_m[j];
+    }
+    const double v = std::sqrt(m.material.gravity * m.material.d_small), d = m.material.d_small;
+    auto none = [](double) { return 0.0; };
+    const std::vector<double> local = column_si_with(col, m, m.base_flow(nz), s0.c, none);
+    const std::vector<double> dem_shear = column_si_with(col, m, measured, s0.c, none);
+    // 5: C_wall 0.1 over l = 1 d at the base, C_surf 0.04 over 2 d below the surface (≈ +2 mm/s at 2 d).
+    const std::vector<double> edges = column_si_with(col, m, m.base_flow(nz), s0.c, [&](double z) {
+      return 0.1 * v * std::exp(-z / d) + 0.04 * v * std::exp(-(m.H - z) / (2 * d));
+    });
+    const double th = col.t_half(col.si);
+    std::printf("[budget %s] t1/2 / DEM's (%.2f s), final SI (DEM %.3f): local mu(I) base flow %.3f / %.3f; the DEM's "
+                "gammadot(z) %.3f / %.3f; both edge terms %.3f / %.3f\n",
+                name.c_str(), th, col.si.back(), col.t_half(local) / th, local.back(), col.t_half(dem_shear) / th,
+                dem_shear.back(), col.t_half(edges) / th, edges.back());
+    // An extra upward drift at both edges segregates faster.
+    EXPECT_LT(col.t_half(edges), col.t_half(local)) << name;
   }
 }
 
