@@ -37,11 +37,27 @@ struct Column {
   fs::path ref;
   granrt::Case c;
   std::vector<double> t, si;  // the DEM's SI samples
+  Table series;               // the DEM run's timeseries.csv
   double t_half(const std::vector<double>& s) const {
     const size_t n_last = std::max<size_t>(1, t.size() / 5);
     double f = 0;
     for (size_t i = t.size() - n_last; i < t.size(); ++i) f += s[i] / static_cast<double>(n_last);
     return half_time(t, s, f);
+  }
+  /// The DEM's state at its first SI sample, on the budget's cells.
+  DemColumnState initial_state(const st::ColumnModel& m) const {
+    return dem_column_state(ref / "run", st::BaseColumn(c, m, kBudgetCells), t.front());
+  }
+  /// The DEM run's SI at time tt (its time series, linear between outputs).
+  double si_at(double tt) const {
+    const Table& ts = series;
+    const int it = ts.col("t"), is = ts.col("si");
+    for (size_t i = 1; i < ts.rows.size(); ++i)
+      if (ts.rows[i][it] >= tt) {
+        const double a = (tt - ts.rows[i - 1][it]) / (ts.rows[i][it] - ts.rows[i - 1][it]);
+        return (1 - a) * ts.rows[i - 1][is] + a * ts.rows[i][is];
+      }
+    return ts.rows.back()[is];
   }
 };
 
@@ -51,9 +67,11 @@ Column load_column(const std::string& name) {
              granrt::load_case((kSource / ("cases/closure/" + name + ".toml")).string(),
                                {"continuum.calibration=" + closure_calibration()}),
              {},
+             {},
              {}};
   const Table si = read_csv(ref / "si.csv");
   for (const auto& r : si.rows) col.t.push_back(r[si.col("t")]), col.si.push_back(r[si.col("si")]);
+  col.series = read_csv(ref / "run/timeseries.csv");
   return col;
 }
 
@@ -83,7 +101,7 @@ TEST(ClosureColumnBudget, SpinUpOfTheBaseFlowDoesNotCarryTheEarlyClock) {
   for (const std::string& name : kColumns) {
     const Column col = load_column(name);
     const st::ColumnModel m0 = st::ColumnModel::from_case(col.c);
-    const DemColumnState s0 = dem_column_state(col.ref / "run", st::BaseColumn(col.c, m0, nz), col.t.front());
+    const DemColumnState s0 = col.initial_state(m0);
     const Layers lay(col.ref / "run");
     double late = 0;
     int n_late = 0;
@@ -133,7 +151,7 @@ TEST(ClosureColumnBudget, FirstMomentOfTheEarlySegregation) {
   for (const std::string& name : kColumns) {
     const Column col = load_column(name);
     const st::ColumnModel m0 = st::ColumnModel::from_case(col.c);
-    const DemColumnState s0 = dem_column_state(col.ref / "run", st::BaseColumn(col.c, m0, nz), col.t.front());
+    const DemColumnState s0 = col.initial_state(m0);
     st::BaseColumn bc(col.c, m0, nz);
     bc.restart(col.t.front(), s0.c);
     const int nl = 20, per = nz / nl;
@@ -170,16 +188,7 @@ TEST(ClosureColumnBudget, BasalLayersDriftFasterThanTheLaw) {
     const Column col = load_column(name);
     const st::ColumnModel m = st::ColumnModel::from_case(col.c);
     const auto& law = m.calibration.segregation;
-    const Table ts = read_csv(col.ref / "run/timeseries.csv");
-    const int it_col = ts.col("t"), si_col = ts.col("si");
-    auto si_at = [&](double tt) {
-      for (size_t i = 1; i < ts.rows.size(); ++i)
-        if (ts.rows[i][it_col] >= tt) {
-          const double a = (tt - ts.rows[i - 1][it_col]) / (ts.rows[i][it_col] - ts.rows[i - 1][it_col]);
-          return (1 - a) * ts.rows[i - 1][si_col] + a * ts.rows[i][si_col];
-        }
-      return ts.rows.back()[si_col];
-    };
+    auto si_at = [&col](double tt) { return col.si_at(tt); };
     const Layers lay(col.ref / "run");
     // Rows 1-2 (the lowest mobile layers) and 4-7 (the core above them), every interval.
     for (const auto& rows : {std::pair<size_t, size_t>{1, 3}, std::pair<size_t, size_t>{4, 8}, std::pair<size_t, size_t>{12, 16},
@@ -221,7 +230,7 @@ TEST(ClosureColumnBudget, BasalLayersDriftFasterThanTheLaw) {
   for (const std::string name : {"column_H20_R1", "column_H20_R1.5", "column_H20_R2", "column_H20_R1.5_27deg"}) {
     const Column col = load_column(name);
     const st::ColumnModel m0 = st::ColumnModel::from_case(col.c);
-    const DemColumnState s0 = dem_column_state(col.ref / "run", st::BaseColumn(col.c, m0, nz), col.t.front());
+    const DemColumnState s0 = col.initial_state(m0);
     const ColumnRun none = run_column(col.c, col.t, nz, s0.c, [](st::ColumnModel&) {});
     std::printf("[budget %s] wall term: t1/2 ratio / final SI (DEM t1/2 %.2f s, final %.3f): none %.3f / %.3f",
                 name.c_str(), col.t_half(col.si), col.si.back(), col.t_half(none.si) / col.t_half(col.si), none.si.back());
@@ -249,13 +258,7 @@ TEST(ClosureColumnBudget, DriftOverLawByInertialNumber) {
     const Column col = load_column(name);
     const st::ColumnModel m = st::ColumnModel::from_case(col.c);
     const auto& law = m.calibration.segregation;
-    const Table ts = read_csv(col.ref / "run/timeseries.csv");
-    const int it_col = ts.col("t"), si_col = ts.col("si");
-    auto si_at = [&](double tt) {
-      for (const auto& r : ts.rows)
-        if (r[it_col] >= tt) return r[si_col];
-      return ts.rows.back()[si_col];
-    };
+    auto si_at = [&col](double tt) { return col.si_at(tt); };
     const Layers lay(col.ref / "run");
     double sw[7] = {}, swm[7] = {}, swl[7] = {};
     for (size_t k = 1; k < lay.t.size(); ++k) {
@@ -346,7 +349,7 @@ TEST(ClosureColumnBudget, MeasuredShearProfileAndBothEdgeTerms) {
   for (const std::string name : {"column_H20_R1", "column_H20_R1.5", "column_H20_R2", "column_H20_R1.5_27deg"}) {
     const Column col = load_column(name);
     const st::ColumnModel m = st::ColumnModel::from_case(col.c);
-    const DemColumnState s0 = dem_column_state(col.ref / "run", st::BaseColumn(col.c, m, nz), col.t.front());
+    const DemColumnState s0 = col.initial_state(m);
     // The DEM's steady (30-60 s) shear rate per layer at the layer's solid height.
     granrt::H5File h5((col.ref / "run/data.h5").string(), granrt::H5File::Mode::Read);
     std::vector<size_t> dims;
