@@ -32,9 +32,9 @@ const std::vector<CommandSpec>& commands() {
       {"map", "granrt map CASE.toml --vary KEY=START:STOP:N [--vary ...] [--method linear|nonlinear] [--set KEY=VALUE]... [--out DIR] [--force] [--quiet]",
        "Parametric instability map over one or two case keys.",
        {"--vary", "--method", "--set", "--out", "--force", "--quiet"}, 1, 1, cmd::map},
-      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] [--until SECONDS] [--cells] [--from SECONDS] [--collective] [--column-si] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
+      {"calibrate", "granrt calibrate DEM_RUN_DIR... --out FILE.toml [--fit CLOSURES --base CALIBRATION] [--law LABEL] [--until SECONDS] [--cells] [--from SECONDS] [--collective] [--column-si] [--wall] | granrt calibrate --suite CASE.toml --out FILE.toml [--plan]",
        "Fit the continuum closures (segregation, diffusivity, mu(I), packing) from DEM runs.",
-       {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--until", "--cells", "--from", "--collective", "--column-si", "--force", "--quiet"}, 0, -1, cmd::calibrate},
+       {"--out", "--suite", "--plan", "--fit", "--base", "--law", "--until", "--cells", "--from", "--collective", "--column-si", "--wall", "--force", "--quiet"}, 0, -1, cmd::calibrate},
       {"compare", "granrt compare RUN_DIR RUN_DIR... [--allow-different] [--time t|strain] [--window SECONDS] [--out DIR] [--force]",
        "Compare runs of the same case (DEM, continuum, LAMMPS, stability): table with differences, figures.",
        {"--allow-different", "--time", "--window", "--out", "--force"}, 2, -1, cmd::compare},
@@ -113,6 +113,9 @@ std::string command_help(const CommandSpec& c) {
   if (has("--column-si"))
     os << "  --column-si          also fit the laws with the column term: w_s + C_SI sqrt(g d_small) ln(1 - SI), SI the column's\n"
           "                       segregation index (segregation.C_SI; docs/calibration.md §16)\n";
+  if (has("--wall"))
+    os << "  --wall               also fit the laws with the basal wall term: w_s + C_wall sqrt(g d_small) exp(-zeta / (l_wall d_small)),\n"
+          "                       zeta the height above the base (segregation.C_wall, l_wall; docs/calibration.md §19)\n";
   if (has("--markdown")) os << "  --markdown           print docs/case-format.md tables\n";
   if (has("--quiet")) os << "  --quiet              no progress lines\n";
   if (has("--")) os << "  -- OPTIONS           everything after -- goes to PETSc (e.g. -- -ksp_monitor)\n";
@@ -246,6 +249,7 @@ Args parse(int argc, char** argv) {
       else if (s == "--cells") a.cells = true;
       else if (s == "--collective") a.collective = true;
       else if (s == "--column-si") a.column_si = true;
+      else if (s == "--wall") a.wall = true;
       else if (s == "--from") {
         a.from_s = parse_number("--from", need_value(s));
         if (!(a.from_s >= 0) || !std::isfinite(a.from_s)) throw InputError("--from: a time >= 0 (s)");
@@ -296,6 +300,8 @@ Args parse(int argc, char** argv) {
       throw InputError("granrt calibrate: --collective needs the layer segregation fit (run directories, no --cells, segregation among --fit)");
     if (a.column_si && (!a.suite.empty() || a.cells || (!a.fit_list.empty() && a.fit_list.find("segregation") == std::string::npos)))
       throw InputError("granrt calibrate: --column-si needs the layer segregation fit (run directories, no --cells, segregation among --fit)");
+    if (a.wall && (!a.suite.empty() || a.cells || (!a.fit_list.empty() && a.fit_list.find("segregation") == std::string::npos)))
+      throw InputError("granrt calibrate: --wall needs the layer segregation fit (run directories, no --cells, segregation among --fit)");
     if (a.from_s >= 0 && a.until_s > 0 && !(a.until_s > a.from_s))
       throw InputError("granrt calibrate: --until must be later than --from");
     if (!a.base_calibration.empty() && a.fit_list.empty())

@@ -28,6 +28,7 @@ struct Args {
   std::string segregation_law;          ///< calibrate --law LABEL
   double until_s = -1;                  ///< calibrate --until SECONDS (< 0: not given)
   bool collective = false;              ///< calibrate --collective: also the laws with a gradient term in the drift
+  bool wall = false;                    ///< calibrate --wall: also the laws with the basal wall term
   bool column_si = false;               ///< calibrate --column-si: also the laws with the column term C_SI ln(1 - SI)
   bool cells = false;                   ///< calibrate --cells: segregation from the per-cell species drift
   double from_s = -1;                   ///< calibrate --from SECONDS (with --cells; < 0: not given)

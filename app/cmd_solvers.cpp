@@ -119,11 +119,12 @@ int calibrate(const cli::Args& a) {
   opt.segregation_from_cells = a.cells;
   opt.collective_candidates = a.collective || a.segregation_law.find("/collective") != std::string::npos;
   opt.column_si_candidates = a.column_si || a.segregation_law.find("/column_si") != std::string::npos;
+  opt.wall_candidates = a.wall || a.segregation_law.find("/wall") != std::string::npos;
   if (a.from_s >= 0) opt.from_s = a.from_s;
   if (!opt.segregation_law.empty()) {  // a bad label: exit 2 before reading runs
     std::string labels;
     bool known = false;
-    for (const auto& c : calibration::all_segregation_candidates(true, true)) {
+    for (const auto& c : calibration::all_segregation_candidates(true, true, true)) {
       labels += (labels.empty() ? "" : ", ") + c.label();
       known = known || c.label() == opt.segregation_law;
     }

@@ -266,7 +266,7 @@ CalibrationReport calibrate_runs(const std::vector<std::string>& dirs, const Cal
     throw FitRejected("fit 'segregation' rejected: no segregation samples (the runs need both species, R_d or R_rho != 1, "
                       "and layers with " + std::to_string(sample_opt.c_min) + " < c < " +
                       std::to_string(1 - opt.samples.c_min) + ")");
-  if (do_segregation) rep.segregation_fit = fit_segregation(rep.segregation, all_segregation_candidates(opt.collective_candidates, opt.column_si_candidates), opt.lsq);
+  if (do_segregation) rep.segregation_fit = fit_segregation(rep.segregation, all_segregation_candidates(opt.collective_candidates, opt.column_si_candidates, opt.wall_candidates), opt.lsq);
   const int aicc_best = do_segregation ? rep.segregation_fit.best : -1;
   if (do_segregation && !opt.segregation_law.empty()) {
     auto& f = rep.segregation_fit;

@@ -51,7 +51,8 @@ const char* section_comment(const std::string& section) {
            "# pressure_weakening: w_s / (1 + p / (C_p rho_p g d_bar))\n"
            "# pressure_weakens = \"size\": the size term alone is weakened (the density term is not)\n"
            "# inertial_dependence: w_s (I / 0.1)^(-n_I), I = gammadot d_bar / sqrt(p / rho_p) in [1e-3, 10]\n"
-           "# C_SI, C_SI_rho (optional): w_s + (C_SI + C_SI_rho ln R_rho) sqrt(g d_small) ln(1 - SI_col), SI_col the column's segregation index";
+           "# C_SI, C_SI_rho (optional): w_s + (C_SI + C_SI_rho ln R_rho) sqrt(g d_small) ln(1 - SI_col), SI_col the column's segregation index\n"
+           "# C_wall, l_wall (optional): w_s + C_wall sqrt(g d_small) exp(-zeta / (l_wall d_small)), zeta the height above the base";
   if (section == "diffusion")
     return "# D_x = kappa_x gammadot d_bar^2, D_z = (kappa_z + kappa_collective c (1 - c)) gammadot d_bar^2";
   if (section == "viscosity") return "# eta_t = factor * mu(I) p / gammadot (secant), regularised over surface_layer d_bar";

@@ -342,6 +342,20 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
       const double f = (t - si_t[b - 1]) / (si_t[b] - si_t[b - 1]);
       return si_v[b - 1] + f * (si_v[b] - si_v[b - 1]);
     };
+    // The height of a layer above the base in the continuum's coordinate: the flow depth H times
+    // the fraction of the bed's solid volume below the layer's centre, at the interval's start
+    // (the correspondence of diagnostics/solid_volume_map.hpp; the wall term of the law).
+    const double H_flow = run.the_case.length_m("geometry.H");
+    auto height_above_base = [&](size_t k, size_t j) {
+      double below = 0, total = 0;
+      for (size_t i = 0; i < L.n_layers; ++i) {
+        const double phi = L.at("all/phi", k, i);
+        if (i < j) below += phi;
+        if (i == j) below += 0.5 * phi;
+        total += phi;
+      }
+      return total > 0 ? H_flow * below / total : std::nan("");
+    };
     for (size_t k = 1; k < L.n_out; ++k) {
       const double dt = L.interval[k];
       if (!(dt > 0) || L.t[k] < opt.segregation_from_s - 1e-9) continue;
@@ -368,6 +382,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
         if (j > 0 && j + 1 < L.n_layers)
           a.dc_dz = (L.at("all/c", k - 1, j + 1) - L.at("all/c", k - 1, j - 1)) / (L.z[j + 1] - L.z[j - 1]);
         a.column_si = si_mid;
+        a.height_above_base = height_above_base(k - 1, j);
         if (!(a.w_err > 0) || !(a.gammadot > 0)) continue;
         a.material = m;
         a.origin = run.dir + " layer " + std::to_string(j) + " output " + std::to_string(k);

@@ -18,7 +18,8 @@ using continuum::SegregationVelocity;
 std::string SegregationCandidate::label() const {
   return std::string(continuum::to_string(law)) + "/" + continuum::to_string(length) +
          (pressure_weakening ? (weaken_size_only ? "/pressure_size" : "/pressure") : "") +
-         (inertial_dependence ? "/inertial" : "") + (column_si ? (column_si_rho ? "/column_si_rho" : "/column_si") : "") + (collective ? "/collective" : "");
+         (inertial_dependence ? "/inertial" : "") + (column_si ? (column_si_rho ? "/column_si_rho" : "/column_si") : "") + (wall ? "/wall" : "") +
+         (collective ? "/collective" : "");
 }
 
 static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
@@ -35,6 +36,10 @@ static std::vector<std::string> parameter_names(const SegregationCandidate& c) {
   if (c.inertial_dependence) n.push_back("n_I");
   if (c.column_si) n.push_back("C_SI");
   if (c.column_si && c.column_si_rho) n.push_back("C_SI_rho");
+  if (c.wall) {
+    n.push_back("C_wall");
+    n.push_back("l_wall");
+  }
   if (c.collective) n.push_back("kappa_collective");  // last: the calibration file's diffusion section
   return n;
 }
@@ -74,17 +79,23 @@ static SegregationVelocity make_closure(const SegregationCandidate& c, const Eig
   s.n_I = c.inertial_dependence ? q[j++] : 0.0;
   s.C_SI = c.column_si ? q[j++] : 0.0;
   s.C_SI_rho = c.column_si && c.column_si_rho ? q[j++] : 0.0;
+  if (c.wall) {
+    s.C_wall = q[j++];
+    s.l_wall = q[j++];
+  }
   return s;
 }
 
 SegregationVelocity SegregationCandidateFit::closure() const { return make_closure(candidate, fit.values); }
 double SegregationCandidateFit::kappa_collective() const { return kappa_collective_of(candidate, fit.values); }
 double SegregationCandidateFit::segregation_part(const SegregationSample& a) const {
-  const double column = candidate.column_si ? closure().column_drift(a.column_si, a.material) * (1.0 - a.c) : 0.0;
-  return a.w_rel + gradient_drift(kappa_collective(), a) - column;
+  const SegregationVelocity sv = closure();
+  const double column = candidate.column_si ? sv.column_drift(a.column_si, a.material) * (1.0 - a.c) : 0.0;
+  const double wall = candidate.wall ? sv.wall_drift(a.height_above_base, a.material) * (1.0 - a.c) : 0.0;
+  return a.w_rel + gradient_drift(kappa_collective(), a) - column - wall;
 }
 
-std::vector<SegregationCandidate> all_segregation_candidates(bool with_collective, bool with_column_si) {
+std::vector<SegregationCandidate> all_segregation_candidates(bool with_collective, bool with_column_si, bool with_wall) {
   std::vector<SegregationCandidate> out;
   for (auto law : {SegregationLaw::fan, SegregationLaw::duan, SegregationLaw::asymmetric})
     for (int pw = 0; pw < 3; ++pw)  // none, both terms, size term only
@@ -92,8 +103,9 @@ std::vector<SegregationCandidate> all_segregation_candidates(bool with_collectiv
         for (bool inertial : {false, true})
           for (int column = 0; column < 3; ++column)  // none, one strength, strength growing with ln R_rho
             for (bool collective : {false, true})
-              if ((!collective || with_collective) && (column == 0 || with_column_si))
-                out.push_back({law, len, pw > 0, inertial, pw == 2, collective, column > 0, column == 2});
+              for (bool wall : {false, true})
+                if ((!collective || with_collective) && (column == 0 || with_column_si) && (!wall || with_wall))
+                  out.push_back({law, len, pw > 0, inertial, pw == 2, collective, column > 0, column == 2, wall});
   return out;
 }
 
@@ -101,7 +113,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
                                const std::vector<SegregationCandidate>& candidates, const LeastSquaresOptions& opt) {
   const int n = static_cast<int>(samples.size());
   Eigen::VectorXd y(n), s(n);
-  bool any_size = false, any_dens = false, every_gradient = true, every_column_si = true;
+  bool any_size = false, any_dens = false, every_gradient = true, every_column_si = true, every_height = true;
   double p_min = 1e300, p_max = 0;
   std::vector<double> density_ratios;  // distinct, for the column term's density-ratio slope
   for (int i = 0; i < n; ++i) {
@@ -114,6 +126,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
     p_max = std::max(p_max, a.p);
     every_gradient = every_gradient && std::isfinite(a.dc_dz);
     every_column_si = every_column_si && std::isfinite(a.column_si);
+    every_height = every_height && std::isfinite(a.height_above_base);
     const double r = a.material.density_ratio;
     if (std::none_of(density_ratios.begin(), density_ratios.end(), [r](double q) { return std::abs(q - r) < 1e-9 * r; }))
       density_ratios.push_back(r);
@@ -144,6 +157,10 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
         throw FitRejected("fit '" + what +
                           "' rejected: the column term's density-ratio slope C_SI_rho needs runs at two or more density "
                           "ratios (all samples have R_rho = " + std::to_string(density_ratios.empty() ? 1.0 : density_ratios[0]) + ")");
+      if (cand.wall && !every_height)
+        throw FitRejected("fit '" + what +
+                          "' rejected: the wall term needs the height above the base at every sample (the layer samples "
+                          "carry it, the per-cell drift does not)");
       auto model = [&](const Eigen::VectorXd& q) -> Eigen::VectorXd {
         const SegregationVelocity sv = make_closure(cand, q);
         const double kc = kappa_collective_of(cand, q);
@@ -151,7 +168,8 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
         for (int i = 0; i < n; ++i) {
           const auto& a = samples[static_cast<size_t>(i)];
           const double column = cand.column_si ? sv.column_drift(a.column_si, a.material) : 0.0;
-          m[i] = (sv.w_s(a.c, a.gammadot, a.p, a.material) + column) * (1.0 - a.c) - gradient_drift(kc, a);
+          const double wall = cand.wall ? sv.wall_drift(a.height_above_base, a.material) : 0.0;
+          m[i] = (sv.w_s(a.c, a.gammadot, a.p, a.material) + column + wall) * (1.0 - a.c) - gradient_drift(kc, a);
         }
         return m;
       };
@@ -176,6 +194,11 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
           if (cand.pressure_weakening) p0[j++] = cp;
           if (cand.inertial_dependence) p0[j++] = 0.0;
           if (cand.column_si) p0[j++] = 0.0;
+          if (cand.column_si && cand.column_si_rho) p0[j++] = 0.0;
+          if (cand.wall) {
+            p0[j++] = 0.0;  // C_wall
+            p0[j++] = 1.0;  // l_wall, d_small
+          }
           if (cand.collective) p0[j++] = 0.0;
           starts.push_back(p0);
           if (cand.law != SegregationLaw::asymmetric) break;
@@ -183,7 +206,7 @@ SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
         if (!cand.pressure_weakening) break;
       }
       std::vector<bool> positive(names.size(), false);
-      for (size_t j = 0; j < names.size(); ++j) positive[j] = names[j] == "C_p";
+      for (size_t j = 0; j < names.size(); ++j) positive[j] = names[j] == "C_p" || names[j] == "l_wall";
       cf.fit = weighted_least_squares_multistart(what, names, y, s, model, starts, positive, opt);
       // A law whose coefficients the calibration file cannot hold is not a usable result.
       std::string outside;

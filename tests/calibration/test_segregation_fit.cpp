@@ -469,3 +469,80 @@ TEST(SegregationFit, ColumnTermDensityRatioSlopeIsRecovered) {
             std::string::npos)
       << why.substr(0, 400);
 }
+
+// The basal wall term ("/wall", docs/calibration.md §19): samples at heights 0.5-20 d above the
+// base carry C_wall sqrt(g d) exp(-zeta / (l_wall d)) on top of a fan law; the "/wall" candidate is
+// chosen and recovers both coefficients within 4 standard errors; without the term in the truth
+// AICc keeps the plain law; a sample without a height rejects every wall candidate, naming why.
+namespace {
+std::vector<SegregationSample> with_wall(const SegregationVelocity& truth, double C_wall, double l_wall,
+                                         std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto out = samples(truth, rng, 0.05);
+  SegregationVelocity wall;
+  wall.C_wall = C_wall;
+  wall.l_wall = l_wall;
+  for (auto& a : out) {
+    // Heights weighted toward the base, as a column's layers near it are (0.5-20 d).
+    a.height_above_base = a.material.d_small * (0.5 + 19.5 * std::pow(U(rng), 2.0));
+    a.w_rel += wall.wall_drift(a.height_above_base, a.material) * (1.0 - a.c);
+  }
+  return out;
+}
+}  // namespace
+
+TEST(SegregationFit, WallTermCoefficientsAreRecovered) {
+  std::mt19937_64 rng(41);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  const double C_wall = 0.1, l_wall = 1.2;
+  const auto s = with_wall(t, C_wall, l_wall, rng);
+  const SegregationFit f = fit_segregation(s, all_segregation_candidates(false, false, true));
+  EXPECT_EQ(f.candidates.size(), 72u);
+  const auto& ch = f.chosen();
+  EXPECT_TRUE(ch.candidate.wall) << ch.candidate.label();
+  EXPECT_NE(ch.candidate.label().find("/wall"), std::string::npos) << ch.candidate.label();
+  const double c = ch.fit.value("C_wall"), cse = ch.fit.std_error("C_wall");
+  const double l = ch.fit.value("l_wall"), lse = ch.fit.std_error("l_wall");
+  std::printf("[wall term] chosen %s: C_wall = %.4f +- %.4f (truth %.2f), l_wall = %.3f +- %.3f (truth %.2f)\n",
+              ch.candidate.label().c_str(), c, cse, C_wall, l, lse, l_wall);
+  EXPECT_LT(std::abs(c - C_wall), 4 * cse);
+  EXPECT_LT(std::abs(l - l_wall), 4 * lse);
+  EXPECT_LT(cse, 0.2 * C_wall);
+  EXPECT_LT(lse, 0.2 * l_wall);
+  EXPECT_DOUBLE_EQ(ch.closure().C_wall, c);
+  EXPECT_DOUBLE_EQ(ch.closure().l_wall, l);
+  for (size_t i = 0; i < s.size(); i += 37) {
+    const auto& a = s[i];
+    EXPECT_NEAR(ch.segregation_part(a), t.w_s(a.c, a.gammadot, a.p, a.material) * (1 - a.c), 5 * a.w_err) << i;
+  }
+}
+
+TEST(SegregationFit, NoWallTermInTheTruthKeepsThePlainLaw) {
+  std::mt19937_64 rng(43);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  const SegregationFit f = fit_segregation(with_wall(t, 0.0, 1.0, rng), all_segregation_candidates(false, false, true));
+  EXPECT_FALSE(f.chosen().candidate.wall) << f.chosen().candidate.label();
+}
+
+TEST(SegregationFit, WallTermNeedsTheHeightAtEverySample) {
+  std::mt19937_64 rng(47);
+  SegregationVelocity t;
+  t.C_size = 0.2;
+  t.C_dens = 0.08;
+  auto s = with_wall(t, 0.1, 1.0, rng);
+  s.front().height_above_base = std::numeric_limits<double>::quiet_NaN();  // a per-cell drift sample
+  const SegregationFit f = fit_segregation(s, all_segregation_candidates(false, false, true));
+  int rejected = 0;
+  for (const auto& cf : f.candidates)
+    if (cf.candidate.wall) {
+      ++rejected;
+      EXPECT_FALSE(cf.ok) << cf.candidate.label();
+      EXPECT_NE(cf.rejected.find("height above the base"), std::string::npos) << cf.rejected;
+    }
+  EXPECT_EQ(rejected, 36);
+  EXPECT_FALSE(f.chosen().candidate.wall);
+}

@@ -619,6 +619,30 @@ TEST_F(Cli, CalibrateFitAndBaseOptionsAreChecked) {
   EXPECT_FALSE(fs::exists(tmp / "x.toml"));
 }
 
+// --wall (the basal wall term of the layer segregation fit) is refused in the same combinations
+// as --column-si: the per-cell drift and the suite carry no layer heights; its "/wall" labels are
+// known to --law.
+TEST_F(Cli, CalibrateWallNeedsTheLayerSegregationFit) {
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--cells", "--wall"}), {"--wall", "--cells"});
+  expect_bad_input(granrt({"calibrate", "--suite", "s.toml", "--out", "x.toml", "--wall"}), {"--wall"});
+  expect_bad_input(granrt({"calibrate", "runA", "--out", "x.toml", "--fit", "diffusion", "--base", "default", "--wall"}),
+                   {"--wall", "segregation among --fit"});
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--wall"},
+                                                std::vector<std::string>{"--wall", "--column-si"},
+                                                std::vector<std::string>{"--law", "fan/d_small/wall"},
+                                                std::vector<std::string>{"--law", "asymmetric/d_small/pressure/inertial/column_si/wall"}}) {
+    std::vector<std::string> args = {"calibrate", "runA", "--out", "x.toml"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Result r = granrt(args);
+    expect_bad_input(r, {"runA", "does not exist"});
+    EXPECT_FALSE(contains(r.err, "--law")) << r.err;
+  }
+  const Result help = granrt({"calibrate", "--help"});
+  EXPECT_TRUE(contains(help.out, "--wall")) << help.out;
+  EXPECT_TRUE(contains(help.out, "segregation.C_wall")) << help.out;
+  EXPECT_FALSE(fs::exists(tmp / "x.toml"));
+}
+
 // --column-si (the column term of the layer segregation fit): the per-cell drift carries no column
 // SI and the suite and a --fit list without segregation fit no layer law, so each combination is
 // refused before any run is read (exit 2, one line naming --column-si); its "/column_si" labels are

@@ -70,6 +70,7 @@ struct CalibrationOptions {
   /// (all_segregation_candidates(true); the fitted kappa_collective goes to the diffusion section).
   bool collective_candidates = false;
   bool column_si_candidates = false;  ///< also the laws with the column term (segregation_fit.hpp)
+  bool wall_candidates = false;       ///< also the laws with the basal wall term (segregation_fit.hpp)
 };
 
 /// Parse the --fit list ("segregation,diffusion"): InputError naming an unknown closure.

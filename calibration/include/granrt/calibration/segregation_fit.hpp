@@ -32,6 +32,10 @@
 //          w_s -> w_s + C_SI sqrt(g d_small) ln(1 - SI_col)
 //     (closures/segregation_velocity.hpp; docs/calibration.md §16), SI_col the run's SI over
 //     the sample's interval (the layer samples carry it; the per-cell drift does not).
+//   + basal wall term ("/wall"): the rough base expels large grains within ~1-2 d of it,
+//          w_s -> w_s + C_wall sqrt(g d_small) exp(-zeta / (l_wall d_small))
+//     (closures/segregation_velocity.hpp; docs/calibration.md §19), zeta the sample's height
+//     above the base (the layer samples carry it; the per-cell drift does not).
 //
 // Every candidate (law x weakening x length scale) is fitted by weighted least squares
 // and ranked by AICc = n ln(chi2/n) + 2k + 2k(k+1)/(n-k-1). The chosen law: among the
@@ -67,6 +71,9 @@ struct SegregationSample {
   double dc_dz = std::numeric_limits<double>::quiet_NaN();
   /// The column's segregation index over the sample's interval; NaN where the sample carries none
   double column_si = std::numeric_limits<double>::quiet_NaN();
+  /// The sample's height above the base (m; the continuum's solid-volume coordinate); NaN where
+  /// the sample carries none (the per-cell drift)
+  double height_above_base = std::numeric_limits<double>::quiet_NaN();
   continuum::Material material;  ///< R_d, R_rho, d, rho_s, g of the run
   std::string origin;
 };
@@ -80,6 +87,7 @@ struct SegregationCandidate {
   bool collective = false;        ///< a gradient (collective-diffusion) term in the drift ("/collective")
   bool column_si = false;         ///< the column term C_SI sqrt(g d_small) ln(1 - SI_col) ("/column_si")
   bool column_si_rho = false;     ///< with column_si: its strength C_SI + C_SI_rho ln R_rho ("/column_si_rho")
+  bool wall = false;              ///< the basal wall term C_wall sqrt(g d_small) exp(-zeta / (l_wall d_small)) ("/wall")
   std::string label() const;  ///< e.g. "duan/d_bar/pressure", "asymmetric/d_small/pressure/inertial/column_si"
 };
 
@@ -115,7 +123,9 @@ struct SegregationFit {
 /// C_SI + C_SI_rho ln R_rho (x3). Both are opt-in: the gradient term because on the DEM columns
 /// AICc chooses it while the columns it predicts are no better (docs/calibration.md
 /// §15), the column term because it needs the column's SI at every sample (§16).
-std::vector<SegregationCandidate> all_segregation_candidates(bool collective = false, bool column_si = false);
+/// With `wall` each also with the basal wall term (x2; opt-in, it needs the samples' heights).
+std::vector<SegregationCandidate> all_segregation_candidates(bool collective = false, bool column_si = false,
+                                                             bool wall = false);
 
 /// Fit the candidates; FitRejected if every one is rejected (reasons joined).
 SegregationFit fit_segregation(const std::vector<SegregationSample>& samples,
