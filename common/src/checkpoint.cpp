@@ -18,12 +18,14 @@ Checkpointer::Checkpointer(RunDirectory& dir, const Case& c, std::string solver)
   if (dir_.writes()) fs::create_directories(dir_.checkpoints_dir(), ec);
 }
 
-std::string Checkpointer::write(double t, long long step, const std::function<void(H5File&)>& fill) {
+std::string Checkpointer::write(double t, long long step, const std::function<void(H5File&)>& fill, MPI_Comm comm) {
   char name[64];
   std::snprintf(name, sizeof name, "ckpt_%012lld.h5", step);
   const std::string path = (fs::path(dir_.checkpoints_dir()) / name).string();
-  if (dir_.writes()) {
-    H5File f(path);
+  int ranks = 1;
+  if (comm != MPI_COMM_NULL) MPI_Comm_size(comm, &ranks);
+  if (ranks > 1 || dir_.writes()) {
+    H5File f = ranks > 1 ? H5File(path, comm) : H5File(path);
     f.write_attribute("/", "solver", solver_);
     f.write_attribute("/", "granrt_version", std::string(kVersionString));
     f.write_attribute("/", "resolved_toml", case_.to_toml());

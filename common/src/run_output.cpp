@@ -33,6 +33,21 @@ RunOutput::RunOutput(RunDirectory& dir, const Case& c, const diag::Grid& grid, s
   fs::create_directories(dir_.file("particles"), ec);
 }
 
+static bool all_finite(const std::vector<double>& v) {
+  for (double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
+
+// A profile along x to write, checked (the one rule of both snapshot writers).
+static bool profile_to_write(const std::string& n, const std::vector<double>& profile, const diag::Grid& g, double t) {
+  if (profile.empty()) return false;
+  if (profile.size() != static_cast<size_t>(g.nx))
+    throw std::logic_error("RunOutput::write_fields: profile '" + n + "' is not along the run grid's x");
+  if (!all_finite(profile)) throw RunError("non-finite value in profile '" + n + "' at t = " + std::to_string(t) + " s");
+  return true;
+}
+
 void RunOutput::write_fields(double t, const std::map<std::string, const diag::Field*>& fields,
                              const std::map<std::string, const std::vector<double>*>& x_profiles) {
   if (!dir_.writes()) return;
@@ -42,20 +57,47 @@ void RunOutput::write_fields(double t, const std::map<std::string, const diag::F
   for (const auto& [n, field] : fields) {
     if (field->grid.nx != grid_.nx || field->grid.nz != grid_.nz)
       throw std::logic_error("RunOutput::write_fields: field '" + n + "' is not on the run grid");
-    for (double v : field->v)
-      if (!std::isfinite(v))
-        throw RunError("non-finite value in field '" + n + "' at t = " + std::to_string(t) + " s");
+    if (!all_finite(field->v)) throw RunError("non-finite value in field '" + n + "' at t = " + std::to_string(t) + " s");
     f.write("/" + n, field->v, {static_cast<size_t>(grid_.nz), static_cast<size_t>(grid_.nx)});
     names.push_back(n);
   }
-  for (const auto& [n, profile] : x_profiles) {
-    if (profile->empty()) continue;
-    if (profile->size() != static_cast<size_t>(grid_.nx))
-      throw std::logic_error("RunOutput::write_fields: profile '" + n + "' is not along the run grid's x");
-    for (double v : *profile)
-      if (!std::isfinite(v)) throw RunError("non-finite value in profile '" + n + "' at t = " + std::to_string(t) + " s");
-    f.write("/" + n, *profile, {static_cast<size_t>(grid_.nx)});
+  for (const auto& [n, profile] : x_profiles)
+    if (profile_to_write(n, *profile, grid_, t)) f.write("/" + n, *profile, {static_cast<size_t>(grid_.nx)});
+  f.write_attribute("/", "time", t);
+  f.close();
+  field_times_.push_back(t);
+  field_names_.push_back(names);
+}
+
+void RunOutput::write_field_columns(double t, const std::map<std::string, const std::vector<double>*>& blocks,
+                                    const ColumnBlock& own, MPI_Comm comm,
+                                    const std::map<std::string, const std::vector<double>*>& x_profiles) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  // Every rank checks its own columns (rank 0 the profiles too) and all fail alike.
+  std::string bad;
+  std::vector<std::string> names;
+  for (const auto& [n, block] : blocks) {
+    if (block->size() != own.size() || own.rows != grid_.nz || own.nx != grid_.nx)
+      throw std::logic_error("RunOutput::write_field_columns: field '" + n + "' is not a block of the run grid");
+    if (bad.empty() && !all_finite(*block)) bad = "non-finite value in field '" + n + "' at t = " + std::to_string(t) + " s";
+    names.push_back(n);
   }
+  std::map<std::string, bool> profiles;
+  for (const auto& [n, profile] : x_profiles) try {
+      profiles[n] = rank == 0 && profile_to_write(n, *profile, grid_, t);
+    } catch (const RunError& e) {
+      if (bad.empty()) bad = e.what();
+    }
+  int ok = bad.empty() ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, comm);
+  if (!ok) throw RunError(bad.empty() ? "non-finite value in a field on another rank at t = " + std::to_string(t) + " s" : bad);
+  const std::string name = snapshot_name("fields", field_times_.size());
+  H5File f(dir_.file(name), comm);
+  for (const auto& [n, block] : blocks)
+    f.write_columns("/" + n, *block, own, {static_cast<size_t>(grid_.nz), static_cast<size_t>(grid_.nx)});
+  for (const auto& [n, profile] : x_profiles)
+    if (f.rank0_decides(profiles[n])) f.write("/" + n, *profile, {static_cast<size_t>(grid_.nx)});
   f.write_attribute("/", "time", t);
   f.close();
   field_times_.push_back(t);

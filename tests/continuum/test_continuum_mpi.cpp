@@ -2,8 +2,9 @@
 // transport distributed over the ranks in x-slabs of columns (transport/column_slab.hpp), the
 // diagnostics on the whole field gathered at outputs, rank 0 writing. It must give the serial run's
 // results to the solvers' tolerances, hold only its slab's cells in each rank's transport state,
-// write one run directory, restart on another number of ranks, and refuse more ranks than cell
-// columns (exit 2).
+// write one run directory whose field snapshots and checkpoints (written collectively, each rank
+// its own columns) are the serial run's to those tolerances in the same layout, restart on another
+// number of ranks in both directions, and refuse more ranks than cell columns (exit 2).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -88,6 +90,68 @@ fs::path checkpoint_at(const fs::path& run, double t) {
   return {};
 }
 
+const std::vector<std::string> kSnapshotFields = {"c", "phi", "rho_star", "u", "w", "v", "eta"};
+
+// Max over the values of |a - b|, over the max of |a| (1 where a is zero everywhere).
+double relative_max_norm_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double d = 0, scale = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    d = std::max(d, std::fabs(a[i] - b[i]));
+    scale = std::max(scale, std::fabs(a[i]));
+  }
+  return d / (scale > 0 ? scale : 1.0);
+}
+
+// Every dataset of file b is the one of file a, same dimensions, values to `tol` relative to a's
+// max-norm; the named attributes are equal. Returns the largest difference seen.
+double expect_same_datasets(const fs::path& a, const fs::path& b, const std::vector<std::string>& names, double tol,
+                            const std::vector<std::string>& attributes) {
+  granrt::H5File fa(a.string(), granrt::H5File::Mode::Read), fb(b.string(), granrt::H5File::Mode::Read);
+  double worst = 0;
+  for (const auto& n : names) {
+    EXPECT_TRUE(fa.exists(n)) << a << " " << n;
+    EXPECT_TRUE(fb.exists(n)) << b << " " << n;
+    if (!fa.exists(n) || !fb.exists(n)) continue;
+    std::vector<size_t> da, db;
+    const auto va = fa.read(n, &da), vb = fb.read(n, &db);
+    EXPECT_EQ(da, db) << n;
+    if (da != db) continue;
+    const double d = relative_max_norm_difference(va, vb);
+    EXPECT_LT(d, tol) << b << " " << n;
+    worst = std::max(worst, d);
+  }
+  for (const auto& at : attributes) EXPECT_EQ(fa.read_double_attribute("/", at), fb.read_double_attribute("/", at)) << at;
+  return worst;
+}
+
+// Every field snapshot of run b is the one of run a at the same time to `tol` (every field and the
+// surface height, relative to a's max-norm of the field), in the same layout; b has a snapshot at
+// every time of a's from its first on. Returns the largest difference.
+double expect_same_snapshots(const fs::path& a, const fs::path& b, double tol) {
+  std::vector<std::string> names;
+  for (const auto& f : kSnapshotFields) names.push_back("/" + f);
+  names.push_back("/surface_height");
+  auto by_time = [](const fs::path& run) {
+    std::map<double, fs::path> files;
+    for (const auto& e : fs::directory_iterator(run / "fields")) {
+      granrt::H5File f(e.path().string(), granrt::H5File::Mode::Read);
+      files[f.read_double_attribute("/", "time")] = e.path();
+    }
+    return files;
+  };
+  const auto fa = by_time(a), fb = by_time(b);
+  EXPECT_FALSE(fb.empty());
+  if (fb.empty()) return NAN;
+  EXPECT_EQ(fb.size(), static_cast<size_t>(std::distance(fa.lower_bound(fb.begin()->first), fa.end())));
+  double worst = 0;
+  for (const auto& [t, file] : fb) {
+    const auto it = fa.find(t);
+    EXPECT_NE(it, fa.end()) << "no snapshot at t = " << t << " in " << a;
+    if (it != fa.end()) worst = std::max(worst, expect_same_datasets(it->second, file, names, tol, {"time"}));
+  }
+  return worst;
+}
+
 class ContinuumMpi : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -118,6 +182,23 @@ void expect_same_run(const fs::path& serial, const fs::path& parallel, double to
   double d = 0;
   for (size_t i = 0; i < ca.size(); ++i) d = std::max(d, std::fabs(ca[i] - cb[i]));
   EXPECT_LT(d, field_tol);
+  // Every snapshot, every field (each rank wrote its own columns of them), in the serial layout.
+  const double fields = expect_same_snapshots(serial, parallel, field_tol);
+  // The final checkpoint: the state (written the same way) and its attributes.
+  const fs::path ka = checkpoint_at(serial, 40.0), kb = checkpoint_at(parallel, 40.0);
+  ASSERT_FALSE(ka.empty());
+  ASSERT_FALSE(kb.empty());
+  EXPECT_EQ(ka.filename(), kb.filename());  // the same step count
+  const double state = expect_same_datasets(ka, kb, {"/state/c", "/spacetime/t", "/spacetime/c_bar"}, field_tol, {"time", "step"});
+  {
+    granrt::H5File ga(ka.string(), granrt::H5File::Mode::Read), gb(kb.string(), granrt::H5File::Mode::Read);
+    EXPECT_EQ(ga.read_double_attribute("/state", "steps"), gb.read_double_attribute("/state", "steps"));
+    EXPECT_EQ(ga.read_double_attribute("/state", "stokes_solves"), gb.read_double_attribute("/state", "stokes_solves"));
+    const auto sa_ = granrt::TimeSeries::from_csv(ga.read_text("/series/csv")),
+               sb_ = granrt::TimeSeries::from_csv(gb.read_text("/series/csv"));
+    EXPECT_EQ(sa_.columns(), sb_.columns());
+    EXPECT_EQ(sa_.rows(), sb_.rows());
+  }
   // The onset (first time the lateral rms reaches the threshold, interpolated between outputs).
   const auto sa = summary(serial), sb = summary(parallel);
   ASSERT_FALSE(sa.at("onset_time_s").is_null());
@@ -131,7 +212,7 @@ void expect_same_run(const fs::path& serial, const fs::path& parallel, double to
   std::cout << "serial vs 2 ranks: max relative difference SI " << max_relative_difference(a, b, "si")
             << ", lateral rms " << max_relative_difference(a, b, "lateral_rms") << "; onset "
             << sa.at("onset_time_s").num << " s vs " << sb.at("onset_time_s").num << " s; final c max-norm " << d
-            << "\n";
+            << "; snapshot fields (relative max-norm) " << fields << "; final checkpoint " << state << "\n";
 }
 
 TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunDirectSolve) {
@@ -192,35 +273,53 @@ TEST_F(ContinuumMpi, FullBaseFlowKeepsTheTransportReplicated) {
   EXPECT_NE(slurp(base / "two/log.txt").find("replicated transport"), std::string::npos);
 }
 
-// Runs `options` on 2 ranks with a checkpoint at 20 s, restarts it from there on `restart_ranks`
-// ranks into `name`, and expects the restarted series to continue the 2-rank one to 1e-9.
-void expect_restart_continues(const fs::path& base, const std::string& options, int restart_ranks,
-                                     const std::string& name) {
+// Runs `options` on `write_ranks` ranks with a checkpoint at 20 s, restarts it from there on
+// `restart_ranks` ranks into `name`, and expects the restarted run to continue the first one as if
+// it had never stopped: its series to 1e-9, and its field snapshots from 20 s on and its final
+// checkpoint to `field_tol` (relative max-norm). A restart on another number of ranks reads its
+// own columns of the state the other split wrote.
+void expect_restart_continues(const fs::path& base, const std::string& options, int write_ranks, int restart_ranks,
+                              const std::string& name, double field_tol) {
   const std::string ck = options + " --set run.checkpoint_interval=20";
-  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + ck + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+  ASSERT_EQ(granrt_on(write_ranks, "'" + kCase + "'" + ck + " --out '" + (base / "first").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
-  const fs::path at20 = checkpoint_at(base / "two", 20.0);
+  const fs::path at20 = checkpoint_at(base / "first", 20.0);
   ASSERT_FALSE(at20.empty());
   ASSERT_EQ(granrt_on(restart_ranks, "'" + kCase + "'" + ck + " --restart '" + at20.string() + "' --out '" +
                                          (base / name).string() + "'",
                       base / "restart.log"),
             0)
       << slurp(base / "restart.log");
-  const auto a = read_series(base / "two"), b = read_series(base / name);
+  const auto a = read_series(base / "first"), b = read_series(base / name);
   ASSERT_EQ(a.rows(), b.rows());
   EXPECT_LT(max_relative_difference(a, b, "si"), 1e-9);
   EXPECT_LT(max_relative_difference(a, b, "lateral_rms"), 1e-9);
+  // The restarted run writes the snapshots from its restart time on (fields/000000.h5 is t = 20 s).
+  const double fields = expect_same_snapshots(base / "first", base / name, field_tol);
+  const fs::path ka = checkpoint_at(base / "first", 40.0), kb = checkpoint_at(base / name, 40.0);
+  ASSERT_FALSE(ka.empty());
+  ASSERT_FALSE(kb.empty());
+  EXPECT_EQ(ka.filename(), kb.filename());
+  const double state = expect_same_datasets(ka, kb, {"/state/c"}, field_tol, {"time", "step"});
+  std::cout << write_ranks << " -> " << restart_ranks << " ranks at 20 s: SI " << max_relative_difference(a, b, "si")
+            << ", snapshot fields " << fields << ", final state " << state << "\n";
 }
 
-// The 2-rank checkpoint at 20 s holds the whole state: restarted on one rank, the run continues as
-// the 2-rank one to round-off (direct Stokes solve).
-TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) { expect_restart_continues(base, kRun, 1, "serial_from_20"); }
+// The 2-rank checkpoint at 20 s, restarted on one rank: the run continues as the 2-rank one to
+// round-off (direct Stokes solve).
+TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) { expect_restart_continues(base, kRun, 2, 1, "serial_from_20", 1e-9); }
+
+// The serial checkpoint at 20 s, restarted on two ranks, each reading its own columns: the run
+// continues as the serial one to the round-off of the 2-rank solves (direct Stokes solve).
+TEST_F(ContinuumMpi, SerialCheckpointRestartsOnTwoRanks) {
+  expect_restart_continues(base, kRun, 1, 2, "two_from_20", 1e-9);
+}
 
 // Restarted on two ranks again, the distributed integrator replays the continuous 2-rank run. With
 // the iterative Stokes solve: MUMPS on two ranks is not bitwise reproducible from run to run (two
 // identical runs differed by 2e-16 in SI at 4 s), fieldsplit + BoomerAMG is.
 TEST_F(ContinuumMpi, RestartOnTheSameRanksReplaysTheRun) {
-  expect_restart_continues(base, kRun + " --set continuum.stokes_solver=iterative", 2, "two_from_20");
+  expect_restart_continues(base, kRun + " --set continuum.stokes_solver=iterative", 2, 2, "two_from_20", 1e-9);
 }
 
 TEST_F(ContinuumMpi, MoreRanksThanCellColumnsIsBadInput) {

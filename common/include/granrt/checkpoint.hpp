@@ -21,8 +21,10 @@ class RunDirectory;
 class Checkpointer {
  public:
   Checkpointer(RunDirectory& dir, const Case& c, std::string solver);
-  /// Write a checkpoint at (t, step); `fill` adds the solver state. Returns its path.
-  std::string write(double t, long long step, const std::function<void(H5File&)>& fill);
+  /// Write a checkpoint at (t, step); `fill` adds the solver state. Returns its path. With a
+  /// communicator of more than one rank every rank calls it and the file is written collectively
+  /// (h5_file.hpp: `fill` runs on every rank), else the writing rank alone writes it.
+  std::string write(double t, long long step, const std::function<void(H5File&)>& fill, MPI_Comm comm = MPI_COMM_NULL);
   const std::string& last_path() const { return last_; }
 
  private:

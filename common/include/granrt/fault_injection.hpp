@@ -8,7 +8,8 @@
 // launcher's rank, launch.hpp; `*`: every rank) at its <pass>-th call there (default 1), and at
 // no other call. Unset (every production run): one getenv at the first call, then nothing.
 // Sites: "stokes.slab_solve" (TransverseFlow::solve_slab, before its collectives), "run.output"
-// (the continuum's output of a recorded state, on the rank that writes).
+// (the continuum's output of a recorded state, on the rank that writes), "h5.write_columns" (one
+// rank's block of a cell field in a collective HDF5 file, h5_file.hpp: the error is agreed at close).
 namespace granrt {
 
 void fault_point(const char* site);

@@ -21,6 +21,7 @@
 
 #include "granrt/diagnostics/field.hpp"
 #include "granrt/diagnostics/spacetime.hpp"
+#include "granrt/h5_file.hpp"
 #include "granrt/json.hpp"
 #include "granrt/timeseries.hpp"
 
@@ -28,7 +29,6 @@ namespace granrt {
 
 class Case;
 class RunDirectory;
-class H5File;
 
 struct ParticleSnapshot {
   std::vector<double> position;  ///< n x 3 (x, y, z), m
@@ -45,6 +45,12 @@ class RunOutput {
   /// (size nx each; an empty profile is not written).
   void write_fields(double t, const std::map<std::string, const diag::Field*>& fields,
                     const std::map<std::string, const std::vector<double>*>& x_profiles = {});
+  /// The same snapshot written collectively by every rank of comm (h5_file.hpp), each giving its
+  /// own block of columns `own` of every field (nz rows); the x profiles are rank 0's (the other
+  /// ranks' are not read). Same file layout as write_fields. Collective.
+  void write_field_columns(double t, const std::map<std::string, const std::vector<double>*>& blocks,
+                           const ColumnBlock& own, MPI_Comm comm,
+                           const std::map<std::string, const std::vector<double>*>& x_profiles = {});
   /// Write one particle snapshot at time t (DEM).
   void write_particles(double t, const ParticleSnapshot& p);
   /// Rewrite data.h5, timeseries.csv and data.xdmf from the current series. `extra`, if

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -151,9 +152,11 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
 
   // 0. Under an MPI launch (mpirun -n P): one run, its Stokes solve and its transport distributed
   //    over the P ranks in x-slabs of columns (transport/column_slab.hpp), the whole concentration
-  //    and its flow gathered to rank 0 only at outputs and checkpoints, where rank 0 runs the
-  //    diagnostics and writes (launch.hpp). A case whose transport cannot be split keeps it
-  //    replicated. A failure on some ranks only aborts the job (run_continuum below).
+  //    and its flow gathered to rank 0 only at outputs, where rank 0 runs the diagnostics and writes
+  //    the time series (launch.hpp); the field snapshots and checkpoints are written collectively,
+  //    each rank its own columns (h5_file.hpp), and a restart reads each rank's columns only. A case
+  //    whose transport cannot be split keeps it replicated (rank 0 writes). A failure on some ranks
+  //    only aborts the job (run_continuum below).
   const LaunchInfo launch = launch_info();
   const bool distributed = launch.world_size > 1;
   if (distributed) {
@@ -186,6 +189,11 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   TransverseFlow& flow = model.flow;
   const TransportProblem& pb = model.problem;
   const ImexOptions& imex_opt = model.imex;
+  // The columns of the state this rank holds, reads on restart and writes (collectively) in the
+  // snapshots and checkpoints: its slab, or the whole grid.
+  const ColumnBlock own = model.slab ? ColumnBlock{g.nz, g.nx, model.slab->first(), model.slab->columns()}
+                                     : ColumnBlock::whole(g.nz, g.nx);
+  const MPI_Comm writers = model.slab ? model.slab->comm() : MPI_COMM_NULL;
 
   Case restart_case;
   if (!opt.restart.empty()) (void)open_checkpoint(opt.restart, c, "continuum");  // validates before any output
@@ -238,8 +246,10 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   long steps_before = 0, solves_before = 0, iters_before = 0;
   if (!opt.restart.empty()) {
     H5File ck = open_checkpoint(opt.restart, c, "continuum");
-    c0 = ck.read("/state/c");
-    if (c0.size() != g.size()) throw InputError("--restart: checkpoint grid does not match the case grid");
+    // This rank's columns only: the checkpoint holds the whole field, written on any number of ranks.
+    if (!ck.exists("/state/c") || ck.dims("/state/c") != std::vector<size_t>{g.size()})
+      throw InputError("--restart: checkpoint grid does not match the case grid");
+    c0 = ck.read_columns("/state/c", own);
     t = ck.read_double_attribute("/", "time");
     dt_hint = ck.read_double_attribute("/state", "dt");
     steps_before = static_cast<long>(ck.read_double_attribute("/state", "steps"));
@@ -270,7 +280,8 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
       integ->initialize(t0, cstart);
     return integ;
   };
-  auto integ = make_integrator(t, c0, dt_hint);
+  const bool c0_is_own = model.slab && !opt.restart.empty();  // a restart read this rank's columns only
+  auto integ = make_integrator(t, c0, dt_hint, c0_is_own);
   const double volume0 = integ->transport().large_volume(start.c.v);
 
   // 6. Output loop: an output every run.output_interval, checkpoints, interrupts (run_loop.hpp) --
@@ -281,7 +292,7 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
                RunLoop::Schedule::from_case(c), dir, ckpt);
   long steps_done = steps_before, integ_steps_base = 0;
   IntegratorStats earlier;  // of the integrators before the last re-creation (GMRES work, for the log)
-  std::vector<double> last_good = c0;
+  std::vector<double> last_good = c0_is_own ? integ->output_state() : c0;  // whole on the output rank
   double last_good_t = t;
   const double fraction = c.real("diagnostics.final_window");
   double surf_corr_sum = 0, surf_amp_sum = 0, surf_dip_sum = 0;
@@ -293,39 +304,47 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   bool bands_onset_seen = false;                // see counted_bands (a restart rebuilds it from the diagram)
   for (const auto& row : spacetime.rows()) bands_onset_seen = bands_onset_seen || diag::lateral_rms(row) >= onset_threshold;
 
-  auto write_checkpoint = [&](double tc, const std::vector<double>& cc, double dt_last) {
+  // cc: the columns `part` of the state; comm: write collectively over it (every rank its own
+  // columns), MPI_COMM_NULL: the output rank alone writes the whole state.
+  auto write_checkpoint = [&](double tc, const std::vector<double>& cc, const ColumnBlock& part, MPI_Comm comm,
+                              double dt_last) {
     const std::string path = ckpt.write(tc, steps_done, [&](H5File& f) {
-      f.write("/state/c", cc, {cc.size()});
+      f.write_columns("/state/c", cc, part, {g.size()});
       f.write_attribute("/state", "dt", dt_last);
       f.write_attribute("/state", "steps", static_cast<double>(steps_done));
       f.write_attribute("/state", "stokes_solves", static_cast<double>(solves_before + flow.stats().solves));
       f.write_attribute("/state", "stokes_iterations", static_cast<double>(iters_before + flow.stats().iterations));
-      f.write_text("/series/csv", series.csv());
-      if (!spacetime.rows().empty()) {
+      f.write_text("/series/csv", series.csv());  // the output rank's (the others hold no series)
+      if (f.rank0_decides(!spacetime.rows().empty())) {
         f.write("/spacetime/t", spacetime.times(), {spacetime.times().size()});
         f.write("/spacetime/c_bar", spacetime.flat(), {spacetime.rows().size(), spacetime.nx()});
       }
-    });
+    }, comm);
     dir.log("checkpoint " + path + " at t = " + std::to_string(tc) + " s");
   };
 
-  // The diagnostics of a recorded state run on the output rank alone (they write the run directory,
-  // and no other rank needs their results); the other ranks only take part in the flow of the state.
-  auto record = [&](double tr, const std::vector<double>& cc, bool snapshot) {
-    FaceVelocity uw;
-    // The flow of the recorded state (consistent fields and statistics). Distributed transport:
-    // the slabs' flow, gathered to the output rank only (cc is the whole state there, empty elsewhere).
-    if (model.slab) {
-      flow.flow_to_output_rank(integ->state(), cc);
-      if (!dir.writes()) return;
-      uw = FaceVelocity(g);
-      uw.u = flow.last_flow().u;
-      uw.w = flow.last_flow().w;
-    } else {
-      uw = FaceVelocity(g);
-      flow.solve(cc, uw);
-      if (!dir.writes()) return;
+  // The snapshot fields of the cells of a state (c, phi, rho_star, u, w, v, eta) from the state, its
+  // flow at cell centres, base flow and viscosity there: one rule for the whole grid (rank 0's
+  // diagnostics, a serial snapshot) and for one rank's own columns (a collective snapshot).
+  auto snapshot_fields = [&](const std::vector<double>& cc, const std::vector<double>& uc, const std::vector<double>& wc,
+                             const std::vector<double>& v, const std::vector<double>& eta, std::vector<double>& rho,
+                             std::vector<double>& phi, std::vector<double>& rho_star) {
+    flow.density(cc, rho);
+    phi.resize(cc.size());
+    rho_star.resize(cc.size());
+    for (size_t j = 0; j < cc.size(); ++j) {
+      phi[j] = cal.packing.phi(cc[j]);
+      rho_star[j] = rho[j] / mat.rho_small;
     }
+    return std::map<std::string, const std::vector<double>*>{{"c", &cc}, {"phi", &phi}, {"rho_star", &rho_star},
+                                                             {"u", &uc}, {"w", &wc},    {"v", &v},
+                                                             {"eta", &eta}};
+  };
+
+  // The diagnostics of a recorded state (cc whole, uw its flow), on the output rank alone: they
+  // write the time series and no other rank needs their results. Returns the surface height along
+  // x; writes the snapshot too when the transport is not distributed (snapshot).
+  auto diagnose = [&](double tr, const std::vector<double>& cc, const FaceVelocity& uw, bool snapshot) {
     fault_point("run.output");
     diag::Field cf(g), phi(g), rho_star(g), uc(g), wc(g), vf(g), eta(g);
     cf.v = cc;
@@ -340,17 +359,13 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
       flux_sum[2] += fb.diffusive_m2_s;
       ++flux_n;
     }
-    std::vector<double> rho;
-    flow.density(cc, rho);
-    for (size_t j = 0; j < g.size(); ++j) {
-      phi.v[j] = cal.packing.phi(cc[j]);
-      rho_star.v[j] = rho[j] / mat.rho_small;
-      eta.v[j] = flow.viscosity()[j];
-    }
     flow.last_flow().centre_velocity(uc.v, wc.v);
+    eta.v = flow.viscosity();
+    if (flow.has_base_flow()) vf.v = flow.base_state().v;
+    std::vector<double> rho;
+    (void)snapshot_fields(cc, uc.v, wc.v, vf.v, eta.v, rho, phi.v, rho_star.v);
     double mean_v = 0;
     if (flow.has_base_flow()) {
-      vf.v = flow.base_state().v;
       double m = 0, mv = 0;
       for (size_t j = 0; j < g.size(); ++j) {
         m += rho[j];
@@ -409,7 +424,45 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
       out.write_fields(tr, {{"c", &cf}, {"phi", &phi}, {"rho_star", &rho_star}, {"u", &uc}, {"w", &wc}, {"v", &vf},
                             {"eta", &eta}},
                      {{"surface_height", &h}});
-    out.update(series, spacetime);
+    return h;
+  };
+
+  // A recorded state: its flow on every rank (collective), the diagnostics on the output rank and,
+  // with a distributed transport, the snapshot written collectively, each rank its own columns.
+  auto record = [&](double tr, const std::vector<double>& cc, bool snapshot) {
+    FaceVelocity uw;
+    // The flow of the recorded state (consistent fields and statistics). Distributed transport:
+    // the slabs' flow, gathered to the output rank only (cc is the whole state there, empty elsewhere).
+    if (model.slab) {
+      flow.flow_to_output_rank(integ->state(), cc);
+      if (dir.writes()) {
+        uw = FaceVelocity(g);
+        uw.u = flow.last_flow().u;
+        uw.w = flow.last_flow().w;
+      }
+    } else {
+      uw = FaceVelocity(g);
+      flow.solve(cc, uw);
+    }
+    std::vector<double> h;  // the surface height along x, the output rank's
+    if (dir.writes()) h = diagnose(tr, cc, uw, snapshot && !model.slab);
+    if (snapshot && model.slab) {
+      OwnColumnsOutput mine;
+      flow.own_columns_output(mine);
+      std::vector<double> rho, phi, rho_star;
+      const auto blocks = snapshot_fields(integ->state(), mine.u_centre, mine.w_centre, mine.v, mine.eta, rho, phi, rho_star);
+      out.write_field_columns(tr, blocks, own, writers, {{"surface_height", &h}});
+    }
+    if (dir.writes()) out.update(series, spacetime);
+  };
+
+  // A checkpoint of the integrator's state at t: written collectively from the slabs when the
+  // transport is distributed, else by the output rank from the whole state.
+  auto write_state_checkpoint = [&](double dt_last) {
+    if (model.slab)
+      write_checkpoint(t, integ->state(), own, writers, dt_last);
+    else
+      write_checkpoint(t, last_good, ColumnBlock::whole(g.nz, g.nx), MPI_COMM_NULL, dt_last);
   };
 
   RunLoop::Driver driver;
@@ -429,7 +482,7 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   driver.output = [&](bool snapshot) { record(t, last_good, snapshot); };
   driver.checkpoint = [&] {
     const double dt_last = integ->stats().last_dt;
-    write_checkpoint(t, last_good, dt_last);
+    write_state_checkpoint(dt_last);
     // Restart point: the continuous run re-initialises the integrator exactly as a
     // restarted run does (same state, time and first step, a fresh Stokes solver state), so
     // both are identical.
@@ -441,11 +494,11 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   };
   driver.failed = [&](const RunError& e) {
     // Distributed: first whether every rank failed (collective_failure.hpp). Keep the last good
-    // state (the output rank writes it: checkpoint, time series and a summary marked failed), then
-    // fail together, or abort the job if the other ranks are blocked.
+    // state (the output rank writes it alone, whole, since the other ranks may be blocked:
+    // checkpoint, time series and a summary marked failed), then fail together, or abort the job.
     const bool together = !failure || failure->every_rank_failed();
     if (dir.writes()) {
-      write_checkpoint(last_good_t, last_good, 0.0);
+      write_checkpoint(last_good_t, last_good, ColumnBlock::whole(g.nz, g.nx), MPI_COMM_NULL, 0.0);
       diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), false};
       Json s = diag::build_summary(si);
       s["failed"] = std::string(e.what());
@@ -466,7 +519,7 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   };
   // 7. Final checkpoint, summary and figures (the output rank; the other ranks hold no time series)
   driver.finish = [&](bool interrupted) -> std::string {
-    write_checkpoint(t, last_good, integ->stats().last_dt);
+    write_state_checkpoint(integ->stats().last_dt);
     std::vector<long> held(static_cast<size_t>(launch.world_size));
     if (distributed) {
       // What each rank's transport held: its slab's cells, or the whole grid when replicated.

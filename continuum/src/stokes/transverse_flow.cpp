@@ -118,9 +118,8 @@ void TransverseFlow::solve(const std::vector<double>& c, FaceVelocity& uw) {
 void TransverseFlow::whole_base_and_viscosity(const std::vector<double>& c) {
   // Column by column, so the same on the whole grid as on the slabs' extended grids.
   if (base_) base_->compute(c, base_state_);
-  if (eta_.size() != grid_.size()) eta_.assign(grid_.size(), viscosity_value_);
-  if (!constant_viscosity_)
-    for (size_t j = 0; j < eta_.size(); ++j) eta_[j] = viscosity_factor_ * base_state_.eta[j];
+  eta_.resize(grid_.size());
+  for (size_t j = 0; j < eta_.size(); ++j) eta_[j] = viscosity_of(base_state_, j);
 }
 
 void TransverseFlow::gather_slab_flow(const std::vector<double>& c) {
@@ -138,10 +137,8 @@ void TransverseFlow::flow_to_output_rank(const std::vector<double>& c_owned, con
   if (!slab_) throw std::logic_error("TransverseFlow::flow_to_output_rank without a slab");
   const ColumnSlab& sl = *slab_;
   const int nz = grid_.nz;
-  std::vector<double> c_ext;
-  sl.extend(c_owned.data(), nz, c_ext);
-  FaceVelocity uw;
-  solve_slab(c_ext, uw);
+  sl.extend(c_owned.data(), nz, output_c_ext_);
+  solve_slab(output_c_ext_, output_uw_);
   sl.gather_to_output_rank(slab_flow_.u.data(), nz, flow_.u);
   sl.gather_to_output_rank(slab_flow_.w.data(), nz + 1, flow_.w);
   sl.gather_to_output_rank(slab_flow_.p.data(), nz, flow_.p);
@@ -151,6 +148,30 @@ void TransverseFlow::flow_to_output_rank(const std::vector<double>& c_owned, con
   if (c_whole.size() != grid_.size()) throw std::logic_error("TransverseFlow::flow_to_output_rank: c is not the whole field");
   flow_.grid = stokes_->grid();
   whole_base_and_viscosity(c_whole);
+}
+
+void TransverseFlow::own_columns_output(OwnColumnsOutput& out) const {
+  if (!slab_ || output_c_ext_.empty()) throw std::logic_error("TransverseFlow::own_columns_output before flow_to_output_rank");
+  const ColumnSlab& sl = *slab_;
+  const diag::Grid& ge = sl.extended_grid();
+  const int nz = grid_.nz, g0 = sl.ghost(), mx = sl.columns();
+  // The base flow column by column, as whole_base_and_viscosity on the whole grid.
+  BaseFlowState state;
+  if (slab_base_) slab_base_->compute(output_c_ext_, state);
+  const size_t n = sl.owned_cells();
+  out.u_centre.resize(n);
+  out.w_centre.resize(n);
+  out.v.assign(n, 0.0);
+  out.eta.resize(n);
+  for (int k = 0; k < nz; ++k)
+    for (int c = 0; c < mx; ++c) {
+      const size_t j = static_cast<size_t>(c) + static_cast<size_t>(mx) * k, je = ge.index(c + g0, k);
+      // As StokesFlow::centre_velocity: the x-face right of the last own column is a ghost face.
+      out.u_centre[j] = 0.5 * (output_uw_.u[je] + output_uw_.u[ge.index(c + g0 + 1, k)]);
+      out.w_centre[j] = 0.5 * (output_uw_.w[je] + output_uw_.w[ge.index(c + g0, k + 1)]);
+      if (base_) out.v[j] = state.v[je];
+      out.eta[j] = viscosity_of(state, je);
+    }
 }
 
 void TransverseFlow::solve_slab(const std::vector<double>& c_ext, FaceVelocity& uw) {
@@ -184,8 +205,7 @@ void TransverseFlow::solve_slab(const std::vector<double>& c_ext, FaceVelocity& 
       for (int c = -1; c <= mx; ++c) {
         const size_t je = ge.index(c + g0, k);
         if (c >= 0 && c < mx) slab_buoyancy_[static_cast<size_t>(c) + static_cast<size_t>(mx) * k] = (slab_rho_[je] - mean) * g_z;
-        slab_eta_[static_cast<size_t>(c + 1) + wx * k] =
-            constant_viscosity_ ? viscosity_value_ : viscosity_factor_ * slab_state_.eta[je];
+        slab_eta_[static_cast<size_t>(c + 1) + wx * k] = viscosity_of(slab_state_, je);
       }
     stokes_->solve_owned_columns(slab_eta_, slab_buoyancy_, slab_flow_);
     const auto& rep = stokes_->last_report();

@@ -37,6 +37,13 @@ struct TransverseFlowStats {
   double seconds = 0;
 };
 
+/// The cell fields of one rank's own columns at an output (index (i - first) + columns k).
+struct OwnColumnsOutput {
+  std::vector<double> u_centre, w_centre;  ///< the flow at cell centres (m/s)
+  std::vector<double> v;                   ///< the downslope base flow (m/s; zero without one)
+  std::vector<double> eta;                 ///< the viscosity of the Stokes solve (Pa s)
+};
+
 class TransverseFlow {
  public:
   /// comm: the communicator of the Stokes solve (MPI_COMM_SELF: one process; the world of a
@@ -56,6 +63,10 @@ class TransverseFlow {
   /// and viscosity of c_whole (the whole state, needed there only): last_flow(), viscosity() and
   /// base_state() are then valid on the output rank and empty elsewhere. Collective.
   void flow_to_output_rank(const std::vector<double>& c_owned, const std::vector<double>& c_whole);
+  /// Distributed, after flow_to_output_rank: that flow's and state's fields on this rank's own
+  /// columns, the values the output rank's whole fields hold there (centre_velocity, base_state().v,
+  /// viscosity()). Local: the ghost faces came with the flow.
+  void own_columns_output(OwnColumnsOutput& out) const;
   /// Drop the Stokes solver's warm start and kept preconditioner (restart points: see StokesSolver::reset).
   void reset() {
     stokes_->reset();
@@ -79,6 +90,10 @@ class TransverseFlow {
   void gather_slab_flow(const std::vector<double>& c);
   /// The whole-grid base flow (base_state_) and viscosity (eta_) of the whole field c.
   void whole_base_and_viscosity(const std::vector<double>& c);
+  /// The Stokes viscosity of cell j of a base flow state (its grid's index).
+  double viscosity_of(const BaseFlowState& s, size_t j) const {
+    return constant_viscosity_ ? viscosity_value_ : viscosity_factor_ * s.eta[j];
+  }
 
   diag::Grid grid_;
   Material material_;
@@ -97,6 +112,8 @@ class TransverseFlow {
   std::vector<double> slab_eta_, slab_buoyancy_;  // the Stokes fields of the own columns (see solve_slab)
   SlabStokesFlow slab_flow_;                      // the flow of the last solve_slab, own columns
   BaseFlowState slab_state_;
+  std::vector<double> output_c_ext_;  // the state of the last flow_to_output_rank, extended grid
+  FaceVelocity output_uw_;            // its flow, extended grid (ghost faces included)
   BaseFlowState base_state_;
   StokesFlow flow_;
   TransverseFlowStats stats_;
