@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "reliability_support.hpp"
 
@@ -81,6 +82,24 @@ TEST_F(MpiRankFailure, FailureOnEveryRankEndsTheRunAsInOneProcess) {
   const auto s = testsupport::MiniJson::parse(testsupport::slurp((base / "run" / "summary.json").string()));
   EXPECT_TRUE(s.has("failed"));
   EXPECT_EQ(reliability::check_run_files((base / "run").string()), "");
+}
+
+// A failed write of one rank's columns of a collective field snapshot (its 10th block: the second
+// snapshot) is agreed on when the file is closed: every rank fails alike, so the run ends as in one
+// process, and the snapshot never gets its final name, nor is its temporary file left behind.
+TEST_F(MpiRankFailure, CollectiveWriteFailureOnOneRankFailsEveryRankAlike) {
+  const Job j = two_ranks_with_fault("h5.write_columns:1:10", base / "run");
+  EXPECT_EQ(j.status, 1) << "124 = hung until the timeout\n" << j.log;
+  EXPECT_FALSE(reliability::contains(j.log, "aborting the job")) << j.log;
+  EXPECT_TRUE(reliability::contains(j.log, "injected fault at h5.write_columns on rank 1")) << j.log;
+  EXPECT_TRUE(reliability::contains(j.log, "last good state at t = 1.000000 s written to")) << j.log;
+  const auto s = testsupport::MiniJson::parse(testsupport::slurp((base / "run" / "summary.json").string()));
+  EXPECT_TRUE(s.has("failed"));
+  std::vector<std::string> temps;
+  EXPECT_EQ(reliability::check_run_files((base / "run").string(), nullptr, &temps), "");
+  EXPECT_TRUE(temps.empty()) << temps.front();
+  EXPECT_TRUE(fs::exists(base / "run" / "fields" / "000000.h5"));
+  EXPECT_FALSE(fs::exists(base / "run" / "fields" / "000001.h5"));
 }
 
 }  // namespace

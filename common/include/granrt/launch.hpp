@@ -4,8 +4,10 @@
 // Hydra and Slurm's PMI set PMI_SIZE / PMI_RANK. Without a launcher: one rank, rank 0.
 //
 // A run spread over ranks (`mpirun -n P granrt continuum`: the transport and the Stokes solve
-// distributed in x-slabs, the diagnostics on the gathered field, drivers/continuum_run.hpp) writes its run directory from rank 0 only: RunDirectory,
-// RunOutput and Checkpointer do nothing on the other ranks (is_output_rank()).
+// distributed in x-slabs, the diagnostics on the gathered field, drivers/continuum_run.hpp) writes its
+// run directory from rank 0 only: RunDirectory, RunOutput and Checkpointer do nothing on the other
+// ranks (is_output_rank()), except in the files every rank writes its own part of collectively
+// (RunOutput::write_field_columns, Checkpointer::write with a communicator; h5_file.hpp).
 namespace granrt {
 
 struct LaunchInfo {

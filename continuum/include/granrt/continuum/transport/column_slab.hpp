@@ -71,7 +71,7 @@ class ColumnSlab {
   /// Collective; only where every rank needs the whole field.
   void gather(const double* owned, int rows, std::vector<double>& whole) const;
   /// The same on the output rank only (the rank that writes the run directory, launch.hpp); the
-  /// other ranks get an empty `whole`. Collective; for outputs and checkpoints.
+  /// other ranks get an empty `whole`. Collective; for the output rank's diagnostics.
   void gather_to_output_rank(const double* owned, int rows, std::vector<double>& whole) const;
   static constexpr int kOutputRank = 0;
   bool is_output_rank() const { return rank_ == kOutputRank; }
