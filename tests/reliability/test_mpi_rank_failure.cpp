@@ -72,16 +72,22 @@ TEST_F(MpiRankFailure, OutputFailureOnTheWritingRankAbortsTheJob) {
   expect_aborted_by(two_ranks_with_fault("run.output:0:3", base / "run"), 0, "run.output", base / "run");
 }
 
-TEST_F(MpiRankFailure, FailureOnEveryRankEndsTheRunAsInOneProcess) {
-  const Job j = two_ranks_with_fault("stokes.slab_solve:*:20", base / "run");
+/// The run ended as in one process (exit 1, no abort, the fault named, the last good state kept,
+/// the summary marked failed) and every file under its final name is complete.
+void expect_failed_as_in_one_process(const Job& j, const std::string& fault, const fs::path& run) {
   EXPECT_EQ(j.status, 1) << "124 = hung until the timeout\n" << j.log;
   EXPECT_FALSE(reliability::contains(j.log, "aborting the job")) << j.log;
   EXPECT_TRUE(reliability::contains(j.log, "run failed: ")) << j.log;
-  EXPECT_TRUE(reliability::contains(j.log, "injected fault at stokes.slab_solve on rank 0")) << j.log;
+  EXPECT_TRUE(reliability::contains(j.log, fault)) << j.log;
   EXPECT_TRUE(reliability::contains(j.log, "last good state at t = ")) << j.log;
-  const auto s = testsupport::MiniJson::parse(testsupport::slurp((base / "run" / "summary.json").string()));
+  const auto s = testsupport::MiniJson::parse(testsupport::slurp((run / "summary.json").string()));
   EXPECT_TRUE(s.has("failed"));
-  EXPECT_EQ(reliability::check_run_files((base / "run").string()), "");
+  EXPECT_EQ(reliability::check_run_files(run.string()), "");
+}
+
+TEST_F(MpiRankFailure, FailureOnEveryRankEndsTheRunAsInOneProcess) {
+  expect_failed_as_in_one_process(two_ranks_with_fault("stokes.slab_solve:*:20", base / "run"),
+                                  "injected fault at stokes.slab_solve on rank 0", base / "run");
 }
 
 // A failed write of one rank's columns of a collective field snapshot (its 10th block: the second
@@ -89,14 +95,10 @@ TEST_F(MpiRankFailure, FailureOnEveryRankEndsTheRunAsInOneProcess) {
 // process, and the snapshot never gets its final name, nor is its temporary file left behind.
 TEST_F(MpiRankFailure, CollectiveWriteFailureOnOneRankFailsEveryRankAlike) {
   const Job j = two_ranks_with_fault("h5.write_columns:1:10", base / "run");
-  EXPECT_EQ(j.status, 1) << "124 = hung until the timeout\n" << j.log;
-  EXPECT_FALSE(reliability::contains(j.log, "aborting the job")) << j.log;
-  EXPECT_TRUE(reliability::contains(j.log, "injected fault at h5.write_columns on rank 1")) << j.log;
+  expect_failed_as_in_one_process(j, "injected fault at h5.write_columns on rank 1", base / "run");
   EXPECT_TRUE(reliability::contains(j.log, "last good state at t = 1.000000 s written to")) << j.log;
-  const auto s = testsupport::MiniJson::parse(testsupport::slurp((base / "run" / "summary.json").string()));
-  EXPECT_TRUE(s.has("failed"));
   std::vector<std::string> temps;
-  EXPECT_EQ(reliability::check_run_files((base / "run").string(), nullptr, &temps), "");
+  (void)reliability::check_run_files((base / "run").string(), nullptr, &temps);
   EXPECT_TRUE(temps.empty()) << temps.front();
   EXPECT_TRUE(fs::exists(base / "run" / "fields" / "000000.h5"));
   EXPECT_FALSE(fs::exists(base / "run" / "fields" / "000001.h5"));
