@@ -197,6 +197,35 @@ TEST(H5, RoundTripOfDatasetsAndAttributes) {
   EXPECT_THROW(r.read_string_attribute("/", "missing"), InputError);
 }
 
+// A block of columns of a cell field (rows x nx, x fastest) read back as a hyperslab, from a 2D
+// (rows, nx) dataset and from the one-dimensional layout of a checkpoint's state: the values of
+// exactly those columns, row by row; a block that does not fit the dataset is refused.
+TEST(H5, ColumnBlocksOfAFieldReadBackAsHyperslabs) {
+  TempDir tmp;
+  const std::string f = tmp / "cols.h5";
+  const int rows = 3, nx = 5;
+  std::vector<double> whole(static_cast<size_t>(rows * nx));
+  for (int k = 0; k < rows; ++k)
+    for (int i = 0; i < nx; ++i) whole[static_cast<size_t>(i + nx * k)] = 10.0 * k + i;
+  {
+    H5File h(f);
+    const auto all = granrt::ColumnBlock::whole(rows, nx);
+    h.write_columns("/field", whole, all, {static_cast<size_t>(rows), static_cast<size_t>(nx)});
+    h.write_columns("/state/c", whole, all, {whole.size()});
+    EXPECT_THROW(h.write_columns("/bad", whole, all, {4, 4}), std::logic_error);
+    h.close();
+  }
+  H5File r(f, H5File::Mode::Read);
+  EXPECT_EQ(r.read("/field"), whole);  // the whole block is the plain dataset
+  EXPECT_EQ(r.dims("/state/c"), (std::vector<size_t>{whole.size()}));
+  const granrt::ColumnBlock slab{rows, nx, 2, 2};  // columns 2 and 3
+  const std::vector<double> expected = {2, 3, 12, 13, 22, 23};
+  EXPECT_EQ(r.read_columns("/field", slab), expected);
+  EXPECT_EQ(r.read_columns("/state/c", slab), expected);
+  EXPECT_TRUE(r.read_columns("/field", granrt::ColumnBlock{rows, nx, 5, 0}).empty());
+  EXPECT_THROW(r.read_columns("/field", granrt::ColumnBlock{rows, 4, 0, 2}), InputError);  // another grid
+}
+
 TEST(H5, DestroyedWithoutCloseLeavesNothing) {
   TempDir tmp;
   const std::string f = tmp / "half.h5";
