@@ -92,6 +92,21 @@ fs::path checkpoint_at(const fs::path& run, double t) {
 
 const std::vector<std::string> kSnapshotFields = {"c", "phi", "rho_star", "u", "w", "v", "eta"};
 
+// Bounds of the field comparisons (max-norm of the difference over the field's, every field of a
+// snapshot), before and after the step collapse of kRun at 38-39 s (the step drops to 6e-4 s as the
+// rolls steepen the fronts), which amplifies round-off ~1000-fold within a second. Direct Stokes
+// solve, measured over 7 runs on 2 ranks (before and after the collective writes alike): up to
+// 38 s two identical 2-rank runs differ by <= 1.5e-12 and the serial run from them by <= 1.1e-12;
+// at 39-40 s by <= 9.2e-9 and <= 7.1e-9, since MUMPS on 2 ranks is not reproducible bit for bit
+// from run to run. The bounds: 1e-9 before, 1e-7 after (what a run on 2 ranks reproduces itself
+// to, with a margin of 10).
+constexpr double kStepCollapse_s = 38.5;
+struct FieldBounds {
+  double before = 0, after = 0;
+  double at(double t) const { return t > kStepCollapse_s ? after : before; }
+};
+const FieldBounds kDirectFields{1e-9, 1e-7};
+
 // Max over the values of |a - b|, over the max of |a| (1 where a is zero everywhere).
 double relative_max_norm_difference(const std::vector<double>& a, const std::vector<double>& b) {
   double d = 0, scale = 0;
@@ -124,10 +139,10 @@ double expect_same_datasets(const fs::path& a, const fs::path& b, const std::vec
   return worst;
 }
 
-// Every field snapshot of run b is the one of run a at the same time to `tol` (every field and the
-// surface height, relative to a's max-norm of the field), in the same layout; b has a snapshot at
-// every time of a's from its first on. Returns the largest difference.
-double expect_same_snapshots(const fs::path& a, const fs::path& b, double tol) {
+// Every field snapshot of run b is the one of run a at the same time to the bound at that time
+// (every field and the surface height, relative to a's max-norm of the field), in the same layout;
+// b has a snapshot at every time of a's from its first on. Returns the largest difference.
+double expect_same_snapshots(const fs::path& a, const fs::path& b, const FieldBounds& bounds) {
   std::vector<std::string> names;
   for (const auto& f : kSnapshotFields) names.push_back("/" + f);
   names.push_back("/surface_height");
@@ -147,7 +162,7 @@ double expect_same_snapshots(const fs::path& a, const fs::path& b, double tol) {
   for (const auto& [t, file] : fb) {
     const auto it = fa.find(t);
     EXPECT_NE(it, fa.end()) << "no snapshot at t = " << t << " in " << a;
-    if (it != fa.end()) worst = std::max(worst, expect_same_datasets(it->second, file, names, tol, {"time"}));
+    if (it != fa.end()) worst = std::max(worst, expect_same_datasets(it->second, file, names, bounds.at(t), {"time"}));
   }
   return worst;
 }
@@ -163,9 +178,10 @@ class ContinuumMpi : public ::testing::Test {
   fs::path base;
 };
 
-// tol: of the time series (relative); field_tol: of the final c field (max-norm, absolute).
+// tol: of the time series (relative); fields: of the field snapshots and checkpoints (the final c
+// field: max-norm, absolute).
 // distributed_transport: the 2-rank run split its transport in slabs (else it ran it whole on each rank).
-void expect_same_run(const fs::path& serial, const fs::path& parallel, double tol, double field_tol,
+void expect_same_run(const fs::path& serial, const fs::path& parallel, double tol, const FieldBounds& fields_bound,
                      bool distributed_transport = true) {
   const auto a = read_series(serial), b = read_series(parallel);
   ASSERT_EQ(a.rows(), b.rows());
@@ -181,15 +197,16 @@ void expect_same_run(const fs::path& serial, const fs::path& parallel, double to
   ASSERT_EQ(ca.size(), cb.size());
   double d = 0;
   for (size_t i = 0; i < ca.size(); ++i) d = std::max(d, std::fabs(ca[i] - cb[i]));
-  EXPECT_LT(d, field_tol);
+  EXPECT_LT(d, fields_bound.at(40.0));
   // Every snapshot, every field (each rank wrote its own columns of them), in the serial layout.
-  const double fields = expect_same_snapshots(serial, parallel, field_tol);
+  const double fields = expect_same_snapshots(serial, parallel, fields_bound);
   // The final checkpoint: the state (written the same way) and its attributes.
   const fs::path ka = checkpoint_at(serial, 40.0), kb = checkpoint_at(parallel, 40.0);
   ASSERT_FALSE(ka.empty());
   ASSERT_FALSE(kb.empty());
   EXPECT_EQ(ka.filename(), kb.filename());  // the same step count
-  const double state = expect_same_datasets(ka, kb, {"/state/c", "/spacetime/t", "/spacetime/c_bar"}, field_tol, {"time", "step"});
+  const double state = expect_same_datasets(ka, kb, {"/state/c", "/spacetime/t", "/spacetime/c_bar"}, fields_bound.at(40.0),
+                                            {"time", "step"});
   {
     granrt::H5File ga(ka.string(), granrt::H5File::Mode::Read), gb(kb.string(), granrt::H5File::Mode::Read);
     EXPECT_EQ(ga.read_double_attribute("/state", "steps"), gb.read_double_attribute("/state", "steps"));
@@ -221,9 +238,10 @@ TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunDirectSolve) {
       << slurp(base / "p.log");
   // The two runs take the same steps, Stokes solves and GMRES iterations; MUMPS, ARKODE's norms
   // and dot products and the mean density sum in another order on two ranks: round-off, amplified
-  // a little by the instability (measured 5e-14 in SI, 2e-11 in the max norm of the final c).
-  expect_same_run(base / "serial", base / "two", 1e-9, 1e-9);
-  // Rank 1 wrote nothing and printed nothing (quiet output: nothing at all on success).
+  // by the instability and the step collapse at 38-39 s (measured 5e-14 to 2e-13 in SI; in the max
+  // norm of the final c 2e-11 once, 1e-10 to 2.6e-9 over 7 runs of 2026-12-25: kDirectFields).
+  expect_same_run(base / "serial", base / "two", 1e-9, kDirectFields);
+  // Rank 1 printed nothing (quiet output: nothing at all on success) (quiet output: nothing at all on success).
   EXPECT_EQ(slurp(base / "p.log").find("[continuum]"), std::string::npos);
 }
 
@@ -236,7 +254,7 @@ TEST_F(ContinuumMpi, ReplicatedTransportGivesTheSerialRunToRoundOff) {
                       base / "p.log"),
             0)
       << slurp(base / "p.log");
-  expect_same_run(base / "serial", base / "two", 1e-9, 1e-9, false);
+  expect_same_run(base / "serial", base / "two", 1e-9, kDirectFields, false);
 }
 
 TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunIterativeSolve) {
@@ -247,7 +265,7 @@ TEST_F(ContinuumMpi, TwoRanksGiveTheSerialRunIterativeSolve) {
   // The two solves differ by the Krylov tolerance of the Stokes solve: measured 1e-7 relative in
   // the time series, and 2.4e-5 in the max norm of the final c, where the fronts of the rolls
   // (c from 0 to 1 across a few cells) move by that much; bounds 2e-6 and 1e-4.
-  expect_same_run(base / "serial", base / "two", 2e-6, 1e-4);
+  expect_same_run(base / "serial", base / "two", 2e-6, {1e-4, 1e-4});
 }
 
 // Each rank's transport holds only its slab: the ARKODE state vector's local length is its share of
@@ -276,10 +294,10 @@ TEST_F(ContinuumMpi, FullBaseFlowKeepsTheTransportReplicated) {
 // Runs `options` on `write_ranks` ranks with a checkpoint at 20 s, restarts it from there on
 // `restart_ranks` ranks into `name`, and expects the restarted run to continue the first one as if
 // it had never stopped: its series to 1e-9, and its field snapshots from 20 s on and its final
-// checkpoint to `field_tol` (relative max-norm). A restart on another number of ranks reads its
+// checkpoint to `bounds` (relative max-norm). A restart on another number of ranks reads its
 // own columns of the state the other split wrote.
 void expect_restart_continues(const fs::path& base, const std::string& options, int write_ranks, int restart_ranks,
-                              const std::string& name, double field_tol) {
+                              const std::string& name, const FieldBounds& bounds) {
   const std::string ck = options + " --set run.checkpoint_interval=20";
   ASSERT_EQ(granrt_on(write_ranks, "'" + kCase + "'" + ck + " --out '" + (base / "first").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
@@ -295,31 +313,31 @@ void expect_restart_continues(const fs::path& base, const std::string& options, 
   EXPECT_LT(max_relative_difference(a, b, "si"), 1e-9);
   EXPECT_LT(max_relative_difference(a, b, "lateral_rms"), 1e-9);
   // The restarted run writes the snapshots from its restart time on (fields/000000.h5 is t = 20 s).
-  const double fields = expect_same_snapshots(base / "first", base / name, field_tol);
+  const double fields = expect_same_snapshots(base / "first", base / name, bounds);
   const fs::path ka = checkpoint_at(base / "first", 40.0), kb = checkpoint_at(base / name, 40.0);
   ASSERT_FALSE(ka.empty());
   ASSERT_FALSE(kb.empty());
   EXPECT_EQ(ka.filename(), kb.filename());
-  const double state = expect_same_datasets(ka, kb, {"/state/c"}, field_tol, {"time", "step"});
+  const double state = expect_same_datasets(ka, kb, {"/state/c"}, bounds.at(40.0), {"time", "step"});
   std::cout << write_ranks << " -> " << restart_ranks << " ranks at 20 s: SI " << max_relative_difference(a, b, "si")
             << ", snapshot fields " << fields << ", final state " << state << "\n";
 }
 
 // The 2-rank checkpoint at 20 s, restarted on one rank: the run continues as the 2-rank one to
 // round-off (direct Stokes solve).
-TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) { expect_restart_continues(base, kRun, 2, 1, "serial_from_20", 1e-9); }
+TEST_F(ContinuumMpi, RestartsOnAnotherNumberOfRanks) { expect_restart_continues(base, kRun, 2, 1, "serial_from_20", kDirectFields); }
 
 // The serial checkpoint at 20 s, restarted on two ranks, each reading its own columns: the run
 // continues as the serial one to the round-off of the 2-rank solves (direct Stokes solve).
 TEST_F(ContinuumMpi, SerialCheckpointRestartsOnTwoRanks) {
-  expect_restart_continues(base, kRun, 1, 2, "two_from_20", 1e-9);
+  expect_restart_continues(base, kRun, 1, 2, "two_from_20", kDirectFields);
 }
 
 // Restarted on two ranks again, the distributed integrator replays the continuous 2-rank run. With
 // the iterative Stokes solve: MUMPS on two ranks is not bitwise reproducible from run to run (two
 // identical runs differed by 2e-16 in SI at 4 s), fieldsplit + BoomerAMG is.
 TEST_F(ContinuumMpi, RestartOnTheSameRanksReplaysTheRun) {
-  expect_restart_continues(base, kRun + " --set continuum.stokes_solver=iterative", 2, 2, "two_from_20", 1e-9);
+  expect_restart_continues(base, kRun + " --set continuum.stokes_solver=iterative", 2, 2, "two_from_20", kDirectFields);
 }
 
 TEST_F(ContinuumMpi, MoreRanksThanCellColumnsIsBadInput) {
