@@ -473,8 +473,9 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
     const auto st = integ->stats();
     steps_done += st.steps - integ_steps_base;
     integ_steps_base = st.steps;
-    // The whole state on the output rank (gathered from the slabs when the transport is
-    // distributed; the other ranks keep only their own cells: they write nothing).
+    // The whole state on the output rank, for its diagnostics and a failure's checkpoint (gathered
+    // from the slabs when the transport is distributed; every rank writes its own cells,
+    // integ->state(), of the snapshots and checkpoints).
     last_good = integ->output_state();
     last_good_t = t;
     return true;
