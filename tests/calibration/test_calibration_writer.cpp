@@ -46,7 +46,7 @@ CalibrationResults results(const std::string& law, bool weak) {
       {"packing.phi_small", 0.591},    {"packing.phi_large", 0.583},     {"packing.mix_excess", 0.0123},
       {"segregation.C_size", 0.244},   {"segregation.C_dens", 0.09},     {"segregation.C_size_c", -0.11},
       {"segregation.C_dens_c", 0.05},  {"segregation.beta_size", 2.1},   {"segregation.beta_dens", 0.7},
-      {"segregation.C_p", 3.5},        {"segregation.n_I", 0.4},        {"segregation.C_SI", 0.0064},     {"segregation.C_SI_rho", 0.003},     {"diffusion.kappa_x", 0.031},     {"diffusion.kappa_z", 0.047},
+      {"segregation.C_p", 3.5},        {"segregation.n_I", 0.4},        {"segregation.C_SI", 0.0064},     {"segregation.C_SI_rho", 0.003},     {"segregation.C_wall", 0.05},     {"segregation.l_wall", 0.8},     {"diffusion.kappa_x", 0.031},     {"diffusion.kappa_z", 0.047},
       {"diffusion.kappa_collective", -0.012},
       {"viscosity.factor", 1.0},       {"viscosity.surface_layer", 0.5}};
   size_t i = 0;
@@ -92,6 +92,8 @@ TEST(CalibrationWriter, RoundTripsEveryEntryThroughLoadCalibration) {
   EXPECT_DOUBLE_EQ(cal.diffusivity.kappa_collective, r.entries.at("diffusion.kappa_collective").value);
   EXPECT_DOUBLE_EQ(cal.segregation.C_SI, r.entries.at("segregation.C_SI").value);
   EXPECT_DOUBLE_EQ(cal.segregation.C_SI_rho, r.entries.at("segregation.C_SI_rho").value);
+  EXPECT_DOUBLE_EQ(cal.segregation.C_wall, r.entries.at("segregation.C_wall").value);
+  EXPECT_DOUBLE_EQ(cal.segregation.l_wall, r.entries.at("segregation.l_wall").value);
   const std::string text = granrt::read_file(path);
   EXPECT_NE(text.find("[provenance]"), std::string::npos);
   EXPECT_NE(text.find("seeds = [3, 4]"), std::string::npos);
@@ -107,6 +109,8 @@ TEST(CalibrationWriter, SameLayoutAsDefaultToml) {
   r.entries.erase("diffusion.kappa_collective");  // optional; default.toml has none
   r.entries.erase("segregation.C_SI");            // optional too
   r.entries.erase("segregation.C_SI_rho");
+  r.entries.erase("segregation.C_wall");
+  r.entries.erase("segregation.l_wall");
   const std::string ours = calibration_text(r, prov());
   auto headers = [](const std::string& t) {
     std::vector<std::string> h;
