@@ -286,6 +286,49 @@ TEST(ClosureColumnBudget, DriftOverLawByInertialNumber) {
   }
 }
 
+// 3c. The same drift against the law by time window (0-3, 3-10, 10-30, 30-61 s) for the base (rows
+// 1-2), the core (4-15) and the top (16-20): which excess is a transient and which stays.
+TEST(ClosureColumnBudget, EdgeAndCoreDriftByTimeWindow) {
+  const double windows[][2] = {{0, 3}, {3, 10}, {10, 30}, {30, 61}};
+  for (const std::string name : {"column_H20_R1", "column_H20_R1.5", "column_H20_R1.5_W16", "column_H20_R2", "column_H20_R1.5_27deg"}) {
+    const Column col = load_column(name);
+    const st::ColumnModel m = st::ColumnModel::from_case(col.c);
+    const auto& law = m.calibration.segregation;
+    const Layers lay(col.ref / "run");
+    std::printf("[budget %s] drift/law (mm/s) over 0-3, 3-10, 10-30, 30-61 s:", name.c_str());
+    for (const auto& rows : {std::pair<size_t, size_t>{1, 3}, std::pair<size_t, size_t>{4, 16}, std::pair<size_t, size_t>{16, 21}}) {
+      std::printf(" rows %zu-%zu", rows.first, rows.second - 1);
+      for (const auto& w : windows) {
+        double sw = 0, swm = 0, swl = 0;
+        for (size_t k = 1; k < lay.t.size(); ++k) {
+          if (lay.t[k] <= w[0] || lay.t[k] > w[1] || !(lay.dt[k] > 0)) continue;
+          for (size_t j = rows.first; j < rows.second && j < lay.L; ++j) {
+            const size_t a = (k - 1) * lay.L + j, b = k * lay.L + j;
+            if (lay.nl[a] < 2 || lay.ns[a] < 2) continue;
+            const double c0 = 0.5 * (lay.c[a] + lay.c[b]), g0 = 0.5 * (std::fabs(lay.gd[a]) + std::fabs(lay.gd[b]));
+            if (!(lay.p[a] > 0 && g0 > 0)) continue;
+            const double wt = lay.nl[a] * lay.ns[a] / (lay.nl[a] + lay.ns[a]);
+            sw += wt;
+            swm += wt * (lay.dzl[b] - lay.dzs[b]) / lay.dt[k];
+            swl += wt * (law.w_s(c0, g0, lay.p[a], m.material) +
+                         law.column_drift(std::max(0.0, col.si_at(lay.t[k] - 0.5 * lay.dt[k])), m.material));
+          }
+        }
+        if (sw > 3) {
+          std::printf(" %.1f/%.1f", 1e3 * swm / sw, 1e3 * swl / sw);
+          // The basal layers out-drift the law in every window (the wall of measure 3).
+          if (rows.first == 1) {
+            EXPECT_GT(swm, swl) << name << " window " << w[0] << "-" << w[1] << " s";
+          }
+        } else {
+          std::printf(" -");
+        }
+      }
+    }
+    std::printf("\n");
+  }
+}
+
 namespace gc = granrt::continuum;
 
 // The column base flow with a measured shear-rate profile gammadot(zeta) in place of the local
