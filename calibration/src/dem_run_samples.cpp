@@ -346,20 +346,23 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
     // the fraction of the bed's solid volume below the layer's centre, at the interval's start
     // (the correspondence of diagnostics/solid_volume_map.hpp; the wall term of the law).
     const double H_flow = run.the_case.length_m("geometry.H");
-    auto height_above_base = [&](size_t k, size_t j) {
-      double below = 0, total = 0;
+    auto heights_above_base = [&](size_t k) {  // every layer's, at output k: one cumulative sum
+      double total = 0;
+      for (size_t i = 0; i < L.n_layers; ++i) total += L.at("all/phi", k, i);
+      std::vector<double> zeta(L.n_layers, std::nan(""));
+      double below = 0;
       for (size_t i = 0; i < L.n_layers; ++i) {
         const double phi = L.at("all/phi", k, i);
-        if (i < j) below += phi;
-        if (i == j) below += 0.5 * phi;
-        total += phi;
+        if (total > 0) zeta[i] = H_flow * (below + 0.5 * phi) / total;
+        below += phi;
       }
-      return total > 0 ? H_flow * below / total : std::nan("");
+      return zeta;
     };
     for (size_t k = 1; k < L.n_out; ++k) {
       const double dt = L.interval[k];
       if (!(dt > 0) || L.t[k] < opt.segregation_from_s - 1e-9) continue;
       const double si_mid = column_si_at(L.t[k] - 0.5 * dt);
+      const std::vector<double> zeta = heights_above_base(k - 1);
       for (size_t j : s.core_layers) {
         const double nl_ = L.at("large/count", k - 1, j), ns = L.at("small/count", k - 1, j);
         if (nl_ < 2 || ns < 2) continue;
@@ -382,7 +385,7 @@ RunSamples extract_samples(const DemRunData& run, double pure_phase_c, const Sam
         if (j > 0 && j + 1 < L.n_layers)
           a.dc_dz = (L.at("all/c", k - 1, j + 1) - L.at("all/c", k - 1, j - 1)) / (L.z[j + 1] - L.z[j - 1]);
         a.column_si = si_mid;
-        a.height_above_base = height_above_base(k - 1, j);
+        a.height_above_base = zeta[j];
         if (!(a.w_err > 0) || !(a.gammadot > 0)) continue;
         a.material = m;
         a.origin = run.dir + " layer " + std::to_string(j) + " output " + std::to_string(k);

@@ -94,3 +94,38 @@ TEST(ColumnSiSamples, LayerSamplesCarryTheRunsSiAtTheIntervalMiddle) {
   EXPECT_GT(finite, 0u);
   fs::remove_all(root);
 }
+
+// The wall term's coordinate (segregation_fit.hpp): each layer sample of output interval
+// (t_k - dt, t_k] carries the height of its layer above the base at the interval's start, the flow
+// depth times the fraction of the bed's solid volume below the layer's centre (the solid-volume
+// coordinate of diagnostics/solid_volume_map.hpp), written here from its definition.
+TEST(ColumnSiSamples, LayerSamplesCarryTheirSolidVolumeHeightAboveTheBase) {
+  const fs::path root = fs::temp_directory_path() / ("granrt_height_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const DemRunData run = synthetic_mixture(root / "mix");
+  const RunSamples rs = extract_samples(run, 0.0);
+  ASSERT_FALSE(rs.segregation.empty());
+  const double H = run.the_case.length_m("geometry.H");
+  const granrt::calibration::LayerHistory& L = run.layers;
+  size_t checked = 0;
+  for (const auto& s : rs.segregation) {
+    const int k = output_of(s);
+    const size_t p = s.origin.rfind(" layer ");
+    ASSERT_NE(p, std::string::npos) << s.origin;
+    const size_t j = static_cast<size_t>(std::stoi(s.origin.substr(p + 7)));
+    double below = 0, total = 0;
+    for (size_t i = 0; i < L.n_layers; ++i) {
+      const double phi = L.at("all/phi", static_cast<size_t>(k - 1), i);
+      if (i < j) below += phi;
+      if (i == j) below += 0.5 * phi;
+      total += phi;
+    }
+    ASSERT_GT(total, 0.0);
+    EXPECT_NEAR(s.height_above_base, H * below / total, 1e-12 * H) << s.origin;
+    EXPECT_GT(s.height_above_base, 0.0);
+    EXPECT_LT(s.height_above_base, H);
+    ++checked;
+  }
+  EXPECT_GT(checked, 20u);
+  fs::remove_all(root);
+}

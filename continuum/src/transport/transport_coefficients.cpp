@@ -55,6 +55,11 @@ ClosureCoefficients::ClosureCoefficients(const diag::Grid& g, const Material& m,
   if (need_shear && !base_) throw std::logic_error("ClosureCoefficients: a base flow is needed for w_s and D");
   if (sw_.diffusivity_value && *sw_.diffusivity_value < 0.0)
     throw std::logic_error("ClosureCoefficients: negative diffusivity_value");
+  // The basal wall term of w_s at each face height (closures/segregation_velocity.hpp): it
+  // depends on the grid only.
+  wall_drift_.assign(static_cast<size_t>(g_.nz) + 1, 0.0);
+  if (sw_.segregation && seg_.has_wall_term())
+    for (int k = 0; k <= g_.nz; ++k) wall_drift_[static_cast<size_t>(k)] = seg_.wall_drift(k * g_.dz(), m_);
 }
 
 bool ClosureCoefficients::depends_on_c() const {
@@ -80,10 +85,6 @@ void ClosureCoefficients::operator()(const std::vector<double>& c, double, Trans
     column_shift.resize(si.size());
     for (size_t i = 0; i < si.size(); ++i) column_shift[i] = seg_.column_drift(si[i], m_);
   }
-  // The basal wall term of w_s at each face height (closures/segregation_velocity.hpp).
-  std::vector<double> wall_shift(static_cast<size_t>(nz) + 1, 0.0);
-  if (sw_.segregation && seg_.has_wall_term())
-    for (int k = 0; k <= nz; ++k) wall_shift[static_cast<size_t>(k)] = seg_.wall_drift(k * g_.dz(), m_);
   // z-faces (interior only; the walls carry no flux).
   for (int k = 1; k < nz; ++k)
     for (int i = 0; i < nx; ++i) {
@@ -91,7 +92,7 @@ void ClosureCoefficients::operator()(const std::vector<double>& c, double, Trans
       const double cf = 0.5 * (c[g_.index(i, k - 1)] + c[g_.index(i, k)]);
       if (sw_.segregation)
         out.ws[f] = seg_.w_s(cf, state_.gammadot_face[f], state_.p_face[f], m_) +
-                    (column_shift.empty() ? 0.0 : column_shift[static_cast<size_t>(i)]) + wall_shift[static_cast<size_t>(k)];
+                    (column_shift.empty() ? 0.0 : column_shift[static_cast<size_t>(i)]) + wall_drift_[static_cast<size_t>(k)];
       if (c_dependent_ws)
         out.ws_rate[f] =
             std::fabs(out.ws[f]) + 0.25 * std::fabs(seg_.dws_dc(cf, state_.gammadot_face[f], state_.p_face[f], m_));

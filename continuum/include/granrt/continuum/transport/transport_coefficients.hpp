@@ -75,6 +75,7 @@ class ClosureCoefficients {
   Diffusivity diff_;
   std::shared_ptr<const BaseFlow> base_;
   Switches sw_;
+  std::vector<double> wall_drift_;  // the basal wall term of w_s at each z-face height (m/s; grid-only)
   mutable BaseFlowState state_;  // scratch (one integrator per object)
 };
 
