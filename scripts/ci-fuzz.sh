@@ -28,15 +28,29 @@ built=$(date +%s)
 mkdir -p "$BUILD/artifacts"
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+# The harnesses are single-threaded: up to JOBS of them run side by side (the same fuzzing time
+# each, in less wall time); their results are reported in order.
+fuzz_one() {  # fuzz_one HARNESS: libFuzzer's exit status goes to $BUILD/HARNESS.rc
+  local h=$1 work="$BUILD/corpus-work/$1" rc=0
+  mkdir -p "$work"
+  "$BUILD/fuzz/$h" -max_total_time="$SECONDS_EACH" -rss_limit_mb=2048 -timeout=10 -max_len=65536 \
+    -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$h-" "$work" "${CORPUS[$h]}" > "$BUILD/$h.log" 2>&1 || rc=$?
+  echo "$rc" > "$BUILD/$h.rc"
+}
+running=0
+for h in "${HARNESSES[@]}"; do
+  echo "[fuzz] $h: ${SECONDS_EACH} s from ${CORPUS[$h]} ($(ls "${CORPUS[$h]}" | wc -l) seeds)"
+  rm -f "$BUILD/$h.rc"
+  fuzz_one "$h" &
+  running=$((running + 1))
+  if [ "$running" -ge "$JOBS" ]; then wait -n || true; running=$((running - 1)); fi
+done
+wait
 status=0
 summary=""
 for h in "${HARNESSES[@]}"; do
-  work="$BUILD/corpus-work/$h"
-  mkdir -p "$work"
   log="$BUILD/$h.log"
-  echo "[fuzz] $h: ${SECONDS_EACH} s from ${CORPUS[$h]} ($(ls "${CORPUS[$h]}" | wc -l) seeds)"
-  if "$BUILD/fuzz/$h" -max_total_time="$SECONDS_EACH" -rss_limit_mb=2048 -timeout=10 -max_len=65536 \
-       -print_final_stats=1 -artifact_prefix="$BUILD/artifacts/$h-" "$work" "${CORPUS[$h]}" > "$log" 2>&1; then
+  if [ "$(cat "$BUILD/$h.rc" 2>/dev/null || echo 1)" = 0 ]; then
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 | grep -o '[0-9]*' || echo '?')
     echo "[fuzz] $h: ok, $execs executions, coverage $cov edges"
