@@ -1,4 +1,6 @@
-// Command-line parsing (see cli.hpp).
+// Command-line parsing (see cli.hpp). The tokens are read by hand: with CLI11 each option still
+// needs its value check and message here, and CLI11's own messages must be translated into
+// these, so it came out longer (338 -> 357 lines for the same messages and exit codes).
 #include "cli.hpp"
 
 #include <algorithm>
