@@ -14,16 +14,24 @@ Field reduced_density(const Field& c, const Field& phi, double density_ratio) {
   return r;
 }
 
-TransverseStats transverse_stats(const Field& u, const Field& w) {
-  TransverseStats s;
-  double sum = 0;
+TransverseSums transverse_sums(const Field& u, const Field& w) {
+  TransverseSums s;
   for (size_t j = 0; j < u.v.size(); ++j) {
     const double q = u.v[j] * u.v[j] + w.v[j] * w.v[j];
-    sum += q;
+    s.sum_sq += q;
     s.max_speed = std::max(s.max_speed, std::sqrt(q));
   }
-  s.vrms = u.v.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(u.v.size()));
+  s.cells = static_cast<double>(u.v.size());
   return s;
 }
+
+TransverseStats transverse_stats(const TransverseSums& s) {
+  TransverseStats t;
+  t.max_speed = s.max_speed;
+  t.vrms = s.cells > 0 ? std::sqrt(s.sum_sq / s.cells) : 0.0;
+  return t;
+}
+
+TransverseStats transverse_stats(const Field& u, const Field& w) { return transverse_stats(transverse_sums(u, w)); }
 
 }  // namespace granrt::diag

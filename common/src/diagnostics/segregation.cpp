@@ -6,31 +6,28 @@
 
 namespace granrt::diag {
 
-namespace {
-// Solid volumes and first moments of the two species; SI = 2 (z_large - z_small) / H.
-struct SpeciesMoments {
-  double vl = 0, vs = 0, zl = 0, zs = 0;
-  void add(double solid, double c, double z) {
-    const double large = solid * c, small = solid * (1.0 - c);
-    vl += large;
-    vs += small;
-    zl += large * z;
-    zs += small * z;
-  }
-  double index(double H) const {
-    if (vl <= 0 || vs <= 0) return 0.0;  // one species absent: no segregation to measure
-    return 2.0 * (zl / vl - zs / vs) / H;
-  }
-};
-}  // namespace
+void SpeciesMoments::add(double solid, double c, double z) {
+  const double large = solid * c, small = solid * (1.0 - c);
+  vl += large;
+  vs += small;
+  zl += large * z;
+  zs += small * z;
+}
 
-double segregation_index(const Field& c, const Field* phi) {
+double SpeciesMoments::index(double H) const {
+  if (vl <= 0 || vs <= 0) return 0.0;  // one species absent: no segregation to measure
+  return 2.0 * (zl / vl - zs / vs) / H;
+}
+
+SpeciesMoments species_moments(const Field& c, const Field* phi) {
   const Grid& g = c.grid;
   SpeciesMoments m;
   for (int k = 0; k < g.nz; ++k)
     for (int i = 0; i < g.nx; ++i) m.add(phi ? (*phi)(i, k) : 1.0, c(i, k), g.z(k));  // solid volume per cell (up to dx dz)
-  return m.index(g.H);
+  return m;
 }
+
+double segregation_index(const Field& c, const Field* phi) { return species_moments(c, phi).index(c.grid.H); }
 
 std::vector<double> column_segregation_index(const Field& c, const Field* phi) {
   const Grid& g = c.grid;

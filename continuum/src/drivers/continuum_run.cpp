@@ -20,6 +20,7 @@
 #include "granrt/continuum/closures/calibration_file.hpp"
 #include "granrt/continuum/transport/flux_balance.hpp"
 #include "granrt/continuum/drivers/continuum_model.hpp"
+#include "granrt/continuum/drivers/output_diagnostics.hpp"
 #include "granrt/continuum/stokes/dynamic_topography.hpp"
 #include "granrt/continuum/transport/imex_integrator.hpp"
 #include "granrt/continuum/transport/initial_condition.hpp"
@@ -27,8 +28,6 @@
 #include "granrt/continuum/transport/transport_coefficients.hpp"
 #include "granrt/continuum/stokes/transverse_flow.hpp"
 #include "granrt/diagnostics/bands.hpp"
-#include "granrt/diagnostics/free_surface.hpp"
-#include "granrt/diagnostics/profiles.hpp"
 #include "granrt/diagnostics/rolls.hpp"
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/diagnostics/summary.hpp"
@@ -151,12 +150,13 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   auto wall = [&] { return std::chrono::duration<double>(clock::now() - wall0).count(); };
 
   // 0. Under an MPI launch (mpirun -n P): one run, its Stokes solve and its transport distributed
-  //    over the P ranks in x-slabs of columns (transport/column_slab.hpp), the whole concentration
-  //    and its flow gathered to rank 0 only at outputs, where rank 0 runs the diagnostics and writes
-  //    the time series (launch.hpp); the field snapshots and checkpoints are written collectively,
-  //    each rank its own columns (h5_file.hpp), and a restart reads each rank's columns only. A case
-  //    whose transport cannot be split keeps it replicated (rank 0 writes). A failure on some ranks
-  //    only aborts the job (run_continuum below).
+  //    over the P ranks in x-slabs of columns (transport/column_slab.hpp), each rank building its own
+  //    columns of the initial state; at outputs the diagnostics are reductions of the ranks' own
+  //    columns to rank 0, which writes the time series (drivers/output_diagnostics.hpp, launch.hpp);
+  //    the field snapshots and checkpoints, the one at a failure included, are written
+  //    collectively, each rank its own columns (h5_file.hpp), and a restart reads each rank's
+  //    columns only. A case whose transport cannot be split keeps it replicated (rank 0 writes). A
+  //    failure on some ranks only aborts the job (run_continuum below).
   const LaunchInfo launch = launch_info();
   const bool distributed = launch.world_size > 1;
   if (distributed) {
@@ -225,13 +225,20 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   }
   PetscSession::ensure_initialized();
 
-  // 2. Initial state ------------------------------------------------------------
-  const InitialState start = initial_state(c, g, cal.packing.phi(c.real("initial.large_fraction")));
+  // A sum over the cells of the state: this rank's part added over the slabs.
+  auto sum_over_slabs = [&](double x) {
+    if (model.slab) MPI_Allreduce(MPI_IN_PLACE, &x, 1, MPI_DOUBLE, MPI_SUM, model.slab->comm());
+    return x;
+  };
+
+  // 2. Initial state: this rank's columns (the serial run's values, transport/initial_condition.hpp)
+  const InitialState start = initial_state(c, g, cal.packing.phi(c.real("initial.large_fraction")), own);
   dir.log("initial state: " + start.source);
   {
     // The base flow and the pressure scale use initial.large_fraction: it should be the start's.
     double m = 0;
-    for (double x : start.c.v) m += x / static_cast<double>(start.c.v.size());
+    for (double x : start.c.v) m += x / static_cast<double>(g.size());
+    m = sum_over_slabs(m);
     if (std::fabs(m - c.real("initial.large_fraction")) > 0.01) {
       const std::string w = "the initial state's mean c = " + std::to_string(m) + " differs from initial.large_fraction = " +
                             std::to_string(c.real("initial.large_fraction")) + " (used by the base flow)";
@@ -269,7 +276,8 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   }
 
   // 5. Integrator (re-created at each checkpoint so that a restart replays it exactly) ----
-  // cstart: the whole field, or (local) this process's part of the state (ImexIntegrator::state()).
+  // cstart: the whole field, or (local) this process's part of the state (ImexIntegrator::state()):
+  // with a distributed transport c0 is this rank's columns (the initial state's or the checkpoint's).
   auto make_integrator = [&](double t0, const std::vector<double>& cstart, double dt0, bool local = false) {
     ImexOptions o = imex_opt;
     o.initial_dt = dt0;
@@ -280,9 +288,8 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
       integ->initialize(t0, cstart);
     return integ;
   };
-  const bool c0_is_own = model.slab && !opt.restart.empty();  // a restart read this rank's columns only
-  auto integ = make_integrator(t, c0, dt_hint, c0_is_own);
-  const double volume0 = integ->transport().large_volume(start.c.v);
+  auto integ = make_integrator(t, c0, dt_hint, static_cast<bool>(model.slab));
+  const double volume0 = sum_over_slabs(integ->transport().large_volume(start.c.v));
 
   // 6. Output loop: an output every run.output_interval, checkpoints, interrupts (run_loop.hpp) --
   RunOutput out(dir, c, g, "continuum");
@@ -292,7 +299,9 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
                RunLoop::Schedule::from_case(c), dir, ckpt);
   long steps_done = steps_before, integ_steps_base = 0;
   IntegratorStats earlier;  // of the integrators before the last re-creation (GMRES work, for the log)
-  std::vector<double> last_good = c0_is_own ? integ->output_state() : c0;  // whole on the output rank
+  // The whole last good state, on the output rank: what it writes alone when it fails alone (the
+  // other ranks then wait in a collective call and cannot write their columns; driver.failed).
+  std::vector<double> last_good = model.slab ? integ->output_state() : c0;
   double last_good_t = t;
   const double fraction = c.real("diagnostics.final_window");
   double surf_corr_sum = 0, surf_amp_sum = 0, surf_dip_sum = 0;
@@ -323,136 +332,123 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
     dir.log("checkpoint " + path + " at t = " + std::to_string(tc) + " s");
   };
 
-  // The snapshot fields of the cells of a state (c, phi, rho_star, u, w, v, eta) from the state, its
-  // flow at cell centres, base flow and viscosity there: one rule for the whole grid (rank 0's
-  // diagnostics, a serial snapshot) and for one rank's own columns (a collective snapshot).
-  auto snapshot_fields = [&](const std::vector<double>& cc, const std::vector<double>& uc, const std::vector<double>& wc,
-                             const std::vector<double>& v, const std::vector<double>& eta, std::vector<double>& rho,
-                             std::vector<double>& phi, std::vector<double>& rho_star) {
-    flow.density(cc, rho);
-    phi.resize(cc.size());
-    rho_star.resize(cc.size());
-    for (size_t j = 0; j < cc.size(); ++j) {
-      phi[j] = cal.packing.phi(cc[j]);
-      rho_star[j] = rho[j] / mat.rho_small;
+  // The recorded state on this process's own columns (the whole grid in one process or with a
+  // replicated transport), with its flow (collective when distributed): the cell fields of the
+  // snapshot and the pieces the diagnostics reduce (drivers/output_diagnostics.hpp).
+  const diag::Grid own_grid = [&] {
+    diag::Grid b = g;
+    b.nx = own.columns;
+    b.W = g.dx() * own.columns;
+    return b;
+  }();
+  auto own_columns_state = [&](double tr) {
+    OwnColumnsState s;
+    for (diag::Field* f : {&s.c, &s.phi, &s.rho, &s.rho_star, &s.u, &s.w, &s.v, &s.eta}) *f = diag::Field(own_grid);
+    s.has_base_flow = flow.has_base_flow();
+    s.c.v = integ->state();
+    TransportCoefficients coeff;
+    if (model.slab) {
+      flow.output_flow(integ->state());
+      OwnColumnsOutput mine;
+      flow.own_columns_output(mine);
+      s.u.v = std::move(mine.u_centre);
+      s.w.v = std::move(mine.w_centre);
+      s.v.v = std::move(mine.v);
+      s.eta.v = std::move(mine.eta);
+      s.top_normal_stress = std::move(mine.top_normal_stress);
+      // The flux balance of the own columns: the closures of the extended grid, as the transport's.
+      const diag::Grid& ge = model.slab->extended_grid();
+      coeff.resize(ge);
+      pb.coefficients(flow.output_state_extended(), tr, coeff);
+      s.flux = flux_row_sums(ge, flow.output_state_extended(), flow.output_face_velocity(), coeff, model.slab->ghost(),
+                             own.columns);
+    } else {
+      FaceVelocity uw(g);
+      flow.solve(s.c.v, uw);
+      flow.last_flow().centre_velocity(s.u.v, s.w.v);
+      s.eta.v = flow.viscosity();
+      if (flow.has_base_flow()) s.v.v = flow.base_state().v;
+      s.top_normal_stress = top_normal_stress(flow.last_flow(), flow.viscosity());
+      coeff.resize(g);
+      (*model.closures)(s.c.v, tr, coeff);
+      s.flux = flux_row_sums(g, s.c.v, uw, coeff, 0, g.nx);
     }
-    return std::map<std::string, const std::vector<double>*>{{"c", &cc}, {"phi", &phi}, {"rho_star", &rho_star},
-                                                             {"u", &uc}, {"w", &wc},    {"v", &v},
-                                                             {"eta", &eta}};
+    flow.density(s.c.v, s.rho.v);
+    for (size_t j = 0; j < s.c.v.size(); ++j) {
+      s.phi.v[j] = cal.packing.phi(s.c.v[j]);
+      s.rho_star.v[j] = s.rho.v[j] / mat.rho_small;
+    }
+    s.large_volume = integ->transport().large_volume(s.c.v);
+    return s;
   };
 
-  // The diagnostics of a recorded state (cc whole, uw its flow), on the output rank alone: they
-  // write the time series and no other rank needs their results. Returns the surface height along
-  // x; writes the snapshot too when the transport is not distributed (snapshot).
-  auto diagnose = [&](double tr, const std::vector<double>& cc, const FaceVelocity& uw, bool snapshot) {
-    fault_point("run.output");
-    diag::Field cf(g), phi(g), rho_star(g), uc(g), wc(g), vf(g), eta(g);
-    cf.v = cc;
-    // The vertical flux balance of large grains (transport/flux_balance.hpp).
-    TransportCoefficients coeff;
-    coeff.resize(g);
-    (*model.closures)(cc, tr, coeff);
-    const FluxBalance fb = flux_balance(g, cc, uw, coeff);
-    if (tr >= t_end - fraction * t_end - 1e-12) {
-      flux_sum[0] += fb.advective_m2_s;
-      flux_sum[1] += fb.segregation_m2_s;
-      flux_sum[2] += fb.diffusive_m2_s;
+  // The time-series row of a recorded state's diagnostics (the output rank's), and the sums over
+  // the final window of the summary.
+  auto add_output_row = [&](double tr, const OutputDiagnostics& d) {
+    const bool in_final_window = tr >= t_end - fraction * t_end - 1e-12;
+    if (in_final_window) {
+      flux_sum[0] += d.flux.advective_m2_s;
+      flux_sum[1] += d.flux.segregation_m2_s;
+      flux_sum[2] += d.flux.diffusive_m2_s;
       ++flux_n;
     }
-    flow.last_flow().centre_velocity(uc.v, wc.v);
-    eta.v = flow.viscosity();
-    if (flow.has_base_flow()) vf.v = flow.base_state().v;
-    std::vector<double> rho;
-    (void)snapshot_fields(cc, uc.v, wc.v, vf.v, eta.v, rho, phi.v, rho_star.v);
-    double mean_v = 0;
-    if (flow.has_base_flow()) {
-      double m = 0, mv = 0;
-      for (size_t j = 0; j < g.size(); ++j) {
-        m += rho[j];
-        mv += rho[j] * vf.v[j];
-      }
-      mean_v = mv / m;  // mass-weighted, as for the DEM
-    }
-    const double si = diag::segregation_index(cf, &phi);
-    const auto c_bar = diag::depth_average(cf, &phi);
-    const double A = diag::lateral_rms(c_bar);
-    const auto ts = diag::transverse_stats(uc, wc);
-    last_rolls = diag::find_rolls(uc, wc);
-    const auto bands = counted_bands(c_bar, g.W, onset_threshold, bands_onset_seen);
-    // Surface deflection: from the lid's normal stress; its correlation with c_bar and the band
-    // dip (diagnostics/free_surface.hpp, the same measure as the DEM's free surface) tell whether
-    // the surface dips over large-particle bands (negative).
-    double rho_top = 0;
-    for (int i = 0; i < g.nx; ++i) rho_top += rho[g.index(i, g.nz - 1)] / g.nx;
-    std::vector<double> h = dynamic_topography(flow.last_flow(), flow.viscosity(), rho_top, mat.g_normal());
-    for (double& x : h) x += g.H;  // the height of the surface above the bed
-    const diag::SurfaceOverBands surf = diag::surface_over_bands(h, c_bar);
-    const double h_rms = surf.rms_m;
-    if (surf.defined && tr >= t_end - fraction * t_end - 1e-12) {
-      surf_corr_sum += surf.correlation;
-      surf_amp_sum += surf.rms_m;
-      surf_dip_sum += surf.band_dip_m;
+    last_rolls = d.rolls;
+    const auto bands = counted_bands(d.c_bar, g.W, onset_threshold, bands_onset_seen);
+    if (d.surface.defined && in_final_window) {
+      surf_corr_sum += d.surface.correlation;
+      surf_amp_sum += d.surface.rms_m;
+      surf_dip_sum += d.surface.band_dip_m;
       ++surf_n;
     }
-    const double vol = integ->transport().large_volume(cc);
-    const auto [cmin, cmax] = std::minmax_element(cc.begin(), cc.end());
     const auto st = integ->stats();
     add_named_row(series, {{"t", tr},
-                           {"si", si},
-                           {"lateral_rms", A},
-                           {"vrms", ts.vrms},
-                           {"max_transverse_speed", ts.max_speed},
-                           {"mean_downslope_speed", mean_v},
-                           {"c_min", *cmin},
-                           {"c_max", *cmax},
-                           {"large_volume_rel_error", (vol - volume0) / volume0},
-                           {"surface_deflection_rms", h_rms},
-                           {"roll_count", static_cast<double>(last_rolls->count())},
-                           {"roll_strength_max_m2_s", last_rolls->max_strength_m2_s},
+                           {"si", d.si},
+                           {"lateral_rms", d.lateral_rms},
+                           {"vrms", d.vrms},
+                           {"max_transverse_speed", d.max_speed},
+                           {"mean_downslope_speed", d.mean_downslope_speed},
+                           {"c_min", d.c_min},
+                           {"c_max", d.c_max},
+                           {"large_volume_rel_error", (d.large_volume - volume0) / volume0},
+                           {"surface_deflection_rms", d.surface.rms_m},
+                           {"roll_count", static_cast<double>(d.rolls.count())},
+                           {"roll_strength_max_m2_s", d.rolls.max_strength_m2_s},
                            {"band_count", static_cast<double>(bands.size())},
-                           {"flux_convective_m2_s", fb.advective_m2_s},
-                           {"flux_segregation_m2_s", fb.segregation_m2_s},
-                           {"flux_diffusive_m2_s", fb.diffusive_m2_s},
-                           {"convective_fraction", fb.convective_fraction()},
+                           {"flux_convective_m2_s", d.flux.advective_m2_s},
+                           {"flux_segregation_m2_s", d.flux.segregation_m2_s},
+                           {"flux_diffusive_m2_s", d.flux.diffusive_m2_s},
+                           {"convective_fraction", d.flux.convective_fraction()},
                            {"dt", st.last_dt},
                            {"steps", static_cast<double>(steps_done)},
                            {"stokes_solves", static_cast<double>(solves_before + flow.stats().solves)},
                            {"stokes_iterations", static_cast<double>(iters_before + flow.stats().iterations)},
                            {"wall_s", wall()}});
-    spacetime.add(tr, c_bar);
-    if (snapshot)
-      out.write_fields(tr, {{"c", &cf}, {"phi", &phi}, {"rho_star", &rho_star}, {"u", &uc}, {"w", &wc}, {"v", &vf},
-                            {"eta", &eta}},
-                     {{"surface_height", &h}});
-    return h;
+    spacetime.add(tr, d.c_bar);
   };
 
-  // A recorded state: its flow on every rank (collective), the diagnostics on the output rank and,
-  // with a distributed transport, the snapshot written collectively, each rank its own columns.
-  auto record = [&](double tr, const std::vector<double>& cc, bool snapshot) {
-    FaceVelocity uw;
-    // The flow of the recorded state (consistent fields and statistics). Distributed transport:
-    // the slabs' flow, gathered to the output rank only (cc is the whole state there, empty elsewhere).
-    if (model.slab) {
-      flow.flow_to_output_rank(integ->state(), cc);
-      if (dir.writes()) {
-        uw = FaceVelocity(g);
-        uw.u = flow.last_flow().u;
-        uw.w = flow.last_flow().w;
-      }
-    } else {
-      uw = FaceVelocity(g);
-      flow.solve(cc, uw);
+  // A recorded state (the integrator's, at tr): its flow on every rank (collective), the
+  // diagnostics reduced to the output rank, which writes the series, and the snapshot (written
+  // collectively with a distributed transport, each rank its own columns; else by the output rank).
+  auto record = [&](double tr, bool snapshot) {
+    if (!model.slab && !dir.writes()) {
+      // A replicated transport: the Stokes solve is collective, the rest the output rank's.
+      FaceVelocity uw(g);
+      flow.solve(integ->state(), uw);
+      return;
     }
-    std::vector<double> h;  // the surface height along x, the output rank's
-    if (dir.writes()) h = diagnose(tr, cc, uw, snapshot && !model.slab);
-    if (snapshot && model.slab) {
-      OwnColumnsOutput mine;
-      flow.own_columns_output(mine);
-      std::vector<double> rho, phi, rho_star;
-      const auto blocks = snapshot_fields(integ->state(), mine.u_centre, mine.w_centre, mine.v, mine.eta, rho, phi, rho_star);
-      out.write_field_columns(tr, blocks, own, writers, {{"surface_height", &h}});
-    }
+    const OwnColumnsState s = own_columns_state(tr);
+    if (dir.writes()) fault_point("run.output");
+    const OutputDiagnostics d = output_diagnostics(s, g, model.slab.get(), mat.g_normal());
+    if (dir.writes()) add_output_row(tr, d);
+    if (snapshot && model.slab)
+      out.write_field_columns(tr,
+                              {{"c", &s.c.v}, {"phi", &s.phi.v}, {"rho_star", &s.rho_star.v}, {"u", &s.u.v},
+                               {"w", &s.w.v}, {"v", &s.v.v}, {"eta", &s.eta.v}},
+                              own, writers, {{"surface_height", &d.surface_height}});
+    else if (snapshot)
+      out.write_fields(tr, {{"c", &s.c}, {"phi", &s.phi}, {"rho_star", &s.rho_star}, {"u", &s.u}, {"w", &s.w},
+                            {"v", &s.v}, {"eta", &s.eta}},
+                       {{"surface_height", &d.surface_height}});
     if (dir.writes()) out.update(series, spacetime);
   };
 
@@ -473,14 +469,14 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
     const auto st = integ->stats();
     steps_done += st.steps - integ_steps_base;
     integ_steps_base = st.steps;
-    // The whole state on the output rank, for its diagnostics and a failure's checkpoint (gathered
-    // from the slabs when the transport is distributed; every rank writes its own cells,
-    // integ->state(), of the snapshots and checkpoints).
+    // The whole state on the output rank for a failure there alone (gathered from the slabs when
+    // the transport is distributed; every rank writes its own cells, integ->state(), of the
+    // snapshots and checkpoints, and of the checkpoint of a failure common to all ranks).
     last_good = integ->output_state();
     last_good_t = t;
     return true;
   };
-  driver.output = [&](bool snapshot) { record(t, last_good, snapshot); };
+  driver.output = [&](bool snapshot) { record(t, snapshot); };
   driver.checkpoint = [&] {
     const double dt_last = integ->stats().last_dt;
     write_state_checkpoint(dt_last);
@@ -495,11 +491,22 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   };
   driver.failed = [&](const RunError& e) {
     // Distributed: first whether every rank failed (collective_failure.hpp). Keep the last good
-    // state (the output rank writes it alone, whole, since the other ranks may be blocked:
-    // checkpoint, time series and a summary marked failed), then fail together, or abort the job.
+    // state: written collectively, each rank its own columns, when every rank failed (all take
+    // part; integ->state() is the state of the last completed advance, last_good_t); else by the
+    // output rank alone, whole, since the other ranks are blocked. Then the time series and a
+    // summary marked failed, and fail together, or abort the job.
     const bool together = !failure || failure->every_rank_failed();
-    if (dir.writes()) {
+    if (together && model.slab) {
+      try {
+        write_checkpoint(last_good_t, integ->state(), own, writers, 0.0);
+      } catch (const RunError& w) {
+        // The ranks agree on a failed collective write (h5_file.hpp): all get here alike.
+        dir.log("the checkpoint of the last good state could not be written: " + std::string(w.what()));
+      }
+    } else if (dir.writes()) {
       write_checkpoint(last_good_t, last_good, ColumnBlock::whole(g.nz, g.nx), MPI_COMM_NULL, 0.0);
+    }
+    if (dir.writes()) {
       diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), false};
       Json s = diag::build_summary(si);
       s["failed"] = std::string(e.what());
@@ -521,11 +528,20 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   // 7. Final checkpoint, summary and figures (the output rank; the other ranks hold no time series)
   driver.finish = [&](bool interrupted) -> std::string {
     write_state_checkpoint(integ->stats().last_dt);
-    std::vector<long> held(static_cast<size_t>(launch.world_size));
+    // What each rank held: its transport's cells (its slab's, or the whole grid when replicated),
+    // its initial state's, and the values it received in gathers of the slabs (the output rank's:
+    // the rolls' flow and the per-column pieces at outputs, the last good state at each advance).
+    std::vector<long> held(static_cast<size_t>(launch.world_size)), initial(held.size()), gathered(held.size());
     if (distributed) {
-      // What each rank's transport held: its slab's cells, or the whole grid when replicated.
-      long mine = integ->local_length();
-      MPI_Allgather(&mine, 1, MPI_LONG, held.data(), 1, MPI_LONG, MPI_COMM_WORLD);
+      long mine[3] = {integ->local_length(), static_cast<long>(start.c.v.size()),
+                      model.slab ? static_cast<long>(model.slab->gathered_values()) : 0L};
+      std::vector<long> all(3 * held.size());
+      MPI_Allgather(mine, 3, MPI_LONG, all.data(), 3, MPI_LONG, MPI_COMM_WORLD);
+      for (size_t r = 0; r < held.size(); ++r) {
+        held[r] = all[3 * r];
+        initial[r] = all[3 * r + 1];
+        gathered[r] = all[3 * r + 2];
+      }
     }
     if (!dir.writes()) return "";
     diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), interrupted};
@@ -533,10 +549,15 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
     s["calibration"] = cal.describe();
     s["mpi_ranks"] = launch.world_size;
     if (distributed) {
-      Json cells = Json::array();
-      for (long n : held) cells.push_back(static_cast<double>(n));
+      auto per_rank = [](const std::vector<long>& v) {
+        Json a = Json::array();
+        for (long n : v) a.push_back(static_cast<double>(n));
+        return a;
+      };
       s["transport"]["distributed"] = static_cast<bool>(model.slab);
-      s["transport"]["cells_per_rank"] = cells;
+      s["transport"]["cells_per_rank"] = per_rank(held);
+      s["transport"]["initial_state_cells_per_rank"] = per_rank(initial);
+      s["transport"]["gathered_values_per_rank"] = per_rank(gathered);
     }
     {
       Json w = Json::array();
@@ -586,11 +607,6 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
     dir.log("finished at t = " + std::to_string(t) + " s after " + std::to_string(wall()) + " s wall");
     return std::to_string(steps_done) + " steps, " + std::to_string(flow.stats().solves) + " Stokes solves";
   };
-  if (model.slab && !dir.writes()) {
-    // The whole state is needed on the output rank only (record() and the checkpoints use it there).
-    std::vector<double>().swap(c0);
-    std::vector<double>().swap(last_good);
-  }
   return loop.run(driver, opt.restart.empty());
 }
 

@@ -22,10 +22,13 @@ std::vector<double> top_normal_stress(const StokesFlow& flow, const std::vector<
 
 std::vector<double> dynamic_topography(const StokesFlow& flow, const std::vector<double>& eta, double rho_top,
                                        double g_cos_theta) {
+  return topography_of_normal_stress(top_normal_stress(flow, eta), rho_top, g_cos_theta);
+}
+
+std::vector<double> topography_of_normal_stress(std::vector<double> h, double rho_top, double g_cos_theta) {
   const double load = rho_top * g_cos_theta;
   if (!(load > 0.0))
     throw RunError("dynamic_topography: rho_top * g cos(theta) = " + std::to_string(load) + " must be positive");
-  std::vector<double> h = top_normal_stress(flow, eta);
   double mean = 0.0;
   for (double v : h) mean += v;
   mean /= static_cast<double>(h.size());

@@ -4,6 +4,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "granrt/continuum/stokes/dynamic_topography.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/fault_injection.hpp"
 
@@ -133,25 +134,14 @@ void TransverseFlow::gather_slab_flow(const std::vector<double>& c) {
   last_c_ = c;
 }
 
-void TransverseFlow::flow_to_output_rank(const std::vector<double>& c_owned, const std::vector<double>& c_whole) {
-  if (!slab_) throw std::logic_error("TransverseFlow::flow_to_output_rank without a slab");
-  const ColumnSlab& sl = *slab_;
-  const int nz = grid_.nz;
-  sl.extend(c_owned.data(), nz, output_c_ext_);
+void TransverseFlow::output_flow(const std::vector<double>& c_owned) {
+  if (!slab_) throw std::logic_error("TransverseFlow::output_flow without a slab");
+  slab_->extend(c_owned.data(), grid_.nz, output_c_ext_);
   solve_slab(output_c_ext_, output_uw_);
-  sl.gather_to_output_rank(slab_flow_.u.data(), nz, flow_.u);
-  sl.gather_to_output_rank(slab_flow_.w.data(), nz + 1, flow_.w);
-  sl.gather_to_output_rank(slab_flow_.p.data(), nz, flow_.p);
-  // flow_ is not the whole flow on every rank: a later solve() must not take it for its last.
-  last_c_.clear();
-  if (!sl.is_output_rank()) return;
-  if (c_whole.size() != grid_.size()) throw std::logic_error("TransverseFlow::flow_to_output_rank: c is not the whole field");
-  flow_.grid = stokes_->grid();
-  whole_base_and_viscosity(c_whole);
 }
 
 void TransverseFlow::own_columns_output(OwnColumnsOutput& out) const {
-  if (!slab_ || output_c_ext_.empty()) throw std::logic_error("TransverseFlow::own_columns_output before flow_to_output_rank");
+  if (!slab_ || output_c_ext_.empty()) throw std::logic_error("TransverseFlow::own_columns_output before output_flow");
   const ColumnSlab& sl = *slab_;
   const diag::Grid& ge = sl.extended_grid();
   const int nz = grid_.nz, g0 = sl.ghost(), mx = sl.columns();
@@ -172,6 +162,15 @@ void TransverseFlow::own_columns_output(OwnColumnsOutput& out) const {
       if (base_) out.v[j] = state.v[je];
       out.eta[j] = viscosity_of(state, je);
     }
+  // The lid's normal stress is column-local: the own columns' pressure and w faces as a flow of
+  // their own (index c + columns k, the StaggeredGrid layout of mx columns).
+  StokesFlow own;
+  own.grid = stokes_->grid();
+  own.grid.nx = mx;
+  own.grid.width = ge.dx() * mx;
+  own.p = slab_flow_.p;
+  own.w = slab_flow_.w;
+  out.top_normal_stress = top_normal_stress(own, out.eta);
 }
 
 void TransverseFlow::solve_slab(const std::vector<double>& c_ext, FaceVelocity& uw) {

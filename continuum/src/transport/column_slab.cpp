@@ -134,6 +134,7 @@ void ColumnSlab::gather_to(const double* owned, int rows, std::vector<double>& w
     return;
   }
   whole.resize(packed.size());
+  gathered_ += static_cast<long long>(packed.size());
   for (int r = 0; r < size_; ++r)
     for (int k = 0; k < rows; ++k)
       for (int c = 0; c < per_rank_[r]; ++c)

@@ -47,35 +47,55 @@ std::vector<double> random_phase_modes(const diag::Grid& g, uint64_t seed) {
   return r;
 }
 
-// Seeded uniform numbers in [-1, 1] with their mean removed (one per entry).
-std::vector<double> mean_free_uniform(std::size_t n, uint64_t seed) {
-  std::mt19937_64 rng(seed);
+// Seeded uniform numbers in [-1, 1] with their mean removed, one per entry, visited in order as
+// visit(j, r_j): drawn twice (the mean first), so that no array of them is needed.
+template <class Visit>
+void for_each_mean_free_uniform(std::size_t n, uint64_t seed, Visit&& visit) {
   std::uniform_real_distribution<double> U(-1.0, 1.0);
-  std::vector<double> r(n);
+  std::mt19937_64 rng(seed);
   double mean = 0;
-  for (auto& x : r) {
-    x = U(rng);
-    mean += x;
-  }
+  for (std::size_t j = 0; j < n; ++j) mean += U(rng);
   mean /= static_cast<double>(n);
-  for (auto& x : r) x -= mean;
+  rng.seed(seed);
+  U.reset();
+  for (std::size_t j = 0; j < n; ++j) visit(j, U(rng) - mean);
+}
+
+std::vector<double> mean_free_uniform(std::size_t n, uint64_t seed) {
+  std::vector<double> r(n);
+  for_each_mean_free_uniform(n, seed, [&](std::size_t j, double x) { r[j] = x; });
   return r;
 }
 
-// Homogeneous start: c += noise r per cell, scaled per cell so that c stays in [0, 1]
+// A block of whole columns of g: its grid, and where cell (i, k) of g is in it (npos: not there).
+struct Block {
+  diag::Grid grid;
+  int first = 0;
+  static constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  Block(const diag::Grid& g, const ColumnBlock& own) : grid(g), first(own.first) {
+    grid.nx = own.columns;
+    grid.W = g.dx() * own.columns;
+  }
+  bool holds(int i) const { return i >= first && i < first + grid.nx; }
+  std::size_t at(int i, int k) const { return holds(i) ? grid.index(i - first, k) : npos; }
+};
+
+// Homogeneous start c0: c += noise r per cell, scaled per cell so that c stays in [0, 1]
 // (amplitude noise * min(1, headroom / noise)); the residual mean is removed
 // proportionally to the available headroom, so the amount of large grains is the case's.
-void add_concentration_noise(diag::Field& f, double noise, uint64_t seed) {
-  const auto r = mean_free_uniform(f.v.size(), seed);
+// The sums over every cell of g, in its order; the block's cells kept.
+void add_concentration_noise(diag::Field& f, const diag::Grid& g, const Block& block, double c0, double noise,
+                             uint64_t seed) {
+  const double step = std::min(noise, std::min(c0, 1.0 - c0));
   double added = 0, room_sum = 0;
-  for (size_t j = 0; j < r.size(); ++j) {
-    const double cj = f.v[j];
-    const double room = std::min(cj, 1.0 - cj);
-    const double d = r[j] * std::min(noise, room);
-    f.v[j] = cj + d;
+  for_each_mean_free_uniform(g.size(), seed, [&](std::size_t j, double r) {
+    const double d = r * step;
+    const double v = c0 + d;
     added += d;
-    room_sum += std::min(f.v[j], 1.0 - f.v[j]);
-  }
+    room_sum += std::min(v, 1.0 - v);
+    const std::size_t q = block.at(static_cast<int>(j % static_cast<std::size_t>(g.nx)), static_cast<int>(j / static_cast<std::size_t>(g.nx)));
+    if (q != Block::npos) f.v[q] = v;
+  });
   if (room_sum > 0 && added != 0) {
     // Remove the net change where there is room (keeps bounds: |added| << room_sum).
     for (auto& x : f.v) {
@@ -152,25 +172,34 @@ InitialState state_from_snapshot(const Case& c, const diag::Grid& g) {
 // deviates of half-width sqrt(3 var). Where that does not fit in [0, 1] (fine grids), the noise is
 // drawn on blocks of b x b cells, variance var_cell / b^2 each: the same spectrum at scales
 // above the block. Mean-free, so the amount of large grains is the case's.
-void add_grain_noise(diag::Field& f, const Case& c, double solid_fraction, uint64_t seed) {
-  const diag::Grid& g = f.grid;
+void add_grain_noise(diag::Field& f, const diag::Grid& g, const Block& block, const Case& c, double solid_fraction,
+                     uint64_t seed) {
   const double c0 = c.real("initial.large_fraction");
   const double var_cell = grain_noise_strength(c, solid_fraction) / (g.dx() * g.dz());
   const double room = std::min(c0, 1 - c0);
   int b = 1;
   while (std::sqrt(3 * var_cell) / b > room) ++b;
   const int nbx = (g.nx + b - 1) / b, nbz = (g.nz + b - 1) / b;
-  const auto r = mean_free_uniform(static_cast<std::size_t>(nbx) * nbz, seed);
-  for (int k = 0; k < g.nz; ++k)
-    for (int i = 0; i < g.nx; ++i) {
-      const int bi = i / b, bk = k / b;
-      const int cells = (std::min(g.nx, (bi + 1) * b) - bi * b) * (std::min(g.nz, (bk + 1) * b) - bk * b);
-      const double a = std::min(room, std::sqrt(3 * var_cell / cells));
-      f(i, k) = c0 + a * r[static_cast<std::size_t>(bi + nbx * bk)];
-    }
-  // Edge blocks of fewer cells break the exact mean-freeness; remove the residual.
+  // The blocks are drawn row of blocks by row of blocks; once a row is drawn its cell rows are
+  // made, so the residual mean (below) sums every cell of g in its order.
+  std::vector<double> row(static_cast<std::size_t>(nbx));
   double m = 0;
-  for (double x : f.v) m += x / static_cast<double>(f.v.size());
+  for_each_mean_free_uniform(static_cast<std::size_t>(nbx) * nbz, seed, [&](std::size_t q, double r) {
+    const int bi = static_cast<int>(q % static_cast<std::size_t>(nbx)), bk = static_cast<int>(q / static_cast<std::size_t>(nbx));
+    row[static_cast<std::size_t>(bi)] = r;
+    if (bi != nbx - 1) return;
+    for (int k = bk * b; k < std::min(g.nz, (bk + 1) * b); ++k)
+      for (int i = 0; i < g.nx; ++i) {
+        const int ci = i / b;
+        const int cells = (std::min(g.nx, (ci + 1) * b) - ci * b) * (std::min(g.nz, (bk + 1) * b) - bk * b);
+        const double a = std::min(room, std::sqrt(3 * var_cell / cells));
+        const double x = c0 + a * row[static_cast<std::size_t>(ci)];
+        m += x / static_cast<double>(g.size());
+        const std::size_t j = block.at(i, k);
+        if (j != Block::npos) f.v[j] = x;
+      }
+  });
+  // Edge blocks of fewer cells break the exact mean-freeness; remove the residual.
   for (double& x : f.v) x = std::clamp(x - (m - c0), 0.0, 1.0);
 }
 }  // namespace
@@ -191,9 +220,61 @@ double grain_noise_mode_amplitude(const Case& c, double solid_fraction) {
 }
 
 InitialState initial_state(const Case& c, const diag::Grid& g, double solid_fraction) {
-  if (c.str("initial.kind") == "fields") return state_from_snapshot(c, g);
+  return initial_state(c, g, solid_fraction, ColumnBlock::whole(g.nz, g.nx));
+}
+
+InitialState initial_state(const Case& c, const diag::Grid& g, double solid_fraction, const ColumnBlock& own) {
+  if (own.rows != g.nz || own.nx != g.nx || own.first < 0 || own.columns < 1 || own.first + own.columns > g.nx)
+    throw std::logic_error("initial_state: the block is not a block of whole columns of the grid");
+  const Block block(g, own);
+  if (c.str("initial.kind") == "fields") {
+    // The snapshot is mapped onto the whole grid (its cells overlap the block's edges), then cut.
+    InitialState s = state_from_snapshot(c, g);
+    if (own.is_whole()) return s;
+    diag::Field part(block.grid);
+    for (int k = 0; k < g.nz; ++k)
+      for (int i = own.first; i < own.first + own.columns; ++i) part.v[block.at(i, k)] = s.c(i, k);
+    s.c = std::move(part);
+    return s;
+  }
   InitialState s;
-  s.c = initial_concentration(c, g, solid_fraction);
+  s.c = diag::Field(block.grid);
+  const double H = g.H;
+  const double unit = c.length_unit_m();
+  const double noise = c.real("initial.noise");
+  const auto seed = static_cast<uint64_t>(c.integer("initial.seed"));
+  diag::Field& f = s.c;
+  if (c.str("initial.kind") == "homogeneous") {
+    const double c0 = c.real("initial.large_fraction");
+    std::fill(f.v.begin(), f.v.end(), c0);
+    if (c.str("initial.noise_kind") == "grains") add_grain_noise(f, g, block, c, solid_fraction, seed);
+    else if (noise > 0) add_concentration_noise(f, g, block, c0, noise, seed);
+  } else {
+    // Two layers: the noise displaces the interface (a c-noise would be clipped away where
+    // c = 0 or 1 and leave the sharp interface unperturbed). Column i's interface moves by
+    // noise H r_i: "uniform", r_i mean-free uniform in [-1, 1], gives the depth average c_bar(x)
+    // a lateral rms noise / sqrt(3), the seed the linear stability's noise_amplitude stands for;
+    // "modes", r_i the sum of the random-phase modes of wavelength >= H/4, gives each of them
+    // the amplitude noise in c_bar = 1 - z_i/H on any grid. The amount of large grains is
+    // unchanged either way (c_bar is linear in z_i).
+    const double h0 = c.real("initial.interface_height");
+    const double amp = c.real("initial.perturbation_amplitude");
+    const double lam = c.real("initial.perturbation_wavelength") * unit;
+    const double w = c.real("initial.smoothing_width") * unit;
+    const auto r = noise <= 0 ? std::vector<double>(static_cast<std::size_t>(g.nx), 0.0)
+                   : c.str("initial.noise_kind") == "modes" ? random_phase_modes(g, seed)
+                                                            : mean_free_uniform(static_cast<std::size_t>(g.nx), seed);
+    for (int i = own.first; i < own.first + own.columns; ++i) {
+      const double x = g.x(i);
+      const double zi = H * (h0 + (lam > 0 ? amp * std::cos(2 * std::numbers::pi * x / lam) : 0.0) +
+                             noise * r[static_cast<std::size_t>(i)]);
+      for (int k = 0; k < g.nz; ++k) {
+        const double z0 = k * g.dz(), z1 = z0 + g.dz();
+        // Sharp interface: the cell's volume fraction above z_i.
+        f.v[block.at(i, k)] = w > 0 ? tanh_cell_average(z0, z1, zi, w) : std::clamp((z1 - std::max(z0, zi)) / g.dz(), 0.0, 1.0);
+      }
+    }
+  }
   s.source = c.str("initial.kind") + " (seed " + std::to_string(c.integer("initial.seed")) + ", noise " +
              (c.str("initial.noise_kind") == "grains" ? std::string("of the grains")
               : c.str("initial.noise_kind") == "modes" ? std::to_string(c.real("initial.noise")) + " in every mode of wavelength >= H/4"
@@ -203,47 +284,7 @@ InitialState initial_state(const Case& c, const diag::Grid& g, double solid_frac
 }
 
 diag::Field initial_concentration(const Case& c, const diag::Grid& g, double solid_fraction) {
-  if (c.str("initial.kind") == "fields") return state_from_snapshot(c, g).c;
-  diag::Field f(g);
-  const double H = g.H;
-  const double unit = c.length_unit_m();
-  const double noise = c.real("initial.noise");
-  const auto seed = static_cast<uint64_t>(c.integer("initial.seed"));
-  if (c.str("initial.kind") == "homogeneous") {
-    std::fill(f.v.begin(), f.v.end(), c.real("initial.large_fraction"));
-    if (c.str("initial.noise_kind") == "grains") add_grain_noise(f, c, solid_fraction, seed);
-    else if (noise > 0) add_concentration_noise(f, noise, seed);
-    return f;
-  }
-  // Two layers: the noise displaces the interface (a c-noise would be clipped away where
-  // c = 0 or 1 and leave the sharp interface unperturbed). Column i's interface moves by
-  // noise H r_i: "uniform", r_i mean-free uniform in [-1, 1], gives the depth average c_bar(x)
-  // a lateral rms noise / sqrt(3), the seed the linear stability's noise_amplitude stands for;
-  // "modes", r_i the sum of the random-phase modes of wavelength >= H/4, gives each of them
-  // the amplitude noise in c_bar = 1 - z_i/H on any grid. The amount of large grains is
-  // unchanged either way (c_bar is linear in z_i).
-  const double h0 = c.real("initial.interface_height");
-  const double amp = c.real("initial.perturbation_amplitude");
-  const double lam = c.real("initial.perturbation_wavelength") * unit;
-  const double w = c.real("initial.smoothing_width") * unit;
-  const auto r = noise <= 0 ? std::vector<double>(static_cast<std::size_t>(g.nx), 0.0)
-                 : c.str("initial.noise_kind") == "modes" ? random_phase_modes(g, seed)
-                                                          : mean_free_uniform(static_cast<std::size_t>(g.nx), seed);
-  for (int i = 0; i < g.nx; ++i) {
-    const double x = g.x(i);
-    const double zi = H * (h0 + (lam > 0 ? amp * std::cos(2 * std::numbers::pi * x / lam) : 0.0) +
-                           noise * r[static_cast<std::size_t>(i)]);
-    for (int k = 0; k < g.nz; ++k) {
-      const double z0 = k * g.dz(), z1 = z0 + g.dz();
-      if (w > 0) {
-        f(i, k) = tanh_cell_average(z0, z1, zi, w);
-      } else {
-        // Sharp interface: the cell's volume fraction above z_i.
-        f(i, k) = std::clamp((z1 - std::max(z0, zi)) / g.dz(), 0.0, 1.0);
-      }
-    }
-  }
-  return f;
+  return initial_state(c, g, solid_fraction).c;
 }
 
 }  // namespace granrt::continuum

@@ -15,6 +15,16 @@ struct TransverseStats {
   double max_speed = 0;  ///< max over cells of sqrt(u^2 + w^2)
 };
 
+/// The sums the statistics are made of: additive over parts of the domain (the column slabs of a
+/// distributed run: sum and cells add, max_speed is the max).
+struct TransverseSums {
+  double sum_sq = 0;     ///< sum over cells of u^2 + w^2
+  double cells = 0;
+  double max_speed = 0;
+};
+TransverseSums transverse_sums(const Field& u, const Field& w);
+TransverseStats transverse_stats(const TransverseSums& s);
+
 /// Statistics of the transverse velocity (u, w), both at cell centres.
 TransverseStats transverse_stats(const Field& u, const Field& w);
 

@@ -7,6 +7,18 @@
 
 namespace granrt::diag {
 
+/// The solid volumes of the two species and their first moments in z, the sums SI is made of:
+/// additive, so the moments of parts of a field (the column slabs of a distributed run) add up to
+/// those of the whole field. SI = 2 (zl / vl - zs / vs) / H.
+struct SpeciesMoments {
+  double vl = 0, vs = 0, zl = 0, zs = 0;
+  void add(double solid, double c, double z);
+  double index(double H) const;  ///< 0 when one species is absent (no segregation to measure)
+};
+
+/// The moments of a field (any block of whole columns: its grid's z and H are the run's).
+SpeciesMoments species_moments(const Field& c, const Field* phi = nullptr);
+
 /// SI of a concentration field c (large-particle fraction of solids). `phi`
 /// (solid fraction, same grid) weights the solid volume per cell; nullptr = uniform.
 double segregation_index(const Field& c, const Field* phi = nullptr);

@@ -18,8 +18,12 @@
 
 namespace granrt::continuum {
 
-/// sigma_zz at z = H at each cell-centre x (size nx).
+/// sigma_zz at z = H at each cell-centre x (size nx). Column by column: a flow of a block of
+/// columns (one rank's own, in a distributed run) gives that block's values.
 std::vector<double> top_normal_stress(const StokesFlow& flow, const std::vector<double>& eta_centre);
+
+/// h(x) from sigma_zz at z = H along the whole width (the mean is removed over all of it).
+std::vector<double> topography_of_normal_stress(std::vector<double> sigma_zz, double rho_top, double g_cos_theta);
 
 /// h(x) at cell-centre x (size nx), positive upward. rho_top: bulk density at the surface;
 /// g_cos_theta: gravity normal to the incline. Throws RunError for non-positive rho_top * g_cos_theta.

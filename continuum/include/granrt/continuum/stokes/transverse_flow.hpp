@@ -12,8 +12,8 @@
 // rho and eta of those columns only (the mean density is a sum over the ranks), solves with the
 // Stokes grid split in the same slabs and returns the face velocities of the extended grid, ghost
 // faces from the neighbours: no field is gathered and no array of the whole grid is allocated
-// (slab_* below, stokes/stokes_solver.hpp solve_owned_columns). solve() still takes and returns the
-// whole fields (the output rank at output times: the diagnostics need them).
+// (slab_* below, stokes/stokes_solver.hpp solve_owned_columns), not at outputs either (output_flow,
+// own_columns_output). solve() takes and returns whole fields (one process, a replicated transport).
 //
 // Density: model.density = "calibrated": rho = phi(c) (rho_s (1 - c) + rho_l c);
 //          "linear": rho = density_small (1 - c) + density_large c (bulk densities).
@@ -42,6 +42,7 @@ struct OwnColumnsOutput {
   std::vector<double> u_centre, w_centre;  ///< the flow at cell centres (m/s)
   std::vector<double> v;                   ///< the downslope base flow (m/s; zero without one)
   std::vector<double> eta;                 ///< the viscosity of the Stokes solve (Pa s)
+  std::vector<double> top_normal_stress;   ///< sigma_zz at the lid, one per own column (stokes/dynamic_topography.hpp)
 };
 
 class TransverseFlow {
@@ -59,14 +60,15 @@ class TransverseFlow {
   /// Distributed: c on the slab's extended grid -> uw on the extended grid. Collective.
   void solve_slab(const std::vector<double>& c_extended, FaceVelocity& uw_extended);
   /// Distributed, at an output: the flow of the state whose own cells are c_owned (solve_slab's, or
-  /// its last flow again), gathered to the output rank only, which also gets the whole base flow
-  /// and viscosity of c_whole (the whole state, needed there only): last_flow(), viscosity() and
-  /// base_state() are then valid on the output rank and empty elsewhere. Collective.
-  void flow_to_output_rank(const std::vector<double>& c_owned, const std::vector<double>& c_whole);
-  /// Distributed, after flow_to_output_rank: that flow's and state's fields on this rank's own
-  /// columns, the values the output rank's whole fields hold there (centre_velocity, base_state().v,
-  /// viscosity()). Local: the ghost faces came with the flow.
+  /// its last flow again), kept on each rank for its own columns: no field is gathered. Collective.
+  void output_flow(const std::vector<double>& c_owned);
+  /// Distributed, after output_flow: that flow's and state's fields on this rank's own columns
+  /// (centre velocities, base flow, viscosity, the lid's normal stress). Local: the ghost faces
+  /// came with the flow.
   void own_columns_output(OwnColumnsOutput& out) const;
+  /// Distributed, after output_flow: its state and face velocities on the slab's extended grid.
+  const std::vector<double>& output_state_extended() const { return output_c_ext_; }
+  const FaceVelocity& output_face_velocity() const { return output_uw_; }
   /// Drop the Stokes solver's warm start and kept preconditioner (restart points: see StokesSolver::reset).
   void reset() {
     stokes_->reset();

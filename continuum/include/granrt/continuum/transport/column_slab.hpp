@@ -74,6 +74,9 @@ class ColumnSlab {
   /// other ranks get an empty `whole`. Collective; for the output rank's diagnostics.
   void gather_to_output_rank(const double* owned, int rows, std::vector<double>& whole) const;
   static constexpr int kOutputRank = 0;
+  /// The values this rank has received in gathers so far (zero on a rank that never gathers): how
+  /// much of the whole field it was handed, for the run's summary and its tests.
+  long long gathered_values() const { return gathered_; }
   bool is_output_rank() const { return rank_ == kOutputRank; }
   /// This rank's owned values out of the whole field (index i + nx k).
   void scatter_from_whole(const std::vector<double>& whole, int rows, double* owned) const;
@@ -86,6 +89,7 @@ class ColumnSlab {
   void gather_to(const double* owned, int rows, std::vector<double>& whole, bool root_only) const;
 
   mutable std::vector<double> send_, recv_;  // transpose buffers
+  mutable long long gathered_ = 0;
 };
 
 }  // namespace granrt::continuum

@@ -27,6 +27,19 @@ struct FluxBalance {
   double convective_fraction() const { return segregation_m2_s != 0 ? -advective_m2_s / segregation_m2_s : 0.0; }
 };
 
+/// The sums over x of the three fluxes at each interior z-face (nz - 1 each): additive over
+/// blocks of columns (the column slabs of a distributed run).
+struct FluxRowSums {
+  std::vector<double> advective, segregation, diffusive;
+};
+
+/// The row sums over the columns [first, first + columns) of g (c, uw, k on g).
+FluxRowSums flux_row_sums(const diag::Grid& g, const std::vector<double>& c, const FaceVelocity& uw,
+                          const TransportCoefficients& k, int first, int columns);
+
+/// The balance from the row sums over all nx columns of a grid of cell height dz.
+FluxBalance flux_balance_of_rows(const FluxRowSums& rows, int nx, double dz);
+
 /// The balance of c (cell-centred, nx nz) with the flow uw and the face coefficients k.
 FluxBalance flux_balance(const diag::Grid& g, const std::vector<double>& c, const FaceVelocity& uw,
                          const TransportCoefficients& k);

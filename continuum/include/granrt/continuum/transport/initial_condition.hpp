@@ -20,10 +20,16 @@
 //                flow depth, by cell volume); the run starts at the snapshot's time. No
 //                noise is added: the source's own fluctuations are the seed. The snapshot's run
 //                directory (RUN/data.h5) must hold the same width W.
+// A block of columns (one rank's x-slab in a distributed run) is built alone, with the serial run's
+// values bit for bit: the seeded numbers are drawn in the serial order and each rank keeps those of
+// its cells; the sums of the noise's corrections (its mean, the bounded noise's net change) are made
+// over every cell in that order on every rank, O(1) memory (the draws cost O(nx nz) time per rank,
+// far less than one Stokes solve). A `fields` start maps the whole snapshot, then keeps the block.
 #include <string>
 
 #include "granrt/case.hpp"
 #include "granrt/diagnostics/field.hpp"
+#include "granrt/h5_file.hpp"
 
 namespace granrt::continuum {
 
@@ -36,6 +42,9 @@ struct InitialState {
 /// `solid_fraction`: the bed's packing phi at initial.large_fraction, needed (only) by
 /// initial.noise_kind = "grains".
 InitialState initial_state(const Case& c, const diag::Grid& g, double solid_fraction = 0.0);
+/// The same state on the columns `own` of g only (own.rows = g.nz, own.nx = g.nx): state.c is a field
+/// on the block's grid (own.columns x nz, the run's dx, dz), index (i - own.first) + columns k.
+InitialState initial_state(const Case& c, const diag::Grid& g, double solid_fraction, const ColumnBlock& own);
 
 /// The grains' composition noise as a white-noise strength K = var(c) x cell area (m^2):
 /// var c = K / (dx dz) per cell, K = c (1 - c) [(1 - c) v_l + c v_s] / (phi L) at
