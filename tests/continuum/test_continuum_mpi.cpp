@@ -1,9 +1,11 @@
 // `mpirun -n 2 granrt continuum` (drivers/continuum_run.hpp): one run with its Stokes solve and its
 // transport distributed over the ranks in x-slabs of columns (transport/column_slab.hpp), the
-// diagnostics on the whole field gathered at outputs, rank 0 writing. It must give the serial run's
-// results to the solvers' tolerances, hold only its slab's cells in each rank's transport state,
-// write one run directory whose field snapshots and checkpoints (written collectively, each rank
-// its own columns) are the serial run's to those tolerances in the same layout, restart on another
+// diagnostics at outputs reduced from each rank's own columns to rank 0, which writes
+// (drivers/output_diagnostics.hpp). It must give the serial run's results to the solvers'
+// tolerances, build and hold only its slab's cells (initial state, transport state, output fields;
+// rank 0 is handed the whole flow for the rolls alone), write one run directory whose field
+// snapshots and checkpoints (written collectively, each rank its own columns, the one at a failure
+// of every rank too) are the serial run's to those tolerances in the same layout, restart on another
 // number of ranks in both directions, and refuse more ranks than cell columns (exit 2).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -34,10 +36,11 @@ const std::string kCase = std::string(GRANRT_SOURCE_DIR) + "/cases/self_induced_
 const std::string kRun = " --set continuum.nx=32 --set continuum.nz=16 --set initial.noise=0.05 --set run.t_end=40"
                          " --set run.output_interval=1 --set run.progress_interval_s=0 --set run.checkpoint_wall_s=0";
 
-int granrt_on(int ranks, const std::string& args, const fs::path& log) {
+// wrap: put before the launcher (an environment, a timeout).
+int granrt_on(int ranks, const std::string& args, const fs::path& log, const std::string& wrap = "") {
   const std::string launcher = ranks > 1 ? "mpirun --oversubscribe -np " + std::to_string(ranks) + " " : "";
   const std::string cmd = "GRANRT_PLOT_SCRIPT=/nonexistent OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
-                          launcher + "'" + GRANRT_BINARY + "' continuum " + args + " --quiet --force > '" +
+                          wrap + launcher + "'" + GRANRT_BINARY + "' continuum " + args + " --quiet --force > '" +
                           log.string() + "' 2>&1";
   const int st = std::system(cmd.c_str());
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
@@ -338,6 +341,137 @@ TEST_F(ContinuumMpi, SerialCheckpointRestartsOnTwoRanks) {
 // identical runs differed by 2e-16 in SI at 4 s), fieldsplit + BoomerAMG is.
 TEST_F(ContinuumMpi, RestartOnTheSameRanksReplaysTheRun) {
   expect_restart_continues(base, kRun + " --set continuum.stokes_solver=iterative", 2, 2, "two_from_20", kDirectFields);
+}
+
+// The summary's numbers per rank under `key` (transport.*).
+std::vector<double> per_rank(const testsupport::MiniJson& s, const std::string& key) {
+  std::vector<double> v;
+  for (const auto& x : s.at(key).arr) v.push_back(x.num);
+  return v;
+}
+
+// No rank holds the whole field at outputs: each builds and integrates its own columns, and the only
+// values handed to a rank in gathers are rank 0's, per output the whole flow at the cell centres for
+// the rolls (u and w: 2 N) and two per-column profiles (c_bar and the lid's normal stress: 2 nx), and
+// the whole last good state at the start and after each advance (N each: what rank 0 writes alone if
+// it fails alone). Before, rank 0 was handed the state and the whole face flow u, w, p at each output
+// and made some 45 whole-grid arrays from them. 33 x 16 cells to 2 s: outputs at 0, 1, 2 s, two
+// advances.
+TEST_F(ContinuumMpi, NoRankHoldsTheWholeFieldAtOutputs) {
+  const std::string run = short_run(33, 2, "");
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  const auto s = summary(base / "two");
+  const double N = 33 * 16, nx = 33, outputs = 3, advances = 2;
+  EXPECT_EQ(per_rank(s, "transport.initial_state_cells_per_rank"), (std::vector<double>{17 * 16, 16 * 16}));
+  EXPECT_EQ(per_rank(s, "transport.cells_per_rank"), (std::vector<double>{17 * 16, 16 * 16}));
+  EXPECT_EQ(per_rank(s, "transport.gathered_values_per_rank"),
+            (std::vector<double>{outputs * (2 * N + 2 * nx) + (1 + advances) * N, 0}));
+}
+
+// Every diagnostic of the time series is the serial run's: each is a reduction (sums over the cells
+// per rank, per-column profiles gathered) fed to the shared library's one definition, so the 2-rank
+// run differs only by the order of the sums, in the diagnostics and in the solvers (bounds: see
+// TwoRanksGiveTheSerialRunDirectSolve; before the onset, so no step collapse amplifies them). The
+// counts (steps, solves, rolls, bands) are equal.
+TEST_F(ContinuumMpi, DiagnosticsAreTheSerialOnes) {
+  const std::string run = short_run(33, 10, " --set initial.noise=0.05");
+  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + run + " --out '" + (base / "one").string() + "'", base / "s.log"), 0);
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
+      << slurp(base / "p.log");
+  const auto a = read_series(base / "one"), b = read_series(base / "two");
+  ASSERT_EQ(a.rows(), b.rows());
+  ASSERT_EQ(a.columns(), b.columns());
+  for (const auto& name : a.columns()) {
+    if (name == "wall_s") continue;
+    if (name == "steps" || name == "stokes_solves" || name == "stokes_iterations" || name == "roll_count" ||
+        name == "band_count") {
+      for (size_t r = 0; r < a.rows(); ++r) EXPECT_EQ(column(a, r, name), column(b, r, name)) << name << " row " << r;
+      continue;
+    }
+    // Relative to the column's max-norm over the run (c_min and the errors pass through zero).
+    double d = 0, scale = 0;
+    for (size_t r = 0; r < a.rows(); ++r) {
+      d = std::max(d, std::fabs(column(a, r, name) - column(b, r, name)));
+      scale = std::max(scale, std::fabs(column(a, r, name)));
+    }
+    EXPECT_LE(d, 1e-9 * std::max(scale, 1e-300)) << name;
+  }
+  // The summary's convection entries come from the same rows and the space-time diagram.
+  const auto sa = summary(base / "one"), sb = summary(base / "two");
+  EXPECT_EQ(sa.at("rolls.final_count").num, sb.at("rolls.final_count").num);
+  EXPECT_EQ(sa.at("bands.final_count").num, sb.at("bands.final_count").num);
+}
+
+// The initial state each rank builds of its own columns is the serial run's bit for bit (the same
+// seeded numbers per cell and the same sums of the noise's corrections, whatever the split): the
+// first snapshot's c of a 2-rank run over 33 columns (17 + 16) equals the serial run's, for each
+// kind of start and noise.
+TEST_F(ContinuumMpi, InitialStateIsTheSerialOne) {
+  const std::vector<std::string> starts = {
+      " --set initial.noise=0.05",
+      " --set initial.noise_kind=grains",
+      " --set initial.kind=two_layer --set initial.noise=0.05",
+  };
+  for (size_t k = 0; k < starts.size(); ++k) {
+    const std::string run = short_run(33, 1, starts[k]), tag = std::to_string(k);
+    ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + run + " --out '" + (base / ("one" + tag)).string() + "'", base / "s.log"), 0)
+        << slurp(base / "s.log");
+    ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / ("two" + tag)).string() + "'", base / "p.log"), 0)
+        << slurp(base / "p.log");
+    granrt::H5File fa((base / ("one" + tag) / "fields/000000.h5").string(), granrt::H5File::Mode::Read);
+    granrt::H5File fb((base / ("two" + tag) / "fields/000000.h5").string(), granrt::H5File::Mode::Read);
+    EXPECT_EQ(fa.read_double_attribute("/", "time"), 0.0);
+    EXPECT_EQ(fa.read("/c"), fb.read("/c")) << starts[k];
+    EXPECT_EQ(per_rank(summary(base / ("two" + tag)), "transport.initial_state_cells_per_rank"),
+              (std::vector<double>{17 * 16, 16 * 16}));
+  }
+}
+
+// A failure on every rank (injected at the 20th slab Stokes solve of each) ends the run as in one
+// process, and its checkpoint of the last good state is written collectively, each rank its own
+// columns: it holds the state of the uninterrupted run at that time (an output time) to round-off
+// and restarts, here on one rank, from there.
+TEST_F(ContinuumMpi, CheckpointOfACommonFailureIsCollectiveAndRestartable) {
+  const std::string run = short_run(32, 6, "");
+  ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / "whole").string() + "'", base / "w.log"), 0)
+      << slurp(base / "w.log");
+  const int st = granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / "failed").string() + "'", base / "f.log",
+                           "GRANRT_FAULT='stokes.slab_solve:*:20' timeout -k 10 150 ");
+  ASSERT_EQ(st, 1) << "124 = hung\n" << slurp(base / "f.log");
+  const auto s = summary(base / "failed");
+  ASSERT_TRUE(s.has("failed"));
+  EXPECT_TRUE(s.at("failure_checkpoint.collective").b);
+  const fs::path ck = s.at("failure_checkpoint.path").str;
+  ASSERT_TRUE(fs::exists(ck)) << ck;
+  granrt::H5File f(ck.string(), granrt::H5File::Mode::Read);
+  const double t_fail = f.read_double_attribute("/", "time");
+  const std::vector<double> state = f.read("/state/c");
+  // The uninterrupted run's snapshot at that time.
+  bool found = false;
+  for (const auto& e : fs::directory_iterator(base / "whole" / "fields")) {
+    granrt::H5File g(e.path().string(), granrt::H5File::Mode::Read);
+    if (g.read_double_attribute("/", "time") != t_fail) continue;
+    found = true;
+    const auto c = g.read("/c");
+    ASSERT_EQ(c.size(), state.size());
+    EXPECT_LT(relative_max_norm_difference(c, state), kDirectFields.before);
+  }
+  ASSERT_TRUE(found) << "no snapshot at t = " << t_fail;
+  // Restartable: one rank reads the whole state the two wrote; its first output (the state itself)
+  // is the uninterrupted run's.
+  ASSERT_EQ(granrt_on(1, "'" + kCase + "'" + run + " --restart '" + ck.string() + "' --out '" + (base / "again").string() + "'",
+                      base / "r.log"),
+            0)
+      << slurp(base / "r.log");
+  const auto a = read_series(base / "whole"), b = read_series(base / "again");
+  ASSERT_GT(b.rows(), 0u);
+  EXPECT_EQ(column(b, 0, "t"), t_fail);
+  for (size_t r = 0; r < a.rows(); ++r)
+    if (column(a, r, "t") == t_fail) {
+      EXPECT_LT(std::fabs(column(a, r, "si") - column(b, 0, "si")), 1e-9 * std::fabs(column(a, r, "si")));
+      EXPECT_LT(std::fabs(column(a, r, "lateral_rms") - column(b, 0, "lateral_rms")), 1e-9 * column(a, r, "lateral_rms"));
+    }
 }
 
 TEST_F(ContinuumMpi, MoreRanksThanCellColumnsIsBadInput) {

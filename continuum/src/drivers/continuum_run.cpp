@@ -496,11 +496,14 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
     // output rank alone, whole, since the other ranks are blocked. Then the time series and a
     // summary marked failed, and fail together, or abort the job.
     const bool together = !failure || failure->every_rank_failed();
-    if (together && model.slab) {
+    const bool collective = together && model.slab;
+    bool written = true;
+    if (collective) {
       try {
         write_checkpoint(last_good_t, integ->state(), own, writers, 0.0);
       } catch (const RunError& w) {
         // The ranks agree on a failed collective write (h5_file.hpp): all get here alike.
+        written = false;
         dir.log("the checkpoint of the last good state could not be written: " + std::string(w.what()));
       }
     } else if (dir.writes()) {
@@ -510,9 +513,12 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
       diag::SummaryInputs si{"continuum", &c, &series, &spacetime, wall(), false};
       Json s = diag::build_summary(si);
       s["failed"] = std::string(e.what());
+      s["failure_checkpoint"]["path"] = written ? Json(ckpt.last_path()) : Json(nullptr);
+      s["failure_checkpoint"]["collective"] = collective;
       out.finish(s, false);
     }
-    const std::string where = dir.writes()             ? " written to " + ckpt.last_path()
+    const std::string where = !written                 ? std::string(", its checkpoint not written")
+                              : dir.writes()             ? " written to " + ckpt.last_path()
                               : ckpt.last_path().empty() ? std::string(", no checkpoint yet")
                                                          : ", last checkpoint " + ckpt.last_path();
     const std::string what =
