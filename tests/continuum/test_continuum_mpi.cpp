@@ -389,7 +389,15 @@ TEST_F(ContinuumMpi, DiagnosticsAreTheSerialOnes) {
       for (size_t r = 0; r < a.rows(); ++r) EXPECT_EQ(column(a, r, name), column(b, r, name)) << name << " row " << r;
       continue;
     }
-    // Relative to the column's max-norm over the run (c_min and the errors pass through zero).
+    if (name == "large_volume_rel_error") {
+      // Round-off itself (the volume is conserved to it), whose sums the ranks make in another order.
+      for (size_t r = 0; r < a.rows(); ++r) {
+        EXPECT_LT(std::fabs(column(a, r, name)), 1e-12) << "row " << r;
+        EXPECT_LT(std::fabs(column(b, r, name)), 1e-12) << "row " << r;
+      }
+      continue;
+    }
+    // Relative to the column's max-norm over the run (c_min passes near zero).
     double d = 0, scale = 0;
     for (size_t r = 0; r < a.rows(); ++r) {
       d = std::max(d, std::fabs(column(a, r, name) - column(b, r, name)));

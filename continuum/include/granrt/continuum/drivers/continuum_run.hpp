@@ -18,11 +18,13 @@
 // columns (transport/column_slab.hpp): each rank integrates its own cells (ARKODE on a parallel
 // N_Vector, two ghost columns exchanged per evaluation), computes their closures and column base
 // flow, and solves the Stokes problem split in the same slabs (PETSc DMStag, MUMPS or fieldsplit +
-// BoomerAMG), getting back its own face velocities. At outputs the whole c and its flow are
-// gathered to rank 0 only, which runs the diagnostics on them as one process does and writes the
-// time series and summary; the field snapshots and checkpoints are written collectively (parallel
-// HDF5, each rank its own columns of the same datasets, h5_file.hpp); checkpoint and interrupt
-// decisions are taken by all ranks together. A checkpoint holds the whole state in the serial
+// BoomerAMG), getting back its own face velocities. Each rank builds its own columns of the initial
+// state. At outputs each diagnostic is reduced from the ranks' own columns to rank 0 (sums over the
+// cells, per-column profiles; the whole flow only for the rolls: drivers/output_diagnostics.hpp),
+// which writes the time series and summary; the field snapshots and checkpoints are written
+// collectively (parallel HDF5, each rank its own columns of the same datasets, h5_file.hpp), the
+// checkpoint of a failure common to all ranks too; checkpoint and interrupt decisions are taken by
+// all ranks together. A checkpoint holds the whole state in the serial
 // layout, and a restart reads each rank's own columns of it, so a run restarts on any number of
 // ranks. A case whose transport
 // cannot be split (the full 2D base flow, fewer than two columns per rank) keeps the transport
