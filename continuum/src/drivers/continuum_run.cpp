@@ -337,6 +337,7 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   // snapshot and the pieces the diagnostics reduce (drivers/output_diagnostics.hpp).
   const diag::Grid own_grid = [&] {
     diag::Grid b = g;
+    if (own.is_whole()) return b;  // g itself (its W, not dx nx)
     b.nx = own.columns;
     b.W = g.dx() * own.columns;
     return b;

@@ -73,6 +73,7 @@ struct Block {
   int first = 0;
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
   Block(const diag::Grid& g, const ColumnBlock& own) : grid(g), first(own.first) {
+    if (own.is_whole()) return;  // g itself (its W, not dx nx)
     grid.nx = own.columns;
     grid.W = g.dx() * own.columns;
   }

@@ -149,7 +149,8 @@ class ImexIntegrator {
   /// (collective; for output and checkpoint times), else state().
   std::vector<double> whole_state() const;
   /// The whole field on the output rank only (the slab's rank 0; the other ranks get an empty
-  /// vector) when distributed, else state(). Collective; for outputs and checkpoints.
+  /// vector) when distributed, else state(). Collective; for the checkpoint the output rank writes
+  /// alone when it fails alone (the outputs and the other checkpoints use each rank's state()).
   std::vector<double> output_state() const;
   /// Length of this process's part of the ARKODE state vector (the owned cells when distributed).
   long local_length() const;
