@@ -344,12 +344,21 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
   }();
   auto own_columns_state = [&](double tr) {
     OwnColumnsState s;
-    for (diag::Field* f : {&s.c, &s.phi, &s.rho, &s.rho_star, &s.u, &s.w, &s.v, &s.eta}) *f = diag::Field(own_grid);
     s.has_base_flow = flow.has_base_flow();
-    s.c.v = integ->state();
-    TransportCoefficients coeff;
+    const std::vector<double>& cc = integ->state();
+    // The flux balance's closures first, in a scope of their own: their face arrays are freed
+    // before the cell fields are made (a lower peak of memory at outputs).
     if (model.slab) {
-      flow.output_flow(integ->state());
+      flow.output_flow(cc);
+      {
+        // The closures of the extended grid, as the transport's.
+        const diag::Grid& ge = model.slab->extended_grid();
+        TransportCoefficients coeff;
+        coeff.resize(ge);
+        pb.coefficients(flow.output_state_extended(), tr, coeff);
+        s.flux = flux_row_sums(ge, flow.output_state_extended(), flow.output_face_velocity(), coeff, model.slab->ghost(),
+                               own.columns);
+      }
       OwnColumnsOutput mine;
       flow.own_columns_output(mine);
       s.u.v = std::move(mine.u_centre);
@@ -357,31 +366,33 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
       s.v.v = std::move(mine.v);
       s.eta.v = std::move(mine.eta);
       s.top_normal_stress = std::move(mine.top_normal_stress);
-      // The flux balance of the own columns: the closures of the extended grid, as the transport's.
-      const diag::Grid& ge = model.slab->extended_grid();
-      coeff.resize(ge);
-      pb.coefficients(flow.output_state_extended(), tr, coeff);
-      s.flux = flux_row_sums(ge, flow.output_state_extended(), flow.output_face_velocity(), coeff, model.slab->ghost(),
-                             own.columns);
     } else {
       FaceVelocity uw(g);
-      flow.solve(s.c.v, uw);
+      flow.solve(cc, uw);
+      {
+        TransportCoefficients coeff;
+        coeff.resize(g);
+        (*model.closures)(cc, tr, coeff);
+        s.flux = flux_row_sums(g, cc, uw, coeff, 0, g.nx);
+      }
       flow.last_flow().centre_velocity(s.u.v, s.w.v);
       s.eta.v = flow.viscosity();
-      if (flow.has_base_flow()) s.v.v = flow.base_state().v;
+      s.v.v = flow.has_base_flow() ? flow.base_state().v : std::vector<double>(cc.size(), 0.0);
       s.top_normal_stress = top_normal_stress(flow.last_flow(), flow.viscosity());
-      coeff.resize(g);
-      (*model.closures)(s.c.v, tr, coeff);
-      s.flux = flux_row_sums(g, s.c.v, uw, coeff, 0, g.nx);
     }
+    s.c.v = cc;
+    for (diag::Field* f : {&s.c, &s.phi, &s.rho, &s.rho_star, &s.u, &s.w, &s.v, &s.eta}) f->grid = own_grid;
     flow.density(s.c.v, s.rho.v);
-    for (size_t j = 0; j < s.c.v.size(); ++j) {
-      s.phi.v[j] = cal.packing.phi(s.c.v[j]);
+    s.phi.v.resize(cc.size());
+    s.rho_star.v.resize(cc.size());
+    for (size_t j = 0; j < cc.size(); ++j) {
+      s.phi.v[j] = cal.packing.phi(cc[j]);
       s.rho_star.v[j] = s.rho.v[j] / mat.rho_small;
     }
-    s.large_volume = integ->transport().large_volume(s.c.v);
+    s.large_volume = integ->transport().large_volume(cc);
     return s;
   };
+
 
   // The time-series row of a recorded state's diagnostics (the output rank's), and the sums over
   // the final window of the summary.
