@@ -19,9 +19,9 @@ const std::vector<CommandSpec>& commands() {
       {"continuum", "granrt continuum CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--quiet] [-- PETSC_OPTIONS]",
        "Run the 2D x-z continuum model (segregation-diffusion-advection + variable-viscosity Stokes).",
        {"--set", "--out", "--force", "--restart", "--quiet", "--"}, 1, 1, cmd::continuum},
-      {"channel", "granrt channel CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--quiet] [-- PETSC_OPTIONS]",
+      {"channel", "granrt channel CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--quiet] [-- PETSC_OPTIONS]",
        "Steady channel fed with the [initial] mixture: c(x, z) marched along the flow y (docs/channel.md).",
-       {"--set", "--out", "--force", "--quiet", "--"}, 1, 1, cmd::channel},
+       {"--set", "--out", "--force", "--restart", "--quiet", "--"}, 1, 1, cmd::channel},
       {"dem", "granrt dem CASE.toml [--set KEY=VALUE]... [--out DIR] [--force] [--restart CHECKPOINT] [--export-lammps DIR] "
               "[--engine builtin|lammps [--np N] [--launcher CMD] [--prepare-only]] [--quiet]",
        "Run the soft-sphere DEM chute flow with the built-in DEM or LAMMPS (or export it as a LAMMPS deck).",

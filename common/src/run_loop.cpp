@@ -31,6 +31,8 @@ RunLoop::RunLoop(Settings settings, Schedule schedule, const RunDirectory& dir, 
   if (!(sch_.output_interval > 0)) throw std::logic_error("RunLoop: the output interval must be positive");
   if (sch_.snapshot_every < 1 || (sch_.step <= 0 && sch_.snapshot_every != 1))
     throw std::logic_error("RunLoop: snapshots at every m-th output need the step grid (step > 0)");
+  if (sch_.outputs < 0 || (sch_.outputs > 0 && sch_.step > 0))
+    throw std::logic_error("RunLoop: a fixed number of outputs is for an adaptive integrator (step = 0)");
   next_ckpt_t_ = sch_.checkpoint_interval > 0 ? sch_.checkpoint_interval : std::numeric_limits<double>::infinity();
   last_ckpt_wall_ = set_.wall();
 }
@@ -42,8 +44,10 @@ double RunLoop::on_step(double t) const {
 // At t_end, to the rounding of an adaptive integrator's time (a step grid is exact).
 bool RunLoop::finished(double t) const { return t >= on_step(sch_.t_end) * (1 - 1e-12); }
 
-// Output k of the step grid, or one interval after the output at t (adaptive); never past t_end.
+// Output k of the step grid, k of a fixed number of outputs, or one interval after the output at t
+// (adaptive); never past t_end.
 double RunLoop::output_time(long long k, double t) const {
+  if (sch_.outputs > 0) return std::min(sch_.t_end, sch_.t_end * static_cast<double>(k) / static_cast<double>(sch_.outputs));
   return std::min(sch_.t_end, sch_.step > 0 ? static_cast<double>(k) * sch_.output_interval : t + sch_.output_interval);
 }
 
@@ -85,7 +89,9 @@ int RunLoop::run(const Driver& d, bool fresh) {
   const double t_last = on_step(sch_.t_end);
   long long k = 0;
   while (on_step(output_time(k, t0)) <= t0 && on_step(output_time(k, t0)) < t_last) ++k;
-  Progress progress(set_.label, t0, sch_.t_end, sch_.progress_interval_s, set_.quiet, set_.rate_unit);
+  const std::string& u = set_.coordinate_unit;
+  Progress progress(set_.label, t0, sch_.t_end, sch_.progress_interval_s, set_.quiet, set_.rate_unit,
+                    set_.coordinate + " = %.4g " + u + " / %.4g " + u);
 
   if (fresh) d.output(true);
   bool interrupted = false;
@@ -116,7 +122,8 @@ int RunLoop::run(const Driver& d, bool fresh) {
               << Progress::format_duration(set_.wall()) << ", " << details << ")\n";
   if (!interrupted) return kExitOk;
   if (dir_.writes())
-    std::cerr << "granrt: interrupted by signal " << interrupt_signal() << " at t = " << d.now() << " s; checkpoint "
+    std::cerr << "granrt: interrupted by signal " << interrupt_signal() << " at " << set_.coordinate << " = " << d.now() << " "
+              << set_.coordinate_unit << "; checkpoint "
               << ckpt_.last_path() << "\n";
   return kExitRunFailed;
 }

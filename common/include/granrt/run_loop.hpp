@@ -48,6 +48,9 @@ class RunLoop {
     double step = 0;
     /// A field/particle snapshot with every m-th output on the grid (k % m == 0) and the last.
     long long snapshot_every = 1;
+    /// > 0 (adaptive integrator only): exactly this many outputs after the start, output k at
+    /// k t_end / outputs (the channel's stations, not a sum of intervals). 0: see step.
+    long long outputs = 0;
 
     static Schedule from_case(const Case& c);
   };
@@ -69,6 +72,9 @@ class RunLoop {
     std::string label;                    ///< "dem", "continuum": the progress and done lines
     std::string rate_unit = "steps/s";    ///< unit of the progress rate
     bool quiet = false;                   ///< no progress or done line
+    /// The loop's "time" in the progress and interrupt lines: the channel marches in y (m).
+    std::string coordinate = "t";
+    std::string coordinate_unit = "s";
     std::function<double()> wall;         ///< wall seconds since the run started
     /// A decision every process must take alike (interrupt, checkpoint): under MPI, taken if any
     /// rank takes it. Default: this process's own.

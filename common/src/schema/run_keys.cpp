@@ -8,6 +8,8 @@ void add_run_keys(Schema& s) {
   auto& o = s.real("run.output_interval", 0.5, "s", "Interval between outputs (time series row, fields)", 0.0, 1e7);
   o.min_inclusive = false;
   s.real("run.checkpoint_interval", 0.0, "s", "Simulated time between checkpoints (0 = only at the end)", 0.0, 1e7);
+  s.integer("run.checkpoint_stations", 0, "-",
+            "granrt channel: stations between checkpoints of the march (0 = only at the end)", 0, 100000);
   s.real("run.checkpoint_wall_s", 600.0, "s", "Wall time between checkpoints (0 = no wall-time checkpoints)", 0.0, 1e7);
   s.integer("run.keep_checkpoints", 2, "-", "Number of newest checkpoints kept", 1, 1000);
   s.choice("run.mpi_transport", "distributed", {"distributed", "replicated"},

@@ -19,13 +19,16 @@
 //   3. march in y with ARKODE to each station y_s = s L / N, s = 1..N (channel.stations)
 //   4. at each station: SI, c_bar, lateral rms A, bands, transverse flow, large-grain flux
 //      sum v c dx dz; fields c, u, w, v, phi, eta; the surface row c(x, z = H - dz/2) (plan view)
-//   5. summary.json: the three downstream positions (channel/channel_positions.hpp), the carrier speed,
+//   5. final checkpoint; summary.json: the three downstream positions (channel/channel_positions.hpp), the carrier speed,
 //      the assumptions; figures by scripts/plot_channel.py
 // Time-like options map to y through the slowest cell: continuum.max_dt and min_dt bound the
 // residence time dy / v_min of one step (so for velocity = "uniform" the march takes the periodic
 // run's steps times V).
+// The march runs on the shared run loop (run_loop.hpp) with y for t (channel/channel_schedule.hpp):
+// progress lines, SIGINT/SIGTERM, checkpoints of the march (channel/channel_march.hpp) and
+// `--restart CHECKPOINT`, which continues the march exactly as if never stopped.
 // Cost: like a periodic run to t = L / v_min in steps (the bottom cell's small v sets the explicit
-// step), one Stokes solve of 3 nx nz unknowns per explicit stage. No checkpoints (runs are short).
+// step), one Stokes solve of 3 nx nz unknowns per explicit stage.
 #include "granrt/case.hpp"
 #include "granrt/run_options.hpp"
 
