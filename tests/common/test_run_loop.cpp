@@ -3,7 +3,8 @@
 // moves by hand (never a timed test):
 //   - outputs on the step grid, snapshots every m-th output and at t_end, checkpoints at the
 //     first chunk boundary after each multiple of the checkpoint interval;
-//   - an adaptive solver's outputs one interval after the previous one, the last at t_end;
+//   - an adaptive solver's outputs one interval after the previous one, the last at t_end; a
+//     fixed number of outputs at k t_end / n (the channel's stations), in the march's coordinate;
 //   - wall-time checkpoints, the clock restarting at each checkpoint;
 //   - SIGINT stops at the next chunk boundary without an output there, the final checkpoint is
 //     of that state, exit 1 and "granrt: interrupted by signal 2 at t = ..."; an interrupt on
@@ -15,6 +16,7 @@
 
 #include <csignal>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -169,6 +171,67 @@ TEST(RunLoop, AdaptiveOutputsOneIntervalAfterThePrevious) {
   EXPECT_EQ(outputs[2], 0.1 + 0.1);
   EXPECT_EQ(outputs[3], 0.1 + 0.1 + 0.1);
   EXPECT_EQ(outputs[4], 0.35);
+}
+
+// The channel's stations: a fixed number of outputs at k t_end / outputs (not a sum of
+// intervals), a restart from a station continuing them, and the march's coordinate y (m) in the
+// interrupt line.
+TEST(RunLoop, FixedNumberOfOutputsAtKTEndOverNAndTheirCoordinate) {
+  auto march = [](double y0, bool fresh, double interrupt_at, std::vector<double>& outputs, std::string& err) {
+    Fixture f;
+    double y = y0;
+    RunLoop::Driver d;
+    d.now = [&] { return y; };
+    d.advance = [&](double y_next) {
+      y = y_next;
+      if (y == interrupt_at) std::raise(SIGINT);
+      return true;
+    };
+    d.output = [&](bool) { outputs.push_back(y); };
+    d.checkpoint = [] {};
+    d.finish = [](bool) { return std::string(); };
+    d.work = [] { return 0.0; };
+    d.status = [] { return std::string(); };
+    RunLoop::Schedule s;
+    s.t_end = 1.0;
+    s.outputs = 10;
+    s.output_interval = s.t_end / 10;
+    RunLoop::Settings set;
+    set.label = "march";
+    set.quiet = true;
+    set.coordinate = "y";
+    set.coordinate_unit = "m";
+    set.wall = [] { return 0.0; };
+    RunLoop loop(set, s, f.dir, f.ckpt);
+    testing::internal::CaptureStderr();
+    const int status = loop.run(d, fresh);
+    err = testing::internal::GetCapturedStderr();
+    granrt::reset_interrupt();
+    return status;
+  };
+  auto stations = [](int from, int to) {
+    std::vector<double> y;
+    for (int k = from; k <= to; ++k) y.push_back(1.0 * k / 10);
+    return y;
+  };
+  std::vector<double> outputs, restarted, stopped;
+  std::string err;
+  EXPECT_EQ(march(0.0, true, -1, outputs, err), granrt::kExitOk);
+  EXPECT_EQ(outputs, stations(0, 10));
+  EXPECT_NE(0.1 + 0.1 + 0.1, 1.0 * 3 / 10);  // the sum of intervals would miss the station
+  EXPECT_EQ(march(1.0 * 7 / 10, false, -1, restarted, err), granrt::kExitOk);
+  EXPECT_EQ(restarted, stations(8, 10));
+  EXPECT_EQ(march(0.0, true, 1.0 * 3 / 10, stopped, err), granrt::kExitRunFailed);
+  EXPECT_EQ(stopped, stations(0, 3));
+  EXPECT_TRUE(has(err, "granrt: interrupted by signal " + std::to_string(SIGINT) + " at y = 0.3 m; checkpoint ")) << err;
+  // A fixed number of outputs is not for a step grid.
+  Fixture f;
+  RunLoop::Settings set;
+  set.wall = [] { return 0.0; };
+  RunLoop::Schedule grid = grid_schedule();
+  grid.snapshot_every = 1;
+  grid.outputs = 10;
+  EXPECT_THROW(RunLoop(set, grid, f.dir, f.ckpt), std::logic_error);
 }
 
 TEST(RunLoop, WallTimeCheckpointsRestartTheirClockAtEachCheckpoint) {

@@ -14,8 +14,6 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -37,12 +35,7 @@ const std::string kSmall = "'" + kCase +
                            " --set channel.velocity=profile --set run.progress_interval_s=0 --set run.checkpoint_wall_s=0"
                            " --set run.keep_checkpoints=100";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string slurp(const fs::path& p) { return testsupport::slurp(p.string()); }
 
 std::vector<fs::path> checkpoints(const fs::path& run) {
   std::vector<fs::path> out;

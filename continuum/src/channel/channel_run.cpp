@@ -22,7 +22,6 @@
 #include "granrt/diagnostics/spectrum.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/h5_file.hpp"
-#include "granrt/progress.hpp"
 #include "granrt/run_directory.hpp"
 #include "granrt/run_loop.hpp"
 #include "granrt/run_output.hpp"
