@@ -4,7 +4,8 @@
 //      uninterrupted march: the station series bitwise (every column but wall_s) and the last c field;
 //  (2) SIGINT stops the march between stations with exit 1, "interrupted": true in summary.json and
 //      a checkpoint at the last station; restarted from it, the march equals the uninterrupted one;
-//  (3) a checkpoint is refused for another case (exit 2, the differing key named).
+//  (3) a checkpoint is refused for another case (exit 2, the differing key named), and the periodic
+//      continuum's checkpoint of the same case too (exit 2).
 // Bitwise: at every checkpoint the continuing march re-creates its integrator and Stokes solver
 // state exactly as a restarted process starts (channel_run.cpp), and the CSV keeps 17 digits.
 #include <gtest/gtest.h>
@@ -109,12 +110,13 @@ TEST(ChannelRestart, SigintStopsWithACheckpointThatContinuesTheMarch) {
   // Long enough that the signal comes well before the outlet; a restart point at every station.
   const std::string args = kSmall + " --set channel.length=2000 --set channel.stations=40 --set run.checkpoint_stations=1";
   const fs::path run = base / "interrupted", err = base / "stderr.txt", rc = base / "rc.txt";
-  // Job control (set -m): a background job of a non-interactive shell would ignore SIGINT.
+  // Job control (set -m): a background job of a non-interactive shell would ignore SIGINT (its
+  // job report goes to /dev/null).
   const std::string cmd = "bash -c 'set -m; GRANRT_PLOT_SCRIPT=/nonexistent \"" + std::string(GRANRT_BINARY) +
                           "\" channel " + args + " --quiet --force --out \"" + run.string() + "\" > /dev/null 2> \"" +
                           err.string() + "\" & p=$!; i=0; "
                           "while ! ls \"" + run.string() + "\"/checkpoints/*.h5 > /dev/null 2>&1 && [ $i -lt 3000 ]; "
-                          "do sleep 0.02; i=$((i+1)); done; kill -INT $p; wait $p; echo $? > \"" + rc.string() + "\"'";
+                          "do sleep 0.02; i=$((i+1)); done; kill -INT $p; wait $p; echo $? > \"" + rc.string() + "\"' 2> /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string e = slurp(err);
   EXPECT_EQ(std::stoi(slurp(rc)), 1) << e;
@@ -161,5 +163,16 @@ TEST(ChannelRestart, CheckpointOfAnotherCaseIsRefused) {
     EXPECT_NE(e.find(o.key), std::string::npos) << o.sets << ": " << e;
     EXPECT_FALSE(fs::exists(other / "summary.json")) << o.sets;
   }
+  // Nor is the periodic continuum's checkpoint of the same case a channel's.
+  const fs::path periodic = base / "periodic";
+  ASSERT_EQ(run_subcommand("continuum", args + " --set run.t_end=0.5 --set run.output_interval=0.5 --out '" +
+                                            periodic.string() + "'"),
+            0);
+  const auto pcks = checkpoints(periodic);
+  ASSERT_FALSE(pcks.empty());
+  EXPECT_EQ(run_subcommand("channel", args + " --out '" + other.string() + "' --restart '" + pcks.back().string() + "'",
+                           err.string()),
+            2);
+  EXPECT_NE(slurp(err).find("is a continuum checkpoint, not a channel one"), std::string::npos) << slurp(err);
   fs::remove_all(base);
 }

@@ -185,8 +185,10 @@ int run_channel(const Case& c, const RunOptions& opt) {
     });
   };
 
-  auto write_checkpoint = [&] {
-    march.dy = integ->stats().last_dt;
+  // The first step of a restart: the last of this integrator (none yet: the one it started with).
+  auto last_step = [&] { return integ->stats().steps > 0 ? integ->stats().last_dt : march.dy; };
+  auto write_checkpoint = [&](double dy) {
+    march.dy = dy;
     march.stokes_solves = solves_before + model.flow.stats().solves;
     const std::string path = ckpt.write(march.y, march.steps, [&](H5File& f) { march.write(f); });
     dir.log("checkpoint " + path + " at y = " + std::to_string(march.y) + " m");
@@ -208,7 +210,7 @@ int run_channel(const Case& c, const RunOptions& opt) {
   };
   driver.output = [&](bool) { record(march.y, march.c); };  // every station has its fields
   driver.checkpoint = [&] {
-    write_checkpoint();
+    write_checkpoint(last_step());
     // Restart point: the continuing march re-creates the integrator exactly as a restarted run
     // does (same state, y and first step, a fresh Stokes solver state), so both are identical.
     model.flow.reset();
@@ -216,7 +218,7 @@ int run_channel(const Case& c, const RunOptions& opt) {
     integ_steps_base = 0;
   };
   driver.failed = [&](const RunError& e) {
-    write_checkpoint();  // the last good station
+    write_checkpoint(0.0);  // the last good station (first step after it: ARKODE's estimate)
     Json fail = Json::object();
     fail["solver"] = std::string("channel");
     fail["case"] = c.name;
@@ -234,7 +236,7 @@ int run_channel(const Case& c, const RunOptions& opt) {
 
   // 5. Final checkpoint, summary and figures --------------------------------------------------
   driver.finish = [&](bool interrupted) -> std::string {
-    write_checkpoint();
+    write_checkpoint(last_step());
     const TimeSeries& series = march.series;
     const diag::SpaceTime& spacetime = march.spacetime;
     const std::vector<double>& station_y = march.station_y;
