@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `make demo`: the flagship case — self-induced Rayleigh–Taylor instability of a
-# homogeneous mixture (H = 20 d, R_d = 2, R_rho = 1.5, default calibration) —
+# homogeneous mixture (H = 20 d, R_d = 2, R_rho = 1.5, the columns_si calibration measured in the DEM columns) —
 # run by the continuum solver into runs/demo/, figures included.
 set -euo pipefail
 build="${1:-build}"

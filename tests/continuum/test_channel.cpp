@@ -125,7 +125,7 @@ TEST(Channel, BadInputNamesTheKeyAndExitsTwo) {
     std::string sets, key;
   };
   // 24 x 8 cells over W = 40 d, H = 20 d: a cell is 2.5 d high; a 0.5 d width is half a grain;
-  // the case's "study" calibration (mu_s = 0.370) stops a flow below 20.3 deg.
+  // the case's "columns_si" calibration (mu_s = 0.370, the rheology of "study") stops a flow below 20.3 deg.
   const Bad bad[] = {{"--set channel.length=1", "channel.length"},
                      {"--set geometry.W=0.5", "geometry.W"},
                      {"--set geometry.theta_deg=18", "geometry.theta_deg"}};
