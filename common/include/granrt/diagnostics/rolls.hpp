@@ -41,6 +41,25 @@
 //                   differences, one-sided (second order) in the first/last cell row.
 // Adjacent rolls, ordered by centre x (cyclically), alternate (contra-rotate) when every pair of
 // neighbours has opposite senses; defined false for fewer than two rolls.
+//
+// Blocks of columns. The regions are labelled block by block, so that each rank of a distributed
+// run labels its own columns and no process needs the whole field; find_rolls is one block, the
+// whole grid. A block is whole columns [first, first + columns) with the flow of one halo column on
+// each side (the periodic neighbours' columns: psi there for dpsi/dx and the parabola in x, w for
+// omega's dw/dx; every other stencil is within a column):
+//   1. streamfunction_sums: the block's max|psi| and the residual's two sums over its own cells;
+//      max|psi| over all blocks sets the thresholds of every block's labelling;
+//   2. label_roll_regions: the regions of the block's own cells (4-connected, periodic in x only
+//      when the block is the whole grid), each with its part of a roll's summary (its extremum
+//      cell and the refined centre and strength there, its part of the circulation, its cells, the
+//      columns it touches), and the region labels of the block's first and last column;
+//   3. merge_rolls: cells of one sign on either side of a block boundary (the last block's last
+//      column borders the first block's first column) join their regions; each joined region
+//      takes the extremum of its parts and the sums of the rest, and the criteria above (strength,
+//      open streamlines: the joined region touches all nx columns) select the rolls.
+// One block gives find_rolls's result bit for bit (it is find_rolls). Over several blocks the
+// circulation and the residual are sums in another order (round-off), and an exact tie of the
+// extremum between two blocks goes to the first block.
 #include <vector>
 
 #include "granrt/diagnostics/field.hpp"
@@ -86,5 +105,55 @@ RollReport find_rolls(const Field& u, const Field& w, const RollOptions& opt = {
 
 /// A report of a selection of rolls: ordered by centre, max |strength|, alternation (as above).
 RollReport roll_report(std::vector<Roll> rolls, double residual);
+
+/// The flow of a block of whole columns [first, first + columns) of the periodic grid `whole`: u, w
+/// and psi on columns + 2 columns (halo, own columns, halo), index (c + 1) + (columns + 2) k for the
+/// whole grid's column first + c, c = -1 and c = columns being the periodic neighbours' columns.
+struct BlockFlow {
+  Grid whole;
+  int first = 0;
+  Field u, w, psi;  ///< psi: the column integral of u (as streamfunction), halos included
+  int columns() const { return u.grid.nx - 2; }
+};
+
+/// The block flow of u, w with halos (columns + 2 columns, see BlockFlow) that are the periodic
+/// neighbours' columns; its psi computed. u_halo.grid: columns + 2 columns, the whole grid's nz.
+BlockFlow block_flow(const Grid& whole, int first, Field u_halo, Field w_halo);
+
+/// The block of the whole-grid flow u, w: its columns [first, first + columns) and their halos.
+BlockFlow block_of(const Field& u, const Field& w, int first, int columns);
+
+/// The sums of psi over a block's own cells that the labelling and the residual need over the grid.
+struct StreamfunctionSums {
+  double max_abs_psi = 0;  ///< max |psi|
+  double misfit = 0;       ///< sum of (w + dpsi/dx)^2
+  double speed = 0;        ///< sum of u^2 + w^2
+};
+StreamfunctionSums streamfunction_sums(const BlockFlow& f);
+
+/// A region of one sign of psi within one block, with its part of the roll's summary.
+struct RegionPart {
+  Roll roll;         ///< sense; centre and strength at this part's extremum cell; its circulation and cells
+  double peak = 0;   ///< sense x psi at the extremum cell (the parts' largest gives the roll's centre)
+  int columns = 0;   ///< distinct columns of the block it touches
+  int lo = 0, hi = 0;  ///< the first and last of them (an interval: the block is not periodic unless whole)
+};
+
+/// A block's regions and the labels (index into `regions`, -1 for no region) of its edge columns.
+struct RollBlock {
+  int first = 0, columns = 0;
+  StreamfunctionSums sums;  ///< of the block's own cells
+  std::vector<RegionPart> regions;
+  std::vector<int> first_column, last_column;  ///< nz labels each, cell row k at index k
+};
+
+/// The regions of a block's own cells; max_abs_psi: over the whole grid (the thresholds); own:
+/// streamfunction_sums(f).
+RollBlock label_roll_regions(const BlockFlow& f, const StreamfunctionSums& own, double max_abs_psi,
+                             const RollOptions& opt = {});
+
+/// The rolls of the blocks that together are the nx columns of the grid (any order), their regions
+/// joined across the block boundaries; max|psi| and the residual from the blocks' sums.
+RollReport merge_rolls(std::vector<RollBlock> blocks, int nx, const RollOptions& opt = {});
 
 }  // namespace granrt::diag
