@@ -3,13 +3,14 @@
 // diagnostics at outputs reduced from each rank's own columns to rank 0, which writes
 // (drivers/output_diagnostics.hpp). It must give the serial run's results to the solvers'
 // tolerances, build and hold only its slab's cells (initial state, transport state, output fields;
-// rank 0 is handed the whole flow for the rolls alone), write one run directory whose field
+// the rolls labelled per rank, rank 0 handed only their records), write one run directory whose field
 // snapshots and checkpoints (written collectively, each rank its own columns, the one at a failure
 // of every rank too) are the serial run's to those tolerances in the same layout, restart on another
 // number of ranks in both directions, and refuse more ranks than cell columns (exit 2).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -21,6 +22,9 @@
 #include <vector>
 
 #include "../common/test_support.hpp"
+#include "granrt/case.hpp"
+#include "granrt/continuum/drivers/continuum_run.hpp"
+#include "granrt/diagnostics/roll_block_record.hpp"
 #include "granrt/h5_file.hpp"
 #include "granrt/timeseries.hpp"
 
@@ -351,22 +355,55 @@ std::vector<double> per_rank(const testsupport::MiniJson& s, const std::string& 
 }
 
 // No rank holds the whole field at outputs: each builds and integrates its own columns, and the only
-// values handed to a rank in gathers are rank 0's, per output the whole flow at the cell centres for
-// the rolls (u and w: 2 N) and two per-column profiles (c_bar and the lid's normal stress: 2 nx), and
-// the whole last good state at the start and after each advance (N each: what rank 0 writes alone if
-// it fails alone). Before, rank 0 was handed the state and the whole face flow u, w, p at each output
-// and made some 45 whole-grid arrays from them. 33 x 16 cells to 2 s: outputs at 0, 1, 2 s, two
-// advances.
+// values handed to a rank in gathers are rank 0's, per output two per-column profiles (c_bar and the
+// lid's normal stress: 2 nx) and each rank's record of its roll regions (diagnostics/
+// roll_block_record.hpp: a header and its two edge columns' labels, 7 + 2 nz, and 10 values per
+// region), and the whole last good state at the start and after each advance (N each: what rank 0
+// writes alone if it fails alone). Before, rank 0 was handed the state and the whole face flow u, w,
+// p at each output and made some 45 whole-grid arrays from them, and then still the cell-centred u
+// and w (2 N per output) for the rolls. 33 x 16 cells to 2 s: outputs at 0, 1, 2 s, two advances.
 TEST_F(ContinuumMpi, NoRankHoldsTheWholeFieldAtOutputs) {
   const std::string run = short_run(33, 2, "");
   ASSERT_EQ(granrt_on(2, "'" + kCase + "'" + run + " --out '" + (base / "two").string() + "'", base / "p.log"), 0)
       << slurp(base / "p.log");
   const auto s = summary(base / "two");
-  const double N = 33 * 16, nx = 33, outputs = 3, advances = 2;
+  const double N = 33 * 16, nx = 33, nz = 16, ranks = 2, outputs = 3, advances = 2;
   EXPECT_EQ(per_rank(s, "transport.initial_state_cells_per_rank"), (std::vector<double>{17 * 16, 16 * 16}));
   EXPECT_EQ(per_rank(s, "transport.cells_per_rank"), (std::vector<double>{17 * 16, 16 * 16}));
-  EXPECT_EQ(per_rank(s, "transport.gathered_values_per_rank"),
-            (std::vector<double>{outputs * (2 * N + 2 * nx) + (1 + advances) * N, 0}));
+  const std::vector<double> gathered = per_rank(s, "transport.gathered_values_per_rank");
+  ASSERT_EQ(gathered.size(), 2u);
+  EXPECT_EQ(gathered[1], 0);
+  // Rank 0's roll records, at every output one per rank: its header and edge labels and its regions,
+  // those of its slab of the output's u, w, which the snapshot holds (the very arrays of the
+  // diagnostics), labelled here as each rank did.
+  const granrt::diag::Grid g = granrt::continuum::continuum_grid(granrt::load_case((base / "two/case.resolved.toml").string()));
+  double records = 0, regions = 0, snapshots = 0;
+  for (const auto& e : fs::directory_iterator(base / "two" / "fields")) {
+    granrt::H5File f(e.path().string(), granrt::H5File::Mode::Read);
+    granrt::diag::Field u(g), w(g);
+    u.v = f.read("/u");
+    w.v = f.read("/w");
+    ASSERT_EQ(u.v.size(), g.size());
+    const granrt::diag::BlockFlow slabs[2] = {granrt::diag::block_of(u, w, 0, 17), granrt::diag::block_of(u, w, 17, 16)};
+    const granrt::diag::StreamfunctionSums sums[2] = {granrt::diag::streamfunction_sums(slabs[0]),
+                                                      granrt::diag::streamfunction_sums(slabs[1])};
+    const double max_abs_psi = std::max(sums[0].max_abs_psi, sums[1].max_abs_psi);
+    for (int r = 0; r < 2; ++r) {
+      const granrt::diag::RollBlock b = granrt::diag::label_roll_regions(slabs[r], sums[r], max_abs_psi);
+      records += static_cast<double>(granrt::diag::pack_roll_block(b).size());
+      regions += static_cast<double>(b.regions.size());
+    }
+    ++snapshots;
+  }
+  ASSERT_EQ(snapshots, outputs);
+  EXPECT_GT(regions, 0);
+  EXPECT_EQ(records, outputs * ranks * (granrt::diag::kRollBlockHeaderValues + 2 * nz) +
+                         granrt::diag::kRollRegionValues * regions);
+  EXPECT_EQ(gathered[0], outputs * 2 * nx + records + (1 + advances) * N);
+  std::cout << "rank 0 received " << gathered[0] << " values: " << records << " of roll records (" << regions
+            << " region parts over " << outputs << " outputs; the flow was " << outputs * 2 * N << "), "
+            << outputs * 2 * nx << " of profiles, "
+            << (1 + advances) * N << " of the last good state\n";
 }
 
 // Every diagnostic of the time series is the serial run's: each is a reduction (sums over the cells
@@ -405,9 +442,20 @@ TEST_F(ContinuumMpi, DiagnosticsAreTheSerialOnes) {
     }
     EXPECT_LE(d, 1e-9 * std::max(scale, 1e-300)) << name;
   }
+  // The rolls, labelled per rank and joined on rank 0, are the serial run's: the comparison is of rolls
+  // that exist.
+  double rolls_seen = 0;
+  for (size_t r = 0; r < a.rows(); ++r) rolls_seen = std::max(rolls_seen, column(a, r, "roll_count"));
+  EXPECT_GE(rolls_seen, 2);
   // The summary's convection entries come from the same rows and the space-time diagram.
   const auto sa = summary(base / "one"), sb = summary(base / "two");
   EXPECT_EQ(sa.at("rolls.final_count").num, sb.at("rolls.final_count").num);
+  EXPECT_GE(sa.at("rolls.final_count").num, 2);
+  EXPECT_EQ(sa.at("rolls.final_alternating").b, sb.at("rolls.final_alternating").b);
+  for (const char* k : {"rolls.final_strength_max_m2_s", "rolls.final_streamfunction_residual"}) {
+    EXPECT_GT(sa.at(k).num, 0) << k;
+    EXPECT_NEAR(sb.at(k).num, sa.at(k).num, 1e-9 * sa.at(k).num) << k;
+  }
   EXPECT_EQ(sa.at("bands.final_count").num, sb.at("bands.final_count").num);
 }
 

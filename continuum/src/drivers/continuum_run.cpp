@@ -548,7 +548,7 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
     write_state_checkpoint(integ->stats().last_dt);
     // What each rank held: its transport's cells (its slab's, or the whole grid when replicated),
     // its initial state's, and the values it received in gathers of the slabs (the output rank's:
-    // the rolls' flow and the per-column pieces at outputs, the last good state at each advance).
+    // the per-column pieces and the ranks' roll records at outputs, the last good state at each advance).
     std::vector<long> held(static_cast<size_t>(launch.world_size)), initial(held.size()), gathered(held.size());
     if (distributed) {
       long mine[3] = {integ->local_length(), static_cast<long>(start.c.v.size()),

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
 
+#include "granrt/continuum/drivers/slab_rolls.hpp"
 #include "granrt/continuum/stokes/dynamic_topography.hpp"
 #include "granrt/diagnostics/profiles.hpp"
 #include "granrt/diagnostics/segregation.hpp"
@@ -71,9 +73,7 @@ OutputDiagnostics output_diagnostics(const OwnColumnsState& own, const diag::Gri
   CellSums m = cell_sums(own, g.nx);
   FluxRowSums flux = own.flux;
   std::vector<double> c_bar = diag::depth_average(own.c, &own.phi), sigma = own.top_normal_stress;
-  // The rolls' flow: the whole field, on the output rank only (see the header).
-  diag::Field u_whole, w_whole;
-  const diag::Field *u = &own.u, *w = &own.w;
+  diag::RollReport rolls;
   if (slab) {
     reduce_to_output_rank(m, flux, *slab);
     std::vector<double> whole;
@@ -81,12 +81,10 @@ OutputDiagnostics output_diagnostics(const OwnColumnsState& own, const diag::Gri
     c_bar.swap(whole);
     slab->gather_to_output_rank(sigma.data(), 1, whole);
     sigma.swap(whole);
-    slab->gather_to_output_rank(own.u.v.data(), g.nz, u_whole.v);
-    slab->gather_to_output_rank(own.w.v.data(), g.nz, w_whole.v);
+    rolls = slab_rolls(own.u, own.w, *slab);
     if (!slab->is_output_rank()) return {};
-    u_whole.grid = w_whole.grid = g;
-    u = &u_whole;
-    w = &w_whole;
+  } else {
+    rolls = diag::find_rolls(own.u, own.w);
   }
   OutputDiagnostics d;
   d.si = m.moments.index(g.H);
@@ -99,7 +97,7 @@ OutputDiagnostics output_diagnostics(const OwnColumnsState& own, const diag::Gri
   d.c_min = m.c_min;
   d.c_max = m.c_max;
   d.large_volume = m.large_volume;
-  d.rolls = diag::find_rolls(*u, *w);
+  d.rolls = std::move(rolls);
   // Surface deflection: from the lid's normal stress; its correlation with c_bar and the band dip
   // (diagnostics/free_surface.hpp, the same measure as the DEM's free surface) tell whether the
   // surface dips over large-particle bands (negative).

@@ -142,6 +142,23 @@ void ColumnSlab::gather_to(const double* owned, int rows, std::vector<double>& w
             packed[static_cast<size_t>(displs[r]) + c + static_cast<size_t>(per_rank_[r]) * k];
 }
 
+void ColumnSlab::gather_records_to_output_rank(const std::vector<double>& mine, std::vector<double>& all) const {
+  const bool root = rank_ == kOutputRank;
+  const int n = static_cast<int>(mine.size());
+  std::vector<int> counts(root ? size_ : 0), displs(counts.size());
+  check_mpi(MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, kOutputRank, comm_), "MPI_Gather(record sizes)");
+  size_t total = 0;
+  for (size_t r = 0; r < counts.size(); ++r) {
+    displs[r] = static_cast<int>(total);
+    total += static_cast<size_t>(counts[r]);
+  }
+  all.assign(total, 0.0);
+  check_mpi(MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, kOutputRank,
+                        comm_),
+            "MPI_Gatherv(records)");
+  gathered_ += static_cast<long long>(total);
+}
+
 void ColumnSlab::scatter_from_whole(const std::vector<double>& whole, int rows, double* owned) const {
   for (int k = 0; k < rows; ++k)
     for (int c = 0; c < columns_; ++c)

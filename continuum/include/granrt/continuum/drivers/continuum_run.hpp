@@ -20,7 +20,7 @@
 // flow, and solves the Stokes problem split in the same slabs (PETSc DMStag, MUMPS or fieldsplit +
 // BoomerAMG), getting back its own face velocities. Each rank builds its own columns of the initial
 // state. At outputs each diagnostic is reduced from the ranks' own columns to rank 0 (sums over the
-// cells, per-column profiles; the whole flow only for the rolls: drivers/output_diagnostics.hpp),
+// cells, per-column profiles, the rolls' regions labelled per rank: drivers/output_diagnostics.hpp),
 // which writes the time series and summary; the field snapshots and checkpoints are written
 // collectively (parallel HDF5, each rank its own columns of the same datasets, h5_file.hpp), the
 // checkpoint of a failure common to all ranks too; checkpoint and interrupt decisions are taken by

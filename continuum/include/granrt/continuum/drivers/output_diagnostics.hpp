@@ -9,9 +9,11 @@
 //   per column, gathered to the output rank (nx values each): the depth average c_bar(x), and from it
 //     the lateral rms, the bands and the space-time row; the lid's normal stress, and from it the
 //     surface height h(x) and the surface over the bands
-//   the whole 2D field, gathered to the output rank: the rolls alone (u, w at the cell centres). The
-//     streamfunction is a column integral, but a roll is a region of one sign of psi connected across
-//     columns (a flood fill of the whole psi, diagnostics/rolls.hpp): it needs the field in one place.
+//   per region of one sign of psi, gathered to the output rank: the rolls (drivers/slab_rolls.hpp).
+//     Each rank labels the regions of its own columns (with one halo column of u, w each side and
+//     max|psi| over the ranks) and sends their summaries and the labels of its two edge columns
+//     (O(nz + regions) values); the output rank joins the regions across the slab boundaries.
+// No diagnostic gathers a whole 2D field.
 // In one process (no slab) the same code runs on the whole grid, with the serial order of every sum.
 #include <vector>
 

@@ -74,8 +74,11 @@ class ColumnSlab {
   /// other ranks get an empty `whole`. Collective; for the output rank's diagnostics.
   void gather_to_output_rank(const double* owned, int rows, std::vector<double>& whole) const;
   static constexpr int kOutputRank = 0;
-  /// The values this rank has received in gathers so far (zero on a rank that never gathers): how
-  /// much of the whole field it was handed, for the run's summary and its tests.
+  /// Each rank's record (any length) on the output rank, concatenated in rank order; the other ranks
+  /// get an empty `all`. Collective; for the small per-rank summaries of the output diagnostics.
+  void gather_records_to_output_rank(const std::vector<double>& mine, std::vector<double>& all) const;
+  /// The values this rank has received in gathers so far, records included (zero on a rank that
+  /// never gathers): how much of the whole field it was handed, for the run's summary and its tests.
   long long gathered_values() const { return gathered_; }
   bool is_output_rank() const { return rank_ == kOutputRank; }
   /// This rank's owned values out of the whole field (index i + nx k).
