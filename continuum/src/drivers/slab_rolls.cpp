@@ -1,6 +1,7 @@
 // The rolls of a distributed flow from each rank's own columns (drivers/slab_rolls.hpp).
 #include "granrt/continuum/drivers/slab_rolls.hpp"
 
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -12,8 +13,9 @@ diag::RollReport slab_rolls(const diag::Field& u, const diag::Field& w, const Co
                             const diag::RollOptions& opt) {
   const diag::Grid& g = slab.grid();
   const int n = slab.columns(), ghost = slab.ghost(), nxe = slab.extended_grid().nx;
-  // The transport's ghost exchange brings `ghost` >= 1 columns each side; the rolls' stencils reach
-  // the nearest one.
+  // The transport's ghost exchange brings `ghost` columns each side; the rolls' stencils reach the
+  // nearest one.
+  if (ghost < 1) throw std::logic_error("slab_rolls: the slab exchanges no ghost columns");
   std::vector<double> u_ext, w_ext;
   slab.extend(u.v.data(), g.nz, u_ext);
   slab.extend(w.v.data(), g.nz, w_ext);
