@@ -12,21 +12,23 @@
 # the Stokes solve alone distributed: the design before the distributed transport, for an A/B comparison.
 # BASELINE=<granrt binary>: a paired before/after comparison instead: the baseline (e.g. a build of
 # the commit before a change) and this build, both on RANKS ranks, interleaved.
+# CALIBRATION=<name>: continuum.calibration for every run (default: the case's, columns_si).
 # Last line: serial_wall_s=<median> parallel_wall_s=<median> speedup=<ratio>
 #   (BASELINE: baseline_wall_s=<median> wall_s=<median> ratio=<this build / baseline>)
 set -euo pipefail
 build="${1:-build}"
 NX="${NX:-512}" NZ="${NZ:-128}" T="${T:-1}" RANKS="${RANKS:-2}" REPEAT="${REPEAT:-3}" WEAK="${WEAK:-0}"
-MPI_TRANSPORT="${MPI_TRANSPORT:-distributed}" BASELINE="${BASELINE:-}"
+MPI_TRANSPORT="${MPI_TRANSPORT:-distributed}" BASELINE="${BASELINE:-}" CALIBRATION="${CALIBRATION:-}"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMP_WAIT_POLICY=PASSIVE GRANRT_PLOT_SCRIPT=/nonexistent
 [ -x "$build/app/granrt" ] || { echo "bench/continuum_mpi.sh: no $build/app/granrt (make build)" >&2; exit 2; }
 command -v mpirun > /dev/null || { echo "bench/continuum_mpi.sh: mpirun not found (Debian package openmpi-bin)" >&2; exit 2; }
 out="$(mktemp -d /tmp/granrt_bench_mpi.XXXXXX)"
 trap 'rm -rf "$out"' EXIT
 echo "machine: $(nproc) cores; $(uptime)"
-echo "case: cases/self_induced_H20_R1.5.toml, ${NX} x ${NZ}, t_end ${T} s, iterative Stokes solve, transport $MPI_TRANSPORT on $RANKS ranks"
+echo "case: cases/self_induced_H20_R1.5.toml${CALIBRATION:+ (calibration $CALIBRATION)}, ${NX} x ${NZ}, t_end ${T} s, iterative Stokes solve, transport $MPI_TRANSPORT on $RANKS ranks"
 args=(continuum cases/self_induced_H20_R1.5.toml --set "continuum.nx=$NX" --set "continuum.nz=$NZ" --set "run.t_end=$T"
       --set "run.output_interval=$T" --set continuum.stokes_solver=iterative --quiet --force)
+[ -n "$CALIBRATION" ] && args+=(--set "continuum.calibration=$CALIBRATION")
 printf "%-6s %8s %10s %8s %10s %8s\n" rep run wall_s solves solve_s its
 variants=(p1 "p$RANKS")
 [ -n "$BASELINE" ] && variants=(baseline build)
