@@ -9,8 +9,11 @@
 //         a continuum run started from another run's state is compared through that run.
 //         Other differences are refused, naming the keys, unless --allow-different.
 // Step 3. The output directory (--out; non-empty only with --force).
-// Step 4. An unfinished run (last output before run.t_end) is compared up to its last output and
-//         marked incomplete in every table.
+// Step 4. An unfinished run (last output before run.t_end) is marked incomplete in every table,
+//         and every run is compared over the common time span, up to the earliest last output
+//         of the unfinished runs: the "final" values, the SI peak, the bands and the matched
+//         end time then mean the same times in every run (a DEM reference run still going beside
+//         its continuum prediction).
 // Step 5. Tables: compare.csv (one row per run), compare.md and compare.json (one row per
 //         quantity; for every run after the first its value, the absolute and the relative
 //         difference to the first run, the reference).
@@ -25,17 +28,21 @@
 //         (free_surface.hpp: band dip and correlation with c_bar) and the convective flux of large
 //         grains (convective_flux.hpp): rows in the quantity table, the full
 //         reports under "convection" in compare.json, and rolls.csv along each run.
+//         Bands (band_history.hpp): the large-rich bands at the end and their merges along each
+//         run (counted in window means for DEM and LAMMPS), in the table and a section of compare.md.
 // Step 6. Figures (scripts/plot_compare.py): SI(t) and A(t) overlaid, space-time diagrams side
 //         by side on one colour scale, c(x, z) with transverse velocity at matched times (onset,
 //         SI peak, end), horizontally averaged c(z) and rho*(z), windowed roll strength against
 //         its noise along each run (rolls.csv); --time strain puts the
 //         accumulated base strain on the time axes.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
@@ -76,6 +83,8 @@ const std::vector<Quantity> kQuantities = {
     {"si.final", "final SI"},
     {"max_transverse_speed_over_mean_downslope", "max transverse / mean downslope speed"},
     {"mean_downslope_speed_m_s", "mean downslope speed (m/s)"},
+    {"bands.final_count", "large-rich bands at the end, tracked from the onset (band_history.hpp)"},
+    {"bands.merge_count", "band merges"},
 };
 
 std::string major_minor(const std::string& v) {
@@ -320,6 +329,19 @@ int compare(const cli::Args& a) {
       std::cerr << "granrt compare: " << r.dir << " is unfinished (last output t = " << tl << " s of run.t_end = " << t_end
                 << " s): compared up to its last output and marked incomplete\n";
   }
+  std::optional<double> t_common;  // the common time span, when a run is unfinished
+  for (size_t j = 0; j < runs.size(); ++j)
+    if (!complete[j]) t_common = t_common ? std::min(*t_common, t_last[j]) : t_last[j];
+  std::vector<double> t_compared = t_last;
+  if (t_common) {
+    for (size_t j = 0; j < runs.size(); ++j) {
+      if (t_last[j] <= *t_common + 1e-9 * std::max(1.0, *t_common)) continue;
+      runs[j] = up_to(runs[j], *t_common);
+      t_compared[j] = *t_common;
+      std::cerr << "granrt compare: " << runs[j].dir << " is compared up to t = " << *t_common
+                << " s, the common time span with the unfinished run(s)\n";
+    }
+  }
   // 5. Tables.
   std::vector<Json> summaries;
   for (const auto& r : runs) summaries.push_back(summarize(r));
@@ -354,6 +376,7 @@ int compare(const cli::Args& a) {
     s["run_dir"] = runs[j].dir;
     s["complete"] = static_cast<bool>(complete[j]);
     s["t_last_s"] = t_last[j];
+    s["compared_up_to_s"] = t_compared[j];
     s["granrt_version_of_run"] = versions[j];
     list.push_back(s);
   }
@@ -363,7 +386,11 @@ int compare(const cli::Args& a) {
   // Differences to the reference (the first run).
   std::ostringstream md;
   md << "# granrt compare\n\nReference (Δ against it): `" << runs[0].dir << "`"
-     << (complete[0] ? "" : " (incomplete)") << ".\n\n| quantity |";
+     << (complete[0] ? "" : " (incomplete)") << ".\n\n";
+  if (t_common)
+    md << "An unfinished run: every run is compared over the common time span 0–" << fmt_number(*t_common)
+       << " s (the final values are those of its end).\n\n";
+  md << "| quantity |";
   for (size_t j = 0; j < runs.size(); ++j)
     md << " " << fs::path(runs[j].dir).filename().string() << " (" << runs[j].solver << (complete[j] ? "" : ", incomplete")
        << ") |" << (j ? " Δ | Δ rel |" : "");
@@ -395,10 +422,33 @@ int compare(const cli::Args& a) {
   // Rolls and bands at the matched times: window-averaged, counted above their noise.
   diag::NoiseWindow window;
   window.width_s = a.window_s;
-  const auto times = matched_times(summaries[0], t_last[0]);
+  const auto times = matched_times(summaries[0], t_compared[0]);
   std::vector<RunConvection> conv;
   for (const auto& r : runs) conv.push_back(run_convection(r, times, window));
   add_convection_rows(md, diffs, runs, conv, window);
+  // The band history of each run (summary "bands", band_history.hpp): its merge events.
+  md << "\n## Band merges (large-rich bands tracked from the onset)\n\n| run | counted from | bands at the end | "
+        "merges: time (s), bands before → after, SI before → after |\n|---|---|---:|---|\n";
+  for (size_t j = 0; j < runs.size(); ++j) {
+    const Json& s = summaries[j];
+    md << "| " << fs::path(runs[j].dir).filename().string() << (complete[j] ? "" : " (incomplete)") << " | ";
+    if (!s.contains("bands")) {
+      md << "— (no space-time diagram) | | |\n";
+      continue;
+    }
+    const Json& b = s["bands"];
+    md << (b["counted_from"] == "windows" ? "windows of " + fmt_number(b["window_width_s"].get<double>()) + " s" : "rows")
+       << " | " << b["final_count"].get<int>() << " | ";
+    if (b["merges"].empty()) md << "none";
+    bool first = true;
+    for (const auto& e : b["merges"]) {
+      auto num = [&](const char* k) { return e[k].is_null() ? std::string("—") : fmt_number(e[k].get<double>()); };
+      md << (first ? "" : "; ") << fmt_number(e["time_s"].get<double>()) << ": " << e["count_before"].get<int>() << " → "
+         << e["count_after"].get<int>() << ", SI " << num("si_before") << " → " << num("si_after");
+      first = false;
+    }
+    md << " |\n";
+  }
   all["differences"] = diffs;
   all["time_axis"] = a.time_axis;
   {

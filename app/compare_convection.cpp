@@ -1,6 +1,7 @@
 // Windowed rolls and bands of the compared runs (see compare_convection.hpp).
 #include "compare_convection.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "granrt/diagnostics/segregation.hpp"
@@ -20,12 +21,20 @@ RunConvection run_convection(const RunRecord& run, const std::vector<MatchedTime
   RunConvection c;
   // One read of the snapshots when they hold c, phi, u and w (every DEM, LAMMPS and continuum
   // snapshot); otherwise the flow and the composition from the snapshots that have them.
-  std::vector<FieldSnapshot> snaps = read_field_snapshots(run.dir, {"c", "phi", "u", "w"}, {"surface_height"});
+  // Only the snapshots within the compared time span (cmd_compare.cpp, step 4: the run may have
+  // been cut to the common span of an unfinished run).
+  const double t_max = run.series.rows() ? run.series.column("t").back() : 0.0;
+  auto within = [&](std::vector<FieldSnapshot> v) {
+    const double tol = 1e-9 * std::max(1.0, std::abs(t_max));
+    v.erase(std::remove_if(v.begin(), v.end(), [&](const FieldSnapshot& f) { return f.t_s > t_max + tol; }), v.end());
+    return v;
+  };
+  std::vector<FieldSnapshot> snaps = within(read_field_snapshots(run.dir, {"c", "phi", "u", "w"}, {"surface_height"}));
   const bool complete = !snaps.empty();
   std::vector<FieldSnapshot> flow_only;
   if (!complete) {
-    flow_only = read_field_snapshots(run.dir, {"u", "w"});
-    snaps = read_field_snapshots(run.dir, {"c", "phi"}, {"surface_height"});
+    flow_only = within(read_field_snapshots(run.dir, {"u", "w"}));
+    snaps = within(read_field_snapshots(run.dir, {"c", "phi"}, {"surface_height"}));
   }
   const std::vector<FieldSnapshot>& flow_snaps = complete ? snaps : flow_only;
   c.has_flow = !flow_snaps.empty();

@@ -1,6 +1,8 @@
 // Reading a run directory back (analyze, compare, calibration).
 #include "granrt/run_record.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "granrt/atomic_file.hpp"
@@ -59,6 +61,21 @@ RunRecord load_run(const std::string& dir) {
   }
   if (r.series.has("wall_s") && r.series.rows() > 0) r.wall_time_s = r.series.column("wall_s").back();
   return r;
+}
+
+RunRecord up_to(const RunRecord& r, double t_max_s) {
+  RunRecord out = r;
+  const double tol = 1e-9 * std::max(1.0, std::abs(t_max_s));
+  const auto& cols = r.series.columns();
+  const size_t it = static_cast<size_t>(std::find(cols.begin(), cols.end(), "t") - cols.begin());
+  if (it == cols.size()) return out;  // load_run guarantees a t column
+  out.series = TimeSeries(cols);
+  for (size_t j = 0; j < r.series.rows(); ++j)
+    if (r.series.row(j)[it] <= t_max_s + tol) out.series.add_row(r.series.row(j));
+  out.spacetime = diag::SpaceTime(r.spacetime.W());
+  for (size_t j = 0; j < r.spacetime.rows().size(); ++j)
+    if (r.spacetime.times()[j] <= t_max_s + tol) out.spacetime.add(r.spacetime.times()[j], r.spacetime.rows()[j]);
+  return out;
 }
 
 Json summarize(const RunRecord& r) {

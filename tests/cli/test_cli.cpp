@@ -353,6 +353,13 @@ TEST_F(Cli, AnalyzeRewritesSummary) {
   EXPECT_NEAR(s.at("mean_downslope_speed_m_s").num, SyntheticRun::kVFinal, 1e-9);
   EXPECT_NEAR(s.at("max_transverse_speed_over_mean_downslope").num, SyntheticRun::kRatioFinal, 1e-9);
   EXPECT_NEAR(s.at("wall_time_s").num, SyntheticRun::kWall, 1e-12);
+  // The bands from the onset (t = 22/3 s: four bands, the mode-4 rows) to the end (two bands, the
+  // mode-2 rows from t = 8 s): the two bands between the surviving ones die, none merge.
+  EXPECT_EQ(s.at("bands.counted_from").str, "rows");
+  EXPECT_EQ(s.at("bands.final_count").num, 2);
+  EXPECT_EQ(s.at("bands.merge_count").num, 0);
+  EXPECT_EQ(s.at("bands.deaths").num, 2);
+  EXPECT_EQ(s.at("bands.births").num, 0);
   EXPECT_EQ(slurp(d + "/timeseries.csv"), csv_before);
   EXPECT_TRUE(testsupport::temp_files(d).empty());
   EXPECT_TRUE(contains(r.err, "figures skipped")) << r.err;  // GRANRT_PLOT_SCRIPT points nowhere
@@ -591,6 +598,33 @@ TEST_F(Cli, CompareMarksAnUnfinishedRun) {
   EXPECT_NEAR(j.at("runs").arr[1].at("t_last_s").num, 10.0, 1e-12);
   EXPECT_TRUE(contains(slurp(tmp / "cmp/compare.md"), "incomplete"));
   EXPECT_TRUE(contains(slurp(tmp / "cmp/compare.csv"), "runB,continuum,same,false,10,"));
+}
+
+// Run B stops at 5 s of its 10 s: run A is compared over 0-5 s too, so that its "final" values
+// and its onset mean the same times as B's (A's onset, at 22/3 s, is past the common span).
+TEST_F(Cli, CompareTakesEveryRunOverTheCommonSpanOfAnUnfinishedRun) {
+  testsupport::write_synthetic_run(tmp / "runA", "same");
+  testsupport::write_synthetic_run(tmp / "runB", "same", {"run.t_end=10"}, 0.5);  // outputs end at 5 s
+  const Result r = granrt({"compare", "runA", "runB", "--out", "cmp"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "runB is unfinished")) << r.err;
+  EXPECT_TRUE(contains(r.err, "runA is compared up to t = 5 s")) << r.err;
+  const MiniJson j = MiniJson::parse(slurp(tmp / "cmp/compare.json"));
+  const MiniJson& a = j.at("runs").arr[0];
+  EXPECT_TRUE(a.at("complete").b);
+  EXPECT_NEAR(a.at("t_last_s").num, 10.0, 1e-12);
+  EXPECT_NEAR(a.at("compared_up_to_s").num, 5.0, 1e-12);
+  EXPECT_NEAR(a.at("t_end_s").num, 5.0, 1e-12);
+  EXPECT_TRUE(a.at("onset_time_s").is_null());
+  EXPECT_NEAR(a.at("si.max").num, SyntheticRun::kSiMax, 1e-9);  // SI(t) peaks at 5 s
+  // B's clock runs twice as fast: its onset at 11/3 s is inside the span.
+  EXPECT_NEAR(j.at("runs").arr[1].at("onset_time_s").num, 0.5 * SyntheticRun::kOnset, 1e-8);
+  EXPECT_TRUE(contains(slurp(tmp / "cmp/compare.md"), "common time span 0–5 s"));
+  // Both complete: no span is imposed (CompareReportsKnownDifferencesExactly compares 10 s with 15 s).
+  testsupport::write_synthetic_run(tmp / "runC", "same", {}, 1.5);
+  const Result full = granrt({"compare", "runA", "runC", "--out", "cmp2"});
+  ASSERT_EQ(full.status, 0) << full.err;
+  EXPECT_FALSE(contains(full.err, "compared up to")) << full.err;
 }
 
 TEST_F(Cli, CompareRefusesADamagedRunDirectory) {

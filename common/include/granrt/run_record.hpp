@@ -24,6 +24,10 @@ struct RunRecord {
 /// naming the missing or damaged file.
 RunRecord load_run(const std::string& dir);
 
+/// The run up to t_max_s: its time series and space-time rows at t <= t_max_s (compare: every
+/// run over the common time span).
+RunRecord up_to(const RunRecord& r, double t_max_s);
+
 /// summary.json of a stored run, recomputed with the shared diagnostics (analyze, compare).
 Json summarize(const RunRecord& r);
 

@@ -151,7 +151,10 @@ double band_wavelength(const std::vector<Band>& large_rich, double W) {
 }
 
 void BandTracker::add(double t, const std::vector<double>& c_bar, std::optional<double> si) {
-  std::vector<Band> now = large_rich_bands(c_bar, W_, opt_);
+  add_bands(t, large_rich_bands(c_bar, W_, opt_), si);
+}
+
+void BandTracker::add_bands(double t, std::vector<Band> now, std::optional<double> si) {
   std::vector<int> ids(now.size(), -1);
   if (t_.empty()) {
     for (auto& id : ids) id = next_id_++;

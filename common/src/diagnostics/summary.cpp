@@ -7,6 +7,7 @@
 #include "granrt/case.hpp"
 #include "granrt/diagnostics/onset.hpp"
 #include "granrt/diagnostics/segregation.hpp"
+#include "granrt/diagnostics/band_history.hpp"
 #include "granrt/diagnostics/spacetime.hpp"
 #include "granrt/diagnostics/spectrum.hpp"
 #include "granrt/version.hpp"
@@ -76,6 +77,14 @@ Json build_summary(const SummaryInputs& in) {
   }
   j["wavelength_over_H"] = wl_onset;
   j["final_wavelength_over_H"] = wl_final;
+  // The large-rich bands tracked from the onset, with their merges (band_history.hpp): particle
+  // runs through window means, whose noise a band must clear.
+  if (in.spacetime && !in.spacetime->rows().empty()) {
+    BandHistoryOptions bo;
+    bo.onset_threshold = threshold;
+    bo.windowed = in.solver == "dem" || in.solver == "lammps";
+    j["bands"] = band_history_json(band_history(*in.spacetime, t, si, bo), bo);
+  }
 
   Json v_mean = nullptr, ratio = nullptr;
   if (ts.has("mean_downslope_speed")) {

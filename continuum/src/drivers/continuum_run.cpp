@@ -27,7 +27,7 @@
 #include "granrt/continuum/stokes/petsc_session.hpp"
 #include "granrt/continuum/transport/transport_coefficients.hpp"
 #include "granrt/continuum/stokes/transverse_flow.hpp"
-#include "granrt/diagnostics/bands.hpp"
+#include "granrt/diagnostics/band_history.hpp"
 #include "granrt/diagnostics/rolls.hpp"
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/diagnostics/summary.hpp"
@@ -61,57 +61,13 @@ void add_named_row(TimeSeries& series, const std::vector<std::pair<std::string, 
   series.add_row(row);
 }
 
-// Large-rich bands of c_bar, counted from the first time the lateral rms A reaches the onset
-// threshold on (before the onset the bands are those of the initial noise; a later dip of A
-// below the threshold does not erase them).
-std::vector<diag::Band> counted_bands(const std::vector<double>& c_bar, double W, double threshold, bool& onset_seen) {
-  onset_seen = onset_seen || diag::lateral_rms(c_bar) >= threshold;
-  if (!onset_seen) return {};
-  return diag::large_rich_bands(c_bar, W);
-}
-
-// Summary entries of the convective state: the rolls of the last recorded flow and the bands
-// over the space-time diagram (replayed from its rows, so a restarted run reports the whole
-// history): merge events of the large-rich bands, with SI from the time series.
-void add_convection_summary(Json& s, const std::optional<diag::RollReport>& rolls, const diag::SpaceTime& st,
-                            const TimeSeries& series, double threshold) {
+// Summary entries of the rolls of the last recorded flow (the bands and their merges over the
+// whole space-time diagram are in every solver's summary: diagnostics/band_history.hpp).
+void add_roll_summary(Json& s, const std::optional<diag::RollReport>& rolls) {
   s["rolls"]["final_count"] = rolls ? Json(rolls->count()) : Json(nullptr);
   s["rolls"]["final_alternating"] = rolls ? Json(rolls->alternating) : Json(nullptr);
   s["rolls"]["final_strength_max_m2_s"] = rolls ? Json(rolls->max_strength_m2_s) : Json(nullptr);
   s["rolls"]["final_streamfunction_residual"] = rolls ? Json(rolls->residual) : Json(nullptr);
-  const auto t = series.column("t"), si = series.column("si");
-  auto si_at = [&](double tt) -> std::optional<double> {
-    for (size_t j = 0; j < t.size(); ++j)
-      if (std::abs(t[j] - tt) <= 1e-9 * std::max(1.0, std::abs(tt))) return si[j];
-    return std::nullopt;
-  };
-  diag::BandTracker tracker(st.W());
-  bool onset_seen = false;
-  std::vector<diag::Band> final_bands;
-  for (size_t r = 0; r < st.rows().size(); ++r) {
-    final_bands = counted_bands(st.rows()[r], st.W(), threshold, onset_seen);
-    if (onset_seen) tracker.add(st.times()[r], st.rows()[r], si_at(st.times()[r]));
-  }
-  s["bands"]["final_count"] = final_bands.size();
-  s["bands"]["final_wavelength_m"] = final_bands.empty() ? Json(nullptr) : Json(diag::band_wavelength(final_bands, st.W()));
-  s["bands"]["merge_count"] = tracker.merges().size();
-  s["bands"]["births"] = tracker.births();
-  s["bands"]["deaths"] = tracker.deaths();
-  Json times = Json::array(), events = Json::array();
-  for (const auto& e : tracker.merges()) {
-    times.push_back(e.time_s);
-    Json ev = Json::object();
-    ev["time_s"] = e.time_s;
-    ev["previous_time_s"] = e.previous_time_s;
-    ev["merged"] = e.merged_ids.size();
-    ev["count_before"] = e.count_before;
-    ev["count_after"] = e.count_after;
-    ev["si_before"] = e.si_before;
-    ev["si_after"] = e.si_after;
-    events.push_back(ev);
-  }
-  s["bands"]["merge_times_s"] = times;
-  s["bands"]["merges"] = events;
 }
 
 // Memory guard: the direct Stokes solve of N = 3 nx nz unknowns needs O(N^1.5) fill;
@@ -405,7 +361,7 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
       ++flux_n;
     }
     last_rolls = d.rolls;
-    const auto bands = counted_bands(d.c_bar, g.W, onset_threshold, bands_onset_seen);
+    const auto bands = diag::counted_bands(d.c_bar, g.W, onset_threshold, bands_onset_seen);
     if (d.surface.defined && in_final_window) {
       surf_corr_sum += d.surface.correlation;
       surf_amp_sum += d.surface.rms_m;
@@ -616,7 +572,7 @@ int run_continuum_on_ranks(const Case& c, const RunOptions& opt, CollectiveFailu
     s["flux_balance"]["diffusive_final_m2_s"] = flux_n ? Json(flux_sum[2] / flux_n) : Json(nullptr);
     s["flux_balance"]["convective_fraction_final"] =
         flux_n && flux_sum[1] != 0 ? Json(-flux_sum[0] / flux_sum[1]) : Json(nullptr);
-    add_convection_summary(s, last_rolls, spacetime, series, onset_threshold);
+    add_roll_summary(s, last_rolls);
     out.finish(s);
     dir.log("transport: " + std::to_string(steps_done - steps_before) + " steps, " +
             std::to_string(earlier.linear_iters + integ->stats().linear_iters) + " GMRES iterations and " +

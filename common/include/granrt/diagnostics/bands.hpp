@@ -75,6 +75,9 @@ class BandTracker {
   explicit BandTracker(double W, BandOptions opt = {}) : W_(W), opt_(opt) {}
   /// Add the state at time t (times must increase); si: segregation index at t, if known.
   void add(double t, const std::vector<double>& c_bar, std::optional<double> si = std::nullopt);
+  /// The same with the large-rich bands at t already found (e.g. above the noise of a window
+  /// mean, windowed_bands.hpp); ordered by centre.
+  void add_bands(double t, std::vector<Band> large_rich, std::optional<double> si = std::nullopt);
 
   const std::vector<double>& times() const { return t_; }
   const std::vector<int>& counts() const { return counts_; }            ///< large-rich bands per time

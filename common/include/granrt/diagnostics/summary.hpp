@@ -24,7 +24,9 @@ struct SummaryInputs {
 
 /// Build summary.json: solver, case, granrt_version, t_end_s, si.{initial,max,t_max_s,final},
 /// unstable, onset_time_s, wavelength_over_H, final_wavelength_over_H,
-/// max_transverse_speed_over_mean_downslope, mean_downslope_speed_m_s, wall_time_s.
+/// max_transverse_speed_over_mean_downslope, mean_downslope_speed_m_s, wall_time_s, and with a
+/// space-time diagram bands.* (band_history.hpp: raw rows for the continuum, window means for
+/// DEM and LAMMPS).
 /// "Final" values average the last diagnostics.final_window of the run.
 Json build_summary(const SummaryInputs& in);
 
