@@ -117,6 +117,7 @@ TEST(BandHistory, WindowMeansOfNoisyRowsFindTheMergeOfTheNoiselessRows) {
   const MergeEvent& e = h.tracker.merges()[0];
   EXPECT_EQ(e.count_before, 3);
   EXPECT_EQ(e.count_after, 2);
+  std::cerr << "[band history] window means merge at " << e.time_s << " s, noiseless rows at " << t_merge << " s\n";
   // Resolved to the window: the window means straddle the true merge within one window width.
   EXPECT_LE(std::abs(e.time_s - t_merge), win.window.width_s) << "merge at " << e.time_s << " s, rows say " << t_merge;
   EXPECT_NEAR(e.time_s - e.previous_time_s, kDt, 1e-9);  // a window around every row
