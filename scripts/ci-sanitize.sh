@@ -29,11 +29,12 @@ start=$(date +%s)
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then
   cmake --preset asan -B "$BUILD" > "$BUILD.configure.log" 2>&1 || { cat "$BUILD.configure.log"; exit 1; }
 fi
-# Long physics runs that exercise no code the shorter tests of their area do not (the thick-pile
-# Bagnold chute: ~50 CPU-s in Release, 2-3x that under ASan; the LAMMPS seed ensembles: ~110 CPU-s,
-# the engine and the export that dem_test_lammps_crosscheck runs under ASan too) are left to the
-# Release ctest.
-SKIP="${SANITIZE_SKIP:-dem_test_chute_bagnold dem_test_lammps_ensemble}"
+# Long physics runs that exercise no code the shorter tests of their area do not (the chute
+# ensembles: thick pile ~100 CPU-s in Release, thin pile ~40 CPU-s in Release and 293 CPU-s under
+# ASan, through the preparation and flow that dem_test_determinism runs under ASan; the LAMMPS seed
+# ensembles: ~110 CPU-s, the engine and the export that dem_test_lammps_crosscheck runs under ASan
+# too) are left to the Release ctest.
+SKIP="${SANITIZE_SKIP:-dem_test_chute_bagnold dem_test_chute_flow dem_test_lammps_ensemble}"
 targets=(granrt)
 for area in $AREAS; do
   for src in tests/"$area"/test_*.cpp; do
@@ -76,9 +77,10 @@ export GRANRT_TEST_AS_LIMIT_GB=0
 # The executables run JOBS at a time (each is single-threaded); results are reported in order.
 run_one() {  # run_one TARGET LEAKS: its exit status goes to $LOGS/TARGET.rc
   local t=$1 leaks=$2
-  local rc=0
+  local rc=0 t0=$SECONDS
   ( export ASAN_OPTIONS="detect_leaks=$leaks:$asan_common"
     cd "$BUILD" && "$PWD/tests/$t" --gtest_brief=1 > "$LOGS/$t.out" 2>&1 ) || rc=$?
+  echo "$((SECONDS - t0))" > "$LOGS/$t.seconds"
   echo "$rc" > "$LOGS/$t.rc"
 }
 failed=()
@@ -95,7 +97,7 @@ done
 wait
 for t in "${targets[@]:1}"; do
   if [ "$(cat "$LOGS/$t.rc" 2>/dev/null)" = 0 ]; then
-    echo "[sanitize] $t: ok (detect_leaks=${leaks_of[$t]})"
+    echo "[sanitize] $t: ok (detect_leaks=${leaks_of[$t]}, $(cat "$LOGS/$t.seconds" 2>/dev/null || echo '?') s)"
   else
     echo "[sanitize] $t: FAILED (log $LOGS/$t.out)"
     tail -n 40 "$LOGS/$t.out" || true
