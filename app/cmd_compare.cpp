@@ -81,7 +81,7 @@ const std::vector<Quantity> kQuantities = {
     {"si.max", "SI peak"},
     {"si.t_max_s", "time of SI peak (s)"},
     {"si.final", "final SI"},
-    {"max_transverse_speed_over_mean_downslope", "max transverse / mean downslope speed"},
+    {"max_transverse_speed_over_mean_downslope", "max transverse / mean downslope speed (instantaneous; a DEM's is its grains' noise)"},
     {"mean_downslope_speed_m_s", "mean downslope speed (m/s)"},
     {"bands.final_count", "large-rich bands at the end, tracked from the onset (band_history.hpp)"},
     {"bands.merge_count", "band merges"},
@@ -190,6 +190,16 @@ void add_convection_rows(std::ostringstream& md, Json& diffs, const std::vector<
        }},
       {"alternating", "rolls alternate", true,
        [&](const ConvectionAt& c) { return rolls_known(c) ? std::optional<double>(c.rolls.rolls.alternating) : std::nullopt; }},
+      // The transverse flow's strength from the window mean: a DEM's instantaneous maximum
+      // (summary max_transverse_speed) is the grains' noise, not the rolls.
+      {"flow_rms_m_s", "transverse flow of the window mean, rms over cells (m/s)", false,
+       [&](const ConvectionAt& c) {
+         return c.rolls.snapshots > 0 ? std::optional<double>(c.rolls.flow_rms_m_s) : std::nullopt;
+       }},
+      {"flow_standard_error_m_s", "its noise: standard error of the mean flow, rms over cells (m/s)", false,
+       [&](const ConvectionAt& c) {
+         return rolls_known(c) ? std::optional<double>(c.rolls.flow_standard_error_m_s) : std::nullopt;
+       }},
       {"band_count", "large-rich bands of mean c_bar", false,
        [&](const ConvectionAt& c) {
          return c.bands.noise_known ? std::optional<double>(static_cast<double>(c.bands.large_rich.size())) : std::nullopt;

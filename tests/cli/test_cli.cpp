@@ -512,6 +512,19 @@ TEST_F(Cli, CompareReportsWindowedRollsOfKnownFlows) {
     EXPECT_GT(rb.at("candidates").num, 0);  // noise has regions, none above 5 noise levels
     EXPECT_LT(std::fabs(rb.at("strongest_candidate_m2_s").num), 5 * rb.at("strongest_candidate_noise_m2_s").num);
   }
+  // The window mean's transverse flow: of pure noise, the noise of the mean itself (its rms over
+  // cells is sqrt(2) sigma / sqrt(n), as is the standard error); of the rolls, far above it.
+  std::map<std::string, const MiniJson*> rows;
+  for (const auto& e : j.at("differences").arr) rows[e.at("quantity").str] = &e;
+  for (const char* when : {"onset", "si_peak", "end"}) {
+    const std::string k = std::string("convection.") + when + ".";
+    ASSERT_TRUE(rows.count(k + "flow_rms_m_s") && rows.count(k + "flow_standard_error_m_s")) << k;
+    const double rms_noise = rows[k + "flow_rms_m_s"]->at("value").num;
+    const double se_noise = rows[k + "flow_standard_error_m_s"]->at("value").num;
+    EXPECT_NEAR(rms_noise / se_noise, 1.0, 0.1) << when;
+    EXPECT_NEAR(se_noise, std::sqrt(2.0 / 21.0) * sigma, 0.2 * std::sqrt(2.0 / 21.0) * sigma) << when;
+    EXPECT_GT(rows[k + "flow_rms_m_s"]->at("reference_value").num, 3 * rows[k + "flow_standard_error_m_s"]->at("reference_value").num) << when;
+  }
   // Bands of the (noise-free) synthetic c_bar at the end: its two large-rich bands.
   EXPECT_EQ(conv[0].at("at").arr[2].at("bands").at("count").num, 2);
   // The quantity table: rows with the difference to the reference.
