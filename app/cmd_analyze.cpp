@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "granrt/atomic_file.hpp"
 #include "granrt/dem/lammps_import.hpp"
+#include "granrt/diagnostics/band_history.hpp"
 #include "granrt/diagnostics/summary.hpp"
 #include "granrt/run_output.hpp"
 #include "granrt/run_record.hpp"
@@ -23,6 +24,10 @@ int analyze(const cli::Args& a) {
   s["analyzed"] = true;
   check_finite(s);
   write_file_atomic(r.dir + "/summary.json", json_text(s));
+  if (!r.spacetime.rows().empty())
+    write_file_atomic(r.dir + "/bands.csv",
+                      diag::band_tracks_csv(diag::band_history(r.spacetime, r.series.column("t"), r.series.column("si"),
+                                                               diag::band_history_options(r.the_case, r.solver))));
   const bool figs = make_figures(r.dir);
   if (!a.run.quiet)
     std::cout << "granrt analyze: " << r.dir << "/summary.json rewritten" << (figs ? ", figures in " + r.dir + "/figures" : "")

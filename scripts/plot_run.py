@@ -6,8 +6,9 @@ usage: plot_run.py RUN_DIR
 Reads RUN_DIR/data.h5 (time series, space-time diagram, grid), fields/NNNNNN.h5
 snapshots and summary.json, and writes RUN_DIR/figures/:
   si.png           SI(t) and lateral rms A(t) with the onset threshold
-  spacetime.png    depth-averaged concentration c_bar(x, t)
-  c_onset.png, c_final.png   c(x, z) with transverse velocity arrows (u, w)
+  spacetime.png    depth-averaged concentration c_bar(x, t), with the band tracks of bands.csv
+                   (large-rich band centres from the onset; merges marked)
+  c_onset.png, c_final.png   c(x, z) with streamlines of the transverse flow (u, w)
   rho_profiles.png reduced density rho*(z) at several times (if stored)
   velocity.png     transverse speed statistics over time (if stored)
 Needs Debian's python3-matplotlib and python3-h5py.
@@ -69,7 +70,26 @@ def main(run):
         te = np.concatenate([[st_t[0]], 0.5 * (st_t[1:] + st_t[:-1]), [st_t[-1]]]) if len(st_t) > 1 else np.array([st_t[0], st_t[0] + 1])
         m = ax.pcolormesh(xe, te, st_c, cmap="viridis", vmin=0, vmax=1, shading="flat")
         fig.colorbar(m, ax=ax, label="depth-averaged concentration $\\bar c$ (-)")
-        ax.set_xlabel("x / H (-)")
+        # The band tracks (bands.csv, diagnostics/band_history.hpp): each band's centre in time,
+        # broken where it crosses the periodic seam; merges marked.
+        bands_csv = os.path.join(run, "bands.csv")
+        if os.path.exists(bands_csv):
+            b = np.genfromtxt(bands_csv, delimiter=",", names=True)
+            b = np.atleast_1d(b)
+            if b.size > 0:
+                for bid in np.unique(b["id"]):
+                    sel = b["id"] == bid
+                    x, t = b["centre_m"][sel] / H, b["t_s"][sel]
+                    jumps = np.where(np.abs(np.diff(x)) > 0.5 * W / H)[0] + 1
+                    for xs, tt in zip(np.split(x, jumps), np.split(t, jumps)):
+                        ax.plot(xs, tt, color="w", lw=0.8, alpha=0.8)
+                m_ = b["merged"] > 0
+                if m_.any():
+                    ax.plot(b["centre_m"][m_] / H, b["t_s"][m_], "rx", ms=7, mew=1.5,
+                            label=f"merge ({int(m_.sum())})")
+                    ax.legend(loc="upper right", fontsize=8)
+                ax.set_xlim(0, W / H)
+        ax.set_xlabel("x / H (-)      [white: large-rich band centres from the onset]")
         ax.set_ylabel("t (s)")
         ax.set_title(f"Space-time diagram — {title}")
         save(fig, os.path.join(figs, "spacetime.png"))
@@ -93,14 +113,16 @@ def main(run):
         cb = fig.colorbar(m, ax=ax, shrink=0.9, pad=0.02)
         cb.set_label("large fraction c (-)", fontsize=9)
         if u is not None and w is not None:
-            sx = max(1, c.shape[1] // 48)
-            sz = max(1, c.shape[0] // 12)
-            X, Z = np.meshgrid(xg / H, zg / H)
-            sp = np.hypot(u, w).max()
-            if sp > 0:
-                ax.quiver(X[::sz, ::sx], Z[::sz, ::sx], u[::sz, ::sx], w[::sz, ::sx], color="w",
-                          scale=sp * 30, width=0.002)
-                ax.set_xlabel(f"x / H (-)      [arrows: transverse velocity (u, w), max {sp:.3g} m/s]")
+            sp = np.hypot(u, w)
+            if sp.max() > 0:
+                # Streamlines of the transverse flow in the plotted (x/H, z/H) frame, the line
+                # width following the speed (a DEM snapshot's flow is noisy: its window mean is
+                # what granrt compare counts rolls in).
+                ax.streamplot(xg / H, zg / H, u, w, color="w", density=(min(4.0, 1.2 * W / H / 3), 1.2),
+                              linewidth=0.4 + 1.6 * sp / sp.max(), arrowsize=0.6)
+                ax.set_xlim(0, W / H)
+                ax.set_ylim(0, H_grid / H)
+                ax.set_xlabel(f"x / H (-)      [streamlines of the transverse flow (u, w), max {sp.max():.3g} m/s]")
         if u is None or w is None:
             ax.set_xlabel("x / H (-)")
         ax.set_ylabel("z / H (-)")

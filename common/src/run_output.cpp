@@ -10,6 +10,7 @@
 
 #include "granrt/atomic_file.hpp"
 #include "granrt/case.hpp"
+#include "granrt/diagnostics/band_history.hpp"
 #include "granrt/errors.hpp"
 #include "granrt/h5_file.hpp"
 #include "granrt/run_directory.hpp"
@@ -123,6 +124,10 @@ void RunOutput::update(const TimeSeries& series, const diag::SpaceTime& st,
                        const std::function<void(H5File&)>& extra) {
   if (!dir_.writes()) return;
   dir_.write_text("timeseries.csv", series.csv());
+  // The band tracks so far (diagnostics/band_history.hpp), replayed from the whole diagram.
+  if (!st.rows().empty() && series.has("t") && series.has("si"))
+    dir_.write_text("bands.csv", diag::band_tracks_csv(diag::band_history(st, series.column("t"), series.column("si"),
+                                                                           diag::band_history_options(case_, solver_))));
   H5File f(dir_.file("data.h5"));
   f.write_attribute("/", "solver", solver_);
   f.write_attribute("/", "granrt_version", std::string(kVersionString));

@@ -360,6 +360,10 @@ TEST_F(Cli, AnalyzeRewritesSummary) {
   EXPECT_EQ(s.at("bands.merge_count").num, 0);
   EXPECT_EQ(s.at("bands.deaths").num, 2);
   EXPECT_EQ(s.at("bands.births").num, 0);
+  // The tracks behind them: two lines per tracked time once the mode-2 rows set in.
+  const std::string bands = slurp(d + "/bands.csv");
+  EXPECT_EQ(bands.rfind("t_s,id,centre_m,width_m,amplitude,merged\n", 0), 0u) << bands;
+  EXPECT_TRUE(contains(bands, "\n10,")) << bands;  // the last output, t = 10 s
   EXPECT_EQ(slurp(d + "/timeseries.csv"), csv_before);
   EXPECT_TRUE(testsupport::temp_files(d).empty());
   EXPECT_TRUE(contains(r.err, "figures skipped")) << r.err;  // GRANRT_PLOT_SCRIPT points nowhere

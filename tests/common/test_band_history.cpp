@@ -7,8 +7,11 @@
 // the first 10 s, so the onset (lateral rms = threshold) is known. SI(t) is linear.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "granrt/diagnostics/band_history.hpp"
@@ -94,6 +97,24 @@ TEST(BandHistory, RawRowsTrackTheBandsFromTheOnsetAndFindTheOneMerge) {
   EXPECT_EQ(h.final_bands.size(), 2u);
   EXPECT_EQ(h.tracker.births(), 0);
   EXPECT_EQ(h.tracker.deaths(), 0);
+  // The tracks: every band at every tracked time, the merged band flagged once, at the merge.
+  size_t samples = 0;
+  for (int n : h.tracker.counts()) samples += static_cast<size_t>(n);
+  ASSERT_EQ(h.tracker.tracks().size(), samples);
+  const std::string csv = band_tracks_csv(h);
+  EXPECT_EQ(csv.rfind("t_s,id,centre_m,width_m,amplitude,merged\n", 0), 0u);
+  EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), samples + 1);
+  size_t flagged = 0;
+  std::istringstream is(csv);
+  std::string line;
+  std::getline(is, line);
+  while (std::getline(is, line))
+    if (line.back() == '1') {
+      ++flagged;
+      EXPECT_EQ(line.rfind(std::to_string(static_cast<int>(e.time_s)), 0), 0u) << line;
+      EXPECT_NE(line.find("," + std::to_string(e.id) + ","), std::string::npos) << line;
+    }
+  EXPECT_EQ(flagged, 1u);
 }
 
 TEST(BandHistory, WindowMeansOfNoisyRowsFindTheMergeOfTheNoiselessRows) {

@@ -10,6 +10,8 @@
 //                      profiles along x (nx): /surface_height (m, diagnostics/free_surface.hpp)
 //   particles/NNNNNN.h5 (DEM) /position (n x 3), /radius, /species, /velocity (n x 3)
 //   data.xdmf      temporal collection over the snapshots (ParaView opens it)
+//   bands.csv      the band tracks from the onset: t_s, id, centre_m, width_m, amplitude, merged
+//                  (diagnostics/band_history.hpp; rewritten with data.h5)
 //   timeseries.csv first row: column names
 //
 // data.h5, timeseries.csv and data.xdmf are rewritten atomically at every
@@ -53,7 +55,8 @@ class RunOutput {
                            const std::map<std::string, const std::vector<double>*>& x_profiles = {});
   /// Write one particle snapshot at time t (DEM).
   void write_particles(double t, const ParticleSnapshot& p);
-  /// Rewrite data.h5, timeseries.csv and data.xdmf from the current series. `extra`, if
+  /// Rewrite data.h5, timeseries.csv, bands.csv (the band tracks, band_history.hpp) and data.xdmf
+  /// from the current series. `extra`, if
   /// given, adds solver-specific datasets to data.h5 before it is closed (DEM: /layers).
   void update(const TimeSeries& series, const diag::SpaceTime& st,
               const std::function<void(H5File&)>& extra = {});

@@ -3,6 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <sstream>
+
+#include "granrt/case.hpp"
 
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/diagnostics/windowed_bands.hpp"
@@ -32,6 +36,13 @@ std::optional<double> si_at(const std::vector<double>& t, const std::vector<doub
 }
 
 }  // namespace
+
+BandHistoryOptions band_history_options(const Case& c, const std::string& solver) {
+  BandHistoryOptions o;
+  o.onset_threshold = c.real("diagnostics.onset_threshold");
+  o.windowed = solver == "dem" || solver == "lammps";
+  return o;
+}
 
 BandHistory band_history(const SpaceTime& st, const std::vector<double>& t, const std::vector<double>& si,
                          const BandHistoryOptions& opt) {
@@ -91,6 +102,19 @@ Json band_history_json(const BandHistory& h, const BandHistoryOptions& opt) {
   b["merge_times_s"] = times;
   b["merges"] = events;
   return b;
+}
+
+std::string band_tracks_csv(const BandHistory& h) {
+  // The bands formed by a merge, by (time, id).
+  std::set<std::pair<double, int>> merged;
+  for (const auto& e : h.tracker.merges()) merged.insert({e.time_s, e.id});
+  std::ostringstream os;
+  os.precision(10);
+  os << "t_s,id,centre_m,width_m,amplitude,merged\n";
+  for (const auto& s : h.tracker.tracks())
+    os << s.t_s << "," << s.id << "," << s.band.centre_m << "," << s.band.width_m << "," << s.band.amplitude << ","
+       << (merged.count({s.t_s, s.id}) ? 1 : 0) << "\n";
+  return os.str();
 }
 
 }  // namespace granrt::diag

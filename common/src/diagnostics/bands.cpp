@@ -202,6 +202,7 @@ void BandTracker::add_bands(double t, std::vector<Band> now, std::optional<doubl
     }
   }
   t_.push_back(t);
+  for (size_t q = 0; q < now.size(); ++q) tracks_.push_back({t, ids[q], now[q]});
   counts_.push_back(static_cast<int>(now.size()));
   lambda_.push_back(band_wavelength(now, W_));
   bands_ = std::move(now);

@@ -80,9 +80,7 @@ Json build_summary(const SummaryInputs& in) {
   // The large-rich bands tracked from the onset, with their merges (band_history.hpp): particle
   // runs through window means, whose noise a band must clear.
   if (in.spacetime && !in.spacetime->rows().empty()) {
-    BandHistoryOptions bo;
-    bo.onset_threshold = threshold;
-    bo.windowed = in.solver == "dem" || in.solver == "lammps";
+    const BandHistoryOptions bo = band_history_options(c, in.solver);
     j["bands"] = band_history_json(band_history(*in.spacetime, t, si, bo), bo);
   }
 

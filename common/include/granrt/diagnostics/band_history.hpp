@@ -20,12 +20,17 @@
 //             is within k noise levels of the mean, so a merge is seen at or before the time the
 //             noiseless rows would give (tests/common/test_band_history.cpp).
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "granrt/diagnostics/bands.hpp"
 #include "granrt/diagnostics/spacetime.hpp"
 #include "granrt/diagnostics/window_mean.hpp"
 #include "granrt/json.hpp"
+
+namespace granrt {
+class Case;
+}
 
 namespace granrt::diag {
 
@@ -45,6 +50,11 @@ struct BandHistory {
   double W = 0;
 };
 
+/// The options of a run: the diagnostics.onset_threshold of its case, and for the particle
+/// solvers ("dem", "lammps") window means of the NoiseWindow defaults (5 s, k = 5; granrt compare's
+/// --window default).
+BandHistoryOptions band_history_options(const Case& c, const std::string& solver);
+
 /// The bands of the space-time diagram st tracked from the onset on; t and si: the run's time
 /// series (SI at the tracked times, for the merge events).
 BandHistory band_history(const SpaceTime& st, const std::vector<double>& t, const std::vector<double>& si,
@@ -54,5 +64,9 @@ BandHistory band_history(const SpaceTime& st, const std::vector<double>& t, cons
 /// merge_times_s, merges [{time_s, previous_time_s, merged, count_before, count_after, si_before,
 /// si_after}], counted_from ("rows" or "windows"), window_width_s (T, or null for rows).
 Json band_history_json(const BandHistory& h, const BandHistoryOptions& opt);
+
+/// bands.csv of a run directory: the band tracks, one line per band and time:
+/// t_s,id,centre_m,width_m,amplitude,merged (merged = 1 on the first time of a band formed by a merge).
+std::string band_tracks_csv(const BandHistory& h);
 
 }  // namespace granrt::diag

@@ -70,6 +70,13 @@ struct MergeEvent {
   std::optional<double> si_before, si_after;
 };
 
+/// One tracked band at one time (BandTracker::tracks).
+struct BandSample {
+  double t_s = 0;
+  int id = 0;
+  Band band;
+};
+
 class BandTracker {
  public:
   explicit BandTracker(double W, BandOptions opt = {}) : W_(W), opt_(opt) {}
@@ -87,6 +94,8 @@ class BandTracker {
   int deaths() const { return deaths_; }
   const std::vector<Band>& current() const { return bands_; }
   const std::vector<int>& current_ids() const { return ids_; }
+  /// Every band at every time, with its id: the band tracks of the space-time diagram.
+  const std::vector<BandSample>& tracks() const { return tracks_; }
 
  private:
   double W_;
@@ -96,6 +105,7 @@ class BandTracker {
   std::vector<MergeEvent> merges_;
   std::vector<Band> bands_;
   std::vector<int> ids_;
+  std::vector<BandSample> tracks_;
   std::optional<double> si_;
   int next_id_ = 0, births_ = 0, deaths_ = 0;
 };
