@@ -114,7 +114,7 @@ def main(run):
         cb.set_label("large fraction c (-)", fontsize=9)
         if u is not None and w is not None:
             sp = np.hypot(u, w)
-            if sp.max() > 0:
+            if sp.max() > 0 and min(u.shape) >= 2:
                 # Streamlines of the transverse flow in the plotted (x/H, z/H) frame, the line
                 # width following the speed (a DEM snapshot's flow is noisy: its window mean is
                 # what granrt compare counts rolls in).
