@@ -7,7 +7,6 @@
 #include <sstream>
 
 #include "granrt/case.hpp"
-
 #include "granrt/diagnostics/segregation.hpp"
 #include "granrt/diagnostics/windowed_bands.hpp"
 
